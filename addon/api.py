@@ -1,0 +1,142 @@
+"""The Python API for scripted scene setup: ``pathglide.bake`` and ``pathglide.clear_bake``.
+
+Keywords mirror the command line's flags.  Inside Blender the functions are on the
+extension's module; in a Python environment with the ``bpy`` wheel, ``import
+pathglide`` is enough (the extension registers itself on first use and unregisters
+when Python exits).
+
+Example::
+
+    import bpy, pathglide
+    report = pathglide.bake(["Drone*"], "FlightPath", frames=(1, 240), timing="sine")
+    print(report["objects"][0]["path_length"])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+import bpy
+
+from ..core.options import BakeOptions
+from ..core.errors import InvalidParameterError
+from . import ensure_registered
+from .bake import BakeRequest, bake as _bake, clear_bake as _clear_bake, resolve_objects
+
+
+def _names(objects: Any) -> list[Any]:
+    if isinstance(objects, (str, bpy.types.Object)):
+        return [objects]
+    if isinstance(objects, Iterable):
+        return list(objects)
+    raise InvalidParameterError(f"`objects` must be objects or names, got {objects!r}.", "objects")
+
+
+def _name_of(value: Any, parameter: str) -> str | None:
+    if value is None:
+        return None
+    if isinstance(value, bpy.types.Object):
+        return value.name
+    if isinstance(value, str):
+        return value
+    raise InvalidParameterError(f"`{parameter}` must be an object or a name, got {value!r}.", parameter)
+
+
+def bake(
+    objects: Any,
+    path: Any,
+    *,
+    frames: tuple[int, int] | None = None,
+    timing: str = "sine",
+    orientation: str | None = None,
+    look_at: Any = None,
+    forward: str = "AUTO",
+    up: str = "AUTO",
+    spline: int | None = None,
+    rotation: str = "quaternion",
+    interpolation: str = "linear",
+    replace: bool = False,
+    scene: bpy.types.Scene | None = None,
+) -> dict[str, Any]:
+    """Bake objects along a curve as keyframes.
+
+    Parameters
+    ----------
+    objects : Object, str, or iterable of them
+        Objects to move; strings are names or glob patterns (``"Drone*"``).
+    path : Object or str
+        The curve object to follow (Bézier or Poly splines), in world space.
+    frames : (int, int), optional
+        First and last frame, inclusive; the scene's frame range by default.
+    timing : str
+        Distance-time function, ``NAME[:key=value,...]``: ``"constant"``, ``"sine"``.
+    orientation : {"tangent", "look-at"}, optional
+        Defaults to ``"look-at"`` when ``look_at`` is given, else ``"tangent"``.
+    look_at : Object, str or (float, float, float), optional
+        Target object (followed as it moves) or world-space point.
+    forward, up : str
+        Local axes sent forward and up (``"+Y"``, ``"-Z"``, ...), or ``"AUTO"``:
+        -Z/+Y for cameras and lights, +Y/+Z for other objects.
+    spline : int, optional
+        Spline index for curves with several (the first by default).
+    rotation : {"quaternion", "euler"}
+    interpolation : {"linear", "bezier"}
+    replace : bool
+        Overwrite keys you made on the baked channels within the frame range.
+    scene : bpy.types.Scene, optional
+        The context scene by default.
+
+    Returns
+    -------
+    dict
+        The report, as ``pathglide bake --report`` writes it: ``{"ok": True,
+        "objects": [{"object": ..., "path_length": ..., "frames_written": ...,
+        "max_speed_deviation": ..., "warnings": [...]}, ...]}``.
+
+    Raises
+    ------
+    pathglide.BakeError
+        When any object cannot be baked; nothing is changed then.  ``.report``
+        holds the per-object reasons.
+    InvalidParameterError
+        An invalid option (its ``parameter`` attribute names it).
+    """
+    ensure_registered(at_exit=True)
+    if isinstance(look_at, bpy.types.Object):
+        look_at = look_at.name
+    elif isinstance(look_at, (list, tuple)) and not isinstance(look_at, str):
+        look_at = tuple(float(c) for c in look_at)
+    options = BakeOptions(
+        path=_name_of(path, "path"),
+        spline=spline,
+        frames=tuple(frames) if frames is not None else None,  # type: ignore[arg-type]
+        timing=timing,
+        orientation=orientation,
+        look_at=look_at,
+        forward=forward,
+        up=up,
+        rotation=rotation,
+        interpolation=interpolation,
+        replace=replace,
+    )
+    report = _bake([BakeRequest(_names(objects), options)], scene=scene)
+    return report.to_dict()
+
+
+def clear_bake(objects: Any, *, scene: bpy.types.Scene | None = None) -> list[str]:
+    """Remove Pathglide's keys from objects and restore what the bake changed.
+
+    Parameters
+    ----------
+    objects : Object, str, or iterable of them
+        Names may be glob patterns.
+
+    Returns
+    -------
+    list of str
+        Names of the objects whose bake was cleared.
+    """
+    ensure_registered(at_exit=True)
+    found = resolve_objects(_names(objects), scene or bpy.context.scene)
+    return _clear_bake(found)

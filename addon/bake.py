@@ -1,0 +1,592 @@
+"""The one bake function, used by the operator, the command line and the Python API.
+
+A bake runs in two phases so that bad input changes nothing:
+
+1. **Plan** (reads only): resolve names, read paths, check every object (linked data,
+   shared actions, drivers, keys in the way), sample the motion in the core and
+   convert it to the object's local channels.
+2. **Write**: for each planned object, write all channels in bulk and record what was
+   written (``object.pathglide.record``) so that a re-bake replaces exactly those keys
+   and Clear Bake removes them.
+
+With ``keep_going=False`` (operator, API) nothing is written unless every object
+plans cleanly; with ``keep_going=True`` (command line) the objects that plan cleanly
+are written and the others are reported.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import fnmatch
+from collections.abc import Callable, Iterable, Sequence
+
+import bpy
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import __version__
+from ..core.errors import InvalidParameterError, PathglideError
+from ..core.messages import Message
+from ..core.motion import Motion, MotionSpec, sample
+from ..core.options import BakeOptions
+from ..core.options_text import did_you_mean
+from ..core.report import BakeReport, ObjectReport
+from ..core.rotation import (
+    EULER_ORDERS,
+    euler_continuous,
+    euler_from_matrix,
+    hemisphere_continuous,
+    matrix_from_quaternion,
+    quaternion_from_matrix,
+)
+from . import compat, keyframes, scene_io
+from .properties import store_options
+
+class BakeError(PathglideError):
+    """A bake that did not happen; ``report`` says what failed for each object."""
+
+    def __init__(self, message: str, report: BakeReport) -> None:
+        super().__init__(message, "objects")
+        self.report = report
+
+
+@dataclasses.dataclass
+class BakeRequest:
+    """Objects to bake with one set of options.
+
+    Attributes
+    ----------
+    objects : sequence of str or bpy.types.Object
+        Objects, names, or glob patterns (``"Drone*"``) matched in the scene.
+    options : BakeOptions
+    where : str
+        Where the request came from (a shot file entry), prefixed to its errors.
+    """
+
+    objects: Sequence[str | bpy.types.Object]
+    options: BakeOptions
+    where: str = ""
+
+
+@dataclasses.dataclass
+class _Plan:
+    obj: bpy.types.Object
+    options: BakeOptions
+    report: ObjectReport
+    path_obj: bpy.types.Object | None = None
+    source: scene_io.PathSource | None = None
+    spec: MotionSpec | None = None
+    target_obj: bpy.types.Object | None = None
+    target_point: tuple[float, float, float] | None = None
+    parent_space: NDArray[np.float64] | None = None  # (4, 4) or (F, 4, 4)
+    target_world: NDArray[np.float64] | None = None  # (F, 4, 4) for an animated target
+    motion: Motion | None = None
+    channels: list[keyframes.Channel] = dataclasses.field(default_factory=list)
+    rotation_mode: str = "QUATERNION"
+    failed: bool = False
+
+    def fail(self, message: str) -> None:
+        self.failed = True
+        self.report.status = "failed"
+        self.report.error = message
+
+
+def _is_camera_like(obj: bpy.types.Object) -> bool:
+    # Cameras and (spot, area, sun) lights point along their local -Z.
+    return obj.type in {"CAMERA", "LIGHT"}
+
+
+def _scene_default() -> bpy.types.Scene:
+    return bpy.context.scene
+
+
+# ---------------------------------------------------------------------------- names
+def find_object(name: str, what: str) -> bpy.types.Object:
+    """The object called ``name``; the error suggests the closest name."""
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        names = [o.name for o in bpy.data.objects]
+        raise InvalidParameterError(f"There is no object called {name!r} ({what}){did_you_mean(name, names, 'objects')}.", what)
+    return obj
+
+
+def resolve_objects(patterns: Iterable[str | bpy.types.Object], scene: bpy.types.Scene) -> list[bpy.types.Object]:
+    """Objects from objects, names and glob patterns, in order, without repeats.
+
+    A pattern with ``*``, ``?`` or ``[`` matches the names of the scene's objects;
+    any other string is an exact name.
+
+    Raises
+    ------
+    InvalidParameterError
+        A name that does not exist or a pattern that matches nothing.
+    """
+    out: list[bpy.types.Object] = []
+    for item in patterns:
+        if isinstance(item, bpy.types.Object):
+            found = [item]
+        elif isinstance(item, str) and any(c in item for c in "*?["):
+            found = sorted((o for o in scene.objects if fnmatch.fnmatchcase(o.name, item)), key=lambda o: o.name)
+            if not found:
+                raise InvalidParameterError(f"No object in the scene matches {item!r}.", "objects")
+        elif isinstance(item, str):
+            found = [find_object(item, "object")]
+        else:
+            raise InvalidParameterError(f"Objects must be given as objects or names, got {item!r}.", "objects")
+        out.extend(o for o in found if o not in out)
+    return out
+
+
+# ---------------------------------------------------------------------------- plan
+def _check_object(obj: bpy.types.Object) -> list[Message]:
+    """Refuse objects Pathglide must not write to; return warnings for the rest."""
+    name = obj.name
+    if obj.library is not None:
+        raise InvalidParameterError(
+            f"{name!r} is linked from the library {obj.library.filepath!r}; make it local "
+            "(Object > Relations > Make Local, or a library override) to bake it.",
+            "object",
+        )
+    ad = obj.animation_data
+    messages: list[Message] = []
+    if ad is not None:
+        if ad.use_tweak_mode:
+            raise InvalidParameterError(
+                f"{name!r} is in NLA tweak mode; leave tweak mode before baking.", "object"
+            )
+        action = ad.action
+        if action is not None and action.library is not None:
+            raise InvalidParameterError(
+                f"The action {action.name!r} of {name!r} is linked from a library; make it local to bake.",
+                "object",
+            )
+        others = compat.action_other_users(obj)
+        if others:
+            raise InvalidParameterError(
+                f"{name!r} shares its animation (action {action.name!r}) with {', '.join(map(repr, others))}; "
+                "baking would move them too. Make the action single-user first.",
+                "object",
+            )
+        if len(ad.nla_tracks):
+            messages.append(Message.warning(
+                f"{name!r} has NLA tracks; the bake goes into its active action and the NLA still blends on top."
+            ))
+    if len(obj.constraints):
+        kinds = ", ".join(sorted({c.type.replace("_", " ").title() for c in obj.constraints}))
+        messages.append(Message.warning(
+            f"{name!r} has constraints ({kinds}); they still act on top of the baked keys."
+        ))
+    return messages
+
+
+def _check_drivers(obj: bpy.types.Object, paths: list[tuple[str, int]]) -> None:
+    ad = obj.animation_data
+    if ad is None or not len(ad.drivers):
+        return
+    for data_path, index in paths:
+        if ad.drivers.find(data_path, index=index) is not None:
+            raise InvalidParameterError(
+                f"{data_path}[{index}] of {obj.name!r} is driven by a driver, which would override the baked "
+                "keys; remove the driver first.",
+                "object",
+            )
+
+
+def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[str, int | None], object]) -> None:
+    obj, opts = plan.obj, plan.options
+    plan.report.add_messages(_check_object(obj))
+    if opts.path is None:
+        raise InvalidParameterError(f"No path for {obj.name!r}: choose the curve to follow.", "path")
+    path_obj = find_object(opts.path, "path")
+    if path_obj == obj:
+        raise InvalidParameterError(
+            f"{obj.name!r} is the path itself; choose another object to move along it.", "object"
+        )
+    plan.path_obj = path_obj
+    key = (path_obj.name, opts.spline)
+    if key not in paths:
+        try:
+            paths[key] = scene_io.read_path(path_obj, opts.spline)
+        except PathglideError as exc:
+            paths[key] = exc
+    source = paths[key]
+    if isinstance(source, Exception):
+        raise source
+    assert isinstance(source, scene_io.PathSource)
+    plan.source = source
+    plan.report.path, plan.report.spline = source.name, source.spline
+    plan.report.add_messages(source.messages)
+    start, end = opts.frames if opts.frames is not None else (scene.frame_start, scene.frame_end)
+    plan.report.frame_start, plan.report.frame_end = int(start), int(end)
+    plan.spec = opts.motion_spec(start, end, _is_camera_like(obj))
+    if plan.spec.orientation == "look-at":
+        if isinstance(opts.look_at, str):
+            target = find_object(opts.look_at, "look_at")
+            if target == obj:
+                raise InvalidParameterError(f"{obj.name!r} cannot look at itself; choose another target.", "look_at")
+            plan.target_obj = target
+        else:
+            plan.target_point = opts.look_at  # type: ignore[assignment]
+
+
+def _order_by_targets(plans: list[_Plan]) -> list[_Plan]:
+    """Plans ordered so a look-at target baked in the same run is sampled first."""
+    by_obj = {p.obj: p for p in plans}
+    ordered: list[_Plan] = []
+    state: dict[int, int] = {}  # 1 visiting, 2 done
+
+    def visit(p: _Plan, chain: list[str]) -> None:
+        s = state.get(id(p))
+        if s == 2:
+            return
+        if s == 1:
+            p.fail(f"Look-at targets form a loop ({' -> '.join(chain + [p.obj.name])}); break it.")
+            return
+        state[id(p)] = 1
+        dep = by_obj.get(p.target_obj) if p.target_obj is not None else None
+        if dep is not None:
+            visit(dep, chain + [p.obj.name])
+            if dep.failed and not p.failed:
+                p.fail(f"Its look-at target {dep.obj.name!r} could not be baked.")
+        state[id(p)] = 2
+        ordered.append(p)
+
+    for p in plans:
+        visit(p, [])
+    return ordered
+
+
+def _sample_animated(plans: list[_Plan], scene: bpy.types.Scene, in_batch: set[bpy.types.Object]) -> None:
+    """Per-frame matrices of animated look-at targets and parents, one frame loop per range."""
+    groups: dict[tuple[int, int], tuple[list[bpy.types.Object], list[bpy.types.Object]]] = {}
+    for p in plans:
+        assert p.spec is not None
+        key = (p.spec.frame_start, p.spec.frame_end)
+        targets, children = groups.setdefault(key, ([], []))
+        t = p.target_obj
+        if t is not None and t not in in_batch and scene_io.is_animated(t) and t not in targets:
+            targets.append(t)
+        obj = p.obj
+        if obj.parent is not None:
+            if obj.parent in in_batch:
+                p.fail(
+                    f"Its parent {obj.parent.name!r} is baked in the same run; bake {obj.parent.name!r} "
+                    f"first, then {obj.name!r}."
+                )
+            elif obj.parent_type != "OBJECT" or scene_io.is_animated(obj.parent):
+                children.append(obj)
+            else:
+                p.parent_space = scene_io.parent_space(obj)
+        else:
+            p.parent_space = np.eye(4)
+    for (start, end), (targets, children) in groups.items():
+        frames = range(start, end + 1)
+        worlds = scene_io.world_matrices_over_frames(scene, targets, frames, "world")
+        parents = scene_io.world_matrices_over_frames(scene, children, frames, "parent")
+        for p in plans:
+            assert p.spec is not None
+            if (p.spec.frame_start, p.spec.frame_end) != (start, end):
+                continue
+            if p.target_obj is not None and p.target_obj.name in worlds:
+                p.target_world = worlds[p.target_obj.name]
+            if p.obj.name in parents:
+                p.parent_space = parents[p.obj.name]
+
+
+def _target_positions(p: _Plan, batch: dict[bpy.types.Object, _Plan]) -> NDArray[np.float64] | None:
+    """Look-at target positions for a plan: (3,) or (F, 3), or None for tangent."""
+    assert p.spec is not None
+    if p.spec.orientation != "look-at":
+        return None
+    if p.target_point is not None:
+        return np.asarray(p.target_point, dtype=np.float64)
+    t = p.target_obj
+    assert t is not None
+    dep = batch.get(t)
+    if dep is not None and dep.motion is not None:
+        # The target is baked in this run: use its sampled positions, held at its ends
+        # as its keys will hold them.
+        idx = np.clip(p.spec.frames.astype(int) - dep.spec.frame_start, 0, len(dep.motion.frames) - 1)  # type: ignore[union-attr]
+        return dep.motion.positions[idx]
+    if p.target_world is not None:
+        return p.target_world[:, :3, 3]
+    return np.array(t.matrix_world.translation, dtype=np.float64)
+
+
+def _nearest_rotation(m: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Closest rotation to each matrix (polar decomposition), shape (..., 3, 3)."""
+    u, _, vt = np.linalg.svd(m)
+    r = u @ vt
+    flip = np.linalg.det(r) < 0
+    if flip.any():
+        u[flip, :, -1] *= -1
+        r = u @ vt
+    return r
+
+
+def _to_channels(p: _Plan) -> None:
+    """World motion to the object's own location and rotation channels."""
+    obj, motion = p.obj, p.motion
+    assert motion is not None and p.parent_space is not None
+    pe = p.parent_space
+    n = len(motion.frames)
+    loc, rot = motion.positions, motion.rotations
+    if not np.allclose(pe, np.eye(4), rtol=0.0, atol=1e-12):
+        pe = np.broadcast_to(pe, (n, 4, 4))
+        inv = np.linalg.inv(pe)
+        loc = np.einsum("fij,fj->fi", inv[:, :3, :3], loc) + inv[:, :3, 3]
+        lin = inv[:, :3, :3] @ rot
+        # Under a uniformly scaled parent this is a scaled rotation; anything else
+        # (non-uniform scale with rotation, shear) cannot keep the world orientation.
+        gram = np.swapaxes(lin, -1, -2) @ lin
+        scale2 = np.trace(gram, axis1=-2, axis2=-1)[:, None, None] / 3.0
+        if np.abs(gram - scale2 * np.eye(3)).max() > 1e-6 * scale2.max():
+            p.report.add_messages([Message.warning(
+                f"The parent of {obj.name!r} is scaled unevenly; its baked orientation is the closest rotation "
+                "and may look skewed."
+            )])
+        rot = _nearest_rotation(lin)
+    # Blender composes basis location with delta_location, rotation as delta @ rotation.
+    dloc = np.array(obj.delta_location, dtype=np.float64)
+    loc = loc - dloc
+    if p.options.rotation == "quaternion":
+        p.rotation_mode = "QUATERNION"
+        dq = np.array(obj.delta_rotation_quaternion, dtype=np.float64)
+        if not np.allclose(dq, [1.0, 0.0, 0.0, 0.0]):
+            rot = np.swapaxes(matrix_from_quaternion(dq), -1, -2) @ rot
+        quat = hemisphere_continuous(quaternion_from_matrix(rot))
+        rot_channels = [keyframes.Channel("rotation_quaternion", i, quat[:, i]) for i in range(4)]
+    else:
+        order = obj.rotation_mode if obj.rotation_mode in EULER_ORDERS else "XYZ"
+        p.rotation_mode = order
+        de = np.array(obj.delta_rotation_euler, dtype=np.float64)
+        if np.any(de != 0.0):
+            drot = _euler_matrix(de, order)
+            rot = np.swapaxes(drot, -1, -2) @ rot
+        eul = euler_continuous(euler_from_matrix(rot, order), order)
+        rot_channels = [keyframes.Channel("rotation_euler", i, eul[:, i]) for i in range(3)]
+    p.channels = [keyframes.Channel("location", i, loc[:, i]) for i in range(3)] + rot_channels
+    for ch in p.channels:
+        if not np.isfinite(ch.values).all():
+            raise InvalidParameterError(
+                f"The bake of {obj.name!r} produced a non-finite value on {ch.label}; nothing was written.", "object"
+            )
+
+
+def _euler_matrix(angles: NDArray[np.float64], order: str) -> NDArray[np.float64]:
+    """Rotation matrix of one Euler triple (x, y, z) for a Blender order."""
+    mats = {}
+    for axis, a in zip("XYZ", angles):
+        c, s = np.cos(a), np.sin(a)
+        mats[axis] = {
+            "X": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+            "Y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+            "Z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]),
+        }[axis]
+    first, middle, last = order
+    return mats[last] @ mats[middle] @ mats[first]
+
+
+def _check_keys(p: _Plan) -> None:
+    """Refuse (unless ``replace``) when the user's own keys are in the way."""
+    obj, spec = p.obj, p.spec
+    assert spec is not None
+    paths = [(c.data_path, c.index) for c in p.channels]
+    _check_drivers(obj, paths)
+    rec = obj.pathglide.record
+    action = compat.assigned_action(obj)
+    owned: tuple[set[tuple[str, int]], float, float] | None = None
+    if rec.is_baked and action is not None and rec.action_name == action.name:
+        owned = (set(rec.channel_paths()), rec.frame_start, rec.frame_end)
+    found = keyframes.keys_in_range(obj, paths, spec.frame_start, spec.frame_end, exclude=owned)
+    if found and not p.options.replace:
+        detail = ", ".join(f"{label} ({n} key{'s' if n > 1 else ''})" for label, n in found.items())
+        raise InvalidParameterError(
+            f"{obj.name!r} already has keys in frames {spec.frame_start}-{spec.frame_end} on {detail}. "
+            "Nothing was changed. Turn on Replace Keys (--replace, replace=True) to overwrite them, "
+            "or bake other frames.",
+            "replace",
+        )
+    if found:
+        p.report.add_messages([Message.warning(
+            f"Replaced {sum(found.values())} existing key(s) of {obj.name!r} in frames "
+            f"{spec.frame_start}-{spec.frame_end}."
+        )])
+    # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
+    baked = {c.data_path for c in p.channels}
+    for fc in compat.object_fcurves(obj):
+        path = fc.data_path
+        if path.startswith("rotation_") and path not in baked and len(fc.keyframe_points):
+            p.report.add_messages([Message.warning(
+                f"{obj.name!r} keeps its keys on {path}, which no longer act once its rotation mode is "
+                f"{p.rotation_mode.title()}."
+            )])
+            break
+
+
+# ---------------------------------------------------------------------------- write
+def _write(p: _Plan) -> None:
+    obj, spec, motion = p.obj, p.spec, p.motion
+    assert spec is not None and motion is not None and p.source is not None and p.path_obj is not None
+    rec = obj.pathglide.record
+    action_before = compat.assigned_action(obj)
+    if rec.is_baked and action_before is not None and rec.action_name == action_before.name:
+        # Re-bake: our previous keys go first, wherever they were.
+        keyframes.remove_channels_in_range(obj, rec.channel_paths(), rec.frame_start, rec.frame_end)
+        fresh = False
+    else:
+        fresh = True
+        rec.previous_rotation_mode = obj.rotation_mode
+        rec.previous_location = obj.location
+        rec.previous_rotation_quaternion = obj.rotation_quaternion
+        rec.previous_rotation_euler = obj.rotation_euler
+    action, created = compat.ensure_action(obj, f"{obj.name}Action")
+    if fresh:
+        rec.created_action = created
+    obj.rotation_mode = p.rotation_mode
+    interpolation = "LINEAR" if p.options.interpolation == "linear" else "BEZIER"
+    keyframes.write_channels(obj, motion.frames, p.channels, interpolation)
+    rec.is_baked = True
+    rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
+    rec.set_channel_paths([(c.data_path, c.index) for c in p.channels])
+    rec.action_name = action.name
+    store_options(obj.pathglide, p.options, p.path_obj, p.source.spline, p.target_obj)
+    p.report.status = "baked"
+    p.report.frames_written = len(motion.frames)
+    p.report.path_length = motion.path_length
+    p.report.max_speed_deviation = motion.max_speed_deviation
+    p.report.add_messages(motion.messages)
+
+
+# ---------------------------------------------------------------------------- entry
+def bake(
+    requests: Sequence[BakeRequest],
+    *,
+    scene: bpy.types.Scene | None = None,
+    keep_going: bool = False,
+    on_object: Callable[[ObjectReport], None] | None = None,
+) -> BakeReport:
+    """Bake objects along paths; the operator, command line and Python API all call this.
+
+    Parameters
+    ----------
+    requests : sequence of BakeRequest
+    scene : bpy.types.Scene, optional
+        Scene whose frame range is the default and whose frames are stepped for
+        animated targets and parents; the context scene by default.
+    keep_going : bool
+        Write the objects that can be baked even when others fail.  Without it, a
+        single failure means nothing is written and :class:`BakeError` is raised.
+    on_object : callable, optional
+        Called with each object's report once it is baked (progress).
+
+    Returns
+    -------
+    BakeReport
+
+    Raises
+    ------
+    BakeError
+        Without ``keep_going``, when any object cannot be baked (its report says why).
+    """
+    scene = scene or _scene_default()
+    report = BakeReport(pathglide=__version__, blender=compat.blender_version_string())
+    plans: list[_Plan] = []
+    paths: dict[tuple[str, int | None], object] = {}
+    for req in requests:
+        prefix = f"{req.where}: " if req.where else ""
+        try:
+            objects = resolve_objects(req.objects, scene)
+        except PathglideError as exc:
+            names = ", ".join(o if isinstance(o, str) else o.name for o in req.objects)
+            report.objects.append(ObjectReport(object=names, error=prefix + str(exc)))
+            continue
+        for obj in objects:
+            rep = ObjectReport(object=obj.name)
+            report.objects.append(rep)
+            plan = _Plan(obj, req.options, rep)
+            if any(q.obj == obj for q in plans):
+                plan.fail(f"{prefix}{obj.name!r} is named more than once in this bake.")
+                continue
+            plans.append(plan)
+            try:
+                _prepare(plan, scene, paths)
+            except PathglideError as exc:
+                plan.fail(prefix + str(exc))
+
+    live = [p for p in plans if not p.failed]
+    batch = {p.obj: p for p in live}
+    try:
+        _sample_animated(live, scene, set(batch))
+    except PathglideError as exc:
+        for p in live:
+            p.fail(str(exc))
+    motions: dict[tuple[object, ...], Motion] = {}
+    for p in _order_by_targets([p for p in live if not p.failed]):
+        if p.failed:
+            continue
+        assert p.source is not None and p.spec is not None
+        try:
+            target = _target_positions(p, batch)
+            key = (p.source.name, p.source.spline, p.spec, None if target is None else target.tobytes())
+            if key not in motions:
+                motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, look_at=target)
+            p.motion = motions[key]
+            _to_channels(p)
+            _check_keys(p)
+        except PathglideError as exc:
+            p.fail(str(exc))
+
+    failures = [o for o in report.objects if o.status != "baked" and o.error]
+    if failures and not keep_going:
+        raise BakeError(
+            "Nothing was baked: " + " ".join(o.error or "" for o in failures), report
+        )
+    for p in plans:
+        if not p.failed:
+            _write(p)
+            if on_object is not None:
+                on_object(p.report)
+    return report
+
+
+def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
+    """Remove Pathglide's keys from objects and restore what the first bake changed.
+
+    Keys outside the baked range and channels Pathglide did not bake are untouched.
+    The rotation mode and the static location and rotation are restored; an action
+    the bake created is removed again once it is empty.
+
+    Returns
+    -------
+    list of str
+        Names of the objects that had a bake to clear.
+    """
+    cleared = []
+    for obj in objects:
+        if obj.library is not None:
+            raise InvalidParameterError(f"{obj.name!r} is linked from a library; it cannot be changed.", "object")
+        rec = obj.pathglide.record
+        if not rec.is_baked:
+            continue
+        action = compat.assigned_action(obj)
+        if action is not None and action.name == rec.action_name:
+            keyframes.remove_channels_in_range(obj, rec.channel_paths(), rec.frame_start, rec.frame_end)
+            if rec.created_action and compat.action_is_empty(action):
+                compat.unassign_action(obj)
+                if action.users == 0:
+                    bpy.data.actions.remove(action)
+        remaining = {fc.data_path for fc in compat.object_fcurves(obj)}
+        if rec.previous_rotation_mode:
+            obj.rotation_mode = rec.previous_rotation_mode
+        if "location" not in remaining:
+            obj.location = rec.previous_location
+        if "rotation_quaternion" not in remaining:
+            obj.rotation_quaternion = rec.previous_rotation_quaternion
+        if "rotation_euler" not in remaining:
+            obj.rotation_euler = rec.previous_rotation_euler
+        rec.is_baked = False
+        rec.channels = ""
+        rec.action_name = ""
+        cleared.append(obj.name)
+    return cleared

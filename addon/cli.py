@@ -1,0 +1,258 @@
+"""The command line: ``pathglide ...`` and ``blender -b -c pathglide ...``.
+
+The same :func:`main` runs in both: as the ``pathglide`` console command of a Python
+environment with the ``bpy`` wheel, and as a Blender command-line subcommand
+registered by the extension.  Exit codes: 0 success, 1 a bake failed (stderr names
+the object and the reason), 2 bad usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from .. import __version__
+from ..core.errors import PathglideError
+from ..core.files import atomic_path, write_text_atomic
+from ..core.motion import ORIENTATIONS
+from ..core.options import AXIS_CHOICES, INTERPOLATIONS, ROTATION_FORMATS, BakeOptions
+from ..core.report import BakeReport
+from ..core.shot import load_shot
+from ..core.timing import TIMINGS
+
+PROG = "pathglide"
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+class _UsageError(Exception):
+    """Bad usage: exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises instead of exiting, so Blender's process is not killed."""
+
+    def error(self, message: str) -> NoReturn:
+        raise _UsageError(f"{self.prog}: error: {message}\n(run '{self.prog} --help' for usage)")
+
+    def exit(self, status: int = 0, message: str | None = None) -> NoReturn:
+        if message:
+            sys.stderr.write(message)
+        raise SystemExit(status)
+
+
+def _look_at(text: str) -> str | tuple[float, float, float]:
+    """``"Target"`` is an object name; ``"1,2,3"`` is a point."""
+    parts = text.split(",")
+    if len(parts) == 3:
+        try:
+            return tuple(float(p) for p in parts)  # type: ignore[return-value]
+        except ValueError:
+            pass
+    return text
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser (also used to document the command line)."""
+    parser = _Parser(
+        prog=PROG,
+        description="Pathglide: bake objects and cameras along curves, exactly and fast.",
+        epilog="Run 'pathglide bake --help' for the bake options.",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    bake = sub.add_parser(
+        "bake",
+        help="bake objects along a path into a new .blend file",
+        description="Bake objects along a curve as keyframes. The input file is never modified.",
+    )
+    bake.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
+    bake.add_argument("-o", "--output", metavar="OUTPUT.blend", required=True, help="file to write")
+    bake.add_argument("--path", metavar="NAME", help="curve object to follow")
+    bake.add_argument(
+        "--object", metavar="NAME", action="append", dest="objects", default=[],
+        help="object to bake (repeatable; globs such as 'Drone*' match the scene's objects)",
+    )
+    bake.add_argument("--spline", metavar="N", type=int, help="spline index of the path (default: the first)")
+    bake.add_argument("--frames", metavar=("START", "END"), type=int, nargs=2, help="frame range (default: the scene's)")
+    bake.add_argument("--timing", metavar="NAME", help=f"distance-time function: {', '.join(TIMINGS)} (default: sine)")
+    bake.add_argument("--orientation", choices=ORIENTATIONS, help="tangent (default) or look-at")
+    bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_look_at, help="object or point to look at")
+    bake.add_argument("--forward", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")
+    bake.add_argument("--up", choices=AXIS_CHOICES, metavar="AXIS", help="local up axis (+X ... -Z, AUTO)")
+    bake.add_argument("--rotation", choices=ROTATION_FORMATS, help="rotation channels (default: quaternion)")
+    bake.add_argument("--interpolation", choices=INTERPOLATIONS, help="key interpolation (default: linear)")
+    bake.add_argument("--replace", action="store_true", help="overwrite existing keys in the baked range")
+    bake.add_argument("--preset", metavar="NAME", help="start from a motion preset (see 'pathglide presets')")
+    bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")
+    bake.add_argument("--report", metavar="REPORT.json", help="write a JSON report per object")
+    bake.set_defaults(func=_cmd_bake)
+
+    presets = sub.add_parser("presets", help="list the motion presets", description="List the motion presets.")
+    presets.set_defaults(func=_cmd_presets)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (never raises for bad input)."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    try:
+        args = parser.parse_args(args_list)
+    except _UsageError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_USAGE
+    except SystemExit as exc:  # --help, --version
+        return int(exc.code or 0)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+    try:
+        return int(args.func(args))
+    except _UsageError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+
+
+def console_main() -> None:
+    """Entry point of the ``pathglide`` console command."""
+    sys.exit(main())
+
+
+# ---------------------------------------------------------------------------- presets
+def _cmd_presets(args: argparse.Namespace) -> int:
+    import bpy  # noqa: F401  (the user preset folder lives in Blender's configuration)
+
+    from .presets import all_presets, user_preset_dir
+
+    try:
+        presets = all_presets()
+    except PathglideError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    width = max((len(n) for n in presets), default=4)
+    for name, preset in sorted(presets.items()):
+        kind = "user" if preset.is_user else "factory"
+        settings = ", ".join(f"{k}={v}" for k, v in preset.values.items())
+        print(f"{name:<{width}}  {kind:<7}  {preset.description}  [{settings}]")
+    print(f"\nUser presets are read from {user_preset_dir()}")
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------------------- bake
+_BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "forward", "up",
+               "rotation", "interpolation", "preset")
+
+
+def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
+    """Bake flags as options; a --preset gives the values the flags leave out."""
+    values = {k: getattr(args, k) for k in _BAKE_FLAGS if k != "preset" and getattr(args, k) is not None}
+    if "frames" in values:
+        values["frames"] = tuple(values["frames"])
+    if args.replace:
+        values["replace"] = True
+    if args.preset is not None:
+        if args.preset not in presets:
+            known = ", ".join(sorted(presets)) or "none"
+            raise _UsageError(f"unknown preset {args.preset!r} (presets: {known})")
+        values = {**presets[args.preset].values, **values}
+    try:
+        return BakeOptions.from_mapping(values, "command line")
+    except PathglideError as exc:
+        raise _UsageError(str(exc)) from None
+
+
+def _requests(args: argparse.Namespace) -> list:
+    from .bake import BakeRequest
+    from .presets import all_presets
+
+    presets = all_presets()
+    if args.spec is not None:
+        clash = [f"--{k.replace('_', '-')}" for k in _BAKE_FLAGS if getattr(args, k) is not None]
+        if args.objects:
+            clash.insert(0, "--object")
+        if args.replace:
+            clash.append("--replace")
+        if clash:
+            raise _UsageError(f"--spec describes the whole bake; drop {', '.join(clash)} or move them into the spec")
+        if not Path(args.spec).is_file():
+            raise _UsageError(f"the spec file {args.spec!r} does not exist")
+        try:
+            entries = load_shot(args.spec, presets)
+        except PathglideError as exc:
+            raise _UsageError(str(exc)) from None
+        return [BakeRequest(list(e.objects), e.options, e.where) for e in entries]
+    if not args.objects:
+        raise _UsageError("name the objects to bake with --object NAME (or use --spec)")
+    if args.path is None:
+        raise _UsageError("name the curve to follow with --path NAME (or use --spec)")
+    return [BakeRequest(list(args.objects), _options_from_args(args, presets))]
+
+
+def _print_report(report: BakeReport) -> None:
+    for entry in report.objects:
+        for text in entry.info:
+            print(f"{PROG}: {entry.object}: {text}", file=sys.stderr)
+        for text in entry.warnings:
+            print(f"{PROG}: warning: {entry.object}: {text}", file=sys.stderr)
+        if entry.status != "baked":
+            print(f"{PROG}: error: {entry.object}: {entry.error}", file=sys.stderr)
+
+
+def _cmd_bake(args: argparse.Namespace) -> int:
+    src, dst = Path(args.input), Path(args.output)
+    if not src.is_file():
+        raise _UsageError(f"the input file {str(src)!r} does not exist")
+    if src.resolve() == dst.resolve() or (dst.exists() and os.path.samefile(src, dst)):
+        raise _UsageError("the output must be a different file from the input (the input is never modified)")
+
+    import bpy
+
+    from . import ensure_registered, unregister
+    from .bake import bake
+
+    registered_here = ensure_registered()
+    try:
+        requests = _requests(args)
+        try:
+            bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
+        except RuntimeError as exc:
+            print(f"{PROG}: error: cannot open {str(src)!r}: {exc}", file=sys.stderr)
+            return EXIT_FAILED
+        report = bake(requests, keep_going=True)
+        _print_report(report)
+        baked = [o for o in report.objects if o.status == "baked"]
+        if baked:
+            try:
+                with atomic_path(dst) as tmp:
+                    bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
+            except (OSError, RuntimeError) as exc:
+                print(f"{PROG}: error: cannot write {str(dst)!r}: {exc}", file=sys.stderr)
+                for entry in baked:
+                    entry.status, entry.error = "failed", f"the output file could not be written: {exc}"
+                baked = []
+        if args.report:
+            try:
+                write_text_atomic(args.report, json.dumps(_report_dict(report, src, dst, bool(baked)), indent=2) + "\n")
+            except OSError as exc:
+                print(f"{PROG}: error: cannot write the report {args.report!r}: {exc}", file=sys.stderr)
+                return EXIT_FAILED
+        if baked:
+            frames = sorted({o.frames_written for o in baked})
+            print(f"Baked {len(baked)} object(s) ({'/'.join(map(str, frames))} frames) into {dst}")
+        return EXIT_OK if report.ok else EXIT_FAILED
+    finally:
+        if registered_here:
+            unregister()
+
+
+def _report_dict(report: BakeReport, src: Path, dst: Path, written: bool) -> dict:
+    data = report.to_dict()
+    data["input"] = str(src)
+    data["output"] = str(dst) if written else None
+    return data

@@ -1,0 +1,174 @@
+"""Every difference between the supported Blender versions lives here.
+
+Supported: Blender 4.2 LTS, 4.5 LTS and 5.0.
+
+Policy
+------
+* Detect features, not version numbers, wherever an API difference can be detected:
+  ``SLOTTED_ACTIONS`` is true from Blender 4.4 on, where actions have layers and slots
+  and an object animates through its assigned *slot*.
+* Never touch ``Action.fcurves`` on slotted Blender: on 4.4/4.5 it is a legacy proxy
+  with traps (``fcurves.new`` on an assigned action creates a slot the object does not
+  use, and the object silently does not animate); on 5.0 it is gone.
+* Nothing outside this module checks ``bpy.app.version`` or reaches for an
+  API that exists only on some versions.
+
+Channels are read and written through the object's assigned action and slot:
+
+==============  ============================  ================================================
+Blender         F-Curves of an object         create an F-Curve
+==============  ============================  ================================================
+4.2             ``action.fcurves``            ``action.fcurves.new(path, index=, action_group=)``
+4.4, 4.5, 5.0   channelbag of assigned slot   ``action.fcurve_ensure_for_datablock(obj, ...)``
+==============  ============================  ================================================
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import bpy
+from bpy_extras import anim_utils
+
+#: Layered actions with slots (Blender 4.4 and later).
+SLOTTED_ACTIONS: bool = hasattr(bpy.types, "ActionSlot")
+
+#: ``fcurve_ensure_for_datablock`` takes ``group_name`` (Blender 5.0; not 4.4/4.5).
+_ENSURE_TAKES_GROUP: bool = SLOTTED_ACTIONS and (
+    "group_name" in bpy.types.Action.bl_rna.functions["fcurve_ensure_for_datablock"].parameters
+)
+
+
+def blender_version_string() -> str:
+    """``"4.5.17"``: the running Blender's version."""
+    return ".".join(str(v) for v in bpy.app.version)
+
+
+# ---------------------------------------------------------------------------- actions
+def assigned_action(obj: bpy.types.Object) -> bpy.types.Action | None:
+    """The action an object animates with, or None."""
+    ad = obj.animation_data
+    return ad.action if ad is not None else None
+
+
+def ensure_action(obj: bpy.types.Object, name: str) -> tuple[bpy.types.Action, bool]:
+    """The object's action, creating and assigning a new one if it has none.
+
+    Returns
+    -------
+    action : bpy.types.Action
+    created : bool
+        True when this call created the action.
+    """
+    ad = obj.animation_data or obj.animation_data_create()
+    if ad.action is not None:
+        return ad.action, False
+    action = bpy.data.actions.new(name)
+    # Assign before creating any F-Curve: on slotted Blender the F-Curves must go into
+    # the channelbag of the slot the object uses (see the module docstring).
+    ad.action = action
+    return action, True
+
+
+def _channelbag(obj: bpy.types.Object) -> Any:
+    ad = obj.animation_data
+    if ad is None or ad.action is None or ad.action_slot is None:
+        return None
+    return anim_utils.action_get_channelbag_for_slot(ad.action, ad.action_slot)
+
+
+def object_fcurves(obj: bpy.types.Object) -> list[bpy.types.FCurve]:
+    """The F-Curves that animate ``obj`` (its assigned action and slot), maybe empty."""
+    action = assigned_action(obj)
+    if action is None:
+        return []
+    if not SLOTTED_ACTIONS:
+        return list(action.fcurves)
+    bag = _channelbag(obj)
+    return list(bag.fcurves) if bag is not None else []
+
+
+def find_fcurve(obj: bpy.types.Object, data_path: str, index: int) -> bpy.types.FCurve | None:
+    """The F-Curve animating ``data_path[index]`` of ``obj``, or None."""
+    action = assigned_action(obj)
+    if action is None:
+        return None
+    if not SLOTTED_ACTIONS:
+        return action.fcurves.find(data_path, index=index)
+    bag = _channelbag(obj)
+    return bag.fcurves.find(data_path, index=index) if bag is not None else None
+
+
+def ensure_fcurve(obj: bpy.types.Object, data_path: str, index: int, group: str) -> bpy.types.FCurve:
+    """The F-Curve for ``data_path[index]`` in the object's action, created if needed.
+
+    The object must already have an action (:func:`ensure_action`).
+    """
+    action = assigned_action(obj)
+    if action is None:
+        raise RuntimeError(f"{obj.name!r} has no action; call ensure_action first")
+    existing = find_fcurve(obj, data_path, index)
+    if existing is not None:
+        return existing
+    if not SLOTTED_ACTIONS:
+        return action.fcurves.new(data_path, index=index, action_group=group)
+    if _ENSURE_TAKES_GROUP:
+        return action.fcurve_ensure_for_datablock(obj, data_path, index=index, group_name=group)
+    fcurve = action.fcurve_ensure_for_datablock(obj, data_path, index=index)
+    bag = _channelbag(obj)
+    if bag is not None:
+        fcurve.group = bag.groups.get(group) or bag.groups.new(group)
+    return fcurve
+
+
+def remove_fcurve(obj: bpy.types.Object, fcurve: bpy.types.FCurve) -> None:
+    """Remove one of the object's F-Curves from its action."""
+    action = assigned_action(obj)
+    if action is None:
+        return
+    if not SLOTTED_ACTIONS:
+        action.fcurves.remove(fcurve)
+        return
+    bag = _channelbag(obj)
+    if bag is not None:
+        bag.fcurves.remove(fcurve)
+
+
+def action_other_users(obj: bpy.types.Object) -> list[str]:
+    """Names of other data-blocks animated by the same channels as ``obj``.
+
+    On 4.2 that is every other user of the action; on slotted Blender, every other
+    user of the object's slot (other slots of the same action are independent).
+    """
+    ad = obj.animation_data
+    if ad is None or ad.action is None:
+        return []
+    if SLOTTED_ACTIONS:
+        slot = ad.action_slot
+        if slot is None:
+            return []
+        return [idb.name for idb in slot.users() if idb != obj]
+    action = ad.action
+    if action.users - int(action.use_fake_user) <= 1:
+        return []
+    return [o.name for o in bpy.data.objects if o != obj and o.animation_data and o.animation_data.action == action]
+
+
+def action_is_empty(action: bpy.types.Action) -> bool:
+    """True when the action holds no F-Curves at all (in any slot)."""
+    if not SLOTTED_ACTIONS:
+        return len(action.fcurves) == 0
+    for layer in action.layers:
+        for strip in layer.strips:
+            for bag in getattr(strip, "channelbags", ()):
+                if len(bag.fcurves):
+                    return False
+    return True
+
+
+def unassign_action(obj: bpy.types.Object) -> None:
+    """Detach the action from ``obj`` (slot assignment goes with it)."""
+    ad = obj.animation_data
+    if ad is not None:
+        ad.action = None
+

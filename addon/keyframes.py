@@ -1,0 +1,178 @@
+"""Writing and removing keyframes in bulk.
+
+Keys are written with ``keyframe_points.add(n)`` and ``foreach_set`` -- never
+``keyframe_insert`` per frame -- through :mod:`.compat`, so the same code runs on
+legacy (4.2) and slotted (4.4+) actions.  Keys outside the range being written are
+left exactly as they are (their values, handles, interpolation and easing).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import bpy
+import numpy as np
+from numpy.typing import NDArray
+
+from . import compat
+
+#: Group Blender itself files object transform channels under.
+TRANSFORM_GROUP = "Object Transforms"
+
+_INTERPOLATION_VALUES = {
+    key: item.value for key, item in bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items.items()
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Channel:
+    """One animated property component and its value at every baked frame.
+
+    Attributes
+    ----------
+    data_path : str
+        RNA path on the object, e.g. ``"location"``.
+    index : int
+        Array index, e.g. 2 for Z.
+    values : ndarray, shape (F,)
+    """
+
+    data_path: str
+    index: int
+    values: NDArray[np.float64]
+
+    @property
+    def label(self) -> str:
+        return f"{self.data_path}[{self.index}]"
+
+
+def _frames_of(fcurve: bpy.types.FCurve) -> NDArray[np.float32]:
+    kp = fcurve.keyframe_points
+    co = np.empty(2 * len(kp), dtype=np.float32)
+    kp.foreach_get("co", co)
+    return co[0::2]
+
+
+def _in_range(x: NDArray[np.float32], start: float, end: float) -> NDArray[np.bool_]:
+    # Keys are stored in float32; allow for sub-frame keys right at the ends.
+    return (x >= start - 1e-4) & (x <= end + 1e-4)
+
+
+def keys_in_range(
+    obj: bpy.types.Object,
+    paths: Sequence[tuple[str, int]],
+    start: float,
+    end: float,
+    exclude: tuple[set[tuple[str, int]], float, float] | None = None,
+) -> dict[str, int]:
+    """Count existing keys within ``[start, end]`` on each channel, by channel label.
+
+    Parameters
+    ----------
+    exclude : (channels, start, end), optional
+        Keys not to count: those of these channels within this range (the keys of a
+        previous bake, which a re-bake may replace).
+
+    Returns
+    -------
+    dict of str to int
+        Channels without such keys are left out: an empty result means the range is free.
+    """
+    found: dict[str, int] = {}
+    for data_path, index in paths:
+        fc = compat.find_fcurve(obj, data_path, index)
+        if fc is None or not len(fc.keyframe_points):
+            continue
+        x = _frames_of(fc)
+        hit = _in_range(x, start, end)
+        if exclude is not None and (data_path, index) in exclude[0]:
+            hit &= ~_in_range(x, exclude[1], exclude[2])
+        n = int(hit.sum())
+        if n:
+            found[f"{data_path}[{index}]"] = n
+    return found
+
+
+def remove_keys_in_range(fcurve: bpy.types.FCurve, start: float, end: float) -> int:
+    """Delete the keys of ``fcurve`` within ``[start, end]``; returns how many.
+
+    Keys outside the range are not touched: when every key goes the curve is
+    cleared, otherwise the doomed keys are removed one by one (from the last, so
+    indices stay valid) without recomputing the curve between removals.
+    """
+    kp = fcurve.keyframe_points
+    if not len(kp):
+        return 0
+    doomed = np.flatnonzero(_in_range(_frames_of(fcurve), start, end))
+    if doomed.size == len(kp):
+        kp.clear()
+    else:
+        for i in doomed[::-1]:
+            kp.remove(kp[int(i)], fast=True)
+    return int(doomed.size)
+
+
+def write_channels(
+    obj: bpy.types.Object,
+    frames: NDArray[np.float64],
+    channels: Sequence[Channel],
+    interpolation: str = "LINEAR",
+) -> None:
+    """Write one key per frame on each channel, replacing keys within the frame range.
+
+    The object must have an action (``compat.ensure_action``).  Callers decide
+    beforehand whether replacing keys in the range is allowed (see
+    :func:`keys_in_range`); this function does not ask.
+
+    Parameters
+    ----------
+    frames : ndarray, shape (F,)
+        Frame numbers, increasing.
+    channels : sequence of Channel
+        Values of shape (F,) each.
+    interpolation : str
+        Blender interpolation identifier of the new keys (``"LINEAR"``, ``"BEZIER"``).
+    """
+    n = len(frames)
+    start, end = float(frames[0]), float(frames[-1])
+    interp_value = _INTERPOLATION_VALUES[interpolation]
+    for ch in channels:
+        fc = compat.ensure_fcurve(obj, ch.data_path, ch.index, TRANSFORM_GROUP)
+        remove_keys_in_range(fc, start, end)
+        kp = fc.keyframe_points
+        old = len(kp)
+        kp.add(n)
+        co = np.empty(2 * (old + n), dtype=np.float32)
+        interp = np.empty(old + n, dtype=np.int32)
+        if old:
+            kp.foreach_get("co", co)
+            kp.foreach_get("interpolation", interp)
+        co[2 * old :: 2] = frames
+        co[2 * old + 1 :: 2] = ch.values
+        interp[old:] = interp_value
+        kp.foreach_set("co", co)
+        kp.foreach_set("interpolation", interp)
+        # Sorts the new keys in among any kept ones and computes their handles.
+        fc.update()
+
+
+def remove_channels_in_range(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: float, end: float) -> int:
+    """Remove keys within ``[start, end]`` from channels; drop curves left empty.
+
+    Returns
+    -------
+    int
+        Number of keys removed.
+    """
+    removed = 0
+    for data_path, index in paths:
+        fc = compat.find_fcurve(obj, data_path, index)
+        if fc is None:
+            continue
+        removed += remove_keys_in_range(fc, start, end)
+        if len(fc.keyframe_points) == 0:
+            compat.remove_fcurve(obj, fc)
+        else:
+            fc.update()
+    return removed

@@ -1,0 +1,157 @@
+"""Presets in the panel: a menu of factory and user presets, and save/remove operators.
+
+Presets are TOML data read by :mod:`..core.presets` (the command line and the tests
+read the same files).  User presets are saved in the extension's user folder.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import bpy
+from bpy.props import StringProperty
+
+from ..core.errors import PathglideError
+from ..core.presets import FACTORY_PRESET_DIR, Preset, load_presets, remove_preset, save_preset
+from .properties import preset_values_to_settings, settings_to_preset_values
+
+# "bl_ext.user_default.pathglide" inside Blender, "pathglide" in a Python environment.
+_PACKAGE = __package__.rpartition(".")[0]
+
+
+def user_preset_dir(create: bool = False) -> Path:
+    """Folder of the user's presets."""
+    try:
+        return Path(bpy.utils.extension_path_user(_PACKAGE, path="presets", create=create))
+    except ValueError:
+        # Not running as an installed extension (the bpy wheel, `python -m`):
+        # keep user presets in Blender's user configuration instead.
+        return Path(bpy.utils.user_resource("CONFIG", path="pathglide/presets", create=create))
+
+
+def all_presets() -> dict[str, Preset]:
+    """Factory and user presets by name (user presets override factory ones)."""
+    return load_presets(FACTORY_PRESET_DIR, user_preset_dir())
+
+
+class PATHGLIDE_MT_presets(bpy.types.Menu):
+    bl_label = "Motion Presets"
+    bl_description = "Apply a saved combination of timing and orientation settings"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        layout = self.layout
+        try:
+            presets = all_presets()
+        except PathglideError as exc:
+            layout.label(text=str(exc), icon="ERROR")
+            return
+        for user in (False, True):
+            group = [p for p in presets.values() if p.is_user == user]
+            if user and group:
+                layout.separator()
+            for preset in sorted(group, key=lambda p: p.label.lower()):
+                op = layout.operator(PATHGLIDE_OT_preset_apply.bl_idname, text=preset.label)
+                op.name = preset.name
+
+
+class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
+    bl_idname = "pathglide.preset_apply"
+    bl_label = "Apply Motion Preset"
+    bl_description = "Set the active object's timing and orientation from a preset"
+    bl_options = {"REGISTER", "UNDO"}
+
+    name: StringProperty(name="Preset", options={"HIDDEN"})
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        if context.active_object is None:
+            cls.poll_message_set("Select an object to apply the preset to")
+            return False
+        return True
+
+    @classmethod
+    def description(cls, context: bpy.types.Context, properties: bpy.types.OperatorProperties) -> str:
+        preset = all_presets().get(properties.name)
+        return preset.description if preset is not None and preset.description else cls.bl_description
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        preset = all_presets().get(self.name)
+        if preset is None:
+            self.report({"ERROR"}, f"There is no preset called {self.name!r}.")
+            return {"CANCELLED"}
+        preset_values_to_settings(context.active_object.pathglide, dict(preset.values))
+        self.report({"INFO"}, f"Applied the preset {preset.label!r}.")
+        return {"FINISHED"}
+
+
+class PATHGLIDE_OT_preset_add(bpy.types.Operator):
+    bl_idname = "pathglide.preset_add"
+    bl_label = "Save Motion Preset"
+    bl_description = "Save the active object's timing and orientation settings as a user preset"
+    bl_options = {"REGISTER"}
+
+    label: StringProperty(name="Name", default="My Preset")
+    description_text: StringProperty(name="Description", default="")
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        if context.active_object is None:
+            cls.poll_message_set("Select an object whose settings to save")
+            return False
+        return True
+
+    def invoke(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
+        return context.window_manager.invoke_props_dialog(self)
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        values = settings_to_preset_values(context.active_object.pathglide)
+        try:
+            path = save_preset(user_preset_dir(create=True), self.label, values, self.description_text)
+        except (PathglideError, OSError) as exc:
+            self.report({"ERROR"}, f"Could not save the preset: {exc}")
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Saved the preset {self.label!r} to {path}.")
+        return {"FINISHED"}
+
+
+class PATHGLIDE_OT_preset_remove(bpy.types.Operator):
+    bl_idname = "pathglide.preset_remove"
+    bl_label = "Remove Motion Preset"
+    bl_description = "Delete a user preset (factory presets cannot be removed)"
+    bl_options = {"REGISTER"}
+
+    name: StringProperty(name="Preset")
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        preset = all_presets().get(self.name)
+        if preset is None:
+            self.report({"ERROR"}, f"There is no preset called {self.name!r}.")
+            return {"CANCELLED"}
+        try:
+            remove_preset(preset)
+        except (PathglideError, OSError) as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Removed the preset {preset.label!r}.")
+        return {"FINISHED"}
+
+
+class PATHGLIDE_MT_presets_remove(bpy.types.Menu):
+    bl_label = "Remove User Preset"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        users = [p for p in all_presets().values() if p.is_user]
+        if not users:
+            self.layout.label(text="No user presets yet")
+        for preset in sorted(users, key=lambda p: p.label.lower()):
+            op = self.layout.operator(PATHGLIDE_OT_preset_remove.bl_idname, text=preset.label, icon="X")
+            op.name = preset.name
+
+
+CLASSES = (
+    PATHGLIDE_OT_preset_apply,
+    PATHGLIDE_OT_preset_add,
+    PATHGLIDE_OT_preset_remove,
+    PATHGLIDE_MT_presets,
+    PATHGLIDE_MT_presets_remove,
+)

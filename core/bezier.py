@@ -1,0 +1,227 @@
+"""Piecewise cubic Bézier paths: the curve type Blender draws for Bézier splines.
+
+A path of ``m`` segments is parameterised by ``u`` in ``[0, m]``: segment ``i`` covers
+``[i, i + 1]`` and its local parameter is ``t = u - i``.  This is the segment grid, the
+same convention as Blender's spline evaluation and the ``splines`` package; re-timing by
+arc length is a separate object (:mod:`.arclength`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import PathError, InvalidParameterError
+
+# Bernstein (cubic) to power basis: P(t) = sum_k A[k] t^k with A = _BERNSTEIN_TO_POWER @ C.
+_BERNSTEIN_TO_POWER = np.array(
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [-3.0, 3.0, 0.0, 0.0],
+        [3.0, -6.0, 3.0, 0.0],
+        [-1.0, 3.0, -3.0, 1.0],
+    ]
+)
+
+
+class BezierPath:
+    """A chain of cubic Bézier segments in 3D.
+
+    Parameters
+    ----------
+    control : array_like, shape (m, 4, 3)
+        Control points of each segment: start point, its outgoing handle, the next
+        point's incoming handle, end point.  Consecutive segments normally share an end
+        point, but this is not required (the path is then discontinuous; see
+        :meth:`gaps`).
+    cyclic : bool
+        Whether the last segment closes the path back to the first point.  Only
+        recorded here; the closing segment must be part of ``control``.
+
+    Raises
+    ------
+    PathError
+        If ``control`` has the wrong shape, no segments, or non-finite coordinates.
+    """
+
+    def __init__(self, control: ArrayLike, cyclic: bool = False) -> None:
+        ctrl = np.array(control, dtype=np.float64)
+        if ctrl.ndim != 3 or ctrl.shape[1:] != (4, 3):
+            raise PathError(
+                f"`control` must have shape (m, 4, 3), got {ctrl.shape}.", "control"
+            )
+        if ctrl.shape[0] == 0:
+            raise PathError("The path has no segments (it needs at least two points).", "control")
+        bad = ~np.isfinite(ctrl).all(axis=(1, 2))
+        if bad.any():
+            raise PathError(
+                f"Segment {int(np.flatnonzero(bad)[0])} has a non-finite coordinate (NaN or inf).",
+                "control",
+            )
+        ctrl.setflags(write=False)
+        self._control = ctrl
+        self._cyclic = bool(cyclic)
+        # Power-basis coefficients, shape (m, 4, 3): row k multiplies t**k.
+        self._power = np.einsum("kj,mjd->mkd", _BERNSTEIN_TO_POWER, ctrl)
+
+    @classmethod
+    def from_spline(
+        cls,
+        points: ArrayLike,
+        handles_left: ArrayLike,
+        handles_right: ArrayLike,
+        cyclic: bool = False,
+    ) -> "BezierPath":
+        """Build a path from a Blender-style list of Bézier points.
+
+        Parameters
+        ----------
+        points, handles_left, handles_right : array_like, shape (n, 3)
+            Each knot, its incoming handle and its outgoing handle.
+        cyclic : bool
+            Add the closing segment from the last point back to the first.
+
+        Returns
+        -------
+        BezierPath
+            ``n - 1`` segments, or ``n`` when ``cyclic``.
+        """
+        p = np.asarray(points, dtype=np.float64)
+        hl = np.asarray(handles_left, dtype=np.float64)
+        hr = np.asarray(handles_right, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 3 or hl.shape != p.shape or hr.shape != p.shape:
+            raise PathError(
+                "`points`, `handles_left` and `handles_right` must all have shape (n, 3).",
+                "points",
+            )
+        if len(p) < 2:
+            raise PathError(
+                f"A path needs at least two points, got {len(p)}.", "points"
+            )
+        nxt = np.roll(np.arange(len(p)), -1)
+        count = len(p) if cyclic else len(p) - 1
+        idx, idx_next = np.arange(count), nxt[:count]
+        control = np.stack([p[idx], hr[idx], hl[idx_next], p[idx_next]], axis=1)
+        return cls(control, cyclic=cyclic)
+
+    @classmethod
+    def from_polyline(cls, points: ArrayLike, cyclic: bool = False) -> "BezierPath":
+        """Exact Bézier form of a polyline (handles at thirds: uniform speed per edge).
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 3)
+        cyclic : bool
+            Close the polyline with an edge from the last point to the first.
+        """
+        p = np.asarray(points, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 3:
+            raise PathError(f"`points` must have shape (n, 3), got {p.shape}.", "points")
+        if len(p) < 2:
+            raise PathError(f"A path needs at least two points, got {len(p)}.", "points")
+        q = np.concatenate([p, p[:1]]) if cyclic else p
+        a, b = q[:-1], q[1:]
+        control = np.stack([a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b], axis=1)
+        return cls(control, cyclic=cyclic)
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def control(self) -> NDArray[np.float64]:
+        """Control points, shape (m, 4, 3) (read-only)."""
+        return self._control
+
+    @property
+    def cyclic(self) -> bool:
+        """Whether the path closes on itself."""
+        return self._cyclic
+
+    @property
+    def n_segments(self) -> int:
+        """Number of cubic segments ``m``."""
+        return self._control.shape[0]
+
+    @property
+    def grid(self) -> NDArray[np.float64]:
+        """Parameter values of the joints, shape (m + 1,): ``0, 1, ..., m``."""
+        return np.arange(self.n_segments + 1, dtype=np.float64)
+
+    # ------------------------------------------------------------------ evaluation
+    def locate(self, u: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        """Split global parameters into segment index and local parameter.
+
+        Parameters
+        ----------
+        u : array_like, shape (...)
+            Global parameters; values outside ``[0, m]`` are clamped.
+
+        Returns
+        -------
+        segment : ndarray of int, shape (...)
+        t : ndarray, shape (...)
+            Local parameter in ``[0, 1]``; ``u = m`` maps to the end of the last segment.
+        """
+        uu = np.clip(np.asarray(u, dtype=np.float64), 0.0, float(self.n_segments))
+        seg = np.minimum(np.floor(uu).astype(np.intp), self.n_segments - 1)
+        return seg, uu - seg
+
+    def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        """Position or derivative with respect to ``u``.
+
+        Parameters
+        ----------
+        u : array_like, shape (...)
+            Global parameters in ``[0, m]`` (clamped).
+        n : int
+            Derivative order: 0 position, 1 velocity dP/du, 2 acceleration, 3 jerk.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+        """
+        if not isinstance(n, (int, np.integer)) or n < 0:
+            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
+        seg, t = self.locate(u)
+        if n > 3:
+            return np.zeros(np.shape(t) + (3,))
+        a = self._power[seg]  # (..., 4, 3)
+        t = t[..., None]
+        # Horner on the n-th derivative of a cubic in t.
+        if n == 0:
+            return ((a[..., 3, :] * t + a[..., 2, :]) * t + a[..., 1, :]) * t + a[..., 0, :]
+        if n == 1:
+            return (3.0 * a[..., 3, :] * t + 2.0 * a[..., 2, :]) * t + a[..., 1, :]
+        if n == 2:
+            return 6.0 * a[..., 3, :] * t + 2.0 * a[..., 2, :]
+        return np.broadcast_to(6.0 * a[..., 3, :], np.shape(t)[:-1] + (3,)).copy()
+
+    def speed(self, u: ArrayLike) -> NDArray[np.float64]:
+        """Parametric speed ``|dP/du|``, shape (...) for ``u`` of shape (...)."""
+        return np.linalg.norm(self.evaluate(u, 1), axis=-1)
+
+    def transformed(self, matrix: ArrayLike) -> "BezierPath":
+        """The path under an affine map (exact: Bézier curves are affine invariant).
+
+        Parameters
+        ----------
+        matrix : array_like, shape (4, 4)
+            Homogeneous transform, applied as ``M @ [x, y, z, 1]``.
+        """
+        m = np.asarray(matrix, dtype=np.float64)
+        if m.shape != (4, 4):
+            raise InvalidParameterError(f"`matrix` must have shape (4, 4), got {m.shape}.", "matrix")
+        ctrl = self._control @ m[:3, :3].T + m[:3, 3]
+        return BezierPath(ctrl, cyclic=self._cyclic)
+
+    def gaps(self) -> NDArray[np.float64]:
+        """Distance between the end of each segment and the start of the next.
+
+        Returns
+        -------
+        ndarray, shape (m - 1,)
+            Zero for a continuous path.
+        """
+        c = self._control
+        return np.linalg.norm(c[1:, 0] - c[:-1, 3], axis=-1)
+
+    def __repr__(self) -> str:
+        return f"BezierPath(n_segments={self.n_segments}, cyclic={self._cyclic})"

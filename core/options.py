@@ -1,0 +1,245 @@
+"""Bake options: one request as every front end states it.
+
+The panel, the command line, a TOML shot file, a preset and the Python API each
+convert their own input into :class:`BakeOptions` in one place; the Blender layer
+resolves the names in it to objects and, per object, to a core
+:class:`~.motion.MotionSpec`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from .errors import InvalidParameterError, SpecError
+from .frames import AXES, parse_axis
+from .motion import ORIENTATIONS, MotionSpec
+from .options_text import did_you_mean
+from .timing import DistanceFunction, timing_from_text
+
+#: ``AUTO`` picks -Z forward / +Y up for cameras and lights, +Y / +Z for other objects.
+AXIS_CHOICES = ("AUTO",) + tuple(AXES)
+ROTATION_FORMATS = ("quaternion", "euler")
+INTERPOLATIONS = ("linear", "bezier")
+
+Point = tuple[float, float, float]
+
+
+@dataclasses.dataclass(frozen=True)
+class BakeOptions:
+    """Settings of one bake, shared by every object it names.
+
+    Attributes
+    ----------
+    path : str or None
+        Name of the curve object to follow.
+    spline : int or None
+        Index of the spline to follow in a curve with several; ``None`` takes the
+        first and says so when there are more.
+    frames : (int, int) or None
+        First and last frame, inclusive; ``None`` uses the scene's frame range.
+    timing : str
+        Distance-time function, ``NAME[:key=value,...]`` (see :mod:`.timing`).
+    orientation : str or None
+        ``"tangent"`` or ``"look-at"``; ``None`` means look-at when ``look_at`` is
+        given and tangent otherwise.
+    look_at : str, (float, float, float) or None
+        Target of the look-at orientation: an object name or a world-space point.
+    forward, up : str
+        Local axes sent forward and up (``"+Y"``, ``"-Z"``...) or ``"AUTO"``.
+    rotation : {"quaternion", "euler"}
+        Rotation channels written; Euler angles are kept continuous.
+    interpolation : {"linear", "bezier"}
+        Interpolation of the baked keys between frames.
+    replace : bool
+        Replace keys the user made in the baked channels and range (otherwise the
+        bake refuses and says which keys are in the way).
+    """
+
+    path: str | None = None
+    spline: int | None = None
+    frames: tuple[int, int] | None = None
+    timing: str = "sine"
+    orientation: str | None = None
+    look_at: str | Point | None = None
+    forward: str = "AUTO"
+    up: str = "AUTO"
+    rotation: str = "quaternion"
+    interpolation: str = "linear"
+    replace: bool = False
+
+    def __post_init__(self) -> None:
+        if self.path is not None and (not isinstance(self.path, str) or not self.path):
+            raise InvalidParameterError(f"`path` must be an object name, got {self.path!r}.", "path")
+        if self.spline is not None and (
+            isinstance(self.spline, bool) or not isinstance(self.spline, int) or self.spline < 0
+        ):
+            raise InvalidParameterError(f"`spline` must be a spline index (0, 1, ...), got {self.spline!r}.", "spline")
+        if self.frames is not None:
+            fr = self.frames
+            if (
+                not isinstance(fr, tuple)
+                or len(fr) != 2
+                or any(isinstance(f, bool) or not isinstance(f, int) for f in fr)
+            ):
+                raise InvalidParameterError(f"`frames` must be two whole frame numbers, got {fr!r}.", "frames")
+            if fr[1] <= fr[0]:
+                raise InvalidParameterError(
+                    f"The end frame ({fr[1]}) must be after the start frame ({fr[0]}).", "frames"
+                )
+        self.timing_function()  # validates the timing text
+        if self.orientation is not None and self.orientation not in ORIENTATIONS:
+            raise InvalidParameterError(
+                f"Unknown orientation {self.orientation!r}; choose one of: {', '.join(ORIENTATIONS)}.",
+                "orientation",
+            )
+        if self.look_at is not None:
+            if isinstance(self.look_at, str):
+                if not self.look_at:
+                    raise InvalidParameterError("`look_at` must name an object or give a point.", "look_at")
+            elif not (
+                isinstance(self.look_at, tuple)
+                and len(self.look_at) == 3
+                and all(isinstance(c, (int, float)) and math.isfinite(c) for c in self.look_at)
+            ):
+                raise InvalidParameterError(
+                    f"`look_at` must be an object name or a point (x, y, z), got {self.look_at!r}.", "look_at"
+                )
+        if self.orientation == "look-at" and self.look_at is None:
+            raise InvalidParameterError("Orientation 'look-at' needs a target: set `look_at`.", "look_at")
+        if self.orientation == "tangent" and self.look_at is not None:
+            raise InvalidParameterError(
+                "`look_at` is only used by the 'look-at' orientation, but orientation is 'tangent'.", "look_at"
+            )
+        for name in ("forward", "up"):
+            value = getattr(self, name)
+            if value != "AUTO":
+                parse_axis(value, name)
+        if self.forward != "AUTO" and self.up != "AUTO" and parse_axis(self.forward, "forward")[0] == parse_axis(self.up, "up")[0]:
+            raise InvalidParameterError(
+                f"`forward` ({self.forward}) and `up` ({self.up}) must be different axes.", "up"
+            )
+        if self.rotation not in ROTATION_FORMATS:
+            raise InvalidParameterError(
+                f"`rotation` must be one of {', '.join(ROTATION_FORMATS)}, got {self.rotation!r}.", "rotation"
+            )
+        if self.interpolation not in INTERPOLATIONS:
+            raise InvalidParameterError(
+                f"`interpolation` must be one of {', '.join(INTERPOLATIONS)}, got {self.interpolation!r}.",
+                "interpolation",
+            )
+        if not isinstance(self.replace, bool):
+            raise InvalidParameterError(f"`replace` must be true or false, got {self.replace!r}.", "replace")
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def resolved_orientation(self) -> str:
+        """The orientation, with ``None`` resolved from ``look_at``."""
+        if self.orientation is not None:
+            return self.orientation
+        return "look-at" if self.look_at is not None else "tangent"
+
+    def timing_function(self) -> DistanceFunction:
+        """The distance-time function named by :attr:`timing`."""
+        return timing_from_text(self.timing)
+
+    def axes_for(self, is_camera_like: bool) -> tuple[str, str]:
+        """Forward and up axes with ``AUTO`` resolved for an object kind.
+
+        Cameras and lights look along their local -Z with +Y up; other objects follow
+        Blender's Follow Path defaults, forward +Y and up +Z.  An explicit axis is
+        kept; an ``AUTO`` partner that would collide with it is moved to the next
+        free axis.
+        """
+        default_f, default_u = ("-Z", "+Y") if is_camera_like else ("+Y", "+Z")
+        fwd = default_f if self.forward == "AUTO" else self.forward
+        up = default_u if self.up == "AUTO" else self.up
+        if parse_axis(fwd, "forward")[0] == parse_axis(up, "up")[0]:
+            if self.up == "AUTO":
+                up = next(a for a in ("+Z", "+Y", "+X") if a[1] != fwd[1])
+            else:
+                fwd = next(a for a in ("+Y", "-Z", "+X") if a[1] != up[1])
+        return fwd, up
+
+    def motion_spec(self, frame_start: int, frame_end: int, is_camera_like: bool) -> MotionSpec:
+        """The core spec for one object, with the frame range decided by the caller."""
+        fwd, up = self.axes_for(is_camera_like)
+        return MotionSpec(
+            frame_start=int(frame_start),
+            frame_end=int(frame_end),
+            timing=self.timing_function(),
+            orientation=self.resolved_orientation,
+            forward_axis=fwd,
+            up_axis=up,
+        )
+
+    def replaced(self, **changes: Any) -> "BakeOptions":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    # ------------------------------------------------------------------ mappings
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any], where: str, base: "BakeOptions | None" = None) -> "BakeOptions":
+        """Options from a TOML table (a shot file entry or a preset).
+
+        Parameters
+        ----------
+        data : mapping
+            Keys are field names; ``frames`` is a list of two integers and a
+            ``look_at`` point a list of three numbers.
+        where : str
+            Where the table came from (``"shot.toml, [[bake]] 2"``), for messages.
+        base : BakeOptions, optional
+            Values for keys the table does not give.
+
+        Raises
+        ------
+        SpecError
+            Unknown key (with the closest known key suggested), wrong type, or an
+            invalid value; the message starts with ``where`` and names the key.
+        """
+        names = cls.field_names()
+        values: dict[str, Any] = {}
+        for key, value in data.items():
+            if key not in names:
+                raise SpecError(f"{where}: unknown key {key!r}{did_you_mean(key, names, 'known keys')}.", key)
+            if key == "frames" and isinstance(value, list):
+                value = tuple(value)
+            if key == "look_at" and isinstance(value, list):
+                value = tuple(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v for v in value)
+            values[key] = value
+        try:
+            return dataclasses.replace(base, **values) if base is not None else cls(**values)
+        except InvalidParameterError as exc:
+            raise SpecError(f"{where}: {exc}", exc.parameter) from None
+
+    @classmethod
+    def check_partial(cls, data: Mapping[str, Any], where: str) -> None:
+        """Validate a table that holds only some of the settings (defaults, a preset).
+
+        Such a table may ask for the look-at orientation without naming the target,
+        which the scene or a later table supplies; every value is still checked.
+
+        Raises
+        ------
+        SpecError
+            As :meth:`from_mapping`.
+        """
+        stand_in = cls(look_at=(0.0, 0.0, 0.0)) if data.get("orientation") == "look-at" else None
+        cls.from_mapping(data, where, base=stand_in)
+
+    def to_mapping(self, keys: tuple[str, ...] | None = None) -> dict[str, Any]:
+        """Fields as TOML-friendly values (tuples become lists, ``None`` is left out)."""
+        out: dict[str, Any] = {}
+        for name in keys or self.field_names():
+            value = getattr(self, name)
+            if value is None:
+                continue
+            out[name] = list(value) if isinstance(value, tuple) else value
+        return out

@@ -1,0 +1,135 @@
+"""Shot files: many bakes described in one TOML file (``pathglide bake --spec``).
+
+Schema (every key optional unless marked; unknown keys are errors that name the key)::
+
+    [defaults]                  # values for every [[bake]] below
+    path = "FlightPath"
+    frames = [1, 240]
+    timing = "sine"
+
+    [[bake]]                    # one or more
+    objects = ["Drone*"]        # required: names or globs (* ? [...])
+    preset = "ease-in-out"      # a preset's values, before this table's own
+    path = "FlightPath"         # required here or in [defaults]
+    spline = 0
+    frames = [1, 240]
+    timing = "sine"
+    orientation = "look-at"     # "tangent" or "look-at"
+    look_at = "Target"          # an object name, or a point [x, y, z]
+    forward = "AUTO"            # "+X" ... "-Z" or "AUTO"
+    up = "AUTO"
+    rotation = "quaternion"     # or "euler"
+    interpolation = "linear"    # or "bezier"
+    replace = false
+
+Values given in ``[[bake]]`` override the preset, which overrides ``[defaults]``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from .errors import SpecError
+from .options import BakeOptions
+from .options_text import did_you_mean
+from .presets import Preset
+
+_TOP_KEYS = ("defaults", "bake")
+_ENTRY_ONLY = ("objects", "preset")
+
+
+@dataclasses.dataclass(frozen=True)
+class ShotEntry:
+    """One ``[[bake]]`` table.
+
+    Attributes
+    ----------
+    objects : tuple of str
+        Object names or glob patterns.
+    options : BakeOptions
+    where : str
+        ``"shot.toml, [[bake]] 2"``, for messages.
+    """
+
+    objects: tuple[str, ...]
+    options: BakeOptions
+    where: str
+
+
+def parse_shot(text: str, source: str = "spec", presets: Mapping[str, Preset] | None = None) -> list[ShotEntry]:
+    """Parse a shot file's text.
+
+    Parameters
+    ----------
+    text : str
+        TOML.
+    source : str
+        File name for messages.
+    presets : mapping of str to Preset, optional
+        Presets that ``preset = "..."`` may name.
+
+    Raises
+    ------
+    SpecError
+        Invalid TOML (with line and column), an unknown key (with the closest known
+        key), a missing ``objects`` or ``path``, or an invalid value.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"{source}: invalid TOML: {exc}.", source) from None
+    for key in data:
+        if key not in _TOP_KEYS:
+            raise SpecError(f"{source}: unknown top-level key {key!r}{did_you_mean(key, _TOP_KEYS, 'known keys')}.", key)
+    defaults_table = data.get("defaults", {})
+    if not isinstance(defaults_table, dict):
+        raise SpecError(f"{source}: [defaults] must be a table.", "defaults")
+    for key in _ENTRY_ONLY:
+        if key in defaults_table:
+            raise SpecError(f"{source}: [defaults] cannot set {key!r}; give it in each [[bake]].", key)
+    BakeOptions.check_partial(defaults_table, f"{source}, [defaults]")
+
+    tables = data.get("bake")
+    if not isinstance(tables, list) or not tables:
+        raise SpecError(f"{source}: no [[bake]] tables; add at least one.", "bake")
+    entries = []
+    for number, table in enumerate(tables, start=1):
+        where = f"{source}, [[bake]] {number}"
+        if not isinstance(table, dict):
+            raise SpecError(f"{where}: must be a table.", "bake")
+        table = dict(table)
+        objects = table.pop("objects", None)
+        if isinstance(objects, str):
+            objects = [objects]
+        if not isinstance(objects, list) or not objects or not all(isinstance(o, str) and o for o in objects):
+            raise SpecError(f"{where}: 'objects' must be a name or a list of names.", "objects")
+        preset_values: Mapping[str, Any] = {}
+        preset_name = table.pop("preset", None)
+        if preset_name is not None:
+            known = presets or {}
+            if not isinstance(preset_name, str) or preset_name not in known:
+                raise SpecError(
+                    f"{where}: unknown preset {preset_name!r}{did_you_mean(str(preset_name), known, 'presets')}.",
+                    "preset",
+                )
+            preset_values = known[preset_name].values
+        # Later tables win: [defaults] < preset < this [[bake]].
+        options = BakeOptions.from_mapping({**defaults_table, **preset_values, **table}, where)
+        if options.path is None:
+            raise SpecError(f"{where}: no 'path'; name the curve to follow here or in [defaults].", "path")
+        entries.append(ShotEntry(tuple(objects), options, where))
+    return entries
+
+
+def load_shot(path: str | Path, presets: Mapping[str, Preset] | None = None) -> list[ShotEntry]:
+    """Read and parse a shot file (see :func:`parse_shot`)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"{p}: cannot read the spec file: {exc}.", str(p)) from None
+    return parse_shot(text, p.name, presets)
