@@ -40,7 +40,7 @@ from ..core.rotation import (
     quaternion_from_matrix,
 )
 from . import compat, keyframes, scene_io
-from .properties import store_options
+from .properties import record_channels, set_record_channels, store_options
 
 class BakeError(PathglideError):
     """A bake that did not happen; ``report`` says what failed for each object."""
@@ -397,7 +397,7 @@ def _check_keys(p: _Plan) -> None:
     action = compat.assigned_action(obj)
     owned: tuple[set[tuple[str, int]], float, float] | None = None
     if rec.is_baked and action is not None and rec.action_name == action.name:
-        owned = (set(rec.channel_paths()), rec.frame_start, rec.frame_end)
+        owned = (set(record_channels(rec)), rec.frame_start, rec.frame_end)
     found = keyframes.keys_in_range(obj, paths, spec.frame_start, spec.frame_end, exclude=owned)
     if found and not p.options.replace:
         detail = ", ".join(f"{label} ({n} key{'s' if n > 1 else ''})" for label, n in found.items())
@@ -432,7 +432,7 @@ def _write(p: _Plan) -> None:
     action_before = compat.assigned_action(obj)
     if rec.is_baked and action_before is not None and rec.action_name == action_before.name:
         # Re-bake: our previous keys go first, wherever they were.
-        keyframes.remove_channels_in_range(obj, rec.channel_paths(), rec.frame_start, rec.frame_end)
+        keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
         fresh = False
     else:
         fresh = True
@@ -448,7 +448,7 @@ def _write(p: _Plan) -> None:
     keyframes.write_channels(obj, motion.frames, p.channels, interpolation)
     rec.is_baked = True
     rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
-    rec.set_channel_paths([(c.data_path, c.index) for c in p.channels])
+    set_record_channels(rec, [(c.data_path, c.index) for c in p.channels])
     rec.action_name = action.name
     store_options(obj.pathglide, p.options, p.path_obj, p.source.spline, p.target_obj)
     p.report.status = "baked"
@@ -571,7 +571,7 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
             continue
         action = compat.assigned_action(obj)
         if action is not None and action.name == rec.action_name:
-            keyframes.remove_channels_in_range(obj, rec.channel_paths(), rec.frame_start, rec.frame_end)
+            keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
             if rec.created_action and compat.action_is_empty(action):
                 compat.unassign_action(obj)
                 if action.users == 0:

@@ -39,6 +39,18 @@ _ENSURE_TAKES_GROUP: bool = SLOTTED_ACTIONS and (
 )
 
 
+#: Whether a ``PointerProperty`` may have a ``poll`` callback.  Measured: on Blender
+#: 4.2 (the bpy wheel) a registered poll callback makes the process crash at exit
+#: (signal 11) even after the class is unregistered; 4.5 and 5.0 are fine.  Without
+#: poll the picker lists every object and the bake itself rejects non-curves.
+POINTER_POLL_SAFE: bool = bpy.app.version[:2] != (4, 2)
+
+
+def pointer_poll(function: Any) -> dict[str, Any]:
+    """``poll=function`` for a PointerProperty where that is safe, else nothing."""
+    return {"poll": function} if POINTER_POLL_SAFE else {}
+
+
 def blender_version_string() -> str:
     """``"4.5.17"``: the running Blender's version."""
     return ".".join(str(v) for v in bpy.app.version)

@@ -18,6 +18,7 @@ from bpy.props import (
 )
 
 from ..core.options import BakeOptions
+from .compat import pointer_poll
 from ..core.timing import TIMINGS
 
 
@@ -69,7 +70,12 @@ def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
 
 
 class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
-    """What the last bake wrote, so a re-bake replaces it and Clear Bake removes it."""
+    """What the last bake wrote, so a re-bake replaces it and Clear Bake removes it.
+
+    No methods here: on Blender 4.2 a property group with Python methods, nested in
+    another through a PointerProperty, crashes the process at exit (measured with the
+    bpy wheel, even after unregistering); the helpers are module functions below.
+    """
 
     is_baked: BoolProperty(name="Baked", default=False)
     frame_start: IntProperty(name="Baked Start")
@@ -86,26 +92,29 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
     previous_rotation_euler: FloatVectorProperty(size=3)
 
-    def channel_paths(self) -> list[tuple[str, int]]:
-        """The recorded channels as (data_path, index) pairs."""
-        out = []
-        for part in filter(None, self.channels.split(";")):
-            path, _, indices = part.partition(":")
-            out.extend((path, int(i)) for i in indices.split(",") if i)
-        return out
 
-    def set_channel_paths(self, paths: list[tuple[str, int]]) -> None:
-        by_path: dict[str, list[int]] = {}
-        for path, index in paths:
-            by_path.setdefault(path, []).append(index)
-        self.channels = ";".join(f"{p}:{','.join(map(str, ix))}" for p, ix in by_path.items())
+def record_channels(record: PATHGLIDE_PG_bake_record) -> list[tuple[str, int]]:
+    """The channels a bake record lists, as (data_path, index) pairs."""
+    out = []
+    for part in filter(None, record.channels.split(";")):
+        path, _, indices = part.partition(":")
+        out.extend((path, int(i)) for i in indices.split(",") if i)
+    return out
+
+
+def set_record_channels(record: PATHGLIDE_PG_bake_record, paths: list[tuple[str, int]]) -> None:
+    """Store (data_path, index) pairs in a bake record."""
+    by_path: dict[str, list[int]] = {}
+    for path, index in paths:
+        by_path.setdefault(path, []).append(index)
+    record.channels = ";".join(f"{p}:{','.join(map(str, ix))}" for p, ix in by_path.items())
 
 
 class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     """How one object travels along its path."""
 
     path: PointerProperty(
-        name="Path", type=bpy.types.Object, poll=_is_curve, description="Curve object to travel along"
+        name="Path", type=bpy.types.Object, description="Curve object to travel along", **pointer_poll(_is_curve)
     )
     spline: IntProperty(
         name="Spline", min=0, default=0, description="Which spline of the curve to follow (0 is the first)"
