@@ -1,0 +1,134 @@
+"""Arc length against scipy.integrate.quad on an independent evaluation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import reference as ref
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from pathglide.core.arclength import ArcLength
+from pathglide.core.bezier import BezierPath
+from pathglide.core.errors import InvalidParameterError, PathError
+
+
+def s_curve() -> BezierPath:
+    return BezierPath.from_spline(ref.S_CURVE_POINTS, ref.S_CURVE_LEFT, ref.S_CURVE_RIGHT)
+
+
+def test_s_curve_length_matches_the_published_value():
+    table = ArcLength(s_curve())
+    assert table.length == pytest.approx(ref.S_CURVE_LENGTH, rel=1e-12)
+    assert table.error_estimate < 1e-10 * table.length
+
+
+def test_segment_lengths_match_quadrature():
+    segs = ref.s_curve_segments()
+    table = ArcLength(BezierPath(segs))
+    want = [ref.length(segs[i : i + 1]) for i in range(3)]
+    np.testing.assert_allclose(table.segment_lengths(), want, rtol=1e-11)
+
+
+def test_every_joint_is_a_knot():
+    table = ArcLength(s_curve())
+    assert set(np.arange(4.0)) <= set(table.knots.tolist())
+
+
+def test_s_of_u_matches_quadrature():
+    segs = ref.s_curve_segments()
+    table = ArcLength(BezierPath(segs))
+    u = np.array([0.0, 0.013, 0.5, 0.99, 1.0, 1.37, 2.0, 2.5, 2.999, 3.0])
+    want = [ref.length(segs, 0.0, x) for x in u]
+    np.testing.assert_allclose(table.s_of_u(u), want, rtol=0, atol=1e-10 * ref.S_CURVE_LENGTH)
+
+
+def test_u_of_s_matches_root_finding_on_quadrature():
+    segs = ref.s_curve_segments()
+    table = ArcLength(BezierPath(segs))
+    s = np.array([0.0, 1.0, 5.5, 9.3, 17.0, ref.S_CURVE_LENGTH])
+    want = [ref.u_at_length(segs, x) for x in s]
+    np.testing.assert_allclose(table.u_of_s(s), want, atol=1e-9)
+
+
+def test_straight_line_with_uneven_handles_has_its_chord_length():
+    # Handles on the line but bunched: speed varies, length does not.
+    ctrl = np.array([[[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0], [5, 0, 0]]], float)
+    table = ArcLength(BezierPath(ctrl))
+    assert table.length == pytest.approx(5.0, rel=1e-13)
+    u = table.u_of_s(np.linspace(0, 5, 11))
+    np.testing.assert_allclose(BezierPath(ctrl).evaluate(u)[:, 0], np.linspace(0, 5, 11), atol=1e-9)
+
+
+coords = st.floats(-50, 50, allow_nan=False, allow_infinity=False)
+
+
+@given(arrays(np.float64, (2, 4, 3), elements=coords), st.lists(st.floats(0, 1), min_size=1, max_size=10))
+def test_u_of_s_inverts_s_of_u(ctrl, fractions):
+    path = BezierPath(ctrl)
+    try:
+        table = ArcLength(path)
+    except PathError:
+        return  # every control point equal: zero length, tested separately
+    s = np.array(fractions) * table.length
+    u = table.u_of_s(s)
+    assert np.all((u >= 0) & (u <= 2))
+    np.testing.assert_allclose(table.s_of_u(u), s, atol=1e-9 * table.length)
+
+
+@given(arrays(np.float64, (3, 4, 3), elements=coords))
+def test_s_of_u_is_monotone(ctrl):
+    try:
+        table = ArcLength(BezierPath(ctrl))
+    except PathError:
+        return
+    s = table.s_of_u(np.linspace(0, 3, 301))
+    assert np.all(np.diff(s) >= -1e-12 * table.length)
+    assert s[0] == 0 and s[-1] == pytest.approx(table.length)
+
+
+def test_coincident_control_points_do_not_divide_by_zero():
+    # A zero-length middle segment and a handle on its knot (speed 0 at the joint).
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [2, 1, 0]], float)
+    hl = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [1.5, 1, 0]], float)
+    hr = np.array([[0.5, 0, 0], [1, 0, 0], [1, 0, 0], [2, 1, 0]], float)
+    path = BezierPath.from_spline(p, hl, hr)
+    table = ArcLength(path)
+    s = np.linspace(0, table.length, 101)
+    with np.errstate(all="raise"):
+        u = table.u_of_s(s)
+    assert np.isfinite(u).all()
+    np.testing.assert_allclose(table.s_of_u(u), s, atol=1e-9 * table.length)
+    assert table.segment_lengths()[1] == 0.0
+
+
+def test_cusp_is_measured_correctly():
+    # P'(1/2) = 0 for this planar cubic: a cusp.
+    ctrl = np.array([[[0, 0, 0], [2, 2, 0], [-1, 2, 0], [1, 0, 0]]], float)
+    segs = ctrl
+    table = ArcLength(BezierPath(ctrl))
+    assert table.length == pytest.approx(ref.length(segs), rel=1e-9)
+
+
+def test_zero_length_path_is_rejected():
+    with pytest.raises(PathError, match="zero length"):
+        ArcLength(BezierPath(np.ones((2, 4, 3))))
+
+
+@pytest.mark.parametrize("tol", [0, -1e-3, float("nan"), float("inf"), "1e-3"])
+def test_bad_tolerance_is_rejected(tol):
+    with pytest.raises(InvalidParameterError, match="`tolerance` must be a positive number"):
+        ArcLength(s_curve(), tolerance=tol)
+
+
+def test_bad_order_is_rejected():
+    with pytest.raises(InvalidParameterError, match="`order` must be at least 2"):
+        ArcLength(s_curve(), order=1)
+
+
+def test_queries_outside_the_range_are_clamped():
+    table = ArcLength(s_curve())
+    assert table.u_of_s(-5.0) == 0.0
+    assert table.u_of_s(1e9) == pytest.approx(3.0)
+    assert table.s_of_u(7.0) == pytest.approx(table.length)

@@ -1,0 +1,78 @@
+"""Presets as data: the factory files, user presets, and their errors."""
+
+from __future__ import annotations
+
+import pytest
+
+from pathglide.core.errors import SpecError
+from pathglide.core.options import BakeOptions
+from pathglide.core.presets import (
+    FACTORY_PRESET_DIR,
+    PRESET_KEYS,
+    dump_toml,
+    load_preset,
+    load_presets,
+    remove_preset,
+    save_preset,
+)
+
+
+def test_factory_presets_load_and_apply():
+    presets = load_presets()
+    assert {"constant-speed", "ease-in-out", "camera-look-at"} <= set(presets)
+    for preset in presets.values():
+        assert not preset.is_user and preset.label and preset.description
+        assert set(preset.values) <= set(PRESET_KEYS)
+    applied = presets["camera-look-at"].apply(BakeOptions(path="P", look_at="T"))
+    assert applied.resolved_orientation == "look-at" and applied.forward == "-Z"
+
+
+def test_user_presets_save_override_and_remove(tmp_path):
+    path = save_preset(tmp_path, "Ease In and Out", {"timing": "constant", "path": "ignored"}, "mine")
+    assert path.name == "ease-in-and-out.toml"
+    presets = load_presets(FACTORY_PRESET_DIR, tmp_path)
+    mine = presets["ease-in-and-out"]
+    assert mine.is_user and mine.values == {"timing": "constant"} and mine.description == "mine"
+    remove_preset(mine)
+    assert "ease-in-and-out" not in load_presets(FACTORY_PRESET_DIR, tmp_path)
+    with pytest.raises(SpecError, match="factory preset"):
+        remove_preset(presets["ease-in-out"])
+
+
+def test_unicode_names_and_values_round_trip(tmp_path):
+    path = save_preset(tmp_path, "Кран «вверх»", {"timing": "sine"}, 'quote " and \\ backslash')
+    preset = load_preset(path, is_user=True)
+    assert preset.label == "Кран «вверх»" and preset.description == 'quote " and \\ backslash'
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ('timing = "sine"\npath = "P"\n', "key 'path' cannot be set by a preset"),
+        ('timing = "warp"\n', "Unknown timing 'warp'"),
+        ('timing = "sine"\nlabel = 3\n', "'label' must be text"),
+        ("timing = \n", "invalid TOML"),
+    ],
+)
+def test_bad_preset_files(tmp_path, text, match):
+    path = tmp_path / "bad.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(SpecError, match=match):
+        load_preset(path)
+
+
+def test_broken_user_preset_does_not_hide_the_others(tmp_path):
+    (tmp_path / "broken.toml").write_text("timing = \n", encoding="utf-8")
+    assert "broken" not in load_presets(FACTORY_PRESET_DIR, tmp_path)
+    assert "ease-in-out" in load_presets(FACTORY_PRESET_DIR, tmp_path)
+
+
+def test_names_without_letters_are_rejected(tmp_path):
+    with pytest.raises(SpecError, match="letter or digit"):
+        save_preset(tmp_path, "!!!", {"timing": "sine"})
+
+
+def test_dump_toml_values():
+    assert dump_toml({"a": True, "b": 1.5, "c": [1, 2], "d": "x"}) == 'a = true\nb = 1.5\nc = [1, 2]\nd = "x"\n'
+    with pytest.raises(SpecError):
+        dump_toml({"a": float("nan")})

@@ -1,0 +1,106 @@
+"""Independent reference implementations for tests (never the code under test).
+
+Bézier curves are evaluated by de Casteljau's algorithm (the product uses the power
+basis), arc length by ``scipy.integrate.quad`` (the product uses Gauss–Legendre
+tables), closest points by bounded scalar minimisation.  Slow and straightforward on
+purpose.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import integrate, optimize
+
+#: The S-curve of the arc-length issue: points, then right handle, next left handle.
+S_CURVE_POINTS = np.array([(0, 0, 0), (4, 4, 1), (0, 8, 2), (-4, 12, 0)], dtype=float)
+S_CURVE_LEFT = np.array([(0, 0, 0), (3.6, 2, 1), (2, 8, 2), (-4, 11.5, 0)], dtype=float)
+S_CURVE_RIGHT = np.array([(3, 0, 0), (4.2, 5, 1), (-0.3, 8, 2), (0, 0, 0)], dtype=float)
+#: Its length, as given in the issue (computed independently of Pathglide).
+S_CURVE_LENGTH = 18.6124822632160
+
+
+def s_curve_segments() -> np.ndarray:
+    """Control points of the S-curve, shape (3, 4, 3)."""
+    p, l, r = S_CURVE_POINTS, S_CURVE_LEFT, S_CURVE_RIGHT
+    return np.array([[p[i], r[i], l[i + 1], p[i + 1]] for i in range(3)])
+
+
+def de_casteljau(ctrl: np.ndarray, t: float) -> np.ndarray:
+    """Point of one Bézier segment (any degree), ctrl shape (k, 3)."""
+    pts = np.array(ctrl, dtype=float)
+    while len(pts) > 1:
+        pts = (1.0 - t) * pts[:-1] + t * pts[1:]
+    return pts[0]
+
+
+def derivative(ctrl: np.ndarray, t: float) -> np.ndarray:
+    """First derivative of one segment via its hodograph."""
+    ctrl = np.asarray(ctrl, dtype=float)
+    deg = len(ctrl) - 1
+    return de_casteljau(deg * (ctrl[1:] - ctrl[:-1]), t)
+
+
+def point(segments: np.ndarray, u: float) -> np.ndarray:
+    """Point at global parameter u in [0, m] of a chain of segments, shape (m, 4, 3)."""
+    m = len(segments)
+    i = min(int(np.floor(u)), m - 1)
+    return de_casteljau(segments[i], u - i)
+
+
+def speed(segments: np.ndarray, u: float) -> float:
+    m = len(segments)
+    i = min(int(np.floor(u)), m - 1)
+    return float(np.linalg.norm(derivative(segments[i], u - i)))
+
+
+def length(segments: np.ndarray, u0: float = 0.0, u1: float | None = None) -> float:
+    """Arc length between two global parameters, by adaptive quadrature per segment."""
+    m = len(segments)
+    u1 = float(m) if u1 is None else u1
+    total = 0.0
+    for i in range(m):
+        a, b = max(u0, i), min(u1, i + 1)
+        if b <= a:
+            continue
+        val, _ = integrate.quad(
+            lambda t: float(np.linalg.norm(derivative(segments[i], t))), a - i, b - i,
+            epsabs=1e-14, epsrel=1e-13, limit=200,
+        )
+        total += val
+    return total
+
+
+def closest(segments: np.ndarray, x: np.ndarray, samples_per_segment: int = 400) -> tuple[float, float]:
+    """Closest point of the curve to x: (global parameter, distance).
+
+    A dense grid brackets the nearest point; the root of ``(P(u) - x) . P'(u)`` in the
+    bracket (Brent) then pins it to rounding error.
+    """
+    m = len(segments)
+    x = np.asarray(x, dtype=float)
+    grid = np.linspace(0.0, m, m * samples_per_segment + 1)
+    pts = np.array([point(segments, u) for u in grid])
+    k = int(np.argmin(np.linalg.norm(pts - x, axis=1)))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+
+    def g(u: float) -> float:
+        i = min(int(np.floor(u)), m - 1)
+        return float(np.dot(point(segments, u) - x, derivative(segments[i], u - i)))
+
+    candidates = [lo, hi, grid[k]]
+    for a, b in ((lo, grid[k]), (grid[k], hi)):
+        if b > a and g(a) * g(b) < 0:
+            candidates.append(optimize.brentq(g, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps))
+    dists = [float(np.linalg.norm(point(segments, u) - x)) for u in candidates]
+    best = int(np.argmin(dists))
+    return float(candidates[best]), dists[best]
+
+
+def u_at_length(segments: np.ndarray, s: float) -> float:
+    """Parameter at arc length s from the start, by root finding on the quadrature."""
+    total = length(segments)
+    if s <= 0:
+        return 0.0
+    if s >= total:
+        return float(len(segments))
+    return float(optimize.brentq(lambda u: length(segments, 0.0, u) - s, 0.0, float(len(segments)), xtol=1e-14))
