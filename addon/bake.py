@@ -36,6 +36,7 @@ from ..core.rotation import (
     euler_continuous,
     euler_from_matrix,
     hemisphere_continuous,
+    matrix_from_euler,
     matrix_from_quaternion,
     quaternion_from_matrix,
 )
@@ -361,8 +362,7 @@ def _to_channels(p: _Plan) -> None:
         p.rotation_mode = order
         de = np.array(obj.delta_rotation_euler, dtype=np.float64)
         if np.any(de != 0.0):
-            drot = _euler_matrix(de, order)
-            rot = np.swapaxes(drot, -1, -2) @ rot
+            rot = np.swapaxes(matrix_from_euler(de, order), -1, -2) @ rot
         eul = euler_continuous(euler_from_matrix(rot, order), order)
         rot_channels = [keyframes.Channel("rotation_euler", i, eul[:, i]) for i in range(3)]
     p.channels = [keyframes.Channel("location", i, loc[:, i]) for i in range(3)] + rot_channels
@@ -371,20 +371,6 @@ def _to_channels(p: _Plan) -> None:
             raise InvalidParameterError(
                 f"The bake of {obj.name!r} produced a non-finite value on {ch.label}; nothing was written.", "object"
             )
-
-
-def _euler_matrix(angles: NDArray[np.float64], order: str) -> NDArray[np.float64]:
-    """Rotation matrix of one Euler triple (x, y, z) for a Blender order."""
-    mats = {}
-    for axis, a in zip("XYZ", angles):
-        c, s = np.cos(a), np.sin(a)
-        mats[axis] = {
-            "X": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
-            "Y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
-            "Z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]),
-        }[axis]
-    first, middle, last = order
-    return mats[last] @ mats[middle] @ mats[first]
 
 
 def _check_keys(p: _Plan) -> None:
@@ -490,6 +476,10 @@ def bake(
         Without ``keep_going``, when any object cannot be baked (its report says why).
     """
     scene = scene or _scene_default()
+    # Scripts often move objects just before baking; matrix_world is only brought up
+    # to date by an evaluation, so evaluate before reading anything.
+    for view_layer in scene.view_layers:
+        view_layer.update()
     report = BakeReport(pathglide=__version__, blender=compat.blender_version_string())
     plans: list[_Plan] = []
     paths: dict[tuple[str, int | None], object] = {}

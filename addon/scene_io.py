@@ -42,6 +42,15 @@ class PathSource:
     messages: list[Message]
 
 
+def as_array(value: object) -> NDArray[np.float64]:
+    """A mathutils Matrix or Vector as a float64 array.
+
+    Blender stores single precision; on 5.0 ``np.array(matrix)`` is float32, and
+    products of float32 arrays would lose the precision the core computes in.
+    """
+    return np.array(value, dtype=np.float64)
+
+
 def _points(collection: bpy.types.bpy_prop_collection, attr: str, width: int) -> NDArray[np.float64]:
     out = np.empty(len(collection) * width, dtype=np.float64)
     collection.foreach_get(attr, out)
@@ -111,7 +120,7 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
             "path",
         )
     try:
-        path = path.transformed(np.array(obj.matrix_world))
+        path = path.transformed(as_array(obj.matrix_world))
         table = ArcLength(path)
     except PathError as exc:
         raise PathError(f"{where}: {exc}", exc.parameter) from None
@@ -175,7 +184,7 @@ def world_matrices_over_frames(
         for i, f in enumerate(frames):
             scene.frame_set(int(f))
             for o in objects:
-                out[o.name][i] = parent_space(o) if what == "parent" else np.array(o.matrix_world)
+                out[o.name][i] = parent_space(o) if what == "parent" else as_array(o.matrix_world)
     finally:
         scene.frame_set(original[0], subframe=original[1])
     return out
@@ -197,15 +206,15 @@ def parent_space(obj: bpy.types.Object) -> NDArray[np.float64]:
     if obj.parent is None:
         return np.eye(4)
     if obj.parent_type == "OBJECT":
-        return np.array(obj.parent.matrix_world) @ np.array(obj.matrix_parent_inverse)
+        return as_array(obj.parent.matrix_world) @ as_array(obj.matrix_parent_inverse)
     if len(obj.constraints):
         raise PathError(
             f"{obj.name!r} has a {obj.parent_type.lower()} parent and constraints; Pathglide cannot tell "
             "its parent space apart from its constraints. Mute the constraints or parent it to an object.",
             "object",
         )
-    basis = np.array(obj.matrix_basis)
+    basis = as_array(obj.matrix_basis)
     try:
-        return np.array(obj.matrix_world) @ np.linalg.inv(basis)
+        return as_array(obj.matrix_world) @ np.linalg.inv(basis)
     except np.linalg.LinAlgError:
         raise PathError(f"{obj.name!r} has a zero scale; its parent space is undefined.", "object") from None

@@ -148,6 +148,40 @@ def euler_from_matrix(matrix: ArrayLike, order: str = "XYZ") -> NDArray[np.float
     return out
 
 
+def matrix_from_euler(euler: ArrayLike, order: str = "XYZ") -> NDArray[np.float64]:
+    """Rotation matrices of Euler angles (x, y, z) for a Blender rotation order.
+
+    Parameters
+    ----------
+    euler : array_like, shape (..., 3)
+        Angles in radians, stored per axis.
+    order : str
+        One of :data:`EULER_ORDERS`; ``"XYZ"`` gives ``Rz @ Ry @ Rx``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+    """
+    e = np.asarray(euler, dtype=np.float64)
+    if e.shape[-1:] != (3,):
+        raise InvalidParameterError(f"`euler` must have shape (..., 3), got {e.shape}.", "euler")
+    _euler_axes(order)
+    c, s = np.cos(e), np.sin(e)
+    one, zero = np.ones_like(e[..., 0]), np.zeros_like(e[..., 0])
+
+    def axis_matrix(k: int) -> NDArray[np.float64]:
+        ck, sk = c[..., k], s[..., k]
+        rows = {
+            0: [[one, zero, zero], [zero, ck, -sk], [zero, sk, ck]],
+            1: [[ck, zero, sk], [zero, one, zero], [-sk, zero, ck]],
+            2: [[ck, -sk, zero], [sk, ck, zero], [zero, zero, one]],
+        }[k]
+        return np.stack([np.stack(r, -1) for r in rows], -2)
+
+    first, middle, last = ("XYZ".index(a) for a in order)
+    return axis_matrix(last) @ axis_matrix(middle) @ axis_matrix(first)
+
+
 def euler_continuous(euler: ArrayLike, order: str = "XYZ") -> NDArray[np.float64]:
     """Make a sequence of Euler angles continuous from sample to sample.
 

@@ -109,3 +109,16 @@ def test_bad_shapes_and_orders():
         euler_from_matrix(np.eye(3), "XXY")
     with pytest.raises(InvalidParameterError, match=r"shape \(F, 4\)"):
         hemisphere_continuous(np.zeros(4))
+
+
+@pytest.mark.parametrize("order", EULER_ORDERS)
+@given(seed=seeds)
+def test_matrix_from_euler_matches_scipy_and_inverts(order, seed):
+    from pathglide.core.rotation import matrix_from_euler
+
+    rng = np.random.default_rng(seed)
+    e = rng.uniform(-np.pi, np.pi, size=(20, 3))
+    seq = order.lower()
+    want = Rotation.from_euler(seq, np.stack([e[:, "xyz".index(c)] for c in seq], 1)).as_matrix()
+    np.testing.assert_allclose(matrix_from_euler(e, order), want, atol=1e-12)
+    np.testing.assert_allclose(matrix_from_euler(euler_from_matrix(want, order), order), want, atol=1e-10)

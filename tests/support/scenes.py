@@ -1,0 +1,148 @@
+"""Building test scenes from factory settings with plain bpy calls, and reading them back.
+
+Reading is done here independently of Pathglide's own scene reader, so tests compare
+Pathglide's results with what Blender itself stores and evaluates.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import bpy
+import numpy as np
+import reference as ref
+
+
+def link(obj: bpy.types.Object) -> bpy.types.Object:
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def bezier_curve(
+    name: str,
+    points: Sequence[Sequence[float]] = ref.S_CURVE_POINTS,
+    left: Sequence[Sequence[float]] = ref.S_CURVE_LEFT,
+    right: Sequence[Sequence[float]] = ref.S_CURVE_RIGHT,
+    cyclic: bool = False,
+) -> bpy.types.Object:
+    """A curve object with one Bézier spline (free handles)."""
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions = "3D"
+    add_bezier_spline(cu, points, left, right, cyclic)
+    return link(bpy.data.objects.new(name, cu))
+
+
+def add_bezier_spline(cu, points, left, right, cyclic=False):
+    sp = cu.splines.new("BEZIER")
+    sp.bezier_points.add(len(points) - 1)
+    for bp, p, l, r in zip(sp.bezier_points, points, left, right):
+        bp.handle_left_type = bp.handle_right_type = "FREE"
+        bp.co, bp.handle_left, bp.handle_right = p, l, r
+    sp.use_cyclic_u = cyclic
+    return sp
+
+
+def poly_curve(name: str, points: Sequence[Sequence[float]], cyclic: bool = False) -> bpy.types.Object:
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions = "3D"
+    sp = cu.splines.new("POLY")
+    sp.points.add(len(points) - 1)
+    for pt, p in zip(sp.points, points):
+        pt.co = (*p, 1.0)
+    sp.use_cyclic_u = cyclic
+    return link(bpy.data.objects.new(name, cu))
+
+
+def empty(name: str = "Follower") -> bpy.types.Object:
+    return link(bpy.data.objects.new(name, None))
+
+
+def camera(name: str = "Camera") -> bpy.types.Object:
+    return link(bpy.data.objects.new(name, bpy.data.cameras.new(name)))
+
+
+def stored_segments(curve_obj: bpy.types.Object, spline: int = 0) -> np.ndarray:
+    """World-space control points of a Bézier spline as Blender stores them, (m, 4, 3)."""
+    sp = curve_obj.data.splines[spline]
+    mw = np.array(curve_obj.matrix_world, dtype=float)
+    pts = [tuple(np.array(v, dtype=float) for v in (bp.co, bp.handle_left, bp.handle_right)) for bp in sp.bezier_points]
+    n = len(pts)
+    count = n if sp.use_cyclic_u else n - 1
+    segs = []
+    for i in range(count):
+        j = (i + 1) % n
+        segs.append([pts[i][0], pts[i][2], pts[j][1], pts[j][0]])
+    segs = np.array(segs)
+    return segs @ mw[:3, :3].T + mw[:3, 3]
+
+
+def world_matrices(obj: bpy.types.Object, frames: Sequence[int]) -> np.ndarray:
+    """obj.matrix_world at each frame, as Blender evaluates it, shape (F, 4, 4)."""
+    scene = bpy.context.scene
+    out = []
+    for f in frames:
+        scene.frame_set(int(f))
+        out.append(np.array(obj.matrix_world, dtype=float))
+    return np.array(out)
+
+
+def fcurve_snapshot() -> dict:
+    """Everything animation-related in the file, for 'nothing changed' assertions."""
+    snap = {"actions": sorted(a.name for a in bpy.data.actions), "objects": {}}
+    for obj in bpy.data.objects:
+        entry = {
+            "rotation_mode": obj.rotation_mode,
+            "basis": np.array(obj.matrix_basis, dtype=float).round(12).tolist(),
+            "action": obj.animation_data.action.name if obj.animation_data and obj.animation_data.action else None,
+            "curves": {},
+        }
+        for fc in all_fcurves(obj):
+            kp = fc.keyframe_points
+            co = np.empty(2 * len(kp), np.float32)
+            kp.foreach_get("co", co)
+            hl = np.empty(2 * len(kp), np.float32)
+            kp.foreach_get("handle_left", hl)
+            interp = np.empty(len(kp), np.int32)
+            kp.foreach_get("interpolation", interp)
+            entry["curves"][(fc.data_path, fc.array_index)] = (co.tolist(), hl.tolist(), interp.tolist())
+        snap["objects"][obj.name] = entry
+    return snap
+
+
+def all_fcurves(obj: bpy.types.Object) -> list:
+    """The F-Curves animating obj, read the way each Blender version exposes them."""
+    ad = obj.animation_data
+    if ad is None or ad.action is None:
+        return []
+    from bpy_extras import anim_utils
+
+    if hasattr(bpy.types, "ActionSlot"):
+        if ad.action_slot is None:
+            return []
+        bag = anim_utils.action_get_channelbag_for_slot(ad.action, ad.action_slot)
+        return list(bag.fcurves) if bag is not None else []
+    return list(ad.action.fcurves)
+
+
+def fcurve(obj: bpy.types.Object, data_path: str, index: int):
+    for fc in all_fcurves(obj):
+        if fc.data_path == data_path and fc.array_index == index:
+            return fc
+    return None
+
+
+def keys(obj: bpy.types.Object, data_path: str, index: int) -> np.ndarray:
+    """Key (frame, value) pairs of one channel, shape (n, 2); empty if no curve."""
+    fc = fcurve(obj, data_path, index)
+    if fc is None:
+        return np.zeros((0, 2), np.float32)
+    co = np.empty(2 * len(fc.keyframe_points), np.float32)
+    fc.keyframe_points.foreach_get("co", co)
+    return co.reshape(-1, 2)
+
+
+def keyframe_location(obj: bpy.types.Object, frames: Sequence[float], values: Sequence[Sequence[float]]) -> None:
+    """Give obj location keys with keyframe_insert (the user's way)."""
+    for f, v in zip(frames, values):
+        obj.location = v
+        obj.keyframe_insert("location", frame=f)
