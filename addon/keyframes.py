@@ -94,6 +94,37 @@ def keys_in_range(
     return found
 
 
+def _handles(kp: bpy.types.FCurveKeyframePoints) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    left = np.empty(2 * len(kp), dtype=np.float32)
+    right = np.empty(2 * len(kp), dtype=np.float32)
+    kp.foreach_get("handle_left", left)
+    kp.foreach_get("handle_right", right)
+    return left.reshape(-1, 2), right.reshape(-1, 2)
+
+
+def update_keeping_handles(fcurve: bpy.types.FCurve, start: float, end: float) -> None:
+    """``fcurve.update()`` -- sort keys, compute handles -- without touching kept keys.
+
+    ``update`` recomputes the automatic handles of every key, including the user's
+    keys outside ``[start, end]``; those get their handles back afterwards, so a bake
+    (and a Clear Bake) leaves them exactly as they were.  Kept keys have distinct
+    frames outside the range, so their order among themselves survives the sort.
+    """
+    kp = fcurve.keyframe_points
+    outside = ~_in_range(_frames_of(fcurve), start, end)
+    if not outside.any():
+        fcurve.update()
+        return
+    left, right = _handles(kp)
+    saved_left, saved_right = left[outside], right[outside]
+    fcurve.update()
+    outside = ~_in_range(_frames_of(fcurve), start, end)
+    left, right = _handles(kp)
+    left[outside], right[outside] = saved_left, saved_right
+    kp.foreach_set("handle_left", left.ravel())
+    kp.foreach_set("handle_right", right.ravel())
+
+
 def remove_keys_in_range(fcurve: bpy.types.FCurve, start: float, end: float) -> int:
     """Delete the keys of ``fcurve`` within ``[start, end]``; returns how many.
 
@@ -154,7 +185,10 @@ def write_channels(
         kp.foreach_set("co", co)
         kp.foreach_set("interpolation", interp)
         # Sorts the new keys in among any kept ones and computes their handles.
-        fc.update()
+        if old:
+            update_keeping_handles(fc, start, end)
+        else:
+            fc.update()
 
 
 def remove_channels_in_range(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: float, end: float) -> int:
@@ -174,5 +208,5 @@ def remove_channels_in_range(obj: bpy.types.Object, paths: Sequence[tuple[str, i
         if len(fc.keyframe_points) == 0:
             compat.remove_fcurve(obj, fc)
         else:
-            fc.update()
+            update_keeping_handles(fc, start, end)
     return removed
