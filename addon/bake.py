@@ -485,24 +485,30 @@ def bake(
     paths: dict[tuple[str, int | None], object] = {}
     for req in requests:
         prefix = f"{req.where}: " if req.where else ""
-        try:
-            objects = resolve_objects(req.objects, scene)
-        except PathglideError as exc:
-            names = ", ".join(o if isinstance(o, str) else o.name for o in req.objects)
-            report.objects.append(ObjectReport(object=names, error=prefix + str(exc)))
-            continue
-        for obj in objects:
-            rep = ObjectReport(object=obj.name)
-            report.objects.append(rep)
-            plan = _Plan(obj, req.options, rep)
-            if any(q.obj == obj for q in plans):
-                plan.fail(f"{prefix}{obj.name!r} is named more than once in this bake.")
-                continue
-            plans.append(plan)
+        in_request: set[bpy.types.Object] = set()
+        for item in req.objects:
+            # Each name is resolved on its own, so one unknown name fails only itself.
             try:
-                _prepare(plan, scene, paths)
+                objects = resolve_objects([item], scene)
             except PathglideError as exc:
-                plan.fail(prefix + str(exc))
+                label = item if isinstance(item, str) else getattr(item, "name", repr(item))
+                report.objects.append(ObjectReport(object=label, error=prefix + str(exc)))
+                continue
+            for obj in objects:
+                if obj in in_request:
+                    continue  # overlapping names or globs within one request
+                in_request.add(obj)
+                rep = ObjectReport(object=obj.name)
+                report.objects.append(rep)
+                plan = _Plan(obj, req.options, rep)
+                if any(q.obj == obj for q in plans):
+                    plan.fail(f"{prefix}{obj.name!r} is already baked by an earlier entry of this bake.")
+                    continue
+                plans.append(plan)
+                try:
+                    _prepare(plan, scene, paths)
+                except PathglideError as exc:
+                    plan.fail(prefix + str(exc))
 
     live = [p for p in plans if not p.failed]
     batch = {p.obj: p for p in live}

@@ -57,6 +57,10 @@ def _points(collection: bpy.types.bpy_prop_collection, attr: str, width: int) ->
     return out.reshape(-1, width)
 
 
+def _article(word: str) -> str:
+    return "an" if word[:1] in "aeiou" else "a"
+
+
 def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
     """The path of a curve object, in world space (the object's transform applied).
 
@@ -77,7 +81,9 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
     name = obj.name
     if obj.type != "CURVE":
         raise PathError(
-            f"The path {name!r} is a {obj.type.lower()} object, not a curve; choose a curve object.", "path"
+            f"The path {name!r} is {_article(obj.type.lower())} {obj.type.lower()} object, not a curve; "
+            "choose a curve object.",
+            "path",
         )
     splines = obj.data.splines
     if len(splines) == 0:

@@ -160,3 +160,11 @@ def test_a_curve_moved_by_a_script_just_before_the_bake_is_read_where_it_now_is(
     path.location = (10.0, 0.0, 0.0)  # no depsgraph update in between
     pathglide.bake(obj, path, frames=(1, 10))
     np.testing.assert_allclose(baked_positions(obj, [1])[0], (10.0, 0.0, 0.0), atol=1e-6)
+
+
+def test_overlapping_names_in_one_request_bake_each_object_once():
+    path = scenes.bezier_curve("Path")
+    for i in range(3):
+        scenes.empty(f"Drone.{i:03d}")
+    report = pathglide.bake(["Drone*", "Drone.001", bpy.data.objects["Drone.002"]], path, frames=(1, 5))
+    assert [o["object"] for o in report["objects"]] == ["Drone.000", "Drone.001", "Drone.002"]

@@ -1,0 +1,159 @@
+"""The command line: exit codes, messages, reports, specs; the input is never modified."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+import scenes
+
+import pathglide
+from pathglide.addon.cli import main
+
+PATHGLIDE = Path(sys.executable).with_name("pathglide")
+
+
+def make_input(tmp_path: Path, name: str = "scene.blend") -> Path:
+    scenes.bezier_curve("FlightPath")
+    for i in range(3):
+        scenes.empty(f"Drone.{i:03d}")
+    scenes.camera("Cam")
+    scenes.poly_curve("Rail", [(10, -5, 6), (10, 15, 6)])
+    bpy.context.scene.frame_end = 40
+    path = tmp_path / name
+    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    return path
+
+
+def digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def run(*args: str, tmp_path: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "BLENDER_USER_RESOURCES": str(tmp_path / "user")}
+    return subprocess.run([str(PATHGLIDE), *args], capture_output=True, text=True, timeout=300, env=env)
+
+
+def test_bake_from_the_shell(tmp_path):
+    src = make_input(tmp_path)
+    before = digest(src)
+    out, rep = tmp_path / "out" / "baked.blend", tmp_path / "report.json"
+    res = run("bake", str(src), "-o", str(out), "--path", "FlightPath", "--object", "Drone*",
+              "--frames", "1", "40", "--timing", "constant", "--report", str(rep), tmp_path=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "Baked 3 object(s) (40 frames)" in res.stdout
+    assert "Traceback" not in res.stderr
+    assert digest(src) == before  # the input is never modified
+    report = json.loads(rep.read_text())
+    assert report["ok"] and report["output"] == str(out) and report["pathglide"] == pathglide.__version__
+    assert [o["object"] for o in report["objects"]] == ["Drone.000", "Drone.001", "Drone.002"]
+    for entry in report["objects"]:
+        assert entry["frames_written"] == 40 and entry["max_speed_deviation"] < 1e-6
+        assert entry["path_length"] > 18
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    obj = bpy.data.objects["Drone.001"]
+    np.testing.assert_array_equal(scenes.keys(obj, "location", 0)[:, 0], np.arange(1, 41))
+    assert sorted(p.name for p in out.parent.iterdir()) == ["baked.blend"]  # no temporary left over
+
+
+def test_spec_file_bakes_several_objects(tmp_path):
+    src = make_input(tmp_path)
+    spec = tmp_path / "shot.toml"
+    spec.write_text(
+        '[defaults]\nframes = [1, 30]\n\n'
+        '[[bake]]\nobjects = ["Drone.000"]\npath = "FlightPath"\ntiming = "sine"\n\n'
+        '[[bake]]\nobjects = ["Cam"]\npath = "Rail"\npreset = "camera-look-at"\nlook_at = "Drone.000"\n',
+        encoding="utf-8",
+    )
+    out = tmp_path / "shot.blend"
+    assert main(["bake", str(src), "-o", str(out), "--spec", str(spec)]) == 0
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    cam, drone = bpy.data.objects["Cam"], bpy.data.objects["Drone.000"]
+    assert cam.pathglide.look_at_object == drone
+    m = scenes.world_matrices(cam, [15])[0]
+    d = scenes.world_matrices(drone, [15])[0][:3, 3] - m[:3, 3]
+    np.testing.assert_allclose(-m[:3, 2], d / np.linalg.norm(d), atol=1e-5)
+
+
+def test_a_failed_object_exits_1_and_names_it(tmp_path, capsys):
+    src = make_input(tmp_path)
+    out, rep = tmp_path / "o.blend", tmp_path / "r.json"
+    code = main(["bake", str(src), "-o", str(out), "--path", "FlightPath", "--object", "Drone.000",
+                 "--object", "Ghost", "--report", str(rep)])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "error: Ghost: There is no object called 'Ghost'" in err
+    report = json.loads(rep.read_text())
+    assert not report["ok"]
+    assert [o["status"] for o in report["objects"]] == ["baked", "failed"]
+    assert out.exists()  # the object that could be baked was written
+
+
+def test_nothing_baked_writes_no_output(tmp_path, capsys):
+    src = make_input(tmp_path)
+    out = tmp_path / "o.blend"
+    assert main(["bake", str(src), "-o", str(out), "--path", "Drone.000", "--object", "Cam"]) == 1
+    assert "The path 'Drone.000' is an empty object, not a curve" in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["bake", "{src}", "--path", "FlightPath", "--object", "Cam"], "the following arguments are required: -o/--output"),
+        (["bake", "{src}", "-o", "{out}", "--object", "Cam"], "name the curve to follow with --path"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath"], "name the objects to bake with --object"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--timing", "warp"], "Unknown timing 'warp'"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--frames", "9", "2"], "The end frame (2) must be after"),
+        (["bake", "{src}", "-o", "{src}", "--path", "FlightPath", "--object", "Cam"], "the output must be a different file"),
+        (["bake", "{missing}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam"], "does not exist"),
+        (["bake", "{src}", "-o", "{out}", "--spec", "{missing}"], "does not exist"),
+        (["bake", "{src}", "-o", "{out}", "--spec", "{src}", "--object", "Cam"], "--spec describes the whole bake; drop --object"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--preset", "nope"], "unknown preset 'nope'"),
+        (["bake", "{src}", "-o", "{out}", "--bogus"], "unrecognized arguments: --bogus"),
+        (["frobnicate"], "invalid choice: 'frobnicate'"),
+        ([], "usage:"),
+    ],
+)
+def test_bad_usage_exits_2(tmp_path, capsys, args, message):
+    src = make_input(tmp_path)
+    fill = {"src": str(src), "out": str(tmp_path / "o.blend"), "missing": str(tmp_path / "missing.blend")}
+    before = digest(src)
+    code = main([a.format(**fill) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert message in err
+    assert "Traceback" not in err
+    assert digest(src) == before and not (tmp_path / "o.blend").exists()
+
+
+def test_bad_spec_exits_2_with_the_key_named(tmp_path, capsys):
+    src = make_input(tmp_path)
+    spec = tmp_path / "bad.toml"
+    spec.write_text('[[bake]]\nobjects = ["Cam"]\npath = "FlightPath"\nlook_att = "X"\n', encoding="utf-8")
+    assert main(["bake", str(src), "-o", str(tmp_path / "o.blend"), "--spec", str(spec)]) == 2
+    assert "bad.toml, [[bake]] 1: unknown key 'look_att' (did you mean 'look_at'?)" in capsys.readouterr().err
+
+
+def test_version_and_presets(tmp_path):
+    res = run("--version", tmp_path=tmp_path)
+    assert res.returncode == 0 and res.stdout.strip() == f"pathglide {pathglide.__version__}"
+    res = run("presets", tmp_path=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "ease-in-out" in res.stdout and "camera-look-at" in res.stdout and "factory" in res.stdout
+
+
+def test_subprocess_exit_codes(tmp_path):
+    src = make_input(tmp_path)
+    res = run("bake", str(src), "-o", str(tmp_path / "x.blend"), "--path", "Nope", "--object", "Cam", tmp_path=tmp_path)
+    assert res.returncode == 1 and "There is no object called 'Nope'" in res.stderr
+    res = run("bake", str(src), tmp_path=tmp_path)
+    assert res.returncode == 2 and "required" in res.stderr

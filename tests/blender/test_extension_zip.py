@@ -1,0 +1,59 @@
+"""The extension zip: validated by Blender's own tool, clean, installable, and it bakes."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SUPPORT = ROOT / "tests" / "support"
+
+
+@pytest.fixture(scope="module")
+def extension_zip(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("dist")
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "build_extension.py"), "--output-dir", str(out)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert res.returncode == 0, res.stdout + res.stderr
+    zips = list(out.glob("pathglide-*.zip"))
+    assert len(zips) == 1
+    return zips[0]
+
+
+def test_zip_holds_only_the_extension(extension_zip):
+    import pathglide
+
+    assert extension_zip.name == f"pathglide-{pathglide.__version__}.zip"
+    names = zipfile.ZipFile(extension_zip).namelist()
+    assert "blender_manifest.toml" in names and "__init__.py" in names
+    assert "core/arclength.py" in names and "addon/bake.py" in names and "presets/motion/ease-in-out.toml" in names
+    for bad in ("tests/", "__pycache__", ".venv", ".git", "demo/", "docs/", "tools/", "Makefile", "pyproject.toml", ".pyc"):
+        assert not any(bad in n for n in names), bad
+
+
+def test_zip_installs_enables_and_bakes_in_a_fresh_blender(extension_zip, tmp_path):
+    env = {**os.environ, "BLENDER_USER_RESOURCES": str(tmp_path / "user")}
+    res = subprocess.run(
+        [sys.executable, str(SUPPORT / "zip_install_bake.py"), str(extension_zip), str(tmp_path)],
+        capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path,
+    )
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]  # includes: no crash at exit
+    line = next(l for l in res.stdout.splitlines() if l.startswith("RESULT "))
+    seen = json.loads(line[len("RESULT "):])
+    assert seen["install"] == ["FINISHED"]
+    assert "/extensions/user_default/pathglide/" in seen["module_file"]
+    assert seen["api_ok"] and seen["operator"] == ["FINISHED"]
+    assert seen["api_position"] == pytest.approx([10.0, 0.0, 0.0], abs=1e-5)
+    assert seen["operator_position"] == pytest.approx([10.0, 0.0, 0.0], abs=1e-5)
+    assert seen["panel"] == "Pathglide"
+    assert seen["cli_main"] == 0 and seen["cli_bake"] == 0
+    assert (tmp_path / "from-zip-cli.blend").exists()
+    assert seen["unregistered"]

@@ -1,0 +1,122 @@
+"""Operators and panel registration: Blender conventions, poll messages, undo-friendly."""
+
+from __future__ import annotations
+
+import re
+
+import bpy
+import numpy as np
+import pytest
+import scenes
+
+from pathglide.addon import operators, panels, presets
+
+
+def select(*objs, active=None):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    for o in objs:
+        o.select_set(True)
+    bpy.context.view_layer.objects.active = active or (objs[0] if objs else None)
+
+
+def setup_follower(name="Follower", path=None, start=1, end=20):
+    obj = scenes.empty(name)
+    s = obj.pathglide
+    s.path = path
+    s.use_scene_range = False
+    s.frame_start, s.frame_end = start, end
+    return obj
+
+
+def test_naming_and_options_follow_blender_conventions():
+    for cls in operators.CLASSES + presets.CLASSES:
+        if issubclass(cls, bpy.types.Operator):
+            assert cls.__name__.startswith("PATHGLIDE_OT_") and cls.bl_idname.startswith("pathglide.")
+            assert "REGISTER" in cls.bl_options
+    for cls in (operators.PATHGLIDE_OT_bake, operators.PATHGLIDE_OT_clear_bake):
+        assert cls.bl_options == {"REGISTER", "UNDO"}
+    for cls in panels.CLASSES:
+        assert cls.__name__.startswith("VIEW3D_PT_pathglide")
+        assert (cls.bl_space_type, cls.bl_region_type, cls.bl_category) == ("VIEW_3D", "UI", "Pathglide")
+        assert getattr(bpy.types, cls.__name__, None) is not None
+    assert {c.bl_parent_id for c in panels.CLASSES[1:]} == {"VIEW3D_PT_pathglide"}
+
+
+@pytest.mark.parametrize(
+    "situation, message",
+    [
+        ("nothing", "Select the object to move along a path"),
+        ("no path", "Choose a path (a curve object) for the active object"),
+    ],
+)
+def test_bake_poll_says_why_it_is_disabled(situation, message):
+    if situation == "no path":
+        select(scenes.empty())
+    assert not bpy.ops.pathglide.bake.poll()
+    with pytest.raises(RuntimeError, match=re.escape(message)):
+        bpy.ops.pathglide.bake()
+
+
+def test_clear_poll_says_why():
+    select(scenes.empty())
+    with pytest.raises(RuntimeError, match="has no Pathglide bake to clear"):
+        bpy.ops.pathglide.clear_bake()
+
+
+def test_bake_operator_bakes_active_and_selected_with_their_own_settings():
+    path = scenes.bezier_curve("Path")
+    a = setup_follower("A", path, 1, 20)
+    b = setup_follower("B", path, 5, 30)
+    b.pathglide.timing = "CONSTANT"
+    plain = scenes.empty("NoPath")
+    select(a, b, plain, active=a)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    np.testing.assert_array_equal(scenes.keys(a, "location", 0)[:, 0], np.arange(1, 21))
+    np.testing.assert_array_equal(scenes.keys(b, "location", 0)[:, 0], np.arange(5, 31))
+    assert plain.animation_data is None
+    assert bpy.ops.pathglide.clear_bake() == {"FINISHED"}
+    assert not a.pathglide.record.is_baked and not b.pathglide.record.is_baked
+
+
+def test_a_failing_bake_raises_through_report_and_changes_nothing():
+    path = scenes.bezier_curve("Path")
+    a = setup_follower("A", path)
+    a.pathglide.orientation = "LOOK_AT"
+    a.pathglide.look_at_object = a
+    before = scenes.fcurve_snapshot()
+    select(a)
+    with pytest.raises(RuntimeError, match="'A' cannot look at itself"):
+        bpy.ops.pathglide.bake()
+    assert scenes.fcurve_snapshot() == before
+
+
+def test_look_at_without_a_target_is_reported():
+    path = scenes.bezier_curve("Path")
+    a = setup_follower("A", path)
+    a.pathglide.orientation = "LOOK_AT"
+    select(a)
+    with pytest.raises(RuntimeError, match="needs a target"):
+        bpy.ops.pathglide.bake()
+
+
+def test_presets_apply_save_and_remove():
+    obj = scenes.empty()
+    select(obj)
+    bpy.ops.pathglide.preset_apply(name="constant-speed")
+    assert obj.pathglide.timing == "CONSTANT"
+    bpy.ops.pathglide.preset_apply(name="camera-look-at")
+    assert (obj.pathglide.orientation, obj.pathglide.forward_axis) == ("LOOK_AT", "NEG_Z")
+    obj.pathglide.forward_axis = "POS_X"
+    bpy.ops.pathglide.preset_add(label="My Sideways", description_text="x forward")
+    mine = presets.all_presets()["my-sideways"]
+    assert mine.is_user and mine.values["forward"] == "+X" and mine.description == "x forward"
+    obj.pathglide.forward_axis = "AUTO"
+    bpy.ops.pathglide.preset_apply(name="my-sideways")
+    assert obj.pathglide.forward_axis == "POS_X"
+    bpy.ops.pathglide.preset_remove(name="my-sideways")
+    assert "my-sideways" not in presets.all_presets()
+    with pytest.raises(RuntimeError, match="factory preset"):
+        bpy.ops.pathglide.preset_remove(name="ease-in-out")
+    with pytest.raises(RuntimeError, match="no preset called 'nope'"):
+        bpy.ops.pathglide.preset_apply(name="nope")
