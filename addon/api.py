@@ -55,7 +55,7 @@ def bake(
     up: str = "AUTO",
     spline: int | None = None,
     rotation: str = "quaternion",
-    interpolation: str = "linear",
+    interpolation: str = "bezier",
     replace: bool = False,
     scene: bpy.types.Scene | None = None,
 ) -> dict[str, Any]:
@@ -81,7 +81,7 @@ def bake(
     spline : int, optional
         Spline index for curves with several (the first by default).
     rotation : {"quaternion", "euler"}
-    interpolation : {"linear", "bezier"}
+    interpolation : {"bezier", "linear"}
     replace : bool
         Overwrite keys you made on the baked channels within the frame range.
     scene : bpy.types.Scene, optional

@@ -349,19 +349,23 @@ def _to_channels(p: _Plan) -> None:
         rot = _nearest_rotation(lin)
     # Blender composes basis location with delta_location, rotation as delta @ rotation.
     dloc = np.array(obj.delta_location, dtype=np.float64)
-    loc = loc - dloc
+    if dloc.any():
+        loc = loc - dloc
     if p.options.rotation == "quaternion":
         p.rotation_mode = "QUATERNION"
         dq = np.array(obj.delta_rotation_quaternion, dtype=np.float64)
-        if not np.allclose(dq, [1.0, 0.0, 0.0, 0.0]):
-            rot = np.swapaxes(matrix_from_quaternion(dq), -1, -2) @ rot
-        quat = hemisphere_continuous(quaternion_from_matrix(rot))
+        if rot is motion.rotations and np.array_equal(dq, [1.0, 0.0, 0.0, 0.0]):
+            quat = motion.quaternions  # world == local: reuse the core's quaternions
+        else:
+            if not np.array_equal(dq, [1.0, 0.0, 0.0, 0.0]):
+                rot = np.swapaxes(matrix_from_quaternion(dq), -1, -2) @ rot
+            quat = hemisphere_continuous(quaternion_from_matrix(rot))
         rot_channels = [keyframes.Channel("rotation_quaternion", i, quat[:, i]) for i in range(4)]
     else:
         order = obj.rotation_mode if obj.rotation_mode in EULER_ORDERS else "XYZ"
         p.rotation_mode = order
         de = np.array(obj.delta_rotation_euler, dtype=np.float64)
-        if np.any(de != 0.0):
+        if de.any():
             rot = np.swapaxes(matrix_from_euler(de, order), -1, -2) @ rot
         eul = euler_continuous(euler_from_matrix(rot, order), order)
         rot_channels = [keyframes.Channel("rotation_euler", i, eul[:, i]) for i in range(3)]

@@ -86,7 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
     bake.add_argument("--forward", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")
     bake.add_argument("--up", choices=AXIS_CHOICES, metavar="AXIS", help="local up axis (+X ... -Z, AUTO)")
     bake.add_argument("--rotation", choices=ROTATION_FORMATS, help="rotation channels (default: quaternion)")
-    bake.add_argument("--interpolation", choices=INTERPOLATIONS, help="key interpolation (default: linear)")
+    bake.add_argument("--interpolation", choices=INTERPOLATIONS, help="key interpolation (default: bezier)")
     bake.add_argument("--replace", action="store_true", help="overwrite existing keys in the baked range")
     bake.add_argument("--preset", metavar="NAME", help="start from a motion preset (see 'pathglide presets')")
     bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")

@@ -168,27 +168,36 @@ def write_channels(
     n = len(frames)
     start, end = float(frames[0]), float(frames[-1])
     interp_value = _INTERPOLATION_VALUES[interpolation]
+    # keyframe_points.add() makes Bézier keys with auto-clamped handles; only other
+    # interpolations need setting (an enum foreach_set costs as much as the values).
+    set_interp = interpolation != "BEZIER"
+    fresh_co = np.empty(2 * n, dtype=np.float32)
+    fresh_co[0::2] = frames
+    fresh_interp = np.full(n, interp_value, dtype=np.int32)
     for ch in channels:
         fc = compat.ensure_fcurve(obj, ch.data_path, ch.index, TRANSFORM_GROUP)
         remove_keys_in_range(fc, start, end)
         kp = fc.keyframe_points
         old = len(kp)
         kp.add(n)
-        co = np.empty(2 * (old + n), dtype=np.float32)
-        interp = np.empty(old + n, dtype=np.int32)
         if old:
+            co = np.empty(2 * (old + n), dtype=np.float32)
+            interp = np.empty(old + n, dtype=np.int32)
             kp.foreach_get("co", co)
             kp.foreach_get("interpolation", interp)
-        co[2 * old :: 2] = frames
-        co[2 * old + 1 :: 2] = ch.values
-        interp[old:] = interp_value
-        kp.foreach_set("co", co)
-        kp.foreach_set("interpolation", interp)
-        # Sorts the new keys in among any kept ones and computes their handles.
-        if old:
+            co[2 * old :: 2] = frames
+            co[2 * old + 1 :: 2] = ch.values
+            interp[old:] = interp_value
+            kp.foreach_set("co", co)
+            kp.foreach_set("interpolation", interp)
+            # Sorts the new keys in among the kept ones and computes handles.
             update_keeping_handles(fc, start, end)
         else:
-            fc.update()
+            fresh_co[1::2] = ch.values
+            kp.foreach_set("co", fresh_co)
+            if set_interp:
+                kp.foreach_set("interpolation", fresh_interp)
+            fc.update()  # handles of the new keys
 
 
 def remove_channels_in_range(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: float, end: float) -> int:

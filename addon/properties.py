@@ -47,8 +47,8 @@ ROTATION_ITEMS = [
     ("EULER", "Euler", "Write rotation_euler, kept continuous from frame to frame"),
 ]
 INTERPOLATION_ITEMS = [
+    ("BEZIER", "Bézier", "Smooth curves between the per-frame keys (as Blender's own Bake Action)"),
     ("LINEAR", "Linear", "Straight lines between the per-frame keys"),
-    ("BEZIER", "Bézier", "Smooth curves between the per-frame keys (Blender's default)"),
 ]
 LOOK_AT_KIND_ITEMS = [
     ("OBJECT", "Object", "Look at an object (followed as it moves)"),
@@ -134,7 +134,7 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     forward_axis: EnumProperty(name="Forward", items=AXIS_ITEMS, default="AUTO")
     up_axis: EnumProperty(name="Up", items=AXIS_ITEMS, default="AUTO")
     rotation: EnumProperty(name="Rotation", items=ROTATION_ITEMS, default="QUATERNION")
-    interpolation: EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="LINEAR")
+    interpolation: EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="BEZIER")
     replace: BoolProperty(
         name="Replace Keys",
         default=False,

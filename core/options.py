@@ -22,7 +22,7 @@ from .timing import DistanceFunction, timing_from_text
 #: ``AUTO`` picks -Z forward / +Y up for cameras and lights, +Y / +Z for other objects.
 AXIS_CHOICES = ("AUTO",) + tuple(AXES)
 ROTATION_FORMATS = ("quaternion", "euler")
-INTERPOLATIONS = ("linear", "bezier")
+INTERPOLATIONS = ("bezier", "linear")
 
 Point = tuple[float, float, float]
 
@@ -51,8 +51,9 @@ class BakeOptions:
         Local axes sent forward and up (``"+Y"``, ``"-Z"``...) or ``"AUTO"``.
     rotation : {"quaternion", "euler"}
         Rotation channels written; Euler angles are kept continuous.
-    interpolation : {"linear", "bezier"}
-        Interpolation of the baked keys between frames.
+    interpolation : {"bezier", "linear"}
+        Interpolation of the baked keys between frames: Bézier with automatic
+        handles (smooth sub-frames, as Blender's own Bake Action) or straight lines.
     replace : bool
         Replace keys the user made in the baked channels and range (otherwise the
         bake refuses and says which keys are in the way).
@@ -67,7 +68,7 @@ class BakeOptions:
     forward: str = "AUTO"
     up: str = "AUTO"
     rotation: str = "quaternion"
-    interpolation: str = "linear"
+    interpolation: str = "bezier"
     replace: bool = False
 
     def __post_init__(self) -> None:

@@ -19,7 +19,7 @@ Schema (every key optional unless marked; unknown keys are errors that name the 
     forward = "AUTO"            # "+X" ... "-Z" or "AUTO"
     up = "AUTO"
     rotation = "quaternion"     # or "euler"
-    interpolation = "linear"    # or "bezier"
+    interpolation = "bezier"    # or "linear"
     replace = false
 
 Values given in ``[[bake]]`` override the preset, which overrides ``[defaults]``.

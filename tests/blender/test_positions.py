@@ -112,7 +112,7 @@ def test_several_splines_default_to_the_first_and_say_so():
     np.testing.assert_allclose(baked_positions(obj, [10])[0], far[-1], atol=1e-5)
 
 
-def test_keys_are_one_per_frame_and_linear():
+def test_keys_are_one_per_frame_bezier_by_default_or_linear():
     path = scenes.bezier_curve("Path")
     obj = scenes.empty()
     pathglide.bake(obj, path, frames=(5, 24))
@@ -120,10 +120,13 @@ def test_keys_are_one_per_frame_and_linear():
         for i in range(n):
             k = scenes.keys(obj, data_path, i)
             np.testing.assert_array_equal(k[:, 0], np.arange(5, 25))
-            assert all(kp.interpolation == "LINEAR" for kp in scenes.fcurve(obj, data_path, i).keyframe_points)
+            assert all(kp.interpolation == "BEZIER" for kp in scenes.fcurve(obj, data_path, i).keyframe_points)
     assert obj.rotation_mode == "QUATERNION"
-    pathglide.bake(obj, path, frames=(5, 24), interpolation="bezier")
-    assert all(kp.interpolation == "BEZIER" for kp in scenes.fcurve(obj, "location", 0).keyframe_points)
+    # Handles are computed: a smooth curve through the keys, not through the origin.
+    kp = scenes.fcurve(obj, "location", 0).keyframe_points[5]
+    assert 9 < kp.handle_left[0] < 10 and 10 < kp.handle_right[0] < 11
+    pathglide.bake(obj, path, frames=(5, 24), interpolation="linear")
+    assert all(kp.interpolation == "LINEAR" for kp in scenes.fcurve(obj, "location", 0).keyframe_points)
 
 
 def test_non_ascii_names_work():

@@ -1,0 +1,22 @@
+"""Run every benchmark and print its tables (``make bench``)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+BENCHES = ["bench_bake.py"]
+
+
+def main() -> int:
+    status = 0
+    for name in BENCHES:
+        # One process per benchmark: bpy is one per process, and timings stay independent.
+        status |= subprocess.run([sys.executable, str(HERE / name), *sys.argv[1:]]).returncode
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
