@@ -26,6 +26,7 @@ $(STAMP): requirements-dev.txt pyproject.toml
 
 demo: $(STAMP)
 	$(TIMEOUT) 900 $(PY) demo/make_demo.py
+	@$(TIMEOUT) 300 $(PY) tools/build_extension.py --quiet
 
 test: test-core test-blender
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
 import subprocess
 import sys
 import tomllib
@@ -42,10 +43,11 @@ def blender_tools() -> tuple[Path, Path]:
     )
 
 
-def run_tool(*args: str) -> None:
+def run_tool(*args: str, quiet: bool = False) -> None:
     tool, _ = blender_tools()
     result = subprocess.run([sys.executable, str(tool), *args], capture_output=True, text=True)
-    sys.stdout.write(result.stdout)
+    if not quiet:
+        sys.stdout.write(result.stdout)
     if result.returncode != 0:
         sys.stderr.write(result.stderr)
         raise SystemExit(f"blender_ext.py {args[0]} failed (exit {result.returncode}).")
@@ -62,17 +64,17 @@ def check_contents(zip_path: Path) -> list[str]:
     return bad
 
 
-def build(output_dir: Path) -> Path:
+def build(output_dir: Path, quiet: bool = False) -> Path:
     """Validate the source, build the zip, validate the zip; return its path."""
     _, tags = blender_tools()
     valid_tags = f"--valid-tags={tags}"
-    run_tool("validate", str(ROOT), valid_tags)
+    run_tool("validate", str(ROOT), valid_tags, quiet=quiet)
     manifest = tomllib.loads((ROOT / "blender_manifest.toml").read_text(encoding="utf-8"))
     output_dir.mkdir(parents=True, exist_ok=True)
     zip_path = output_dir / f"{manifest['id']}-{manifest['version']}.zip"
     zip_path.unlink(missing_ok=True)
-    run_tool("build", "--source-dir", str(ROOT), "--output-filepath", str(zip_path), valid_tags)
-    run_tool("validate", str(zip_path), valid_tags)
+    run_tool("build", "--source-dir", str(ROOT), "--output-filepath", str(zip_path), valid_tags, quiet=quiet)
+    run_tool("validate", str(zip_path), valid_tags, quiet=quiet)
     bad = check_contents(zip_path)
     if bad:
         raise SystemExit(f"The zip holds files that are not part of the extension: {', '.join(bad[:10])}")
@@ -82,8 +84,14 @@ def build(output_dir: Path) -> Path:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--output-dir", type=Path, default=ROOT / "dist")
+    parser.add_argument("--quiet", action="store_true", help="print only the result")
     args = parser.parse_args(argv)
-    print(build(args.output_dir))
+    zip_path = build(args.output_dir, quiet=args.quiet)
+    if args.quiet:
+        print(f"Extension for desktop Blender: {os.path.relpath(zip_path)} "
+              "(Edit > Preferences > Get Extensions > Install from Disk)")
+    else:
+        print(zip_path)
     return 0
 
 

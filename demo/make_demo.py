@@ -1,0 +1,198 @@
+"""Build the Pathglide demo from nothing, bake it with the CLI, render it, plot it.
+
+``make demo`` runs this.  It writes, in this folder:
+
+- ``pathglide-demo-scene.blend``  the scene before baking (built here with bpy);
+- ``pathglide-demo.blend``        the baked scene (written by ``pathglide bake --spec shot.toml``);
+- ``report.json``                 the bake report;
+- ``contact-sheet.png``           frames rendered with Cycles on the CPU;
+- ``speed.png``                   speed over time of the dart and the camera.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="pathglide-demo-"))
+
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+
+SCENE = HERE / "pathglide-demo-scene.blend"
+BAKED = HERE / "pathglide-demo.blend"
+REPORT = HERE / "report.json"
+SHEET = HERE / "contact-sheet.png"
+SPEED = HERE / "speed.png"
+SHEET_FRAMES = [1, 20, 40, 60, 80, 100, 110, 120]
+
+
+def material(name: str, rgb: tuple[float, float, float], emission: float = 0.0) -> bpy.types.Material:
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*rgb, 1.0)
+    if emission:
+        key = "Emission Color" if "Emission Color" in bsdf.inputs else "Emission"
+        bsdf.inputs[key].default_value = (*rgb, 1.0)
+        bsdf.inputs["Emission Strength"].default_value = emission
+    return mat
+
+
+def bezier_path(name: str, points: list[tuple[float, float, float]], bevel: float = 0.0) -> bpy.types.Object:
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions = "3D"
+    cu.bevel_depth = bevel
+    sp = cu.splines.new("BEZIER")
+    sp.bezier_points.add(len(points) - 1)
+    for bp, p in zip(sp.bezier_points, points):
+        bp.co = p
+        bp.handle_left_type = bp.handle_right_type = "AUTO"
+    obj = bpy.data.objects.new(name, cu)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def dart() -> bpy.types.Object:
+    """A paper dart pointing along +Y with its fin up +Z (Pathglide's default axes)."""
+    verts = [(0, 1.4, 0), (-0.85, -0.7, 0), (0.85, -0.7, 0), (0, -0.7, 0.55), (0, -0.45, -0.12)]
+    faces = [(0, 1, 4), (0, 4, 2), (0, 3, 1), (0, 2, 3), (1, 3, 4), (2, 4, 3)]
+    mesh = bpy.data.meshes.new("Dart")
+    mesh.from_pydata(verts, [], faces)
+    mesh.materials.append(material("DartOrange", (1.0, 0.35, 0.05), emission=2.0))
+    obj = bpy.data.objects.new("Dart", mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def build_scene() -> None:
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 120
+    scene.render.fps = 24
+    flight = bezier_path(
+        "FlightPath",
+        [(-9, -6, 1), (-4, 2, 4), (2, 5, 1.5), (7, 0, 3.5), (4, -6, 6), (-3, -3, 2.5)],
+        bevel=0.03,
+    )
+    flight.data.materials.append(material("PathCyan", (0.1, 0.7, 1.0), emission=1.5))
+    # The camera's rail runs beside the flight path, wider and higher.
+    bezier_path("CameraRail", [(-14, -12, 6), (-9, 5, 8), (3, 11, 6), (13, 1, 8), (8, -13, 10), (-6, -9, 7)])
+    dart()
+    cam = bpy.data.objects.new("ChaseCam", bpy.data.cameras.new("ChaseCam"))
+    cam.data.lens = 28
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    bpy.ops.mesh.primitive_plane_add(size=60, location=(0, 0, -1))
+    bpy.context.active_object.data.materials.append(material("Ground", (0.06, 0.07, 0.09)))
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy = 3.0
+    sun.rotation_euler = (math.radians(40), math.radians(15), math.radians(30))
+    scene.collection.objects.link(sun)
+    world = bpy.data.worlds.new("Sky")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.09, 0.16, 1.0)
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 1.0
+    scene.world = world
+    render = scene.render
+    render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = 16
+    scene.cycles.use_denoising = False
+    render.resolution_x, render.resolution_y, render.resolution_percentage = 320, 180, 100
+    render.image_settings.file_format = "PNG"
+    scene.view_settings.view_transform = "Standard"  # keep the colours saturated
+    bpy.ops.wm.save_as_mainfile(filepath=str(SCENE))
+
+
+def bake_with_the_cli() -> None:
+    cli = Path(sys.executable).with_name("pathglide")
+    cmd = [str(cli), "bake", str(SCENE), "-o", str(BAKED), "--spec", str(HERE / "shot.toml"), "--report", str(REPORT)]
+    print("$", " ".join(os.path.relpath(c) if os.path.isabs(c) else c for c in cmd))
+    subprocess.run(cmd, check=True, timeout=600)
+
+
+def render_contact_sheet(frames_dir: Path) -> list[Path]:
+    bpy.ops.wm.open_mainfile(filepath=str(BAKED))
+    scene = bpy.context.scene
+    out = []
+    for f in SHEET_FRAMES:
+        scene.frame_set(f)
+        scene.render.filepath = str(frames_dir / f"frame-{f:04d}.png")
+        bpy.ops.render.render(write_still=True)
+        out.append(Path(scene.render.filepath))
+    return out
+
+
+def keyed_positions(name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Frames and world positions of a baked object, read back from the file."""
+    scene = bpy.context.scene
+    obj = bpy.data.objects[name]
+    frames = np.arange(scene.frame_start, scene.frame_end + 1)
+    pos = []
+    for f in frames:
+        scene.frame_set(int(f))
+        pos.append(np.array(obj.matrix_world.translation, dtype=float))
+    return frames, np.array(pos)
+
+
+def plots(images: list[Path]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 4, figsize=(12.8, 3.9), dpi=100)
+    for ax, img, f in zip(axes.ravel(), images, SHEET_FRAMES):
+        ax.imshow(plt.imread(img))
+        ax.set_title(f"frame {f}", fontsize=9)
+        ax.axis("off")
+    fig.suptitle("Pathglide demo: the dart eases along its path; the camera rides a rail looking at it", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(SHEET)
+    plt.close(fig)
+
+    fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
+    fig, ax = plt.subplots(figsize=(7, 3.2), dpi=100)
+    for name, style in (("Dart", "-"), ("ChaseCam", "--")):
+        frames, pos = keyed_positions(name)
+        speed = np.linalg.norm(np.diff(pos, axis=0), axis=1) * fps
+        ax.plot(frames[:-1] + 0.5, speed, style, label=f"{name} (sine ease in/out)")
+    ax.set_xlabel("frame")
+    ax.set_ylabel("speed (units / s)")
+    ax.set_title("Speed over time, measured from the baked keys")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(SPEED)
+    plt.close(fig)
+
+
+def main() -> int:
+    t0 = time.perf_counter()
+    build_scene()
+    bake_with_the_cli()
+    with tempfile.TemporaryDirectory() as tmp:
+        images = render_contact_sheet(Path(tmp))
+        plots(images)
+    report = json.loads(REPORT.read_text())
+    print()
+    for entry in report["objects"]:
+        print(f"  {entry['object']}: {entry['frames_written']} frames along {entry['path']!r} "
+              f"({entry['path_length']:.3f} units), speed deviation {entry['max_speed_deviation']:.1e}")
+    print(f"\nDemo ready in {time.perf_counter() - t0:.0f} s:")
+    for p in (BAKED, SHEET, SPEED, REPORT):
+        print(f"  {os.path.relpath(p)}")
+    print("Open the .blend in Blender 4.2 or later and press Play; the Pathglide tab is in the N panel.")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
