@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import fnmatch
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
 import bpy
 import numpy as np
@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 
 from .. import __version__
 from ..core.errors import InvalidParameterError, PathglideError
+from ..core.local import world_to_local
 from ..core.messages import Message
 from ..core.motion import Motion, MotionSpec, sample
 from ..core.options import BakeOptions
@@ -95,10 +96,6 @@ class _Plan:
 def _is_camera_like(obj: bpy.types.Object) -> bool:
     # Cameras and (spot, area, sun) lights point along their local -Z.
     return obj.type in {"CAMERA", "LIGHT"}
-
-
-def _scene_default() -> bpy.types.Scene:
-    return bpy.context.scene
 
 
 # ---------------------------------------------------------------------------- names
@@ -314,62 +311,35 @@ def _target_positions(p: _Plan, batch: dict[bpy.types.Object, _Plan]) -> NDArray
     return np.array(t.matrix_world.translation, dtype=np.float64)
 
 
-def _nearest_rotation(m: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Closest rotation to each matrix (polar decomposition), shape (..., 3, 3)."""
-    u, _, vt = np.linalg.svd(m)
-    r = u @ vt
-    flip = np.linalg.det(r) < 0
-    if flip.any():
-        u[flip, :, -1] *= -1
-        r = u @ vt
-    return r
-
-
 def _to_channels(p: _Plan) -> None:
     """World motion to the object's own location and rotation channels."""
     obj, motion = p.obj, p.motion
     assert motion is not None and p.parent_space is not None
-    pe = p.parent_space
-    n = len(motion.frames)
-    loc, rot = motion.positions, motion.rotations
-    if not np.allclose(pe, np.eye(4), rtol=0.0, atol=1e-12):
-        pe = np.broadcast_to(pe, (n, 4, 4))
-        inv = np.linalg.inv(pe)
-        loc = np.einsum("fij,fj->fi", inv[:, :3, :3], loc) + inv[:, :3, 3]
-        lin = inv[:, :3, :3] @ rot
-        # Under a uniformly scaled parent this is a scaled rotation; anything else
-        # (non-uniform scale with rotation, shear) cannot keep the world orientation.
-        gram = np.swapaxes(lin, -1, -2) @ lin
-        scale2 = np.trace(gram, axis1=-2, axis2=-1)[:, None, None] / 3.0
-        if np.abs(gram - scale2 * np.eye(3)).max() > 1e-6 * scale2.max():
-            p.report.add_messages([Message.warning(
-                f"The parent of {obj.name!r} is scaled unevenly; its baked orientation is the closest rotation "
-                "and may look skewed."
-            )])
-        rot = _nearest_rotation(lin)
-    # Blender composes basis location with delta_location, rotation as delta @ rotation.
-    dloc = np.array(obj.delta_location, dtype=np.float64)
-    if dloc.any():
-        loc = loc - dloc
-    if p.options.rotation == "quaternion":
-        p.rotation_mode = "QUATERNION"
-        dq = np.array(obj.delta_rotation_quaternion, dtype=np.float64)
-        if rot is motion.rotations and np.array_equal(dq, [1.0, 0.0, 0.0, 0.0]):
-            quat = motion.quaternions  # world == local: reuse the core's quaternions
-        else:
-            if not np.array_equal(dq, [1.0, 0.0, 0.0, 0.0]):
-                rot = np.swapaxes(matrix_from_quaternion(dq), -1, -2) @ rot
-            quat = hemisphere_continuous(quaternion_from_matrix(rot))
+    quaternion = p.options.rotation == "quaternion"
+    order = "QUATERNION" if quaternion else (obj.rotation_mode if obj.rotation_mode in EULER_ORDERS else "XYZ")
+    if quaternion:
+        delta = matrix_from_quaternion(scene_io.as_array(obj.delta_rotation_quaternion))
+    else:
+        delta = matrix_from_euler(scene_io.as_array(obj.delta_rotation_euler), order)
+    local = world_to_local(
+        motion.positions, motion.rotations, p.parent_space, scene_io.as_array(obj.delta_location), delta
+    )
+    if local.skewed:
+        p.report.add_messages([Message.warning(
+            f"The parent of {obj.name!r} is scaled unevenly; its baked orientation is the closest rotation "
+            "and may look skewed."
+        )])
+    p.rotation_mode = order
+    if quaternion:
+        # Unchanged by parent and deltas: reuse the core's continuous quaternions.
+        quat = motion.quaternions if local.rotations is motion.rotations else (
+            hemisphere_continuous(quaternion_from_matrix(local.rotations))
+        )
         rot_channels = [keyframes.Channel("rotation_quaternion", i, quat[:, i]) for i in range(4)]
     else:
-        order = obj.rotation_mode if obj.rotation_mode in EULER_ORDERS else "XYZ"
-        p.rotation_mode = order
-        de = np.array(obj.delta_rotation_euler, dtype=np.float64)
-        if de.any():
-            rot = np.swapaxes(matrix_from_euler(de, order), -1, -2) @ rot
-        eul = euler_continuous(euler_from_matrix(rot, order), order)
+        eul = euler_continuous(euler_from_matrix(local.rotations, order), order)
         rot_channels = [keyframes.Channel("rotation_euler", i, eul[:, i]) for i in range(3)]
-    p.channels = [keyframes.Channel("location", i, loc[:, i]) for i in range(3)] + rot_channels
+    p.channels = [keyframes.Channel("location", i, local.locations[:, i]) for i in range(3)] + rot_channels
     for ch in p.channels:
         if not np.isfinite(ch.values).all():
             raise InvalidParameterError(
@@ -454,7 +424,6 @@ def bake(
     *,
     scene: bpy.types.Scene | None = None,
     keep_going: bool = False,
-    on_object: Callable[[ObjectReport], None] | None = None,
 ) -> BakeReport:
     """Bake objects along paths; the operator, command line and Python API all call this.
 
@@ -467,8 +436,6 @@ def bake(
     keep_going : bool
         Write the objects that can be baked even when others fail.  Without it, a
         single failure means nothing is written and :class:`BakeError` is raised.
-    on_object : callable, optional
-        Called with each object's report once it is baked (progress).
 
     Returns
     -------
@@ -479,7 +446,7 @@ def bake(
     BakeError
         Without ``keep_going``, when any object cannot be baked (its report says why).
     """
-    scene = scene or _scene_default()
+    scene = scene or bpy.context.scene
     # Scripts often move objects just before baking; matrix_world is only brought up
     # to date by an evaluation, so evaluate before reading anything.
     for view_layer in scene.view_layers:
@@ -545,8 +512,6 @@ def bake(
     for p in plans:
         if not p.failed:
             _write(p)
-            if on_object is not None:
-                on_object(p.report)
     return report
 
 

@@ -1,8 +1,8 @@
 """Blender tests run against the real bpy wheel.
 
-Each test process gets its own ``BLENDER_USER_RESOURCES`` (set before ``bpy`` is
-imported) and each test starts from factory settings with an empty scene and no user
-presets.  Pathglide is registered for the session and unregistered at the end
+Every test gets its own ``BLENDER_USER_RESOURCES`` (Blender reads the variable each
+time it resolves a user folder; the process also gets one before ``bpy`` is imported)
+and starts from factory settings with an empty scene.  Pathglide is registered for the session and unregistered at the end
 (Blender 4.2/4.5 can crash at exit otherwise).  After every test, every F-Curve in the
 file is checked for non-finite keys: no bake may ever write NaN or inf.
 """
@@ -36,9 +36,10 @@ def pathglide_registered():
 
 
 @pytest.fixture(autouse=True)
-def factory_scene():
+def factory_scene(tmp_path, monkeypatch):
+    monkeypatch.setenv("BLENDER_USER_RESOURCES", str(tmp_path / "blender-user"))
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    shutil.rmtree(user_preset_dir(), ignore_errors=True)
+    assert str(user_preset_dir()).startswith(str(tmp_path))
     yield bpy.context.scene
     for obj in bpy.data.objects:
         for fc in scenes.all_fcurves(obj):
