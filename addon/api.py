@@ -19,10 +19,12 @@ from typing import Any
 
 import bpy
 
-from ..core.options import BakeOptions
 from ..core.errors import InvalidParameterError
+from ..core.options import BakeOptions
 from . import ensure_registered
-from .bake import BakeRequest, bake as _bake, clear_bake as _clear_bake, resolve_objects
+from .bake import BakeRequest, resolve_objects
+from .bake import bake as _bake
+from .bake import clear_bake as _clear_bake
 
 
 def _names(objects: Any) -> list[Any]:

@@ -44,6 +44,7 @@ from ..core.rotation import (
 from . import compat, keyframes, scene_io
 from .properties import record_channels, set_record_channels, store_options
 
+
 class BakeError(PathglideError):
     """A bake that did not happen; ``report`` says what failed for each object."""
 

@@ -18,8 +18,8 @@ from bpy.props import (
 )
 
 from ..core.options import BakeOptions
-from .compat import pointer_poll
 from ..core.timing import TIMINGS
+from .compat import pointer_poll
 
 
 def _ident(name: str) -> str:

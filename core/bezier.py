@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import PathError, InvalidParameterError
+from .errors import InvalidParameterError, PathError
 
 # Bernstein (cubic) to power basis: P(t) = sum_k A[k] t^k with A = _BERNSTEIN_TO_POWER @ C.
 _BERNSTEIN_TO_POWER = np.array(
@@ -71,7 +71,7 @@ class BezierPath:
         handles_left: ArrayLike,
         handles_right: ArrayLike,
         cyclic: bool = False,
-    ) -> "BezierPath":
+    ) -> BezierPath:
         """Build a path from a Blender-style list of Bézier points.
 
         Parameters
@@ -105,7 +105,7 @@ class BezierPath:
         return cls(control, cyclic=cyclic)
 
     @classmethod
-    def from_polyline(cls, points: ArrayLike, cyclic: bool = False) -> "BezierPath":
+    def from_polyline(cls, points: ArrayLike, cyclic: bool = False) -> BezierPath:
         """Exact Bézier form of a polyline (handles at thirds: uniform speed per edge).
 
         Parameters
@@ -198,7 +198,7 @@ class BezierPath:
         """Parametric speed ``|dP/du|``, shape (...) for ``u`` of shape (...)."""
         return np.linalg.norm(self.evaluate(u, 1), axis=-1)
 
-    def transformed(self, matrix: ArrayLike) -> "BezierPath":
+    def transformed(self, matrix: ArrayLike) -> BezierPath:
         """The path under an affine map (exact: Bézier curves are affine invariant).
 
         Parameters

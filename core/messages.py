@@ -29,11 +29,11 @@ class Message:
     text: str
 
     @classmethod
-    def info(cls, text: str) -> "Message":
+    def info(cls, text: str) -> Message:
         return cls("INFO", text)
 
     @classmethod
-    def warning(cls, text: str) -> "Message":
+    def warning(cls, text: str) -> Message:
         return cls("WARNING", text)
 
     def __str__(self) -> str:

@@ -176,7 +176,7 @@ class BakeOptions:
             up_axis=up,
         )
 
-    def replaced(self, **changes: Any) -> "BakeOptions":
+    def replaced(self, **changes: Any) -> BakeOptions:
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
@@ -186,7 +186,7 @@ class BakeOptions:
         return tuple(f.name for f in dataclasses.fields(cls))
 
     @classmethod
-    def from_mapping(cls, data: Mapping[str, Any], where: str, base: "BakeOptions | None" = None) -> "BakeOptions":
+    def from_mapping(cls, data: Mapping[str, Any], where: str, base: BakeOptions | None = None) -> BakeOptions:
         """Options from a TOML table (a shot file entry or a preset).
 
         Parameters

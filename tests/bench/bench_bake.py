@@ -23,12 +23,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
-import reference as ref  # noqa: E402
-import scenes  # noqa: E402
-from exact_distance import ExactCurve  # noqa: E402
 
 import pathglide  # noqa: E402
 from pathglide import addon  # noqa: E402
+
+import reference as ref  # noqa: E402
+import scenes  # noqa: E402
+from exact_distance import ExactCurve  # noqa: E402
 
 
 def new_objects(prefix: str, n: int) -> list[bpy.types.Object]:

@@ -19,10 +19,11 @@ os.environ["BLENDER_USER_RESOURCES"] = _USER_RESOURCES
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-import scenes  # noqa: E402
 
 from pathglide import addon  # noqa: E402
 from pathglide.addon.presets import user_preset_dir  # noqa: E402
+
+import scenes  # noqa: E402
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -6,10 +6,11 @@ import json
 
 import bpy
 import pytest
-import scenes
 
 import pathglide
 from pathglide.addon.cli import main
+
+import scenes
 
 
 def test_api_report_is_the_cli_report(tmp_path):

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import bpy
 import pytest
-import scenes
 
 import pathglide
 from pathglide.core.errors import InvalidParameterError
+
+import scenes
 
 
 def assert_refused(match, *args, **kwargs):

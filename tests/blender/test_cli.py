@@ -12,10 +12,11 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-import scenes
 
 import pathglide
 from pathglide.addon.cli import main
+
+import scenes
 
 PATHGLIDE = Path(sys.executable).with_name("pathglide")
 

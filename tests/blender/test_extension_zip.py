@@ -46,7 +46,7 @@ def test_zip_installs_enables_and_bakes_in_a_fresh_blender(extension_zip, tmp_pa
         capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path,
     )
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]  # includes: no crash at exit
-    line = next(l for l in res.stdout.splitlines() if l.startswith("RESULT "))
+    line = next(x for x in res.stdout.splitlines() if x.startswith("RESULT "))
     seen = json.loads(line[len("RESULT "):])
     assert seen["install"] == ["FINISHED"]
     assert "/extensions/user_default/pathglide/" in seen["module_file"]

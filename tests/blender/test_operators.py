@@ -7,9 +7,10 @@ import re
 import bpy
 import numpy as np
 import pytest
-import scenes
 
 from pathglide.addon import operators, panels, presets
+
+import scenes
 
 
 def select(*objs, active=None):

@@ -5,11 +5,12 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-import reference as ref
-import scenes
 
 import pathglide
 from pathglide.core.rotation import EULER_ORDERS
+
+import reference as ref
+import scenes
 
 
 def unit(v):
@@ -100,7 +101,7 @@ def test_look_at_a_target_baked_in_the_same_run():
     from pathglide.addon.bake import BakeRequest, bake
     from pathglide.core.options import BakeOptions
 
-    path = scenes.bezier_curve("Path")
+    scenes.bezier_curve("Path")
     rail = scenes.poly_curve("Rail", [(10, -5, 6), (10, 15, 6)])
     flyer = scenes.empty("Flyer")
     cam = scenes.camera()

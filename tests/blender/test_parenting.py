@@ -6,10 +6,11 @@ import math
 
 import mathutils
 import numpy as np
-import reference as ref
-import scenes
 
 import pathglide
+
+import reference as ref
+import scenes
 
 
 def on_path_distances(segs, positions):

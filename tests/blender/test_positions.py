@@ -8,10 +8,11 @@ import bpy
 import mathutils
 import numpy as np
 import pytest
-import reference as ref
-import scenes
 
 import pathglide
+
+import reference as ref
+import scenes
 
 
 def baked_positions(obj, frames):

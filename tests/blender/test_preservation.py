@@ -5,9 +5,10 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-import scenes
 
 import pathglide
+
+import scenes
 
 
 def curve_state(obj):

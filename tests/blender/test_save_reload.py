@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import bpy
 import numpy as np
-import scenes
 
 import pathglide
+
+import scenes
 
 
 def test_save_reload_evaluate(tmp_path):

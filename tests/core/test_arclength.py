@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import reference as ref
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -12,6 +11,8 @@ from hypothesis.extra.numpy import arrays
 from pathglide.core.arclength import ArcLength
 from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError, PathError
+
+import reference as ref
 
 
 def s_curve() -> BezierPath:

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import reference as ref
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError, PathError
+
+import reference as ref
 
 coords = st.floats(-100, 100, allow_nan=False, allow_infinity=False)
 controls = st.integers(1, 5).flatmap(lambda m: arrays(np.float64, (m, 4, 3), elements=coords))

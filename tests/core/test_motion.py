@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import reference as ref
 
 from pathglide.core.arclength import ArcLength
 from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError
 from pathglide.core.motion import MotionSpec, sample
 from pathglide.core.timing import Constant, SineEase
+
+import reference as ref
 
 
 def s_curve() -> BezierPath:

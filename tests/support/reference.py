@@ -21,8 +21,8 @@ S_CURVE_LENGTH = 18.6124822632160
 
 def s_curve_segments() -> np.ndarray:
     """Control points of the S-curve, shape (3, 4, 3)."""
-    p, l, r = S_CURVE_POINTS, S_CURVE_LEFT, S_CURVE_RIGHT
-    return np.array([[p[i], r[i], l[i + 1], p[i + 1]] for i in range(3)])
+    p, left, r = S_CURVE_POINTS, S_CURVE_LEFT, S_CURVE_RIGHT
+    return np.array([[p[i], r[i], left[i + 1], p[i + 1]] for i in range(3)])
 
 
 def de_casteljau(ctrl: np.ndarray, t: float) -> np.ndarray:
@@ -63,7 +63,7 @@ def length(segments: np.ndarray, u0: float = 0.0, u1: float | None = None) -> fl
         if b <= a:
             continue
         val, _ = integrate.quad(
-            lambda t: float(np.linalg.norm(derivative(segments[i], t))), a - i, b - i,
+            lambda t, seg=segments[i]: float(np.linalg.norm(derivative(seg, t))), a - i, b - i,
             epsabs=1e-14, epsrel=1e-13, limit=200,
         )
         total += val

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 import bpy
 import numpy as np
+
 import reference as ref
 
 
@@ -35,9 +36,9 @@ def bezier_curve(
 def add_bezier_spline(cu, points, left, right, cyclic=False):
     sp = cu.splines.new("BEZIER")
     sp.bezier_points.add(len(points) - 1)
-    for bp, p, l, r in zip(sp.bezier_points, points, left, right):
+    for bp, p, hl, hr in zip(sp.bezier_points, points, left, right):
         bp.handle_left_type = bp.handle_right_type = "FREE"
-        bp.co, bp.handle_left, bp.handle_right = p, l, r
+        bp.co, bp.handle_left, bp.handle_right = p, hl, hr
     sp.use_cyclic_u = cyclic
     return sp
 

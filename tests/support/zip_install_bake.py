@@ -1,3 +1,4 @@
+# ruff: noqa: I001  (bpy must be imported first: it puts Blender's modules on sys.path)
 """Run in a fresh process: install the extension zip into bpy, enable it, and bake with it.
 
 Usage: python zip_install_bake.py ZIP WORKDIR
@@ -9,7 +10,7 @@ import importlib
 import json
 import sys
 
-import bpy  # noqa: I001  (bpy first: it puts Blender's modules on sys.path)
+import bpy
 import addon_utils
 
 zip_path, workdir = sys.argv[1], sys.argv[2]
