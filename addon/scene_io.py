@@ -17,6 +17,7 @@ from ..core.arclength import ArcLength
 from ..core.bezier import BezierPath
 from ..core.errors import PathError
 from ..core.messages import Message
+from ..core.path import Path
 
 
 @dataclasses.dataclass
@@ -29,7 +30,7 @@ class PathSource:
         The curve object's name.
     spline : int
         Index of the spline followed.
-    path : BezierPath
+    path : Path
     arclength : ArcLength
     messages : list of Message
         Choices made on the user's behalf (which spline), things ignored.
@@ -37,7 +38,7 @@ class PathSource:
 
     name: str
     spline: int
-    path: BezierPath
+    path: Path
     arclength: ArcLength
     messages: list[Message]
 

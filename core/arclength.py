@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .bezier import BezierPath
 from .errors import InvalidParameterError, PathError
+from .path import Path
 
 #: Default relative tolerance of arc lengths (relative to the path length).
 DEFAULT_TOLERANCE = 1e-10
@@ -33,12 +33,12 @@ def _gauss_legendre_unit(order: int) -> tuple[NDArray[np.float64], NDArray[np.fl
 
 
 class ArcLength:
-    """Arc-length table of a :class:`~.bezier.BezierPath`.
+    """Arc-length table of a :class:`~.path.Path`.
 
     Parameters
     ----------
-    path : BezierPath
-        The path to measure.
+    path : Path
+        The path to measure (any path type).
     tolerance : float
         Relative tolerance: the table's lengths are correct to ``tolerance * length``.
     order : int
@@ -68,7 +68,7 @@ class ArcLength:
 
     def __init__(
         self,
-        path: BezierPath,
+        path: Path,
         tolerance: float = DEFAULT_TOLERANCE,
         order: int = 8,
         max_level: int = 12,

@@ -1,9 +1,9 @@
 """Piecewise cubic Bézier paths: the curve type Blender draws for Bézier splines.
 
 A path of ``m`` segments is parameterised by ``u`` in ``[0, m]``: segment ``i`` covers
-``[i, i + 1]`` and its local parameter is ``t = u - i``.  This is the segment grid, the
-same convention as Blender's spline evaluation and the ``splines`` package; re-timing by
-arc length is a separate object (:mod:`.arclength`).
+``[i, i + 1]`` and its local parameter is ``t = u - i`` (the segment grid of
+:class:`~.path.Path`).  Re-timing by arc length is a separate object
+(:mod:`.arclength`).
 """
 
 from __future__ import annotations
@@ -11,20 +11,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import InvalidParameterError, PathError
+from .errors import PathError
+from .path import PolynomialPath, _affine, bernstein_to_power
 
-# Bernstein (cubic) to power basis: P(t) = sum_k A[k] t^k with A = _BERNSTEIN_TO_POWER @ C.
-_BERNSTEIN_TO_POWER = np.array(
-    [
-        [1.0, 0.0, 0.0, 0.0],
-        [-3.0, 3.0, 0.0, 0.0],
-        [3.0, -6.0, 3.0, 0.0],
-        [-1.0, 3.0, -3.0, 1.0],
-    ]
-)
+_CUBIC = bernstein_to_power(3)
 
 
-class BezierPath:
+class BezierPath(PolynomialPath):
     """A chain of cubic Bézier segments in 3D.
 
     Parameters
@@ -60,9 +53,7 @@ class BezierPath:
             )
         ctrl.setflags(write=False)
         self._control = ctrl
-        self._cyclic = bool(cyclic)
-        # Power-basis coefficients, shape (m, 4, 3): row k multiplies t**k.
-        self._power = np.einsum("kj,mjd->mkd", _BERNSTEIN_TO_POWER, ctrl)
+        super().__init__(np.einsum("kj,mjd->mkd", _CUBIC, ctrl), cyclic)
 
     @classmethod
     def from_spline(
@@ -130,74 +121,6 @@ class BezierPath:
         """Control points, shape (m, 4, 3) (read-only)."""
         return self._control
 
-    @property
-    def cyclic(self) -> bool:
-        """Whether the path closes on itself."""
-        return self._cyclic
-
-    @property
-    def n_segments(self) -> int:
-        """Number of cubic segments ``m``."""
-        return self._control.shape[0]
-
-    @property
-    def grid(self) -> NDArray[np.float64]:
-        """Parameter values of the joints, shape (m + 1,): ``0, 1, ..., m``."""
-        return np.arange(self.n_segments + 1, dtype=np.float64)
-
-    # ------------------------------------------------------------------ evaluation
-    def locate(self, u: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
-        """Split global parameters into segment index and local parameter.
-
-        Parameters
-        ----------
-        u : array_like, shape (...)
-            Global parameters; values outside ``[0, m]`` are clamped.
-
-        Returns
-        -------
-        segment : ndarray of int, shape (...)
-        t : ndarray, shape (...)
-            Local parameter in ``[0, 1]``; ``u = m`` maps to the end of the last segment.
-        """
-        uu = np.clip(np.asarray(u, dtype=np.float64), 0.0, float(self.n_segments))
-        seg = np.minimum(np.floor(uu).astype(np.intp), self.n_segments - 1)
-        return seg, uu - seg
-
-    def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
-        """Position or derivative with respect to ``u``.
-
-        Parameters
-        ----------
-        u : array_like, shape (...)
-            Global parameters in ``[0, m]`` (clamped).
-        n : int
-            Derivative order: 0 position, 1 velocity dP/du, 2 acceleration, 3 jerk.
-
-        Returns
-        -------
-        ndarray, shape (..., 3)
-        """
-        if not isinstance(n, (int, np.integer)) or n < 0:
-            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
-        seg, t = self.locate(u)
-        if n > 3:
-            return np.zeros(np.shape(t) + (3,))
-        a = self._power[seg]  # (..., 4, 3)
-        t = t[..., None]
-        # Horner on the n-th derivative of a cubic in t.
-        if n == 0:
-            return ((a[..., 3, :] * t + a[..., 2, :]) * t + a[..., 1, :]) * t + a[..., 0, :]
-        if n == 1:
-            return (3.0 * a[..., 3, :] * t + 2.0 * a[..., 2, :]) * t + a[..., 1, :]
-        if n == 2:
-            return 6.0 * a[..., 3, :] * t + 2.0 * a[..., 2, :]
-        return np.broadcast_to(6.0 * a[..., 3, :], np.shape(t)[:-1] + (3,)).copy()
-
-    def speed(self, u: ArrayLike) -> NDArray[np.float64]:
-        """Parametric speed ``|dP/du|``, shape (...) for ``u`` of shape (...)."""
-        return np.linalg.norm(self.evaluate(u, 1), axis=-1)
-
     def transformed(self, matrix: ArrayLike) -> BezierPath:
         """The path under an affine map (exact: Bézier curves are affine invariant).
 
@@ -206,11 +129,8 @@ class BezierPath:
         matrix : array_like, shape (4, 4)
             Homogeneous transform, applied as ``M @ [x, y, z, 1]``.
         """
-        m = np.asarray(matrix, dtype=np.float64)
-        if m.shape != (4, 4):
-            raise InvalidParameterError(f"`matrix` must have shape (4, 4), got {m.shape}.", "matrix")
-        ctrl = self._control @ m[:3, :3].T + m[:3, 3]
-        return BezierPath(ctrl, cyclic=self._cyclic)
+        m = _affine(matrix)
+        return BezierPath(self._control @ m[:3, :3].T + m[:3, 3], cyclic=self._cyclic)
 
     def gaps(self) -> NDArray[np.float64]:
         """Distance between the end of each segment and the start of the next.

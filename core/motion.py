@@ -15,10 +15,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .arclength import ArcLength
-from .bezier import BezierPath
 from .errors import InvalidParameterError
 from .frames import fill_from_neighbours, parse_axis, rotation_from_forward_up, runs, unit_directions
 from .messages import Message, frame_ranges_text
+from .path import Path
 from .rotation import hemisphere_continuous, quaternion_from_matrix
 from .timing import DistanceFunction, SineEase
 
@@ -132,7 +132,7 @@ class Motion:
     messages: list[Message]
 
 
-def _tangents(path: BezierPath, u: NDArray[np.float64], scale: float) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+def _tangents(path: Path, u: NDArray[np.float64], scale: float) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Unit direction of travel at ``u``, shape (F, 3), and where it is defined."""
     fwd, ok = unit_directions(path.evaluate(u, 1), scale)
     if not ok.all():
@@ -153,7 +153,7 @@ def _tangents(path: BezierPath, u: NDArray[np.float64], scale: float) -> tuple[N
 
 
 def sample(
-    path: BezierPath,
+    path: Path,
     spec: MotionSpec,
     *,
     arclength: ArcLength | None = None,
@@ -163,7 +163,7 @@ def sample(
 
     Parameters
     ----------
-    path : BezierPath
+    path : Path
         The path in world space.
     spec : MotionSpec
     arclength : ArcLength, optional

@@ -1,0 +1,60 @@
+"""Piecewise polynomial paths of any degree against de Casteljau."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from pathglide.core.errors import InvalidParameterError, PathError
+from pathglide.core.path import PolynomialPath, bernstein_to_power
+
+import reference as ref
+
+coords = st.floats(-20, 20, allow_nan=False, allow_infinity=False)
+
+
+@given(st.integers(1, 7).flatmap(lambda d: arrays(np.float64, (2, d + 1, 3), elements=coords)), st.floats(0, 1))
+def test_any_degree_matches_de_casteljau(ctrl, fraction):
+    path = PolynomialPath.from_bezier(ctrl)
+    u = fraction * 2
+    np.testing.assert_allclose(path.evaluate(u), ref.point(ctrl, u), atol=1e-8 * (1 + np.abs(ctrl).max()))
+    i = min(int(u), 1)
+    np.testing.assert_allclose(path.evaluate(u, 1), ref.derivative(ctrl[i], u - i), atol=1e-7 * (1 + np.abs(ctrl).max()))
+
+
+def test_derivatives_beyond_the_degree_vanish_and_pieces_can_be_approached_from_the_left():
+    ctrl = np.array([[[0, 0, 0], [1, 2, 0], [2, 0, 0]], [[2, 0, 0], [3, -2, 0], [4, 0, 1]]], float)
+    path = PolynomialPath.from_bezier(ctrl)
+    assert path.degree == 2
+    np.testing.assert_array_equal(path.evaluate(0.3, 3), 0)
+    # At the joint u = 1 evaluate() takes the right piece; evaluate_piece reaches the left one.
+    np.testing.assert_allclose(path.evaluate(1.0, 1), 2 * (ctrl[1, 1] - ctrl[1, 0]))
+    np.testing.assert_allclose(path.evaluate_piece(0, 1.0, 1), 2 * (ctrl[0, 2] - ctrl[0, 1]))
+
+
+def test_transformed_moves_only_the_constant_term():
+    ctrl = np.random.default_rng(0).normal(size=(3, 5, 3))
+    path = PolynomialPath.from_bezier(ctrl)
+    m = np.eye(4)
+    m[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 2]]
+    m[:3, 3] = [5, 6, 7]
+    u = np.linspace(0, 3, 13)
+    np.testing.assert_allclose(path.transformed(m).evaluate(u), path.evaluate(u) @ m[:3, :3].T + m[:3, 3], atol=1e-12)
+
+
+def test_bernstein_to_power_of_degree_one():
+    np.testing.assert_array_equal(bernstein_to_power(1), [[1, 0], [-1, 1]])
+
+
+def test_invalid_input():
+    with pytest.raises(PathError, match="shape"):
+        PolynomialPath(np.zeros((2, 3)))
+    with pytest.raises(PathError, match="no segments"):
+        PolynomialPath(np.zeros((0, 4, 3)))
+    with pytest.raises(PathError, match="non-finite"):
+        PolynomialPath(np.full((1, 2, 3), np.inf))
+    with pytest.raises(InvalidParameterError, match="non-negative"):
+        PolynomialPath(np.zeros((1, 2, 3))).evaluate(0.0, -2)
