@@ -87,11 +87,15 @@ class _Plan:
     channels: list[keyframes.Channel] = dataclasses.field(default_factory=list)
     rotation_mode: str = "QUATERNION"
     failed: bool = False
+    prefix: str = ""  # where the request came from, for messages
 
     def fail(self, message: str) -> None:
         self.failed = True
         self.report.status = "failed"
-        self.report.error = message
+        self.report.error = self.prefix + message
+
+
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
 def _is_camera_like(obj: bpy.types.Object) -> bool:
@@ -170,6 +174,14 @@ def _check_object(obj: bpy.types.Object) -> list[Message]:
             messages.append(Message.warning(
                 f"{name!r} has NLA tracks; the bake goes into its active action and the NLA still blends on top."
             ))
+        animated = {fc.data_path for fc in compat.object_fcurves(obj)} | {d.data_path for d in ad.drivers}
+        deltas = sorted(p for p in animated if p.startswith("delta_"))
+        if deltas:
+            raise InvalidParameterError(
+                f"{name!r} has animated delta transforms ({', '.join(deltas)}); Pathglide compensates static "
+                "deltas only. Apply or remove that animation first.",
+                "object",
+            )
     if len(obj.constraints):
         kinds = ", ".join(sorted({c.type.replace("_", " ").title() for c in obj.constraints}))
         messages.append(Message.warning(
@@ -256,35 +268,47 @@ def _order_by_targets(plans: list[_Plan]) -> list[_Plan]:
 
 
 def _sample_animated(plans: list[_Plan], scene: bpy.types.Scene, in_batch: set[bpy.types.Object]) -> None:
-    """Per-frame matrices of animated look-at targets and parents, one frame loop per range."""
+    """Parent spaces and animated look-at targets, with one frame loop per frame range.
+
+    A parent or a target whose motion depends on an object baked in the same run would
+    be sampled before that object moves; such plans fail with a message instead.
+    """
     groups: dict[tuple[int, int], tuple[list[bpy.types.Object], list[bpy.types.Object]]] = {}
     for p in plans:
         assert p.spec is not None
+        obj, target = p.obj, p.target_obj
+        try:
+            baked_ancestors = [a for a in scene_io.ancestors(obj) if a in in_batch]
+            if baked_ancestors:
+                a = baked_ancestors[0].name
+                raise InvalidParameterError(
+                    f"Its parent {a!r} is baked in the same run; bake {a!r} first, then {obj.name!r}.", "object"
+                )
+            if target is not None and target not in in_batch:
+                moved_by = [a for a in scene_io.ancestors(target) if a in in_batch]
+                if moved_by:
+                    raise InvalidParameterError(
+                        f"Its look-at target {target.name!r} is a child of {moved_by[0].name!r}, which is baked "
+                        f"in the same run; bake {moved_by[0].name!r} first.",
+                        "look_at",
+                    )
+            # Validates the parent space now, so one object's problem fails only it.
+            p.parent_space = scene_io.parent_space(obj)
+        except PathglideError as exc:
+            p.fail(str(exc))
+            continue
         key = (p.spec.frame_start, p.spec.frame_end)
         targets, children = groups.setdefault(key, ([], []))
-        t = p.target_obj
-        if t is not None and t not in in_batch and scene_io.is_animated(t) and t not in targets:
-            targets.append(t)
-        obj = p.obj
-        if obj.parent is not None:
-            if obj.parent in in_batch:
-                p.fail(
-                    f"Its parent {obj.parent.name!r} is baked in the same run; bake {obj.parent.name!r} "
-                    f"first, then {obj.name!r}."
-                )
-            elif obj.parent_type != "OBJECT" or scene_io.is_animated(obj.parent):
-                children.append(obj)
-            else:
-                p.parent_space = scene_io.parent_space(obj)
-        else:
-            p.parent_space = np.eye(4)
+        if target is not None and target not in in_batch and scene_io.is_animated(target) and target not in targets:
+            targets.append(target)
+        if obj.parent is not None and scene_io.is_animated(obj.parent) or not scene_io.has_plain_parent(obj):
+            children.append(obj)
     for (start, end), (targets, children) in groups.items():
         frames = range(start, end + 1)
         worlds = scene_io.world_matrices_over_frames(scene, targets, frames, "world")
         parents = scene_io.world_matrices_over_frames(scene, children, frames, "parent")
         for p in plans:
-            assert p.spec is not None
-            if (p.spec.frame_start, p.spec.frame_end) != (start, end):
+            if p.failed or (p.spec.frame_start, p.spec.frame_end) != (start, end):  # type: ignore[union-attr]
                 continue
             if p.target_obj is not None and p.target_obj.name in worlds:
                 p.target_world = worlds[p.target_obj.name]
@@ -302,6 +326,8 @@ def _target_positions(p: _Plan, batch: dict[bpy.types.Object, _Plan]) -> NDArray
     t = p.target_obj
     assert t is not None
     dep = batch.get(t)
+    if dep is not None and dep.failed:
+        raise InvalidParameterError(f"Its look-at target {t.name!r} could not be baked.", "look_at")
     if dep is not None and dep.motion is not None:
         # The target is baked in this run: use its sampled positions, held at its ends
         # as its keys will hold them.
@@ -317,9 +343,15 @@ def _to_channels(p: _Plan) -> None:
     obj, motion = p.obj, p.motion
     assert motion is not None and p.parent_space is not None
     quaternion = p.options.rotation == "quaternion"
-    order = "QUATERNION" if quaternion else (obj.rotation_mode if obj.rotation_mode in EULER_ORDERS else "XYZ")
+    rec = obj.pathglide.record
+    # A quaternion bake changed the mode; the user's Euler order is in the record.
+    mode = rec.previous_rotation_mode if rec.is_baked and obj.rotation_mode == "QUATERNION" else obj.rotation_mode
+    order = "QUATERNION" if quaternion else (mode if mode in EULER_ORDERS else "XYZ")
     if quaternion:
-        delta = matrix_from_quaternion(scene_io.as_array(obj.delta_rotation_quaternion))
+        dq = scene_io.as_array(obj.delta_rotation_quaternion)
+        # Blender normalises quaternions before use; its normalize_qt turns a zero one
+        # into (0, 1, 0, 0), a half turn about X (measured on 4.2, 4.5 and 5.0).
+        delta = matrix_from_quaternion(dq if np.any(dq) else (0.0, 1.0, 0.0, 0.0))
     else:
         delta = matrix_from_euler(scene_io.as_array(obj.delta_rotation_euler), order)
     local = world_to_local(
@@ -342,10 +374,29 @@ def _to_channels(p: _Plan) -> None:
         rot_channels = [keyframes.Channel("rotation_euler", i, eul[:, i]) for i in range(3)]
     p.channels = [keyframes.Channel("location", i, local.locations[:, i]) for i in range(3)] + rot_channels
     for ch in p.channels:
-        if not np.isfinite(ch.values).all():
+        # Keys are float32: a finite float64 beyond its range would be stored as inf.
+        if not (np.isfinite(ch.values).all() and np.abs(ch.values).max() < _FLOAT32_MAX):
             raise InvalidParameterError(
-                f"The bake of {obj.name!r} produced a non-finite value on {ch.label}; nothing was written.", "object"
+                f"The bake of {obj.name!r} produced a value on {ch.label} that a key cannot hold "
+                "(non-finite or beyond single precision; is a parent scaled to almost zero?). Nothing was written.",
+                "object",
             )
+
+
+def record_matches(obj: bpy.types.Object) -> bool:
+    """Whether the object's bake record describes its current action and slot.
+
+    Only then are the keys in the recorded range Pathglide's own: after the user
+    assigns another action or slot (or renames the action) they are the user's.
+    """
+    rec = obj.pathglide.record
+    action = compat.assigned_action(obj)
+    return (
+        rec.is_baked
+        and action is not None
+        and rec.action_name == action.name
+        and rec.slot_identifier == compat.slot_identifier(obj)
+    )
 
 
 def _check_keys(p: _Plan) -> None:
@@ -354,10 +405,18 @@ def _check_keys(p: _Plan) -> None:
     assert spec is not None
     paths = [(c.data_path, c.index) for c in p.channels]
     _check_drivers(obj, paths)
+    for data_path, index in paths:
+        fc = compat.find_fcurve(obj, data_path, index)
+        if fc is not None and (fc.mute or len(fc.modifiers)):
+            why = "is muted" if fc.mute else f"has F-Curve modifiers ({', '.join(m.type.title() for m in fc.modifiers)})"
+            raise InvalidParameterError(
+                f"{data_path}[{index}] of {obj.name!r} {why}, which would change the baked motion; "
+                "remove that first.",
+                "object",
+            )
     rec = obj.pathglide.record
-    action = compat.assigned_action(obj)
     owned: tuple[set[tuple[str, int]], float, float] | None = None
-    if rec.is_baked and action is not None and rec.action_name == action.name:
+    if record_matches(obj):
         owned = (set(record_channels(rec)), rec.frame_start, rec.frame_end)
     found = keyframes.keys_in_range(obj, paths, spec.frame_start, spec.frame_end, exclude=owned)
     if found and not p.options.replace:
@@ -390,27 +449,28 @@ def _write(p: _Plan) -> None:
     obj, spec, motion = p.obj, p.spec, p.motion
     assert spec is not None and motion is not None and p.source is not None and p.path_obj is not None
     rec = obj.pathglide.record
-    action_before = compat.assigned_action(obj)
-    if rec.is_baked and action_before is not None and rec.action_name == action_before.name:
-        # Re-bake: our previous keys go first, wherever they were.
+    rebake = record_matches(obj)
+    if rebake:
+        # Our previous keys go first, wherever they were.
         keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
-        fresh = False
-    else:
-        fresh = True
+    elif not rec.is_baked:
+        # The first bake: remember what it changes, for Clear Bake.
         rec.previous_rotation_mode = obj.rotation_mode
         rec.previous_location = obj.location
         rec.previous_rotation_quaternion = obj.rotation_quaternion
         rec.previous_rotation_euler = obj.rotation_euler
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
-    if fresh:
+    if not rebake:
         rec.created_action = created
-    obj.rotation_mode = p.rotation_mode
-    interpolation = "LINEAR" if p.options.interpolation == "linear" else "BEZIER"
-    keyframes.write_channels(obj, motion.frames, p.channels, interpolation)
+    # Record first: keys of a write that fails half-way are still Pathglide's to clear.
     rec.is_baked = True
     rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
     set_record_channels(rec, [(c.data_path, c.index) for c in p.channels])
     rec.action_name = action.name
+    rec.slot_identifier = compat.slot_identifier(obj)
+    obj.rotation_mode = p.rotation_mode
+    interpolation = "LINEAR" if p.options.interpolation == "linear" else "BEZIER"
+    keyframes.write_channels(obj, motion.frames, p.channels, interpolation)
     store_options(obj.pathglide, p.options, p.path_obj, p.source.spline, p.target_obj)
     p.report.status = "baked"
     p.report.frames_written = len(motion.frames)
@@ -472,23 +532,24 @@ def bake(
                 in_request.add(obj)
                 rep = ObjectReport(object=obj.name)
                 report.objects.append(rep)
-                plan = _Plan(obj, req.options, rep)
+                plan = _Plan(obj, req.options, rep, prefix=prefix)
                 if any(q.obj == obj for q in plans):
-                    plan.fail(f"{prefix}{obj.name!r} is already baked by an earlier entry of this bake.")
+                    plan.fail(f"{obj.name!r} is already baked by an earlier entry of this bake.")
                     continue
                 plans.append(plan)
                 try:
                     _prepare(plan, scene, paths)
                 except PathglideError as exc:
-                    plan.fail(prefix + str(exc))
+                    plan.fail(str(exc))
 
     live = [p for p in plans if not p.failed]
     batch = {p.obj: p for p in live}
     try:
         _sample_animated(live, scene, set(batch))
-    except PathglideError as exc:
+    except PathglideError as exc:  # a parent space that breaks at some frame
         for p in live:
-            p.fail(str(exc))
+            if not p.failed:
+                p.fail(str(exc))
     motions: dict[tuple[object, ...], Motion] = {}
     for p in _order_by_targets([p for p in live if not p.failed]):
         if p.failed:
@@ -521,27 +582,52 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
 
     Keys outside the baked range and channels Pathglide did not bake are untouched.
     The rotation mode and the static location and rotation are restored; an action
-    the bake created is removed again once it is empty.
+    the bake created is removed again once it is empty.  Every object is checked
+    before any is changed.
 
     Returns
     -------
     list of str
         Names of the objects that had a bake to clear.
+
+    Raises
+    ------
+    InvalidParameterError
+        An object is linked from a library, shares its action with another object,
+        or no longer uses the action and slot its bake went into; nothing is changed.
     """
-    cleared = []
-    for obj in objects:
+    baked = [o for o in objects if o.pathglide.record.is_baked]
+    for obj in baked:
+        rec = obj.pathglide.record
         if obj.library is not None:
             raise InvalidParameterError(f"{obj.name!r} is linked from a library; it cannot be changed.", "object")
+        if not record_matches(obj):
+            action = compat.assigned_action(obj)
+            slot = compat.slot_identifier(obj)
+            now = f"the action {action.name!r}" if action is not None else "no action"
+            if action is not None and slot:
+                now += f" (slot {slot!r})"
+            raise InvalidParameterError(
+                f"{obj.name!r} was baked into the action {rec.action_name!r}"
+                + (f" (slot {rec.slot_identifier!r})" if rec.slot_identifier else "")
+                + f" but now uses {now}; assign it again to clear the bake. Nothing was changed.",
+                "object",
+            )
+        others = compat.action_other_users(obj)
+        if others:
+            raise InvalidParameterError(
+                f"{obj.name!r} shares its action with {', '.join(map(repr, others))}; clearing would change them "
+                "too. Make the action single-user first. Nothing was changed.",
+                "object",
+            )
+    for obj in baked:
         rec = obj.pathglide.record
-        if not rec.is_baked:
-            continue
         action = compat.assigned_action(obj)
-        if action is not None and action.name == rec.action_name:
-            keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
-            if rec.created_action and compat.action_is_empty(action):
-                compat.unassign_action(obj)
-                if action.users == 0:
-                    bpy.data.actions.remove(action)
+        keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
+        if rec.created_action and action is not None and compat.action_is_empty(action):
+            compat.unassign_action(obj)
+            if action.users == 0:
+                bpy.data.actions.remove(action)
         remaining = {fc.data_path for fc in compat.object_fcurves(obj)}
         if rec.previous_rotation_mode:
             obj.rotation_mode = rec.previous_rotation_mode
@@ -554,5 +640,5 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
         rec.is_baked = False
         rec.channels = ""
         rec.action_name = ""
-        cleared.append(obj.name)
-    return cleared
+        rec.slot_identifier = ""
+    return [o.name for o in baked]

@@ -117,6 +117,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except _UsageError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except PathglideError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except Exception as exc:  # noqa: BLE001 - the command line must answer with a message
+        if os.environ.get("PATHGLIDE_DEBUG"):
+            raise
+        print(
+            f"{PROG}: internal error: {type(exc).__name__}: {exc}\n"
+            "(this is a bug in Pathglide; rerun with PATHGLIDE_DEBUG=1 for the traceback and report it)",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
 
 
 def console_main() -> None:
@@ -208,8 +220,14 @@ def _cmd_bake(args: argparse.Namespace) -> int:
     src, dst = Path(args.input), Path(args.output)
     if not src.is_file():
         raise _UsageError(f"the input file {str(src)!r} does not exist")
-    if src.resolve() == dst.resolve() or (dst.exists() and os.path.samefile(src, dst)):
+    if _same_file(src, dst):
         raise _UsageError("the output must be a different file from the input (the input is never modified)")
+    _check_writable(dst, "output")
+    if args.report is not None:
+        for other, what in ((src, "input"), (dst, "output"), (Path(args.spec) if args.spec else None, "spec")):
+            if other is not None and _same_file(Path(args.report), other):
+                raise _UsageError(f"the report must be a different file from the {what}")
+        _check_writable(Path(args.report), "report")
 
     import bpy
 
@@ -222,7 +240,7 @@ def _cmd_bake(args: argparse.Namespace) -> int:
         try:
             bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
         except RuntimeError as exc:
-            print(f"{PROG}: error: cannot open {str(src)!r}: {exc}", file=sys.stderr)
+            print(f"{PROG}: error: cannot open {str(src)!r}: {str(exc).strip()}", file=sys.stderr)
             return EXIT_FAILED
         report = bake(requests, keep_going=True)
         _print_report(report)
@@ -232,7 +250,7 @@ def _cmd_bake(args: argparse.Namespace) -> int:
                 with atomic_path(dst) as tmp:
                     bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
             except (OSError, RuntimeError) as exc:
-                print(f"{PROG}: error: cannot write {str(dst)!r}: {exc}", file=sys.stderr)
+                print(f"{PROG}: error: cannot write {str(dst)!r}: {str(exc).strip()}", file=sys.stderr)
                 for entry in baked:
                     entry.status, entry.error = "failed", f"the output file could not be written: {exc}"
                 baked = []
@@ -249,6 +267,18 @@ def _cmd_bake(args: argparse.Namespace) -> int:
     finally:
         if registered_here:
             unregister()
+
+
+def _check_writable(path: Path, what: str) -> None:
+    if path.is_dir():
+        raise _UsageError(f"the {what} {str(path)!r} is a folder; give a file name")
+    folder = path.parent if str(path.parent) else Path(".")
+    if folder.exists() and not os.access(folder, os.W_OK | os.X_OK):
+        raise _UsageError(f"the {what} folder {str(folder)!r} is not writable")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    return a.resolve() == b.resolve() or (a.exists() and b.exists() and os.path.samefile(a, b))
 
 
 def _report_dict(report: BakeReport, src: Path, dst: Path, written: bool) -> dict:

@@ -66,6 +66,9 @@ def assigned_action(obj: bpy.types.Object) -> bpy.types.Action | None:
 def ensure_action(obj: bpy.types.Object, name: str) -> tuple[bpy.types.Action, bool]:
     """The object's action, creating and assigning a new one if it has none.
 
+    On slotted Blender the object also gets a slot of that action if it has none, so
+    the slot (and its identifier) is known before any F-Curve is written.
+
     Returns
     -------
     action : bpy.types.Action
@@ -73,13 +76,14 @@ def ensure_action(obj: bpy.types.Object, name: str) -> tuple[bpy.types.Action, b
         True when this call created the action.
     """
     ad = obj.animation_data or obj.animation_data_create()
-    if ad.action is not None:
-        return ad.action, False
-    action = bpy.data.actions.new(name)
-    # Assign before creating any F-Curve: on slotted Blender the F-Curves must go into
-    # the channelbag of the slot the object uses (see the module docstring).
-    ad.action = action
-    return action, True
+    created = ad.action is None
+    if created:
+        # Assign before creating any F-Curve: on slotted Blender the F-Curves must go
+        # into the channelbag of the slot the object uses (see the module docstring).
+        ad.action = bpy.data.actions.new(name)
+    if SLOTTED_ACTIONS and ad.action_slot is None:
+        ad.action_slot = ad.action.slots.new(id_type="OBJECT", name=obj.name)
+    return ad.action, created
 
 
 def _channelbag(obj: bpy.types.Object) -> Any:
@@ -163,7 +167,26 @@ def action_other_users(obj: bpy.types.Object) -> list[str]:
     action = ad.action
     if action.users - int(action.use_fake_user) <= 1:
         return []
-    return [o.name for o in bpy.data.objects if o != obj and o.animation_data and o.animation_data.action == action]
+    # Other users: an object with it as its action, or playing it in an NLA strip.
+    others = []
+    for o in bpy.data.objects:
+        oad = o.animation_data
+        if o == obj or oad is None:
+            continue
+        if oad.action == action or any(st.action == action for tr in oad.nla_tracks for st in tr.strips):
+            others.append(o.name)
+    if not others:
+        others.append(f"{action.users - 1} other data-block(s)")
+    return others
+
+
+def slot_identifier(obj: bpy.types.Object) -> str:
+    """Identifier of the object's assigned action slot (``""`` on 4.2 or without one)."""
+    if not SLOTTED_ACTIONS:
+        return ""
+    ad = obj.animation_data
+    slot = ad.action_slot if ad is not None else None
+    return slot.identifier if slot is not None else ""
 
 
 def action_is_empty(action: bpy.types.Action) -> bool:

@@ -84,6 +84,7 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
         name="Baked Channels", description='Channels written, e.g. "location:0,1,2;rotation_quaternion:0,1,2,3"'
     )
     action_name: StringProperty(name="Action", description="Action the keys were written into")
+    slot_identifier: StringProperty(name="Slot", description="Action slot the keys were written into (4.4+)")
     created_action: BoolProperty(name="Created Action", description="The bake created the action")
     previous_rotation_mode: StringProperty(name="Previous Rotation Mode")
     # Static values from before the first bake, restored by Clear Bake (evaluating the

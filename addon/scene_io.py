@@ -144,24 +144,42 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
     return PathSource(name, index, path, table, messages)
 
 
+def ancestors(obj: bpy.types.Object) -> list[bpy.types.Object]:
+    """The object's parent, grandparent, ... (nearest first)."""
+    out: list[bpy.types.Object] = []
+    o = obj.parent
+    while o is not None and o not in out:
+        out.append(o)
+        o = o.parent
+    return out
+
+
+def has_plain_parent(obj: bpy.types.Object) -> bool:
+    """True when ``matrix_world = parent.matrix_world @ matrix_parent_inverse @ basis``.
+
+    That holds for an object parent, except a curve with Path Animation, which
+    offsets its children along itself.
+    """
+    parent = obj.parent
+    if parent is None:
+        return True
+    if obj.parent_type != "OBJECT":
+        return False
+    return not (parent.type == "CURVE" and parent.data.use_path)
+
+
 def is_animated(obj: bpy.types.Object) -> bool:
     """Whether the object's world transform may change over time.
 
     Conservative: any animation data (action, drivers, NLA), constraint, or a parent
     that is animated or is not a plain object parent counts.
     """
-    seen = 0
-    o: bpy.types.Object | None = obj
-    while o is not None and seen < 1000:
+    for o in [obj, *ancestors(obj)]:
         ad = o.animation_data
         if ad is not None and (ad.action is not None or len(ad.drivers) or len(ad.nla_tracks)):
             return True
-        if len(o.constraints):
+        if len(o.constraints) or not has_plain_parent(o):
             return True
-        if o.parent is not None and o.parent_type != "OBJECT":
-            return True
-        o = o.parent
-        seen += 1
     return False
 
 
@@ -202,22 +220,24 @@ def parent_space(obj: bpy.types.Object) -> NDArray[np.float64]:
 
     ``matrix_world = parent_space @ matrix_basis`` (before the object's own
     constraints).  For an object parent it is ``parent.matrix_world @
-    matrix_parent_inverse``; for bone, vertex and other parent types it is recovered
-    from the evaluated world matrix, which needs the object to have no constraints.
+    matrix_parent_inverse``; for bone, vertex and other parent types, and a curve
+    parent with Path Animation, it is recovered from the evaluated world matrix, which
+    needs the object to have no constraints.
 
     Raises
     ------
     PathError
-        A non-object parent together with constraints on the object.
+        Such a parent together with constraints on the object, or a zero scale.
     """
     if obj.parent is None:
         return np.eye(4)
-    if obj.parent_type == "OBJECT":
+    if has_plain_parent(obj):
         return as_array(obj.parent.matrix_world) @ as_array(obj.matrix_parent_inverse)
     if len(obj.constraints):
+        kind = "curve (with Path Animation)" if obj.parent_type == "OBJECT" else obj.parent_type.lower()
         raise PathError(
-            f"{obj.name!r} has a {obj.parent_type.lower()} parent and constraints; Pathglide cannot tell "
-            "its parent space apart from its constraints. Mute the constraints or parent it to an object.",
+            f"{obj.name!r} has a {kind} parent and constraints; Pathglide cannot tell its parent space "
+            "apart from its constraints. Mute the constraints or parent it to a plain object.",
             "object",
         )
     basis = as_array(obj.matrix_basis)

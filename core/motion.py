@@ -25,6 +25,10 @@ from .timing import DistanceFunction, SineEase
 #: Orientation modes of the foundation; more arrive with the orientation work.
 ORIENTATIONS = ("tangent", "look-at")
 
+#: Blender's frame limit (MAXFRAME); keys beyond it cannot be edited in Blender, and
+#: float32 key times stop resolving whole frames far beyond it (2**24).
+MAX_FRAME = 1048574
+
 
 @dataclasses.dataclass(frozen=True)
 class MotionSpec:
@@ -61,6 +65,10 @@ class MotionSpec:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
                 raise InvalidParameterError(f"`{name}` must be a whole frame number, got {value!r}.", name)
+            if abs(value) > MAX_FRAME:
+                raise InvalidParameterError(
+                    f"`{name}` ({value}) is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", name
+                )
         if self.frame_end <= self.frame_start:
             raise InvalidParameterError(
                 f"The end frame ({self.frame_end}) must be after the start frame ({self.frame_start}).",

@@ -15,7 +15,7 @@ from typing import Any
 
 from .errors import InvalidParameterError, SpecError
 from .frames import AXES, parse_axis
-from .motion import ORIENTATIONS, MotionSpec
+from .motion import MAX_FRAME, ORIENTATIONS, MotionSpec
 from .options_text import did_you_mean
 from .timing import DistanceFunction, timing_from_text
 
@@ -89,6 +89,10 @@ class BakeOptions:
             if fr[1] <= fr[0]:
                 raise InvalidParameterError(
                     f"The end frame ({fr[1]}) must be after the start frame ({fr[0]}).", "frames"
+                )
+            if max(abs(fr[0]), abs(fr[1])) > MAX_FRAME:
+                raise InvalidParameterError(
+                    f"`frames` {fr} is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", "frames"
                 )
         self.timing_function()  # validates the timing text
         if self.orientation is not None and self.orientation not in ORIENTATIONS:

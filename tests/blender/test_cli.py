@@ -120,13 +120,18 @@ def test_nothing_baked_writes_no_output(tmp_path, capsys):
         (["bake", "{src}", "-o", "{out}", "--spec", "{src}", "--object", "Cam"], "--spec describes the whole bake; drop --object"),
         (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--preset", "nope"], "unknown preset 'nope'"),
         (["bake", "{src}", "-o", "{out}", "--bogus"], "unrecognized arguments: --bogus"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--report", "{src}"], "the report must be a different file from the input"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--report", "{out}"], "the report must be a different file from the output"),
+        (["bake", "{src}", "-o", "{dir}", "--path", "FlightPath", "--object", "Cam"], "is a folder; give a file name"),
+        (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--frames", "1", "99999999"], "outside Blender's frame range"),
         (["frobnicate"], "invalid choice: 'frobnicate'"),
         ([], "usage:"),
     ],
 )
 def test_bad_usage_exits_2(tmp_path, capsys, args, message):
     src = make_input(tmp_path)
-    fill = {"src": str(src), "out": str(tmp_path / "o.blend"), "missing": str(tmp_path / "missing.blend")}
+    fill = {"src": str(src), "out": str(tmp_path / "o.blend"), "missing": str(tmp_path / "missing.blend"),
+            "dir": str(tmp_path)}
     before = digest(src)
     code = main([a.format(**fill) for a in args])
     err = capsys.readouterr().err
