@@ -17,6 +17,7 @@ from ..core.arclength import ArcLength
 from ..core.bezier import BezierPath
 from ..core.errors import PathError
 from ..core.messages import Message
+from ..core.nurbs import blender_nurbs
 from ..core.path import Path
 
 
@@ -68,7 +69,8 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
     Parameters
     ----------
     obj : bpy.types.Object
-        A curve object with Bézier or Poly splines.
+        A curve object with Bézier, Poly or NURBS splines (NURBS exactly as Blender
+        draws them: its knot vector, weights, order, cyclic/endpoint/Bézier options).
     spline : int, optional
         Which spline to follow; by default the first (a message says so when the
         curve has more than one).
@@ -77,7 +79,7 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
     ------
     PathError
         Not a curve; no splines; no such spline; a spline of fewer than two points,
-        of zero length, or of a type Pathglide does not follow yet (NURBS).
+        of zero length, or a NURBS spline Blender would not draw.
     """
     name = obj.name
     if obj.type != "CURVE":
@@ -120,12 +122,19 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
         if len(pts) < 2:
             raise PathError(f"{where} has {len(pts)} point(s); a path needs at least two.", "path")
         path = BezierPath.from_polyline(_points(pts, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
+    elif sp.type == "NURBS":
+        co = _points(sp.points, "co", 4)
+        bad = np.flatnonzero(~(co[:, 3] > 0))
+        if bad.size:
+            raise PathError(
+                f"{where}: point {int(bad[0])} has NURBS weight {co[bad[0], 3]:g}; weights must be positive.", "path"
+            )
+        try:
+            path = blender_nurbs(co[:, :3], co[:, 3], sp.order_u, sp.use_cyclic_u, sp.use_endpoint_u, sp.use_bezier_u)
+        except PathError as exc:
+            raise PathError(f"{where}: {exc}", exc.parameter) from None
     else:
-        raise PathError(
-            f"{where} is a {sp.type.title()} spline; Pathglide follows Bézier and Poly splines "
-            "(convert it with Curve > Set Spline Type).",
-            "path",
-        )
+        raise PathError(f"{where} is a {sp.type.title()} spline, which Pathglide cannot follow.", "path")
     try:
         path = path.transformed(as_array(obj.matrix_world))
         table = ArcLength(path)
