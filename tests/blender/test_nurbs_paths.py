@@ -111,7 +111,7 @@ def test_bake_along_a_nurbs_curve_moves_at_constant_speed():
     params = []
     for p in pos:
         k = int(np.argmin(np.linalg.norm(samples - p, axis=1)))
-        res = optimize.minimize_scalar(lambda x: float(np.sum((curve(x) - p) ** 2)),
+        res = optimize.minimize_scalar(lambda x, p=p: float(np.sum((curve(x) - p) ** 2)),
                                        bounds=(xs[max(k - 1, 0)], xs[min(k + 1, len(xs) - 1)]), method="bounded",
                                        options={"xatol": 1e-12})
         params.append(res.x)
