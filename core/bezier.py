@@ -30,6 +30,9 @@ class BezierPath(PolynomialPath):
     cyclic : bool
         Whether the last segment closes the path back to the first point.  Only
         recorded here; the closing segment must be part of ``control``.
+    knot_widths : array_like, shape (m,), optional
+        Widths of the segments in the curve's own parameter, when it was built on
+        knots (see :attr:`~.path.Path.knot_widths`); ones by default.
 
     Raises
     ------
@@ -37,7 +40,7 @@ class BezierPath(PolynomialPath):
         If ``control`` has the wrong shape, no segments, or non-finite coordinates.
     """
 
-    def __init__(self, control: ArrayLike, cyclic: bool = False) -> None:
+    def __init__(self, control: ArrayLike, cyclic: bool = False, knot_widths: ArrayLike | None = None) -> None:
         ctrl = np.array(control, dtype=np.float64)
         if ctrl.ndim != 3 or ctrl.shape[1:] != (4, 3):
             raise PathError(
@@ -53,7 +56,7 @@ class BezierPath(PolynomialPath):
             )
         ctrl.setflags(write=False)
         self._control = ctrl
-        super().__init__(np.einsum("kj,mjd->mkd", _CUBIC, ctrl), cyclic)
+        super().__init__(np.einsum("kj,mjd->mkd", _CUBIC, ctrl), cyclic, knot_widths)
 
     @classmethod
     def from_spline(
@@ -130,7 +133,7 @@ class BezierPath(PolynomialPath):
             Homogeneous transform, applied as ``M @ [x, y, z, 1]``.
         """
         m = _affine(matrix)
-        return BezierPath(self._control @ m[:3, :3].T + m[:3, 3], cyclic=self._cyclic)
+        return BezierPath(self._control @ m[:3, :3].T + m[:3, 3], self._cyclic, self._widths)
 
     def gaps(self) -> NDArray[np.float64]:
         """Distance between the end of each segment and the start of the next.

@@ -177,6 +177,10 @@ class BSplinePath(Path):
         return self._knots
 
     @property
+    def knot_widths(self) -> NDArray[np.float64]:
+        return self._span_width
+
+    @property
     def rational(self) -> bool:
         return self._rational
 

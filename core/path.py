@@ -57,6 +57,17 @@ class Path(ABC):
         """Parameter values of the joints, shape (m + 1,): ``0, 1, ..., m``."""
         return np.arange(self.n_segments + 1, dtype=np.float64)
 
+    @property
+    def knot_widths(self) -> NDArray[np.float64]:
+        """Width of each piece in the curve's own parameter, shape (m,).
+
+        A spline built on knots ``tau`` (chord lengths, a B-spline's knot vector) has
+        piece ``i`` covering ``[tau[i], tau[i+1]]``; derivatives with respect to that
+        parameter are ``evaluate(u, n) / width**n``.  Continuity (C1, C2) is judged in
+        it.  Ones when the pieces are the curve's own parameter units (Bézier).
+        """
+        return np.ones(self.n_segments)
+
     def locate(self, u: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
         """Split global parameters into piece index and local parameter in [0, 1]."""
         uu = np.clip(np.asarray(u, dtype=np.float64), 0.0, float(self.n_segments))
@@ -99,9 +110,11 @@ class PolynomialPath(Path):
         ``P_i(t) = sum_k coefficients[i, k] * t**k`` on piece ``i``.
     cyclic : bool
         Recorded only; a closing piece must be among the pieces.
+    knot_widths : array_like, shape (m,), optional
+        The pieces' widths in the curve's own parameter (see :attr:`Path.knot_widths`).
     """
 
-    def __init__(self, coefficients: ArrayLike, cyclic: bool = False) -> None:
+    def __init__(self, coefficients: ArrayLike, cyclic: bool = False, knot_widths: ArrayLike | None = None) -> None:
         c = np.array(coefficients, dtype=np.float64)
         if c.ndim != 3 or c.shape[1] < 1 or c.shape[2] != 3:
             raise PathError(f"`coefficients` must have shape (m, d + 1, 3), got {c.shape}.", "coefficients")
@@ -112,14 +125,21 @@ class PolynomialPath(Path):
         self._coeffs = c
         self._cyclic = bool(cyclic)
         self._derivatives: dict[int, NDArray[np.float64]] = {0: c}
+        if knot_widths is None:
+            self._widths = np.ones(len(c))
+        else:
+            w = np.array(knot_widths, dtype=np.float64)
+            if w.shape != (len(c),) or not (np.isfinite(w).all() and (w > 0).all()):
+                raise PathError(f"`knot_widths` must be {len(c)} positive widths.", "knot_widths")
+            self._widths = w
 
     @classmethod
-    def from_bezier(cls, control: ArrayLike, cyclic: bool = False) -> PolynomialPath:
+    def from_bezier(cls, control: ArrayLike, cyclic: bool = False, knot_widths: ArrayLike | None = None) -> PolynomialPath:
         """Pieces given as Bézier control points of any degree, shape (m, d + 1, 3)."""
         ctrl = np.asarray(control, dtype=np.float64)
         if ctrl.ndim != 3 or ctrl.shape[2] != 3 or ctrl.shape[1] < 2:
             raise PathError(f"`control` must have shape (m, d + 1, 3) with d >= 1, got {ctrl.shape}.", "control")
-        return cls(np.einsum("kj,mjd->mkd", bernstein_to_power(ctrl.shape[1] - 1), ctrl), cyclic)
+        return PolynomialPath(np.einsum("kj,mjd->mkd", bernstein_to_power(ctrl.shape[1] - 1), ctrl), cyclic, knot_widths)
 
     @property
     def coefficients(self) -> NDArray[np.float64]:
@@ -129,6 +149,10 @@ class PolynomialPath(Path):
     @property
     def degree(self) -> int:
         return self._coeffs.shape[1] - 1
+
+    @property
+    def knot_widths(self) -> NDArray[np.float64]:
+        return self._widths
 
     @property
     def n_segments(self) -> int:
@@ -170,7 +194,7 @@ class PolynomialPath(Path):
         m = _affine(matrix)
         c = self._coeffs @ m[:3, :3].T
         c[:, 0] += m[:3, 3]  # only the constant term moves
-        return PolynomialPath(c, self._cyclic)
+        return PolynomialPath(c, self._cyclic, self._widths)
 
     def __repr__(self) -> str:
         return f"PolynomialPath(n_segments={self.n_segments}, degree={self.degree}, cyclic={self._cyclic})"
