@@ -135,6 +135,28 @@ class BezierPath(PolynomialPath):
         m = _affine(matrix)
         return BezierPath(self._control @ m[:3, :3].T + m[:3, 3], self._cyclic, self._widths)
 
+    def to_spline(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Points and handles of a Blender Bézier spline drawing this path.
+
+        The inverse of :meth:`from_spline` for a continuous path.  Open ends get the
+        handle mirrored through their point (Blender needs one on both sides).
+
+        Returns
+        -------
+        points, handles_left, handles_right : ndarray, shape (n, 3)
+            ``n = m + 1`` points, or ``m`` when cyclic.
+        """
+        c = self._control
+        if self._cyclic:
+            points = c[:, 0]
+            right = c[:, 1]
+            left = np.roll(c[:, 2], 1, axis=0)
+            return points.copy(), left.copy(), right.copy()
+        points = np.concatenate([c[:, 0], c[-1:, 3]])
+        right = np.concatenate([c[:, 1], 2 * c[-1:, 3] - c[-1:, 2]])
+        left = np.concatenate([2 * c[:1, 0] - c[:1, 1], c[:, 2]])
+        return points, left, right
+
     def gaps(self) -> NDArray[np.float64]:
         """Distance between the end of each segment and the start of the next.
 

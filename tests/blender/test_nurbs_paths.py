@@ -13,6 +13,7 @@ import pathglide
 from pathglide.addon.scene_io import read_path
 from pathglide.core.nurbs import check_blender_nurbs
 
+import reference as ref
 import scenes
 
 
@@ -40,20 +41,6 @@ def blender_drawn_points(obj) -> np.ndarray:
     return co.reshape(-1, 3) @ np.array(obj.matrix_world, dtype=float)[:3, :3].T + np.array(obj.matrix_world, dtype=float)[:3, 3]
 
 
-def distance_to_path(path, x, grid, samples):
-    """Distance from each point x to the path: nearest sample, then Newton on (P - x) . P' = 0."""
-    _, k = cKDTree(samples).query(x)
-    u = grid[k]
-    lo, hi = grid[np.maximum(k - 1, 0)], grid[np.minimum(k + 1, len(grid) - 1)]
-    for _ in range(8):
-        r = path.evaluate(u) - x
-        d1, d2 = path.evaluate(u, 1), path.evaluate(u, 2)
-        g = np.einsum("ij,ij->i", r, d1)
-        dg = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", r, d2)
-        u = np.clip(u - np.divide(g, dg, out=np.zeros_like(g), where=dg > 0), lo, hi)
-    return np.linalg.norm(path.evaluate(u) - x, axis=1)
-
-
 CASES = [
     (n, k, c, e, b)
     for n, k in ((4, 2), (4, 3), (5, 4), (6, 4), (7, 5), (9, 6))
@@ -71,9 +58,8 @@ def test_nurbs_path_passes_through_every_point_blender_draws(n, k, cyclic, endpo
     drawn = blender_drawn_points(obj)
     assert len(drawn) > 8
     src = read_path(obj)
-    grid = np.linspace(0, src.path.n_segments, 200_001)
-    ours = src.path.evaluate(grid)
-    dist = distance_to_path(src.path, drawn, grid, ours)
+    dist = ref.distance_to_path(src.path, drawn, samples=200_000)
+    ours = src.path.evaluate(np.linspace(0, src.path.n_segments, 200_001))
     scale = np.abs(points).max()
     assert dist.max() < 2e-6 * scale, dist.max()  # float32 coordinates
     # And the other way round: our path does not run where Blender draws nothing.

@@ -104,3 +104,25 @@ def u_at_length(segments: np.ndarray, s: float) -> float:
     if s >= total:
         return float(len(segments))
     return float(optimize.brentq(lambda u: length(segments, 0.0, u) - s, 0.0, float(len(segments)), xtol=1e-14))
+
+
+def distance_to_path(path, x: np.ndarray, samples: int = 100_000) -> np.ndarray:
+    """Distance from each point x (n, 3) to a path object with ``evaluate(u, n)``.
+
+    The nearest of a dense sample starts Newton's method on ``(P(u) - x) . P'(u) = 0``,
+    kept between the neighbouring samples.  Used to compare a path with points from
+    elsewhere (Blender's drawing, another curve).
+    """
+    from scipy.spatial import cKDTree
+
+    grid = np.linspace(0, path.n_segments, samples + 1)
+    _, k = cKDTree(path.evaluate(grid)).query(np.asarray(x, dtype=float))
+    u = grid[k]
+    lo, hi = grid[np.maximum(k - 1, 0)], grid[np.minimum(k + 1, len(grid) - 1)]
+    for _ in range(10):
+        r = path.evaluate(u) - x
+        d1, d2 = path.evaluate(u, 1), path.evaluate(u, 2)
+        g = np.einsum("ij,ij->i", r, d1)
+        dg = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", r, d2)
+        u = np.clip(u - np.divide(g, dg, out=np.zeros_like(g), where=dg > 0), lo, hi)
+    return np.linalg.norm(path.evaluate(u) - x, axis=1)
