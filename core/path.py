@@ -221,3 +221,90 @@ def bernstein_to_power(degree: int) -> NDArray[np.float64]:
         for j in range(k + 1):
             b[k, j] = comb(d, k) * comb(k, j) * (-1) ** (k - j)
     return b
+
+
+class CompositePath(Path):
+    """Several paths one after another: joined splines, or spline-and-bridge chains.
+
+    Parameters
+    ----------
+    parts : sequence of Path
+        The pieces of part ``k`` follow those of part ``k - 1`` on the segment grid.
+    cyclic : bool
+        Recorded only (the parts must close the loop themselves).
+    """
+
+    def __init__(self, parts: list[Path], cyclic: bool = False) -> None:
+        if not parts:
+            raise PathError("A joined path needs at least one part.", "parts")
+        self._parts = list(parts)
+        counts = np.array([p.n_segments for p in self._parts])
+        self._offsets = np.concatenate([[0], np.cumsum(counts)])
+        self._cyclic = bool(cyclic)
+
+    @classmethod
+    def join(cls, parts: list[Path], tolerance: float = 1e-6) -> tuple[Path, list[tuple[int, float]]]:
+        """Join paths end to start; a gap wider than ``tolerance`` (relative to the
+        size of the whole) is bridged by a straight segment and reported.
+
+        Returns
+        -------
+        path : Path
+        gaps : list of (int, float)
+            ``(k, distance)``: the end of part ``k`` was this far from the start of
+            part ``k + 1`` and a bridge was inserted.
+        """
+        from .bezier import BezierPath  # bezier builds on this module
+
+        ends = [(p.evaluate(0.0), p.evaluate(float(p.n_segments))) for p in parts]
+        pts = np.array([e for pair in ends for e in pair])
+        size = float(np.ptp(pts, axis=0).max()) or 1.0
+        out: list[Path] = []
+        gaps = []
+        for k, part in enumerate(parts):
+            if k:
+                gap = float(np.linalg.norm(ends[k][0] - ends[k - 1][1]))
+                if gap > tolerance * size:
+                    out.append(BezierPath.from_polyline(np.array([ends[k - 1][1], ends[k][0]])))
+                    gaps.append((k - 1, gap))
+            out.append(part)
+        return (out[0] if len(out) == 1 else cls(out)), gaps
+
+    @property
+    def parts(self) -> list[Path]:
+        return list(self._parts)
+
+    @property
+    def n_segments(self) -> int:
+        return int(self._offsets[-1])
+
+    @property
+    def cyclic(self) -> bool:
+        return self._cyclic
+
+    @property
+    def knot_widths(self) -> NDArray[np.float64]:
+        return np.concatenate([p.knot_widths for p in self._parts])
+
+    def _dispatch(self, seg: NDArray[np.intp], t: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+        part = np.searchsorted(self._offsets, seg, side="right") - 1
+        out = np.empty(np.shape(seg) + (3,))
+        for k in np.unique(part):
+            mask = part == k
+            out[mask] = self._parts[k].evaluate_piece(seg[mask] - self._offsets[k], t[mask], n)
+        return out
+
+    def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        seg, t = self.locate(u)
+        return self._dispatch(np.atleast_1d(seg), np.atleast_1d(t), n).reshape(np.shape(seg) + (3,))
+
+    def evaluate_piece(self, segment: ArrayLike, t: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        seg = np.asarray(segment, dtype=np.intp)
+        tt = np.broadcast_to(np.asarray(t, dtype=np.float64), seg.shape)
+        return self._dispatch(np.atleast_1d(seg), np.atleast_1d(tt), n).reshape(seg.shape + (3,))
+
+    def transformed(self, matrix: ArrayLike) -> CompositePath:
+        return CompositePath([p.transformed(matrix) for p in self._parts], self._cyclic)
+
+    def __repr__(self) -> str:
+        return f"CompositePath(parts={len(self._parts)}, n_segments={self.n_segments})"
