@@ -120,7 +120,7 @@ def test_euler_output_is_continuous_and_matches_the_quaternion_bake():
     # A helix-like spiral turns the object through several full turns.
     t = np.linspace(0, 6 * np.pi, 25)
     pts = np.stack([np.cos(t) * 4, np.sin(t) * 4, t], axis=1)
-    path = scenes.poly_curve("Spiral", pts)
+    path = scenes.auto_bezier_curve("Spiral", pts)
     a, b = scenes.empty("Quat"), scenes.empty("Euler")
     b.rotation_mode = "ZXY"
     pathglide.bake(a, path, frames=(1, 200))
@@ -128,7 +128,8 @@ def test_euler_output_is_continuous_and_matches_the_quaternion_bake():
     assert b.rotation_mode == "ZXY"
     for i in range(3):
         vals = scenes.keys(b, "rotation_euler", i)[:, 1]
-        assert np.abs(np.diff(vals)).max() < np.pi / 2
+        assert np.abs(np.diff(vals)).max() < 0.5  # a smooth turn: no wrap-around jumps
+    assert np.ptp(scenes.keys(b, "rotation_euler", 2)[:, 1]) > 4 * np.pi  # it really turns 3 times
     frames = list(range(1, 201, 13))
     np.testing.assert_allclose(scenes.world_matrices(b, frames), scenes.world_matrices(a, frames), atol=2e-5)
 

@@ -133,3 +133,96 @@ def test_queries_outside_the_range_are_clamped():
     assert table.u_of_s(-5.0) == 0.0
     assert table.u_of_s(1e9) == pytest.approx(3.0)
     assert table.s_of_u(7.0) == pytest.approx(table.length)
+
+
+# ---------------------------------------------------------------------------- methods
+from pathglide.core.arclength import METHODS, Tabulated  # noqa: E402
+from pathglide.core.path import PolynomialPath  # noqa: E402
+
+NUMERIC = [m for m in METHODS if m not in ("auto", "closed-form")]
+
+
+@pytest.mark.parametrize("method", NUMERIC)
+@pytest.mark.parametrize("tolerance", [1e-4, 1e-8])
+def test_every_method_meets_its_tolerance_on_the_s_curve(method, tolerance):
+    table = ArcLength(s_curve(), tolerance=tolerance, method=method)
+    assert table.method == method
+    err = abs(table.length - ref.S_CURVE_LENGTH)
+    if method == "gauss-legendre":
+        # A fixed rule does not adapt; its own estimate must be honest instead.
+        assert err <= max(10 * table.error_estimate, 1e-12)
+    else:
+        assert err <= tolerance * ref.S_CURVE_LENGTH
+    s = np.linspace(0, table.length, 97)
+    np.testing.assert_allclose(table.s_of_u(table.u_of_s(s)), s, atol=tolerance * table.length)
+
+
+@pytest.mark.parametrize("inverse", ["hybrid", "newton", "secant", "bisection"])
+@pytest.mark.parametrize("method", ["gauss-legendre-adaptive", "table-cubic", "closed-form"])
+def test_every_inverse_solves_to_the_tolerance(inverse, method):
+    path = s_curve() if method != "closed-form" else PolynomialPath.from_bezier(
+        np.array([[[0, 0, 0], [2, 3, 0], [5, 0, 1]], [[5, 0, 1], [8, -3, 2], [9, 2, 2]]], float)
+    )
+    table = ArcLength(path, tolerance=1e-10, method=method, inverse=inverse)
+    s = np.linspace(0, table.length, 201)
+    u = table.u_of_s(s)
+    np.testing.assert_allclose(table.s_of_u(u), s, atol=1e-9 * table.length)
+
+
+def test_closed_form_matches_quadrature_on_random_quadratics():
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        ctrl = rng.normal(size=(3, 3, 3)) * 4
+        ctrl[1:, 0] = ctrl[:-1, 2]
+        path = PolynomialPath.from_bezier(ctrl)
+        table = ArcLength(path, method="closed-form")
+        want = sum(ref.length(np.array([[c[0], c[0] + 2 / 3 * (c[1] - c[0]), c[2] + 2 / 3 * (c[1] - c[2]), c[2]]])) for c in ctrl)
+        assert table.length == pytest.approx(want, rel=1e-11)
+    # A parabola whose speed passes through zero (it stops and turns back).
+    back = PolynomialPath(np.array([[[0, 0, 0], [2, 0, 0], [-2, 0, 0]]], float))  # x = 2t - 2t^2
+    assert ArcLength(back, method="closed-form").length == pytest.approx(1.0, rel=1e-14)
+
+
+def test_auto_picks_the_fastest_adequate_method():
+    quad = PolynomialPath(np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]]], float))
+    assert ArcLength(quad).method == "closed-form"
+    assert ArcLength(s_curve(), tolerance=1e-4).method == "table-linear"
+    assert ArcLength(s_curve(), tolerance=1e-10).method == "gauss-legendre-adaptive"
+    with pytest.raises(InvalidParameterError, match="closed-form arc length needs a path of quadratic"):
+        ArcLength(s_curve(), method="closed-form")
+    with pytest.raises(InvalidParameterError, match="Unknown arc-length method 'simpson'"):
+        ArcLength(s_curve(), method="simpson")
+    with pytest.raises(InvalidParameterError, match="`inverse` must be one of"):
+        ArcLength(s_curve(), inverse="regula-falsi")
+
+
+# The lecture's worked forward-differencing table (mission.md 2.1).
+LECTURE_U = np.round(np.arange(21) * 0.05, 2)
+LECTURE_G = [0.000, 0.080, 0.150, 0.230, 0.320, 0.400, 0.500, 0.600, 0.720, 0.800, 0.860, 0.900, 0.150,
+             0.920, 0.932, 0.944, 0.959, 0.972, 0.984, 0.998, 1.000]
+
+
+def test_the_lecture_table_with_row_12_corrected():
+    g = list(LECTURE_G)
+    g[12] = 0.910
+    table = Tabulated(LECTURE_U, g)
+    assert table.u_of_s(0.75) == pytest.approx(0.41875, abs=1e-12)
+    assert table.s_of_u(0.73) == pytest.approx(0.9392, abs=1e-12)
+    # The lecture's 0.953 interpolates between the rows of u = 0.75 and 0.80: a misprint.
+    assert table.s_of_u(0.73) != pytest.approx(0.953, abs=1e-3)
+
+
+def test_the_lecture_table_as_printed_is_refused():
+    with pytest.raises(PathError, match=r"not monotone at row 12: s = 0.15 after 0.9 \(u = 0.6\)"):
+        Tabulated(LECTURE_U, LECTURE_G)
+
+
+@pytest.mark.parametrize("method", NUMERIC)
+def test_zero_speed_points_work_with_every_method(method):
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [2, 1, 0]], float)
+    hl = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [1.5, 1, 0]], float)
+    hr = np.array([[0.5, 0, 0], [1, 0, 0], [1, 0, 0], [2, 1, 0]], float)
+    table = ArcLength(BezierPath.from_spline(p, hl, hr), tolerance=1e-6, method=method)
+    with np.errstate(all="raise"):
+        u = table.u_of_s(np.linspace(0, table.length, 50))
+    assert np.isfinite(u).all()

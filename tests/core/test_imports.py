@@ -14,11 +14,11 @@ BLENDER_MODULES = ("bpy", "mathutils", "bmesh", "bpy_extras", "gpu", "gpu_extras
 
 
 def core_modules() -> list[str]:
-    return sorted(f"pathglide.core.{m.name}" for m in pkgutil.iter_modules([str(CORE_DIR)]))
+    return sorted(m.name for m in pkgutil.walk_packages([str(CORE_DIR)], prefix="pathglide.core."))
 
 
 def test_core_has_the_expected_modules():
-    names = {m.rsplit(".", 1)[1] for m in core_modules()}
+    names = {m.removeprefix("pathglide.core.") for m in core_modules()}
     assert {"bezier", "arclength", "timing", "rotation", "frames", "motion", "options"} <= names
 
 

@@ -43,6 +43,19 @@ def add_bezier_spline(cu, points, left, right, cyclic=False):
     return sp
 
 
+def auto_bezier_curve(name: str, points: Sequence[Sequence[float]], cyclic: bool = False) -> bpy.types.Object:
+    """A smooth Bézier curve through points, handles computed by Blender (AUTO)."""
+    cu = bpy.data.curves.new(name, "CURVE")
+    cu.dimensions = "3D"
+    sp = cu.splines.new("BEZIER")
+    sp.bezier_points.add(len(points) - 1)
+    for bp, p in zip(sp.bezier_points, points):
+        bp.co = p
+        bp.handle_left_type = bp.handle_right_type = "AUTO"
+    sp.use_cyclic_u = cyclic
+    return link(bpy.data.objects.new(name, cu))
+
+
 def poly_curve(name: str, points: Sequence[Sequence[float]], cyclic: bool = False) -> bpy.types.Object:
     cu = bpy.data.curves.new(name, "CURVE")
     cu.dimensions = "3D"
