@@ -68,7 +68,7 @@ class ClosedForm(Measure):
                 "method",
             )
         self.path = path
-        cc, bb, aa = coeffs[:, 0], coeffs[:, 1], coeffs[:, 2]  # P = aa t^2 + bb t + cc
+        bb, aa = coeffs[:, 1], coeffs[:, 2]  # P = aa t^2 + bb t + cc
         self._a = 4 * np.einsum("ij,ij->i", aa, aa)
         self._b = 4 * np.einsum("ij,ij->i", aa, bb)
         self._c = np.einsum("ij,ij->i", bb, bb)
