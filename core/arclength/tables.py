@@ -82,8 +82,9 @@ class ChordTable(_InterpolatedTable):
     ----------
     path : Path
     tolerance : float
-        Relative tolerance of the total length; the table doubles until the
-        Richardson estimate ``(L_2n - L_n) / 3`` is below it.
+        Relative tolerance; the table doubles until the Richardson estimate
+        ``(L_2n - L_n) / 3`` of its error is below an eighth of it (interpolating
+        between entries errs by about as much again).
     interpolation : {"linear", "cubic"}
     samples : int, optional
         Samples per segment; fixes the table size instead of doubling.
@@ -117,9 +118,11 @@ class ChordTable(_InterpolatedTable):
                 u2 = np.linspace(0.0, m, 2 * m * n + 1)
                 chords2 = _chord_lengths(path, u2)
                 # Chord sums converge as h^2: the error of the finer one is ~ diff / 3.
+                # Interpolating between entries errs by about as much again, so the
+                # table must do better than the tolerance by a margin.
                 error = abs(chords2.sum() - chords.sum()) / 3.0
                 u, chords, n = u2, chords2, 2 * n
-                if error <= tol * chords.sum() or n >= max_samples:
+                if error <= 0.125 * tol * chords.sum() or n >= max_samples:
                     break
         self.samples = n
         name = "table-linear" if interpolation == "linear" else "table-cubic"
@@ -135,8 +138,8 @@ class AdaptiveSubdivision(_InterpolatedTable):
     path : Path
     tolerance : float
         Relative tolerance: an interval of width ``w`` (in parameter) may keep a
-        chord discrepancy of ``tolerance * L * w / m``, so the total stays below
-        ``tolerance * L``.
+        chord discrepancy of ``tolerance * L * w / (16 m)``, so the total, and the
+        error of interpolating inside the leaves, stay below ``tolerance * L``.
     min_depth : int
         Every segment is halved at least this many times before the criterion applies.
     max_depth : int
@@ -158,7 +161,9 @@ class AdaptiveSubdivision(_InterpolatedTable):
             whole = np.linalg.norm(pb - pa, axis=1)
             halves = np.linalg.norm(pm - pa, axis=1) + np.linalg.norm(pb - pm, axis=1)
             diff = np.abs(whole - halves)
-            done = diff < tol * guess * (b - a) / m
+            # diff / 3 is the halves' own error; interpolating inside a leaf adds
+            # about as much, hence the margin.
+            done = diff < 0.0625 * tol * guess * (b - a) / m
             if _ == max_depth:
                 done[:] = True
             leaves_a += [a[done], mid[done]]
