@@ -18,6 +18,7 @@ from collections.abc import Iterable
 from typing import Any
 
 import bpy
+import numpy as np
 
 from ..core.errors import InvalidParameterError
 from ..core.options import BakeOptions
@@ -59,6 +60,8 @@ def bake(
     rotation: str = "quaternion",
     interpolation: str = "bezier",
     replace: bool = False,
+    join_splines: bool = False,
+    family: str | None = None,
     scene: bpy.types.Scene | None = None,
 ) -> dict[str, Any]:
     """Bake objects along a curve as keyframes.
@@ -67,8 +70,9 @@ def bake(
     ----------
     objects : Object, str, or iterable of them
         Objects to move; strings are names or glob patterns (``"Drone*"``).
-    path : Object or str
-        The curve object to follow (Bézier or Poly splines), in world space.
+    path : Object, str, or array_like of shape (n, 3)
+        What to follow, in world space: a curve object (Bézier, Poly, NURBS), a mesh
+        whose edges form a chain, a Curves object -- or points to pass through.
     frames : (int, int), optional
         First and last frame, inclusive; the scene's frame range by default.
     timing : str
@@ -86,6 +90,11 @@ def bake(
     interpolation : {"bezier", "linear"}
     replace : bool
         Overwrite keys you made on the baked channels within the frame range.
+    join_splines : bool
+        Follow every spline of the curve, one after another.
+    family : str, optional
+        ``NAME[:key=value,...]``: how points (a mesh's vertices, or ``path`` given as
+        points) become a path: ``linear``, ``catmull-rom``, ``natural-cubic``, ...
     scene : bpy.types.Scene, optional
         The context scene by default.
 
@@ -109,8 +118,17 @@ def bake(
         look_at = look_at.name
     elif isinstance(look_at, (list, tuple)) and not isinstance(look_at, str):
         look_at = tuple(float(c) for c in look_at)
+    points = None
+    if not isinstance(path, (str, bpy.types.Object)) and path is not None:
+        arr = np.asarray(path, dtype=np.float64)
+        if arr.ndim != 2 or arr.shape[1] != 3:
+            raise InvalidParameterError(f"`path` given as points must have shape (n, 3), got {arr.shape}.", "path")
+        points = tuple(tuple(float(c) for c in p) for p in arr)
     options = BakeOptions(
-        path=_name_of(path, "path"),
+        path=_name_of(path, "path") if points is None else None,
+        path_points=points,
+        join_splines=join_splines,
+        family=family,
         spline=spline,
         frames=tuple(frames) if frames is not None else None,  # type: ignore[arg-type]
         timing=timing,

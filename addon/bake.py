@@ -203,23 +203,31 @@ def _check_drivers(obj: bpy.types.Object, paths: list[tuple[str, int]]) -> None:
             )
 
 
-def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[str, int | None], object]) -> None:
+def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[object, ...], object]) -> None:
     obj, opts = plan.obj, plan.options
     plan.report.add_messages(_check_object(obj))
-    if opts.path is None:
-        raise InvalidParameterError(f"No path for {obj.name!r}: choose the curve to follow.", "path")
-    path_obj = find_object(opts.path, "path")
-    if path_obj == obj:
-        raise InvalidParameterError(
-            f"{obj.name!r} is the path itself; choose another object to move along it.", "object"
-        )
-    plan.path_obj = path_obj
-    key = (path_obj.name, opts.spline)
-    if key not in paths:
-        try:
-            paths[key] = scene_io.read_path(path_obj, opts.spline)
-        except PathglideError as exc:
-            paths[key] = exc
+    if opts.path_points is not None:
+        key: tuple[object, ...] = ("<points>", opts.path_points, opts.family)
+        if key not in paths:
+            try:
+                paths[key] = scene_io.points_path(np.array(opts.path_points), opts.family)
+            except PathglideError as exc:
+                paths[key] = exc
+    else:
+        if opts.path is None:
+            raise InvalidParameterError(f"No path for {obj.name!r}: choose the curve to follow.", "path")
+        path_obj = find_object(opts.path, "path")
+        if path_obj == obj:
+            raise InvalidParameterError(
+                f"{obj.name!r} is the path itself; choose another object to move along it.", "object"
+            )
+        plan.path_obj = path_obj
+        key = (path_obj.name, opts.spline, opts.join_splines, opts.family)
+        if key not in paths:
+            try:
+                paths[key] = scene_io.read_path(path_obj, opts.spline, opts.join_splines, opts.family)
+            except PathglideError as exc:
+                paths[key] = exc
     source = paths[key]
     if isinstance(source, Exception):
         raise source
@@ -447,7 +455,7 @@ def _check_keys(p: _Plan) -> None:
 # ---------------------------------------------------------------------------- write
 def _write(p: _Plan) -> None:
     obj, spec, motion = p.obj, p.spec, p.motion
-    assert spec is not None and motion is not None and p.source is not None and p.path_obj is not None
+    assert spec is not None and motion is not None and p.source is not None
     rec = obj.pathglide.record
     rebake = record_matches(obj)
     if rebake:
@@ -514,7 +522,7 @@ def bake(
         view_layer.update()
     report = BakeReport(pathglide=__version__, blender=compat.blender_version_string())
     plans: list[_Plan] = []
-    paths: dict[tuple[str, int | None], object] = {}
+    paths: dict[tuple[object, ...], object] = {}
     for req in requests:
         prefix = f"{req.where}: " if req.where else ""
         in_request: set[bpy.types.Object] = set()

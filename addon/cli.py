@@ -79,6 +79,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="object to bake (repeatable; globs such as 'Drone*' match the scene's objects)",
     )
     bake.add_argument("--spline", metavar="N", type=int, help="spline index of the path (default: the first)")
+    bake.add_argument("--join-splines", action="store_true", help="follow all splines of the path in order")
+    bake.add_argument(
+        "--family", metavar="NAME[:k=v,...]",
+        help="how a mesh path's vertices become a curve: linear (default), catmull-rom, natural-cubic, ...",
+    )
     bake.add_argument("--frames", metavar=("START", "END"), type=int, nargs=2, help="frame range (default: the scene's)")
     bake.add_argument("--timing", metavar="NAME", help=f"distance-time function: {', '.join(TIMINGS)} (default: sine)")
     bake.add_argument("--orientation", choices=ORIENTATIONS, help="tangent (default) or look-at")
@@ -158,7 +163,7 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- bake
 _BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "forward", "up",
-               "rotation", "interpolation", "preset")
+               "rotation", "interpolation", "family", "preset")
 
 
 def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
@@ -168,6 +173,8 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
         values["frames"] = tuple(values["frames"])
     if args.replace:
         values["replace"] = True
+    if args.join_splines:
+        values["join_splines"] = True
     if args.preset is not None:
         if args.preset not in presets:
             known = ", ".join(sorted(presets)) or "none"
@@ -190,6 +197,8 @@ def _requests(args: argparse.Namespace) -> list:
             clash.insert(0, "--object")
         if args.replace:
             clash.append("--replace")
+        if args.join_splines:
+            clash.append("--join-splines")
         if clash:
             raise _UsageError(f"--spec describes the whole bake; drop {', '.join(clash)} or move them into the spec")
         if not Path(args.spec).is_file():

@@ -11,12 +11,14 @@ import bpy
 from bpy.props import (
     BoolProperty,
     EnumProperty,
+    FloatProperty,
     FloatVectorProperty,
     IntProperty,
     PointerProperty,
     StringProperty,
 )
 
+from ..core.interpolation import family_from_text
 from ..core.options import BakeOptions
 from ..core.timing import TIMINGS
 from .compat import pointer_poll
@@ -50,6 +52,20 @@ INTERPOLATION_ITEMS = [
     ("BEZIER", "Bézier", "Smooth curves between the per-frame keys (as Blender's own Bake Action)"),
     ("LINEAR", "Linear", "Straight lines between the per-frame keys"),
 ]
+FAMILY_ITEMS = [
+    ("LINEAR", "Linear", "Straight lines between the vertices (the mesh's own edges)"),
+    ("CATMULL_ROM", "Catmull-Rom", "A smooth curve through the vertices, local control"),
+    ("KOCHANEK_BARTELS", "Kochanek-Bartels", "Catmull-Rom with tension, continuity and bias"),
+    ("NATURAL_CUBIC", "Natural Cubic", "The C2 spline through the vertices (global control)"),
+    ("BSPLINE", "B-Spline", "A smooth curve near the vertices (they are its control points)"),
+    ("PARABOLIC", "Parabolic Blending", "Blended parabolas through the vertices"),
+    ("LAGRANGE", "Lagrange", "One polynomial through all vertices (oscillates past a few)"),
+]
+PARAMETERISATION_ITEMS = [
+    ("CENTRIPETAL", "Centripetal", "Knots by the square root of the distance: no cusps or loops"),
+    ("CHORDAL", "Chordal", "Knots by the distance between points"),
+    ("UNIFORM", "Uniform", "Equally spaced knots"),
+]
 LOOK_AT_KIND_ITEMS = [
     ("OBJECT", "Object", "Look at an object (followed as it moves)"),
     ("POINT", "Point", "Look at a fixed point in world space"),
@@ -61,6 +77,8 @@ _FROM_IDENT = {
     "axis": {"AUTO": "AUTO", **{_axis_ident(a): a for a in _AXES}},
     "rotation": {"QUATERNION": "quaternion", "EULER": "euler"},
     "interpolation": {"LINEAR": "linear", "BEZIER": "bezier"},
+    "family": {ident: ident.lower().replace("_", "-") for ident, _, _ in FAMILY_ITEMS},
+    "parameterisation": {"CENTRIPETAL": "centripetal", "CHORDAL": "chordal", "UNIFORM": "uniform"},
 }
 _TO_IDENT = {kind: {v: k for k, v in table.items()} for kind, table in _FROM_IDENT.items()}
 
@@ -120,6 +138,20 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     spline: IntProperty(
         name="Spline", min=0, default=0, description="Which spline of the curve to follow (0 is the first)"
     )
+    join_splines: BoolProperty(
+        name="Join Splines",
+        default=False,
+        description="Follow every spline of the curve, one after another (gaps are bridged and reported)",
+    )
+    family: EnumProperty(
+        name="Through Vertices", items=FAMILY_ITEMS, default="LINEAR",
+        description="How a mesh path's vertex chain becomes a curve",
+    )
+    family_parameterisation: EnumProperty(name="Knots", items=PARAMETERISATION_ITEMS, default="CENTRIPETAL")
+    family_tension: FloatProperty(name="Tension", default=0.0, soft_min=-1.0, soft_max=1.0)
+    family_continuity: FloatProperty(name="Continuity", default=0.0, soft_min=-1.0, soft_max=1.0)
+    family_bias: FloatProperty(name="Bias", default=0.0, soft_min=-1.0, soft_max=1.0)
+    family_degree: IntProperty(name="Degree", default=3, min=1, max=9)
     use_scene_range: BoolProperty(
         name="Scene Range", default=True, description="Bake over the scene's frame range"
     )
@@ -154,9 +186,12 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
             look_at = tuple(float(c) for c in settings.look_at_point)  # type: ignore[assignment]
         elif settings.look_at_object is not None:
             look_at = settings.look_at_object.name
+    path = settings.path
     return BakeOptions(
-        path=settings.path.name if settings.path is not None else None,
-        spline=int(settings.spline),
+        path=path.name if path is not None else None,
+        spline=None if settings.join_splines else int(settings.spline),
+        join_splines=bool(settings.join_splines),
+        family=family_text(settings) if path is not None and path.type == "MESH" else None,
         frames=None if settings.use_scene_range else (int(settings.frame_start), int(settings.frame_end)),
         timing=_FROM_IDENT["timing"][settings.timing],
         orientation=orientation,
@@ -169,16 +204,43 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
     )
 
 
+def family_text(settings: PATHGLIDE_PG_settings) -> str:
+    """The panel's family settings as ``NAME[:key=value,...]``."""
+    name = _FROM_IDENT["family"][settings.family]
+    params = {
+        "catmull-rom": {"parameterisation": _FROM_IDENT["parameterisation"][settings.family_parameterisation]},
+        "natural-cubic": {"parameterisation": _FROM_IDENT["parameterisation"][settings.family_parameterisation]},
+        "lagrange": {"parameterisation": _FROM_IDENT["parameterisation"][settings.family_parameterisation]},
+        "kochanek-bartels": {
+            "tension": settings.family_tension, "continuity": settings.family_continuity, "bias": settings.family_bias,
+        },
+        "bspline": {"degree": settings.family_degree},
+    }.get(name, {})
+    return name + (":" + ",".join(f"{k}={v}" for k, v in params.items()) if params else "")
+
+
 def store_options(
     settings: PATHGLIDE_PG_settings,
     options: BakeOptions,
-    path: bpy.types.Object,
+    path: bpy.types.Object | None,
     spline: int,
     target: bpy.types.Object | None,
 ) -> None:
     """Record the options of a bake on the object, so the panel shows and re-bakes them."""
-    settings.path = path
+    if path is not None:
+        settings.path = path
     settings.spline = spline
+    settings.join_splines = options.join_splines
+    if options.family is not None:
+        name, params = family_from_text(options.family)
+        ident = {v: k for k, v in _FROM_IDENT["family"].items()}.get(name)
+        if ident is not None:
+            settings.family = ident
+        for key, prop in (("tension", "family_tension"), ("continuity", "family_continuity"), ("bias", "family_bias"), ("degree", "family_degree")):
+            if key in params:
+                setattr(settings, prop, params[key])
+        if "parameterisation" in params:
+            settings.family_parameterisation = str(params["parameterisation"]).upper()
     if options.frames is not None:
         settings.use_scene_range = False
         settings.frame_start, settings.frame_end = options.frames

@@ -15,10 +15,12 @@ from numpy.typing import NDArray
 
 from ..core.arclength import ArcLength
 from ..core.bezier import BezierPath
+from ..core.chains import walk_chain
 from ..core.errors import PathError
+from ..core.interpolation import catmull_rom, family_from_text, through_points
 from ..core.messages import Message
 from ..core.nurbs import blender_nurbs
-from ..core.path import Path
+from ..core.path import CompositePath, Path
 
 
 @dataclasses.dataclass
@@ -63,66 +65,133 @@ def _article(word: str) -> str:
     return "an" if word[:1] in "aeiou" else "a"
 
 
-def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
-    """The path of a curve object, in world space (the object's transform applied).
+def read_path(
+    obj: bpy.types.Object,
+    spline: int | None = None,
+    join_splines: bool = False,
+    family: str | None = None,
+) -> PathSource:
+    """The path of a curve, mesh or Curves object, in world space.
 
     Parameters
     ----------
     obj : bpy.types.Object
-        A curve object with Bézier, Poly or NURBS splines (NURBS exactly as Blender
-        draws them: its knot vector, weights, order, cyclic/endpoint/Bézier options).
+        A curve object (Bézier, Poly or NURBS splines; NURBS exactly as Blender draws
+        them), a mesh whose edges form one chain or loop, or a Curves object.
     spline : int, optional
-        Which spline to follow; by default the first (a message says so when the
-        curve has more than one).
+        Which spline (curve of a Curves object) to follow; by default the first, and
+        a message says so when there are more.
+    join_splines : bool
+        Follow all splines one after another; a gap between the end of one and the
+        start of the next is bridged by a straight segment and reported.
+    family : str, optional
+        ``NAME[:key=value,...]``: how a mesh's vertex chain becomes a path (default
+        ``linear``, the mesh's own edges; see :mod:`...core.interpolation`).
 
     Raises
     ------
     PathError
-        Not a curve; no splines; no such spline; a spline of fewer than two points,
-        of zero length, or a NURBS spline Blender would not draw.
+        The object cannot be followed; the message names it and says why.
     """
     name = obj.name
-    if obj.type != "CURVE":
+    messages: list[Message] = []
+    if obj.type == "CURVE":
+        parts, index = _curve_splines(obj, spline, join_splines, messages)
+    elif obj.type == "CURVES":
+        parts, index = _curves_curves(obj, spline, join_splines, messages)
+    elif obj.type == "MESH":
+        parts, index = [_mesh_chain(obj, family, messages)], 0
+    else:
         raise PathError(
-            f"The path {name!r} is {_article(obj.type.lower())} {obj.type.lower()} object, not a curve; "
-            "choose a curve object.",
+            f"The path {name!r} is {_article(obj.type.lower())} {obj.type.lower()} object; choose a curve, a mesh "
+            "whose edges form a chain, or a Curves object.",
             "path",
         )
-    splines = obj.data.splines
-    if len(splines) == 0:
-        raise PathError(f"The curve {name!r} is empty (it has no splines).", "path")
-    messages: list[Message] = []
-    if spline is None:
-        index = 0
-        if len(splines) > 1:
-            messages.append(Message.info(
-                f"The curve {name!r} has {len(splines)} splines; following spline 0 "
-                "(set the spline index to follow another)."
+    if family is not None and obj.type != "MESH":
+        messages.append(Message.info(f"`family` applies to mesh paths; the curve {name!r} is followed as drawn."))
+    if len(parts) > 1:
+        path, gaps = CompositePath.join(parts)
+        for k, gap in gaps:
+            messages.append(Message.warning(
+                f"Spline {k} of {name!r} ends {gap:.4g} away from where spline {k + 1} starts; the gap is bridged "
+                "by a straight segment."
             ))
     else:
-        index = int(spline)
-        if not 0 <= index < len(splines):
-            raise PathError(
-                f"The curve {name!r} has {len(splines)} spline(s), numbered 0 to {len(splines) - 1}; "
-                f"there is no spline {index}.",
-                "spline",
-            )
-    sp = splines[index]
+        path = parts[0]
+    try:
+        path = path.transformed(as_array(obj.matrix_world))
+        table = ArcLength(path)
+    except PathError as exc:
+        where = f"Spline {index} of the curve {name!r}" if obj.type != "MESH" else f"The mesh {name!r}"
+        raise PathError(f"{where}: {exc}", exc.parameter) from None
+    if obj.type == "CURVE" and (obj.data.shape_keys is not None or len(obj.modifiers)):
+        messages.append(Message.warning(
+            f"The curve {name!r} has shape keys or modifiers; Pathglide follows its control points as drawn "
+            "in Edit Mode."
+        ))
+    if is_animated(obj):
+        messages.append(Message.warning(
+            f"The path {name!r} moves during the animation; Pathglide follows it where it is on the "
+            f"current frame ({bpy.context.scene.frame_current})."
+        ))
+    return PathSource(name, index, path, table, messages)
+
+
+def points_path(points: NDArray[np.float64], family: str | None = None) -> PathSource:
+    """A path through world-space points (a spec file's ``path_points``).
+
+    ``family`` defaults to centripetal Catmull-Rom: it passes through every point
+    without cusps or overshooting loops.
+    """
+    name, params = family_from_text(family) if family is not None else ("catmull-rom", {})
+    path, messages = through_points(points, name, **params)
+    return PathSource("path_points", 0, path, ArcLength(path), list(messages))
+
+
+def _pick(count: int, spline: int | None, join: bool, name: str, what: str, messages: list[Message]) -> list[int]:
+    if count == 0:
+        raise PathError(f"The curve {name!r} is empty (it has no {what}s).", "path")
+    if join:
+        if spline is not None:
+            raise PathError("Choose a spline or join them all, not both.", "spline")
+        return list(range(count))
+    if spline is None:
+        if count > 1:
+            messages.append(Message.info(
+                f"The curve {name!r} has {count} {what}s; following {what} 0 (set the spline index to follow "
+                "another, or join them)."
+            ))
+        return [0]
+    index = int(spline)
+    if not 0 <= index < count:
+        raise PathError(
+            f"The curve {name!r} has {count} {what}(s), numbered 0 to {count - 1}; there is no {what} {index}.", "spline"
+        )
+    return [index]
+
+
+def _curve_splines(obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]) -> tuple[list[Path], int]:
+    splines = obj.data.splines
+    picked = _pick(len(splines), spline, join, obj.name, "spline", messages)
+    return [_legacy_spline(obj.name, i, splines[i]) for i in picked], picked[0]
+
+
+def _legacy_spline(name: str, index: int, sp: bpy.types.Spline) -> Path:
     where = f"Spline {index} of the curve {name!r}"
     if sp.type == "BEZIER":
         pts = sp.bezier_points
         if len(pts) < 2:
             raise PathError(f"{where} has {len(pts)} point(s); a path needs at least two.", "path")
-        path = BezierPath.from_spline(
+        return BezierPath.from_spline(
             _points(pts, "co", 3), _points(pts, "handle_left", 3), _points(pts, "handle_right", 3),
             cyclic=sp.use_cyclic_u,
         )
-    elif sp.type == "POLY":
+    if sp.type == "POLY":
         pts = sp.points
         if len(pts) < 2:
             raise PathError(f"{where} has {len(pts)} point(s); a path needs at least two.", "path")
-        path = BezierPath.from_polyline(_points(pts, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
-    elif sp.type == "NURBS":
+        return BezierPath.from_polyline(_points(pts, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
+    if sp.type == "NURBS":
         co = _points(sp.points, "co", 4)
         bad = np.flatnonzero(~(co[:, 3] > 0))
         if bad.size:
@@ -130,27 +199,76 @@ def read_path(obj: bpy.types.Object, spline: int | None = None) -> PathSource:
                 f"{where}: point {int(bad[0])} has NURBS weight {co[bad[0], 3]:g}; weights must be positive.", "path"
             )
         try:
-            path = blender_nurbs(co[:, :3], co[:, 3], sp.order_u, sp.use_cyclic_u, sp.use_endpoint_u, sp.use_bezier_u)
+            return blender_nurbs(co[:, :3], co[:, 3], sp.order_u, sp.use_cyclic_u, sp.use_endpoint_u, sp.use_bezier_u)
         except PathError as exc:
             raise PathError(f"{where}: {exc}", exc.parameter) from None
-    else:
-        raise PathError(f"{where} is a {sp.type.title()} spline, which Pathglide cannot follow.", "path")
+    raise PathError(f"{where} is a {sp.type.title()} spline, which Pathglide cannot follow.", "path")
+
+
+def _attribute(curves: bpy.types.Curves, name: str, field: str, width: int, count: int, default: float) -> NDArray[np.float64]:
+    attr = curves.attributes.get(name)
+    if attr is None:
+        return np.full((count, width) if width > 1 else count, default, dtype=np.float64)
+    out = np.empty(count * width, dtype=np.float64)
+    attr.data.foreach_get(field, out)
+    return out.reshape(count, width) if width > 1 else out
+
+
+def _curves_curves(obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]) -> tuple[list[Path], int]:
+    """Curves of a Curves object: Catmull-Rom, Poly, Bézier and NURBS."""
+    cv = obj.data
+    n_curves, n_points = len(cv.curves), len(cv.points)
+    picked = _pick(n_curves, spline, join, obj.name, "curve", messages)
+    pos = _attribute(cv, "position", "vector", 3, n_points, 0.0)
+    types = _attribute(cv, "curve_type", "value", 1, n_curves, 0.0).astype(int)  # absent: Catmull-Rom
+    cyclic = _attribute(cv, "cyclic", "value", 1, n_curves, 0.0).astype(bool)
+    parts = []
+    for i in picked:
+        c = cv.curves[i]
+        first, count = c.first_point_index, c.points_length
+        p = pos[first : first + count]
+        where = f"Curve {i} of {obj.name!r}"
+        if count < 2:
+            raise PathError(f"{where} has {count} point(s); a path needs at least two.", "path")
+        kind = int(types[i])
+        if kind == 0:  # Catmull-Rom, uniform, end points repeated (as Blender evaluates it)
+            parts.append(catmull_rom(p, "uniform", cyclic=bool(cyclic[i]), ends="repeat"))
+        elif kind == 1:
+            parts.append(BezierPath.from_polyline(p, cyclic=bool(cyclic[i])))
+        elif kind == 2:
+            hl = _attribute(cv, "handle_left", "vector", 3, n_points, 0.0)[first : first + count]
+            hr = _attribute(cv, "handle_right", "vector", 3, n_points, 0.0)[first : first + count]
+            parts.append(BezierPath.from_spline(p, hl, hr, cyclic=bool(cyclic[i])))
+        elif kind == 3:
+            order = int(_attribute(cv, "nurbs_order", "value", 1, n_curves, 4.0)[i])
+            mode = int(_attribute(cv, "knots_mode", "value", 1, n_curves, 0.0)[i])
+            w = _attribute(cv, "nurbs_weight", "value", 1, n_points, 1.0)[first : first + count]
+            try:
+                parts.append(blender_nurbs(p, w, order, bool(cyclic[i]), mode in (1, 3), mode in (2, 3)))
+            except PathError as exc:
+                raise PathError(f"{where}: {exc}", exc.parameter) from None
+        else:
+            raise PathError(f"{where} has a curve type ({kind}) Pathglide does not know.", "path")
+    return parts, picked[0]
+
+
+def _mesh_chain(obj: bpy.types.Object, family: str | None, messages: list[Message]) -> Path:
+    """A mesh's vertex chain, walked from an end (or around a loop), as a path."""
+    mesh = obj.data
+    co = _points(mesh.vertices, "co", 3) if len(mesh.vertices) else np.zeros((0, 3))
+    edges = np.empty(2 * len(mesh.edges), dtype=np.int64)
+    mesh.edges.foreach_get("vertices", edges)
     try:
-        path = path.transformed(as_array(obj.matrix_world))
-        table = ArcLength(path)
+        order, closed = walk_chain(len(co), edges.reshape(-1, 2))
     except PathError as exc:
-        raise PathError(f"{where}: {exc}", exc.parameter) from None
-    if obj.data.shape_keys is not None or len(obj.modifiers):
-        messages.append(Message.warning(
-            f"The curve {name!r} has shape keys or modifiers; Pathglide follows its control points as drawn "
-            "in Edit Mode."
-        ))
-    if is_animated(obj):
-        messages.append(Message.warning(
-            f"The curve {name!r} moves during the animation; Pathglide follows it where it is on the "
-            f"current frame ({bpy.context.scene.frame_current})."
-        ))
-    return PathSource(name, index, path, table, messages)
+        raise PathError(f"The mesh {obj.name!r}: {exc}", exc.parameter) from None
+    name, params = family_from_text(family) if family is not None else ("linear", {})
+    try:
+        path, msgs = through_points(co[order], name, cyclic=closed, **params)
+    except PathError as exc:
+        raise PathError(f"The mesh {obj.name!r}: {exc}", exc.parameter) from None
+    messages.extend(msgs)
+    return path
 
 
 def ancestors(obj: bpy.types.Object) -> list[bpy.types.Object]:

@@ -473,3 +473,46 @@ def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool 
         return makers[family](points, cyclic=cyclic, **params), []  # type: ignore[operator]
     except TypeError as exc:
         raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
+
+
+# Parameter types of the families, for the NAME[:key=value,...] text form.
+_PARAM_TYPES: dict[str, type] = {
+    "parameterisation": str, "ends": str, "knots": str, "tension": float, "continuity": float, "bias": float,
+    "degree": int,
+}
+_FAMILY_PARAMS = {
+    "linear": (), "catmull-rom": ("parameterisation", "ends"), "kochanek-bartels": ("tension", "continuity", "bias"),
+    "hermite": (), "natural-cubic": ("parameterisation",), "bspline": ("degree", "knots"), "parabolic": (),
+    "lagrange": ("parameterisation",),
+}
+
+
+def family_from_text(text: str) -> tuple[str, dict[str, object]]:
+    """Parse ``"catmull-rom:parameterisation=chordal"`` into a family and its parameters.
+
+    Raises
+    ------
+    InvalidParameterError
+        Unknown family or parameter, or a value of the wrong type.
+    """
+    from .options_text import parse_choice
+
+    name, raw = parse_choice(text, "family")
+    if name not in _FAMILY_PARAMS:
+        raise InvalidParameterError(f"Unknown family {name!r}; choose one of: {', '.join(FAMILIES)}.", "family")
+    if name == "hermite":
+        raise InvalidParameterError("The hermite family needs tangents; it is available from Python only.", "family")
+    params: dict[str, object] = {}
+    for key, value in raw.items():
+        if key not in _FAMILY_PARAMS[name]:
+            allowed = ", ".join(_FAMILY_PARAMS[name]) or "none"
+            raise InvalidParameterError(f"Family {name!r} has no parameter {key!r} (its parameters: {allowed}).", f"family.{key}")
+        kind = _PARAM_TYPES[key]
+        try:
+            params[key] = kind(value)
+        except ValueError:
+            raise InvalidParameterError(
+                f"Family parameter {key!r} must be {'a whole number' if kind is int else 'a number'}, got {value!r}.",
+                f"family.{key}",
+            ) from None
+    return name, params

@@ -15,6 +15,7 @@ from typing import Any
 
 from .errors import InvalidParameterError, SpecError
 from .frames import AXES, parse_axis
+from .interpolation import family_from_text
 from .motion import MAX_FRAME, ORIENTATIONS, MotionSpec
 from .options_text import did_you_mean
 from .timing import DistanceFunction, timing_from_text
@@ -57,6 +58,15 @@ class BakeOptions:
     replace : bool
         Replace keys the user made in the baked channels and range (otherwise the
         bake refuses and says which keys are in the way).
+    join_splines : bool
+        Follow all the splines of the path one after another (gaps are bridged by a
+        straight segment and reported).
+    family : str or None
+        ``NAME[:key=value,...]``: the interpolation family that turns points (a mesh
+        path's vertices, ``path_points``) into a path; ``None`` is ``linear`` for
+        meshes and centripetal ``catmull-rom`` for points.
+    path_points : tuple of (x, y, z) or None
+        World-space points to pass through, instead of a path object.
     """
 
     path: str | None = None
@@ -70,6 +80,9 @@ class BakeOptions:
     rotation: str = "quaternion"
     interpolation: str = "bezier"
     replace: bool = False
+    join_splines: bool = False
+    family: str | None = None
+    path_points: tuple[Point, ...] | None = None
 
     def __post_init__(self) -> None:
         if self.path is not None and (not isinstance(self.path, str) or not self.path):
@@ -137,6 +150,27 @@ class BakeOptions:
             )
         if not isinstance(self.replace, bool):
             raise InvalidParameterError(f"`replace` must be true or false, got {self.replace!r}.", "replace")
+        if not isinstance(self.join_splines, bool):
+            raise InvalidParameterError(f"`join_splines` must be true or false, got {self.join_splines!r}.", "join_splines")
+        if self.join_splines and self.spline is not None:
+            raise InvalidParameterError("Choose one spline (`spline`) or join them all (`join_splines`), not both.", "spline")
+        if self.family is not None:
+            family_from_text(self.family)
+        if self.path_points is not None:
+            pts = self.path_points
+            if (
+                not isinstance(pts, tuple)
+                or len(pts) < 2
+                or not all(
+                    isinstance(p, tuple) and len(p) == 3 and all(isinstance(c, (int, float)) and math.isfinite(c) for c in p)
+                    for p in pts
+                )
+            ):
+                raise InvalidParameterError(
+                    "`path_points` must be at least two finite points (x, y, z).", "path_points"
+                )
+            if self.path is not None:
+                raise InvalidParameterError("Give a path object (`path`) or points (`path_points`), not both.", "path_points")
 
     # ------------------------------------------------------------------ derived
     @property
@@ -218,6 +252,12 @@ class BakeOptions:
                 value = tuple(value)
             if key == "look_at" and isinstance(value, list):
                 value = tuple(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v for v in value)
+            if key == "path_points" and isinstance(value, list):
+                value = tuple(
+                    tuple(float(c) if isinstance(c, (int, float)) and not isinstance(c, bool) else c for c in p)
+                    if isinstance(p, list) else p
+                    for p in value
+                )
             values[key] = value
         try:
             return dataclasses.replace(base, **values) if base is not None else cls(**values)
@@ -246,5 +286,7 @@ class BakeOptions:
             value = getattr(self, name)
             if value is None:
                 continue
-            out[name] = list(value) if isinstance(value, tuple) else value
+            if isinstance(value, tuple):
+                value = [list(v) if isinstance(v, tuple) else v for v in value]
+            out[name] = value
         return out

@@ -19,10 +19,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
 
-import reference as ref  # noqa: E402
-
 from pathglide.core.arclength import METHODS, ArcLength  # noqa: E402
 from pathglide.core.bezier import BezierPath  # noqa: E402
+
+import reference as ref  # noqa: E402
 
 SEGMENTS = ref.s_curve_segments()
 PATH = BezierPath(SEGMENTS)

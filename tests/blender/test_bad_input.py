@@ -19,8 +19,14 @@ def assert_refused(match, *args, **kwargs):
 
 
 def test_path_is_not_a_curve():
+    cam = scenes.camera("Cam")
+    assert_refused(r"The path 'Cam' is a camera object; choose a curve, a mesh whose edges form a chain",
+                   scenes.empty(), cam, frames=(1, 10))
+
+
+def test_path_is_an_empty_mesh():
     mesh = scenes.link(bpy.data.objects.new("Ground", bpy.data.meshes.new("Ground")))
-    assert_refused(r"The path 'Ground' is a mesh object, not a curve", scenes.empty(), mesh, frames=(1, 10))
+    assert_refused(r"The mesh 'Ground': The mesh has no vertices", scenes.empty(), mesh, frames=(1, 10))
 
 
 def test_empty_curve():

@@ -102,7 +102,7 @@ def test_nothing_baked_writes_no_output(tmp_path, capsys):
     src = make_input(tmp_path)
     out = tmp_path / "o.blend"
     assert main(["bake", str(src), "-o", str(out), "--path", "Drone.000", "--object", "Cam"]) == 1
-    assert "The path 'Drone.000' is an empty object, not a curve" in capsys.readouterr().err
+    assert "The path 'Drone.000' is an empty object; choose a curve" in capsys.readouterr().err
     assert not out.exists()
 
 
