@@ -43,5 +43,5 @@ def test_objects_and_names_are_both_accepted():
     assert pathglide.bake(obj, "Path", frames=(1, 5))["ok"]
     assert pathglide.bake(["E"], path, frames=(1, 5), look_at=[0, 0, 10])["ok"]
     assert obj.pathglide.orientation == "LOOK_AT"
-    with pytest.raises(pathglide.core.errors.InvalidParameterError, match="`path` given as points must have shape \(n, 3\), got \(\)"):
+    with pytest.raises(pathglide.core.errors.InvalidParameterError, match=r"`path` given as points must have shape \(n, 3\), got \(\)"):
         pathglide.bake(obj, 42, frames=(1, 5))
