@@ -5,7 +5,7 @@
 - :mod:`.keyframes` -- bulk keyframe writing and removal;
 - :mod:`.bake` -- the one bake function (operator, CLI and API all call it);
 - :mod:`.properties` -- per-object settings and the bake record;
-- :mod:`.operators`, :mod:`.panels`, :mod:`.presets` -- the user interface;
+- :mod:`.operators`, :mod:`.panels`, :mod:`.presets`, :mod:`.path_tools` -- the user interface;
 - :mod:`.cli` -- ``pathglide ...`` and ``blender -c pathglide ...``;
 - :mod:`.api` -- ``pathglide.bake(...)`` for scripts.
 """
@@ -16,9 +16,9 @@ import atexit
 
 import bpy
 
-from . import cli, operators, panels, presets, properties
+from . import cli, operators, panels, path_tools, presets, properties
 
-_CLASSES = properties.CLASSES + presets.CLASSES + operators.CLASSES + panels.CLASSES
+_CLASSES = properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + panels.CLASSES
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(_CLASSES)
 _state: dict[str, object] = {"registered": False, "cli": None, "atexit": False}
 

@@ -9,7 +9,9 @@ from __future__ import annotations
 import bpy
 
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
+from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
 from .presets import PATHGLIDE_MT_presets, PATHGLIDE_MT_presets_remove, PATHGLIDE_OT_preset_add
+from .properties import family_text
 
 
 class _PathglidePanel:
@@ -47,12 +49,12 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
         row.menu(PATHGLIDE_MT_presets.__name__, text="Presets", icon="PRESET")
         row.operator(PATHGLIDE_OT_preset_add.bl_idname, text="", icon="ADD")
         row.menu(PATHGLIDE_MT_presets_remove.__name__, text="", icon="REMOVE")
-        layout.prop(settings, "path")
+        row = layout.row(align=True)
+        row.prop(settings, "path")
+        row.operator(PATHGLIDE_OT_path_through_points.bl_idname, text="", icon="CURVE_BEZCURVE")
         path = settings.path
-        if path is not None and path.type == "CURVE" and len(path.data.splines) > 1:
-            layout.prop(settings, "spline", text=f"Spline (of {len(path.data.splines)})")
-        if path is not None and path == obj:
-            layout.label(text="The path is the object itself", icon="ERROR")
+        if path is not None:
+            self._draw_path(layout, obj, settings, path)
         col = layout.column(heading="Frames")
         col.prop(settings, "use_scene_range")
         sub = col.column(align=True)
@@ -63,6 +65,38 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
         else:
             sub.prop(settings, "frame_start")
             sub.prop(settings, "frame_end")
+
+
+    @staticmethod
+    def _draw_path(layout: bpy.types.UILayout, obj: bpy.types.Object, settings, path: bpy.types.Object) -> None:
+        if path == obj:
+            layout.label(text="The path is the object itself", icon="ERROR")
+            return
+        count = len(path.data.splines) if path.type == "CURVE" else len(path.data.curves) if path.type == "CURVES" else 1
+        if count > 1:
+            layout.prop(settings, "join_splines")
+            if not settings.join_splines:
+                layout.prop(settings, "spline", text=f"Spline (of {count})")
+        family = None
+        if path.type == "MESH":
+            layout.prop(settings, "family")
+            if settings.family in ("CATMULL_ROM", "NATURAL_CUBIC", "LAGRANGE"):
+                layout.prop(settings, "family_parameterisation")
+            elif settings.family == "KOCHANEK_BARTELS":
+                col = layout.column(align=True)
+                for name in ("family_tension", "family_continuity", "family_bias"):
+                    col.prop(settings, name)
+            elif settings.family == "BSPLINE":
+                layout.prop(settings, "family_degree")
+            family = family_text(settings)
+        spline = None if settings.join_splines else int(settings.spline)
+        facts, continuity = path_facts(path, spline, bool(settings.join_splines), family)
+        box = layout.box().column(align=True)
+        if facts:
+            box.label(text=facts, icon="CURVE_PATH")
+            box.label(text=f"Continuity: {continuity}")
+        else:
+            box.label(text=continuity, icon="ERROR")
 
 
 class VIEW3D_PT_pathglide_timing(_PathglidePanel, bpy.types.Panel):
