@@ -21,6 +21,9 @@ Schema (every key optional unless marked; unknown keys are errors that name the 
     rotation = "quaternion"     # or "euler"
     interpolation = "bezier"    # or "linear"
     replace = false
+    join_splines = false        # follow every spline of the path in turn
+    family = "catmull-rom"      # how a mesh path's vertices (or path_points) become a curve
+    path_points = [[0, 0, 0], [4, 2, 1]]   # instead of `path`: points to pass through
 
 Values given in ``[[bake]]`` override the preset, which overrides ``[defaults]``.
 """
@@ -119,8 +122,10 @@ def parse_shot(text: str, source: str = "spec", presets: Mapping[str, Preset] | 
             preset_values = known[preset_name].values
         # Later tables win: [defaults] < preset < this [[bake]].
         options = BakeOptions.from_mapping({**defaults_table, **preset_values, **table}, where)
-        if options.path is None:
-            raise SpecError(f"{where}: no 'path'; name the curve to follow here or in [defaults].", "path")
+        if options.path is None and options.path_points is None:
+            raise SpecError(
+                f"{where}: no 'path'; name the curve to follow (or give 'path_points') here or in [defaults].", "path"
+            )
         entries.append(ShotEntry(tuple(objects), options, where))
     return entries
 

@@ -163,3 +163,28 @@ def test_subprocess_exit_codes(tmp_path):
     assert res.returncode == 1 and "There is no object called 'Nope'" in res.stderr
     res = run("bake", str(src), tmp_path=tmp_path)
     assert res.returncode == 2 and "required" in res.stderr
+
+
+def test_path_source_flags_and_spec_points(tmp_path):
+    path = scenes.poly_curve("Two", [(0, 0, 0), (4, 0, 0)])
+    sp = path.data.splines.new("POLY")
+    sp.points.add(1)
+    sp.points[0].co, sp.points[1].co = (4, 0, 0, 1), (4, 5, 0, 1)
+    me = bpy.data.meshes.new("Track")
+    me.from_pydata([(0, 0, 0), (2, 0, 0), (2, 2, 0)], [(0, 1), (1, 2)], [])
+    scenes.link(bpy.data.objects.new("Track", me))
+    for name in ("A", "B", "C"):
+        scenes.empty(name)
+    src = tmp_path / "in.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    out, rep = tmp_path / "out.blend", tmp_path / "r.json"
+    assert main(["bake", str(src), "-o", str(out), "--path", "Two", "--object", "A", "--join-splines",
+                 "--frames", "1", "10", "--report", str(rep)]) == 0
+    assert json.loads(rep.read_text())["objects"][0]["path_length"] == pytest.approx(9.0)
+    assert main(["bake", str(src), "-o", str(out), "--path", "Track", "--object", "B", "--family", "catmull-rom",
+                 "--frames", "1", "10", "--report", str(rep)]) == 0
+    assert json.loads(rep.read_text())["objects"][0]["path_length"] > 4.0  # smoother than the 4-unit polyline
+    spec = tmp_path / "points.toml"
+    spec.write_text('[[bake]]\nobjects = ["C"]\npath_points = [[0, 0, 0], [1, 1, 0], [2, 0, 0]]\nfamily = "linear"\nframes = [1, 5]\n')
+    assert main(["bake", str(src), "-o", str(out), "--spec", str(spec), "--report", str(rep)]) == 0
+    assert json.loads(rep.read_text())["objects"][0]["path_length"] == pytest.approx(2 * np.sqrt(2))
