@@ -5,17 +5,25 @@ imports every module in plain CPython to keep it that way.
 
 Modules, in the order data flows through them:
 
-- :mod:`.bezier` -- piecewise cubic Bézier paths, ``evaluate(u, n)``;
-- :mod:`.arclength` -- the prepared arc-length table, ``s(u)`` and ``u(s)``;
+- :mod:`.path` -- the path interface (``evaluate(u, n)`` on the segment grid),
+  polynomial pieces, joined paths; :mod:`.bezier`, :mod:`.nurbs` -- Bézier chains,
+  B-splines and NURBS (Blender's knots);
+- :mod:`.interpolation` -- curves through points (the lecture's families);
+  :mod:`.continuity` -- C0/G1/C1/C2 at joints; :mod:`.conversion` -- any path as cubic
+  Bézier; :mod:`.chains` -- mesh edge chains in order;
+- :mod:`.arclength` -- arc length by every method of the lecture, ``s(u)`` and ``u(s)``;
 - :mod:`.timing` -- distance-time functions ``s(t)``;
 - :mod:`.frames` and :mod:`.rotation` -- orientation frames, quaternions (w, x, y, z);
 - :mod:`.motion` -- :class:`MotionSpec` in, sampled :class:`Motion` out;
+  :mod:`.local` -- world motion to an object's own channels;
 - :mod:`.options`, :mod:`.shot`, :mod:`.presets` -- what front ends ask for;
+- :mod:`.report` -- what a bake reports;
 - :mod:`.errors`, :mod:`.messages`, :mod:`.files`, :mod:`.options_text` -- plumbing.
 """
 
 from .arclength import ArcLength
 from .bezier import BezierPath
+from .path import Path
 from .errors import InvalidParameterError, PathError, PathglideError, SpecError
 from .messages import Message
 from .motion import Motion, MotionSpec, sample
@@ -31,6 +39,7 @@ __all__ = [
     "Message",
     "Motion",
     "MotionSpec",
+    "Path",
     "PathError",
     "PathglideError",
     "SpecError",
