@@ -23,11 +23,11 @@ Modules, in the order data flows through them:
 
 from .arclength import ArcLength
 from .bezier import BezierPath
-from .path import Path
 from .errors import InvalidParameterError, PathError, PathglideError, SpecError
 from .messages import Message
 from .motion import Motion, MotionSpec, sample
 from .options import BakeOptions
+from .path import Path
 from .timing import DistanceFunction, make_timing, timing_from_text
 
 __all__ = [
