@@ -195,10 +195,33 @@ def sample(
         raise InvalidParameterError("`arclength` was prepared for a different path.", "arclength")
     frames = spec.frames
     times = (frames - spec.frame_start) / float(spec.frame_end - spec.frame_start)
-    distances = spec.timing.value(times) * table.length
+    timing = spec.timing
+    fraction = timing.value(times)
+    messages: list[Message] = []
+    if not timing.may_reverse:
+        back = np.flatnonzero(np.diff(fraction) < -1e-12)
+        if back.size:
+            i = int(back[0]) + 1
+            raise InvalidParameterError(
+                f"The timing {timing.text()!r} goes backwards at t = {times[i]:.4g} (frame {frames[i]:g}); choose a "
+                "timing that only moves forward, or keys that go back on purpose.",
+                "timing",
+            )
+    beyond = (fraction < 0) | (fraction > 1)
+    if beyond.any():
+        spans = [(int(frames[a]), int(frames[b])) for a, b in runs(beyond)]
+        messages.append(Message.warning(
+            f"The timing {timing.text()!r} goes past the ends of the path at frames {frame_ranges_text(spans)}; "
+            "the object waits at the end there."
+        ))
+        fraction = np.clip(fraction, 0.0, 1.0)
+    if hasattr(timing, "scale"):
+        messages.append(Message.info(
+            f"The velocity sketch was scaled by {timing.scale:.6g} so that it covers exactly the whole path."
+        ))
+    distances = fraction * table.length
     u = table.u_of_s(distances)
     positions = path.evaluate(u)
-    messages: list[Message] = []
     scale = table.length
 
     if spec.orientation == "tangent":

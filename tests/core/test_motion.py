@@ -123,3 +123,28 @@ def test_look_at_needs_a_valid_target():
         sample(s_curve(), spec, look_at=[np.nan, 0, 0])
     with pytest.raises(InvalidParameterError, match="shape"):
         sample(s_curve(), spec, look_at=np.zeros((3, 3)))
+
+
+def test_a_timing_that_goes_backwards_by_accident_is_refused():
+    from pathglide.core.timing import KeyedTiming
+
+    # Monotone keys, but the given velocities make the curve dip between them.
+    dip = KeyedTiming(((0.0, 0.0, 0.0), (0.5, 0.5, -8.0), (1.0, 1.0, 0.0)))
+    assert not dip.may_reverse
+    with pytest.raises(InvalidParameterError, match=r"goes backwards at t = 0\.\d+ \(frame \d+\)"):
+        sample(s_curve(), MotionSpec(1, 41, timing=dip))
+    # Keys that go back on purpose are allowed.
+    back = KeyedTiming(((0.0, 0.0), (0.4, 0.6), (0.6, 0.3), (1.0, 1.0)))
+    motion = sample(s_curve(), MotionSpec(1, 41, timing=back))
+    assert np.diff(motion.distances).min() < 0
+
+
+def test_overshooting_easings_wait_at_the_end_and_sketches_report_their_scale():
+    from pathglide.core.timing import VelocitySketch, make_timing
+
+    motion = sample(s_curve(), MotionSpec(1, 30, timing=make_timing("back-out")))
+    assert motion.distances.max() == pytest.approx(motion.path_length)
+    assert any("goes past the ends of the path" in m.text for m in motion.messages)
+    sketch = VelocitySketch(((0.0, 1.0), (1.0, 3.0)))
+    motion = sample(s_curve(), MotionSpec(1, 30, timing=sketch))
+    assert any("scaled by 0.5 so that it covers exactly the whole path" in m.text for m in motion.messages)

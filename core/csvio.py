@@ -1,0 +1,123 @@
+"""Reading numeric CSV tables (timing keys, timed positions) with errors that give the line.
+
+A table may start with a header row naming its columns (in any order, any case);
+without one, columns are taken in the documented order.  Blank lines and lines
+starting with ``#`` are skipped; fields may be separated by commas, semicolons or
+tabs.  Optional columns may be left empty (read as NaN).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import SpecError
+
+
+def _number(field: str) -> float:
+    return float(field.strip())
+
+
+def parse_table(
+    text: str,
+    columns: Sequence[str],
+    required: int,
+    source: str = "table",
+) -> NDArray[np.float64]:
+    """Parse CSV text into an array with one column per name in ``columns``.
+
+    Parameters
+    ----------
+    text : str
+    columns : sequence of str
+        Column names in their default order, e.g. ``("t", "s", "v", "a")``.
+    required : int
+        How many leading columns every row must give; the rest may be empty.
+    source : str
+        The file name, for messages.
+
+    Returns
+    -------
+    ndarray, shape (n, len(columns))
+
+    Raises
+    ------
+    SpecError
+        A row with too few or too many fields, a field that is not a number, an
+        unknown or repeated header name, or no rows; the message gives the line.
+    """
+    # The delimiter is the separator the first data line uses most.
+    first = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    delimiter = max(",;\t", key=first.count) if any(c in first for c in ",;\t") else ","
+    order = list(range(len(columns)))
+    rows: list[list[float]] = []
+    header_seen = False
+    for number, fields in enumerate(csv.reader(io.StringIO(text), delimiter=delimiter), start=1):
+        fields = [f.strip() for f in fields]
+        if not fields or all(not f for f in fields) or fields[0].startswith("#"):
+            continue
+        if not rows and not header_seen and not _is_number(fields[0]):
+            names = [f.lower() for f in fields]
+            unknown = [n for n in names if n not in columns]
+            if unknown:
+                raise SpecError(
+                    f"{source}: line {number}: unknown column {unknown[0]!r} (columns: {', '.join(columns)}).", "columns"
+                )
+            if len(set(names)) != len(names):
+                raise SpecError(f"{source}: line {number}: a column is named twice.", "columns")
+            missing = [c for c in columns[:required] if c not in names]
+            if missing:
+                raise SpecError(f"{source}: line {number}: the header has no column {missing[0]!r}.", "columns")
+            order = [names.index(c) if c in names else -1 for c in columns]
+            header_seen = True
+            continue
+        width = max(i for i in order if i >= 0) + 1
+        if len(fields) > (width if header_seen else len(columns)):
+            raise SpecError(
+                f"{source}: line {number}: {len(fields)} fields, expected at most {width if header_seen else len(columns)}.",
+                "row",
+            )
+        row = []
+        for name, i in zip(columns, order):
+            field = fields[i] if 0 <= i < len(fields) else ""
+            if not field:
+                if len(row) < required:
+                    raise SpecError(
+                        f"{source}: line {number}: no value for {name!r} (need {', '.join(columns[:required])}).", "row"
+                    )
+                row.append(float("nan"))
+                continue
+            try:
+                value = _number(field)
+            except ValueError:
+                raise SpecError(f"{source}: line {number}: {name} = {field!r} is not a number.", "row") from None
+            if not np.isfinite(value):
+                raise SpecError(f"{source}: line {number}: {name} = {field!r} is not finite.", "row")
+            row.append(value)
+        rows.append(row)
+    if not rows:
+        raise SpecError(f"{source}: no rows of numbers.", "rows")
+    return np.array(rows, dtype=np.float64)
+
+
+def _is_number(field: str) -> bool:
+    try:
+        float(field)
+    except ValueError:
+        return False
+    return True
+
+
+def read_table(path: str | Path, columns: Sequence[str], required: int) -> NDArray[np.float64]:
+    """Read a CSV file with :func:`parse_table`; unreadable files are a SpecError too."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+    return parse_table(text, columns, required, p.name)
