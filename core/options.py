@@ -18,7 +18,7 @@ from .frames import AXES, parse_axis
 from .interpolation import family_from_text
 from .motion import MAX_FRAME, ORIENTATIONS, MotionSpec
 from .options_text import did_you_mean
-from .timing import DistanceFunction, timing_from_text
+from .timing import DistanceFunction, KeyedTiming, VelocitySketch, timing_from_text
 
 #: ``AUTO`` picks -Z forward / +Y up for cameras and lights, +Y / +Z for other objects.
 AXIS_CHOICES = ("AUTO",) + tuple(AXES)
@@ -67,6 +67,10 @@ class BakeOptions:
         meshes and centripetal ``catmull-rom`` for points.
     path_points : tuple of (x, y, z) or None
         World-space points to pass through, instead of a path object.
+    timing_keys : tuple of (t, s[, v[, a]]) or None
+        Keys of a smooth distance-time curve (normalised); replaces ``timing``.
+    velocity_keys : tuple of (t, v) or None
+        A velocity sketch, scaled to cover the path exactly; replaces ``timing``.
     """
 
     path: str | None = None
@@ -83,6 +87,8 @@ class BakeOptions:
     join_splines: bool = False
     family: str | None = None
     path_points: tuple[Point, ...] | None = None
+    timing_keys: tuple[tuple[float, ...], ...] | None = None
+    velocity_keys: tuple[tuple[float, ...], ...] | None = None
 
     def __post_init__(self) -> None:
         if self.path is not None and (not isinstance(self.path, str) or not self.path):
@@ -107,7 +113,9 @@ class BakeOptions:
                 raise InvalidParameterError(
                     f"`frames` {fr} is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", "frames"
                 )
-        self.timing_function()  # validates the timing text
+        if self.timing_keys is not None and self.velocity_keys is not None:
+            raise InvalidParameterError("Give timing keys or velocity keys, not both.", "velocity_keys")
+        self.timing_function()  # validates the timing text or keys
         if self.orientation is not None and self.orientation not in ORIENTATIONS:
             raise InvalidParameterError(
                 f"Unknown orientation {self.orientation!r}; choose one of: {', '.join(ORIENTATIONS)}.",
@@ -181,8 +189,24 @@ class BakeOptions:
         return "look-at" if self.look_at is not None else "tangent"
 
     def timing_function(self) -> DistanceFunction:
-        """The distance-time function named by :attr:`timing`."""
-        return timing_from_text(self.timing)
+        """The distance-time function: keys or a sketch when given, else :attr:`timing`.
+
+        A name that is not a function may be a factory timing preset
+        (``"backs-up"``).
+        """
+        if self.timing_keys is not None:
+            return KeyedTiming(_float_rows(self.timing_keys, "timing_keys"))
+        if self.velocity_keys is not None:
+            return VelocitySketch(_float_rows(self.velocity_keys, "velocity_keys"))
+        try:
+            return timing_from_text(self.timing)
+        except InvalidParameterError as exc:
+            from .presets import factory_timing
+
+            preset = factory_timing(self.timing)
+            if preset is None:
+                raise exc from None
+            return preset
 
     def axes_for(self, is_camera_like: bool) -> tuple[str, str]:
         """Forward and up axes with ``AUTO`` resolved for an object kind.
@@ -252,7 +276,7 @@ class BakeOptions:
                 value = tuple(value)
             if key == "look_at" and isinstance(value, list):
                 value = tuple(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v for v in value)
-            if key == "path_points" and isinstance(value, list):
+            if key in ("path_points", "timing_keys", "velocity_keys") and isinstance(value, list):
                 value = tuple(
                     tuple(float(c) if isinstance(c, (int, float)) and not isinstance(c, bool) else c for c in p)
                     if isinstance(p, list) else p
@@ -290,3 +314,11 @@ class BakeOptions:
                 value = [list(v) if isinstance(v, tuple) else v for v in value]
             out[name] = value
         return out
+
+
+def _float_rows(rows: object, name: str) -> tuple[tuple[float, ...], ...]:
+    """Rows of numbers as tuples of floats, or an error naming the option."""
+    try:
+        return tuple(tuple(float(x) for x in row) for row in rows)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"`{name}` must be rows of numbers, got {rows!r}.", name) from None

@@ -1,15 +1,20 @@
-"""Motion presets: small TOML files of bake settings, read by the panel, CLI and tests.
+"""Presets: small TOML files of bake settings, read by the panel, CLI and tests.
 
-A preset sets some of :class:`~.options.BakeOptions`' fields (the ones that describe
-*how* to move, never *what* or *when*)::
+Two kinds.  A *motion* preset sets how to move (never what or when)::
 
     label = "Ease In and Out"
     description = "Starts and stops smoothly, facing along the path"
     timing = "sine"
     orientation = "tangent"
 
-Factory presets ship in the package's ``presets/motion`` folder; user presets live in
-the extension's user folder and take precedence over a factory preset of the same name.
+A *timing* preset sets only the distance-time function: a named one, or keys::
+
+    label = "Backs Up"
+    timing_keys = [[0, 0], [0.3, 0.45], [0.5, 0.3], [1, 1]]
+
+Factory presets ship in the package's ``presets/<kind>`` folders; user presets live
+in the extension's user folder and take precedence over a factory preset of the same
+name.
 """
 
 from __future__ import annotations
@@ -26,12 +31,19 @@ from typing import Any
 from .errors import SpecError
 from .files import write_text_atomic
 from .options import BakeOptions
+from .timing import DistanceFunction
 
-#: Folder of the factory presets shipped with the package.
-FACTORY_PRESET_DIR = Path(__file__).resolve().parent.parent / "presets" / "motion"
+#: Folder of the factory presets shipped with the package (one subfolder per kind).
+FACTORY_PRESET_ROOT = Path(__file__).resolve().parent.parent / "presets"
+FACTORY_PRESET_DIR = FACTORY_PRESET_ROOT / "motion"
 
-#: Fields of BakeOptions a preset may set.
-PRESET_KEYS = ("timing", "orientation", "forward", "up", "rotation", "interpolation")
+#: Fields of BakeOptions each kind of preset may set.
+KIND_KEYS = {
+    "motion": ("timing", "timing_keys", "velocity_keys", "orientation", "forward", "up", "rotation", "interpolation"),
+    "timing": ("timing", "timing_keys", "velocity_keys"),
+}
+PRESET_KEYS = KIND_KEYS["motion"]
+_TIMING_KEYS = KIND_KEYS["timing"]
 _META_KEYS = ("label", "description")
 
 
@@ -63,11 +75,18 @@ class Preset:
     is_user: bool
 
     def apply(self, options: BakeOptions) -> BakeOptions:
-        """``options`` with this preset's values; raises SpecError if they clash."""
-        return BakeOptions.from_mapping(self.values, f"preset {self.name!r}", base=options)
+        """``options`` with this preset's values; raises SpecError if they clash.
+
+        A preset that sets the timing replaces all of it (a named function, keys or a
+        sketch), so keys from before do not linger.
+        """
+        values = dict(self.values)
+        if any(k in values for k in _TIMING_KEYS):
+            values = {"timing": "sine", "timing_keys": None, "velocity_keys": None, **values}
+        return BakeOptions.from_mapping(values, f"preset {self.name!r}", base=options)
 
 
-def load_preset(path: Path, is_user: bool = False) -> Preset:
+def load_preset(path: Path, is_user: bool = False, kind: str = "motion") -> Preset:
     """Read one preset file.
 
     Raises
@@ -84,10 +103,11 @@ def load_preset(path: Path, is_user: bool = False) -> Preset:
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError(f"{where}: cannot read it: {exc}.", str(path)) from None
     values = {k: v for k, v in data.items() if k not in _META_KEYS}
+    allowed = KIND_KEYS[kind]
     for key in values:
-        if key not in PRESET_KEYS:
+        if key not in allowed:
             raise SpecError(
-                f"{where}: key {key!r} cannot be set by a preset (allowed: {', '.join(PRESET_KEYS + _META_KEYS)}).",
+                f"{where}: key {key!r} cannot be set by a {kind} preset (allowed: {', '.join(allowed + _META_KEYS)}).",
                 key,
             )
     for key in _META_KEYS:
@@ -99,23 +119,35 @@ def load_preset(path: Path, is_user: bool = False) -> Preset:
     return Preset(name, label, data.get("description", ""), values, path, is_user)
 
 
-def load_presets(factory_dir: Path = FACTORY_PRESET_DIR, user_dir: Path | None = None) -> dict[str, Preset]:
-    """Every preset by name, factory first, then user presets (which override).
+def load_presets(factory_dir: Path | None = None, user_dir: Path | None = None, kind: str = "motion") -> dict[str, Preset]:
+    """Every preset of a kind by name, factory first, then user presets (which override).
 
     A broken user preset file is skipped rather than hiding every other preset; use
     :func:`load_preset` on it to see the error.
     """
+    if kind not in KIND_KEYS:
+        raise SpecError(f"Unknown preset kind {kind!r}; choose one of {', '.join(KIND_KEYS)}.", "kind")
+    factory = Path(factory_dir) if factory_dir is not None else FACTORY_PRESET_ROOT / kind
     found: dict[str, Preset] = {}
-    for folder, is_user in ((Path(factory_dir), False), (Path(user_dir) if user_dir else None, True)):
+    for folder, is_user in ((factory, False), (Path(user_dir) if user_dir else None, True)):
         if folder is None or not folder.is_dir():
             continue
         for path in sorted(folder.glob("*.toml")):
             try:
-                found[path.stem] = load_preset(path, is_user)
+                found[path.stem] = load_preset(path, is_user, kind)
             except SpecError:
                 if not is_user:
                     raise
     return found
+
+
+def factory_timing(name: str) -> DistanceFunction | None:
+    """The distance-time function of a factory timing preset, or None if there is none."""
+    path = FACTORY_PRESET_ROOT / "timing" / f"{name}.toml"
+    if not path.is_file():
+        return None
+    preset = load_preset(path, False, "timing")
+    return preset.apply(BakeOptions()).timing_function()
 
 
 def preset_file_name(label: str) -> str:
@@ -146,9 +178,9 @@ def dump_toml(values: Mapping[str, Any]) -> str:
     return "".join(f"{key} = {_toml_value(value)}\n" for key, value in values.items())
 
 
-def save_preset(directory: Path, label: str, values: Mapping[str, Any], description: str = "") -> Path:
-    """Write a user preset; returns its path.  Keys outside PRESET_KEYS are dropped."""
-    kept = {k: v for k, v in values.items() if k in PRESET_KEYS and v is not None}
+def save_preset(directory: Path, label: str, values: Mapping[str, Any], description: str = "", kind: str = "motion") -> Path:
+    """Write a user preset; returns its path.  Keys the kind does not hold are dropped."""
+    kept = {k: v for k, v in values.items() if k in KIND_KEYS[kind] and v is not None}
     name = preset_file_name(label)
     path = Path(directory) / f"{name}.toml"
     BakeOptions.check_partial(kept, f"preset {path.name}")

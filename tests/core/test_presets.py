@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from pathglide.core.errors import SpecError
@@ -48,7 +49,7 @@ def test_unicode_names_and_values_round_trip(tmp_path):
 @pytest.mark.parametrize(
     "text, match",
     [
-        ('timing = "sine"\npath = "P"\n', "key 'path' cannot be set by a preset"),
+        ('timing = "sine"\npath = "P"\n', "key 'path' cannot be set by a motion preset"),
         ('timing = "warp"\n', "Unknown timing 'warp'"),
         ('timing = "sine"\nlabel = 3\n', "'label' must be text"),
         ("timing = \n", "invalid TOML"),
@@ -76,3 +77,42 @@ def test_dump_toml_values():
     assert dump_toml({"a": True, "b": 1.5, "c": [1, 2], "d": "x"}) == 'a = true\nb = 1.5\nc = [1, 2]\nd = "x"\n'
     with pytest.raises(SpecError):
         dump_toml({"a": float("nan")})
+
+
+def test_the_six_lecture_timing_presets():
+    from pathglide.core.options import BakeOptions
+    from pathglide.core.presets import factory_timing
+
+    presets = load_presets(kind="timing")
+    assert {"starts-and-ends-abruptly", "backs-up", "stalls", "smooth-start-and-stop",
+            "starts-part-way-arrives-early", "waits-then-stops-short"} <= set(presets)
+    t = np.linspace(0, 1, 2001)
+    s = {name: factory_timing(name).value(t) for name in presets}
+    assert np.all(np.diff(s["starts-and-ends-abruptly"]) > 0)
+    assert np.diff(s["backs-up"]).min() < 0 and factory_timing("backs-up").may_reverse
+    stall = s["stalls"][(t > 0.36) & (t < 0.59)]
+    assert np.ptp(stall) < 1e-12 and stall[0] == pytest.approx(0.45)
+    assert s["starts-part-way-arrives-early"][0] == pytest.approx(0.25)
+    assert np.all(s["starts-part-way-arrives-early"][t >= 0.75] == pytest.approx(1.0))
+    waits = s["waits-then-stops-short"]
+    assert np.all(waits[t <= 0.3] == 0) and waits[-1] == pytest.approx(0.8)
+    assert np.all(np.diff(waits) >= -1e-15)
+    # By name wherever a timing is asked for, and applied as a preset.
+    assert BakeOptions(timing="backs-up").timing_function().may_reverse
+    applied = presets["stalls"].apply(BakeOptions(timing="sine"))
+    assert applied.timing_keys is not None and applied.timing_function().value(0.5) == pytest.approx(0.45)
+
+
+def test_keys_and_sketches_in_options():
+    import math
+
+    from pathglide.core.errors import InvalidParameterError
+    from pathglide.core.options import BakeOptions
+
+    o = BakeOptions.from_mapping({"velocity_keys": [[0, 0], [0.5, 2], [1, 0]]}, "spec")
+    assert o.timing_function().scale == pytest.approx(1.0)
+    assert math.isclose(o.timing_function().value(1.0), 1.0)
+    with pytest.raises(InvalidParameterError, match="not both"):
+        BakeOptions(timing_keys=((0, 0), (1, 1)), velocity_keys=((0, 1), (1, 1)))
+    with pytest.raises(InvalidParameterError, match="out of time order"):
+        BakeOptions(timing_keys=((0, 0), (0.6, 0.5), (0.4, 1)))
