@@ -16,9 +16,11 @@ import atexit
 
 import bpy
 
-from . import cli, operators, panels, path_tools, presets, properties
+from . import cli, operators, panels, path_tools, presets, properties, timing_ui
 
-_CLASSES = properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + panels.CLASSES
+_CLASSES = (
+    properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + timing_ui.CLASSES + panels.CLASSES
+)
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(_CLASSES)
 _state: dict[str, object] = {"registered": False, "cli": None, "atexit": False}
 
@@ -27,6 +29,7 @@ def register() -> None:
     """Register classes, the ``Object.pathglide`` settings and ``blender -c pathglide``."""
     _register_classes()
     properties.register_properties()
+    timing_ui.register_previews()
     _state["cli"] = bpy.utils.register_cli_command("pathglide", cli.main)
     _state["registered"] = True
 
@@ -36,6 +39,7 @@ def unregister() -> None:
     if _state["cli"] is not None:
         bpy.utils.unregister_cli_command(_state["cli"])
         _state["cli"] = None
+    timing_ui.unregister_previews()
     properties.unregister_properties()
     _unregister_classes()
     _state["registered"] = False

@@ -48,10 +48,19 @@ def _name_of(value: Any, parameter: str) -> str | None:
 
 def bake(
     objects: Any,
-    path: Any,
+    path: Any = None,
     *,
     frames: tuple[int, int] | None = None,
     timing: str = "sine",
+    timing_keys: Any = None,
+    velocity_keys: Any = None,
+    start: int | None = None,
+    duration: int | None = None,
+    arrive: int | None = None,
+    speed: float | None = None,
+    fit_positions: Any = None,
+    fit_control_points: int = 0,
+    fit_order: int = 4,
     orientation: str | None = None,
     look_at: Any = None,
     forward: str = "AUTO",
@@ -76,7 +85,22 @@ def bake(
     frames : (int, int), optional
         First and last frame, inclusive; the scene's frame range by default.
     timing : str
-        Distance-time function, ``NAME[:key=value,...]``: ``"constant"``, ``"sine"``.
+        Distance-time function, ``NAME[:key=value,...]``: ``"constant"``, ``"sine"``,
+        ``"sine-cruise:k1=0.2,k2=0.8"``, ``"parabolic"``, ``"cubic"``, Blender's easings
+        (``"quad-in-out"``, ``"back-out:overshoot=2"``...), or a timing preset name.
+    timing_keys : array_like of rows (t, s[, v[, a]]), optional
+        Keys of a smooth distance-time curve (normalised); replaces ``timing``.
+    velocity_keys : array_like of rows (t, v), optional
+        A velocity sketch, scaled to cover the path exactly; replaces ``timing``.
+    start, duration, arrive, speed : optional
+        Instead of ``frames``: the first frame (default: the scene's), and the length
+        in frames, the arrival frame, or an average speed in units per second.
+    fit_positions : array_like of rows (t, x, y, z), optional
+        Timed positions (seconds, world space): a least-squares B-spline path is fitted
+        to them (a new curve object) and the object follows it with its recorded timing;
+        ``path`` is then not given.
+    fit_control_points, fit_order : int
+        Size and order of the fitted B-spline (0 control points: chosen from the data).
     orientation : {"tangent", "look-at"}, optional
         Defaults to ``"look-at"`` when ``look_at`` is given, else ``"tangent"``.
     look_at : Object, str or (float, float, float), optional
@@ -124,9 +148,26 @@ def bake(
         if arr.ndim != 2 or arr.shape[1] != 3:
             raise InvalidParameterError(f"`path` given as points must have shape (n, 3), got {arr.shape}.", "path")
         points = tuple(tuple(float(c) for c in p) for p in arr)
+    def rows(value: Any, name: str) -> tuple[tuple[float, ...], ...] | None:
+        if value is None:
+            return None
+        try:
+            return tuple(tuple(float(x) for x in row) for row in np.asarray(value, dtype=np.float64))
+        except (TypeError, ValueError):
+            raise InvalidParameterError(f"`{name}` must be rows of numbers.", name) from None
+
     options = BakeOptions(
         path=_name_of(path, "path") if points is None else None,
         path_points=points,
+        timing_keys=rows(timing_keys, "timing_keys"),
+        velocity_keys=rows(velocity_keys, "velocity_keys"),
+        start=start,
+        duration=duration,
+        arrive=arrive,
+        speed=speed,
+        fit_positions=rows(fit_positions, "fit_positions"),
+        fit_control_points=fit_control_points,
+        fit_order=fit_order,
         join_splines=join_splines,
         family=family,
         spline=spline,

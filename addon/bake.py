@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import __version__
+from ..core.conversion import to_cubic_bezier
 from ..core.errors import InvalidParameterError, PathglideError
 from ..core.local import world_to_local
 from ..core.messages import Message
@@ -42,6 +43,7 @@ from ..core.rotation import (
     quaternion_from_matrix,
 )
 from . import compat, keyframes, scene_io
+from .path_tools import new_bezier_curve
 from .properties import record_channels, set_record_channels, store_options
 
 
@@ -88,6 +90,7 @@ class _Plan:
     rotation_mode: str = "QUATERNION"
     failed: bool = False
     prefix: str = ""  # where the request came from, for messages
+    scene_collection: bpy.types.Collection | None = None  # where new curves go
 
     def fail(self, message: str) -> None:
         self.failed = True
@@ -206,8 +209,15 @@ def _check_drivers(obj: bpy.types.Object, paths: list[tuple[str, int]]) -> None:
 def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[object, ...], object]) -> None:
     obj, opts = plan.obj, plan.options
     plan.report.add_messages(_check_object(obj))
-    if opts.path_points is not None:
-        key: tuple[object, ...] = ("<points>", opts.path_points, opts.family)
+    if opts.fit_positions is not None:
+        key: tuple[object, ...] = ("<fit>", opts.fit_positions, opts.fit_control_points, opts.fit_order)
+        if key not in paths:
+            try:
+                paths[key] = scene_io.fitted_path(np.array(opts.fit_positions), opts.fit_control_points, opts.fit_order)
+            except PathglideError as exc:
+                paths[key] = exc
+    elif opts.path_points is not None:
+        key = ("<points>", opts.path_points, opts.family)
         if key not in paths:
             try:
                 paths[key] = scene_io.points_path(np.array(opts.path_points), opts.family)
@@ -235,9 +245,11 @@ def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[object, ...]
     plan.source = source
     plan.report.path, plan.report.spline = source.name, source.spline
     plan.report.add_messages(source.messages)
-    start, end = opts.frames if opts.frames is not None else (scene.frame_start, scene.frame_end)
+    start, end = _frame_range(plan, scene, source)
     plan.report.frame_start, plan.report.frame_end = int(start), int(end)
     plan.spec = opts.motion_spec(start, end, _is_camera_like(obj))
+    if source.timing is not None:
+        plan.spec = dataclasses.replace(plan.spec, timing=source.timing)
     if plan.spec.orientation == "look-at":
         if isinstance(opts.look_at, str):
             target = find_object(opts.look_at, "look_at")
@@ -246,6 +258,34 @@ def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[object, ...]
             plan.target_obj = target
         else:
             plan.target_point = opts.look_at  # type: ignore[assignment]
+
+
+def _frame_range(plan: _Plan, scene: bpy.types.Scene, source: scene_io.PathSource) -> tuple[int, int]:
+    """First and last frame: given, or from a duration, an arrival, a speed or a fit."""
+    opts = plan.options
+    if opts.frames is not None:
+        return opts.frames
+    start = opts.start if opts.start is not None else scene.frame_start
+    fps = scene.render.fps / scene.render.fps_base
+    if opts.duration is not None:
+        return start, start + opts.duration
+    if opts.arrive is not None:
+        return start, opts.arrive
+    if opts.speed is not None:
+        seconds = source.arclength.length / opts.speed
+        end = start + max(1, round(seconds * fps))
+        plan.report.add_messages([Message.info(
+            f"At {opts.speed:g} units per second the path ({source.arclength.length:.6g} units) takes "
+            f"{seconds:.4g} s: frames {start}-{end} at {fps:g} fps."
+        )])
+        return start, end
+    if source.duration is not None:
+        end = start + max(1, round(source.duration * fps))
+        plan.report.add_messages([Message.info(
+            f"The recorded positions span {source.duration:.4g} s: frames {start}-{end} at {fps:g} fps."
+        )])
+        return start, end
+    return start, scene.frame_end
 
 
 def _order_by_targets(plans: list[_Plan]) -> list[_Plan]:
@@ -467,6 +507,13 @@ def _write(p: _Plan) -> None:
         rec.previous_location = obj.location
         rec.previous_rotation_quaternion = obj.rotation_quaternion
         rec.previous_rotation_euler = obj.rotation_euler
+    if p.source.fit is not None and p.source.curve is None:
+        # A fitted path becomes a curve the user can see and edit (exact for cubic fits).
+        conv = to_cubic_bezier(p.source.path)
+        pts, left, right = conv.path.to_spline()
+        p.source.curve = new_bezier_curve(f"{obj.name}FitPath", pts, left, right, False, p.scene_collection)
+    if p.source.curve is not None:
+        p.path_obj = p.source.curve
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
     if not rebake:
         rec.created_action = created
@@ -540,7 +587,7 @@ def bake(
                 in_request.add(obj)
                 rep = ObjectReport(object=obj.name)
                 report.objects.append(rep)
-                plan = _Plan(obj, req.options, rep, prefix=prefix)
+                plan = _Plan(obj, req.options, rep, prefix=prefix, scene_collection=scene.collection)
                 if any(q.obj == obj for q in plans):
                     plan.fail(f"{obj.name!r} is already baked by an earlier entry of this bake.")
                     continue

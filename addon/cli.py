@@ -17,13 +17,13 @@ from pathlib import Path
 from typing import NoReturn
 
 from .. import __version__
+from ..core.csvio import read_table
 from ..core.errors import PathglideError
 from ..core.files import atomic_path, write_text_atomic
 from ..core.motion import ORIENTATIONS
 from ..core.options import AXIS_CHOICES, INTERPOLATIONS, ROTATION_FORMATS, BakeOptions
 from ..core.report import BakeReport
 from ..core.shot import load_shot
-from ..core.timing import TIMINGS
 
 PROG = "pathglide"
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
@@ -85,7 +85,23 @@ def build_parser() -> argparse.ArgumentParser:
         help="how a mesh path's vertices become a curve: linear (default), catmull-rom, natural-cubic, ...",
     )
     bake.add_argument("--frames", metavar=("START", "END"), type=int, nargs=2, help="frame range (default: the scene's)")
-    bake.add_argument("--timing", metavar="NAME", help=f"distance-time function: {', '.join(TIMINGS)} (default: sine)")
+    bake.add_argument(
+        "--timing", metavar="NAME[:k=v,...]",
+        help="distance-time function or timing preset: constant, sine, sine-cruise:k1=0.2,k2=0.8, parabolic, cubic, "
+        "quad-in-out, back-out:overshoot=2, ... (default: sine)",
+    )
+    bake.add_argument("--timing-keys", metavar="KEYS.csv", help="timing keys t,s[,v[,a]] (normalised) from a CSV file")
+    bake.add_argument("--velocity-keys", metavar="KEYS.csv", help="a velocity sketch t,v from a CSV file")
+    bake.add_argument("--start", type=int, metavar="FRAME", help="first frame, with --duration, --arrive or --speed")
+    bake.add_argument("--duration", type=int, metavar="FRAMES", help="length of the bake in frames")
+    bake.add_argument("--arrive", type=int, metavar="FRAME", help="frame at which the object arrives")
+    bake.add_argument("--speed", type=float, metavar="UNITS/S", help="average speed; the end frame follows")
+    bake.add_argument(
+        "--fit-positions", metavar="TRACK.csv",
+        help="fit a path and its timing to timed positions t,x,y,z (seconds, world space) instead of --path",
+    )
+    bake.add_argument("--fit-control-points", type=int, default=0, metavar="N", help="control points of the fit (default: from the data)")
+    bake.add_argument("--fit-order", type=int, default=4, metavar="K", help="B-spline order of the fit (default: 4, cubic)")
     bake.add_argument("--orientation", choices=ORIENTATIONS, help="tangent (default) or look-at")
     bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_look_at, help="object or point to look at")
     bake.add_argument("--forward", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")
@@ -163,7 +179,8 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- bake
 _BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "forward", "up",
-               "rotation", "interpolation", "family", "preset")
+               "rotation", "interpolation", "family", "preset", "start", "duration", "arrive", "speed",
+               "timing_keys", "velocity_keys", "fit_positions")
 
 
 def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
@@ -171,6 +188,16 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
     values = {k: getattr(args, k) for k in _BAKE_FLAGS if k != "preset" and getattr(args, k) is not None}
     if "frames" in values:
         values["frames"] = tuple(values["frames"])
+    try:
+        for key, columns, required in (
+            ("timing_keys", ("t", "s", "v", "a"), 2), ("velocity_keys", ("t", "v"), 2), ("fit_positions", ("t", "x", "y", "z"), 4),
+        ):
+            if key in values:
+                values[key] = tuple(tuple(r) for r in read_table(values[key], columns, required).tolist())
+    except PathglideError as exc:
+        raise _UsageError(str(exc)) from None
+    if args.fit_positions is not None:
+        values["fit_control_points"], values["fit_order"] = args.fit_control_points, args.fit_order
     if args.replace:
         values["replace"] = True
     if args.join_splines:
@@ -210,8 +237,8 @@ def _requests(args: argparse.Namespace) -> list:
         return [BakeRequest(list(e.objects), e.options, e.where) for e in entries]
     if not args.objects:
         raise _UsageError("name the objects to bake with --object NAME (or use --spec)")
-    if args.path is None:
-        raise _UsageError("name the curve to follow with --path NAME (or use --spec)")
+    if args.path is None and args.fit_positions is None:
+        raise _UsageError("name the curve to follow with --path NAME (or use --fit-positions or --spec)")
     return [BakeRequest(list(args.objects), _options_from_args(args, presets))]
 
 

@@ -10,8 +10,15 @@ import bpy
 
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
 from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
-from .presets import PATHGLIDE_MT_presets, PATHGLIDE_MT_presets_remove, PATHGLIDE_OT_preset_add
-from .properties import family_text
+from .presets import (
+    PATHGLIDE_MT_presets,
+    PATHGLIDE_MT_presets_remove,
+    PATHGLIDE_MT_timing_presets,
+    PATHGLIDE_MT_timing_presets_remove,
+    PATHGLIDE_OT_preset_add,
+)
+from .properties import drawn_curve_node, family_text, timing_parameter_props
+from .timing_ui import PATHGLIDE_OT_timing_curve_new, PATHGLIDE_OT_timing_keys_import, preview_icon
 
 
 class _PathglidePanel:
@@ -104,7 +111,35 @@ class VIEW3D_PT_pathglide_timing(_PathglidePanel, bpy.types.Panel):
     bl_parent_id = "VIEW3D_PT_pathglide"
 
     def draw(self, context: bpy.types.Context) -> None:
-        self._layout(self).prop(context.active_object.pathglide, "timing")
+        layout = self._layout(self)
+        obj = context.active_object
+        settings = obj.pathglide
+        row = layout.row(align=True)
+        row.menu(PATHGLIDE_MT_timing_presets.__name__, text="Timing Presets", icon="PRESET")
+        add = row.operator(PATHGLIDE_OT_preset_add.bl_idname, text="", icon="ADD")
+        add.kind = "timing"
+        row.menu(PATHGLIDE_MT_timing_presets_remove.__name__, text="", icon="REMOVE")
+        layout.prop(settings, "timing_source")
+        if settings.timing_source == "FUNCTION":
+            layout.prop(settings, "timing")
+            for prop in timing_parameter_props(settings):
+                layout.prop(settings, prop)
+        elif settings.timing_source == "KEYS":
+            layout.prop(settings, "timing_keys_kind")
+            count = settings.timing_keys_json.count("[") - 1 if settings.timing_keys_json else 0
+            layout.label(text=f"{max(count, 0)} key(s)", icon="KEYINGSET")
+            op = layout.operator(PATHGLIDE_OT_timing_keys_import.bl_idname, icon="IMPORT")
+            op.kind = settings.timing_keys_kind
+        else:
+            node = drawn_curve_node(settings)
+            if node is None:
+                layout.operator(PATHGLIDE_OT_timing_curve_new.bl_idname, icon="FCURVE")
+            else:
+                layout.template_curve_mapping(node, "mapping")
+        layout.label(text="Distance (white) and speed (orange) over time:")
+        icon = preview_icon(obj)
+        if icon:
+            layout.template_icon(icon_value=icon, scale=6.0)
 
 
 class VIEW3D_PT_pathglide_orientation(_PathglidePanel, bpy.types.Panel):

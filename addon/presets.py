@@ -1,7 +1,9 @@
-"""Presets in the panel: a menu of factory and user presets, and save/remove operators.
+"""Presets in the panel: menus of factory and user presets, and save/remove operators.
 
-Presets are TOML data read by :mod:`..core.presets` (the command line and the tests
-read the same files).  User presets are saved in the extension's user folder.
+Two kinds, each with its own menu: *motion* presets (timing, orientation, axes) and
+*timing* presets (a distance-time function or keys).  Presets are TOML data read by
+:mod:`..core.presets` (the command line and the tests read the same files); user
+presets are saved in the extension's user folder.
 """
 
 from __future__ import annotations
@@ -9,29 +11,63 @@ from __future__ import annotations
 from pathlib import Path
 
 import bpy
-from bpy.props import StringProperty
+from bpy.props import EnumProperty, StringProperty
 
 from ..core.errors import PathglideError
-from ..core.presets import FACTORY_PRESET_DIR, Preset, load_presets, remove_preset, save_preset
-from .properties import preset_values_to_settings, settings_to_preset_values
+from ..core.presets import Preset, load_presets, remove_preset, save_preset
+from .properties import (
+    apply_timing_values,
+    preset_values_to_settings,
+    settings_to_preset_values,
+    timing_values,
+)
+
+KIND_ITEMS = [
+    ("motion", "Motion", "Timing, orientation and axes together"),
+    ("timing", "Timing", "Only the distance-time function"),
+]
 
 # "bl_ext.user_default.pathglide" inside Blender, "pathglide" in a Python environment.
 _PACKAGE = __package__.rpartition(".")[0]
 
 
-def user_preset_dir(create: bool = False) -> Path:
-    """Folder of the user's presets."""
+def user_preset_dir(kind: str = "motion", create: bool = False) -> Path:
+    """Folder of the user's presets of a kind."""
     try:
-        return Path(bpy.utils.extension_path_user(_PACKAGE, path="presets", create=create))
+        return Path(bpy.utils.extension_path_user(_PACKAGE, path=f"presets/{kind}", create=create))
     except ValueError:
         # Not running as an installed extension (the bpy wheel, `python -m`):
         # keep user presets in Blender's user configuration instead.
-        return Path(bpy.utils.user_resource("CONFIG", path="pathglide/presets", create=create))
+        return Path(bpy.utils.user_resource("CONFIG", path=f"pathglide/presets/{kind}", create=create))
 
 
-def all_presets() -> dict[str, Preset]:
-    """Factory and user presets by name (user presets override factory ones)."""
-    return load_presets(FACTORY_PRESET_DIR, user_preset_dir())
+def all_presets(kind: str = "motion") -> dict[str, Preset]:
+    """Factory and user presets of a kind by name (user presets override factory ones)."""
+    return load_presets(user_dir=user_preset_dir(kind), kind=kind)
+
+
+def _draw_preset_menu(layout: bpy.types.UILayout, kind: str) -> None:
+    try:
+        presets = all_presets(kind)
+    except PathglideError as exc:
+        layout.label(text=str(exc), icon="ERROR")
+        return
+    for user in (False, True):
+        group = [p for p in presets.values() if p.is_user == user]
+        if user and group:
+            layout.separator()
+        for preset in sorted(group, key=lambda p: p.label.lower()):
+            op = layout.operator(PATHGLIDE_OT_preset_apply.bl_idname, text=preset.label)
+            op.name, op.kind = preset.name, kind
+
+
+def _draw_remove_menu(layout: bpy.types.UILayout, kind: str) -> None:
+    users = [p for p in all_presets(kind).values() if p.is_user]
+    if not users:
+        layout.label(text="No user presets yet")
+    for preset in sorted(users, key=lambda p: p.label.lower()):
+        op = layout.operator(PATHGLIDE_OT_preset_remove.bl_idname, text=preset.label, icon="X")
+        op.name, op.kind = preset.name, kind
 
 
 class PATHGLIDE_MT_presets(bpy.types.Menu):
@@ -39,19 +75,15 @@ class PATHGLIDE_MT_presets(bpy.types.Menu):
     bl_description = "Apply a saved combination of timing and orientation settings"
 
     def draw(self, context: bpy.types.Context) -> None:
-        layout = self.layout
-        try:
-            presets = all_presets()
-        except PathglideError as exc:
-            layout.label(text=str(exc), icon="ERROR")
-            return
-        for user in (False, True):
-            group = [p for p in presets.values() if p.is_user == user]
-            if user and group:
-                layout.separator()
-            for preset in sorted(group, key=lambda p: p.label.lower()):
-                op = layout.operator(PATHGLIDE_OT_preset_apply.bl_idname, text=preset.label)
-                op.name = preset.name
+        _draw_preset_menu(self.layout, "motion")
+
+
+class PATHGLIDE_MT_timing_presets(bpy.types.Menu):
+    bl_label = "Timing Presets"
+    bl_description = "Apply a saved distance-time curve: the lecture's examples and your own"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        _draw_preset_menu(self.layout, "timing")
 
 
 class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
@@ -61,6 +93,7 @@ class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     name: StringProperty(name="Preset", options={"HIDDEN"})
+    kind: EnumProperty(name="Kind", items=KIND_ITEMS, default="motion", options={"HIDDEN"})
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
@@ -71,15 +104,19 @@ class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
 
     @classmethod
     def description(cls, context: bpy.types.Context, properties: bpy.types.OperatorProperties) -> str:
-        preset = all_presets().get(properties.name)
+        preset = all_presets(properties.kind).get(properties.name)
         return preset.description if preset is not None and preset.description else cls.bl_description
 
     def execute(self, context: bpy.types.Context) -> set[str]:
-        preset = all_presets().get(self.name)
+        preset = all_presets(self.kind).get(self.name)
         if preset is None:
-            self.report({"ERROR"}, f"There is no preset called {self.name!r}.")
+            self.report({"ERROR"}, f"There is no {self.kind} preset called {self.name!r}.")
             return {"CANCELLED"}
-        preset_values_to_settings(context.active_object.pathglide, dict(preset.values))
+        settings = context.active_object.pathglide
+        if self.kind == "timing":
+            apply_timing_values(settings, dict(preset.values))
+        else:
+            preset_values_to_settings(settings, dict(preset.values))
         self.report({"INFO"}, f"Applied the preset {preset.label!r}.")
         return {"FINISHED"}
 
@@ -92,6 +129,7 @@ class PATHGLIDE_OT_preset_add(bpy.types.Operator):
 
     label: StringProperty(name="Name", default="My Preset")
     description_text: StringProperty(name="Description", default="")
+    kind: EnumProperty(name="Kind", items=KIND_ITEMS, default="motion", options={"HIDDEN"})
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
@@ -104,9 +142,12 @@ class PATHGLIDE_OT_preset_add(bpy.types.Operator):
         return context.window_manager.invoke_props_dialog(self)
 
     def execute(self, context: bpy.types.Context) -> set[str]:
-        values = settings_to_preset_values(context.active_object.pathglide)
+        settings = context.active_object.pathglide
         try:
-            path = save_preset(user_preset_dir(create=True), self.label, values, self.description_text)
+            values = timing_values(settings) if self.kind == "timing" else settings_to_preset_values(settings)
+            path = save_preset(
+                user_preset_dir(self.kind, create=True), self.label, values, self.description_text, self.kind
+            )
         except (PathglideError, OSError) as exc:
             self.report({"ERROR"}, f"Could not save the preset: {exc}")
             return {"CANCELLED"}
@@ -121,11 +162,12 @@ class PATHGLIDE_OT_preset_remove(bpy.types.Operator):
     bl_options = {"REGISTER"}
 
     name: StringProperty(name="Preset")
+    kind: EnumProperty(name="Kind", items=KIND_ITEMS, default="motion", options={"HIDDEN"})
 
     def execute(self, context: bpy.types.Context) -> set[str]:
-        preset = all_presets().get(self.name)
+        preset = all_presets(self.kind).get(self.name)
         if preset is None:
-            self.report({"ERROR"}, f"There is no preset called {self.name!r}.")
+            self.report({"ERROR"}, f"There is no {self.kind} preset called {self.name!r}.")
             return {"CANCELLED"}
         try:
             remove_preset(preset)
@@ -140,12 +182,14 @@ class PATHGLIDE_MT_presets_remove(bpy.types.Menu):
     bl_label = "Remove User Preset"
 
     def draw(self, context: bpy.types.Context) -> None:
-        users = [p for p in all_presets().values() if p.is_user]
-        if not users:
-            self.layout.label(text="No user presets yet")
-        for preset in sorted(users, key=lambda p: p.label.lower()):
-            op = self.layout.operator(PATHGLIDE_OT_preset_remove.bl_idname, text=preset.label, icon="X")
-            op.name = preset.name
+        _draw_remove_menu(self.layout, "motion")
+
+
+class PATHGLIDE_MT_timing_presets_remove(bpy.types.Menu):
+    bl_label = "Remove User Timing Preset"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        _draw_remove_menu(self.layout, "timing")
 
 
 CLASSES = (
@@ -154,4 +198,6 @@ CLASSES = (
     PATHGLIDE_OT_preset_remove,
     PATHGLIDE_MT_presets,
     PATHGLIDE_MT_presets_remove,
+    PATHGLIDE_MT_timing_presets,
+    PATHGLIDE_MT_timing_presets_remove,
 )

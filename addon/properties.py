@@ -7,7 +7,10 @@ panel's properties are converted to and from :class:`~..core.options.BakeOptions
 
 from __future__ import annotations
 
+import json
+
 import bpy
+import numpy as np
 from bpy.props import (
     BoolProperty,
     EnumProperty,
@@ -18,9 +21,11 @@ from bpy.props import (
     StringProperty,
 )
 
+from ..core.errors import InvalidParameterError
 from ..core.interpolation import family_from_text
 from ..core.options import BakeOptions
-from ..core.timing import TIMINGS
+from ..core.options_text import parse_choice
+from ..core.timing import TIMINGS, timing_names
 from .compat import pointer_poll
 
 
@@ -33,8 +38,22 @@ def _axis_ident(axis: str) -> str:
     return ("POS_" if axis[0] == "+" else "NEG_") + axis[1]
 
 
+def _timing_label(name: str) -> str:
+    return name.replace("-in-out", " In-Out").replace("-", " ").title().replace("In-Out", "In-Out")
+
+
 TIMING_ITEMS = [
-    (_ident(name), name.replace("-", " ").title(), cls.description) for name, cls in TIMINGS.items()
+    (_ident(name), _timing_label(name), TIMINGS[name].description if name in TIMINGS else f"Blender's {_timing_label(name)} easing")
+    for name in timing_names()
+]
+TIMING_SOURCE_ITEMS = [
+    ("FUNCTION", "Function", "A distance-time function with parameters"),
+    ("KEYS", "Keys", "Keys (t, s[, v[, a]]) or a velocity sketch (t, v), from a preset or a CSV file"),
+    ("DRAWN", "Drawn Curve", "A distance-time curve you draw"),
+]
+KEYS_KIND_ITEMS = [
+    ("DISTANCE", "Distance Keys", "Keys of distance (t, s[, v[, a]])"),
+    ("VELOCITY", "Velocity Sketch", "Velocity keys (t, v), scaled to cover the whole path"),
 ]
 ORIENTATION_ITEMS = [
     ("TANGENT", "Tangent", "Face along the path (the forward axis follows the direction of travel)"),
@@ -72,7 +91,7 @@ LOOK_AT_KIND_ITEMS = [
 ]
 
 _FROM_IDENT = {
-    "timing": {_ident(name): name for name in TIMINGS},
+    "timing": {_ident(name): name for name in timing_names()},
     "orientation": {"TANGENT": "tangent", "LOOK_AT": "look-at"},
     "axis": {"AUTO": "AUTO", **{_axis_ident(a): a for a in _AXES}},
     "rotation": {"QUATERNION": "quaternion", "EULER": "euler"},
@@ -81,6 +100,13 @@ _FROM_IDENT = {
     "parameterisation": {"CENTRIPETAL": "centripetal", "CHORDAL": "chordal", "UNIFORM": "uniform"},
 }
 _TO_IDENT = {kind: {v: k for k, v in table.items()} for kind, table in _FROM_IDENT.items()}
+
+
+def _timing_changed(settings: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
+    # The panel's picture of s(t) and v(t) follows every change of the timing.
+    from .timing_ui import refresh_preview
+
+    refresh_preview(settings.id_data)
 
 
 def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
@@ -157,8 +183,36 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     )
     frame_start: IntProperty(name="Start", default=1, description="First frame of the bake")
     frame_end: IntProperty(name="End", default=250, description="Last frame of the bake")
+    timing_source: EnumProperty(
+        name="Timing", items=TIMING_SOURCE_ITEMS, default="FUNCTION", update=_timing_changed,
+        description="Where the distance-time curve comes from",
+    )
     timing: EnumProperty(
-        name="Timing", items=TIMING_ITEMS, default="SINE", description="How the speed changes along the path"
+        name="Function", items=TIMING_ITEMS, default="SINE", update=_timing_changed,
+        description="How the speed changes along the path",
+    )
+    timing_k1: FloatProperty(name="Ease In Until", default=0.2, min=0.001, max=0.999, update=_timing_changed,
+                             description="Sine cruise: end of the ease in (k1), as a fraction of the time")
+    timing_k2: FloatProperty(name="Ease Out From", default=0.8, min=0.001, max=0.999, update=_timing_changed,
+                             description="Sine cruise: start of the ease out (k2)")
+    timing_t1: FloatProperty(name="Accelerate Until", default=0.25, min=0.001, max=0.999, update=_timing_changed,
+                             description="Parabolic: end of the constant acceleration (t1)")
+    timing_t2: FloatProperty(name="Decelerate From", default=0.75, min=0.001, max=0.999, update=_timing_changed,
+                             description="Parabolic: start of the constant deceleration (t2)")
+    timing_overshoot: FloatProperty(name="Overshoot", default=1.70158, min=0.0, soft_max=5.0, update=_timing_changed,
+                                    description="Back easing: how far past the end it goes (Blender's Back)")
+    timing_amplitude: FloatProperty(name="Amplitude", default=0.0, min=0.0, soft_max=2.0, update=_timing_changed,
+                                    description="Elastic easing: amplitude as a fraction of the distance (0: Blender's default)")
+    timing_period: FloatProperty(name="Period", default=0.0, min=0.0, soft_max=1.0, update=_timing_changed,
+                                 description="Elastic easing: period as a fraction of the duration (0: Blender's default)")
+    timing_keys_kind: EnumProperty(name="Keys", items=KEYS_KIND_ITEMS, default="DISTANCE", update=_timing_changed)
+    timing_keys_json: StringProperty(
+        name="Keys Data", default="", update=_timing_changed, options={"HIDDEN"},
+        description="The keys, as JSON rows (set by presets, CSV import and fits)",
+    )
+    timing_curve: PointerProperty(
+        name="Timing Curve", type=bpy.types.NodeTree, update=_timing_changed,
+        description="Hidden node group whose float curve is the drawn distance-time curve",
     )
     orientation: EnumProperty(name="Orientation", items=ORIENTATION_ITEMS, default="TANGENT")
     look_at_kind: EnumProperty(name="Target", items=LOOK_AT_KIND_ITEMS, default="OBJECT")
@@ -193,7 +247,7 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
         join_splines=bool(settings.join_splines),
         family=family_text(settings) if path is not None and path.type == "MESH" else None,
         frames=None if settings.use_scene_range else (int(settings.frame_start), int(settings.frame_end)),
-        timing=_FROM_IDENT["timing"][settings.timing],
+        **timing_values(settings),
         orientation=orientation,
         look_at=look_at,
         forward=_FROM_IDENT["axis"][settings.forward_axis],
@@ -246,9 +300,9 @@ def store_options(
         settings.frame_start, settings.frame_end = options.frames
     else:
         settings.use_scene_range = True
-    name = options.timing_function().name
-    if name in _TO_IDENT["timing"]:
-        settings.timing = _TO_IDENT["timing"][name]
+    apply_timing_values(settings, {
+        "timing": options.timing, "timing_keys": options.timing_keys, "velocity_keys": options.velocity_keys,
+    })
     settings.orientation = _TO_IDENT["orientation"][options.resolved_orientation]
     if isinstance(options.look_at, tuple):
         settings.look_at_kind = "POINT"
@@ -264,9 +318,8 @@ def store_options(
 
 def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: dict[str, object]) -> None:
     """Apply a preset's values (core names) to the panel settings."""
-    if "timing" in values:
-        name = str(values["timing"]).partition(":")[0]
-        settings.timing = _TO_IDENT["timing"][name]
+    if any(k in values for k in ("timing", "timing_keys", "velocity_keys")):
+        apply_timing_values(settings, values)
     if "orientation" in values:
         settings.orientation = _TO_IDENT["orientation"][str(values["orientation"])]
     if "forward" in values:
@@ -282,13 +335,103 @@ def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: dict[str,
 def settings_to_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
     """The panel settings a preset stores (how to move, not what or when)."""
     return {
-        "timing": _FROM_IDENT["timing"][settings.timing],
+        **{k: v for k, v in timing_values(settings).items() if v is not None},
         "orientation": _FROM_IDENT["orientation"][settings.orientation],
         "forward": _FROM_IDENT["axis"][settings.forward_axis],
         "up": _FROM_IDENT["axis"][settings.up_axis],
         "rotation": _FROM_IDENT["rotation"][settings.rotation],
         "interpolation": _FROM_IDENT["interpolation"][settings.interpolation],
     }
+
+
+# ---------------------------------------------------------------------------- timing
+_TIMING_PARAMS = {
+    "sine-cruise": (("k1", "timing_k1"), ("k2", "timing_k2")),
+    "parabolic": (("t1", "timing_t1"), ("t2", "timing_t2")),
+}
+
+
+def _param_props(name: str) -> tuple[tuple[str, str], ...]:
+    if name in _TIMING_PARAMS:
+        return _TIMING_PARAMS[name]
+    if name.startswith("back-"):
+        return (("overshoot", "timing_overshoot"),)
+    if name.startswith("elastic-"):
+        return (("amplitude", "timing_amplitude"), ("period", "timing_period"))
+    return ()
+
+
+def timing_parameter_props(settings: PATHGLIDE_PG_settings) -> list[str]:
+    """Property names of the chosen function's parameters (for the panel)."""
+    return [prop for _, prop in _param_props(_FROM_IDENT["timing"][settings.timing])]
+
+
+#: Samples taken of a drawn timing curve (a shape-preserving cubic runs through them).
+DRAWN_SAMPLES = 65
+
+
+def drawn_curve_node(settings: PATHGLIDE_PG_settings) -> bpy.types.Node | None:
+    tree = settings.timing_curve
+    if tree is None:
+        return None
+    return next((n for n in tree.nodes if n.bl_idname == "ShaderNodeFloatCurve"), None)
+
+
+def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
+    """The panel's timing as BakeOptions fields: ``timing``, ``timing_keys``, ``velocity_keys``.
+
+    Raises
+    ------
+    InvalidParameterError
+        Keys that are not valid JSON rows, or a drawn curve that was never made.
+    """
+    source = settings.timing_source
+    if source == "FUNCTION":
+        name = _FROM_IDENT["timing"][settings.timing]
+        params = {key: getattr(settings, prop) for key, prop in _param_props(name)}
+        # Blender stores these as float32: seven digits say all they hold.
+        text = name + (":" + ",".join(f"{k}={v:.7g}" for k, v in params.items()) if params else "")
+        return {"timing": text, "timing_keys": None, "velocity_keys": None}
+    if source == "KEYS":
+        try:
+            rows = tuple(tuple(float(x) for x in row) for row in json.loads(settings.timing_keys_json or "[]"))
+        except (ValueError, TypeError):
+            raise InvalidParameterError("The timing keys are not readable; import them again.", "timing_keys") from None
+        if not rows:
+            raise InvalidParameterError("There are no timing keys: apply a timing preset or import a CSV file.", "timing_keys")
+        kind = "velocity_keys" if settings.timing_keys_kind == "VELOCITY" else "timing_keys"
+        return {"timing": "sine", "timing_keys": None, "velocity_keys": None, kind: rows}
+    node = drawn_curve_node(settings)
+    if node is None:
+        raise InvalidParameterError("There is no drawn timing curve yet: press Draw Timing Curve.", "timing")
+    mapping = node.mapping
+    mapping.initialize()
+    curve = mapping.curves[0]
+    t = np.linspace(0.0, 1.0, DRAWN_SAMPLES)
+    s = [mapping.evaluate(curve, float(x)) for x in t]
+    return {"timing": "sine", "timing_keys": tuple(zip(t.tolist(), s)), "velocity_keys": None}
+
+
+def apply_timing_values(settings: PATHGLIDE_PG_settings, values: dict[str, object]) -> None:
+    """Set the panel's timing from BakeOptions fields (a preset, a finished bake)."""
+    keys = values.get("timing_keys")
+    velocity = values.get("velocity_keys")
+    if keys is not None or velocity is not None:
+        settings.timing_keys_kind = "VELOCITY" if velocity is not None else "DISTANCE"
+        settings.timing_keys_json = json.dumps([list(map(float, row)) for row in (velocity if velocity is not None else keys)])
+        settings.timing_source = "KEYS"
+        return
+    text = values.get("timing")
+    if text is None:
+        return
+    name, params = parse_choice(str(text), "timing")
+    if name not in _TO_IDENT["timing"]:
+        return  # a factory timing preset named as a timing: keep the panel as it is
+    settings.timing = _TO_IDENT["timing"][name]
+    for key, prop in _param_props(name):
+        if key in params:
+            setattr(settings, prop, float(params[key]))
+    settings.timing_source = "FUNCTION"
 
 
 CLASSES = (PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)

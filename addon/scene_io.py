@@ -17,10 +17,12 @@ from ..core.arclength import ArcLength
 from ..core.bezier import BezierPath
 from ..core.chains import walk_chain
 from ..core.errors import PathError
+from ..core.fitting import FittedTiming, PositionFit, fit_positions, fit_summary
 from ..core.interpolation import catmull_rom, family_from_text, through_points
 from ..core.messages import Message
 from ..core.nurbs import blender_nurbs
 from ..core.path import CompositePath, Path
+from ..core.timing import DistanceFunction
 
 
 @dataclasses.dataclass
@@ -37,6 +39,10 @@ class PathSource:
     arclength : ArcLength
     messages : list of Message
         Choices made on the user's behalf (which spline), things ignored.
+    fit : PositionFit or None
+        For a path fitted to timed positions: the fit, whose timing the bake uses.
+    curve : bpy.types.Object or None
+        The curve object made for a fitted path, once the bake has made it.
     """
 
     name: str
@@ -44,6 +50,21 @@ class PathSource:
     path: Path
     arclength: ArcLength
     messages: list[Message]
+    fit: PositionFit | None = None
+    curve: bpy.types.Object | None = None
+
+    @property
+    def timing(self) -> DistanceFunction | None:
+        """The timing the path carries (a fit's recorded timing), if any."""
+        return FittedTiming(self.fit, self.arclength) if self.fit is not None else None
+
+    @property
+    def duration(self) -> float | None:
+        """Seconds the path's own timing lasts (a fit's recorded time range), if any."""
+        if self.fit is None:
+            return None
+        t0, t1 = self.fit.time_range
+        return t1 - t0
 
 
 def as_array(value: object) -> NDArray[np.float64]:
@@ -146,6 +167,13 @@ def points_path(points: NDArray[np.float64], family: str | None = None) -> PathS
     name, params = family_from_text(family) if family is not None else ("catmull-rom", {})
     path, messages = through_points(points, name, **params)
     return PathSource("path_points", 0, path, ArcLength(path), list(messages))
+
+
+def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4) -> PathSource:
+    """A path and its timing fitted to timed positions (t, x, y, z) in world space."""
+    fit = fit_positions(rows[:, 0], rows[:, 1:4], control_points, order)
+    messages = [Message.info(fit_summary(fit))]
+    return PathSource("fitted positions", 0, fit.path, ArcLength(fit.path), messages, fit)
 
 
 def _pick(count: int, spline: int | None, join: bool, name: str, what: str, messages: list[Message]) -> list[int]:

@@ -71,6 +71,19 @@ class BakeOptions:
         Keys of a smooth distance-time curve (normalised); replaces ``timing``.
     velocity_keys : tuple of (t, v) or None
         A velocity sketch, scaled to cover the path exactly; replaces ``timing``.
+    start : int or None
+        First frame when ``frames`` is not given (default: the scene's start).
+    duration : int or None
+        Length of the bake in frames (the end is ``start + duration``).
+    arrive : int or None
+        The frame the object arrives at the end of its timing (the end frame).
+    speed : float or None
+        Average speed in scene units per second; the end frame follows from the path
+        length and the scene's frame rate.
+    fit_positions : tuple of (t, x, y, z) or None
+        Timed positions (seconds) to fit a path and its timing to, instead of a path.
+    fit_control_points, fit_order : int
+        Size and order of the fitted B-spline (0 control points: chosen from the data).
     """
 
     path: str | None = None
@@ -89,6 +102,13 @@ class BakeOptions:
     path_points: tuple[Point, ...] | None = None
     timing_keys: tuple[tuple[float, ...], ...] | None = None
     velocity_keys: tuple[tuple[float, ...], ...] | None = None
+    start: int | None = None
+    duration: int | None = None
+    arrive: int | None = None
+    speed: float | None = None
+    fit_positions: tuple[tuple[float, ...], ...] | None = None
+    fit_control_points: int = 0
+    fit_order: int = 4
 
     def __post_init__(self) -> None:
         if self.path is not None and (not isinstance(self.path, str) or not self.path):
@@ -113,6 +133,8 @@ class BakeOptions:
                 raise InvalidParameterError(
                     f"`frames` {fr} is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", "frames"
                 )
+        self._check_units()
+        self._check_fit()
         if self.timing_keys is not None and self.velocity_keys is not None:
             raise InvalidParameterError("Give timing keys or velocity keys, not both.", "velocity_keys")
         self.timing_function()  # validates the timing text or keys
@@ -179,6 +201,43 @@ class BakeOptions:
                 )
             if self.path is not None:
                 raise InvalidParameterError("Give a path object (`path`) or points (`path_points`), not both.", "path_points")
+
+    def _check_units(self) -> None:
+        for name in ("start", "duration", "arrive"):
+            value = getattr(self, name)
+            if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+                raise InvalidParameterError(f"`{name}` must be a whole number of frames, got {value!r}.", name)
+            if value is not None and abs(value) > MAX_FRAME:
+                raise InvalidParameterError(f"`{name}` ({value}) is outside Blender's frame range.", name)
+        if self.duration is not None and self.duration < 1:
+            raise InvalidParameterError(f"`duration` must be at least 1 frame, got {self.duration}.", "duration")
+        if self.speed is not None and not (
+            isinstance(self.speed, (int, float)) and not isinstance(self.speed, bool) and math.isfinite(self.speed) and self.speed > 0
+        ):
+            raise InvalidParameterError(f"`speed` must be a positive number of units per second, got {self.speed!r}.", "speed")
+        ends = [n for n in ("duration", "arrive", "speed") if getattr(self, n) is not None]
+        if len(ends) > 1:
+            raise InvalidParameterError(f"Give one of `duration`, `arrive` and `speed`, not {' and '.join(ends)}.", ends[1])
+        if self.frames is not None and (ends or self.start is not None):
+            clash = ends[0] if ends else "start"
+            raise InvalidParameterError(f"`frames` gives the whole range; drop `{clash}` or `frames`.", clash)
+        if self.arrive is not None and self.start is not None and self.arrive <= self.start:
+            raise InvalidParameterError(
+                f"The arrival frame ({self.arrive}) must be after the start frame ({self.start}).", "arrive"
+            )
+
+    def _check_fit(self) -> None:
+        for name, low in (("fit_control_points", 0), ("fit_order", 2)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise InvalidParameterError(f"`{name}` must be a whole number of at least {low}, got {value!r}.", name)
+        if self.fit_positions is None:
+            return
+        rows = self.fit_positions
+        if not isinstance(rows, tuple) or not all(isinstance(r, tuple) and len(r) == 4 for r in rows):
+            raise InvalidParameterError("`fit_positions` must be rows of (t, x, y, z).", "fit_positions")
+        if self.path is not None or self.path_points is not None:
+            raise InvalidParameterError("A fit makes its own path: drop `path` or `fit_positions`.", "fit_positions")
 
     # ------------------------------------------------------------------ derived
     @property

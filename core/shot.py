@@ -24,6 +24,14 @@ Schema (every key optional unless marked; unknown keys are errors that name the 
     join_splines = false        # follow every spline of the path in turn
     family = "catmull-rom"      # how a mesh path's vertices (or path_points) become a curve
     path_points = [[0, 0, 0], [4, 2, 1]]   # instead of `path`: points to pass through
+    timing_keys = "keys.csv"    # or rows [[t, s], ...]; also velocity_keys (t, v)
+    fit_positions = "track.csv" # instead of `path`: fit a path and timing to t,x,y,z rows
+    fit_control_points = 0      # 0: chosen from the data
+    fit_order = 4
+    start = 1                   # with one of duration / arrive / speed instead of frames
+    duration = 120
+    arrive = 121
+    speed = 2.5                 # average scene units per second
 
 Values given in ``[[bake]]`` override the preset, which overrides ``[defaults]``.
 """
@@ -36,6 +44,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from .csvio import read_table
 from .errors import SpecError
 from .options import BakeOptions
 from .options_text import did_you_mean
@@ -63,7 +72,13 @@ class ShotEntry:
     where: str
 
 
-def parse_shot(text: str, source: str = "spec", presets: Mapping[str, Preset] | None = None) -> list[ShotEntry]:
+#: Keys whose value may be a CSV file (relative to the shot file) instead of inline rows.
+_TABLE_KEYS = {"timing_keys": (("t", "s", "v", "a"), 2), "velocity_keys": (("t", "v"), 2), "fit_positions": (("t", "x", "y", "z"), 4)}
+
+
+def parse_shot(
+    text: str, source: str = "spec", presets: Mapping[str, Preset] | None = None, base_dir: Path | None = None
+) -> list[ShotEntry]:
     """Parse a shot file's text.
 
     Parameters
@@ -74,6 +89,8 @@ def parse_shot(text: str, source: str = "spec", presets: Mapping[str, Preset] | 
         File name for messages.
     presets : mapping of str to Preset, optional
         Presets that ``preset = "..."`` may name.
+    base_dir : Path, optional
+        Folder that CSV file names (``timing_keys = "keys.csv"``) are relative to.
 
     Raises
     ------
@@ -121,7 +138,11 @@ def parse_shot(text: str, source: str = "spec", presets: Mapping[str, Preset] | 
                 )
             preset_values = known[preset_name].values
         # Later tables win: [defaults] < preset < this [[bake]].
-        options = BakeOptions.from_mapping({**defaults_table, **preset_values, **table}, where)
+        merged = {**defaults_table, **preset_values, **table}
+        for key, (columns, required) in _TABLE_KEYS.items():
+            if isinstance(merged.get(key), str):
+                merged[key] = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
+        options = BakeOptions.from_mapping(merged, where)
         if options.path is None and options.path_points is None:
             raise SpecError(
                 f"{where}: no 'path'; name the curve to follow (or give 'path_points') here or in [defaults].", "path"
@@ -137,4 +158,4 @@ def load_shot(path: str | Path, presets: Mapping[str, Preset] | None = None) -> 
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError(f"{p}: cannot read the spec file: {exc}.", str(p)) from None
-    return parse_shot(text, p.name, presets)
+    return parse_shot(text, p.name, presets, p.parent)

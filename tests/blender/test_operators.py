@@ -119,5 +119,5 @@ def test_presets_apply_save_and_remove():
     assert "my-sideways" not in presets.all_presets()
     with pytest.raises(RuntimeError, match="factory preset"):
         bpy.ops.pathglide.preset_remove(name="ease-in-out")
-    with pytest.raises(RuntimeError, match="no preset called 'nope'"):
+    with pytest.raises(RuntimeError, match="no motion preset called 'nope'"):
         bpy.ops.pathglide.preset_apply(name="nope")

@@ -1,0 +1,126 @@
+"""The panel's timing tools: the s(t)/v(t) picture, the drawn curve, keys from CSV, presets.
+
+The picture is drawn by the core (:mod:`...core.timing_plot`) into an image preview
+of a ``bpy.utils.previews`` collection, one per object, refreshed whenever a timing
+setting changes.  The drawn curve is a float-curve node in a hidden node group (a
+CurveMapping cannot be a property of its own).
+"""
+
+from __future__ import annotations
+
+import bpy
+import bpy.utils.previews
+from bpy.props import EnumProperty, StringProperty
+from bpy_extras.io_utils import ImportHelper
+
+from ..core.csvio import read_table
+from ..core.errors import PathglideError
+from ..core.options import BakeOptions
+from ..core.timing_plot import preview_pixels
+from .properties import KEYS_KIND_ITEMS, apply_timing_values, drawn_curve_node, timing_values
+
+PREVIEW_SIZE = (160, 80)
+_state: dict[str, object] = {"previews": None}
+
+
+def register_previews() -> None:
+    _state["previews"] = bpy.utils.previews.new()
+
+
+def unregister_previews() -> None:
+    previews = _state["previews"]
+    if previews is not None:
+        bpy.utils.previews.remove(previews)  # type: ignore[arg-type]
+        _state["previews"] = None
+
+
+def current_timing(obj: bpy.types.Object):  # noqa: ANN201 - a DistanceFunction
+    """The distance-time function the object's settings describe (may raise)."""
+    return BakeOptions(**timing_values(obj.pathglide)).timing_function()
+
+
+def refresh_preview(obj: bpy.types.Object) -> int:
+    """Redraw the object's timing picture; returns its icon id (0 when unavailable)."""
+    previews = _state["previews"]
+    if previews is None:
+        return 0
+    key = f"timing:{obj.name}"
+    preview = previews.get(key) or previews.new(key)  # type: ignore[attr-defined]
+    try:
+        pixels = preview_pixels(current_timing(obj), *PREVIEW_SIZE)
+    except PathglideError:
+        return 0
+    preview.image_size = PREVIEW_SIZE
+    preview.image_pixels_float = pixels
+    return int(preview.icon_id)
+
+
+def preview_icon(obj: bpy.types.Object) -> int:
+    """Icon id of the object's timing picture, drawing it first if needed."""
+    previews = _state["previews"]
+    if previews is None:
+        return 0
+    preview = previews.get(f"timing:{obj.name}")  # type: ignore[attr-defined]
+    return int(preview.icon_id) if preview is not None else refresh_preview(obj)
+
+
+class PATHGLIDE_OT_timing_curve_new(bpy.types.Operator):
+    bl_idname = "pathglide.timing_curve_new"
+    bl_label = "Draw Timing Curve"
+    bl_description = "Make a distance-time curve to draw for the active object (starts as constant speed)"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        if context.active_object is None:
+            cls.poll_message_set("Select the object whose timing to draw")
+            return False
+        return True
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        obj = context.active_object
+        settings = obj.pathglide
+        if drawn_curve_node(settings) is None:
+            tree = bpy.data.node_groups.new(f".pathglide-timing-{obj.name}", "ShaderNodeTree")
+            tree.use_fake_user = True
+            tree.nodes.new("ShaderNodeFloatCurve")
+            settings.timing_curve = tree
+        settings.timing_source = "DRAWN"
+        self.report({"INFO"}, "Draw the distance (up) against time (across) in the Timing panel.")
+        return {"FINISHED"}
+
+
+class PATHGLIDE_OT_timing_keys_import(bpy.types.Operator, ImportHelper):
+    bl_idname = "pathglide.timing_keys_import"
+    bl_label = "Import Timing Keys"
+    bl_description = "Read timing keys (t, s[, v[, a]]) or a velocity sketch (t, v) from a CSV file"
+    bl_options = {"REGISTER", "UNDO"}
+
+    filename_ext = ".csv"
+    filter_glob: StringProperty(default="*.csv;*.txt", options={"HIDDEN"})
+    kind: EnumProperty(name="Keys", items=KEYS_KIND_ITEMS, default="DISTANCE")
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        if context.active_object is None:
+            cls.poll_message_set("Select the object whose timing to set")
+            return False
+        return True
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        settings = context.active_object.pathglide
+        velocity = self.kind == "VELOCITY"
+        try:
+            table = read_table(self.filepath, ("t", "v") if velocity else ("t", "s", "v", "a"), 2)
+            rows = tuple(tuple(r) for r in table.tolist())
+            values = {"velocity_keys": rows} if velocity else {"timing_keys": rows}
+            BakeOptions(**values).timing_function()  # checks the keys before they are kept
+        except PathglideError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        apply_timing_values(settings, values)
+        self.report({"INFO"}, f"Read {len(rows)} {'velocity ' if velocity else ''}keys from {self.filepath}.")
+        return {"FINISHED"}
+
+
+CLASSES = (PATHGLIDE_OT_timing_curve_new, PATHGLIDE_OT_timing_keys_import)
