@@ -179,9 +179,9 @@ def fit_positions(times: ArrayLike, points: ArrayLike, control_points: int = 0, 
     y = np.linalg.solve(chol, ntp)
     control = np.linalg.solve(chol.T, y)
     path = BSplinePath(control, knots, k - 1)
-    fit = PositionFit(knots, control, k, path, np.zeros(j))
-    fit.residuals = np.linalg.norm(fit.evaluate_at_times(t) - p, axis=1)
-    return fit
+    # The fitted positions from the basis values already at hand: P(t_i) = sum_j N_j B_j.
+    fitted = np.einsum("ij,ijd->id", values, control[rows])
+    return PositionFit(knots, control, k, path, np.linalg.norm(fitted - p, axis=1))
 
 
 def _empty_interval(knots: NDArray[np.float64], order: int, t: NDArray[np.float64]) -> tuple[float, float]:
