@@ -59,6 +59,7 @@ def bake(
     arrive: int | None = None,
     speed: float | None = None,
     fit_positions: Any = None,
+    fit_object: Any = None,
     fit_control_points: int = 0,
     fit_order: int = 4,
     orientation: str | None = None,
@@ -99,6 +100,9 @@ def bake(
         Timed positions (seconds, world space): a least-squares B-spline path is fitted
         to them (a new curve object) and the object follows it with its recorded timing;
         ``path`` is then not given.
+    fit_object : Object or str, optional
+        Fit to an animated object instead (an empty keyed by hand, a tracked marker):
+        its world positions at its location keys.
     fit_control_points, fit_order : int
         Size and order of the fitted B-spline (0 control points: chosen from the data).
     orientation : {"tangent", "look-at"}, optional
@@ -166,6 +170,7 @@ def bake(
         arrive=arrive,
         speed=speed,
         fit_positions=rows(fit_positions, "fit_positions"),
+        fit_object=_name_of(fit_object, "fit_object"),
         fit_control_points=fit_control_points,
         fit_order=fit_order,
         join_splines=join_splines,

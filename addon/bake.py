@@ -209,11 +209,21 @@ def _check_drivers(obj: bpy.types.Object, paths: list[tuple[str, int]]) -> None:
 def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[object, ...], object]) -> None:
     obj, opts = plan.obj, plan.options
     plan.report.add_messages(_check_object(obj))
-    if opts.fit_positions is not None:
-        key: tuple[object, ...] = ("<fit>", opts.fit_positions, opts.fit_control_points, opts.fit_order)
+    if opts.fit_positions is not None or opts.fit_object is not None:
+        key: tuple[object, ...] = ("<fit>", opts.fit_positions, opts.fit_object, opts.fit_control_points, opts.fit_order)
         if key not in paths:
             try:
-                paths[key] = scene_io.fitted_path(np.array(opts.fit_positions), opts.fit_control_points, opts.fit_order)
+                if opts.fit_object is not None:
+                    source_obj = find_object(opts.fit_object, "fit_object")
+                    if source_obj == obj:
+                        raise InvalidParameterError(
+                            f"{obj.name!r} cannot be fitted to its own animation while it is baked; duplicate it first.",
+                            "fit_object",
+                        )
+                    rows = scene_io.keyed_positions(scene, source_obj)
+                else:
+                    rows = np.array(opts.fit_positions)
+                paths[key] = scene_io.fitted_path(rows, opts.fit_control_points, opts.fit_order)
             except PathglideError as exc:
                 paths[key] = exc
     elif opts.path_points is not None:

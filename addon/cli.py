@@ -100,6 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--fit-positions", metavar="TRACK.csv",
         help="fit a path and its timing to timed positions t,x,y,z (seconds, world space) instead of --path",
     )
+    bake.add_argument("--fit-object", metavar="NAME", help="fit to an animated object's positions at its location keys")
     bake.add_argument("--fit-control-points", type=int, default=0, metavar="N", help="control points of the fit (default: from the data)")
     bake.add_argument("--fit-order", type=int, default=4, metavar="K", help="B-spline order of the fit (default: 4, cubic)")
     bake.add_argument("--orientation", choices=ORIENTATIONS, help="tangent (default) or look-at")
@@ -180,7 +181,7 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 # ---------------------------------------------------------------------------- bake
 _BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "forward", "up",
                "rotation", "interpolation", "family", "preset", "start", "duration", "arrive", "speed",
-               "timing_keys", "velocity_keys", "fit_positions")
+               "timing_keys", "velocity_keys", "fit_positions", "fit_object")
 
 
 def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
@@ -196,7 +197,7 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
                 values[key] = tuple(tuple(r) for r in read_table(values[key], columns, required).tolist())
     except PathglideError as exc:
         raise _UsageError(str(exc)) from None
-    if args.fit_positions is not None:
+    if args.fit_positions is not None or args.fit_object is not None:
         values["fit_control_points"], values["fit_order"] = args.fit_control_points, args.fit_order
     if args.replace:
         values["replace"] = True
@@ -237,8 +238,8 @@ def _requests(args: argparse.Namespace) -> list:
         return [BakeRequest(list(e.objects), e.options, e.where) for e in entries]
     if not args.objects:
         raise _UsageError("name the objects to bake with --object NAME (or use --spec)")
-    if args.path is None and args.fit_positions is None:
-        raise _UsageError("name the curve to follow with --path NAME (or use --fit-positions or --spec)")
+    if args.path is None and args.fit_positions is None and args.fit_object is None:
+        raise _UsageError("name the curve to follow with --path NAME (or use --fit-positions, --fit-object or --spec)")
     return [BakeRequest(list(args.objects), _options_from_args(args, presets))]
 
 

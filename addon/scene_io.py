@@ -23,6 +23,7 @@ from ..core.messages import Message
 from ..core.nurbs import blender_nurbs
 from ..core.path import CompositePath, Path
 from ..core.timing import DistanceFunction
+from . import compat
 
 
 @dataclasses.dataclass
@@ -167,6 +168,34 @@ def points_path(points: NDArray[np.float64], family: str | None = None) -> PathS
     name, params = family_from_text(family) if family is not None else ("catmull-rom", {})
     path, messages = through_points(points, name, **params)
     return PathSource("path_points", 0, path, ArcLength(path), list(messages))
+
+
+def keyed_positions(scene: bpy.types.Scene, obj: bpy.types.Object) -> NDArray[np.float64]:
+    """World positions of an animated object at its location keys, rows (t, x, y, z).
+
+    Times are in seconds (frames divided by the scene's frame rate), ready for
+    :func:`fitted_path`.
+
+    Raises
+    ------
+    PathError
+        The object has no location keys.
+    """
+    ad = obj.animation_data
+    frames: set[float] = set()
+    if ad is not None and ad.action is not None:
+        for fc in compat.object_fcurves(obj):
+            if fc.data_path in ("location", "delta_location"):
+                co = np.empty(2 * len(fc.keyframe_points))
+                fc.keyframe_points.foreach_get("co", co)
+                frames.update(co[0::2].tolist())
+    if len(frames) < 2:
+        raise PathError(f"{obj.name!r} has no location keys to fit to (it needs at least two).", "fit_object")
+    ordered = sorted(frames)
+    whole = [int(round(f)) for f in ordered]
+    worlds = world_matrices_over_frames(scene, [obj], whole)[obj.name]
+    fps = scene.render.fps / scene.render.fps_base
+    return np.column_stack([np.array(whole, dtype=np.float64) / fps, worlds[:, :3, 3]])
 
 
 def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4) -> PathSource:

@@ -82,6 +82,8 @@ class BakeOptions:
         length and the scene's frame rate.
     fit_positions : tuple of (t, x, y, z) or None
         Timed positions (seconds) to fit a path and its timing to, instead of a path.
+    fit_object : str or None
+        Fit to an animated object instead: its world positions at its location keys.
     fit_control_points, fit_order : int
         Size and order of the fitted B-spline (0 control points: chosen from the data).
     """
@@ -107,6 +109,7 @@ class BakeOptions:
     arrive: int | None = None
     speed: float | None = None
     fit_positions: tuple[tuple[float, ...], ...] | None = None
+    fit_object: str | None = None
     fit_control_points: int = 0
     fit_order: int = 4
 
@@ -231,6 +234,13 @@ class BakeOptions:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise InvalidParameterError(f"`{name}` must be a whole number of at least {low}, got {value!r}.", name)
+        if self.fit_object is not None:
+            if not isinstance(self.fit_object, str) or not self.fit_object:
+                raise InvalidParameterError(f"`fit_object` must be an object name, got {self.fit_object!r}.", "fit_object")
+            if self.fit_positions is not None:
+                raise InvalidParameterError("Fit to positions or to an object, not both.", "fit_object")
+            if self.path is not None or self.path_points is not None:
+                raise InvalidParameterError("A fit makes its own path: drop `path` or `fit_object`.", "fit_object")
         if self.fit_positions is None:
             return
         rows = self.fit_positions

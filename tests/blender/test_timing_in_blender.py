@@ -155,3 +155,26 @@ def test_fit_positions_from_the_command_line(tmp_path):
         if abs(frame - round(frame)) < 1e-9:
             pos = scenes.world_matrices(drone, [int(round(frame))])[0, :3, 3]
             assert np.linalg.norm(pos - row[1:]) < 0.1
+
+
+def test_fit_to_a_keyframed_empty():
+    marker = scenes.empty("Marker")
+    for f, loc in ((1, (0, 0, 0)), (11, (4, 1, 0)), (21, (6, 5, 1)), (31, (3, 9, 2)), (41, (0, 10, 0))):
+        marker.location = loc
+        marker.keyframe_insert("location", frame=f)
+    bpy.context.scene.render.fps = 24
+    follower = scenes.empty("Follower")
+    report = pathglide.bake(follower, fit_object=marker, fit_control_points=5, start=1)
+    entry = report["objects"][0]
+    assert (entry["frame_start"], entry["frame_end"]) == (1, 41)
+    # Five keys, five control points of a cubic: the fit passes through every key.
+    for f in (1, 11, 21, 31, 41):
+        np.testing.assert_allclose(scenes.world_matrices(follower, [f])[0, :3, 3],
+                                   scenes.world_matrices(marker, [f])[0, :3, 3], atol=1e-4)
+    with pytest.raises(pathglide.BakeError, match="has no location keys to fit to"):
+        pathglide.bake(scenes.empty("Other"), fit_object=scenes.empty("Still"))
+
+
+def test_fit_with_too_few_positions_is_refused():
+    with pytest.raises(pathglide.BakeError, match="3 positions cannot fix 4 control points"):
+        pathglide.bake(scenes.empty(), fit_positions=[[0, 0, 0, 0], [1, 1, 0, 0], [2, 2, 1, 0]])
