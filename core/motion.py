@@ -219,6 +219,11 @@ def sample(
         messages.append(Message.info(
             f"The velocity sketch was scaled by {timing.scale:.6g} so that it covers exactly the whole path."
         ))
+    if not getattr(table, "converged", True):
+        messages.append(Message.warning(
+            f"The arc length did not reach its tolerance (estimated error {table.error_estimate:.3g} of "
+            f"{table.length:.6g}); the path has a sharp kink or extreme weights."
+        ))
     distances = fraction * table.length
     u = table.u_of_s(distances)
     positions = path.evaluate(u)

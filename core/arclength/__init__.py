@@ -11,7 +11,7 @@ method                     how
 ``gauss-legendre``         fixed Gauss–Legendre rule, a set number of intervals
 ``gauss-legendre-adaptive`` intervals halved until they agree with their halves
 ``closed-form``            exact, for quadratic (or straight) pieces
-``auto``                   the fastest that meets the tolerance (the default)
+``auto``                   closed form for quadratic paths, else adaptive quadrature
 ========================== ============================================================
 
 and the inverse ``u(s)`` by ``hybrid`` (the default: safeguarded Newton), ``newton``,
@@ -42,10 +42,6 @@ METHODS = (
     "closed-form",
 )
 
-#: Above this tolerance ``auto`` takes the linear chord table: at such tolerances it
-#: builds and answers faster than quadrature (see docs/arclength.md for the measurements).
-AUTO_TABLE_TOLERANCE = 1e-6
-
 __all__ = ["ArcLength", "DEFAULT_TOLERANCE", "INVERSE_METHODS", "METHODS", "Tabulated"]
 
 
@@ -53,8 +49,6 @@ def _build(path: Path, tolerance: float, method: str, options: dict) -> Measure:
     if method == "auto":
         if quadratic_coefficients(path) is not None:
             return ClosedForm(path)
-        if tolerance >= AUTO_TABLE_TOLERANCE:
-            return ChordTable(path, tolerance, "linear")
         return GaussLegendre(path, tolerance, **options)
     if method == "table-linear":
         return ChordTable(path, tolerance, "linear", **options)
@@ -106,6 +100,9 @@ class ArcLength:
         The table: parameters (every joint among them) and arc lengths.
     error_estimate : float
         The method's estimate of the absolute error of ``length``.
+    converged : bool
+        False when an adaptive method stopped at its refinement limit before its
+        estimate met the tolerance (the motion reports it).
     """
 
     def __init__(
@@ -129,6 +126,7 @@ class ArcLength:
         self.cumulative = self._measure.cumulative
         self.length = self._measure.length
         self.error_estimate = self._measure.error_estimate
+        self.converged = bool(getattr(self._measure, "converged", True))
         self._interpolant: InverseInterpolant | None = None
         self._table_inverse = isinstance(self._measure, ChordTable | AdaptiveSubdivision) and (
             self._measure.interpolation == "linear"

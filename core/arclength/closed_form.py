@@ -1,13 +1,17 @@
 """Closed-form arc length of quadratic pieces (every quadratic curve is planar).
 
-On a piece ``P(t) = A t^2 + B t + C`` the squared speed is the quadratic
-``q(t) = a t^2 + b t + c`` with ``a = 4 A.A``, ``b = 4 A.B``, ``c = B.B``, and
+On a piece ``P(t) = A t^2 + B t + C`` the squared speed is ``q(t) = a t^2 + b t + c`` with
+``a = 4 A.A``, ``b = 4 A.B``, ``c = B.B``.  Written with ``lin = 2 a t + b`` and
+``D = 4 a c - b^2 = 16 |A x B|^2`` (computed from the cross product, so it is accurate
+even when the curve is almost straight), ``2 sqrt(a q) = r = sqrt(lin^2 + D)`` and
 
-    F(t) = (2 a t + b) sqrt(q) / (4 a) + D / (8 a^1.5) * ln(2 sqrt(a) sqrt(q) + 2 a t + b),
+    F(t) = (lin r + D ln(r + lin)) / (8 a^1.5)
 
-``D = 4 a c - b^2 >= 0``, is an antiderivative of ``sqrt(q)``.  The logarithm's
-argument loses all precision where ``2 a t + b`` is negative and large; there it is
-rewritten with ``(2 sqrt(a q))^2 - (2 a t + b)^2 = D`` as ``D / (2 sqrt(a q) - (2 a t + b))``.
+is an antiderivative of ``sqrt(q)``.  Where ``lin < 0`` the logarithm's argument is
+rewritten as ``D / (r - lin)`` (no cancellation).  On an almost straight piece
+(``a <= 1e-4 c``) both terms of F grow like ``1/a`` and cancel; there the speed is
+smooth and far from zero, and a 16-point Gauss–Legendre rule integrates it to
+rounding error instead.
 """
 
 from __future__ import annotations
@@ -19,38 +23,28 @@ from ..errors import InvalidParameterError
 from ..path import Path, PolynomialPath
 from .measure import Measure
 
+#: Below ``a <= STRAIGHT * c`` a piece counts as almost straight (see the module docstring).
+STRAIGHT = 1e-4
+_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(16)
+_NODES, _WEIGHTS = 0.5 * (_NODES + 1.0), 0.5 * _WEIGHTS
+
 
 def quadratic_coefficients(path: Path) -> NDArray[np.float64] | None:
-    """Power coefficients (m, 3, 3) if every piece has degree <= 2, else None."""
+    """Power coefficients (m, 3, 3) if every piece has degree <= 2, else None.
+
+    A cubic coefficient counts as zero when it is at rounding level against the
+    piece's derivative coefficients (not its position, which may be far from the
+    origin).
+    """
     if not isinstance(path, PolynomialPath):
         return None
     c = path.coefficients
     if c.shape[1] > 3:
-        scale = np.abs(c).max() or 1.0
-        if np.abs(c[:, 3:]).max() > 1e-14 * scale:
+        scale = np.abs(c[:, 1:]).max(axis=(1, 2))
+        if (np.abs(c[:, 3:]).max(axis=(1, 2)) > 1e-13 * np.maximum(scale, 1e-300)).any():
             return None
     out = np.zeros((c.shape[0], 3, 3))
     out[:, : min(3, c.shape[1])] = c[:, :3]
-    return out
-
-
-def _antiderivative(a: NDArray, b: NDArray, c: NDArray, t: NDArray) -> NDArray[np.float64]:
-    q = np.maximum((a * t + b) * t + c, 0.0)
-    root_q = np.sqrt(q)
-    out = np.empty(np.broadcast(a, t).shape)
-    line = a <= 1e-300  # no acceleration: constant speed sqrt(c)
-    out[line] = (np.sqrt(c) * t + 0 * a)[line]
-    sa = np.sqrt(np.where(line, 1.0, a))
-    lin = 2 * a * t + b
-    disc = np.maximum(4 * a * c - b * b, 0.0)
-    first = lin * root_q / (4 * np.where(line, 1.0, a))
-    pos = lin >= 0
-    arg = np.where(pos, 2 * sa * root_q + lin, disc / np.maximum(2 * sa * root_q - lin, 1e-300))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        log_term = np.where(disc > 0, disc / (8 * sa**3) * np.log(arg), 0.0)
-    # D = 0: the speed is sqrt(a) |t + b / 2a|; its antiderivative has no logarithm.
-    curved = ~line
-    out[curved] = (first + log_term)[curved]
     return out
 
 
@@ -72,14 +66,37 @@ class ClosedForm(Measure):
         self._a = 4 * np.einsum("ij,ij->i", aa, aa)
         self._b = 4 * np.einsum("ij,ij->i", aa, bb)
         self._c = np.einsum("ij,ij->i", bb, bb)
+        self._d = 16 * np.einsum("ij,ij->i", np.cross(aa, bb), np.cross(aa, bb))
+        self._straight = self._a <= STRAIGHT * self._c
         m = path.n_segments
-        seg = np.arange(m)
-        lengths = self._piece(seg, np.ones(m))
+        lengths = self._piece(np.arange(m), np.ones(m))
         super().__init__(path, np.arange(m + 1, dtype=np.float64), np.concatenate([[0.0], np.cumsum(lengths)]), 0.0)
 
+    def _antiderivative(self, seg: NDArray[np.intp], t: NDArray[np.float64]) -> NDArray[np.float64]:
+        a, b, d = self._a[seg], self._b[seg], self._d[seg]
+        lin = 2 * a * t + b
+        r = np.sqrt(lin * lin + d)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            arg = np.where(lin >= 0, r + lin, d / (r - lin))
+            log_term = np.where(d > 0, d * np.log(arg), 0.0)
+            return (lin * r + log_term) / (8 * a**1.5)
+
     def _piece(self, seg: NDArray[np.intp], t: NDArray[np.float64]) -> NDArray[np.float64]:
-        a, b, c = self._a[seg], self._b[seg], self._c[seg]
-        return _antiderivative(a, b, c, t) - _antiderivative(a, b, c, np.zeros_like(t))
+        """Arc length from the start of each piece ``seg`` to its local parameter ``t``."""
+        out = np.empty(np.shape(t))
+        straight = self._straight[seg]
+        if (~straight).any():
+            s, tt = seg[~straight], t[~straight]
+            out[~straight] = self._antiderivative(s, tt) - self._antiderivative(s, np.zeros_like(tt))
+        if straight.any():
+            s, tt = seg[straight], t[straight]
+            x = tt[:, None] * _NODES
+            a, b, c = self._a[s, None], self._b[s, None], self._c[s, None]
+            out[straight] = tt * (np.sqrt(np.maximum((a * x + b) * x + c, 0.0)) @ _WEIGHTS)
+        return out
 
     def s_in_interval(self, j: NDArray[np.intp], u: NDArray[np.float64]) -> NDArray[np.float64]:
-        return self.cumulative[j] + self._piece(j, u - j)
+        jj = np.atleast_1d(j)
+        uu = np.atleast_1d(u)
+        out = self.cumulative[jj] + self._piece(jj, uu - jj)
+        return out.reshape(np.shape(u))

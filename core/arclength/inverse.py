@@ -101,67 +101,75 @@ class InverseInterpolant:
         A starting cell is halved at most this many times.
     """
 
-    def __init__(self, measure: Measure, tolerance: float, max_depth: int = 10) -> None:
+    def __init__(self, measure: Measure, tolerance: float, max_depth: int = 12) -> None:
         self.measure = measure
         path = measure.path
         length = measure.length
         self.abs_tol = abs_tol = tolerance * length
         m = path.n_segments
         joint_s = measure.s_of_u(np.arange(m + 1, dtype=np.float64))
-        # About sixteen cells per segment to start with; quintics converge as h^6.
-        start_cells = 16 * m
-        grid = np.linspace(0.0, length, start_cells + 1)
+        # Two cells per segment to start with (and every joint a break); cells that
+        # fail their check are halved, and only the new halves are fitted and checked.
+        grid = np.linspace(0.0, length, 2 * m + 17)
         breaks = np.unique(np.concatenate([grid, joint_s]))
-        u = self._u_at(breaks, joint_s)
-        for _ in range(max_depth + 1):
-            coeffs, smooth = self._fit(breaks, u)
-            err = self._check(coeffs, breaks)
-            ok = smooth & (err <= 0.5 * abs_tol)
+        u = solve(measure, breaks, "hybrid", 0.02 * abs_tol)
+        at_joint = np.isin(breaks, joint_s)
+        u[at_joint] = np.round(u[at_joint])  # joints exactly: each cell lies in one piece
+        s0, s1, u0, u1 = breaks[:-1], breaks[1:], u[:-1], u[1:]
+        keep = s1 > s0
+        s0, s1, u0, u1 = s0[keep], s1[keep], u0[keep], u1[keep]
+        coeffs, smooth = self._fit(s0, s1, u0, u1)
+        ok = smooth & (self._check(coeffs, s0, s1) <= 0.5 * abs_tol)
+        for _ in range(max_depth):
             split = np.flatnonzero(~ok & smooth)
-            if not split.size or _ == max_depth:
+            if not split.size:
                 break
-            mids = 0.5 * (breaks[split] + breaks[split + 1])
-            new_u = solve(measure, mids, "hybrid", 0.02 * abs_tol)
-            order = np.argsort(np.concatenate([breaks, mids]), kind="stable")
-            breaks = np.concatenate([breaks, mids])[order]
-            u = np.concatenate([u, new_u])[order]
-        self.breaks = breaks
+            mid = 0.5 * (s0[split] + s1[split])
+            um = solve(measure, mid, "hybrid", 0.02 * abs_tol)
+            n0, n1 = np.concatenate([s0[split], mid]), np.concatenate([mid, s1[split]])
+            v0, v1 = np.concatenate([u0[split], um]), np.concatenate([um, u1[split]])
+            c_new, sm_new = self._fit(n0, n1, v0, v1)
+            ok_new = sm_new & (self._check(c_new, n0, n1) <= 0.5 * abs_tol)
+            stay = np.ones(len(s0), dtype=bool)
+            stay[split] = False
+            s0, s1 = np.concatenate([s0[stay], n0]), np.concatenate([s1[stay], n1])
+            u0, u1 = np.concatenate([u0[stay], v0]), np.concatenate([u1[stay], v1])
+            coeffs = np.concatenate([coeffs[:, stay], c_new], axis=1)
+            smooth, ok = np.concatenate([smooth[stay], sm_new]), np.concatenate([ok[stay], ok_new])
+            order = np.argsort(s0, kind="stable")
+            s0, s1, u0, u1 = s0[order], s1[order], u0[order], u1[order]
+            coeffs, smooth, ok = coeffs[:, order], smooth[order], ok[order]
+        self.breaks = np.concatenate([s0, s1[-1:]])
         self.coeffs = coeffs
         self.certified = ok
         self._all_certified = bool(ok.all())
-        self._inv_width = 1.0 / np.diff(breaks)
+        self._inv_width = 1.0 / (s1 - s0)
         # Lookup without a search: equal-width buckets, each knowing its first cell.
-        self._buckets = len(breaks) - 1
+        self._buckets = len(s0)
         self._bucket_scale = self._buckets / length
         starts = np.arange(self._buckets) / self._bucket_scale
-        self._first = np.clip(np.searchsorted(breaks, starts, side="right") - 1, 0, len(breaks) - 2)
+        self._first = np.clip(np.searchsorted(self.breaks, starts, side="right") - 1, 0, len(s0) - 1)
 
-    def _u_at(self, breaks: NDArray[np.float64], joint_s: NDArray[np.float64]) -> NDArray[np.float64]:
-        u = solve(self.measure, breaks, "hybrid", 0.02 * self.abs_tol)
-        # Joints exactly: each cell then lies in one piece.
-        at_joint = np.isin(breaks, joint_s)
-        u[at_joint] = np.round(u[at_joint])
-        return u
-
-    def _check(self, coeffs: NDArray[np.float64], breaks: NDArray[np.float64]) -> NDArray[np.float64]:
+    def _check(self, coeffs: NDArray[np.float64], s0: NDArray[np.float64], s1: NDArray[np.float64]) -> NDArray[np.float64]:
         """Largest |s(u_quintic(s)) - s| over three points of every cell."""
         m = self.measure.path.n_segments
-        idx = np.arange(len(breaks) - 1)
+        idx = np.arange(len(s0))
         err = np.zeros(len(idx))
         for x in (0.25, 0.5, 0.75):
-            sx = breaks[:-1] + x * np.diff(breaks)
+            sx = s0 + x * (s1 - s0)
             ux = self._horner(coeffs, idx, np.full(len(idx), x))
             err = np.maximum(err, np.abs(self.measure.s_of_u(np.clip(ux, 0, m)) - sx))
         return np.where(np.isfinite(err), err, np.inf)
 
-    def _fit(self, breaks: NDArray[np.float64], u: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    def _fit(
+        self, s0: NDArray[np.float64], s1: NDArray[np.float64], u0: NDArray[np.float64], u1: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+        """Quintic Hermite coefficients of u(s) on cells [s0, s1], and which are smooth."""
         path = self.measure.path
         m = path.n_segments
         # Right-hand derivatives at cell starts, left-hand ones at cell ends.
-        seg0 = np.minimum(np.floor(u[:-1]).astype(np.intp), m - 1)
-        t0 = u[:-1] - seg0
-        seg1 = np.clip(np.ceil(u[1:]).astype(np.intp) - 1, 0, m - 1)
-        t1 = u[1:] - seg1
+        seg0 = np.minimum(np.floor(u0).astype(np.intp), m - 1)
+        seg1 = np.clip(np.ceil(u1).astype(np.intp) - 1, 0, m - 1)
 
         def derivatives(seg: NDArray[np.intp], t: NDArray[np.float64]) -> tuple[NDArray, NDArray, NDArray]:
             d1 = path.evaluate_piece(seg, t, 1)
@@ -170,12 +178,12 @@ class InverseInterpolant:
             with np.errstate(divide="ignore", invalid="ignore"):
                 return 1.0 / speed, -np.einsum("ij,ij->i", d1, d2) / speed**4, speed
 
-        up0, upp0, sp0 = derivatives(seg0, t0)
-        up1, upp1, sp1 = derivatives(seg1, t1)
-        w = np.diff(breaks)
+        up0, upp0, sp0 = derivatives(seg0, u0 - seg0)
+        up1, upp1, sp1 = derivatives(seg1, u1 - seg1)
+        w = s1 - s0
         with np.errstate(invalid="ignore", over="ignore"):
-            a0, a1, a2 = u[:-1], up0 * w, upp0 * w * w / 2
-            r0 = u[1:] - (a0 + a1 + a2)
+            a0, a1, a2 = u0, up0 * w, upp0 * w * w / 2
+            r0 = u1 - (a0 + a1 + a2)
             r1 = up1 * w - (a1 + 2 * a2)
             r2 = upp1 * w * w - 2 * a2
             coeffs = np.stack([a0, a1, a2, 10 * r0 - 4 * r1 + r2 / 2, -15 * r0 + 7 * r1 - r2, 6 * r0 - 3 * r1 + r2 / 2])

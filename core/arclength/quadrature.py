@@ -44,7 +44,13 @@ class GaussLegendre(Measure):
     intervals : int
         Intervals per segment of the fixed rule.
     max_level : int
-        The adaptive rule splits a segment into at most ``2**max_level`` intervals.
+        The adaptive rule halves an interval at most this many times.
+
+    Attributes
+    ----------
+    converged : bool
+        Whether the error estimate met the tolerance (always True for the fixed rule,
+        whose estimate is only reported).
     """
 
     name = "gauss-legendre-adaptive"
@@ -56,7 +62,7 @@ class GaussLegendre(Measure):
         order: int = 8,
         adaptive: bool = True,
         intervals: int = 4,
-        max_level: int = 12,
+        max_level: int = 30,
     ) -> None:
         tol = check_tolerance(tolerance)
         if int(order) < 2:
@@ -66,6 +72,7 @@ class GaussLegendre(Measure):
         self.path = path
         self.order = int(order)
         self._nodes, self._weights = gauss_legendre_unit(self.order)
+        self.converged = True
         if adaptive:
             knots, lengths, err = self._adaptive(tol, int(max_level))
         else:
@@ -100,29 +107,42 @@ class GaussLegendre(Measure):
         return np.concatenate([starts, [float(m)]]), lengths, err
 
     def _adaptive(self, tolerance: float, max_level: int) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        """Bisect only the intervals whose rule disagrees with its halves.
+
+        Each interval may keep an error proportional to its width (in parameter), so
+        the total stays within ``tolerance * length``; a kink (a cusp, a weight far
+        from 1) is refined locally instead of refining its whole segment.
+        """
         m = self.path.n_segments
-        accepted: list[tuple[NDArray[np.float64], NDArray[np.float64]] | None] = [None] * m
-        seg_err = np.zeros(m)
-        active = np.arange(m)
-        level = 2
-        total_guess = None
-        while active.size:
-            n = 2**level
-            half_starts, coarse, fine = self._rule_pair(active, n)
-            diff = np.abs(fine.reshape(len(active), n, 2).sum(-1) - coarse).sum(-1)
-            if total_guess is None:
-                total_guess = float(fine.sum())
-            abs_tol = tolerance * max(total_guess, np.finfo(float).tiny) / m
-            done = (diff <= abs_tol) | (level >= max_level)
-            for k in np.flatnonzero(done):
-                seg = active[k]
-                accepted[seg] = (half_starts[k], fine[k])
-                seg_err[seg] = diff[k]
-            active = active[~done]
-            level += 1
-        knots = np.concatenate([a[0] for a in accepted] + [[float(m)]])  # type: ignore[index]
-        lengths = np.concatenate([a[1] for a in accepted])  # type: ignore[index]
-        return knots, lengths, float(seg_err.sum())
+        n0 = 4
+        starts = (np.arange(m)[:, None] + np.arange(n0)[None, :] / n0).ravel()
+        width = np.full(starts.shape, 1.0 / n0)
+        coarse = self.interval_lengths(starts, width)
+        total_guess = max(float(coarse.sum()), np.finfo(float).tiny)
+        done_a: list[NDArray[np.float64]] = []
+        done_len: list[NDArray[np.float64]] = []
+        err = 0.0
+        for level in range(max_level + 1):
+            half = width / 2
+            left = self.interval_lengths(starts, half)
+            right = self.interval_lengths(starts + half, half)
+            diff = np.abs(left + right - coarse)
+            ok = (diff <= tolerance * total_guess * width / m) | (level == max_level)
+            # Accepted intervals keep their (more accurate) halves as table entries.
+            done_a += [starts[ok], starts[ok] + half[ok]]
+            done_len += [left[ok], right[ok]]
+            err += float(diff[ok].sum())
+            todo = ~ok
+            if not todo.any():
+                break
+            starts = np.concatenate([starts[todo], starts[todo] + half[todo]])
+            coarse = np.concatenate([left[todo], right[todo]])
+            width = np.concatenate([half[todo], half[todo]])
+        a = np.concatenate(done_a)
+        lengths = np.concatenate(done_len)
+        order = np.argsort(a, kind="stable")
+        self.converged = err <= tolerance * max(float(lengths.sum()), np.finfo(float).tiny)
+        return np.concatenate([a[order], [float(m)]]), lengths[order], err
 
     def s_in_interval(self, j: NDArray[np.intp], u: NDArray[np.float64]) -> NDArray[np.float64]:
         a = self.knots[j]

@@ -183,11 +183,17 @@ def test_closed_form_matches_quadrature_on_random_quadratics():
     assert ArcLength(back, method="closed-form").length == pytest.approx(1.0, rel=1e-14)
 
 
-def test_auto_picks_the_fastest_adequate_method():
+def test_auto_takes_the_closed_form_or_adaptive_quadrature():
     quad = PolynomialPath(np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]]], float))
     assert ArcLength(quad).method == "closed-form"
-    assert ArcLength(s_curve(), tolerance=1e-4).method == "table-linear"
+    assert ArcLength(s_curve(), tolerance=1e-4).method == "gauss-legendre-adaptive"
     assert ArcLength(s_curve(), tolerance=1e-10).method == "gauss-legendre-adaptive"
+    # A polyline is quadratic (straight) in every piece: exact.
+    poly = BezierPath.from_polyline(np.array([[0, 0, 0], [1, 0.5, 0], [2, 0, 0.3], [3.5, 1, 0]], float))
+    table = ArcLength(poly)
+    assert table.method == "closed-form"
+    want = np.linalg.norm(np.diff(poly.control[:, [0, 3]], axis=1)[:, 0], axis=1).sum()
+    assert table.length == pytest.approx(want, rel=1e-15)
     with pytest.raises(InvalidParameterError, match="closed-form arc length needs a path of quadratic"):
         ArcLength(s_curve(), method="closed-form")
     with pytest.raises(InvalidParameterError, match="Unknown arc-length method 'simpson'"):
