@@ -21,8 +21,6 @@ lagrange           yes       global     C-infinity (one polynomial; oscillates)
 
 from __future__ import annotations
 
-from math import comb
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -30,7 +28,7 @@ from .bezier import BezierPath
 from .errors import InvalidParameterError, PathError
 from .messages import Message
 from .nurbs import BSplinePath
-from .path import Path, PolynomialPath
+from .path import Path, _affine
 
 #: Family names accepted by :func:`through_points` (and the panel and CLI).
 FAMILIES = (
@@ -383,7 +381,83 @@ def _parabola_end_tangent(a: NDArray, b: NDArray, c: NDArray, hab: float, hbc: f
     return beta if at_start else beta + 2 * gamma * s2
 
 
-def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[PolynomialPath, list[Message]]:
+class LagrangePath(Path):
+    """The single polynomial through all points, evaluated in barycentric form.
+
+    The barycentric formula is numerically stable where a power or Bernstein
+    expansion of a high-degree polynomial is not; derivatives come from the
+    differentiation matrix at the nodes, interpolated the same way.  Piece ``i`` spans
+    the knot interval ``[tau[i], tau[i+1]]``.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+    tau : array_like, shape (n,)
+        Increasing knots (the parameter at each point).
+    """
+
+    def __init__(self, points: ArrayLike, tau: ArrayLike) -> None:
+        p = np.array(points, dtype=np.float64)
+        t = np.array(tau, dtype=np.float64)
+        span = t[-1] - t[0]
+        x = (t - t[0]) / span  # nodes in [0, 1]: weights neither overflow nor underflow
+        diff = x[:, None] - x[None, :]
+        np.fill_diagonal(diff, 1.0)
+        w = 1.0 / diff.prod(axis=1)
+        w /= np.abs(w).max()
+        d = (w[None, :] / w[:, None]) / diff
+        np.fill_diagonal(d, 0.0)
+        np.fill_diagonal(d, -d.sum(axis=1))
+        self._x, self._w, self._d = x, w, d
+        self._tau, self._span = t, span
+        self._values = [p]  # values of the n-th derivative (per unit of tau) at the nodes
+        self._widths = np.diff(t)
+
+    @property
+    def n_segments(self) -> int:
+        return len(self._x) - 1
+
+    @property
+    def cyclic(self) -> bool:
+        return False
+
+    @property
+    def knot_widths(self) -> NDArray[np.float64]:
+        return self._widths
+
+    def _node_values(self, n: int) -> NDArray[np.float64]:
+        while len(self._values) <= n:
+            self._values.append((self._d @ self._values[-1]) / self._span)
+        return self._values[n]
+
+    def _barycentric(self, xq: NDArray[np.float64], f: NDArray[np.float64]) -> NDArray[np.float64]:
+        dx = xq[:, None] - self._x[None, :]
+        exact = dx == 0
+        dx[exact] = 1.0
+        k = self._w[None, :] / dx
+        out = (k @ f) / k.sum(axis=1)[:, None]
+        hit = exact.any(axis=1)
+        out[hit] = f[np.argmax(exact[hit], axis=1)]
+        return out
+
+    def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        if not isinstance(n, (int, np.integer)) or n < 0:
+            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
+        seg, t = self.locate(u)
+        shape = np.shape(seg)
+        seg, t = seg.ravel(), t.ravel()
+        if n >= len(self._x):
+            return np.zeros(shape + (3,))
+        tau = self._tau[seg] + t * self._widths[seg]
+        out = self._barycentric((tau - self._tau[0]) / self._span, self._node_values(n))
+        return (out * self._widths[seg, None] ** n).reshape(shape + (3,))
+
+    def transformed(self, matrix: ArrayLike) -> LagrangePath:
+        m = _affine(matrix)
+        return LagrangePath(self._values[0] @ m[:3, :3].T + m[:3, 3], self._tau)
+
+
+def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[LagrangePath, list[Message]]:
     """The single polynomial of degree ``n - 1`` through all points (global control).
 
     Offered for comparison: past a few points it oscillates between them (Runge's
@@ -391,8 +465,8 @@ def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[Poly
 
     Returns
     -------
-    path : PolynomialPath
-        One piece per interval between points, each the same global polynomial.
+    path : LagrangePath
+        One piece per interval between points, each a stretch of the one polynomial.
     messages : list of Message
     """
     if parameterisation not in PARAMETERISATIONS:
@@ -414,31 +488,7 @@ def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[Poly
             "follow the points more faithfully."
         ))
     tau = np.concatenate([[0.0], np.cumsum(_knot_steps(p, PARAMETERISATIONS[parameterisation]))])
-    # Barycentric weights (numerically stable evaluation of the global polynomial).
-    diff = tau[:, None] - tau[None, :]
-    np.fill_diagonal(diff, 1.0)
-    wts = 1.0 / diff.prod(axis=1)
-
-    def poly(x: NDArray[np.float64]) -> NDArray[np.float64]:
-        dx = x[:, None] - tau[None, :]
-        exact = dx == 0
-        dx[exact] = 1.0
-        k = wts[None, :] / dx
-        out = (k @ p) / k.sum(axis=1)[:, None]
-        hit = exact.any(axis=1)
-        out[hit] = p[np.argmax(exact[hit], axis=1)]
-        return out
-
-    # Each piece: the polynomial on [tau[i], tau[i+1]], fitted exactly in the Bernstein
-    # basis from degree + 1 Chebyshev samples (well conditioned, unlike a power fit).
-    deg = n - 1
-    nodes = 0.5 - 0.5 * np.cos(np.pi * (np.arange(deg + 1) + 0.5) / (deg + 1))
-    bern = np.array([[comb(deg, j) * x**j * (1 - x) ** (deg - j) for j in range(deg + 1)] for x in nodes])
-    pieces = []
-    for i in range(n - 1):
-        x = tau[i] + nodes * (tau[i + 1] - tau[i])
-        pieces.append(np.linalg.solve(bern, poly(x)))
-    return PolynomialPath.from_bezier(np.array(pieces), knot_widths=np.diff(tau)), messages
+    return LagrangePath(p, tau), messages
 
 
 def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool = False, **params: object) -> tuple[Path, list[Message]]:

@@ -160,6 +160,25 @@ def test_lagrange_against_scipy_and_its_warnings():
         lagrange(random_points(1, 40))
 
 
+@pytest.mark.parametrize("n", [12, 20, 30])
+def test_lagrange_of_high_degree_passes_through_its_points_with_derivatives(n):
+    # A power or Bernstein expansion of degree 29 cancels catastrophically; the
+    # barycentric form must still hit every point and agree with scipy's derivatives.
+    p = random_points(n, n)
+    path, _ = lagrange(p, "chordal")
+    tau = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    np.testing.assert_allclose(path.evaluate(np.arange(n, dtype=float)), p, atol=1e-9)
+    ref = BarycentricInterpolator(tau, p)
+    x = np.linspace(0.0, n - 1.0, 7 * n)
+    seg, t = path.locate(x)
+    tx = tau[seg] + t * np.diff(tau)[seg]
+    scale = np.abs(ref(tx)).max()
+    np.testing.assert_allclose(path.evaluate(x), ref(tx), atol=1e-9 * scale)
+    for k in (1, 2):
+        want = ref.derivative(tx, k) * np.diff(tau)[seg, None] ** k  # per unit of u
+        np.testing.assert_allclose(path.evaluate(x, k), want, atol=1e-6 * np.abs(want).max())
+
+
 def test_repeated_points_are_dropped_and_reported():
     p = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [2, 1, 0]], float)
     path = catmull_rom(p, "centripetal")
