@@ -3,12 +3,11 @@
 - :class:`ChordTable` samples the path at uniform parameters (per segment, so every
   joint is a sample), sums chord lengths ``G(i) = G(i-1) + |P_i - P_(i-1)|`` and
   interpolates the table, linearly or with a cubic through the table values.  The
-  table is doubled until two successive sizes agree (a Richardson estimate of its
-  error meets the tolerance).
+  table is doubled until its estimated error -- of the chord sums and of
+  interpolating between entries -- meets the tolerance.
 - :class:`AdaptiveSubdivision` splits intervals at their midpoint while
-  ``| |P(a) - P(b)| - (|P(a) - P(m)| + |P(m) - P(b)|) |`` exceeds the threshold,
-  after a minimum depth (the criterion alone can stop on an S-shaped interval whose
-  midpoint happens to lie on the chord).
+  ``| |P(a) - P(b)| - (|P(a) - P(m)| + |P(m) - P(b)|) |`` exceeds the threshold, or
+  the halves are too unequal to interpolate linearly across, after a minimum depth.
 - :class:`Tabulated` is a table given as numbers, such as the lecture's worked example.
 """
 
@@ -75,21 +74,59 @@ class _InterpolatedTable(Measure):
         return self.knots[j] + frac * (self.knots[j + 1] - self.knots[j])
 
 
+def _uniform_knots(m: int, n: int) -> NDArray[np.float64]:
+    """``n`` samples per segment, shape (m * n + 1,): every joint is exactly a knot."""
+    return np.concatenate([(np.arange(m)[:, None] + np.arange(n)[None, :] / n).ravel(), [float(m)]])
+
+
+def _interleave(a: NDArray, b: NDArray) -> NDArray:
+    """``a[0], b[0], a[1], b[1], ..., a[-1]`` for ``len(b) == len(a) - 1``."""
+    out = np.empty((len(a) + len(b),) + a.shape[1:], dtype=a.dtype)
+    out[0::2], out[1::2] = a, b
+    return out
+
+
+def _midpoint_miss(table: _InterpolatedTable, mid: NDArray, first_half: NDArray, second_half: NDArray) -> NDArray:
+    """How far the table's interpolated ``s`` at each interval's midpoint is from the
+    length measured by the two half chords, shape (J,).
+
+    Linear interpolation puts the midpoint at half the interval's length; where the
+    parametric speed varies, most of the length lies in one half and interpolation
+    errs by far more than the chord sums do.
+    """
+    j = np.arange(len(mid))
+    whole = first_half + second_half
+    chord = np.diff(table.cumulative)
+    frac = np.divide(table.s_in_interval(j, mid) - table.cumulative[:-1], chord, out=np.full_like(chord, 0.5),
+                     where=chord > 0)
+    return np.abs(first_half - frac * whole)
+
+
 class ChordTable(_InterpolatedTable):
     """Forward-differencing table: chord lengths at uniform parameter samples.
+
+    Two errors are estimated: the chord sums' (they converge as ``h^2``, so the
+    Richardson estimate ``(L_2n - L_n) / 3``) and interpolation's between entries,
+    measured at every interval's midpoint by the two half chords.  The table doubles
+    until their sum is below half the tolerance.
 
     Parameters
     ----------
     path : Path
     tolerance : float
-        Relative tolerance; the table doubles until the Richardson estimate
-        ``(L_2n - L_n) / 3`` of its error is below an eighth of it (interpolating
-        between entries errs by about as much again).
+        Relative tolerance on ``s(u)`` anywhere on the path.
     interpolation : {"linear", "cubic"}
     samples : int, optional
         Samples per segment; fixes the table size instead of doubling.
     max_samples : int
         Cap on samples per segment when doubling.
+
+    Attributes
+    ----------
+    error_estimate : float
+        Estimated largest absolute error of the table's ``s(u)``.
+    converged : bool
+        False when doubling stopped at ``max_samples`` first.
     """
 
     def __init__(
@@ -103,72 +140,108 @@ class ChordTable(_InterpolatedTable):
         tol = check_tolerance(tolerance)
         m = path.n_segments
         if samples is not None:
-            if int(samples) < 1:
-                raise InvalidParameterError(f"`samples` must be at least 1, got {samples!r}.", "samples")
+            if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+                raise InvalidParameterError(f"`samples` must be a whole number of at least 1, got {samples!r}.",
+                                            "samples")
             n = int(samples)
-            u = np.linspace(0.0, m, m * n + 1)
-            chords = _chord_lengths(path, u)
-            coarse = _chord_lengths(path, u[::2]).sum() if n % 2 == 0 else chords.sum()
-            error = abs(chords.sum() - coarse) / 3.0
         else:
             n = 8
-            u = np.linspace(0.0, m, m * n + 1)
-            chords = _chord_lengths(path, u)
-            while True:
-                u2 = np.linspace(0.0, m, 2 * m * n + 1)
-                chords2 = _chord_lengths(path, u2)
-                # Chord sums converge as h^2: the error of the finer one is ~ diff / 3.
-                # Interpolating between entries errs by about as much again, so the
-                # table must do better than the tolerance by a margin.
-                error = abs(chords2.sum() - chords.sum()) / 3.0
-                u, chords, n = u2, chords2, 2 * n
-                if error <= 0.125 * tol * chords.sum() or n >= max_samples:
-                    break
+        u = _uniform_knots(m, n)
+        points = path.evaluate(u)
+        self.converged = True
+        while True:
+            chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
+            coarse = _InterpolatedTable(path, u, np.concatenate([[0.0], np.cumsum(chords)]), 0.0, interpolation)
+            mid = 0.5 * (u[:-1] + u[1:])
+            at_mid = path.evaluate(mid)
+            first = np.linalg.norm(at_mid - points[:-1], axis=1)
+            second = np.linalg.norm(points[1:] - at_mid, axis=1)
+            miss = float(_midpoint_miss(coarse, mid, first, second).max())
+            refined = float((first + second).sum())
+            if samples is not None:
+                # The table stays at n samples: its own errors, measured directly.
+                error = abs(refined - chords.sum()) * 4.0 / 3.0 + miss
+                break
+            # Keep the refined table; its errors are a quarter of the coarse one's (h^2).
+            u, points, n = _interleave(u, mid), _interleave(points, at_mid), 2 * n
+            error = abs(refined - chords.sum()) / 3.0 + 0.25 * miss
+            if error <= 0.5 * tol * refined:
+                break
+            if n >= max_samples:
+                self.converged = False
+                break
+        chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
         self.samples = n
-        name = "table-linear" if interpolation == "linear" else "table-cubic"
-        self.name = name
+        self.name = "table-linear" if interpolation == "linear" else "table-cubic"
         super().__init__(path, u, np.concatenate([[0.0], np.cumsum(chords)]), error, interpolation)
 
 
 class AdaptiveSubdivision(_InterpolatedTable):
     """Midpoint subdivision with the lecture's chord criterion and a minimum depth.
 
+    An interval ``[a, b]`` with midpoint ``c`` is kept (as its two halves) when
+    both the lecture's discrepancy ``| |P(a) - P(b)| - (|P(a) - P(c)| + |P(c) - P(b)|) |``
+    and the imbalance of its halves ``| |P(a) - P(c)| - |P(c) - P(b)| |`` (which
+    bounds the error of interpolating linearly inside it) are small enough;
+    otherwise it is split.
+
     Parameters
     ----------
     path : Path
     tolerance : float
         Relative tolerance: an interval of width ``w`` (in parameter) may keep a
-        chord discrepancy of ``tolerance * L * w / (16 m)``, so the total, and the
-        error of interpolating inside the leaves, stay below ``tolerance * L``.
+        chord discrepancy of ``tolerance * L * w / (16 m)``, so the discrepancies sum
+        to a sixteenth of ``tolerance * L``; interpolation inside a leaf may err by a
+        quarter of it.
     min_depth : int
-        Every segment is halved at least this many times before the criterion applies.
+        Every segment is halved at least this many times before the criterion applies
+        (the criterion alone can stop on an S-shaped interval whose midpoint happens
+        to lie on the chord).
     max_depth : int
+
+    Attributes
+    ----------
+    error_estimate : float
+        Estimated largest absolute error of ``s(u)``.
+    converged : bool
+        False when some interval reached ``max_depth`` before meeting the criterion.
     """
 
     name = "adaptive-subdivision"
 
     def __init__(self, path: Path, tolerance: float, min_depth: int = 3, max_depth: int = 24) -> None:
         tol = check_tolerance(tolerance)
+        for name, value in (("min_depth", min_depth), ("max_depth", max_depth)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= 40:
+                raise InvalidParameterError(f"`{name}` must be a whole number from 0 to 40, got {value!r}.", name)
+        if max_depth < min_depth:
+            raise InvalidParameterError(
+                f"`max_depth` ({max_depth}) must not be less than `min_depth` ({min_depth}).", "max_depth"
+            )
         m = path.n_segments
         guess = _chord_lengths(path, np.linspace(0.0, m, 64 * m + 1)).sum()
-        a = np.repeat(np.arange(m, dtype=np.float64), 2**min_depth) + np.tile(np.arange(2**min_depth) / 2**min_depth, m)
+        a = _uniform_knots(m, 2**min_depth)[:-1]
         b = a + 1.0 / 2**min_depth
         leaves_a, leaves_len = [], []
-        err = 0.0
-        for _ in range(min_depth, max_depth + 1):
+        length_error, worst_interpolation = 0.0, 0.0
+        self.converged = True
+        for depth in range(min_depth, max_depth + 1):
             mid = 0.5 * (a + b)
             pa, pm, pb = path.evaluate(a), path.evaluate(mid), path.evaluate(b)
-            whole = np.linalg.norm(pb - pa, axis=1)
-            halves = np.linalg.norm(pm - pa, axis=1) + np.linalg.norm(pb - pm, axis=1)
-            diff = np.abs(whole - halves)
-            # diff / 3 is the halves' own error; interpolating inside a leaf adds
-            # about as much, hence the margin.
-            done = diff < 0.0625 * tol * guess * (b - a) / m
-            if _ == max_depth:
+            first, second = np.linalg.norm(pm - pa, axis=1), np.linalg.norm(pb - pm, axis=1)
+            diff = np.abs(np.linalg.norm(pb - pa, axis=1) - (first + second))
+            # The parent's linear interpolation misses the midpoint by half the
+            # imbalance; each half, at half the width, errs about a quarter of that.
+            interpolation = 0.125 * np.abs(first - second)
+            done = (diff < 0.0625 * tol * guess * (b - a) / m) & (interpolation < 0.25 * tol * guess)
+            if depth == max_depth:
+                self.converged = bool(done.all())
                 done[:] = True
             leaves_a += [a[done], mid[done]]
-            leaves_len += [np.linalg.norm(pm - pa, axis=1)[done], np.linalg.norm(pb - pm, axis=1)[done]]
-            err += float(diff[done].sum()) / 3.0
+            leaves_len += [first[done], second[done]]
+            length_error += float(diff[done].sum()) / 3.0
+            if done.any():
+                worst_interpolation = max(worst_interpolation, float(interpolation[done].max()))
             a, b = np.concatenate([a[~done], mid[~done]]), np.concatenate([mid[~done], b[~done]])
             if not a.size:
                 break
@@ -176,7 +249,8 @@ class AdaptiveSubdivision(_InterpolatedTable):
         lengths = np.concatenate(leaves_len)
         order = np.argsort(starts, kind="stable")
         knots = np.concatenate([starts[order], [float(m)]])
-        super().__init__(path, knots, np.concatenate([[0.0], np.cumsum(lengths[order])]), err, "linear")
+        error = length_error + worst_interpolation
+        super().__init__(path, knots, np.concatenate([[0.0], np.cumsum(lengths[order])]), error, "linear")
 
 
 class Tabulated(_InterpolatedTable):

@@ -157,6 +157,42 @@ def test_every_method_meets_its_tolerance_on_the_s_curve(method, tolerance):
     np.testing.assert_allclose(table.s_of_u(table.u_of_s(s)), s, atol=tolerance * table.length)
 
 
+TABLES = ["table-linear", "table-cubic", "adaptive-subdivision"]
+
+
+@pytest.mark.parametrize("method", TABLES)
+def test_tables_account_for_interpolating_where_the_speed_varies(method):
+    # P(t) = (t^3, 0, 0): every chord is exact, so only interpolating s(u) = u^3
+    # between entries can err -- by far more than the tolerance if it is not checked.
+    path = BezierPath(np.array([[[0, 0, 0], [0, 0, 0], [0, 0, 0], [1, 0, 0]]], float))
+    table = ArcLength(path, tolerance=1e-6, method=method)
+    u = np.linspace(0.0, 1.0, 20001)
+    err = np.abs(table.s_of_u(u) - u**3).max()
+    assert err <= 1e-6
+    assert err <= 2.0 * table.error_estimate  # the estimate is honest, not just small
+    s = np.linspace(0.0, 1.0, 20001)
+    assert np.abs(table.u_of_s(s) ** 3 - s).max() <= 1e-6
+
+
+@pytest.mark.parametrize("method", TABLES)
+def test_tables_meet_the_tolerance_along_a_curve_of_varying_speed(method):
+    segs = np.array([[[0, 0, 0], [0.05, 0, 0], [0.1, 0.05, 0], [3, 1, 0]],
+                     [[3, 1, 0], [5, 1.6, 0], [5, 4, 1], [4.9, 4, 1]]], float)
+    table = ArcLength(BezierPath(segs), tolerance=1e-6, method=method)
+    u = np.linspace(0.0, 2.0, 41)
+    want = np.array([ref.length(segs, 0.0, x) for x in u])
+    np.testing.assert_allclose(table.s_of_u(u), want, rtol=0, atol=1e-6 * want[-1])
+
+
+@pytest.mark.parametrize("samples", [7, 49, 100])
+def test_fixed_size_tables_put_every_joint_on_a_knot(samples):
+    # linspace(0, m, m * n + 1) misses joints by rounding for some n (49 of 7 segments).
+    pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [2, 1, 0], [2, 2, 0], [3, 2, 0], [3, 3, 0], [4, 3, 0]], float)
+    table = ArcLength(BezierPath.from_polyline(pts), tolerance=1e-6, method="table-linear", samples=samples)
+    assert set(np.arange(8.0)) <= set(table.knots.tolist())
+    np.testing.assert_allclose(table.segment_lengths(), np.ones(7), rtol=1e-12)
+
+
 @pytest.mark.parametrize("inverse", ["hybrid", "newton", "secant", "bisection"])
 @pytest.mark.parametrize("method", ["gauss-legendre-adaptive", "table-cubic", "closed-form"])
 def test_every_inverse_solves_to_the_tolerance(inverse, method):
