@@ -67,27 +67,59 @@ def joint_continuity(path: Path, rtol: float = 1e-6) -> list[Joint]:
     w = path.knot_widths
     ones = np.ones(len(pairs))
     size = float(np.ptp(path.evaluate(np.linspace(0, m, 8 * m + 1)), axis=0).max()) or 1.0
-    sides = []
-    for n in range(3):
-        a = path.evaluate_piece(left, ones, n) / w[left, None] ** n
-        b = path.evaluate_piece(right, 0 * ones, n) / w[right, None] ** n
-        sides.append((a, b))
+    raw = [(path.evaluate_piece(left, ones, n), path.evaluate_piece(right, 0 * ones, n)) for n in range(4)]
+    sides = [(a / w[left, None] ** n, b / w[right, None] ** n) for n, (a, b) in enumerate(raw)]
     joints = []
     for k in range(len(pairs)):
-        (p0, p1), (d0, d1), (s0, s1) = ((a[k], b[k]) for a, b in sides)
+        (p0, p1), (d0, d1), (s0, s1) = ((a[k], b[k]) for a, b in sides[:3])
         n0, n1 = np.linalg.norm(d0), np.linalg.norm(d1)
-        cos = float(np.dot(d0, d1) / (n0 * n1)) if n0 > 0 and n1 > 0 else 1.0
-        angle = float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
+        arrive = _direction([a[k] for a, _ in raw[1:]], size, arriving=True)
+        leave = _direction([b[k] for _, b in raw[1:]], size, arriving=False)
+        if arrive is None or leave is None:
+            angle = 0.0  # a piece that does not move at all: no direction to compare
+        else:
+            angle = float(np.degrees(np.arccos(np.clip(float(arrive @ leave), -1.0, 1.0))))
         if np.linalg.norm(p1 - p0) > rtol * size:
             level = "gap"
+        elif angle >= np.degrees(np.sqrt(rtol)):
+            # A corner, even where both first derivatives vanish (handles on the
+            # knot) and so agree parametrically.
+            level = "C0"
         elif not np.allclose(d0, d1, rtol=rtol, atol=rtol * max(n0, n1, 1e-300)):
-            level = "G1" if angle < np.degrees(np.sqrt(rtol)) else "C0"
+            level = "G1"
         elif np.allclose(s0, s1, rtol=np.sqrt(rtol), atol=np.sqrt(rtol) * max(np.linalg.norm(s0), np.linalg.norm(s1), 1e-300)):
             level = "C2"
         else:
             level = "C1"
         joints.append(Joint(int(right[k]), level, angle))
     return joints
+
+
+def _direction(derivatives: list[np.ndarray], size: float, arriving: bool, rtol: float = 1e-9) -> np.ndarray | None:
+    """Unit direction of travel through one side of a joint, shape (3,), or None.
+
+    The first derivative that does not vanish gives it: where a handle sits on its
+    knot the first derivative is zero and the curve leaves along the second (and
+    arrives along minus the second) -- by Taylor,
+    ``P(1) - P(1 - e) = e P1 - e^2/2 P2 + e^3/6 P3 - ...`` with ``Pk`` the k-th
+    derivative.
+
+    Parameters
+    ----------
+    derivatives : list of ndarray, shape (3,)
+        First, second and third derivatives at the joint, per unit of the piece's
+        local parameter ``t``.
+    size : float
+        Extent of the path; a derivative below ``rtol * size`` is zero.
+    arriving : bool
+        The side that ends at the joint (its even-order terms change sign).
+    """
+    for order, d in enumerate(derivatives, start=1):
+        norm = float(np.linalg.norm(d))
+        if norm > rtol * size:
+            sign = -1.0 if (arriving and order % 2 == 0) else 1.0
+            return sign * d / norm
+    return None
 
 
 def summary(joints: list[Joint]) -> str:

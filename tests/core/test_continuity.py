@@ -47,3 +47,19 @@ def test_the_closing_joint_of_a_cyclic_path():
 def test_summary_wording():
     assert summary(joint_continuity(natural_cubic(POINTS))) == "C2 at all 3 joints"
     assert summary([]) == "no joints (a single piece)"
+
+
+def test_handles_on_the_knot_do_not_hide_a_corner():
+    # With a handle on its knot a side's first derivative vanishes and the curve
+    # arrives along -P'': a 90-degree turn there is a corner, not "G1" or "C1".
+    p0, p1, p2 = np.array([0, 0, 0.0]), np.array([1, 0, 0.0]), np.array([1, 1, 0.0])
+    one = BezierPath(np.array([[p0, p0 + [0.3, 0, 0], p1, p1], [p1, p1 + [0, 0.3, 0], p2 - [0, 0.3, 0], p2]]))
+    both = BezierPath(np.array([[p0, p0 + [0.3, 0, 0], p1, p1], [p1, p1, p2 - [0, 0.3, 0], p2]]))
+    for path in (one, both):
+        (joint,) = joint_continuity(path)
+        assert joint.level == "C0" and abs(joint.angle - 90.0) < 1e-9
+    # Straight on with both handles on the knot: the direction carries on.
+    p2 = np.array([2, 0, 0.0])
+    straight = BezierPath(np.array([[p0, p0 + [0.3, 0, 0], p1, p1], [p1, p1, p2 - [0.3, 0, 0], p2]]))
+    (joint,) = joint_continuity(straight)
+    assert joint.level in ("G1", "C1", "C2") and joint.angle < 1e-6
