@@ -208,10 +208,7 @@ def _fingerprint(obj: bpy.types.Object) -> tuple[object, ...]:
         data.edges.foreach_get("vertices", ed)
         parts.append((co.tobytes(), ed.tobytes()))
     elif obj.type == "CURVES":
-        pos = np.empty(3 * len(data.points))
-        if len(data.points):
-            data.attributes["position"].data.foreach_get("vector", pos)
-        parts.append((pos.tobytes(), len(data.curves)))
+        parts.append(scene_io.curves_fingerprint(data))
     return tuple(parts)
 
 

@@ -262,6 +262,32 @@ def _legacy_spline(name: str, index: int, sp: bpy.types.Spline) -> Path:
     raise PathError(f"{where} is a {sp.type.title()} spline, which Pathglide cannot follow.", "path")
 
 
+#: The attributes of a Curves object that shape its path: (name, field, width, domain, default).
+CURVES_ATTRIBUTES = (
+    ("position", "vector", 3, "point", 0.0),
+    ("handle_left", "vector", 3, "point", 0.0),
+    ("handle_right", "vector", 3, "point", 0.0),
+    ("nurbs_weight", "value", 1, "point", 1.0),
+    ("curve_type", "value", 1, "curve", 0.0),
+    ("cyclic", "value", 1, "curve", 0.0),
+    ("nurbs_order", "value", 1, "curve", 4.0),
+    ("knots_mode", "value", 1, "curve", 0.0),
+)
+
+
+def curves_fingerprint(curves: bpy.types.Curves) -> bytes:
+    """Everything :func:`read_path` reads from a Curves object, as bytes (so a cached
+    result can tell when any of it changed)."""
+    n_curves, n_points = len(curves.curves), len(curves.points)
+    offsets = np.empty(len(curves.curve_offset_data), dtype=np.int32)
+    curves.curve_offset_data.foreach_get("value", offsets)
+    parts = [offsets.tobytes()]
+    for name, field, width, domain, default in CURVES_ATTRIBUTES:
+        count = n_points if domain == "point" else n_curves
+        parts.append(name.encode() + _attribute(curves, name, field, width, count, default).tobytes())
+    return b"|".join(parts)
+
+
 def _attribute(curves: bpy.types.Curves, name: str, field: str, width: int, count: int, default: float) -> NDArray[np.float64]:
     attr = curves.attributes.get(name)
     if attr is None:

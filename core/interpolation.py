@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bezier import BezierPath
+from .checks import float_array, whole_number
 from .errors import InvalidParameterError, PathError
 from .messages import Message
 from .nurbs import BSplinePath
@@ -43,7 +44,7 @@ LAGRANGE_MAX_POINTS = 30
 
 
 def _points(points: ArrayLike, minimum: int = 2) -> NDArray[np.float64]:
-    p = np.array(points, dtype=np.float64)
+    p = float_array(points, "points")
     if p.ndim != 2 or p.shape[1] != 3:
         raise PathError(f"`points` must have shape (n, 3), got {p.shape}.", "points")
     if len(p) < minimum:
@@ -55,18 +56,29 @@ def _points(points: ArrayLike, minimum: int = 2) -> NDArray[np.float64]:
 
 
 def _distinct(p: NDArray[np.float64], cyclic: bool) -> tuple[NDArray[np.float64], list[Message]]:
-    """Drop points equal to their predecessor (zero chords break the knot spacing)."""
+    """Drop points equal to their predecessor (zero chords break the knot spacing);
+    on a closed path, also points at the end equal to the first (the closing chord)."""
     same = np.all(p[1:] == p[:-1], axis=1)
     keep = np.concatenate([[True], ~same])
+    if cyclic:
+        last = len(p) - 1
+        while last > 0 and (not keep[last] or np.all(p[last] == p[0])):
+            keep[last] = False
+            last -= 1
     messages = []
-    if cyclic and len(p) > 1 and np.all(p[-1] == p[0]):
-        keep[-1] = False
     if not keep.all():
         dropped = np.flatnonzero(~keep).tolist()
-        messages.append(Message.info(f"Repeated point(s) {dropped[:10]} dropped (a point equal to the one before it)."))
+        messages.append(Message.info(
+            f"Repeated point(s) {dropped[:10]} dropped (a point equal to the one before it"
+            + (", or to the first point of a closed path)." if cyclic else ").")
+        ))
     q = p[keep]
     if len(q) < 2:
         raise PathError("All the points coincide; there is no path through them.", "points")
+    if cyclic and len(q) < 3:
+        raise PathError(
+            f"A closed path needs at least 3 distinct points, got {len(q)} once repeats are dropped.", "points"
+        )
     return q, messages
 
 
@@ -130,8 +142,6 @@ def catmull_rom(points: ArrayLike, parameterisation: str = "centripetal", cyclic
         p, _ = _distinct(p, cyclic)
     q = _neighbours(p, cyclic, ends)
     dt = _knot_steps(q, PARAMETERISATIONS[parameterisation])
-    if ends == "repeat" and not cyclic:
-        dt[[0, -1]] = np.where(dt[[0, -1]] > 0, dt[[0, -1]], 1.0)  # a repeated end has no chord
     count = len(p) if cyclic else len(p) - 1
     i = np.arange(count)
     p0, p1, p2, p3 = q[i], q[i + 1], q[i + 2], q[i + 3]
@@ -165,7 +175,7 @@ def kochanek_bartels(
     n = len(p)
     params = []
     for name, value in (("tension", tension), ("continuity", continuity), ("bias", bias)):
-        v = np.asarray(value, dtype=np.float64)
+        v = float_array(value, name, InvalidParameterError)
         if v.ndim == 0:
             v = np.full(n, float(v))
         if v.shape != (n,) or not np.isfinite(v).all():
@@ -312,16 +322,14 @@ def bspline(
         ``n + degree + 1`` (cyclic: ``n + 2 degree + 1``).
     """
     p = _points(points)
-    d = int(degree)
-    if d < 1:
-        raise InvalidParameterError(f"`degree` must be at least 1, got {degree!r}.", "degree")
+    d = whole_number(degree, "degree", 1)
     if isinstance(knots, str):
         if knots not in ("clamped", "uniform"):
             raise InvalidParameterError(f"`knots` must be 'clamped', 'uniform' or a knot vector, got {knots!r}.", "knots")
         n_used = len(p) + (d if cyclic else 0)
         t = uniform_knots(n_used, d, clamped=(knots == "clamped" and not cyclic))
     else:
-        t = np.asarray(knots, dtype=np.float64)
+        t = float_array(knots, "knots")
     return BSplinePath(p, t, d, cyclic=cyclic)
 
 

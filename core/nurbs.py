@@ -17,6 +17,7 @@ from math import comb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .checks import float_array, whole_number
 from .errors import InvalidParameterError, PathError
 from .path import Path, _affine
 
@@ -115,20 +116,18 @@ class BSplinePath(Path):
         cyclic: bool = False,
         drawn: tuple[float, float] | None = None,
     ) -> None:
-        p = np.array(control, dtype=np.float64)
-        t = np.array(knots, dtype=np.float64)
-        d = int(degree)
+        p = float_array(control, "control")
+        t = float_array(knots, "knots")
+        d = whole_number(degree, "degree", 1)
         if p.ndim != 2 or p.shape[1] != 3:
             raise PathError(f"`control` must have shape (n, 3), got {p.shape}.", "control")
         if not np.isfinite(p).all():
             raise PathError(f"Control point {int(np.flatnonzero(~np.isfinite(p).all(1))[0])} is not finite.", "control")
-        if d < 1:
-            raise PathError(f"`degree` must be at least 1, got {degree!r}.", "degree")
         if len(p) < (2 if cyclic else d + 1):
             raise PathError(
                 f"A B-spline of degree {d} needs at least {d + 1} control points, got {len(p)}.", "control"
             )
-        w = None if weights is None else np.array(weights, dtype=np.float64)
+        w = None if weights is None else float_array(weights, "weights")
         if w is not None and (w.shape != (len(p),) or not np.isfinite(w).all() or (w <= 0).any()):
             raise PathError("`weights` must be one positive finite weight per control point.", "weights")
         if cyclic:
@@ -288,11 +287,14 @@ def blender_nurbs(
     PathError
         When Blender would not draw the spline (the message says why).
     """
-    p = np.asarray(points, dtype=np.float64)
-    why = check_blender_nurbs(len(p), int(order), cyclic, endpoint, bezier)
+    p = float_array(points, "points")
+    k = whole_number(order, "order", 2)
+    why = check_blender_nurbs(len(p), k, cyclic, endpoint, bezier)
     if why is not None:
         raise PathError(f"The NURBS spline cannot be drawn: {why}.", "order")
-    knots = blender_knots(len(p), int(order), cyclic, endpoint, bezier)
-    w = np.asarray(weights, dtype=np.float64)
-    rational = not np.allclose(w, w[0]) if len(w) else False
-    return BSplinePath(p, knots, int(order) - 1, w if rational else None, cyclic)
+    knots = blender_knots(len(p), k, cyclic, endpoint, bezier)
+    w = float_array(weights, "weights")
+    if w.shape != (len(p),) or not np.isfinite(w).all() or (w <= 0).any():
+        raise PathError(f"`weights` must be one positive finite weight per control point ({len(p)}).", "weights")
+    rational = not np.allclose(w, w[0])
+    return BSplinePath(p, knots, k - 1, w if rational else None, cyclic)

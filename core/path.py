@@ -15,6 +15,7 @@ from math import comb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .checks import parameters
 from .errors import InvalidParameterError, PathError
 
 
@@ -70,7 +71,7 @@ class Path(ABC):
 
     def locate(self, u: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
         """Split global parameters into piece index and local parameter in [0, 1]."""
-        uu = np.clip(np.asarray(u, dtype=np.float64), 0.0, float(self.n_segments))
+        uu = np.clip(parameters(u, "u"), 0.0, float(self.n_segments))
         seg = np.minimum(np.floor(uu).astype(np.intp), self.n_segments - 1)
         return seg, uu - seg
 

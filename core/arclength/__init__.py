@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import parameters
 from ..errors import InvalidParameterError
 from ..path import Path
 from .closed_form import ClosedForm, quadratic_coefficients
@@ -45,7 +46,27 @@ METHODS = (
 __all__ = ["ArcLength", "DEFAULT_TOLERANCE", "INVERSE_METHODS", "METHODS", "Tabulated"]
 
 
+#: The options each method takes (``ArcLength(path, method=..., **options)``).
+METHOD_OPTIONS = {
+    "auto": ("order", "intervals", "max_level"),
+    "table-linear": ("samples", "max_samples"),
+    "table-cubic": ("samples", "max_samples"),
+    "adaptive-subdivision": ("min_depth", "max_depth"),
+    "gauss-legendre": ("order", "intervals"),
+    "gauss-legendre-adaptive": ("order", "intervals", "max_level"),
+    "closed-form": (),
+}
+
+
 def _build(path: Path, tolerance: float, method: str, options: dict) -> Measure:
+    if method not in METHOD_OPTIONS:
+        raise InvalidParameterError(f"Unknown arc-length method {method!r}; choose one of: {', '.join(METHODS)}.", "method")
+    unknown = sorted(set(options) - set(METHOD_OPTIONS[method]))
+    if unknown:
+        takes = ", ".join(METHOD_OPTIONS[method]) or "no options"
+        raise InvalidParameterError(
+            f"Arc-length method {method!r} has no option {unknown[0]!r}; it takes {takes}.", unknown[0]
+        )
     if method == "auto":
         if quadratic_coefficients(path) is not None:
             return ClosedForm(path)
@@ -145,7 +166,7 @@ class ArcLength:
         ndarray, shape (...)
             Arc length in scene units.
         """
-        return self._measure.s_of_u(u)
+        return self._measure.s_of_u(parameters(u, "u"))
 
     def u_of_s(self, s: ArrayLike) -> NDArray[np.float64]:
         """Parameter at which the arc length from the start equals ``s``.
@@ -162,7 +183,7 @@ class ArcLength:
             (coincident control points) every parameter of the stretch is the same
             point; one of them is returned.
         """
-        ss = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length)
+        ss = np.clip(parameters(s, "s"), 0.0, self.length)
         shape = ss.shape
         flat = ss.ravel()
         if self._table_inverse:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import InvalidParameterError
+from ..checks import whole_number
 from ..path import Path
 from .measure import Measure, check_tolerance
 
@@ -65,10 +65,9 @@ class GaussLegendre(Measure):
         max_level: int = 30,
     ) -> None:
         tol = check_tolerance(tolerance)
-        if int(order) < 2:
-            raise InvalidParameterError(f"`order` must be at least 2, got {order!r}.", "order")
-        if int(intervals) < 1:
-            raise InvalidParameterError(f"`intervals` must be at least 1, got {intervals!r}.", "intervals")
+        order = whole_number(order, "order", 2, 100)
+        intervals = whole_number(intervals, "intervals", 1)
+        max_level = whole_number(max_level, "max_level", 0, 60)
         self.path = path
         self.order = int(order)
         self._nodes, self._weights = gauss_legendre_unit(self.order)

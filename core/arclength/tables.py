@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import whole_number
 from ..errors import InvalidParameterError, PathError
 from ..path import Path
 from .measure import Measure, check_tolerance
@@ -138,12 +139,10 @@ class ChordTable(_InterpolatedTable):
         max_samples: int = 2**16,
     ) -> None:
         tol = check_tolerance(tolerance)
+        max_samples = whole_number(max_samples, "max_samples", 1)
         m = path.n_segments
         if samples is not None:
-            if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-                raise InvalidParameterError(f"`samples` must be a whole number of at least 1, got {samples!r}.",
-                                            "samples")
-            n = int(samples)
+            n = whole_number(samples, "samples", 1)
         else:
             n = 8
         u = _uniform_knots(m, n)
@@ -211,9 +210,8 @@ class AdaptiveSubdivision(_InterpolatedTable):
 
     def __init__(self, path: Path, tolerance: float, min_depth: int = 3, max_depth: int = 24) -> None:
         tol = check_tolerance(tolerance)
-        for name, value in (("min_depth", min_depth), ("max_depth", max_depth)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= 40:
-                raise InvalidParameterError(f"`{name}` must be a whole number from 0 to 40, got {value!r}.", name)
+        min_depth = whole_number(min_depth, "min_depth", 0, 40)
+        max_depth = whole_number(max_depth, "max_depth", 0, 40)
         if max_depth < min_depth:
             raise InvalidParameterError(
                 f"`max_depth` ({max_depth}) must not be less than `min_depth` ({min_depth}).", "max_depth"

@@ -86,26 +86,6 @@ def test_points_as_a_path():
 
 
 # ---------------------------------------------------------------------------- Curves objects
-def curves_object(points, kind="CATMULL_ROM", cyclic=False, **attrs):
-    cv = bpy.data.hair_curves.new("Hair")
-    cv.add_curves([len(points)])
-    for p, co in zip(cv.points, points):
-        p.position = co
-    a = cv.attributes
-    (a.get("cyclic") or a.new("cyclic", "BOOLEAN", "CURVE")).data[0].value = cyclic
-    (a.get("resolution") or a.new("resolution", "INT", "CURVE")).data[0].value = 24
-    for name, (dtype, domain, values) in attrs.items():
-        att = a.get(name) or a.new(name, dtype, domain)
-        for d, v in zip(att.data, values):
-            if dtype == "FLOAT_VECTOR":
-                d.vector = v
-            else:
-                d.value = v
-    if kind != "CATMULL_ROM":
-        cv.set_types(type=kind)  # last, so no evaluation cache goes stale (4.5+)
-    return scenes.link(bpy.data.objects.new("Hair", cv))
-
-
 def drawn_points(curves_obj) -> np.ndarray:
     """Blender's evaluated points of a Curves object, via Object Info -> Curve to Mesh."""
     ng = bpy.data.node_groups.new("Probe", "GeometryNodeTree")
@@ -132,7 +112,7 @@ POINTS = np.array([(0, 0, 0), (2, 1, 0), (3, 3, 1), (1, 4, 2), (-1, 2, 1)], floa
 
 @pytest.mark.parametrize("cyclic", [False, True])
 def test_curves_catmull_rom_matches_blender(cyclic):
-    obj = curves_object(POINTS, cyclic=cyclic)
+    obj = scenes.curves_object(POINTS, cyclic=cyclic)
     src = read_path(obj)
     drawn = drawn_points(obj)
     assert len(drawn) > 40
@@ -157,7 +137,7 @@ def test_curves_poly_bezier_and_nurbs_match_blender(kind):
             "knots_mode": ("INT8", "CURVE", [1]),
             "nurbs_weight": ("FLOAT", "POINT", [1.0, 2.0, 0.5, 1.0, 1.5]),
         }
-    obj = curves_object(POINTS, kind, **attrs)
+    obj = scenes.curves_object(POINTS, kind, **attrs)
     src = read_path(obj)
     drawn = drawn_points(obj)
     assert ref.distance_to_path(src.path, drawn).max() < 1e-5

@@ -77,3 +77,14 @@ def test_path_facts_report_length_and_continuity():
     assert path_facts(smooth, None, False, None)[1] == "G1 at all 2 joints"
     empty_curve = scenes.link(bpy.data.objects.new("Nothing", bpy.data.curves.new("Nothing", "CURVE")))
     assert path_facts(empty_curve, None, False, None) == ("", "The curve 'Nothing' is empty (it has no splines).")
+
+
+def test_path_facts_follow_changes_to_a_curves_object():
+    # The cached facts must notice every attribute the path is read from, not only
+    # the positions: closing the curve adds a segment.
+    hair = scenes.curves_object([(0, 0, 0), (3, 0, 0), (3, 4, 0)], kind="POLY")
+    assert path_facts(hair, None, False, None)[0] == "Length 7, 2 segment(s)"
+    hair.data.attributes["cyclic"].data[0].value = True
+    assert path_facts(hair, None, False, None)[0] == "Length 12, 3 segment(s)"
+    hair.data.set_types(type="CATMULL_ROM")
+    assert path_facts(hair, None, False, None)[1] == "C1 at all 3 joints"

@@ -124,8 +124,28 @@ def test_bad_tolerance_is_rejected(tol):
 
 
 def test_bad_order_is_rejected():
-    with pytest.raises(InvalidParameterError, match="`order` must be at least 2"):
+    with pytest.raises(InvalidParameterError, match="`order` must be a whole number from 2 to 100"):
         ArcLength(s_curve(), order=1)
+    with pytest.raises(InvalidParameterError, match="`order` must be a whole number"):
+        ArcLength(s_curve(), method="gauss-legendre", order="a")
+
+
+def test_options_a_method_does_not_take_are_named():
+    with pytest.raises(InvalidParameterError, match="'auto' has no option 'foo'"):
+        ArcLength(s_curve(), foo=1)
+    with pytest.raises(InvalidParameterError, match="'closed-form' has no option 'samples'; it takes no options"):
+        ArcLength(s_curve(), method="closed-form", samples=4)
+
+
+@pytest.mark.parametrize("method", ["auto", "table-linear", "adaptive-subdivision"])
+def test_nan_queries_are_refused_by_name(method):
+    table = ArcLength(s_curve(), tolerance=1e-6, method=method)
+    with pytest.raises(InvalidParameterError, match=r"`s` is NaN \(at index 1\)"):
+        table.u_of_s([1.0, np.nan])
+    with pytest.raises(InvalidParameterError, match="`u` is NaN"):
+        table.s_of_u(np.nan)
+    with pytest.raises(InvalidParameterError, match="`u` is NaN"):
+        s_curve().evaluate(np.nan)
 
 
 def test_queries_outside_the_range_are_clamped():

@@ -179,6 +179,27 @@ def test_lagrange_of_high_degree_passes_through_its_points_with_derivatives(n):
         np.testing.assert_allclose(path.evaluate(x, k), want, atol=1e-6 * np.abs(want).max())
 
 
+@pytest.mark.parametrize("family", ["catmull-rom", "natural-cubic", "parabolic"])
+def test_a_closed_path_listed_with_its_first_point_again_is_the_same_loop(family):
+    # Closing points (once or repeated) add a zero chord that breaks the knot spacing.
+    p = random_points(3, 5)
+    want, _ = through_points(p, family, cyclic=True, **({"parameterisation": "centripetal"} if family == "catmull-rom" else {}))
+    for extra in (1, 2):
+        q = np.concatenate([p] + [p[:1]] * extra)
+        got, _ = through_points(q, family, cyclic=True, **({"parameterisation": "centripetal"} if family == "catmull-rom" else {}))
+        u = np.linspace(0, want.n_segments, 61)
+        np.testing.assert_allclose(got.evaluate(u), want.evaluate(u), atol=1e-12)
+
+
+@pytest.mark.parametrize("parameterisation", ["uniform", "centripetal", "chordal"])
+def test_catmull_rom_with_repeated_ends_is_scale_invariant(parameterisation):
+    p = random_points(4, 6)
+    u = np.linspace(0, 5, 51)
+    small = catmull_rom(p, parameterisation, ends="repeat").evaluate(u)
+    large = catmull_rom(1000.0 * p, parameterisation, ends="repeat").evaluate(u)
+    np.testing.assert_allclose(large, 1000.0 * small, rtol=0, atol=1e-9)
+
+
 def test_repeated_points_are_dropped_and_reported():
     p = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [2, 1, 0]], float)
     path = catmull_rom(p, "centripetal")
@@ -195,7 +216,16 @@ def test_repeated_points_are_dropped_and_reported():
         (lambda: through_points([[0, 0, 0], [np.nan, 0, 0]], "linear"), "Point 1 is not finite"),
         (lambda: through_points(random_points(1), "catmull-rom", parameterisation="funky"), "`parameterisation` must be"),
         (lambda: through_points(random_points(1), "lagrange", cyclic=True), "cannot make a closed path"),
-        (lambda: through_points(random_points(1), "bspline", degree=0), "`degree` must be at least 1"),
+        (lambda: through_points(random_points(1), "bspline", degree=0), "`degree` must be a whole number at least 1"),
+        (lambda: through_points(random_points(1), "bspline", degree=2.5), "`degree` must be a whole number"),
+        (lambda: through_points(random_points(1), "bspline", degree="x"), "`degree` must be a whole number"),
+        (lambda: through_points(random_points(1), "bspline", knots=["a"] * 9), "`knots` must be numbers"),
+        (lambda: through_points(random_points(1), "kochanek-bartels", tension="a"), "`tension` must be numbers"),
+        (lambda: through_points([[0, 0, 0], [1, 1]], "linear"), "`points` must be numbers in a regular array"),
+        (lambda: through_points([[0, 0, 0], [1, 0, 0], [0, 0, 0], [0, 0, 0]], "natural-cubic", cyclic=True),
+         "A closed path needs at least 3 distinct points, got 2"),
+        (lambda: through_points([[0, 0, 0], [1, 0, 0], [0, 0, 0], [0, 0, 0]], "parabolic", cyclic=True),
+         "at least 3 distinct points"),
         (lambda: through_points(random_points(1), "natural-cubic", tension=1), "unexpected keyword"),
     ],
 )

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.interpolate import BSpline
 
-from pathglide.core.errors import PathError
+from pathglide.core.errors import InvalidParameterError, PathError
 from pathglide.core.nurbs import BSplinePath, blender_knots, blender_nurbs, check_blender_nurbs
 
 # Worked examples of Blender's knot vectors (n points, order k; cyclic, endpoint, bezier).
@@ -119,6 +119,10 @@ def test_splines_blender_would_not_draw_are_refused(n, k, flags, match):
 
 
 def test_bad_input():
+    with pytest.raises(PathError, match=r"one positive finite weight per control point \(4\)"):
+        blender_nurbs(np.random.default_rng(0).normal(size=(4, 3)), [1, 1], 3)
+    with pytest.raises(InvalidParameterError, match="`degree` must be a whole number"):
+        BSplinePath(np.zeros((4, 3)), np.arange(8), "a")
     with pytest.raises(PathError, match="non-decreasing"):
         BSplinePath(np.zeros((4, 3)), [0, 0, 1, 0.5, 1, 1, 1], 2)
     with pytest.raises(PathError, match="positive"):

@@ -160,3 +160,25 @@ def keyframe_location(obj: bpy.types.Object, frames: Sequence[float], values: Se
     for f, v in zip(frames, values):
         obj.location = v
         obj.keyframe_insert("location", frame=f)
+
+
+def curves_object(points, kind="CATMULL_ROM", cyclic=False, **attrs) -> bpy.types.Object:
+    """A Curves object with one curve through ``points``; ``attrs`` maps attribute
+    names to ``(data type, domain, values)``."""
+    cv = bpy.data.hair_curves.new("Hair")
+    cv.add_curves([len(points)])
+    for p, co in zip(cv.points, points):
+        p.position = co
+    a = cv.attributes
+    (a.get("cyclic") or a.new("cyclic", "BOOLEAN", "CURVE")).data[0].value = cyclic
+    (a.get("resolution") or a.new("resolution", "INT", "CURVE")).data[0].value = 24
+    for name, (dtype, domain, values) in attrs.items():
+        att = a.get(name) or a.new(name, dtype, domain)
+        for d, v in zip(att.data, values):
+            if dtype == "FLOAT_VECTOR":
+                d.vector = v
+            else:
+                d.value = v
+    if kind != "CATMULL_ROM":
+        cv.set_types(type=kind)  # last, so no evaluation cache goes stale (4.5+)
+    return link(bpy.data.objects.new("Hair", cv))
