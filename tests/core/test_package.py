@@ -30,3 +30,15 @@ def test_readme_has_exactly_two_setup_commands():
     readme = (ROOT / "README.md").read_text()
     commands = re.findall(r"^\s*(make \w+)\s*$", readme, flags=re.M)
     assert commands[:2] == ["make demo", "make test"]
+
+
+def test_every_source_package_is_installed():
+    # A subpackage missing from pyproject works in an editable install and breaks
+    # in a wheel; list them from the tree.
+    packages = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
+    found = {"pathglide"} | {
+        "pathglide." + ".".join(init.parent.relative_to(ROOT).parts)
+        for top in ("core", "addon")
+        for init in (ROOT / top).rglob("__init__.py")
+    }
+    assert set(packages) == found
