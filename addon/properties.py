@@ -103,10 +103,11 @@ _TO_IDENT = {kind: {v: k for k, v in table.items()} for kind, table in _FROM_IDE
 
 
 def _timing_changed(settings: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    # The panel's picture of s(t) and v(t) follows every change of the timing.
-    from .timing_ui import refresh_preview
+    # The panel's picture of s(t) and v(t) follows every change of the timing (drawn
+    # lazily: a bake sets these on every object it writes).
+    from .timing_ui import mark_stale
 
-    refresh_preview(settings.id_data)
+    mark_stale(settings.id_data)
 
 
 def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:

@@ -1,8 +1,9 @@
 """The panel's timing tools: the s(t)/v(t) picture, the drawn curve, keys from CSV, presets.
 
 The picture is drawn by the core (:mod:`...core.timing_plot`) into an image preview
-of a ``bpy.utils.previews`` collection, one per object, refreshed whenever a timing
-setting changes.  The drawn curve is a float-curve node in a hidden node group (a
+of a ``bpy.utils.previews`` collection, one per object.  A change of a timing setting
+only marks the picture stale; it is redrawn when the panel next shows it, so a bake
+that stores settings on hundreds of objects draws nothing.  The drawn curve is a float-curve node in a hidden node group (a
 CurveMapping cannot be a property of its own).
 """
 
@@ -21,10 +22,12 @@ from .properties import KEYS_KIND_ITEMS, apply_timing_values, drawn_curve_node, 
 
 PREVIEW_SIZE = (160, 80)
 _state: dict[str, object] = {"previews": None}
+_stale: set[str] = set()  # names of objects whose picture no longer matches their settings
 
 
 def register_previews() -> None:
     _state["previews"] = bpy.utils.previews.new()
+    _stale.clear()
 
 
 def unregister_previews() -> None:
@@ -51,8 +54,14 @@ def refresh_preview(obj: bpy.types.Object) -> int:
     except PathglideError:
         return 0
     preview.image_size = PREVIEW_SIZE
-    preview.image_pixels_float = pixels
+    preview.image_pixels_float.foreach_set(pixels)  # bulk: item by item takes 10 ms
+    _stale.discard(obj.name)
     return int(preview.icon_id)
+
+
+def mark_stale(obj: bpy.types.Object) -> None:
+    """The object's timing settings changed: redraw its picture when next shown."""
+    _stale.add(obj.name)
 
 
 def preview_icon(obj: bpy.types.Object) -> int:
@@ -61,7 +70,9 @@ def preview_icon(obj: bpy.types.Object) -> int:
     if previews is None:
         return 0
     preview = previews.get(f"timing:{obj.name}")  # type: ignore[attr-defined]
-    return int(preview.icon_id) if preview is not None else refresh_preview(obj)
+    if preview is None or obj.name in _stale:
+        return refresh_preview(obj)
+    return int(preview.icon_id)
 
 
 class PATHGLIDE_OT_timing_curve_new(bpy.types.Operator):

@@ -22,10 +22,11 @@ def _draw_curve(img: NDArray[np.float64], y: NDArray[np.float64], colour: tuple[
     h, w, _ = img.shape
     per = len(y) // w
     rows = np.clip(np.round((1.0 - y) * (h - 1)), 0, h - 1).astype(int)
-    for x in range(w):
-        seg = rows[x * per : (x + 1) * per + 1]
-        lo, hi = int(seg.min()), int(seg.max())
-        img[max(lo - thick + 1, 0) : hi + thick, x] = colour
+    # Column x spans samples x*per .. (x+1)*per, so neighbouring columns connect.
+    span = rows[np.minimum(np.arange(w)[:, None] * per + np.arange(per + 1)[None, :], len(rows) - 1)]
+    lo, hi = span.min(axis=1) - thick + 1, span.max(axis=1) + thick
+    r = np.arange(h)[:, None]
+    img[(r >= lo[None, :]) & (r < hi[None, :])] = colour
 
 
 def plot_pixels(timing: DistanceFunction, width: int = 160, height: int = 80) -> NDArray[np.float64]:

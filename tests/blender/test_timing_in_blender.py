@@ -13,6 +13,7 @@ from pathglide.addon import timing_ui
 from pathglide.addon.cli import main
 from pathglide.addon.properties import settings_to_options
 from pathglide.core.timing.easing import KINDS, MODES, Easing
+from pathglide.core.timing_plot import preview_pixels
 
 import reference as ref
 import scenes
@@ -65,10 +66,14 @@ def test_panel_settings_become_options_and_the_picture_follows():
     st.timing_t1, st.timing_t2 = 0.3, 0.6
     opts = settings_to_options(st)
     assert opts.timing == "parabolic:t1=0.3,t2=0.6"
+    timing_ui.preview_icon(obj)  # as the panel does when it draws
     preview = timing_ui._state["previews"].get(f"timing:{obj.name}")
     before = np.array(preview.image_pixels_float[:])
     st.timing = "BOUNCE_OUT"
+    timing_ui.preview_icon(obj)
     after = np.array(preview.image_pixels_float[:])
+    # Previews store 8 bits per channel.
+    np.testing.assert_allclose(after, preview_pixels(timing_ui.current_timing(obj), 160, 80), atol=0.5 / 255)
     assert after.shape == (160 * 80 * 4,) and np.abs(after - before).max() > 0.1
 
 
@@ -178,3 +183,16 @@ def test_fit_to_a_keyframed_empty():
 def test_fit_with_too_few_positions_is_refused():
     with pytest.raises(pathglide.BakeError, match="3 positions cannot fix 4 control points"):
         pathglide.bake(scenes.empty(), fit_positions=[[0, 0, 0, 0], [1, 1, 0, 0], [2, 2, 1, 0]])
+
+
+def test_a_bake_leaves_timing_pictures_to_be_drawn_when_shown():
+    # Drawing a picture per baked object cost 20 ms each (10x the bake itself).
+    curve = scenes.bezier_curve("Track")
+    objs = [scenes.empty(f"Many.{i}") for i in range(3)]
+    pathglide.bake(objs, curve, frames=(1, 10), timing="parabolic:t1=0.2,t2=0.7")
+    previews = timing_ui._state["previews"]
+    assert all(previews.get(f"timing:{o.name}") is None for o in objs)
+    timing_ui.preview_icon(objs[0])  # (icon ids are 0 without a window; the pixels are real)
+    drawn = np.array(previews.get(f"timing:{objs[0].name}").image_pixels_float[:])
+    want = preview_pixels(timing_ui.current_timing(objs[0]), 160, 80)
+    np.testing.assert_allclose(drawn, want, atol=0.5 / 255)
