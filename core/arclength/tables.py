@@ -26,6 +26,36 @@ def _chord_lengths(path: Path, u: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.linalg.norm(np.diff(path.evaluate(u), axis=0), axis=1)
 
 
+def _cubic_slopes(
+    knots: NDArray[np.float64], h: NDArray[np.float64], slope: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Slopes ds/du at the start and end of every table interval, each shape (J,).
+
+    From the table itself: the three-point (parabola) estimate, centred inside a
+    segment and one-sided at its joints -- the speed may jump at a joint (a G1
+    Bézier joint), and a slope averaged across it would err to first order.  Limited
+    to ``[0, 3 * secant]`` (Fritsch-Carlson), so the interpolant is monotone like the
+    table.
+    """
+    n = len(h)
+    seg = np.floor(knots[:-1])
+    same_next = np.zeros(n, dtype=bool)  # interval j + 1 is in interval j's segment
+    same_next[:-1] = seg[1:] == seg[:-1]
+    centred = np.empty(n + 1)
+    centred[1:-1] = (slope[:-1] * h[1:] + slope[1:] * h[:-1]) / (h[:-1] + h[1:])
+    # One-sided three-point slopes: at the start of j from j, j + 1; at the end of j from j, j - 1.
+    forward, backward = slope.copy(), slope.copy()
+    nxt = np.flatnonzero(same_next)
+    forward[nxt] = ((2 * h[nxt] + h[nxt + 1]) * slope[nxt] - h[nxt] * slope[nxt + 1]) / (h[nxt] + h[nxt + 1])
+    prv = nxt + 1
+    backward[prv] = ((2 * h[prv] + h[prv - 1]) * slope[prv] - h[prv] * slope[prv - 1]) / (h[prv] + h[prv - 1])
+    starts_segment = np.concatenate([[True], ~same_next[:-1]])
+    ends_segment = ~same_next
+    d0 = np.where(starts_segment, forward, centred[:-1])
+    d1 = np.where(ends_segment, backward, centred[1:])
+    return np.clip(d0, 0.0, 3.0 * slope), np.clip(d1, 0.0, 3.0 * slope)
+
+
 class _InterpolatedTable(Measure):
     """A table of (u, s) with linear or cubic interpolation between entries."""
 
@@ -39,13 +69,7 @@ class _InterpolatedTable(Measure):
         h = np.diff(knots)
         slope = np.diff(cumulative) / h
         if interpolation == "cubic":
-            # Slopes at the entries from the table itself (Fritsch-Carlson limited, so
-            # the interpolant stays monotone like the table).
-            d = np.empty(len(knots))
-            d[1:-1] = (slope[:-1] * h[1:] + slope[1:] * h[:-1]) / (h[:-1] + h[1:])
-            d[0], d[-1] = slope[0], slope[-1]
-            d = np.clip(d, 0.0, 3.0 * np.minimum(np.concatenate([slope, slope[-1:]]), np.concatenate([slope[:1], slope])))
-            self._d = d
+            self._d0, self._d1 = _cubic_slopes(knots, h, slope)
         self._slope = slope
 
     def s_in_interval(self, j: NDArray[np.intp], u: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -54,7 +78,7 @@ class _InterpolatedTable(Measure):
         s0, ds = self.cumulative[j], self.cumulative[j + 1] - self.cumulative[j]
         if self.interpolation == "linear":
             return s0 + x * ds
-        d0, d1 = self._d[j] * h, self._d[j + 1] * h
+        d0, d1 = self._d0[j] * h, self._d1[j] * h
         h00, h10, h01, h11 = 2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x, -2 * x**3 + 3 * x**2, x**3 - x**2
         return s0 * (h00 + h01) + ds * h01 + d0 * h10 + d1 * h11
 
@@ -64,7 +88,7 @@ class _InterpolatedTable(Measure):
         a, h = self.knots[j], self.knots[j + 1] - self.knots[j]
         x = (u - a) / h
         ds = (self.cumulative[j + 1] - self.cumulative[j]) / h
-        d0, d1 = self._d[j], self._d[j + 1]
+        d0, d1 = self._d0[j], self._d1[j]
         return ds * (6 * x - 6 * x**2) + d0 * (3 * x**2 - 4 * x + 1) + d1 * (3 * x**2 - 2 * x)
 
     def linear_inverse(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
