@@ -81,10 +81,15 @@ def test_path_facts_report_length_and_continuity():
 
 def test_path_facts_follow_changes_to_a_curves_object():
     # The cached facts must notice every attribute the path is read from, not only
-    # the positions: closing the curve adds a segment.
-    hair = scenes.curves_object([(0, 0, 0), (3, 0, 0), (3, 4, 0)], kind="POLY")
-    assert path_facts(hair, None, False, None)[0] == "Length 7, 2 segment(s)"
+    # the positions: closing the curve adds a segment, a new type changes the joints.
+    hair = scenes.curves_object([(0, 0, 0), (3, 0, 0), (3, 4, 0)])  # Catmull-Rom
+    facts, continuity = path_facts(hair, None, False, None)
+    assert facts.endswith("2 segment(s)") and continuity == "C1 at all 1 joint"
     hair.data.attributes["cyclic"].data[0].value = True
-    assert path_facts(hair, None, False, None)[0] == "Length 12, 3 segment(s)"
-    hair.data.set_types(type="CATMULL_ROM")
-    assert path_facts(hair, None, False, None)[1] == "C1 at all 3 joints"
+    facts, continuity = path_facts(hair, None, False, None)
+    assert facts.endswith("3 segment(s)") and continuity == "C1 at all 3 joints"
+    # Written as the attribute (Curves.set_types exists from 4.5 only); 1 is Poly.
+    kind = hair.data.attributes.get("curve_type") or hair.data.attributes.new("curve_type", "INT8", "CURVE")
+    kind.data[0].value = 1
+    facts, continuity = path_facts(hair, None, False, None)
+    assert facts == "Length 12, 3 segment(s)" and continuity.startswith("C0 at joints 1 (90.0°), 2")
