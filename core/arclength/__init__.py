@@ -16,8 +16,9 @@ method                     how
 
 and the inverse ``u(s)`` by ``hybrid`` (the default: safeguarded Newton), ``newton``,
 ``secant`` or ``bisection``.  With the default method and inverse, ``u(s)`` is
-answered by a certified interpolant (:class:`~.inverse.InverseInterpolant`) and the
-hybrid root finder takes over only where that cannot be certified.  The chord tables
+answered by a certified interpolant (:class:`~.inverse.InverseInterpolant`) once the
+queries outnumber the table's intervals a few times over (before that, by the hybrid
+root finder directly), and the root finder takes over where it cannot be certified.  The chord tables
 invert their own table by linear interpolation, as the lecture does.
 """
 
@@ -37,6 +38,9 @@ from .tables import AdaptiveSubdivision, ChordTable, Tabulated
 
 #: Default relative tolerance of arc lengths (relative to the path length).
 DEFAULT_TOLERANCE = 1e-10
+#: Queries per table interval from which building the inverse interpolant pays
+#: (measured: ~9 us per interval to build, ~3 us per root-finding query).
+INTERPOLANT_BREAK_EVEN = 3
 
 METHODS = (
     "auto", "table-linear", "table-cubic", "adaptive-subdivision", "gauss-legendre", "gauss-legendre-adaptive",
@@ -149,6 +153,7 @@ class ArcLength:
         self.error_estimate = self._measure.error_estimate
         self.converged = bool(getattr(self._measure, "converged", True))
         self._interpolant: InverseInterpolant | None = None
+        self._queries = 0  # answered by root finding so far (see u_of_s)
         self._table_inverse = isinstance(self._measure, ChordTable | AdaptiveSubdivision) and (
             self._measure.interpolation == "linear"
         )
@@ -189,9 +194,16 @@ class ArcLength:
         if self._table_inverse:
             u = self._measure.linear_inverse(flat)  # type: ignore[attr-defined]
         elif self.inverse == "hybrid" and isinstance(self._measure, GaussLegendre | ClosedForm):
-            if self._interpolant is None:
-                self._interpolant = InverseInterpolant(self._measure, self.tolerance)
-            u = self._interpolant(flat)
+            # The interpolant costs about three root-finding queries per table
+            # interval to build and almost nothing per query after; build it only once
+            # the queries would pay for it (a few frames on a long track need not).
+            if self._interpolant is None and self._queries + flat.size < INTERPOLANT_BREAK_EVEN * (len(self.knots) - 1):
+                self._queries += flat.size
+                u = solve(self._measure, flat, "hybrid", 0.05 * self.tolerance * self.length)
+            else:
+                if self._interpolant is None:
+                    self._interpolant = InverseInterpolant(self._measure, self.tolerance)
+                u = self._interpolant(flat)
         else:
             u = solve(self._measure, flat, self.inverse, 0.05 * self.tolerance * self.length)
         return u.reshape(shape)

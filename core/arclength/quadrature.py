@@ -27,6 +27,17 @@ def gauss_legendre_unit(order: int) -> tuple[NDArray[np.float64], NDArray[np.flo
     return 0.5 * (x + 1.0), 0.5 * w
 
 
+def _extrapolation_weights(nodes: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Weights giving the interpolating polynomial through the nodes at 0 and at 1,
+    shape (2, order): ``values @ w[0]`` is its value at the start of the interval."""
+    out = np.ones((2, len(nodes)))
+    for e, end in enumerate((0.0, 1.0)):
+        for j, xj in enumerate(nodes):
+            others = np.delete(nodes, j)
+            out[e, j] = np.prod((end - others) / (xj - others))
+    return out
+
+
 class GaussLegendre(Measure):
     """Gauss–Legendre table of a path.
 
@@ -71,6 +82,7 @@ class GaussLegendre(Measure):
         self.path = path
         self.order = int(order)
         self._nodes, self._weights = gauss_legendre_unit(self.order)
+        self._at_ends = _extrapolation_weights(self._nodes)
         self.converged = True
         if adaptive:
             knots, lengths, err = self._adaptive(tol, int(max_level))
@@ -83,6 +95,37 @@ class GaussLegendre(Measure):
         """Gauss–Legendre length of ``[starts, starts + width]``, any shape."""
         pts = starts[..., None] + width[..., None] * self._nodes
         return width * (self.path.speed(pts) @ self._weights)
+
+    def _blind_spots(
+        self, starts: NDArray[np.float64], width: NDArray[np.float64], left: NDArray, right: NDArray
+    ) -> NDArray[np.float64]:
+        """Bound on what the halves ``[a, a + w/2]``, ``[a + w/2, a + w]`` cannot see
+        between their outermost nodes and their ends, shape (k,).
+
+        Where the path stops and turns (a cusp, or a reversal along a line) the speed
+        has a kink.  A kink that falls between an interval's last node and its end is
+        invisible to the interval and to its half at that end alike -- their nodes
+        agree and the comparison passes while the length is wrong.  The speed actually
+        measured at the ends exposes it: the polynomial through the nodes,
+        extrapolated to an end, misses it by about the kink's jump.
+        """
+        seg = np.minimum(np.floor(starts).astype(np.intp), self.path.n_segments - 1)
+        t0 = starts - seg  # intervals never straddle a joint: the piece's own ends are exact
+        ends = np.stack([t0, t0 + width / 2, t0 + width], axis=-1)
+        pieces = np.broadcast_to(seg[:, None], ends.shape)
+        f = np.linalg.norm(self.path.evaluate_piece(pieces, np.minimum(ends, 1.0), 1), axis=-1)
+        left_speeds, right_speeds = left, right
+        miss = np.maximum.reduce([
+            np.abs(left_speeds @ self._at_ends[0] - f[:, 0]),
+            np.abs(left_speeds @ self._at_ends[1] - f[:, 1]),
+            np.abs(right_speeds @ self._at_ends[0] - f[:, 1]),
+            np.abs(right_speeds @ self._at_ends[1] - f[:, 2]),
+        ])
+        return self._nodes[0] * (width / 2) * miss
+
+    def _speeds(self, starts: NDArray[np.float64], width: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Speed at the rule's nodes of each interval, shape (k, order)."""
+        return self.path.speed(starts[..., None] + width[..., None] * self._nodes)
 
     def _rule_pair(self, segs: NDArray[np.intp], n: int) -> tuple[NDArray, NDArray, NDArray]:
         """Intervals of ``n`` per segment: their starts, their lengths, and the lengths
@@ -123,9 +166,9 @@ class GaussLegendre(Measure):
         err = 0.0
         for level in range(max_level + 1):
             half = width / 2
-            left = self.interval_lengths(starts, half)
-            right = self.interval_lengths(starts + half, half)
-            diff = np.abs(left + right - coarse)
+            left_speeds, right_speeds = self._speeds(starts, half), self._speeds(starts + half, half)
+            left, right = half * (left_speeds @ self._weights), half * (right_speeds @ self._weights)
+            diff = np.abs(left + right - coarse) + self._blind_spots(starts, width, left_speeds, right_speeds)
             ok = (diff <= tolerance * total_guess * width / m) | (level == max_level)
             # Accepted intervals keep their (more accurate) halves as table entries.
             done_a += [starts[ok], starts[ok] + half[ok]]

@@ -288,3 +288,66 @@ def test_zero_speed_points_work_with_every_method(method):
     with np.errstate(all="raise"):
         u = table.u_of_s(np.linspace(0, table.length, 50))
     assert np.isfinite(u).all()
+
+
+# ---------------------------------------------------------------- the two inverse routes
+from pathglide.core.arclength import INTERPOLANT_BREAK_EVEN  # noqa: E402
+
+
+@pytest.mark.parametrize("batches", [[5], [2000], [40, 40, 40]])
+def test_few_and_many_queries_both_meet_the_tolerance(batches):
+    # Few queries are answered by root finding, many by the certified interpolant
+    # (built once the queries pay for it); either way to tolerance * length.
+    segs = ref.s_curve_segments()
+    table = ArcLength(BezierPath(segs), tolerance=1e-10)
+    rng = np.random.default_rng(len(batches))
+    for size in batches:
+        s = rng.uniform(0.0, table.length, size)
+        u = table.u_of_s(s)
+        check = rng.choice(size, min(size, 15), replace=False)
+        got = np.array([ref.length(segs, 0.0, x) for x in u[check]])
+        np.testing.assert_allclose(got, s[check], rtol=0, atol=1e-10 * table.length)
+    built = table._interpolant is not None
+    assert built == (sum(batches) >= INTERPOLANT_BREAK_EVEN * (len(table.knots) - 1))
+
+
+@given(
+    arrays(np.float64, (3, 4, 3), elements=st.floats(-10, 10, allow_nan=False)),
+    st.sampled_from([1e-6, 1e-10]),
+)
+def test_the_certified_interpolant_meets_the_tolerance_on_random_paths(raw, tolerance):
+    segs = raw.copy()
+    segs[1:, 0] = segs[:-1, 3]  # a connected chain of cubics, any handles (cusps too)
+    path = BezierPath(segs)
+    try:
+        table = ArcLength(path, tolerance=tolerance)
+    except PathError:
+        return  # zero length
+    s = np.linspace(0.0, table.length, 4 * INTERPOLANT_BREAK_EVEN * len(table.knots))
+    u = table.u_of_s(s)
+    assert table._interpolant is not None
+    # (where the path stands still any of its parameters is right, so only monotone)
+    assert np.all(np.diff(u) >= -1e-12)
+    pick = np.linspace(0, len(s) - 1, 9).astype(int)
+    got = np.array([ref.length(segs, 0.0, x) for x in u[pick]])
+    np.testing.assert_allclose(got, s[pick], rtol=0, atol=2 * tolerance * table.length + 1e-12)
+
+
+@pytest.mark.parametrize("tolerance", [1e-6, 1e-10])
+def test_a_reversal_hidden_between_the_last_node_and_the_end_is_found(tolerance):
+    # A piece that runs back along a line turns at t = 0.8741, just inside the end of
+    # the quarter [0.8125, 0.875]: beyond the last Gauss node of that quarter and of
+    # its right half alike, so the two agree while both miss the turn (3.7e-5 short).
+    x = np.array([5.40625, 5.40625, -2.1875, 0.0])
+    segs = np.full((2, 4, 3), 5.40625)
+    segs[0, :, 0] = x
+    segs[1, 0, 0] = 0.0
+    # Closed form: |x| changes direction where x'(t) = 0; length = total variation.
+    bern = np.polynomial.Polynomial([x[0], 3 * (x[1] - x[0]), 3 * (x[0] - 2 * x[1] + x[2]),
+                                     x[3] - 3 * x[2] + 3 * x[1] - x[0]])
+    turns = [r.real for r in bern.deriv().roots() if abs(r.imag) < 1e-12 and 0 < r.real < 1]
+    marks = np.concatenate([[0.0], sorted(turns), [1.0]])
+    want = float(np.abs(np.diff(bern(marks))).sum()) + 5.40625
+    table = ArcLength(BezierPath(segs), tolerance=tolerance)
+    assert abs(table.length - want) <= tolerance * want
+    assert table.error_estimate <= tolerance * want

@@ -62,12 +62,30 @@ def length(segments: np.ndarray, u0: float = 0.0, u1: float | None = None) -> fl
         a, b = max(u0, i), min(u1, i + 1)
         if b <= a:
             continue
+        kinks = [t for t in _stationary(segments[i]) if a - i < t < b - i]
         val, _ = integrate.quad(
             lambda t, seg=segments[i]: float(np.linalg.norm(derivative(seg, t))), a - i, b - i,
-            epsabs=1e-14, epsrel=1e-13, limit=200,
+            epsabs=1e-14, epsrel=1e-13, limit=200, points=kinks or None,
         )
         total += val
     return total
+
+
+def _stationary(ctrl: np.ndarray) -> list[float]:
+    """Parameters in (0, 1) where the squared speed ``|P'|^2`` (a polynomial) has a
+    turning point.  A cusp or a reversal along a line is a kink of the speed there,
+    and a near-cusp a spike too narrow for quadrature to find unaided; both must be
+    given to ``quad`` as break points."""
+    ctrl = np.asarray(ctrl, dtype=float)
+    deg = len(ctrl) - 1
+    if deg < 2:
+        return []
+    power = 2 * (deg - 1)
+    ts = np.linspace(0.0, 1.0, 2 * power + 1)
+    sq = [float(np.dot(d, d)) for d in (derivative(ctrl, t) for t in ts)]
+    poly = np.polynomial.Polynomial.fit(ts, sq, power, domain=[0.0, 1.0], window=[0.0, 1.0])
+    roots = poly.deriv().roots()
+    return sorted({float(r.real) for r in roots if abs(r.imag) < 1e-9 and 0.0 < r.real < 1.0})
 
 
 def closest(segments: np.ndarray, x: np.ndarray, samples_per_segment: int = 400) -> tuple[float, float]:
