@@ -88,8 +88,9 @@ def test_path_facts_follow_changes_to_a_curves_object():
     hair.data.attributes["cyclic"].data[0].value = True
     facts, continuity = path_facts(hair, None, False, None)
     assert facts.endswith("3 segment(s)") and continuity == "C1 at all 3 joints"
-    # Written as the attribute (Curves.set_types exists from 4.5 only); 1 is Poly.
-    kind = hair.data.attributes.get("curve_type") or hair.data.attributes.new("curve_type", "INT8", "CURVE")
-    kind.data[0].value = 1
+    if "set_types" not in bpy.types.Curves.bl_rna.functions:
+        return  # Blender 4.2: the type cannot be changed safely from Python (writing the
+        # curve_type attribute directly leaves Blender's type counts stale: it aborts later)
+    hair.data.set_types(type="POLY")
     facts, continuity = path_facts(hair, None, False, None)
     assert facts == "Length 12, 3 segment(s)" and continuity.startswith("C0 at joints 1 (90.0°), 2")
