@@ -30,9 +30,19 @@ L = ref.S_CURVE_LENGTH
 CHECK = 2000
 
 
+#: Arc length at the joints u = 1, 2, where the speed jumps: a table interval across
+#: one errs most, so the queries nearest them are always checked.
+JOINT_S = [ref.length(SEGMENTS, 0.0, float(j)) for j in (1, 2)]
+
+
 def max_error(u: np.ndarray, s: np.ndarray) -> float:
-    """Largest |length(0, u) - s| over up to CHECK queries, by adaptive quadrature."""
-    pick = np.linspace(0, len(s) - 1, min(CHECK, len(s))).astype(int)
+    """Largest |length(0, u) - s| by adaptive quadrature, over CHECK queries spread
+    over the values of s (the same values whatever the order of the queries) and the
+    queries just either side of each joint."""
+    order = np.argsort(s, kind="stable")
+    spread = order[np.linspace(0, len(s) - 1, min(CHECK, len(s))).astype(int)]
+    near = [order[np.clip(np.searchsorted(s[order], js) + k, 0, len(s) - 1)] for js in JOINT_S for k in (-2, -1, 0, 1)]
+    pick = np.unique(np.concatenate([spread, near]))
     return max(abs(ref.length(SEGMENTS, 0.0, float(u[i])) - s[i]) for i in pick)
 
 
@@ -48,7 +58,8 @@ def best_of(fn, repeats: int = 3) -> tuple[float, object]:
 def main() -> int:
     rng = np.random.default_rng(1)
     print("\n## Arc length: table build + u(s), S-curve (length 18.6124822632160)\n")
-    print("Errors are |length(0, u(s)) - s| from scipy.integrate.quad on 2000 of the queries; "
+    print("Errors are |length(0, u(s)) - s| from scipy.integrate.quad on 2000 of the queries and those "
+          "nearest the joints; "
           "times are the best of 3.\n")
     print("| method | queries | time (build + queries) | max error | error / length |")
     print("|---|---:|---:|---:|---:|")
@@ -60,15 +71,25 @@ def main() -> int:
     # A plain chord table with linear interpolation, as a user would write it.
     s = rng.uniform(0, L, 10**6)
 
-    def chord_table():
-        uu = np.linspace(0, 3, 10**4 + 1)
+    def chord_table(queries: np.ndarray, uu: np.ndarray) -> np.ndarray:
         pts = PATH.evaluate(uu)
         table = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-        return np.interp(s * table[-1] / L, table, uu)
+        return np.interp(queries * table[-1] / L, table, uu)
 
-    t, u = best_of(chord_table)
-    err = max_error(u, s)
-    print(f"| chord table, 10^4 samples, `np.interp` | {len(s):,} | {t * 1e3:.1f} ms | {err:.1e} | {err / L:.1e} |")
+    uniform = np.linspace(0, 3, 10**4 + 1)  # u = 2 falls between samples 6666 and 6667
+    per_segment = np.concatenate([np.arange(3)[:, None] + np.arange(3334)[None, :] / 3334, [[3.0]]], axis=None)
+    sorted_s = np.sort(s)
+    for label, queries, uu in (
+        ("chord table, 10^4 samples, `np.interp`", s, uniform),
+        ("... the same, queries sorted", sorted_s, uniform),
+        ("... 10^4 samples with the joints among them", s, per_segment),
+    ):
+        t, u = best_of(lambda q=queries, uu=uu: chord_table(q, uu))
+        err = max_error(u, queries)
+        print(f"| {label} | {len(s):,} | {t * 1e3:.1f} ms | {err:.1e} | {err / L:.1e} |")
+    t, u = best_of(lambda: ArcLength(PATH, tolerance=1e-10).u_of_s(sorted_s))
+    err = max_error(u, sorted_s)
+    print(f"| **Pathglide** default, queries sorted | {len(s):,} | {t * 1e3:.1f} ms | {err:.1e} | {err / L:.1e} |")
     try:
         import splines
     except ImportError:
@@ -89,7 +110,7 @@ def main() -> int:
               f"| {err:.1e} | {err / L:.1e} |")
 
     print("\nEvery lecture method at tolerance 1e-8 (and 1e-10), 10^6 queries:\n")
-    print("| method | tolerance | table intervals | build | 10^6 queries | max error / length |")
+    print("| method | tolerance | table intervals | build | 10^6 queries (with the inverse's set-up) | max error / length |")
     print("|---|---:|---:|---:|---:|---:|")
     s = rng.uniform(0, L, 10**6)
     for tol in (1e-8, 1e-10):
@@ -97,7 +118,6 @@ def main() -> int:
             if method == "closed-form":
                 continue
             t_build, table = best_of(lambda m=method, tol=tol: ArcLength(PATH, tolerance=tol, method=m), 1)
-            table.u_of_s(s[:10])  # let lazily built parts of the inverse build first
             t_query, u = best_of(lambda tb=table: tb.u_of_s(s), 1)
             err = max_error(u, s)
             name = f"{method} ({table.method})" if method == "auto" else method
