@@ -21,6 +21,8 @@ lagrange           yes       global     C-infinity (one polynomial; oscillates)
 
 from __future__ import annotations
 
+from math import comb
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -29,7 +31,7 @@ from .checks import float_array, whole_number
 from .errors import InvalidParameterError, PathError
 from .messages import Message
 from .nurbs import BSplinePath
-from .path import Path, _affine
+from .path import Path, PolynomialPath, _affine
 
 #: Family names accepted by :func:`through_points` (and the panel and CLI).
 FAMILIES = (
@@ -443,7 +445,8 @@ class LagrangePath(Path):
         exact = dx == 0
         dx[exact] = 1.0
         k = self._w[None, :] / dx
-        out = (k @ f) / k.sum(axis=1)[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):  # rows at a node are replaced below
+            out = (k @ f) / k.sum(axis=1)[:, None]
         hit = exact.any(axis=1)
         out[hit] = f[np.argmax(exact[hit], axis=1)]
         return out
@@ -496,7 +499,23 @@ def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[Lagr
             "follow the points more faithfully."
         ))
     tau = np.concatenate([[0.0], np.cumsum(_knot_steps(p, PARAMETERISATIONS[parameterisation]))])
-    return LagrangePath(p, tau), messages
+    exact = LagrangePath(p, tau)
+    if n <= 4:
+        # Cubic or lower: the pieces as polynomials (well conditioned at this degree),
+        # so conversion to Bézier and the closed-form arc length stay exact.
+        return _as_polynomial(exact, n - 1), messages
+    return exact, messages
+
+
+def _as_polynomial(path: Path, degree: int) -> PolynomialPath:
+    """The pieces of a path known to be polynomials of ``degree``, in Bézier form,
+    from ``degree + 1`` samples of each piece."""
+    x = np.linspace(0.0, 1.0, degree + 1)
+    bern = np.array([[comb(degree, j) * xi**j * (1 - xi) ** (degree - j) for j in range(degree + 1)] for xi in x])
+    m = path.n_segments
+    samples = path.evaluate_piece(np.repeat(np.arange(m), degree + 1), np.tile(x, m)).reshape(m, degree + 1, 3)
+    control = np.linalg.solve(bern[None, :, :], samples)
+    return PolynomialPath.from_bezier(control, knot_widths=path.knot_widths)
 
 
 def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool = False, **params: object) -> tuple[Path, list[Message]]:
@@ -527,10 +546,40 @@ def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool 
         return lagrange(points, **params)  # type: ignore[arg-type]
     if family not in makers:
         raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILIES)}.", "family")
+    messages: list[Message] = []
+    if cyclic and not (family == "bspline" and not isinstance(params.get("knots", "clamped"), str)):
+        points, params, messages = _without_closing_repeats(_points(points), params)
     try:
-        return makers[family](points, cyclic=cyclic, **params), []  # type: ignore[operator]
+        return makers[family](points, cyclic=cyclic, **params), messages  # type: ignore[operator]
     except TypeError as exc:
         raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
+
+
+#: Family parameters given per point, trimmed with the points they belong to.
+_PER_POINT = ("tension", "continuity", "bias", "tangents")
+
+
+def _without_closing_repeats(
+    p: NDArray[np.float64], params: dict[str, object]
+) -> tuple[NDArray[np.float64], dict[str, object], list[Message]]:
+    """A closed path listed with its first point again at the end (once or more) is
+    the same loop: the repeats would add a zero-length closing piece, or for the
+    uniform families a kink and an extra loop."""
+    n = len(p)
+    keep = n
+    while keep > 1 and np.all(p[keep - 1] == p[0]):
+        keep -= 1
+    if keep == n:
+        return p, params, []
+    trimmed = dict(params)
+    for key in _PER_POINT:
+        value = params.get(key)
+        if value is not None and np.ndim(value) >= 1 and len(value) == n:  # type: ignore[arg-type]
+            trimmed[key] = np.asarray(value)[:keep]
+    dropped = list(range(keep, n))
+    return p[:keep], trimmed, [Message.info(
+        f"Point(s) {dropped[:10]} dropped: a closed path's last point(s) equal to its first."
+    )]
 
 
 # Parameter types of the families, for the NAME[:key=value,...] text form.

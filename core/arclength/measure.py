@@ -10,6 +10,20 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import InvalidParameterError, PathError
 from ..path import Path
 
+#: Largest table a method may be asked to start from (entries): beyond it a request
+#: (``samples=2**40``) is refused by name instead of failing to allocate terabytes.
+MAX_TABLE_SIZE = 2**24
+
+
+def check_table_size(entries: int, parameter: str) -> None:
+    """Refuse a table of more than :data:`MAX_TABLE_SIZE` entries, naming the option."""
+    if entries > MAX_TABLE_SIZE:
+        raise InvalidParameterError(
+            f"`{parameter}` asks for a table of {entries:,} entries; at most {MAX_TABLE_SIZE:,} are allowed "
+            "(lower it, or loosen the tolerance).",
+            parameter,
+        )
+
 
 def check_tolerance(tolerance: float) -> float:
     """``tolerance`` as a float, or an error naming the parameter."""

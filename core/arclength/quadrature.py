@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ..checks import whole_number
 from ..path import Path
-from .measure import Measure, check_tolerance
+from .measure import MAX_TABLE_SIZE, Measure, check_table_size, check_tolerance
 
 
 def gauss_legendre_unit(order: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -77,15 +77,16 @@ class GaussLegendre(Measure):
     ) -> None:
         tol = check_tolerance(tolerance)
         order = whole_number(order, "order", 2, 100)
-        intervals = whole_number(intervals, "intervals", 1)
+        intervals = whole_number(intervals, "intervals", 1, MAX_TABLE_SIZE)
         max_level = whole_number(max_level, "max_level", 0, 60)
+        check_table_size(path.n_segments * intervals, "intervals")
         self.path = path
         self.order = int(order)
         self._nodes, self._weights = gauss_legendre_unit(self.order)
         self._at_ends = _extrapolation_weights(self._nodes)
         self.converged = True
         if adaptive:
-            knots, lengths, err = self._adaptive(tol, int(max_level))
+            knots, lengths, err = self._adaptive(tol, int(max_level), int(intervals))
         else:
             self.name = "gauss-legendre"
             knots, lengths, err = self._fixed(int(intervals))
@@ -148,7 +149,9 @@ class GaussLegendre(Measure):
         err = float(np.abs(fine.reshape(m, n, 2).sum(-1) - coarse).sum())
         return np.concatenate([starts, [float(m)]]), lengths, err
 
-    def _adaptive(self, tolerance: float, max_level: int) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    def _adaptive(
+        self, tolerance: float, max_level: int, n0: int
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
         """Bisect only the intervals whose rule disagrees with its halves.
 
         Each interval may keep an error proportional to its width (in parameter), so
@@ -156,7 +159,6 @@ class GaussLegendre(Measure):
         from 1) is refined locally instead of refining its whole segment.
         """
         m = self.path.n_segments
-        n0 = 4
         starts = (np.arange(m)[:, None] + np.arange(n0)[None, :] / n0).ravel()
         width = np.full(starts.shape, 1.0 / n0)
         coarse = self.interval_lengths(starts, width)

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import whole_number
 from ..errors import InvalidParameterError, PathError
 from ..path import Path
-from .measure import Measure, check_tolerance
+from .measure import MAX_TABLE_SIZE, Measure, check_table_size, check_tolerance
 
 
 def _chord_lengths(path: Path, u: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -163,12 +163,15 @@ class ChordTable(_InterpolatedTable):
         max_samples: int = 2**16,
     ) -> None:
         tol = check_tolerance(tolerance)
-        max_samples = whole_number(max_samples, "max_samples", 1)
+        max_samples = whole_number(max_samples, "max_samples", 1, MAX_TABLE_SIZE)
         m = path.n_segments
+        self.name = "table-linear" if interpolation == "linear" else "table-cubic"
         if samples is not None:
-            n = whole_number(samples, "samples", 1)
-        else:
-            n = 8
+            n = whole_number(samples, "samples", 1, MAX_TABLE_SIZE)
+            check_table_size(4 * m * n, "samples")
+            self._fixed(path, tol, interpolation, n)
+            return
+        n = 8
         u = _uniform_knots(m, n)
         points = path.evaluate(u)
         self.converged = True
@@ -181,22 +184,39 @@ class ChordTable(_InterpolatedTable):
             second = np.linalg.norm(points[1:] - at_mid, axis=1)
             miss = float(_midpoint_miss(coarse, mid, first, second).max())
             refined = float((first + second).sum())
-            if samples is not None:
-                # The table stays at n samples: its own errors, measured directly.
-                error = abs(refined - chords.sum()) * 4.0 / 3.0 + miss
-                break
             # Keep the refined table; its errors are a quarter of the coarse one's (h^2).
             u, points, n = _interleave(u, mid), _interleave(points, at_mid), 2 * n
             error = abs(refined - chords.sum()) / 3.0 + 0.25 * miss
             if error <= 0.5 * tol * refined:
                 break
-            if n >= max_samples:
+            if n >= max_samples or 2 * m * n > MAX_TABLE_SIZE:
                 self.converged = False
                 break
         chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
         self.samples = n
-        self.name = "table-linear" if interpolation == "linear" else "table-cubic"
         super().__init__(path, u, np.concatenate([[0.0], np.cumsum(chords)]), error, interpolation)
+
+    def _fixed(self, path: Path, tol: float, interpolation: str, n: int) -> None:
+        """A table of ``n`` samples per segment, its error measured against a finer one.
+
+        With few samples the chord sums are not yet in their ``h^2`` regime (a
+        symmetric S between two samples has its midpoint on the chord), so the error
+        is measured, not extrapolated: against a table of at least 4 times (and 32)
+        the samples, plus that table's own Richardson estimate.
+        """
+        m = path.n_segments
+        u = _uniform_knots(m, n)
+        chords = _chord_lengths(path, u)
+        super().__init__(path, u, np.concatenate([[0.0], np.cumsum(chords)]), 0.0, interpolation)
+        fine_n = max(4 * n, 32)
+        fine_u = _uniform_knots(m, fine_n)
+        fine_chords = _chord_lengths(path, fine_u)
+        fine_s = np.concatenate([[0.0], np.cumsum(fine_chords)])
+        own = abs(fine_s[-1] - float(_chord_lengths(path, fine_u[::2]).sum())) / 3.0
+        error = float(np.abs(self.s_of_u(fine_u) - fine_s).max()) + own
+        self.error_estimate = error
+        self.samples = n
+        self.converged = error <= tol * self.length
 
 
 class AdaptiveSubdivision(_InterpolatedTable):
@@ -234,14 +254,17 @@ class AdaptiveSubdivision(_InterpolatedTable):
 
     def __init__(self, path: Path, tolerance: float, min_depth: int = 3, max_depth: int = 24) -> None:
         tol = check_tolerance(tolerance)
-        min_depth = whole_number(min_depth, "min_depth", 0, 40)
-        max_depth = whole_number(max_depth, "max_depth", 0, 40)
+        min_depth = whole_number(min_depth, "min_depth", 0, 30)
+        max_depth = whole_number(max_depth, "max_depth", 0, 30)
         if max_depth < min_depth:
             raise InvalidParameterError(
                 f"`max_depth` ({max_depth}) must not be less than `min_depth` ({min_depth}).", "max_depth"
             )
         m = path.n_segments
+        check_table_size(m * 2**min_depth, "min_depth")
         guess = _chord_lengths(path, np.linspace(0.0, m, 64 * m + 1)).sum()
+        if not guess > 0.0:
+            raise PathError("The path has zero length (all its points coincide).", "path")
         a = _uniform_knots(m, 2**min_depth)[:-1]
         b = a + 1.0 / 2**min_depth
         leaves_a, leaves_len = [], []

@@ -351,3 +351,44 @@ def test_a_reversal_hidden_between_the_last_node_and_the_end_is_found(tolerance)
     table = ArcLength(BezierPath(segs), tolerance=tolerance)
     assert abs(table.length - want) <= tolerance * want
     assert table.error_estimate <= tolerance * want
+
+
+# ------------------------------------------------------------- option limits and honesty
+@pytest.mark.parametrize("options, name", [
+    ({"method": "adaptive-subdivision", "min_depth": 40, "max_depth": 40}, "min_depth"),
+    ({"method": "adaptive-subdivision", "min_depth": 26, "max_depth": 26}, "min_depth"),
+    ({"method": "table-linear", "samples": 2**40}, "samples"),
+    ({"method": "table-linear", "samples": 1e15}, "samples"),
+    ({"method": "gauss-legendre", "intervals": 2**40}, "intervals"),
+])
+def test_tables_too_big_to_build_are_refused_by_name(options, name):
+    # Not numpy's MemoryError ("Unable to allocate 8.00 TiB") after a long wait.
+    with pytest.raises(InvalidParameterError) as info:
+        ArcLength(s_curve(), **options)
+    assert info.value.parameter == name
+
+
+def test_the_adaptive_rule_starts_from_the_intervals_asked_for():
+    few = ArcLength(s_curve(), tolerance=1e-4, intervals=1)
+    many = ArcLength(s_curve(), tolerance=1e-4, intervals=64)
+    assert len(few.knots) < len(many.knots) and len(many.knots) >= 3 * 64 * 2 + 1
+
+
+@pytest.mark.parametrize("interpolation", ["table-linear", "table-cubic"])
+def test_a_fixed_size_table_measures_its_error_instead_of_assuming_it(interpolation):
+    # A symmetric S: the midpoint of a single sample interval lies on its chord, so
+    # "chords against half chords" sees no error at all; the table is 0.55 short.
+    segs = np.array([[[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]],
+                     [[3, 0, 0], [4, 1, 0], [5, -1, 0], [6, 0, 0]]], float)
+    table = ArcLength(BezierPath(segs), tolerance=1e-6, method=interpolation, samples=1)
+    u = np.linspace(0.0, 2.0, 81)
+    true = np.array([ref.length(segs, 0.0, x) for x in u])
+    err = np.abs(table.s_of_u(u) - true).max()
+    assert err > 0.1  # the premise: one sample per segment is crude here
+    assert 0.5 * err <= table.error_estimate <= 2.0 * err
+    assert not table.converged
+
+
+def test_subdivision_refuses_a_zero_length_path_at_once():
+    with pytest.raises(PathError, match="zero length"):
+        ArcLength(BezierPath(np.ones((3, 4, 3))), method="adaptive-subdivision", max_depth=30)

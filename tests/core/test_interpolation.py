@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import mpmath
 import numpy as np
 import pytest
 from hypothesis import given
@@ -163,32 +164,79 @@ def test_lagrange_against_scipy_and_its_warnings():
 @pytest.mark.parametrize("n", [12, 20, 30])
 def test_lagrange_of_high_degree_passes_through_its_points_with_derivatives(n):
     # A power or Bernstein expansion of degree 29 cancels catastrophically; the
-    # barycentric form must still hit every point and agree with scipy's derivatives.
+    # barycentric form must still hit every point and match the polynomial computed
+    # in 40-digit arithmetic (scipy's own barycentric evaluation, float64 with a
+    # random node order, is itself only good to ~1e-7 of the amplitude at n = 30).
     p = random_points(n, n)
     path, _ = lagrange(p, "chordal")
     tau = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
     np.testing.assert_allclose(path.evaluate(np.arange(n, dtype=float)), p, atol=1e-9)
-    ref = BarycentricInterpolator(tau, p)
-    x = np.linspace(0.0, n - 1.0, 7 * n)
+    x = np.linspace(0.0, n - 1.0, 3 * n + 1)[1::3]  # between the points
     seg, t = path.locate(x)
     tx = tau[seg] + t * np.diff(tau)[seg]
-    scale = np.abs(ref(tx)).max()
-    np.testing.assert_allclose(path.evaluate(x), ref(tx), atol=1e-9 * scale)
-    for k in (1, 2):
-        want = ref.derivative(tx, k) * np.diff(tau)[seg, None] ** k  # per unit of u
-        np.testing.assert_allclose(path.evaluate(x, k), want, atol=1e-6 * np.abs(want).max())
+    with mpmath.workdps(40):
+        nodes = [mpmath.mpf(float(v)) for v in tau]
+
+        def poly(axis, xv):
+            total = mpmath.mpf(0)
+            for j, xj in enumerate(nodes):
+                term = mpmath.mpf(float(p[j, axis]))
+                for k, xk in enumerate(nodes):
+                    if k != j:
+                        term *= (xv - xk) / (xj - xk)
+                total += term
+            return total
+
+        want = [np.array([[float(mpmath.diff(lambda v, a=a: poly(a, v), mpmath.mpf(float(xv)), order))
+                           for a in range(3)] for xv in tx]) for order in (0, 1, 2)]
+    for order in (0, 1, 2):
+        per_u = want[order] * np.diff(tau)[seg, None] ** order  # derivatives per unit of u
+        # Mapping the knots to [0, 1] rounds them; a polynomial oscillating this much
+        # (amplitude 5e5 times the data at n = 30) moves with them by ~1e-8 of itself.
+        tol = 1e-6 * np.abs(per_u).max()
+        np.testing.assert_allclose(path.evaluate(x, order), per_u, rtol=0, atol=tol)
 
 
-@pytest.mark.parametrize("family", ["catmull-rom", "natural-cubic", "parabolic"])
-def test_a_closed_path_listed_with_its_first_point_again_is_the_same_loop(family):
-    # Closing points (once or repeated) add a zero chord that breaks the knot spacing.
+@pytest.mark.parametrize("family, params", [
+    ("catmull-rom", {"parameterisation": "centripetal"}),
+    ("catmull-rom", {"parameterisation": "uniform"}),
+    ("kochanek-bartels", {"tension": [0.1, 0.2, 0.3, 0.4, 0.5]}),
+    ("linear", {}),
+    ("natural-cubic", {}),
+    ("parabolic", {}),
+    ("bspline", {"degree": 3}),
+])
+def test_a_closed_path_listed_with_its_first_point_again_is_the_same_loop(family, params):
+    # Closing points (once or repeated) add a zero chord that breaks the knot spacing,
+    # or for the uniform families a kink and an extra loop.
     p = random_points(3, 5)
-    want, _ = through_points(p, family, cyclic=True, **({"parameterisation": "centripetal"} if family == "catmull-rom" else {}))
+    want, _ = through_points(p, family, cyclic=True, **params)
     for extra in (1, 2):
         q = np.concatenate([p] + [p[:1]] * extra)
-        got, _ = through_points(q, family, cyclic=True, **({"parameterisation": "centripetal"} if family == "catmull-rom" else {}))
+        more = {k: (list(v) + [v[0]] * extra if isinstance(v, list) else v) for k, v in params.items()}
+        got, messages = through_points(q, family, cyclic=True, **more)
+        assert got.n_segments == want.n_segments
+        assert any("equal to its first" in m.text for m in messages)
         u = np.linspace(0, want.n_segments, 61)
         np.testing.assert_allclose(got.evaluate(u), want.evaluate(u), atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [2, 3, 4])
+def test_lagrange_of_low_degree_stays_an_exact_polynomial(n):
+    # Up to a cubic the Lagrange pieces are Bezier-exact and quadratics have a closed
+    # form arc length, as for every other family of that degree.
+    from pathglide.core.arclength import ArcLength
+    from pathglide.core.conversion import to_cubic_bezier
+
+    p = random_points(n + 10, n)
+    path, _ = lagrange(p, "chordal")
+    converted = to_cubic_bezier(path)
+    assert converted.exact
+    u = np.linspace(0, n - 1, 31)
+    np.testing.assert_allclose(converted.path.evaluate(u), path.evaluate(u), atol=1e-12)
+    np.testing.assert_allclose(path.evaluate(np.arange(n, dtype=float)), p, atol=1e-12)
+    if n <= 3:
+        assert ArcLength(path).method == "closed-form"
 
 
 @pytest.mark.parametrize("parameterisation", ["uniform", "centripetal", "chordal"])
