@@ -102,14 +102,6 @@ _FROM_IDENT = {
 _TO_IDENT = {kind: {v: k for k, v in table.items()} for kind, table in _FROM_IDENT.items()}
 
 
-def _timing_changed(settings: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    # The panel's picture of s(t) and v(t) follows every change of the timing (drawn
-    # lazily: a bake sets these on every object it writes).
-    from .timing_ui import mark_stale
-
-    mark_stale(settings.id_data)
-
-
 def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
     return obj.type == "CURVE"
 
@@ -185,34 +177,34 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     frame_start: IntProperty(name="Start", default=1, description="First frame of the bake")
     frame_end: IntProperty(name="End", default=250, description="Last frame of the bake")
     timing_source: EnumProperty(
-        name="Timing", items=TIMING_SOURCE_ITEMS, default="FUNCTION", update=_timing_changed,
+        name="Timing", items=TIMING_SOURCE_ITEMS, default="FUNCTION",
         description="Where the distance-time curve comes from",
     )
     timing: EnumProperty(
-        name="Function", items=TIMING_ITEMS, default="SINE", update=_timing_changed,
+        name="Function", items=TIMING_ITEMS, default="SINE",
         description="How the speed changes along the path",
     )
-    timing_k1: FloatProperty(name="Ease In Until", default=0.2, min=0.001, max=0.999, update=_timing_changed,
+    timing_k1: FloatProperty(name="Ease In Until", default=0.2, min=0.001, max=0.999,
                              description="Sine cruise: end of the ease in (k1), as a fraction of the time")
-    timing_k2: FloatProperty(name="Ease Out From", default=0.8, min=0.001, max=0.999, update=_timing_changed,
+    timing_k2: FloatProperty(name="Ease Out From", default=0.8, min=0.001, max=0.999,
                              description="Sine cruise: start of the ease out (k2)")
-    timing_t1: FloatProperty(name="Accelerate Until", default=0.25, min=0.001, max=0.999, update=_timing_changed,
+    timing_t1: FloatProperty(name="Accelerate Until", default=0.25, min=0.001, max=0.999,
                              description="Parabolic: end of the constant acceleration (t1)")
-    timing_t2: FloatProperty(name="Decelerate From", default=0.75, min=0.001, max=0.999, update=_timing_changed,
+    timing_t2: FloatProperty(name="Decelerate From", default=0.75, min=0.001, max=0.999,
                              description="Parabolic: start of the constant deceleration (t2)")
-    timing_overshoot: FloatProperty(name="Overshoot", default=1.70158, min=0.0, soft_max=5.0, update=_timing_changed,
+    timing_overshoot: FloatProperty(name="Overshoot", default=1.70158, min=0.0, soft_max=5.0,
                                     description="Back easing: how far past the end it goes (Blender's Back)")
-    timing_amplitude: FloatProperty(name="Amplitude", default=0.0, min=0.0, soft_max=2.0, update=_timing_changed,
+    timing_amplitude: FloatProperty(name="Amplitude", default=0.0, min=0.0, soft_max=2.0,
                                     description="Elastic easing: amplitude as a fraction of the distance (0: Blender's default)")
-    timing_period: FloatProperty(name="Period", default=0.0, min=0.0, soft_max=1.0, update=_timing_changed,
+    timing_period: FloatProperty(name="Period", default=0.0, min=0.0, soft_max=1.0,
                                  description="Elastic easing: period as a fraction of the duration (0: Blender's default)")
-    timing_keys_kind: EnumProperty(name="Keys", items=KEYS_KIND_ITEMS, default="DISTANCE", update=_timing_changed)
+    timing_keys_kind: EnumProperty(name="Keys", items=KEYS_KIND_ITEMS, default="DISTANCE")
     timing_keys_json: StringProperty(
-        name="Keys Data", default="", update=_timing_changed, options={"HIDDEN"},
+        name="Keys Data", default="", options={"HIDDEN"},
         description="The keys, as JSON rows (set by presets, CSV import and fits)",
     )
     timing_curve: PointerProperty(
-        name="Timing Curve", type=bpy.types.NodeTree, update=_timing_changed,
+        name="Timing Curve", type=bpy.types.NodeTree,
         description="Hidden node group whose float curve is the drawn distance-time curve",
     )
     orientation: EnumProperty(name="Orientation", items=ORIENTATION_ITEMS, default="TANGENT")

@@ -1,9 +1,11 @@
 """The panel's timing tools: the s(t)/v(t) picture, the drawn curve, keys from CSV, presets.
 
 The picture is drawn by the core (:mod:`...core.timing_plot`) into an image preview
-of a ``bpy.utils.previews`` collection, one per object.  A change of a timing setting
-only marks the picture stale; it is redrawn when the panel next shows it, so a bake
-that stores settings on hundreds of objects draws nothing.  The drawn curve is a float-curve node in a hidden node group (a
+of a ``bpy.utils.previews`` collection, one per object (keyed by its session id, so
+renaming objects does not swap their pictures).  The panel redraws a picture when the
+timing it shows has changed -- its settings, keys or drawn curve points, compared as a
+fingerprint -- so undo and curve edits are followed, and a bake that stores settings
+on hundreds of objects draws nothing.  The drawn curve is a float-curve node in a hidden node group (a
 CurveMapping cannot be a property of its own).
 """
 
@@ -22,12 +24,12 @@ from .properties import KEYS_KIND_ITEMS, apply_timing_values, drawn_curve_node, 
 
 PREVIEW_SIZE = (160, 80)
 _state: dict[str, object] = {"previews": None}
-_stale: set[str] = set()  # names of objects whose picture no longer matches their settings
+_drawn: dict[int, object] = {}  # session id -> fingerprint of the timing its picture shows
 
 
 def register_previews() -> None:
     _state["previews"] = bpy.utils.previews.new()
-    _stale.clear()
+    _drawn.clear()
 
 
 def unregister_previews() -> None:
@@ -42,35 +44,54 @@ def current_timing(obj: bpy.types.Object):  # noqa: ANN201 - a DistanceFunction
     return BakeOptions(**timing_values(obj.pathglide)).timing_function()
 
 
+def _key(obj: bpy.types.Object) -> str:
+    return f"timing:{obj.session_uid}"
+
+
+def preview_of(obj: bpy.types.Object) -> bpy.types.ImagePreview | None:
+    """The object's timing picture as last drawn, or None."""
+    previews = _state["previews"]
+    return None if previews is None else previews.get(_key(obj))  # type: ignore[attr-defined]
+
+
+def _fingerprint(obj: bpy.types.Object) -> object:
+    """What the picture depends on, cheap to compare on every redraw of the panel."""
+    settings = obj.pathglide
+    if settings.timing_source == "DRAWN":
+        node = drawn_curve_node(settings)
+        if node is None:
+            return ("DRAWN", None)
+        points = node.mapping.curves[0].points
+        return ("DRAWN", node.name, tuple((tuple(p.location), p.handle_type) for p in points))
+    try:
+        return repr(sorted(timing_values(settings).items()))
+    except PathglideError as exc:
+        return ("error", str(exc))
+
+
 def refresh_preview(obj: bpy.types.Object) -> int:
     """Redraw the object's timing picture; returns its icon id (0 when unavailable)."""
     previews = _state["previews"]
     if previews is None:
         return 0
-    key = f"timing:{obj.name}"
-    preview = previews.get(key) or previews.new(key)  # type: ignore[attr-defined]
+    fingerprint = _fingerprint(obj)
+    preview = preview_of(obj) or previews.new(_key(obj))  # type: ignore[attr-defined]
     try:
         pixels = preview_pixels(current_timing(obj), *PREVIEW_SIZE)
     except PathglideError:
         return 0
     preview.image_size = PREVIEW_SIZE
     preview.image_pixels_float.foreach_set(pixels)  # bulk: item by item takes 10 ms
-    _stale.discard(obj.name)
+    _drawn[obj.session_uid] = fingerprint
     return int(preview.icon_id)
 
 
-def mark_stale(obj: bpy.types.Object) -> None:
-    """The object's timing settings changed: redraw its picture when next shown."""
-    _stale.add(obj.name)
-
-
 def preview_icon(obj: bpy.types.Object) -> int:
-    """Icon id of the object's timing picture, drawing it first if needed."""
-    previews = _state["previews"]
-    if previews is None:
+    """Icon id of the object's timing picture, redrawn first if its timing changed."""
+    if _state["previews"] is None:
         return 0
-    preview = previews.get(f"timing:{obj.name}")  # type: ignore[attr-defined]
-    if preview is None or obj.name in _stale:
+    preview = preview_of(obj)
+    if preview is None or _drawn.get(obj.session_uid) != _fingerprint(obj):
         return refresh_preview(obj)
     return int(preview.icon_id)
 

@@ -67,7 +67,7 @@ def test_panel_settings_become_options_and_the_picture_follows():
     opts = settings_to_options(st)
     assert opts.timing == "parabolic:t1=0.3,t2=0.6"
     timing_ui.preview_icon(obj)  # as the panel does when it draws
-    preview = timing_ui._state["previews"].get(f"timing:{obj.name}")
+    preview = timing_ui.preview_of(obj)
     before = np.array(preview.image_pixels_float[:])
     st.timing = "BOUNCE_OUT"
     timing_ui.preview_icon(obj)
@@ -190,9 +190,37 @@ def test_a_bake_leaves_timing_pictures_to_be_drawn_when_shown():
     curve = scenes.bezier_curve("Track")
     objs = [scenes.empty(f"Many.{i}") for i in range(3)]
     pathglide.bake(objs, curve, frames=(1, 10), timing="parabolic:t1=0.2,t2=0.7")
-    previews = timing_ui._state["previews"]
-    assert all(previews.get(f"timing:{o.name}") is None for o in objs)
+    assert all(timing_ui.preview_of(o) is None for o in objs)
     timing_ui.preview_icon(objs[0])  # (icon ids are 0 without a window; the pixels are real)
-    drawn = np.array(previews.get(f"timing:{objs[0].name}").image_pixels_float[:])
+    drawn = np.array(timing_ui.preview_of(objs[0]).image_pixels_float[:])
     want = preview_pixels(timing_ui.current_timing(objs[0]), 160, 80)
     np.testing.assert_allclose(drawn, want, atol=0.5 / 255)
+
+
+def test_pictures_follow_renames_and_edits_of_the_drawn_curve():
+    # Keyed by session id and compared by fingerprint: swapping two objects' names
+    # must not swap their pictures, and editing the drawn curve (no property update
+    # fires) must redraw it.
+    a, b = scenes.empty("A"), scenes.empty("B")
+    a.pathglide.timing, b.pathglide.timing = "BOUNCE_OUT", "CONSTANT"
+    for o in (a, b):
+        timing_ui.preview_icon(o)
+    a.name, b.name = "tmp", "A"
+    a.name = "B"
+
+    def shown(o):
+        timing_ui.preview_icon(o)
+        return np.array(timing_ui.preview_of(o).image_pixels_float[:])
+
+    for o in (a, b):
+        np.testing.assert_allclose(shown(o), preview_pixels(timing_ui.current_timing(o), 160, 80), atol=0.5 / 255)
+
+    bpy.context.view_layer.objects.active = a
+    assert bpy.ops.pathglide.timing_curve_new() == {"FINISHED"}
+    before = shown(a)
+    node = a.pathglide.timing_curve.nodes[0]
+    node.mapping.curves[0].points.new(0.5, 0.9)
+    node.mapping.update()
+    after = shown(a)
+    assert np.abs(after - before).max() > 0.1
+    np.testing.assert_allclose(after, preview_pixels(timing_ui.current_timing(a), 160, 80), atol=0.5 / 255)
