@@ -19,6 +19,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
 
+from timer import best_of  # noqa: E402
+
 from pathglide.core.arclength import METHODS, ArcLength  # noqa: E402
 from pathglide.core.bezier import BezierPath  # noqa: E402
 
@@ -44,15 +46,6 @@ def max_error(u: np.ndarray, s: np.ndarray) -> float:
     near = [order[np.clip(np.searchsorted(s[order], js) + k, 0, len(s) - 1)] for js in JOINT_S for k in (-2, -1, 0, 1)]
     pick = np.unique(np.concatenate([spread, near]))
     return max(abs(ref.length(SEGMENTS, 0.0, float(u[i])) - s[i]) for i in pick)
-
-
-def best_of(fn, repeats: int = 3) -> tuple[float, object]:
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def main() -> int:

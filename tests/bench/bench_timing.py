@@ -10,22 +10,16 @@ Run with ``make bench``.  Not a test: nothing is asserted.
 
 from __future__ import annotations
 
+import functools
 import sys
-import time
 
 import numpy as np
+import timer
 
 from pathglide.core.fitting import fit_positions
 from pathglide.core.timing import KeyedTiming, VelocitySketch, make_timing
 
-
-def best_of(fn, repeats: int = 5) -> tuple[float, object]:
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+best_of = functools.partial(timer.best_of, repeats=5)
 
 
 def main() -> int:
