@@ -13,6 +13,8 @@ Modules, in the order data flows through them:
   Bézier; :mod:`.chains` -- mesh edge chains in order;
 - :mod:`.arclength` -- arc length by every method of the lecture, ``s(u)`` and ``u(s)``;
 - :mod:`.timing` -- distance-time functions ``s(t)``;
+- :mod:`.smoothing` -- smoothing measured points (neighbour rules, filters, B-spline
+  approximation);
 - :mod:`.frames` and :mod:`.rotation` -- orientation frames, quaternions (w, x, y, z);
 - :mod:`.motion` -- :class:`MotionSpec` in, sampled :class:`Motion` out;
   :mod:`.local` -- world motion to an object's own channels;

@@ -1,0 +1,309 @@
+"""Smoothing measured paths (a GPS or mocap track, a drawn stroke, a shaky camera).
+
+One entry point, :func:`smooth_points`, with the method and its parameters in a
+:class:`SmoothingOptions`; the text form ``"gaussian:width=8,ends=reflect"`` is read
+by :meth:`SmoothingOptions.from_text`.  Methods (mission.md §3.3):
+
+========== ==================================================== =========================
+method     what                                                 parameters
+========== ==================================================== =========================
+average    ¼·½·¼ neighbour averaging                            passes
+cubic      the cubic neighbour rule with the parabola end rule  passes, ends (keep,
+                                                                extrapolate)
+box        convolution with a box filter                        passes, width, ends
+tent       convolution with a tent filter                       passes, width, ends
+gaussian   convolution with a Gaussian filter                   passes, width, ends
+bspline    least-squares B-spline (does not pass through data)  points, degree
+========== ==================================================== =========================
+
+Convolution ends are ``clamp``, ``reflect`` or ``extrapolate`` (the default: keeps
+the end points and straight lines).  Every result reports how far the points moved.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..checks import float_array, whole_number
+from ..errors import InvalidParameterError, PathError
+from ..messages import Message
+from ..nurbs import BSplinePath
+from ..options_text import did_you_mean, parse_choice
+from .approximation import approximate
+from .kernels import FILTER_ENDS, FILTERS, convolve, kernel_weights
+from .neighbours import CUBIC_ENDS, average_pass, cubic_pass
+
+METHODS = ("average", "cubic", "box", "tent", "gaussian", "bspline")
+
+_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "average": ("passes",),
+    "cubic": ("passes", "ends"),
+    "box": ("passes", "width", "ends"),
+    "tent": ("passes", "width", "ends"),
+    "gaussian": ("passes", "width", "ends"),
+    "bspline": ("points", "degree"),
+}
+_MIN_POINTS = {"average": 3, "cubic": 5, "box": 2, "tent": 2, "gaussian": 2, "bspline": 2}
+_DEFAULT_WIDTH = {"box": 3.0, "tent": 2.0, "gaussian": 2.0}
+
+
+@dataclasses.dataclass(frozen=True)
+class SmoothingOptions:
+    """How to smooth a sequence of points.
+
+    Attributes
+    ----------
+    method : str
+        One of :data:`METHODS`.
+    passes : int
+        Times the rule or filter is applied (not for ``bspline``), at least 1.
+    width : float, optional
+        Filter width in sample steps: the box's full width, the tent's radius, the
+        Gaussian's standard deviation.  ``None`` takes 3, 2 and 2.
+    ends : str, optional
+        ``cubic``: ``keep`` (default) or ``extrapolate``; filters: ``clamp``,
+        ``reflect`` or ``extrapolate`` (default).  Unused for a closed path.
+    points : int
+        ``bspline``: control points; 0 picks ``max(degree + 1, n // 10)`` up to 200.
+    degree : int
+        ``bspline``: polynomial degree, 1 to 9 (default 3, cubic).
+    """
+
+    method: str = "average"
+    passes: int = 1
+    width: float | None = None
+    ends: str | None = None
+    points: int = 0
+    degree: int = 3
+
+    FIELDS: ClassVar[tuple[str, ...]] = ("passes", "width", "ends", "points", "degree")
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise InvalidParameterError(
+                f"Unknown smoothing method {self.method!r}{did_you_mean(str(self.method), METHODS, 'methods')}.", "method"
+            )
+        object.__setattr__(self, "passes", whole_number(self.passes, "passes", 1, 10_000))
+        object.__setattr__(self, "points", whole_number(self.points, "points", 0))
+        object.__setattr__(self, "degree", whole_number(self.degree, "degree", 1, 9))
+        if self.method in FILTERS:
+            width = _DEFAULT_WIDTH[self.method] if self.width is None else self.width
+            if isinstance(width, bool) or not isinstance(width, (int, float, np.integer, np.floating)):
+                raise InvalidParameterError(f"`width` must be a number of sample steps, got {width!r}.", "width")
+            if not (np.isfinite(width) and width > 0):
+                raise InvalidParameterError(f"`width` must be positive (in sample steps), got {width!r}.", "width")
+            object.__setattr__(self, "width", float(width))
+        elif self.width is not None:
+            raise InvalidParameterError(f"`width` is for the filters ({', '.join(FILTERS)}), not {self.method!r}.", "width")
+        allowed = CUBIC_ENDS if self.method == "cubic" else FILTER_ENDS if self.method in FILTERS else ()
+        if allowed:
+            ends = allowed[0] if self.method == "cubic" and self.ends is None else self.ends or "extrapolate"
+            if ends not in allowed:
+                raise InvalidParameterError(
+                    f"`ends` of {self.method!r} must be one of {', '.join(allowed)}, got {ends!r}.", "ends"
+                )
+            object.__setattr__(self, "ends", ends)
+        elif self.ends is not None:
+            raise InvalidParameterError(f"{self.method!r} has no `ends` choice (its end points stay).", "ends")
+
+    @classmethod
+    def from_text(cls, text: str) -> SmoothingOptions:
+        """``"gaussian:width=8,ends=reflect,passes=2"`` as options (the CLI's ``--method``)."""
+        name, raw = parse_choice(text, "method")
+        if name not in METHODS:
+            raise InvalidParameterError(f"Unknown smoothing method {name!r}{did_you_mean(name, METHODS, 'methods')}.", "method")
+        return cls.from_mapping({"method": name, **raw}, name)
+
+    @classmethod
+    def from_mapping(cls, data: dict[str, Any], where: str = "smoothing") -> SmoothingOptions:
+        """Options from a mapping whose values may be text (``{"width": "8"}``)."""
+        method = data.get("method", "average")
+        values: dict[str, Any] = {"method": method}
+        allowed = _PARAMETERS.get(method, ())
+        for key, value in data.items():
+            if key == "method":
+                continue
+            if key not in cls.FIELDS:
+                raise InvalidParameterError(
+                    f"{where}: unknown parameter {key!r}{did_you_mean(key, allowed, 'parameters')}.", key
+                )
+            if key not in allowed:
+                raise InvalidParameterError(
+                    f"{where}: {method!r} takes no {key!r} (it takes {', '.join(allowed)}).", key
+                )
+            values[key] = _convert(key, value)
+        return cls(**values)
+
+    def to_text(self) -> str:
+        """The text form, with every parameter of the method (round-trips :meth:`from_text`)."""
+        parts = [f"{k}={getattr(self, k):g}" if isinstance(getattr(self, k), float) else f"{k}={getattr(self, k)}"
+                 for k in _PARAMETERS[self.method]]
+        return f"{self.method}:{','.join(parts)}"
+
+
+def _convert(key: str, value: Any) -> Any:
+    if not isinstance(value, str):
+        return value
+    if key == "ends":
+        return value
+    try:
+        number = float(value)
+    except ValueError:
+        raise InvalidParameterError(f"`{key}` must be a number, got {value!r}.", key) from None
+    if key == "width":
+        return number
+    return int(number) if number.is_integer() else number
+
+
+@dataclasses.dataclass
+class Smoothed:
+    """A smoothed sequence of points and what it cost.
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 3)
+        The smoothed position of each input point (for ``bspline``, the curve at the
+        point's parameter).
+    original : ndarray, shape (n, 3)
+    closed : bool
+    options : SmoothingOptions
+    curve : BSplinePath or None
+        ``bspline`` only: the approximating curve itself.
+    messages : list of Message
+    """
+
+    points: NDArray[np.float64]
+    original: NDArray[np.float64]
+    closed: bool
+    options: SmoothingOptions
+    curve: BSplinePath | None = None
+    messages: list[Message] = dataclasses.field(default_factory=list)
+
+    @property
+    def moved(self) -> NDArray[np.float64]:
+        """Distance each point moved, shape (n,)."""
+        return np.linalg.norm(self.points - self.original, axis=1)
+
+    @property
+    def max_moved(self) -> float:
+        return float(self.moved.max())
+
+    @property
+    def rms_moved(self) -> float:
+        return float(np.sqrt(np.mean(self.moved**2)))
+
+    def summary(self) -> str:
+        """``"gaussian:width=8,... moved points by at most 0.12 (RMS 0.034)"``."""
+        return f"{self.options.to_text()} moved the points by at most {self.max_moved:.4g} (RMS {self.rms_moved:.4g})"
+
+
+def check_points(points: ArrayLike, name: str = "points") -> NDArray[np.float64]:
+    """Points as an (n, 3) float array; a NaN or infinite row is refused by its index."""
+    p = float_array(points, name)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise PathError(f"`{name}` must have shape (n, 3), got {p.shape}.", name)
+    bad = np.flatnonzero(~np.isfinite(p).all(axis=1))
+    if bad.size:
+        raise PathError(f"Point {int(bad[0])} of `{name}` is not finite: {p[bad[0]].tolist()}.", name)
+    return p
+
+
+def smooth_points(
+    points: ArrayLike,
+    options: SmoothingOptions | str = SmoothingOptions(),
+    closed: bool = False,
+    times: ArrayLike | None = None,
+) -> Smoothed:
+    """Smooth a sequence of points by one of :data:`METHODS`.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        In order along the path (any unit).
+    options : SmoothingOptions or str
+        Or its text form, ``"tent:width=1.5,passes=3"``.
+    closed : bool
+        The points form a loop: no ends, every rule wraps around.  Give the loop
+        without repeating its first point at the end (a repeated one is dropped).
+    times : array_like, shape (n,), optional
+        ``bspline`` only: parameterise the curve by these non-decreasing times
+        (frames of an animation) instead of chord length, so that the smoothed
+        point ``i`` is where the object should be at time ``i``.
+
+    Returns
+    -------
+    Smoothed
+
+    Raises
+    ------
+    PathError
+        Points of the wrong shape, non-finite rows, fewer points than the method
+        needs.
+    InvalidParameterError
+        A width wider than the data, more control points than points, times that
+        decrease.
+    """
+    opts = SmoothingOptions.from_text(options) if isinstance(options, str) else options
+    p = check_points(points)
+    messages: list[Message] = []
+    if closed and len(p) > 1 and np.array_equal(p[0], p[-1]):
+        p = p[:-1]
+        messages.append(Message.info("The loop's last point repeats its first; it was dropped."))
+    method = opts.method
+    need = max(_MIN_POINTS[method], opts.degree + 1 if method == "bspline" else 0)
+    if len(p) < need:
+        raise PathError(f"{method!r} smoothing needs at least {need} points, got {len(p)}.", "points")
+    if method in FILTERS:
+        span = len(p) - 1
+        if opts.width > span:  # type: ignore[operator]
+            raise InvalidParameterError(
+                f"`width` {opts.width:g} is wider than the data ({len(p)} points span {span} sample steps).", "width"
+            )
+    if times is not None and method != "bspline":
+        raise InvalidParameterError("`times` only applies to 'bspline' (the other methods keep one point per sample).", "times")
+    out = p
+    curve = None
+    if method == "average":
+        for _ in range(opts.passes):
+            out = average_pass(out, closed)
+    elif method == "cubic":
+        for _ in range(opts.passes):
+            out = cubic_pass(out, closed, opts.ends or "keep")
+    elif method in FILTERS:
+        weights = kernel_weights(method, opts.width)  # type: ignore[arg-type]
+        for _ in range(opts.passes):
+            out = convolve(out, weights, opts.ends or "extrapolate", closed)
+    else:
+        params = None
+        if times is not None:
+            if closed:
+                raise InvalidParameterError("`times` cannot parameterise a closed loop.", "times")
+            params = float_array(times, "times", InvalidParameterError)
+            if params.shape != (len(p),) or not np.isfinite(params).all():
+                raise InvalidParameterError(f"`times` must be {len(p)} finite numbers, one per point.", "times")
+            back = np.flatnonzero(np.diff(params) < 0)
+            if back.size:
+                raise InvalidParameterError(f"`times` decrease at point {int(back[0]) + 1}.", "times")
+        distinct = len(p) if params is not None else int(1 + np.count_nonzero(np.any(np.diff(p, axis=0) != 0, axis=1)))
+        if distinct == 1:
+            raise InvalidParameterError("All the points are at the same place: there is no path to approximate.", "points")
+        m = opts.points or min(200, max(opts.degree + 1, len(p) // 10))
+        if m < opts.degree + 1:
+            raise InvalidParameterError(
+                f"`points` ({m}) must be at least degree + 1 ({opts.degree + 1}).", "points"
+            )
+        if m > distinct:
+            raise InvalidParameterError(
+                f"`points` ({m}) is more than the {distinct} distinct points can fix; ask for at most {distinct}.", "points"
+            )
+        if not opts.points:
+            messages.append(Message.info(f"B-spline approximation with {m} control points (set `points` to choose)."))
+        curve, out = approximate(p, m, opts.degree, closed, params)
+    return Smoothed(out, p, closed, opts, curve, messages)
+
+
+__all__ = ["METHODS", "Smoothed", "SmoothingOptions", "check_points", "smooth_points"]
