@@ -36,6 +36,7 @@ __version__ = _read_version()
 _LAZY = {
     "bake": ".addon.api",
     "clear_bake": ".addon.api",
+    "smooth": ".addon.api",
     "BakeError": ".addon.bake",
     "main": ".addon.cli",
 }

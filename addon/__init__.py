@@ -16,10 +16,10 @@ import atexit
 
 import bpy
 
-from . import cli, operators, panels, path_tools, presets, properties, timing_ui
+from . import cli, operators, panels, path_tools, presets, properties, smoothing, timing_ui
 
 _CLASSES = (
-    properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + timing_ui.CLASSES + panels.CLASSES
+    properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing_ui.CLASSES + panels.CLASSES
 )
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(_CLASSES)
 _state: dict[str, object] = {"registered": False, "cli": None, "atexit": False}

@@ -1,4 +1,4 @@
-"""The Python API for scripted scene setup: ``pathglide.bake`` and ``pathglide.clear_bake``.
+"""The Python API for scripted scene setup: ``pathglide.bake``, ``pathglide.clear_bake``, ``pathglide.smooth``.
 
 Keywords mirror the command line's flags.  Inside Blender the functions are on the
 extension's module; in a Python environment with the ``bpy`` wheel, ``import
@@ -206,3 +206,81 @@ def clear_bake(objects: Any, *, scene: bpy.types.Scene | None = None) -> list[st
     ensure_registered(at_exit=True)
     found = resolve_objects(_names(objects), scene or bpy.context.scene)
     return _clear_bake(found)
+
+
+def smooth(
+    source: Any = None,
+    method: str = "average",
+    *,
+    csv: Any = None,
+    spline: int | None = None,
+    stroke: int | None = None,
+    animation: bool | None = None,
+    frames: tuple[int, int] | None = None,
+    curve: str = "bezier",
+    name: str | None = None,
+    rebake: bool = False,
+    scene: bpy.types.Scene | None = None,
+) -> dict[str, Any]:
+    """Smooth a measured path into a new curve object; the source is not changed.
+
+    Parameters
+    ----------
+    source : Object or str, optional
+        A mesh (its edge chain), a curve or Curves object (one spline's points), a
+        grease pencil (one stroke of the active layer at the current frame), or any
+        object's motion.  Give ``csv`` instead to smooth a file of points.
+    method : str
+        ``NAME[:key=value,...]``: ``average``, ``cubic``, ``box``, ``tent``,
+        ``gaussian``, ``bspline``, with parameters ``passes``, ``width`` (sample
+        steps), ``ends`` (``clamp``, ``reflect``, ``extrapolate``; ``keep`` for cubic),
+        ``points`` and ``degree`` (bspline).  E.g. ``"gaussian:width=8"``.
+    csv : str or path-like, optional
+        A CSV of points ``x,y,z`` or ``t,x,y,z`` (world space).
+    spline, stroke : int, optional
+        Which spline of a curve (default the first) or stroke of a grease pencil
+        (default the last drawn).
+    animation : bool, optional
+        Smooth the object's motion (world position per frame) rather than its
+        points; the default for objects without points (empties, cameras...).
+    frames : (int, int), optional
+        Frame range of the motion (default the scene's).
+    curve : {"bezier", "poly"}
+        Kind of spline the new curve gets.
+    name : str, optional
+        Name of the new curve (default ``"<source>.smoothed"``).
+    rebake : bool
+        For a motion: also make a copy of the object that follows the smoothed
+        motion at the same frames.
+
+    Returns
+    -------
+    dict
+        ``{"curve": name, "max_moved": ..., "rms_moved": ..., "points": n,
+        "method": "gaussian:passes=1,width=8,ends=extrapolate", "rebaked": name or
+        None, "messages": [...]}``.
+
+    Raises
+    ------
+    pathglide.core.PathglideError
+        Bad input (the message names it); nothing is changed.
+    """
+    from ..core.smoothing import SmoothingOptions
+    from .bake import find_object
+    from .smoothing import csv_source, read_source
+    from .smoothing import smooth as _smooth
+
+    ensure_registered(at_exit=True)
+    scene = scene or bpy.context.scene
+    if (source is None) == (csv is None):
+        raise InvalidParameterError("Give either `source` (an object) or `csv` (a file of points).", "source")
+    if csv is not None:
+        src = csv_source(csv)
+    else:
+        src = read_source(find_object(str(_name_of(source, "source")), "source"), spline=spline, stroke=stroke,
+                          animation=animation, frames=frames, scene=scene)
+    if not isinstance(method, str):
+        raise InvalidParameterError(f"`method` must be text such as 'gaussian:width=8', got {method!r}.", "method")
+    result = _smooth(src, SmoothingOptions.from_text(method), curve=curve, name=name, rebake=rebake, scene=scene)
+    return result.to_dict()
+

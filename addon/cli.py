@@ -61,7 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
         description="Pathglide: bake objects and cameras along curves, exactly and fast.",
-        epilog="Run 'pathglide bake --help' for the bake options.",
+        epilog="Run 'pathglide bake --help' or 'pathglide smooth --help' for their options.",
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -114,6 +114,30 @@ def build_parser() -> argparse.ArgumentParser:
     bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")
     bake.add_argument("--report", metavar="REPORT.json", help="write a JSON report per object")
     bake.set_defaults(func=_cmd_bake)
+
+    smooth = sub.add_parser(
+        "smooth",
+        help="smooth a measured path into a new curve, saved in a new .blend file",
+        description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a CSV "
+        "of points into a new curve object. The input file is never modified.",
+        epilog="Methods: average, cubic, box, tent, gaussian, bspline; parameters passes, width (sample steps), "
+        "ends (clamp, reflect, extrapolate; keep for cubic), points, degree. Example: --method gaussian:width=8",
+    )
+    smooth.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
+    smooth.add_argument("-o", "--output", metavar="OUTPUT.blend", required=True, help="file to write")
+    what = smooth.add_mutually_exclusive_group(required=True)
+    what.add_argument("--source", metavar="NAME", help="object to smooth (mesh, curve, Curves, grease pencil, or animated object)")
+    what.add_argument("--csv", metavar="POINTS.csv", help="points x,y,z or t,x,y,z (world space) instead of an object")
+    smooth.add_argument("--method", metavar="NAME[:k=v,...]", default="average", help="smoothing method (default: average)")
+    smooth.add_argument("--spline", metavar="N", type=int, help="spline of a curve object (default: the first)")
+    smooth.add_argument("--stroke", metavar="N", type=int, help="stroke of a grease pencil's active layer (default: the last)")
+    smooth.add_argument("--animation", action="store_true", help="smooth the object's motion, not its points")
+    smooth.add_argument("--frames", metavar=("START", "END"), type=int, nargs=2, help="frame range of the motion")
+    smooth.add_argument("--curve", choices=("bezier", "poly"), default="bezier", help="spline kind of the new curve")
+    smooth.add_argument("--name", metavar="NAME", help="name of the new curve (default: SOURCE.smoothed)")
+    smooth.add_argument("--rebake", action="store_true", help="also add a copy of the animated object that follows the smoothed motion")
+    smooth.add_argument("--report", metavar="REPORT.json", help="write what was done as JSON")
+    smooth.set_defaults(func=_cmd_smooth)
 
     presets = sub.add_parser("presets", help="list the motion presets", description="List the motion presets.")
     presets.set_defaults(func=_cmd_presets)
@@ -301,6 +325,71 @@ def _cmd_bake(args: argparse.Namespace) -> int:
             frames = sorted({o.frames_written for o in baked})
             print(f"Baked {len(baked)} object(s) ({'/'.join(map(str, frames))} frames) into {dst}")
         return EXIT_OK if report.ok else EXIT_FAILED
+    finally:
+        if registered_here:
+            unregister()
+
+
+# ---------------------------------------------------------------------------- smooth
+def _cmd_smooth(args: argparse.Namespace) -> int:
+    from ..core.smoothing import SmoothingOptions
+
+    src, dst = Path(args.input), Path(args.output)
+    if not src.is_file():
+        raise _UsageError(f"the input file {str(src)!r} does not exist")
+    if _same_file(src, dst):
+        raise _UsageError("the output must be a different file from the input (the input is never modified)")
+    _check_writable(dst, "output")
+    if args.report is not None:
+        for other, what in ((src, "input"), (dst, "output")):
+            if _same_file(Path(args.report), other):
+                raise _UsageError(f"the report must be a different file from the {what}")
+        _check_writable(Path(args.report), "report")
+    if args.csv is not None and (args.spline is not None or args.stroke is not None or args.animation or args.frames or args.rebake):
+        raise _UsageError("--spline, --stroke, --animation, --frames and --rebake need --source, not --csv")
+    try:
+        options = SmoothingOptions.from_text(args.method)
+    except PathglideError as exc:
+        raise _UsageError(f"--method: {exc}") from None
+
+    import bpy
+
+    from . import ensure_registered, unregister
+    from .bake import find_object
+    from .smoothing import csv_source, read_source, smooth
+
+    registered_here = ensure_registered()
+    try:
+        source = csv_source(args.csv) if args.csv is not None else None
+        try:
+            bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
+        except RuntimeError as exc:
+            print(f"{PROG}: error: cannot open {str(src)!r}: {str(exc).strip()}", file=sys.stderr)
+            return EXIT_FAILED
+        scene = bpy.context.scene
+        if source is None:
+            obj = find_object(args.source, "source")
+            source = read_source(obj, spline=args.spline, stroke=args.stroke, animation=True if args.animation else None,
+                                 frames=tuple(args.frames) if args.frames else None, scene=scene)
+        result = smooth(source, options, curve=args.curve, name=args.name, rebake=args.rebake, scene=scene)
+        for m in result.messages:
+            print(f"{PROG}: {'warning: ' if m.level == 'WARNING' else ''}{m.text}", file=sys.stderr)
+        try:
+            with atomic_path(dst) as tmp:
+                bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
+        except (OSError, RuntimeError) as exc:
+            print(f"{PROG}: error: cannot write {str(dst)!r}: {str(exc).strip()}", file=sys.stderr)
+            return EXIT_FAILED
+        if args.report:
+            data = {**result.to_dict(), "input": str(src), "output": str(dst)}
+            try:
+                write_text_atomic(args.report, json.dumps(data, indent=2) + "\n")
+            except OSError as exc:
+                print(f"{PROG}: error: cannot write the report {args.report!r}: {exc}", file=sys.stderr)
+                return EXIT_FAILED
+        print(f"Smoothed {len(result.smoothed.points)} points into {result.curve.name!r} in {dst} "
+              f"(moved at most {result.smoothed.max_moved:.4g}, RMS {result.smoothed.rms_moved:.4g})")
+        return EXIT_OK
     finally:
         if registered_here:
             unregister()

@@ -207,3 +207,61 @@ def unassign_action(obj: bpy.types.Object) -> None:
     if ad is not None:
         ad.action = None
 
+
+
+# ---------------------------------------------------------------------------- grease pencil
+# 4.2 has the legacy Grease Pencil (object type GPENCIL; layer.active_frame.strokes,
+# points with ``co``).  From 4.3 the new one (object type GREASEPENCIL) keeps strokes
+# as curves in a drawing: ``layer.current_frame().drawing`` with a ``position`` point
+# attribute and ``curve_offsets``.  Both are read in bulk, in object space.
+GREASE_PENCIL_TYPES = ("GPENCIL", "GREASEPENCIL")
+
+
+def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, bool]]]:
+    """Strokes of the active layer at the current frame, in object space.
+
+    Returns
+    -------
+    layer : str
+        The layer's name.
+    strokes : list of (ndarray of shape (n, 3), bool)
+        Points and whether the stroke is closed (cyclic), in drawing order.
+
+    Raises
+    ------
+    LookupError
+        No active layer, or no drawing at the current frame (the message says which).
+    """
+    import numpy as np
+
+    data = obj.data
+    layer = data.layers.active
+    if layer is None:
+        raise LookupError(f"the grease pencil {obj.name!r} has no active layer")
+    if obj.type == "GPENCIL":
+        frame = layer.active_frame
+        if frame is None:
+            raise LookupError(f"layer {layer.info!r} of {obj.name!r} has no drawing at the current frame")
+        strokes = []
+        for stroke in frame.strokes:
+            co = np.empty(3 * len(stroke.points))
+            stroke.points.foreach_get("co", co)
+            strokes.append((co.reshape(-1, 3), bool(stroke.use_cyclic)))
+        return layer.info, strokes
+    frame = layer.current_frame()
+    if frame is None or frame.drawing is None:
+        raise LookupError(f"layer {layer.name!r} of {obj.name!r} has no drawing at the current frame")
+    drawing = frame.drawing
+    position = drawing.attributes.get("position")
+    count = len(position.data) if position is not None else 0
+    co = np.empty(3 * count)
+    if count:
+        position.data.foreach_get("vector", co)
+    offsets = np.empty(len(drawing.curve_offsets), dtype=np.int64)
+    drawing.curve_offsets.foreach_get("value", offsets)
+    cyclic_attr = drawing.attributes.get("cyclic")
+    cyclic = np.zeros(max(len(offsets) - 1, 0), dtype=bool)
+    if cyclic_attr is not None and len(cyclic):
+        cyclic_attr.data.foreach_get("value", cyclic)
+    co = co.reshape(-1, 3)
+    return layer.name, [(co[a:b], bool(c)) for a, b, c in zip(offsets[:-1], offsets[1:], cyclic)]

@@ -10,6 +10,7 @@ import bpy
 
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
 from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
+from .smoothing import PATHGLIDE_OT_smooth_path
 from .presets import (
     PATHGLIDE_MT_presets,
     PATHGLIDE_MT_presets_remove,
@@ -59,6 +60,7 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.prop(settings, "path")
         row.operator(PATHGLIDE_OT_path_through_points.bl_idname, text="", icon="CURVE_BEZCURVE")
+        row.operator(PATHGLIDE_OT_smooth_path.bl_idname, text="", icon="MOD_SMOOTH")
         path = settings.path
         if path is not None:
             self._draw_path(layout, obj, settings, path)

@@ -121,3 +121,60 @@ def read_table(path: str | Path, columns: Sequence[str], required: int) -> NDArr
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
     return parse_table(text, columns, required, p.name)
+
+
+def parse_points(text: str, source: str = "points") -> tuple[NDArray[np.float64] | None, NDArray[np.float64]]:
+    """Points from CSV text: ``x,y,z`` or ``t,x,y,z`` rows, or a header naming the columns.
+
+    Without a header, three fields are ``x,y,z`` and four are ``t,x,y,z`` (decided by
+    the first row; every row must have the same count).  Times, when given, must
+    not decrease.
+
+    Returns
+    -------
+    times : ndarray, shape (n,), or None
+    points : ndarray, shape (n, 3)
+
+    Raises
+    ------
+    SpecError
+        A bad row or header (the message gives the line), times that go back.
+    """
+    first = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    delimiter = max(",;\t", key=first.count) if any(c in first for c in ",;\t") else ","
+    fields = [f.strip().lower() for f in next(csv.reader([first], delimiter=delimiter), [])]
+    has_header = bool(fields) and not _is_number(fields[0])
+    timed = "t" in fields if has_header else len(fields) == 4
+    if has_header:
+        table = parse_table(text, ("t", "x", "y", "z") if timed else ("x", "y", "z"), 4 if timed else 3, source)
+    elif len(fields) in (3, 4):
+        table = parse_table(text, ("t", "x", "y", "z") if timed else ("x", "y", "z"), len(fields), source)
+    else:
+        raise SpecError(f"{source}: the first row has {len(fields)} fields; expected x,y,z or t,x,y,z.", "row")
+    if not timed:
+        return None, table
+    if not has_header:
+        _same_width(text, delimiter, 4, source)
+    back = np.flatnonzero(np.diff(table[:, 0]) < 0)
+    if back.size:
+        raise SpecError(f"{source}: data row {int(back[0]) + 2}: t = {table[back[0] + 1, 0]:g} comes before the row above it.", "t")
+    return table[:, 0], table[:, 1:]
+
+
+def _same_width(text: str, delimiter: str, width: int, source: str) -> None:
+    for number, fields in enumerate(csv.reader(io.StringIO(text), delimiter=delimiter), start=1):
+        fields = [f.strip() for f in fields]
+        if not fields or all(not f for f in fields) or fields[0].startswith("#"):
+            continue
+        if len(fields) != width:
+            raise SpecError(f"{source}: line {number}: {len(fields)} fields, expected {width} (t,x,y,z).", "row")
+
+
+def read_points(path: str | Path) -> tuple[NDArray[np.float64] | None, NDArray[np.float64]]:
+    """Read a CSV file of points with :func:`parse_points`."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+    return parse_points(text, p.name)

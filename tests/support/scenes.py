@@ -182,3 +182,42 @@ def curves_object(points, kind="CATMULL_ROM", cyclic=False, **attrs) -> bpy.type
     if kind != "CATMULL_ROM":
         cv.set_types(type=kind)  # last, so no evaluation cache goes stale (4.5+)
     return link(bpy.data.objects.new("Hair", cv))
+
+
+def grease_pencil(name: str, strokes: Sequence[np.ndarray], cyclic: Sequence[bool] = ()) -> bpy.types.Object:
+    """A grease pencil with one layer and one drawing at frame 1 holding ``strokes``.
+
+    Legacy Grease Pencil where Blender still has it (4.2), the new one from 4.3
+    (detected by feature: the new one's layers make frames with a ``drawing``).
+    """
+    cyclic = list(cyclic) + [False] * (len(strokes) - len(cyclic))
+    new_kind = hasattr(bpy.types, "GreasePencilDrawing")
+    coll = getattr(bpy.data, "grease_pencils_v3", None) if new_kind else None
+    coll = coll if coll is not None else bpy.data.grease_pencils
+    gp = coll.new(name)
+    layer = gp.layers.new("Stroke Layer")
+    frame = layer.frames.new(1)
+    if new_kind:
+        drawing = frame.drawing
+        drawing.add_strokes([len(s) for s in strokes])
+        drawing.attributes["position"].data.foreach_set("vector", np.concatenate(strokes).astype(np.float32).ravel())
+        for st, c in zip(drawing.strokes, cyclic):
+            st.cyclic = c
+    else:
+        for pts, c in zip(strokes, cyclic):
+            st = frame.strokes.new()
+            st.points.add(len(pts))
+            st.points.foreach_set("co", np.asarray(pts, dtype=np.float32).ravel())
+            st.use_cyclic = c
+    obj = link(bpy.data.objects.new(name, gp))
+    bpy.context.scene.frame_set(1)
+    return obj
+
+
+def mesh_chain(name: str, points: np.ndarray, closed: bool = False) -> bpy.types.Object:
+    """A mesh whose edges join ``points`` in order (a loop when ``closed``)."""
+    n = len(points)
+    edges = [(i, i + 1) for i in range(n - 1)] + ([(n - 1, 0)] if closed else [])
+    me = bpy.data.meshes.new(name)
+    me.from_pydata([tuple(p) for p in points], edges, [])
+    return link(bpy.data.objects.new(name, me))
