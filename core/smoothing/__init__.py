@@ -203,12 +203,14 @@ class Smoothed:
 
 def check_points(points: ArrayLike, name: str = "points") -> NDArray[np.float64]:
     """Points as an (n, 3) float array; a NaN or infinite row is refused by its index."""
-    p = float_array(points, name)
+    # No copy for a float64 array (the input is never written to): 10^6 points cost
+    # a finiteness check, not a duplicate.
+    p = points if isinstance(points, np.ndarray) and points.dtype == np.float64 else float_array(points, name)
     if p.ndim != 2 or p.shape[1] != 3:
         raise PathError(f"`{name}` must have shape (n, 3), got {p.shape}.", name)
-    bad = np.flatnonzero(~np.isfinite(p).all(axis=1))
-    if bad.size:
-        raise PathError(f"Point {int(bad[0])} of `{name}` is not finite: {p[bad[0]].tolist()}.", name)
+    if not np.isfinite(p).all():
+        bad = int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])
+        raise PathError(f"Point {bad} of `{name}` is not finite: {p[bad].tolist()}.", name)
     return p
 
 

@@ -55,8 +55,14 @@ def average_pass(points: NDArray[np.float64], closed: bool) -> NDArray[np.float6
     """
     if closed:
         return 0.5 * points + 0.25 * (np.roll(points, 1, axis=0) + np.roll(points, -1, axis=0))
-    out = points.copy()
-    out[1:-1] = 0.5 * points[1:-1] + 0.25 * (points[:-2] + points[2:])
+    out = np.empty_like(points)
+    inner = out[1:-1]
+    # In place, a pass over memory per step: this rule is limited by memory, not arithmetic.
+    np.add(points[:-2], points[2:], out=inner)
+    inner += points[1:-1]
+    inner += points[1:-1]
+    inner *= 0.25
+    out[0], out[-1] = points[0], points[-1]
     return out
 
 
@@ -79,9 +85,18 @@ def cubic_pass(points: NDArray[np.float64], closed: bool, ends: str = "keep") ->
     w = CUBIC_WEIGHTS
     if closed:
         return sum(w[k] * np.roll(points, 2 - k, axis=0) for k in range(5))
-    out = points.copy()
     p = points
-    out[2:-2] = w[0] * p[:-4] + w[1] * p[1:-3] + w[2] * p[2:-2] + w[3] * p[3:-1] + w[4] * p[4:]
+    out = np.empty_like(p)
+    inner = out[2:-2]
+    # (4 (p_{i-1} + p_{i+1}) + 6 p_i - p_{i-2} - p_{i+2}) / 12, in place.
+    np.add(p[1:-3], p[3:-1], out=inner)
+    inner *= 4.0 / 6.0
+    inner += p[2:-2]
+    inner *= 6.0
+    inner -= p[:-4]
+    inner -= p[4:]
+    inner /= 12.0
+    out[[0, -1]] = p[[0, -1]]
     e = END_WEIGHTS
     out[1] = e[0] * p[0] + e[1] * p[1] + e[2] * p[2] + e[3] * p[3]
     out[-2] = e[0] * p[-1] + e[1] * p[-2] + e[2] * p[-3] + e[3] * p[-4]
