@@ -14,7 +14,8 @@ Sources (:func:`read_source`):
 - a grease pencil: one stroke of the active layer at the current frame (legacy on
   4.2, the new Grease Pencil from 4.3; see :mod:`.compat`);
 - any object's animation: its world position at every frame of a range;
-- a CSV file of points ``x,y,z`` or ``t,x,y,z`` (:func:`csv_source`).
+- a CSV file of points ``x,y,z`` or ``t,x,y,z`` (:func:`csv_source`); with times,
+  the B-spline approximation is parameterised by them.
 """
 
 from __future__ import annotations
@@ -55,6 +56,10 @@ class SmoothSource:
     frames : ndarray of int, shape (n,), optional
         For an animation: the frame of each point.
     obj : bpy.types.Object, optional
+    times : ndarray, shape (n,), optional
+        When each point was recorded (a motion's frames, a CSV's ``t`` column):
+        ``bspline`` is then parameterised by time, so the smoothed point ``i`` is
+        the curve at the time of point ``i``.
     """
 
     name: str
@@ -63,6 +68,7 @@ class SmoothSource:
     description: str
     frames: NDArray[np.int64] | None = None
     obj: bpy.types.Object | None = None
+    times: NDArray[np.float64] | None = None
 
 
 @dataclasses.dataclass
@@ -158,7 +164,8 @@ def read_source(
         pts = worlds[:, :3, 3].copy()
         if np.ptp(pts, axis=0).max() == 0.0:
             raise PathError(f"{name!r} does not move in frames {start}-{end}; there is no motion to smooth.", "source")
-        return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}", frame_list, obj)
+        return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}", frame_list, obj,
+                            frame_list.astype(np.float64))
     if obj.type == "MESH":
         mesh = obj.data
         co = np.empty(3 * len(mesh.vertices))
@@ -216,7 +223,7 @@ def csv_source(path: str | Path) -> SmoothSource:
     """
     p = Path(path)
     times, points = read_points(p)
-    return SmoothSource(p.stem, points, False, f"the {len(points)} points of {p.name}")
+    return SmoothSource(p.stem, points, False, f"the {len(points)} points of {p.name}", times=times)
 
 
 def _new_poly_curve(name: str, points: NDArray[np.float64], cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:
@@ -336,7 +343,7 @@ def smooth(
     scene = scene or bpy.context.scene
     if rebake:
         _check_rebake(source)
-    times = source.frames.astype(np.float64) if source.frames is not None and options.method == "bspline" else None
+    times = source.times if options.method == "bspline" else None
     result = smooth_points(source.points, options, closed=source.closed, times=times)
     messages = list(result.messages)
     target = collection or scene.collection

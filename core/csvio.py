@@ -141,6 +141,8 @@ def parse_points(text: str, source: str = "points") -> tuple[NDArray[np.float64]
         A bad row or header (the message gives the line), times that go back.
     """
     first = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    if not first:
+        raise SpecError(f"{source}: no rows of numbers.", "rows")
     delimiter = max(",;\t", key=first.count) if any(c in first for c in ",;\t") else ","
     fields = [f.strip().lower() for f in next(csv.reader([first], delimiter=delimiter), [])]
     has_header = bool(fields) and not _is_number(fields[0])

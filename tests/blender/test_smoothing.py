@@ -220,6 +220,12 @@ def test_csv_points(tmp_path):
     csv = tmp_path / "track.csv"
     csv.write_text("t,x,y,z\n" + "".join(f"{i * 0.1},{x!r},{y!r},{z!r}\n" for i, (x, y, z) in enumerate(pts)))
     report = pathglide.smooth(csv=csv, method="bspline:points=10", curve="poly")
+    # with a t column the approximation is parameterised by time
+    expected = smooth_points(pts, "bspline:points=10", times=np.arange(40) * 0.1).points
+    np.testing.assert_allclose(poly_points(bpy.data.objects[report["curve"]]), expected, atol=2e-5)
+    plain = tmp_path / "plain.csv"
+    plain.write_text("x,y,z\n" + "".join(f"{x!r},{y!r},{z!r}\n" for x, y, z in pts))
+    report = pathglide.smooth(csv=plain, method="bspline:points=10", curve="poly")
     np.testing.assert_allclose(poly_points(bpy.data.objects[report["curve"]]), smooth_points(pts, "bspline:points=10").points, atol=2e-5)
     bad = tmp_path / "bad.csv"
     bad.write_text("1,2,3\n4,5,6\n7,oops,9\n")

@@ -347,3 +347,33 @@ def test_closing_repeat_is_dropped():
     r = smooth_points(p, "average", closed=True)
     assert len(r.points) == 29
     assert "dropped" in r.messages[0].text
+
+
+# ------------------------------------------------------------------------- CSV of points
+def test_csv_points_with_and_without_times_and_headers():
+    from pathglide.core.csvio import parse_points
+
+    t, p = parse_points("1,2,3\n4,5,6\n")
+    assert t is None and p.tolist() == [[1, 2, 3], [4, 5, 6]]
+    t, p = parse_points("# drone log\n0;1;2;3\n0.5;4;5;6\n")
+    assert t.tolist() == [0, 0.5] and p.tolist() == [[1, 2, 3], [4, 5, 6]]
+    t, p = parse_points("Z,X,T,Y\n3,1,0,2\n6,4,1,5\n")
+    assert t.tolist() == [0, 1] and p.tolist() == [[1, 2, 3], [4, 5, 6]]
+
+
+@pytest.mark.parametrize("text, message", [
+    ("1,2,3\n4,x,6\n", "track.csv: line 2: y = 'x' is not a number"),
+    ("1,2,3\n4,nan,6\n", "track.csv: line 2: y = 'nan' is not finite"),
+    ("0,1,2,3\n1,4,5\n", "track.csv: line 2: no value for 'z'"),
+    ("1,2,3\n4,5,6,7\n", "track.csv: line 2: 4 fields, expected at most 3"),
+    ("1,2\n", "the first row has 2 fields; expected x,y,z or t,x,y,z"),
+    ("", "no rows of numbers"),
+    ("t,x,y,z\n1,0,0,0\n0,1,1,1\n", "t = 0 comes before the row above it"),
+    ("x,y,w\n1,2,3\n", "unknown column 'w'"),
+])
+def test_bad_csv_points_give_the_line(text, message):
+    from pathglide.core.csvio import parse_points
+    from pathglide.core.errors import SpecError
+
+    with pytest.raises(SpecError, match=message):
+        parse_points(text, "track.csv")
