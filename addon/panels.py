@@ -10,7 +10,6 @@ import bpy
 
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
 from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
-from .smoothing import PATHGLIDE_OT_smooth_path
 from .presets import (
     PATHGLIDE_MT_presets,
     PATHGLIDE_MT_presets_remove,
@@ -19,6 +18,7 @@ from .presets import (
     PATHGLIDE_OT_preset_add,
 )
 from .properties import drawn_curve_node, family_text, timing_parameter_props
+from .smoothing import PATHGLIDE_OT_smooth_path
 from .timing_ui import PATHGLIDE_OT_timing_curve_new, PATHGLIDE_OT_timing_keys_import, preview_icon
 
 

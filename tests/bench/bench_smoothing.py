@@ -45,7 +45,7 @@ def main() -> int:
         ("Gaussian, σ = 80 (FFT)", "gaussian:width=80", lambda: ndimage.gaussian_filter1d(p, 80, axis=0, mode="nearest"), "gaussian_filter1d"),
     ]
     for label, method, ref, call in rows:
-        ours, _ = best_of(lambda: smooth_points(p, method))
+        ours, _ = best_of(lambda method=method: smooth_points(p, method))
         theirs = f"{best_of(ref)[0] * 1e3:.1f} ms" if ndimage is not None else "-"
         print(f"| {label} | {ours * 1e3:.1f} ms | {theirs} | `{call}` |")
     ours, r = best_of(lambda: smooth_points(p, "bspline:points=200"))

@@ -90,7 +90,7 @@ def test_weights_are_the_convolution_integral(kind, width):
             ref = 0.0
         else:
             pts = [x for x in (k, -width / 2, width / 2, -width, width, 0.0) if lo < x < hi]
-            ref = integrate.quad(lambda u: g(u) * (1 - abs(u - k)), lo, hi, points=pts or None, epsabs=1e-15)[0]
+            ref = integrate.quad(lambda u, k=k: g(u) * (1 - abs(u - k)), lo, hi, points=pts or None, epsabs=1e-15)[0]
         # the Gaussian's tail past the last weight (beyond 4σ + 1) is cut and renormalised away
         assert w[k + radius] == pytest.approx(ref, abs=1e-12 if kind != "gaussian" else 1e-5 * w.max())
     assert w.sum() == pytest.approx(1.0, abs=1e-14)
