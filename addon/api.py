@@ -233,7 +233,7 @@ def smooth(
     method : str
         ``NAME[:key=value,...]``: ``average``, ``cubic``, ``box``, ``tent``,
         ``gaussian``, ``bspline``, with parameters ``passes``, ``width`` (sample
-        steps), ``ends`` (``clamp``, ``reflect``, ``extrapolate``; ``keep`` for cubic),
+        steps), ``ends`` (``clamp``, ``reflect``, ``extrapolate``; ``keep``, ``extrapolate``, ``follow`` for cubic),
         ``points`` and ``degree`` (bspline).  E.g. ``"gaussian:width=8"``.
     csv : str or path-like, optional
         A CSV of points ``x,y,z`` or ``t,x,y,z`` (world space).

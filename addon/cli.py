@@ -121,7 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a CSV "
         "of points into a new curve object. The input file is never modified.",
         epilog="Methods: average, cubic, box, tent, gaussian, bspline; parameters passes, width (sample steps), "
-        "ends (clamp, reflect, extrapolate; keep for cubic), points, degree. Example: --method gaussian:width=8",
+        "ends (clamp, reflect, extrapolate; keep, extrapolate, follow for cubic), points, degree. Example: --method gaussian:width=8",
     )
     smooth.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
     smooth.add_argument("-o", "--output", metavar="OUTPUT.blend", required=True, help="file to write")

@@ -218,7 +218,8 @@ GREASE_PENCIL_TYPES = ("GPENCIL", "GREASEPENCIL")
 
 
 def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, bool]]]:
-    """Strokes of the active layer at the current frame, in object space.
+    """Strokes of the active layer at the current frame, in object space (the layer's
+    own transform applied).
 
     Returns
     -------
@@ -243,15 +244,19 @@ def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, b
         if frame is None:
             raise LookupError(f"layer {layer.info!r} of {obj.name!r} has no drawing at the current frame")
         strokes = []
+        matrix = np.array(layer.matrix_layer, dtype=np.float64) if hasattr(layer, "matrix_layer") else np.eye(4)
         for stroke in frame.strokes:
             co = np.empty(3 * len(stroke.points))
             stroke.points.foreach_get("co", co)
-            strokes.append((co.reshape(-1, 3), bool(stroke.use_cyclic)))
+            strokes.append((co.reshape(-1, 3) @ matrix[:3, :3].T + matrix[:3, 3], bool(stroke.use_cyclic)))
         return layer.info, strokes
     frame = layer.current_frame()
     if frame is None or frame.drawing is None:
         raise LookupError(f"layer {layer.name!r} of {obj.name!r} has no drawing at the current frame")
     drawing = frame.drawing
+    if len(drawing.strokes) == 0:
+        # An empty drawing still reports one curve offset, which foreach_get refuses.
+        return layer.name, []
     position = drawing.attributes.get("position")
     count = len(position.data) if position is not None else 0
     co = np.empty(3 * count)
@@ -263,5 +268,7 @@ def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, b
     cyclic = np.zeros(max(len(offsets) - 1, 0), dtype=bool)
     if cyclic_attr is not None and len(cyclic):
         cyclic_attr.data.foreach_get("value", cyclic)
-    co = co.reshape(-1, 3)
+    # The layer's own transform (translation, rotation, scale, parent) maps to object space.
+    matrix = np.array(layer.matrix_local, dtype=np.float64)
+    co = co.reshape(-1, 3) @ matrix[:3, :3].T + matrix[:3, 3]
     return layer.name, [(co[a:b], bool(c)) for a, b, c in zip(offsets[:-1], offsets[1:], cyclic)]

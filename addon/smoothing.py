@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.chains import walk_chain
+from ..core.checks import whole_number
 from ..core.conversion import to_cubic_bezier
 from ..core.csvio import read_points
 from ..core.errors import InvalidParameterError, PathError, PathglideError
@@ -154,8 +155,18 @@ def read_source(
     """
     scene = scene or bpy.context.scene
     name = obj.name
+    spline = None if spline is None else whole_number(spline, "spline", -(2**31))
+    stroke = None if stroke is None else whole_number(stroke, "stroke", -(2**31))
     use_motion = animation if animation is not None else obj.type not in GEOMETRY_TYPES
+    if frames is not None and not use_motion:
+        raise InvalidParameterError(
+            f"`frames` are for smoothing a motion; {name!r} is smoothed by its points (ask for its animation).", "frames"
+        )
     if use_motion:
+        if frames is not None:
+            if isinstance(frames, (str, bytes)) or not hasattr(frames, "__len__") or len(frames) != 2:
+                raise InvalidParameterError(f"`frames` must be (start, end), got {frames!r}.", "frames")
+            frames = (whole_number(frames[0], "frames", -(2**20)), whole_number(frames[1], "frames", -(2**20)))
         start, end = frames if frames is not None else (scene.frame_start, scene.frame_end)
         if end <= start:
             raise InvalidParameterError(f"The frame range {start}-{end} is empty; the end must come after the start.", "frames")
@@ -270,6 +281,11 @@ def _check_rebake(source: SmoothSource) -> bpy.types.Object:
     ad = obj.animation_data
     if ad is not None and any(d.data_path in ("location", "delta_location") for d in ad.drivers):
         raise InvalidParameterError(f"{obj.name!r} has drivers on its location; nothing was changed.", "rebake")
+    if any(fc.data_path == "delta_location" for fc in compat.object_fcurves(obj)):
+        raise InvalidParameterError(
+            f"{obj.name!r} has keys on its delta location; key its location instead to re-bake it. Nothing was changed.",
+            "rebake",
+        )
     if ad is not None and len(ad.nla_tracks):
         raise InvalidParameterError(
             f"{obj.name!r} is animated through NLA strips; bake them into one action first. Nothing was changed.",
@@ -295,6 +311,12 @@ def _rebake_copy(source: SmoothSource, s: Smoothed, scene: bpy.types.Scene, coll
         dup.animation_data.action = action.copy()
     collection.objects.link(dup)
     compat.ensure_action(dup, f"{dup.name}Action")
+    for fc in compat.object_fcurves(dup):
+        # The smoothed positions already include what modifiers (Noise, Cycles) did; on
+        # the copy's location they would add it again.
+        if fc.data_path == "location":
+            for mod in list(fc.modifiers):
+                fc.modifiers.remove(mod)
     channels = [keyframes.Channel("location", i, local[:, i]) for i in range(3)]
     keyframes.write_channels(dup, source.frames.astype(np.float64), channels, "BEZIER")
     return dup
@@ -340,6 +362,8 @@ def smooth(
     """
     if curve not in CURVE_KINDS:
         raise InvalidParameterError(f"`curve` must be one of {', '.join(CURVE_KINDS)}, got {curve!r}.", "curve")
+    if name is not None and (not isinstance(name, str) or not name.strip()):
+        raise InvalidParameterError(f"`name` must be a non-empty text, got {name!r}.", "name")
     scene = scene or bpy.context.scene
     if rebake:
         _check_rebake(source)
@@ -382,7 +406,8 @@ _FILTER_ENDS_ITEMS = [
 ]
 _CUBIC_ENDS_ITEMS = [
     ("KEEP", "Keep", "The first and last points stay where they are"),
-    ("EXTRAPOLATE", "Extrapolate", "The end points follow the parabola through the next smoothed points"),
+    ("EXTRAPOLATE", "Extrapolate", "The end points continue the parabola through the next three points (the lecture's rule)"),
+    ("FOLLOW", "Follow", "The end points continue the parabola through the next three smoothed points (less noise)"),
 ]
 _SOURCE_ITEMS = [
     ("AUTO", "Automatic", "Geometry of meshes, curves and grease pencils; the motion of other objects"),

@@ -9,7 +9,7 @@ method     what                                                 parameters
 ========== ==================================================== =========================
 average    ¼·½·¼ neighbour averaging                            passes
 cubic      the cubic neighbour rule with the parabola end rule  passes, ends (keep,
-                                                                extrapolate)
+                                                                extrapolate, follow)
 box        convolution with a box filter                        passes, width, ends
 tent       convolution with a tent filter                       passes, width, ends
 gaussian   convolution with a Gaussian filter                   passes, width, ends
@@ -65,7 +65,7 @@ class SmoothingOptions:
         Filter width in sample steps: the box's full width, the tent's radius, the
         Gaussian's standard deviation.  ``None`` takes 3, 2 and 2.
     ends : str, optional
-        ``cubic``: ``keep`` (default) or ``extrapolate``; filters: ``clamp``,
+        ``cubic``: ``keep`` (default), ``extrapolate`` or ``follow``; filters: ``clamp``,
         ``reflect`` or ``extrapolate`` (default).  Unused for a closed path.
     points : int
         ``bspline``: control points; 0 picks ``max(degree + 1, n // 10)`` up to 200.
@@ -260,7 +260,7 @@ def smooth_points(
     if len(p) < need:
         raise PathError(f"{method!r} smoothing needs at least {need} points, got {len(p)}.", "points")
     if method in FILTERS:
-        span = len(p) - 1
+        span = len(p) if closed else len(p) - 1
         if opts.width > span:  # type: ignore[operator]
             raise InvalidParameterError(
                 f"`width` {opts.width:g} is wider than the data ({len(p)} points span {span} sample steps).", "width"

@@ -78,6 +78,8 @@ def approximate(
         x = params
         span = float(x[-1] - x[0])
     if not span > 0.0:
+        if params is not None:
+            raise InvalidParameterError("The times do not advance: every point has the same time.", "times")
         raise InvalidParameterError("All the points are at the same place: there is no path to approximate.", "points")
     if closed:
         # Uniform knots 0 .. m + 2 degree; the loop's parameter maps onto [degree, degree + m).

@@ -16,9 +16,12 @@ steps of ¼, so data that is a cubic in the index is left exactly where it is.
 
 Near the ends the parabola ``P(0) = p_0``, ``P(⅔) = p_2``, ``P(1) = p_3`` gives
 ``p'_1 = ½ (P(⅓) + p_1)`` with ``P(⅓) = p_0/3 + p_2 - p_3/3`` (exact for quadratic
-data).  The first point stays, or is extrapolated by the parabola through the next
-three *smoothed* points, ``p'_0 = p'_3 + 3 (p'_1 - p'_2)``, so the end continues the
-smoothed curve instead of a noisy sample.  The last points mirror the first.
+data).  The first point stays (``keep``), or is extrapolated by the parabola through
+the next three points, ``p'_0 = p_3 + 3 (p_1 - p_2)`` (``extrapolate``, as the lecture
+writes it), or through the next three *smoothed* points,
+``p'_0 = p'_3 + 3 (p'_1 - p'_2)`` (``follow``): the formula triples the noise of the
+points it uses, so following the smoothed ones keeps it out of the end.  The last
+points mirror the first.
 A closed path has no ends: every point uses its wrapped neighbours.
 """
 
@@ -36,7 +39,7 @@ CUBIC_WEIGHTS = np.array([-1.0, 4.0, 6.0, 4.0, -1.0]) / 12.0
 END_WEIGHTS = np.array([1.0 / 6.0, 0.5, 0.5, -1.0 / 6.0])
 """Weights of ``p_0 .. p_3`` in the cubic rule's end rule for ``p'_1``."""
 
-CUBIC_ENDS = ("keep", "extrapolate")
+CUBIC_ENDS = ("keep", "extrapolate", "follow")
 
 
 def average_pass(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
@@ -75,8 +78,9 @@ def cubic_pass(points: NDArray[np.float64], closed: bool, ends: str = "keep") ->
         ``n >= 5``.
     closed : bool
         Wrap around; ``ends`` is then unused.
-    ends : {"keep", "extrapolate"}
-        The first and last points stay, or follow the smoothed curve (see the module).
+    ends : {"keep", "extrapolate", "follow"}
+        The first and last points stay, are extrapolated from the raw points, or from
+        the smoothed ones (see the module).
 
     Returns
     -------
@@ -101,6 +105,9 @@ def cubic_pass(points: NDArray[np.float64], closed: bool, ends: str = "keep") ->
     out[1] = e[0] * p[0] + e[1] * p[1] + e[2] * p[2] + e[3] * p[3]
     out[-2] = e[0] * p[-1] + e[1] * p[-2] + e[2] * p[-3] + e[3] * p[-4]
     if ends == "extrapolate":
+        out[0] = p[3] + 3.0 * (p[1] - p[2])
+        out[-1] = p[-4] + 3.0 * (p[-2] - p[-3])
+    elif ends == "follow":
         out[0] = out[3] + 3.0 * (out[1] - out[2])
         out[-1] = out[-4] + 3.0 * (out[-2] - out[-3])
     return out

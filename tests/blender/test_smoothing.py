@@ -139,6 +139,23 @@ def test_grease_pencil_stroke():
         pathglide.smooth("Sketch", "cubic", stroke=5)
 
 
+def test_grease_pencil_layer_transform_and_empty_drawings():
+    pts = noisy(30, seed=7)
+    obj = scenes.grease_pencil("Sketch", [pts])
+    layer = obj.data.layers.active
+    if hasattr(layer, "translation"):
+        layer.translation = (0, 0, 100)  # the new Grease Pencil (4.3+)
+    else:
+        layer.location = (0, 0, 100)  # legacy (4.2)
+    bpy.context.view_layer.update()
+    report = pathglide.smooth("Sketch", "average", curve="poly")
+    got = poly_points(bpy.data.objects[report["curve"]])
+    np.testing.assert_allclose(got, smooth_points(pts.astype(np.float32) + [0, 0, 100], "average").points, atol=2e-4)
+    scenes.grease_pencil("Blank", [])
+    with pytest.raises(PathglideError, match="'Blank' has no strokes to smooth|no drawing"):
+        pathglide.smooth("Blank", "average")
+
+
 def shaky_camera(frames: int = 60, parent: bool = False) -> tuple[bpy.types.Object, np.ndarray]:
     cam = scenes.camera("HandHeld")
     pts = noisy(frames, seed=6, scale=0.08)
@@ -186,6 +203,22 @@ def test_bspline_of_a_motion_is_parameterised_by_frame():
     np.testing.assert_allclose(scenes.world_matrices(copy, range(1, 61))[:, :3, 3], expected, atol=1e-4)
 
 
+def test_rebake_drops_the_noise_modifier_of_the_copy():
+    walker = scenes.empty("Walker")
+    scenes.keyframe_location(walker, [1, 40], [(0, 0, 0), (10, 0, 0)])
+    fc = scenes.fcurve(walker, "location", 1)
+    noise = fc.modifiers.new("NOISE")
+    noise.strength = 2.0
+    bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, 40
+    path = scenes.world_matrices(walker, range(1, 41))[:, :3, 3]
+    assert np.ptp(path[:, 1]) > 0.2  # the noise is really there
+    report = pathglide.smooth("Walker", "gaussian:width=3", rebake=True)
+    copy = bpy.data.objects[report["rebaked"]]
+    np.testing.assert_allclose(scenes.world_matrices(copy, range(1, 41))[:, :3, 3],
+                               smooth_points(path, "gaussian:width=3").points, atol=1e-4)
+    assert len(scenes.fcurve(walker, "location", 1).modifiers) == 1  # the original keeps it
+
+
 def test_rebake_is_refused_when_it_cannot_work_and_nothing_is_added():
     scenes.mesh_chain("Track", noisy(20))
     cam, _ = shaky_camera()
@@ -195,6 +228,13 @@ def test_rebake_is_refused_when_it_cannot_work_and_nothing_is_added():
         pathglide.smooth("Track", "average", rebake=True)
     with pytest.raises(PathglideError, match="moved by constraints"):
         pathglide.smooth("HandHeld", "average", rebake=True)
+    drift = scenes.empty("Drift")
+    for f, v in ((1, (0, 0, 0)), (30, (5, 0, 0))):
+        drift.delta_location = v
+        drift.keyframe_insert("delta_location", frame=f)
+    count = len(bpy.data.objects)
+    with pytest.raises(PathglideError, match="keys on its delta location"):
+        pathglide.smooth("Drift", "average", rebake=True)
     assert (len(bpy.data.objects), len(bpy.data.curves)) == (count, curves)
 
 
@@ -212,6 +252,16 @@ def test_bad_input_names_the_thing_at_fault():
         pathglide.smooth(empty, "average")
     with pytest.raises(PathglideError, match="Give either `source`"):
         pathglide.smooth()
+    with pytest.raises(PathglideError, match="`frames` are for smoothing a motion"):
+        pathglide.smooth("Track", "average", frames=(1, 10))
+    cam, _ = shaky_camera()
+    for frames in ((1,), (1, 20, 30), (1, "10"), (1.5, 10)):
+        with pytest.raises(PathglideError, match="`frames`"):
+            pathglide.smooth(cam, "average", frames=frames)
+    with pytest.raises(PathglideError, match="`spline` must be a whole number"):
+        pathglide.smooth("Track", "average", spline="0")
+    with pytest.raises(PathglideError, match="`name` must be a non-empty text"):
+        pathglide.smooth("Track", "average", name=5)
     assert len(bpy.data.curves) == 0
 
 

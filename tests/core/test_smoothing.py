@@ -157,17 +157,23 @@ def test_cubic_rule_leaves_cubic_data_unchanged_inside_and_quadratic_data_everyw
     r = smooth_points(cubic, "cubic:passes=3")
     np.testing.assert_allclose(r.points[6:-6], cubic[6:-6], atol=1e-9)
     quadratic = np.stack([i**2, 3 * i - 0.5 * i**2, np.ones_like(i)], axis=1)
-    for ends in ("keep", "extrapolate"):
+    for ends in ("keep", "extrapolate", "follow"):
         np.testing.assert_allclose(smooth_points(quadratic, f"cubic:ends={ends}").points, quadratic, atol=1e-9)
 
 
-def test_cubic_extrapolated_end_follows_the_smoothed_parabola():
+def test_cubic_end_rules():
     p = noisy_curve(40)
     keep = smooth_points(p, "cubic").points
     ext = smooth_points(p, "cubic:ends=extrapolate").points
+    follow = smooth_points(p, "cubic:ends=follow").points
     np.testing.assert_allclose(ext[1:-1], keep[1:-1], atol=0)
-    np.testing.assert_allclose(ext[0], keep[3] + 3 * (keep[1] - keep[2]), atol=1e-12)
-    np.testing.assert_allclose(ext[-1], keep[-4] + 3 * (keep[-2] - keep[-3]), atol=1e-12)
+    np.testing.assert_allclose(follow[1:-1], keep[1:-1], atol=0)
+    # the lecture's p'_0 = p_3 + 3(p_1 - p_2), from the points as given
+    np.testing.assert_allclose(ext[0], p[3] + 3 * (p[1] - p[2]), atol=1e-12)
+    np.testing.assert_allclose(ext[-1], p[-4] + 3 * (p[-2] - p[-3]), atol=1e-12)
+    # the same parabola through the smoothed points
+    np.testing.assert_allclose(follow[0], keep[3] + 3 * (keep[1] - keep[2]), atol=1e-12)
+    np.testing.assert_allclose(follow[-1], keep[-4] + 3 * (keep[-2] - keep[-3]), atol=1e-12)
     np.testing.assert_array_equal(keep[[0, -1]], p[[0, -1]])
 
 
@@ -306,7 +312,7 @@ def test_nan_rows_are_named():
     ("gaussian:width=wide", "`width` must be a number"),
     ("gausian", "did you mean 'gaussian'"),
     ("average:width=3", "'average' takes no 'width'"),
-    ("cubic:ends=clamp", "`ends` of 'cubic' must be one of keep, extrapolate"),
+    ("cubic:ends=clamp", "`ends` of 'cubic' must be one of keep, extrapolate, follow"),
     ("box:ends=mirror", "`ends` of 'box' must be one of clamp, reflect, extrapolate"),
     ("average:passes=0", "`passes` must be a whole number"),
     ("average:passes=1.5", "`passes` must be a whole number"),
@@ -338,6 +344,16 @@ def test_text_round_trip():
         opts = SmoothingOptions.from_text(text)
         assert opts.to_text() == text
         assert SmoothingOptions.from_text(opts.to_text()) == opts
+
+
+def test_loops_span_one_more_step_and_repeated_times_are_named():
+    a = np.linspace(0, 2 * np.pi, 3, endpoint=False)
+    loop = np.stack([np.cos(a), np.sin(a), 0 * a], axis=1)
+    np.testing.assert_allclose(smooth_points(loop, "box:width=3", closed=True).points.mean(axis=0), 0, atol=1e-12)
+    with pytest.raises(InvalidParameterError, match="wider than the data"):
+        smooth_points(loop, "box:width=3")
+    with pytest.raises(InvalidParameterError, match="The times do not advance"):
+        smooth_points(noisy_curve(10), "bspline:points=4", times=np.ones(10))
 
 
 def test_closing_repeat_is_dropped():

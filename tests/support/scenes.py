@@ -199,6 +199,8 @@ def grease_pencil(name: str, strokes: Sequence[np.ndarray], cyclic: Sequence[boo
     frame = layer.frames.new(1)
     if new_kind:
         drawing = frame.drawing
+        if not strokes:  # add_strokes([]) crashes Blender
+            return link(bpy.data.objects.new(name, gp))
         drawing.add_strokes([len(s) for s in strokes])
         drawing.attributes["position"].data.foreach_set("vector", np.concatenate(strokes).astype(np.float32).ravel())
         for st, c in zip(drawing.strokes, cyclic):
