@@ -278,19 +278,7 @@ def _print_report(report: BakeReport) -> None:
 
 
 def _cmd_bake(args: argparse.Namespace) -> int:
-    src, dst = Path(args.input), Path(args.output)
-    if not src.is_file():
-        raise _UsageError(f"the input file {str(src)!r} does not exist")
-    if _same_file(src, dst):
-        raise _UsageError("the output must be a different file from the input (the input is never modified)")
-    _check_writable(dst, "output")
-    if args.report is not None:
-        for other, what in ((src, "input"), (dst, "output"), (Path(args.spec) if args.spec else None, "spec")):
-            if other is not None and _same_file(Path(args.report), other):
-                raise _UsageError(f"the report must be a different file from the {what}")
-        _check_writable(Path(args.report), "report")
-
-    import bpy
+    src, dst = _check_files(args, spec=Path(args.spec) if args.spec else None)
 
     from . import ensure_registered, unregister
     from .bake import bake
@@ -298,29 +286,19 @@ def _cmd_bake(args: argparse.Namespace) -> int:
     registered_here = ensure_registered()
     try:
         requests = _requests(args)
-        try:
-            bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
-        except RuntimeError as exc:
-            print(f"{PROG}: error: cannot open {str(src)!r}: {str(exc).strip()}", file=sys.stderr)
+        if not _open_input(src):
             return EXIT_FAILED
         report = bake(requests, keep_going=True)
         _print_report(report)
         baked = [o for o in report.objects if o.status == "baked"]
         if baked:
-            try:
-                with atomic_path(dst) as tmp:
-                    bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
-            except (OSError, RuntimeError) as exc:
-                print(f"{PROG}: error: cannot write {str(dst)!r}: {str(exc).strip()}", file=sys.stderr)
+            failure = _save_output(dst)
+            if failure is not None:
                 for entry in baked:
-                    entry.status, entry.error = "failed", f"the output file could not be written: {exc}"
+                    entry.status, entry.error = "failed", f"the output file could not be written: {failure}"
                 baked = []
-        if args.report:
-            try:
-                write_text_atomic(args.report, json.dumps(_report_dict(report, src, dst, bool(baked)), indent=2) + "\n")
-            except OSError as exc:
-                print(f"{PROG}: error: cannot write the report {args.report!r}: {exc}", file=sys.stderr)
-                return EXIT_FAILED
+        if args.report and not _write_report(args.report, _report_dict(report, src, dst, bool(baked))):
+            return EXIT_FAILED
         if baked:
             frames = sorted({o.frames_written for o in baked})
             print(f"Baked {len(baked)} object(s) ({'/'.join(map(str, frames))} frames) into {dst}")
@@ -334,17 +312,7 @@ def _cmd_bake(args: argparse.Namespace) -> int:
 def _cmd_smooth(args: argparse.Namespace) -> int:
     from ..core.smoothing import SmoothingOptions
 
-    src, dst = Path(args.input), Path(args.output)
-    if not src.is_file():
-        raise _UsageError(f"the input file {str(src)!r} does not exist")
-    if _same_file(src, dst):
-        raise _UsageError("the output must be a different file from the input (the input is never modified)")
-    _check_writable(dst, "output")
-    if args.report is not None:
-        for other, what in ((src, "input"), (dst, "output")):
-            if _same_file(Path(args.report), other):
-                raise _UsageError(f"the report must be a different file from the {what}")
-        _check_writable(Path(args.report), "report")
+    src, dst = _check_files(args)
     if args.csv is not None and (args.spline is not None or args.stroke is not None or args.animation or args.frames or args.rebake):
         raise _UsageError("--spline, --stroke, --animation, --frames and --rebake need --source, not --csv")
     try:
@@ -361,10 +329,7 @@ def _cmd_smooth(args: argparse.Namespace) -> int:
     registered_here = ensure_registered()
     try:
         source = csv_source(args.csv) if args.csv is not None else None
-        try:
-            bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
-        except RuntimeError as exc:
-            print(f"{PROG}: error: cannot open {str(src)!r}: {str(exc).strip()}", file=sys.stderr)
+        if not _open_input(src):
             return EXIT_FAILED
         scene = bpy.context.scene
         if source is None:
@@ -374,25 +339,71 @@ def _cmd_smooth(args: argparse.Namespace) -> int:
         result = smooth(source, options, curve=args.curve, name=args.name, rebake=args.rebake, scene=scene)
         for m in result.messages:
             print(f"{PROG}: {'warning: ' if m.level == 'WARNING' else ''}{m.text}", file=sys.stderr)
-        try:
-            with atomic_path(dst) as tmp:
-                bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
-        except (OSError, RuntimeError) as exc:
-            print(f"{PROG}: error: cannot write {str(dst)!r}: {str(exc).strip()}", file=sys.stderr)
+        if _save_output(dst) is not None:
             return EXIT_FAILED
-        if args.report:
-            data = {**result.to_dict(), "input": str(src), "output": str(dst)}
-            try:
-                write_text_atomic(args.report, json.dumps(data, indent=2) + "\n")
-            except OSError as exc:
-                print(f"{PROG}: error: cannot write the report {args.report!r}: {exc}", file=sys.stderr)
-                return EXIT_FAILED
+        if args.report and not _write_report(args.report, {**result.to_dict(), "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
         print(f"Smoothed {len(result.smoothed.points)} points into {result.curve.name!r} in {dst} "
               f"(moved at most {result.smoothed.max_moved:.4g}, RMS {result.smoothed.rms_moved:.4g})")
         return EXIT_OK
     finally:
         if registered_here:
             unregister()
+
+
+# ---------------------------------------------------------------------------- files
+def _check_files(args: argparse.Namespace, spec: Path | None = None) -> tuple[Path, Path]:
+    """The input and output of a command that reads one .blend and writes another,
+    checked before Blender opens anything: the input exists and is never the output,
+    the output and the report (``args.report``) can be written and overwrite nothing
+    the command reads."""
+    src, dst = Path(args.input), Path(args.output)
+    if not src.is_file():
+        raise _UsageError(f"the input file {str(src)!r} does not exist")
+    if _same_file(src, dst):
+        raise _UsageError("the output must be a different file from the input (the input is never modified)")
+    _check_writable(dst, "output")
+    if args.report is not None:
+        for other, what in ((src, "input"), (dst, "output"), (spec, "spec")):
+            if other is not None and _same_file(Path(args.report), other):
+                raise _UsageError(f"the report must be a different file from the {what}")
+        _check_writable(Path(args.report), "report")
+    return src, dst
+
+
+def _open_input(src: Path) -> bool:
+    """Open the input .blend; False (the reason on stderr) when Blender cannot."""
+    import bpy
+
+    try:
+        bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
+    except RuntimeError as exc:
+        print(f"{PROG}: error: cannot open {str(src)!r}: {str(exc).strip()}", file=sys.stderr)
+        return False
+    return True
+
+
+def _save_output(dst: Path) -> str | None:
+    """Save a copy of the open file to ``dst`` atomically; the reason it failed, or None."""
+    import bpy
+
+    try:
+        with atomic_path(dst) as tmp:
+            bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
+    except (OSError, RuntimeError) as exc:
+        print(f"{PROG}: error: cannot write {str(dst)!r}: {str(exc).strip()}", file=sys.stderr)
+        return str(exc)
+    return None
+
+
+def _write_report(path: str, data: dict) -> bool:
+    """Write a JSON report atomically; False (the reason on stderr) when it cannot be."""
+    try:
+        write_text_atomic(path, json.dumps(data, indent=2) + "\n")
+    except OSError as exc:
+        print(f"{PROG}: error: cannot write the report {path!r}: {exc}", file=sys.stderr)
+        return False
+    return True
 
 
 def _check_writable(path: Path, what: str) -> None:

@@ -16,7 +16,6 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 from numpy.typing import NDArray
 
-from ..core.chains import walk_chain
 from ..core.continuity import joint_continuity, summary
 from ..core.conversion import to_cubic_bezier
 from ..core.errors import PathglideError
@@ -44,20 +43,9 @@ def gather_points(context: bpy.types.Context) -> tuple[NDArray[np.float64], bool
         return pts, False, f"{len(empties)} selected empties"
     obj = context.active_object
     if obj is not None and obj.type == "MESH" and len(obj.data.vertices) >= 2:
-        mesh = obj.data
-        co = np.empty(3 * len(mesh.vertices))
-        mesh.vertices.foreach_get("co", co)
-        co = co.reshape(-1, 3)
-        closed = False
-        edges = np.empty(2 * len(mesh.edges), dtype=np.int64)
-        mesh.edges.foreach_get("vertices", edges)
-        try:
-            order, closed = walk_chain(len(co), edges.reshape(-1, 2))
-            how = "its edge chain"
-        except PathglideError:
-            order, how = np.arange(len(co)), "vertex order"
-        mw = scene_io.as_array(obj.matrix_world)
-        return co[order] @ mw[:3, :3].T + mw[:3, 3], closed, f"the vertices of {obj.name!r} ({how})"
+        local, closed, how = scene_io.mesh_chain(obj, loose=True)
+        where = how if how == "vertex order" else f"its {how}"
+        return scene_io.to_world(obj, local), closed, f"the vertices of {obj.name!r} ({where})"
     raise PathglideError("Select two or more empties, or make a mesh with two or more vertices active.", "points")
 
 

@@ -335,8 +335,36 @@ def _curves_curves(obj: bpy.types.Object, spline: int | None, join: bool, messag
     return parts, picked[0]
 
 
-def _mesh_chain(obj: bpy.types.Object, family: str | None, messages: list[Message]) -> Path:
-    """A mesh's vertex chain, walked from an end (or around a loop), as a path."""
+def to_world(obj: bpy.types.Object, local: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Points in the object's space to world space, shape (n, 3) -> (n, 3)."""
+    mw = as_array(obj.matrix_world)
+    return local @ mw[:3, :3].T + mw[:3, 3]
+
+
+def mesh_chain(obj: bpy.types.Object, loose: bool = False) -> tuple[NDArray[np.float64], bool, str]:
+    """A mesh's vertices along its edge chain (walked from an end, or around a loop).
+
+    Parameters
+    ----------
+    loose : bool
+        When the edges do not form one chain (none, a branch, several parts), give
+        the vertices in index order instead of an error.
+
+    Returns
+    -------
+    points : ndarray, shape (n, 3)
+        In the object's space, in path order.
+    closed : bool
+        The edges form a loop.
+    how : str
+        ``"edge chain"``, ``"edge loop"`` or ``"vertex order"``.
+
+    Raises
+    ------
+    PathError
+        Unless ``loose``: no vertices or edges, a branch, several parts; the message
+        names the mesh and the vertex.
+    """
     mesh = obj.data
     co = _points(mesh.vertices, "co", 3) if len(mesh.vertices) else np.zeros((0, 3))
     edges = np.empty(2 * len(mesh.edges), dtype=np.int64)
@@ -344,10 +372,18 @@ def _mesh_chain(obj: bpy.types.Object, family: str | None, messages: list[Messag
     try:
         order, closed = walk_chain(len(co), edges.reshape(-1, 2))
     except PathError as exc:
+        if loose:
+            return co, False, "vertex order"
         raise PathError(f"The mesh {obj.name!r}: {exc}", exc.parameter) from None
+    return co[order], closed, "edge loop" if closed else "edge chain"
+
+
+def _mesh_chain(obj: bpy.types.Object, family: str | None, messages: list[Message]) -> Path:
+    """A mesh's vertex chain, walked from an end (or around a loop), as a path."""
+    points, closed, _ = mesh_chain(obj)
     name, params = family_from_text(family) if family is not None else ("linear", {})
     try:
-        path, msgs = through_points(co[order], name, cyclic=closed, **params)
+        path, msgs = through_points(points, name, cyclic=closed, **params)
     except PathError as exc:
         raise PathError(f"The mesh {obj.name!r}: {exc}", exc.parameter) from None
     messages.extend(msgs)

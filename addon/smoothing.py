@@ -27,7 +27,6 @@ import bpy
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core.chains import walk_chain
 from ..core.checks import whole_number
 from ..core.conversion import to_cubic_bezier
 from ..core.csvio import read_points
@@ -110,11 +109,6 @@ class SmoothResult:
         }
 
 
-def _world(obj: bpy.types.Object, local: NDArray[np.float64]) -> NDArray[np.float64]:
-    mw = scene_io.as_array(obj.matrix_world)
-    return local @ mw[:3, :3].T + mw[:3, 3]
-
-
 def _pick(count: int, index: int | None, what: str, name: str) -> int:
     if count == 0:
         raise PathError(f"{name!r} has no {what}s to smooth.", what)
@@ -178,18 +172,12 @@ def read_source(
         return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}", frame_list, obj,
                             frame_list.astype(np.float64))
     if obj.type == "MESH":
-        mesh = obj.data
-        co = np.empty(3 * len(mesh.vertices))
-        mesh.vertices.foreach_get("co", co)
-        co = co.reshape(-1, 3)
-        edges = np.empty(2 * len(mesh.edges), dtype=np.int64)
-        mesh.edges.foreach_get("vertices", edges)
-        if len(mesh.edges):
-            order, closed = walk_chain(len(co), edges.reshape(-1, 2))  # a branch is an error naming the vertex
-            how = "edge loop" if closed else "edge chain"
-        else:
-            order, closed, how = np.arange(len(co)), False, "vertices (in index order: it has no edges)"
-        return SmoothSource(name, _world(obj, co[order]), closed, f"the {how} of {name!r} ({len(order)} vertices)", obj=obj)
+        # With edges they must form one chain (a branch is an error naming the vertex);
+        # without, the vertices are taken in index order (an imported point track).
+        local, closed, how = scene_io.mesh_chain(obj, loose=len(obj.data.edges) == 0)
+        if how == "vertex order":
+            how = "vertices (in index order: it has no edges)"
+        return SmoothSource(name, scene_io.to_world(obj, local), closed, f"the {how} of {name!r} ({len(local)} vertices)", obj=obj)
     if obj.type == "CURVE":
         splines = obj.data.splines
         i = _pick(len(splines), spline, "spline", name)
@@ -202,7 +190,7 @@ def read_source(
             co4 = np.empty(4 * len(sp.points))
             sp.points.foreach_get("co", co4)
             co = co4.reshape(-1, 4)[:, :3]
-        return SmoothSource(name, _world(obj, co), bool(sp.use_cyclic_u),
+        return SmoothSource(name, scene_io.to_world(obj, co), bool(sp.use_cyclic_u),
                             f"the points of spline {i} of {name!r} ({len(co)} points)", obj=obj)
     if obj.type == "CURVES":
         curves = obj.data
@@ -213,14 +201,14 @@ def read_source(
         co = co.reshape(-1, 3)[c.first_point_index : c.first_point_index + c.points_length]
         cyclic = curves.attributes.get("cyclic")
         closed = bool(cyclic.data[i].value) if cyclic is not None else False
-        return SmoothSource(name, _world(obj, co), closed, f"the points of curve {i} of {name!r} ({len(co)} points)", obj=obj)
+        return SmoothSource(name, scene_io.to_world(obj, co), closed, f"the points of curve {i} of {name!r} ({len(co)} points)", obj=obj)
     try:
         layer, strokes = compat.grease_pencil_strokes(obj)
     except LookupError as exc:
         raise PathError(f"Nothing to smooth: {exc}.", "stroke") from None
     i = _pick(len(strokes), -1 if stroke is None else stroke, "stroke", name)
     co, closed = strokes[i]
-    return SmoothSource(name, _world(obj, co), closed,
+    return SmoothSource(name, scene_io.to_world(obj, co), closed,
                         f"stroke {i} of layer {layer!r} of {name!r} ({len(co)} points)", obj=obj)
 
 

@@ -114,16 +114,19 @@ class SmoothingOptions:
     def from_text(cls, text: str) -> SmoothingOptions:
         """``"gaussian:width=8,ends=reflect,passes=2"`` as options (the CLI's ``--method``)."""
         name, raw = parse_choice(text, "method")
-        if name not in METHODS:
-            raise InvalidParameterError(f"Unknown smoothing method {name!r}{did_you_mean(name, METHODS, 'methods')}.", "method")
         return cls.from_mapping({"method": name, **raw}, name)
 
     @classmethod
     def from_mapping(cls, data: dict[str, Any], where: str = "smoothing") -> SmoothingOptions:
         """Options from a mapping whose values may be text (``{"width": "8"}``)."""
         method = data.get("method", "average")
+        if method not in METHODS:
+            # Before the parameters: their errors would only hide this one.
+            raise InvalidParameterError(
+                f"Unknown smoothing method {method!r}{did_you_mean(str(method), METHODS, 'methods')}.", "method"
+            )
         values: dict[str, Any] = {"method": method}
-        allowed = _PARAMETERS.get(method, ())
+        allowed = _PARAMETERS[method]
         for key, value in data.items():
             if key == "method":
                 continue
