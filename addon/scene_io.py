@@ -77,7 +77,8 @@ def as_array(value: object) -> NDArray[np.float64]:
     return np.array(value, dtype=np.float64)
 
 
-def _points(collection: bpy.types.bpy_prop_collection, attr: str, width: int) -> NDArray[np.float64]:
+def point_array(collection: bpy.types.bpy_prop_collection, attr: str, width: int) -> NDArray[np.float64]:
+    """``attr`` of every item of a collection in one ``foreach_get``, shape (n, width)."""
     out = np.empty(len(collection) * width, dtype=np.float64)
     collection.foreach_get(attr, out)
     return out.reshape(-1, width)
@@ -240,16 +241,16 @@ def _legacy_spline(name: str, index: int, sp: bpy.types.Spline) -> Path:
         if len(pts) < 2:
             raise PathError(f"{where} has {len(pts)} point(s); a path needs at least two.", "path")
         return BezierPath.from_spline(
-            _points(pts, "co", 3), _points(pts, "handle_left", 3), _points(pts, "handle_right", 3),
+            point_array(pts, "co", 3), point_array(pts, "handle_left", 3), point_array(pts, "handle_right", 3),
             cyclic=sp.use_cyclic_u,
         )
     if sp.type == "POLY":
         pts = sp.points
         if len(pts) < 2:
             raise PathError(f"{where} has {len(pts)} point(s); a path needs at least two.", "path")
-        return BezierPath.from_polyline(_points(pts, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
+        return BezierPath.from_polyline(point_array(pts, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
     if sp.type == "NURBS":
-        co = _points(sp.points, "co", 4)
+        co = point_array(sp.points, "co", 4)
         bad = np.flatnonzero(~(co[:, 3] > 0))
         if bad.size:
             raise PathError(
@@ -366,7 +367,7 @@ def mesh_chain(obj: bpy.types.Object, loose: bool = False) -> tuple[NDArray[np.f
         names the mesh and the vertex.
     """
     mesh = obj.data
-    co = _points(mesh.vertices, "co", 3) if len(mesh.vertices) else np.zeros((0, 3))
+    co = point_array(mesh.vertices, "co", 3) if len(mesh.vertices) else np.zeros((0, 3))
     edges = np.empty(2 * len(mesh.edges), dtype=np.int64)
     mesh.edges.foreach_get("vertices", edges)
     try:

@@ -148,68 +148,79 @@ def read_source(
         Nothing to smooth, an index out of range; the message names the object.
     """
     scene = scene or bpy.context.scene
-    name = obj.name
     spline = None if spline is None else whole_number(spline, "spline", -(2**31))
     stroke = None if stroke is None else whole_number(stroke, "stroke", -(2**31))
     use_motion = animation if animation is not None else obj.type not in GEOMETRY_TYPES
-    if frames is not None and not use_motion:
-        raise InvalidParameterError(
-            f"`frames` are for smoothing a motion; {name!r} is smoothed by its points (ask for its animation).", "frames"
-        )
     if use_motion:
-        if frames is not None:
-            if isinstance(frames, (str, bytes)) or not hasattr(frames, "__len__") or len(frames) != 2:
-                raise InvalidParameterError(f"`frames` must be (start, end), got {frames!r}.", "frames")
-            frames = (whole_number(frames[0], "frames", -(2**20)), whole_number(frames[1], "frames", -(2**20)))
-        start, end = frames if frames is not None else (scene.frame_start, scene.frame_end)
-        if end <= start:
-            raise InvalidParameterError(f"The frame range {start}-{end} is empty; the end must come after the start.", "frames")
-        frame_list = np.arange(int(start), int(end) + 1)
-        worlds = scene_io.world_matrices_over_frames(scene, [obj], frame_list)[name]
-        pts = worlds[:, :3, 3].copy()
-        if np.ptp(pts, axis=0).max() == 0.0:
-            raise PathError(f"{name!r} does not move in frames {start}-{end}; there is no motion to smooth.", "source")
-        return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}", frame_list, obj,
-                            frame_list.astype(np.float64))
+        return _motion_source(obj, frames, scene)
+    if frames is not None:
+        raise InvalidParameterError(
+            f"`frames` are for smoothing a motion; {obj.name!r} is smoothed by its points (ask for its animation).", "frames"
+        )
     if obj.type == "MESH":
-        # With edges they must form one chain (a branch is an error naming the vertex);
-        # without, the vertices are taken in index order (an imported point track).
-        local, closed, how = scene_io.mesh_chain(obj, loose=len(obj.data.edges) == 0)
-        if how == "vertex order":
-            how = "vertices (in index order: it has no edges)"
-        return SmoothSource(name, scene_io.to_world(obj, local), closed, f"the {how} of {name!r} ({len(local)} vertices)", obj=obj)
+        return _mesh_source(obj)
     if obj.type == "CURVE":
-        splines = obj.data.splines
-        i = _pick(len(splines), spline, "spline", name)
-        sp = splines[i]
-        if sp.type == "BEZIER":
-            co = np.empty(3 * len(sp.bezier_points))
-            sp.bezier_points.foreach_get("co", co)
-            co = co.reshape(-1, 3)
-        else:
-            co4 = np.empty(4 * len(sp.points))
-            sp.points.foreach_get("co", co4)
-            co = co4.reshape(-1, 4)[:, :3]
-        return SmoothSource(name, scene_io.to_world(obj, co), bool(sp.use_cyclic_u),
-                            f"the points of spline {i} of {name!r} ({len(co)} points)", obj=obj)
+        return _curve_source(obj, spline)
     if obj.type == "CURVES":
-        curves = obj.data
-        i = _pick(len(curves.curves), spline, "spline", name)
-        c = curves.curves[i]
-        co = np.empty(3 * len(curves.points))
-        curves.points.foreach_get("position", co)
-        co = co.reshape(-1, 3)[c.first_point_index : c.first_point_index + c.points_length]
-        cyclic = curves.attributes.get("cyclic")
-        closed = bool(cyclic.data[i].value) if cyclic is not None else False
-        return SmoothSource(name, scene_io.to_world(obj, co), closed, f"the points of curve {i} of {name!r} ({len(co)} points)", obj=obj)
+        return _curves_source(obj, spline)
+    return _stroke_source(obj, stroke)
+
+
+def _motion_source(obj: bpy.types.Object, frames: tuple[int, int] | None, scene: bpy.types.Scene) -> SmoothSource:
+    name = obj.name
+    if frames is not None:
+        if isinstance(frames, (str, bytes)) or not hasattr(frames, "__len__") or len(frames) != 2:
+            raise InvalidParameterError(f"`frames` must be (start, end), got {frames!r}.", "frames")
+        frames = (whole_number(frames[0], "frames", -(2**20)), whole_number(frames[1], "frames", -(2**20)))
+    start, end = frames if frames is not None else (scene.frame_start, scene.frame_end)
+    if end <= start:
+        raise InvalidParameterError(f"The frame range {start}-{end} is empty; the end must come after the start.", "frames")
+    frame_list = np.arange(int(start), int(end) + 1)
+    pts = scene_io.world_matrices_over_frames(scene, [obj], frame_list)[name][:, :3, 3].copy()
+    if np.ptp(pts, axis=0).max() == 0.0:
+        raise PathError(f"{name!r} does not move in frames {start}-{end}; there is no motion to smooth.", "source")
+    return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}", frame_list, obj,
+                        frame_list.astype(np.float64))
+
+
+def _mesh_source(obj: bpy.types.Object) -> SmoothSource:
+    # With edges they must form one chain (a branch is an error naming the vertex);
+    # without, the vertices are taken in index order (an imported point track).
+    local, closed, how = scene_io.mesh_chain(obj, loose=len(obj.data.edges) == 0)
+    if how == "vertex order":
+        how = "vertices (in index order: it has no edges)"
+    return SmoothSource(obj.name, scene_io.to_world(obj, local), closed,
+                        f"the {how} of {obj.name!r} ({len(local)} vertices)", obj=obj)
+
+
+def _curve_source(obj: bpy.types.Object, spline: int | None) -> SmoothSource:
+    i = _pick(len(obj.data.splines), spline, "spline", obj.name)
+    sp = obj.data.splines[i]
+    co = scene_io.point_array(sp.bezier_points, "co", 3) if sp.type == "BEZIER" else scene_io.point_array(sp.points, "co", 4)[:, :3]
+    return SmoothSource(obj.name, scene_io.to_world(obj, co), bool(sp.use_cyclic_u),
+                        f"the points of spline {i} of {obj.name!r} ({len(co)} points)", obj=obj)
+
+
+def _curves_source(obj: bpy.types.Object, spline: int | None) -> SmoothSource:
+    curves = obj.data
+    i = _pick(len(curves.curves), spline, "spline", obj.name)
+    c = curves.curves[i]
+    co = scene_io.point_array(curves.points, "position", 3)[c.first_point_index : c.first_point_index + c.points_length]
+    cyclic = curves.attributes.get("cyclic")
+    closed = bool(cyclic.data[i].value) if cyclic is not None else False
+    return SmoothSource(obj.name, scene_io.to_world(obj, co), closed,
+                        f"the points of curve {i} of {obj.name!r} ({len(co)} points)", obj=obj)
+
+
+def _stroke_source(obj: bpy.types.Object, stroke: int | None) -> SmoothSource:
     try:
         layer, strokes = compat.grease_pencil_strokes(obj)
     except LookupError as exc:
         raise PathError(f"Nothing to smooth: {exc}.", "stroke") from None
-    i = _pick(len(strokes), -1 if stroke is None else stroke, "stroke", name)
+    i = _pick(len(strokes), -1 if stroke is None else stroke, "stroke", obj.name)
     co, closed = strokes[i]
-    return SmoothSource(name, scene_io.to_world(obj, co), closed,
-                        f"stroke {i} of layer {layer!r} of {name!r} ({len(co)} points)", obj=obj)
+    return SmoothSource(obj.name, scene_io.to_world(obj, co), closed,
+                        f"stroke {i} of layer {layer!r} of {obj.name!r} ({len(co)} points)", obj=obj)
 
 
 def csv_source(path: str | Path) -> SmoothSource:
