@@ -16,14 +16,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from .arclength import ArcLength
 from .errors import InvalidParameterError
-from .frames import fill_from_neighbours, parse_axis, rotation_from_forward_up, runs, unit_directions
+from .frames import parse_axis, runs
 from .messages import Message, frame_ranges_text
+from .orientation import METHODS as ORIENTATIONS
+from .orientation import Orientation, OrientationInputs, orient
 from .path import Path
+from .quaternion import angle_between
 from .rotation import hemisphere_continuous, quaternion_from_matrix
 from .timing import DistanceFunction, SineEase
-
-#: Orientation modes of the foundation; more arrive with the orientation work.
-ORIENTATIONS = ("tangent", "look-at")
 
 #: Blender's frame limit (MAXFRAME); keys beyond it cannot be edited in Blender, and
 #: float32 key times stop resolving whole frames far beyond it (2**24).
@@ -42,23 +42,26 @@ class MotionSpec:
     timing : DistanceFunction
         Normalised distance as a function of normalised time; ``s(0)`` is at the
         start of the path at ``frame_start``, ``s(1)`` at its end at ``frame_end``.
-    orientation : {"tangent", "look-at"}
-        ``tangent``: the forward axis follows the path's direction of travel.
-        ``look-at``: the forward axis points at a target (see :func:`sample`).
+    orientation : Orientation or str
+        How the object faces (see :mod:`.orientation`); text such as
+        ``"rmf:bank=1"`` is parsed.
     forward_axis, up_axis : str
         Local axes sent forward and up, e.g. ``"+Y"``/``"+Z"`` (Follow Path's default)
         or ``"-Z"``/``"+Y"`` (cameras and lights).
     world_up : tuple of 3 float
         Reference up direction in world space (Blender's world up is +Z).
+    fps : float
+        Frames per second: banking needs real speeds, the report angular velocity.
     """
 
     frame_start: int
     frame_end: int
     timing: DistanceFunction = SineEase()
-    orientation: str = "tangent"
+    orientation: Orientation = Orientation()
     forward_axis: str = "+Y"
     up_axis: str = "+Z"
     world_up: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    fps: float = 24.0
 
     def __post_init__(self) -> None:
         for name in ("frame_start", "frame_end"):
@@ -78,11 +81,15 @@ class MotionSpec:
             raise InvalidParameterError(
                 f"`timing` must be a DistanceFunction, got {type(self.timing).__name__}.", "timing"
             )
-        if self.orientation not in ORIENTATIONS:
+        if isinstance(self.orientation, str):
+            object.__setattr__(self, "orientation", Orientation.from_text(self.orientation))
+        if not isinstance(self.orientation, Orientation):
             raise InvalidParameterError(
-                f"Unknown orientation {self.orientation!r}; choose one of: {', '.join(ORIENTATIONS)}.",
+                f"`orientation` must be an Orientation or its text, got {type(self.orientation).__name__}.",
                 "orientation",
             )
+        if isinstance(self.fps, bool) or not isinstance(self.fps, (int, float)) or not (math.isfinite(self.fps) and self.fps > 0):
+            raise InvalidParameterError(f"`fps` must be a positive number of frames per second, got {self.fps!r}.", "fps")
         fi, _ = parse_axis(self.forward_axis, "forward_axis")
         ui, _ = parse_axis(self.up_axis, "up_axis")
         if fi == ui:
@@ -126,6 +133,10 @@ class Motion:
         Largest difference between the distance covered in a frame and the distance
         the timing asks for, relative to the largest per-frame distance.
     messages : list of Message
+    angular_velocity : ndarray, shape (F - 1,)
+        Rotation from each frame to the next, degrees per second.
+    roll : ndarray, shape (F,)
+        Roll added about forward (constant, keyed, tilt, banking), radians.
     """
 
     frames: NDArray[np.float64]
@@ -138,26 +149,20 @@ class Motion:
     path_length: float
     max_speed_deviation: float
     messages: list[Message]
+    angular_velocity: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
+    roll: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
 
+    @property
+    def max_angular_velocity(self) -> float:
+        """Fastest turn, degrees per second (0 for a single frame)."""
+        return float(self.angular_velocity.max(initial=0.0))
 
-def _tangents(path: Path, u: NDArray[np.float64], scale: float) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """Unit direction of travel at ``u``, shape (F, 3), and where it is defined."""
-    fwd, ok = unit_directions(path.evaluate(u, 1), scale)
-    if not ok.all():
-        # Where the speed is zero (a handle on its knot, coincident control points),
-        # P'(u) ~ (u - u0) P''(u0): the direction of travel is +-P''(u0).  Leaving a
-        # segment's start it is +P'', arriving at a segment's end it is -P''.
-        bad = np.flatnonzero(~ok)
-        _, t = path.locate(u[bad])
-        sign = np.where(t < 0.5, 1.0, -1.0)[:, None]
-        for order in (2, 3):
-            d, d_ok = unit_directions(sign * path.evaluate(u[bad], order), scale)
-            fwd[bad[d_ok]] = d[d_ok]
-            ok[bad[d_ok]] = True
-            bad, sign = bad[~d_ok], sign[~d_ok]
-            if not bad.size:
-                break
-    return fwd, ok
+    @property
+    def max_angular_velocity_frame(self) -> int | None:
+        """Frame at which the fastest turn starts."""
+        if not self.angular_velocity.size:
+            return None
+        return int(self.frames[int(np.argmax(self.angular_velocity))])
 
 
 def sample(
@@ -166,6 +171,7 @@ def sample(
     *,
     arclength: ArcLength | None = None,
     look_at: ArrayLike | None = None,
+    inputs: OrientationInputs | None = None,
 ) -> Motion:
     """Sample an object's motion along a path at every frame of ``spec``.
 
@@ -179,6 +185,10 @@ def sample(
     look_at : array_like, shape (3,) or (F, 3), optional
         World-space target for ``orientation="look-at"``: a point, or one point per
         frame (a moving target).  Required for that orientation, ignored otherwise.
+        Shorthand for ``inputs.look_at``.
+    inputs : OrientationInputs, optional
+        Up references, a centre-of-interest curve, the curve's tilt
+        (see :class:`~.orientation.OrientationInputs`).
 
     Returns
     -------
@@ -227,43 +237,20 @@ def sample(
     distances = fraction * table.length
     u = table.u_of_s(distances)
     positions = path.evaluate(u)
-    scale = table.length
-
-    if spec.orientation == "tangent":
-        forward, ok = _tangents(path, u, scale)
-        if not ok.any():  # pragma: no cover - a path of positive length has a tangent
-            raise InvalidParameterError("The path has no direction of travel anywhere.", "path")
-    else:
-        if look_at is None:
-            raise InvalidParameterError("Orientation 'look-at' needs a target (`look_at`).", "look_at")
-        target = np.asarray(look_at, dtype=np.float64)
-        if target.shape not in ((3,), (len(frames), 3)) or not np.isfinite(target).all():
-            raise InvalidParameterError(
-                f"`look_at` must be a finite point, shape (3,) or ({len(frames)}, 3), got shape {target.shape}.",
-                "look_at",
-            )
-        forward, ok = unit_directions(target - positions, scale)
-        if not ok.any():
-            raise InvalidParameterError(
-                "The look-at target is at the object's position on every frame.", "look_at"
-            )
-    if not ok.all():
-        bad = runs(~ok)
-        what = "the path has no direction" if spec.orientation == "tangent" else "the look-at target is at the object"
-        messages.append(Message.warning(
-            f"At frames {frame_ranges_text([(int(frames[a]), int(frames[b])) for a, b in bad])} "
-            f"{what}; the orientation of the neighbouring frames is held."
-        ))
-        forward = fill_from_neighbours(forward, ok)
-
-    rotations, filled = rotation_from_forward_up(forward, spec.world_up, spec.forward_axis, spec.up_axis)
-    if filled.any():
-        spans = [(int(frames[a]), int(frames[b])) for a, b in runs(filled)]
-        messages.append(Message.info(
-            f"At frames {frame_ranges_text(spans)} the forward direction is parallel to world up; "
-            "up is carried over from the neighbouring frames."
-        ))
+    if spec.orientation.needs_target and look_at is None and (inputs is None or (
+        inputs.look_at is None and inputs.look_at_path is None
+    )):
+        raise InvalidParameterError("Orientation 'look-at' needs a target (`look_at`).", "look_at")
+    if look_at is not None:
+        inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=np.asarray(look_at, dtype=np.float64))
+    oriented = orient(
+        table, u, distances, positions, frames, times, spec.orientation,
+        fps=spec.fps, forward_axis=spec.forward_axis, up_axis=spec.up_axis, world_up=spec.world_up, inputs=inputs,
+    )
+    messages.extend(oriented.messages)
+    rotations = oriented.rotations
     quaternions = hemisphere_continuous(quaternion_from_matrix(rotations))
+    angular = np.degrees(angle_between(quaternions[:-1], quaternions[1:])) * spec.fps
 
     achieved = np.diff(table.s_of_u(u))
     wanted = np.diff(distances)
@@ -282,4 +269,6 @@ def sample(
         path_length=table.length,
         max_speed_deviation=deviation,
         messages=messages,
+        angular_velocity=angular,
+        roll=oriented.roll,
     )

@@ -16,8 +16,11 @@ from typing import Any
 from .errors import InvalidParameterError, SpecError
 from .frames import AXES, parse_axis
 from .interpolation import family_from_text
-from .motion import MAX_FRAME, ORIENTATIONS, MotionSpec
-from .options_text import did_you_mean
+from .motion import MAX_FRAME, MotionSpec
+from .options_text import did_you_mean, parse_choice
+from .orientation import Orientation
+from .rotation import matrix_from_euler, quaternion_from_matrix
+from .up import UpReference, parse_up
 from .timing import DistanceFunction, KeyedTiming, VelocitySketch, timing_from_text
 
 #: ``AUTO`` picks -Z forward / +Y up for cameras and lights, +Y / +Z for other objects.
@@ -44,12 +47,27 @@ class BakeOptions:
     timing : str
         Distance-time function, ``NAME[:key=value,...]`` (see :mod:`.timing`).
     orientation : str or None
-        ``"tangent"`` or ``"look-at"``; ``None`` means look-at when ``look_at`` is
-        given and tangent otherwise.
+        ``NAME[:key=value,...]``, a method of :mod:`.orientation` (``"tangent"``,
+        ``"rmf:bank=1"``, ``"look-ahead:ahead=5,points=4"`` ...); ``None`` means
+        look-at when ``look_at`` is given and tangent otherwise.
     look_at : str, (float, float, float) or None
-        Target of the look-at orientation: an object name or a world-space point.
-    forward, up : str
+        Centre of interest of the look-at orientation: an object name or a
+        world-space point (a curve travelled with ``look-at:along=true``).
+    up : str, (float, float, float) or None
+        Up reference (see :mod:`.up`): an axis (``"+Z"``), a vector, an object
+        (``U(s)`` is its position, or a curve's point), or an object's axis
+        (``"Empty:+Z"``).  ``None`` is world +Z.
+    forward_axis, up_axis : str
         Local axes sent forward and up (``"+Y"``, ``"-Z"``...) or ``"AUTO"``.
+    roll_keys : tuple of (x, degrees) or None
+        A roll function on top of the orientation, at normalised time (or distance,
+        ``roll_by=distance`` in the orientation text).
+    orientation_keys : tuple of (at, w, x, y, z) or (at, rx, ry, rz) or None
+        Keys of the ``keys`` orientation: at a frame (or a distance) a world rotation
+        as a quaternion, or as XYZ Euler angles in degrees.
+    orientation_keys_object : str or None
+        The ``keys`` orientation takes its keys from this object instead: its world
+        rotation at each frame where its rotation is keyed.
     rotation : {"quaternion", "euler"}
         Rotation channels written; Euler angles are kept continuous.
     interpolation : {"bezier", "linear"}
@@ -94,8 +112,12 @@ class BakeOptions:
     timing: str = "sine"
     orientation: str | None = None
     look_at: str | Point | None = None
-    forward: str = "AUTO"
-    up: str = "AUTO"
+    up: str | Point | None = None
+    forward_axis: str = "AUTO"
+    up_axis: str = "AUTO"
+    roll_keys: tuple[tuple[float, ...], ...] | None = None
+    orientation_keys: tuple[tuple[float, ...], ...] | None = None
+    orientation_keys_object: str | None = None
     rotation: str = "quaternion"
     interpolation: str = "bezier"
     replace: bool = False
@@ -141,37 +163,7 @@ class BakeOptions:
         if self.timing_keys is not None and self.velocity_keys is not None:
             raise InvalidParameterError("Give timing keys or velocity keys, not both.", "velocity_keys")
         self.timing_function()  # validates the timing text or keys
-        if self.orientation is not None and self.orientation not in ORIENTATIONS:
-            raise InvalidParameterError(
-                f"Unknown orientation {self.orientation!r}; choose one of: {', '.join(ORIENTATIONS)}.",
-                "orientation",
-            )
-        if self.look_at is not None:
-            if isinstance(self.look_at, str):
-                if not self.look_at:
-                    raise InvalidParameterError("`look_at` must name an object or give a point.", "look_at")
-            elif not (
-                isinstance(self.look_at, tuple)
-                and len(self.look_at) == 3
-                and all(isinstance(c, (int, float)) and math.isfinite(c) for c in self.look_at)
-            ):
-                raise InvalidParameterError(
-                    f"`look_at` must be an object name or a point (x, y, z), got {self.look_at!r}.", "look_at"
-                )
-        if self.orientation == "look-at" and self.look_at is None:
-            raise InvalidParameterError("Orientation 'look-at' needs a target: set `look_at`.", "look_at")
-        if self.orientation == "tangent" and self.look_at is not None:
-            raise InvalidParameterError(
-                "`look_at` is only used by the 'look-at' orientation, but orientation is 'tangent'.", "look_at"
-            )
-        for name in ("forward", "up"):
-            value = getattr(self, name)
-            if value != "AUTO":
-                parse_axis(value, name)
-        if self.forward != "AUTO" and self.up != "AUTO" and parse_axis(self.forward, "forward")[0] == parse_axis(self.up, "up")[0]:
-            raise InvalidParameterError(
-                f"`forward` ({self.forward}) and `up` ({self.up}) must be different axes.", "up"
-            )
+        self._check_orientation()
         if self.rotation not in ROTATION_FORMATS:
             raise InvalidParameterError(
                 f"`rotation` must be one of {', '.join(ROTATION_FORMATS)}, got {self.rotation!r}.", "rotation"
@@ -204,6 +196,65 @@ class BakeOptions:
                 )
             if self.path is not None:
                 raise InvalidParameterError("Give a path object (`path`) or points (`path_points`), not both.", "path_points")
+
+    def _check_orientation(self) -> None:
+        if self.orientation is not None and not isinstance(self.orientation, str):
+            raise InvalidParameterError(f"`orientation` must be text, got {self.orientation!r}.", "orientation")
+        method = self.orientation_method
+        if self.look_at is not None:
+            if isinstance(self.look_at, str):
+                if not self.look_at:
+                    raise InvalidParameterError("`look_at` must name an object or give a point.", "look_at")
+            elif not (
+                isinstance(self.look_at, tuple)
+                and len(self.look_at) == 3
+                and all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in self.look_at)
+            ):
+                raise InvalidParameterError(
+                    f"`look_at` must be an object name or a point (x, y, z), got {self.look_at!r}.", "look_at"
+                )
+        if method == "look-at" and self.look_at is None:
+            raise InvalidParameterError("Orientation 'look-at' needs a target (a centre of interest): set `look_at`.", "look_at")
+        if method != "look-at" and self.look_at is not None:
+            raise InvalidParameterError(
+                f"`look_at` is only used by the 'look-at' orientation, but orientation is {method!r}.", "look_at"
+            )
+        if self.up is not None:
+            parse_up(self.up)
+        if self.orientation_keys_object is not None:
+            if not isinstance(self.orientation_keys_object, str) or not self.orientation_keys_object:
+                raise InvalidParameterError(
+                    f"`orientation_keys_object` must be an object name, got {self.orientation_keys_object!r}.",
+                    "orientation_keys_object",
+                )
+            if self.orientation_keys is not None:
+                raise InvalidParameterError(
+                    "Give orientation keys or an object to take them from, not both.", "orientation_keys_object"
+                )
+        if (self.orientation_keys is not None or self.orientation_keys_object is not None) and method != "keys":
+            raise InvalidParameterError(
+                f"Orientation keys are used by the 'keys' orientation, but orientation is {method!r}.", "orientation_keys"
+            )
+        stand_in = ((0.0, 1.0, 0.0, 0.0, 0.0),) if self.orientation_keys_object is not None else None
+        spec = self.orientation_spec(stand_in)
+        if spec.along and not isinstance(self.look_at, str):
+            raise InvalidParameterError(
+                "`along=true` makes the centre of interest travel a curve: `look_at` must name a curve object.", "look_at"
+            )
+        for name in ("forward_axis", "up_axis"):
+            value = getattr(self, name)
+            if not isinstance(value, str):
+                raise InvalidParameterError(f"`{name}` must be an axis name such as '+Y', got {value!r}.", name)
+            if value != "AUTO":
+                parse_axis(value, name)
+        if (
+            self.forward_axis != "AUTO"
+            and self.up_axis != "AUTO"
+            and parse_axis(self.forward_axis, "forward_axis")[0] == parse_axis(self.up_axis, "up_axis")[0]
+        ):
+            raise InvalidParameterError(
+                f"`forward_axis` ({self.forward_axis}) and `up_axis` ({self.up_axis}) must be different axes.", "up_axis"
+            )
 
     def _check_units(self) -> None:
         for name in ("start", "duration", "arrive"):
@@ -252,10 +303,57 @@ class BakeOptions:
     # ------------------------------------------------------------------ derived
     @property
     def resolved_orientation(self) -> str:
-        """The orientation, with ``None`` resolved from ``look_at``."""
+        """The orientation text, with ``None`` resolved from ``look_at``."""
         if self.orientation is not None:
             return self.orientation
         return "look-at" if self.look_at is not None else "tangent"
+
+    @property
+    def orientation_method(self) -> str:
+        """The orientation's method name (``"rmf"`` for ``"rmf:bank=1"``)."""
+        return parse_choice(self.resolved_orientation, "orientation")[0]
+
+    @property
+    def up_reference(self) -> UpReference | None:
+        """The parsed ``up``, or ``None`` for world +Z."""
+        return None if self.up is None else parse_up(self.up)
+
+    def orientation_key_rows(self) -> tuple[tuple[float, ...], ...] | None:
+        """``orientation_keys`` as rows (at, w, x, y, z); Euler rows converted."""
+        if self.orientation_keys is None:
+            return None
+        rows = _float_rows(self.orientation_keys, "orientation_keys")
+        out = []
+        for i, row in enumerate(rows):
+            if len(row) == 5:
+                out.append(row)
+            elif len(row) == 4:
+                q = quaternion_from_matrix(matrix_from_euler([math.radians(c) for c in row[1:]], "XYZ"))
+                out.append((row[0], *(float(c) for c in q)))
+            else:
+                raise InvalidParameterError(
+                    f"Orientation key {i} must be (at, w, x, y, z) or (at, rx, ry, rz) in degrees, got {len(row)} numbers.",
+                    "orientation_keys",
+                )
+        if not out:
+            raise InvalidParameterError("`orientation_keys` is empty.", "orientation_keys")
+        return tuple(out)
+
+    def orientation_spec(self, keys: tuple[tuple[float, ...], ...] | None = None) -> Orientation:
+        """The core :class:`~.orientation.Orientation`, with roll keys and orientation keys.
+
+        Parameters
+        ----------
+        keys : rows (at, w, x, y, z), optional
+            Keys read from ``orientation_keys_object`` by the caller.
+        """
+        extra: dict[str, Any] = {}
+        if self.roll_keys is not None:
+            extra["roll_keys"] = _float_rows(self.roll_keys, "roll_keys")
+        rows = keys if keys is not None else self.orientation_key_rows()
+        if rows is not None:
+            extra["keys"] = rows
+        return Orientation.from_text(self.resolved_orientation, **extra)
 
     def timing_function(self) -> DistanceFunction:
         """The distance-time function: keys or a sketch when given, else :attr:`timing`.
@@ -286,25 +384,36 @@ class BakeOptions:
         free axis.
         """
         default_f, default_u = ("-Z", "+Y") if is_camera_like else ("+Y", "+Z")
-        fwd = default_f if self.forward == "AUTO" else self.forward
-        up = default_u if self.up == "AUTO" else self.up
-        if parse_axis(fwd, "forward")[0] == parse_axis(up, "up")[0]:
-            if self.up == "AUTO":
+        fwd = default_f if self.forward_axis == "AUTO" else self.forward_axis
+        up = default_u if self.up_axis == "AUTO" else self.up_axis
+        if parse_axis(fwd, "forward_axis")[0] == parse_axis(up, "up_axis")[0]:
+            if self.up_axis == "AUTO":
                 up = next(a for a in ("+Z", "+Y", "+X") if a[1] != fwd[1])
             else:
                 fwd = next(a for a in ("+Y", "-Z", "+X") if a[1] != up[1])
         return fwd, up
 
-    def motion_spec(self, frame_start: int, frame_end: int, is_camera_like: bool) -> MotionSpec:
-        """The core spec for one object, with the frame range decided by the caller."""
+    def motion_spec(
+        self,
+        frame_start: int,
+        frame_end: int,
+        is_camera_like: bool,
+        fps: float = 24.0,
+        keys: tuple[tuple[float, ...], ...] | None = None,
+    ) -> MotionSpec:
+        """The core spec for one object, with the frame range and rate decided by the caller.
+
+        ``keys`` are orientation keys read from ``orientation_keys_object``.
+        """
         fwd, up = self.axes_for(is_camera_like)
         return MotionSpec(
             frame_start=int(frame_start),
             frame_end=int(frame_end),
             timing=self.timing_function(),
-            orientation=self.resolved_orientation,
+            orientation=self.orientation_spec(keys),
             forward_axis=fwd,
             up_axis=up,
+            fps=float(fps),
         )
 
     def replaced(self, **changes: Any) -> BakeOptions:
@@ -343,9 +452,9 @@ class BakeOptions:
                 raise SpecError(f"{where}: unknown key {key!r}{did_you_mean(key, names, 'known keys')}.", key)
             if key == "frames" and isinstance(value, list):
                 value = tuple(value)
-            if key == "look_at" and isinstance(value, list):
+            if key in ("look_at", "up") and isinstance(value, list):
                 value = tuple(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v for v in value)
-            if key in ("path_points", "timing_keys", "velocity_keys") and isinstance(value, list):
+            if key in ("path_points", "timing_keys", "velocity_keys", "roll_keys", "orientation_keys") and isinstance(value, list):
                 value = tuple(
                     tuple(float(c) if isinstance(c, (int, float)) and not isinstance(c, bool) else c for c in p)
                     if isinstance(p, list) else p
@@ -369,7 +478,14 @@ class BakeOptions:
         SpecError
             As :meth:`from_mapping`.
         """
-        stand_in = cls(look_at=(0.0, 0.0, 0.0)) if data.get("orientation") == "look-at" else None
+        text = data.get("orientation")
+        method = parse_choice(text, "orientation")[0] if isinstance(text, str) else None
+        stand_in = None
+        if method == "look-at" and "look_at" not in data:
+            along = "along=true" in text.replace(" ", "").lower()  # type: ignore[union-attr]
+            stand_in = cls(orientation=text, look_at="target" if along else (0.0, 0.0, 0.0))
+        elif method == "keys" and "orientation_keys" not in data and "orientation_keys_object" not in data:
+            stand_in = cls(orientation=text, orientation_keys_object="keys")
         cls.from_mapping(data, where, base=stand_in)
 
     def to_mapping(self, keys: tuple[str, ...] | None = None) -> dict[str, Any]:

@@ -39,7 +39,7 @@ FACTORY_PRESET_DIR = FACTORY_PRESET_ROOT / "motion"
 
 #: Fields of BakeOptions each kind of preset may set.
 KIND_KEYS = {
-    "motion": ("timing", "timing_keys", "velocity_keys", "orientation", "forward", "up", "rotation", "interpolation"),
+    "motion": ("timing", "timing_keys", "velocity_keys", "orientation", "forward_axis", "up_axis", "roll_keys", "rotation", "interpolation"),
     "timing": ("timing", "timing_keys", "velocity_keys"),
 }
 PRESET_KEYS = KIND_KEYS["motion"]

@@ -125,7 +125,7 @@ def test_one_bad_object_means_nothing_is_baked():
     [
         (dict(timing="warp"), "Unknown timing 'warp'"),
         (dict(orientation="spin"), "Unknown orientation 'spin'"),
-        (dict(forward="+Q"), "`forward` must be one of"),
+        (dict(forward_axis="+Q"), "`forward_axis` must be one of"),
         (dict(rotation="matrix"), "`rotation` must be one of"),
         (dict(spline=-2), "spline index"),
         (dict(spline=5), r"has 1 spline\(s\), numbered 0 to 0; there is no spline 5"),

@@ -111,7 +111,7 @@ def test_presets_apply_save_and_remove():
     obj.pathglide.forward_axis = "POS_X"
     bpy.ops.pathglide.preset_add(label="My Sideways", description_text="x forward")
     mine = presets.all_presets()["my-sideways"]
-    assert mine.is_user and mine.values["forward"] == "+X" and mine.description == "x forward"
+    assert mine.is_user and mine.values["forward_axis"] == "+X" and mine.description == "x forward"
     obj.pathglide.forward_axis = "AUTO"
     bpy.ops.pathglide.preset_apply(name="my-sideways")
     assert obj.pathglide.forward_axis == "POS_X"

@@ -55,7 +55,7 @@ def test_a_camera_looks_along_minus_z_with_y_up():
 def test_chosen_axes(forward, up):
     path = scenes.bezier_curve("Path")
     obj = scenes.empty()
-    pathglide.bake(obj, path, frames=(1, 21), forward=forward, up=up, timing="constant")
+    pathglide.bake(obj, path, frames=(1, 21), forward_axis=forward, up_axis=up, timing="constant")
     mats = scenes.world_matrices(obj, FRAMES)
     tangents = reference_tangents(scenes.stored_segments(path), mats[:, :3, 3])
     fi, fs = "XYZ".index(forward[1]), 1 if forward[0] == "+" else -1

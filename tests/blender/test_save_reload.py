@@ -15,7 +15,7 @@ def test_save_reload_evaluate(tmp_path):
     obj = scenes.empty("Flyer")
     cam = scenes.camera()
     pathglide.bake(obj, path, frames=(1, 48), timing="constant")
-    pathglide.bake(cam, path, frames=(1, 48), look_at="Flyer", forward="-Z", up="+Y")
+    pathglide.bake(cam, path, frames=(1, 48), look_at="Flyer", forward_axis="-Z", up_axis="+Y")
     frames = [1, 13, 30, 48]
     before = {o.name: scenes.world_matrices(o, frames) for o in (obj, cam)}
     out = tmp_path / "baked.blend"

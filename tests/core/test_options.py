@@ -23,14 +23,14 @@ def test_look_at_implies_the_look_at_orientation():
 
 
 def test_auto_axis_avoids_an_explicit_partner():
-    assert BakeOptions(forward="+Z").axes_for(False) == ("+Z", "+Y")
-    assert BakeOptions(up="+Y").axes_for(False) == ("-Z", "+Y")
-    assert BakeOptions(up="-Z").axes_for(True) == ("+Y", "-Z")
+    assert BakeOptions(forward_axis="+Z").axes_for(False) == ("+Z", "+Y")
+    assert BakeOptions(up_axis="+Y").axes_for(False) == ("-Z", "+Y")
+    assert BakeOptions(up_axis="-Z").axes_for(True) == ("+Y", "-Z")
 
 
 def test_motion_spec_for_an_object():
     spec = BakeOptions(timing="constant", look_at="T").motion_spec(1, 50, is_camera_like=True)
-    assert (spec.frame_start, spec.frame_end, spec.orientation) == (1, 50, "look-at")
+    assert (spec.frame_start, spec.frame_end, spec.orientation.method) == (1, 50, "look-at")
     assert (spec.forward_axis, spec.up_axis) == ("-Z", "+Y")
 
 
@@ -46,8 +46,8 @@ def test_motion_spec_for_an_object():
         (dict(orientation="tangent", look_at="T"), "look_at", "only used by the 'look-at'"),
         (dict(look_at=(1.0, 2.0)), "look_at", "an object name or a point"),
         (dict(look_at=(1.0, float("nan"), 2.0)), "look_at", "an object name or a point"),
-        (dict(forward="+W"), "forward", "`forward` must be one of"),
-        (dict(forward="+Y", up="-Y"), "up", "must be different axes"),
+        (dict(forward_axis="+W"), "forward_axis", "`forward_axis` must be one of"),
+        (dict(forward_axis="+Y", up_axis="-Y"), "up_axis", "must be different axes"),
         (dict(rotation="matrix"), "rotation", "`rotation` must be one of quaternion, euler"),
         (dict(interpolation="cubic"), "interpolation", "`interpolation` must be one of"),
         (dict(spline=-1), "spline", "spline index"),

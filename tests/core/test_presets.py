@@ -25,7 +25,7 @@ def test_factory_presets_load_and_apply():
         assert not preset.is_user and preset.label and preset.description
         assert set(preset.values) <= set(PRESET_KEYS)
     applied = presets["camera-look-at"].apply(BakeOptions(path="P", look_at="T"))
-    assert applied.resolved_orientation == "look-at" and applied.forward == "-Z"
+    assert applied.resolved_orientation == "look-at" and applied.forward_axis == "-Z"
 
 
 def test_user_presets_save_override_and_remove(tmp_path):

@@ -31,7 +31,7 @@ def test_defaults_preset_and_entry_precedence():
     first, cam = entries[0].options, entries[1].options
     assert (first.path, first.frames, first.timing) == ("Flight", (1, 120), "constant")
     # The preset overrides [defaults]; the entry overrides the preset.
-    assert cam.timing == "sine" and cam.forward == "-Z" and cam.frames == (10, 100)
+    assert cam.timing == "sine" and cam.forward_axis == "-Z" and cam.frames == (10, 100)
     assert cam.resolved_orientation == "look-at" and cam.look_at == "Lead"
     assert entries[1].where == "shot.toml, [[bake]] 2"
 

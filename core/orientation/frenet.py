@@ -1,0 +1,132 @@
+"""The Frenet frame along a path, with its failures handled.
+
+``T = P'/|P'|``, ``B = (P' × P'')/|P' × P''|``, ``N = B × T``.  The lecture's frame
+is ``w = T``, ``u = (P'' × P')/|P'' × P'| = -B`` and ``v = u × w = -N``: Pathglide sends
+the object's forward axis to ``w`` and its up axis to ``v``, which for a camera (−Z
+forward, +Y up) gives the columns ``(u, v, -w)`` the lecture prescribes.
+
+Where ``P'' ∥ P'`` (straight stretches, inflection points) ``N`` is undefined; the
+frame is interpolated across such a stretch from the defined frames on either side
+(slerp by arc length, then made orthogonal to the actual tangent) and held past the
+ends.  Where the binormal reverses between neighbouring samples (an S-bend: the
+curve turns the other way) the normal flips; :func:`frenet_frames` reports where.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..frames import runs
+from ..quaternion import slerp
+from ..rotation import matrix_from_quaternion, quaternion_from_matrix
+
+Array = NDArray[np.float64]
+
+#: Curvature times path length below which the normal counts as undefined.
+STRAIGHT = 1e-6
+
+
+@dataclasses.dataclass
+class FrenetFrames:
+    """Frenet frames at F samples.
+
+    Attributes
+    ----------
+    tangent, normal, binormal : ndarray, shape (F, 3)
+        Right-handed orthonormal: ``binormal = tangent × normal``.
+    defined : ndarray of bool, shape (F,)
+        False where the normal was interpolated or held (straight, inflection).
+    flips : ndarray of int
+        Sample indices where the normal flips side relative to the previous defined
+        sample (the binormals point more than 90° apart).
+    """
+
+    tangent: Array
+    normal: Array
+    binormal: Array
+    defined: NDArray[np.bool_]
+    flips: NDArray[np.intp]
+
+    @property
+    def up(self) -> Array:
+        """The lecture's up ``v = -N``, shape (F, 3)."""
+        return -self.normal
+
+
+def frenet_frames(tangent: Array, d1: Array, d2: Array, s: Array, scale: float) -> FrenetFrames | None:
+    """Frenet frames from the first two derivatives at F samples.
+
+    Parameters
+    ----------
+    tangent : ndarray, shape (F, 3)
+        Unit tangents (``P'/|P'|``, with zero-speed samples already resolved).
+    d1, d2 : ndarray, shape (F, 3)
+        ``P'(u)`` and ``P''(u)`` at the samples.
+    s : ndarray, shape (F,)
+        Arc length of each sample, used to interpolate across undefined stretches.
+    scale : float
+        The path length (``κ · scale < 1e-6`` counts as straight).
+
+    Returns
+    -------
+    FrenetFrames, or None when the normal is undefined at every sample (the path is
+    straight).
+    """
+    cross = np.cross(d1, d2)
+    speed = np.linalg.norm(d1, axis=1)
+    cnorm = np.linalg.norm(cross, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kappa = np.where(speed > 0, cnorm / np.where(speed > 0, speed, 1.0) ** 3, 0.0)
+    defined = kappa * scale > STRAIGHT
+    if not defined.any():
+        return None
+    binormal = np.zeros_like(tangent)
+    binormal[defined] = cross[defined] / cnorm[defined, None]
+    # Keep B exactly orthogonal to the tangent used (which may come from P'' at a cusp).
+    binormal -= np.einsum("ij,ij->i", binormal, tangent)[:, None] * tangent
+    normal = np.cross(binormal, tangent)
+    good = np.flatnonzero(defined)
+    nb = np.linalg.norm(normal[good], axis=1)
+    normal[good] /= nb[:, None]
+    binormal[good] = np.cross(tangent[good], normal[good])
+
+    flips = good[1:][np.einsum("ij,ij->i", binormal[good[1:]], binormal[good[:-1]]) < 0]
+    if not defined.all():
+        normal = _fill(tangent, normal, binormal, defined, s)
+        binormal = np.cross(tangent, normal)
+    return FrenetFrames(tangent, normal, binormal, defined, flips)
+
+
+def _fill(tangent: Array, normal: Array, binormal: Array, defined: NDArray[np.bool_], s: Array) -> Array:
+    """Normals across undefined runs: slerped between the frames that bound them."""
+    out = normal.copy()
+    frames = np.stack([tangent, normal, binormal], axis=-1)  # columns T, N, B
+    n = len(defined)
+    for a, b in runs(~defined):
+        before, after = a - 1, b + 1
+        if before < 0 and after >= n:  # pragma: no cover - excluded by the caller
+            continue
+        if before < 0 or after >= n:
+            # Held past the ends of the defined part.
+            src = after if before < 0 else before
+            out[a : b + 1] = normal[src]
+        else:
+            q0, q1 = quaternion_from_matrix(frames[[before, after]])
+            span = s[after] - s[before]
+            frac = np.clip((s[a : b + 1] - s[before]) / span, 0.0, 1.0) if span != 0 else np.linspace(0, 1, b - a + 3)[1:-1]
+            out[a : b + 1] = matrix_from_quaternion(slerp(q0, q1, frac))[:, :, 1]
+        # Orthogonal to the actual tangent of each filled sample.
+        seg = out[a : b + 1]
+        t = tangent[a : b + 1]
+        seg -= np.einsum("ij,ij->i", seg, t)[:, None] * t
+        norm = np.linalg.norm(seg, axis=1)
+        fallback = norm < 1e-12
+        if fallback.any():  # the held normal is along this tangent: any perpendicular
+            alt = np.eye(3)[np.argmin(np.abs(t[fallback]), axis=1)]
+            seg[fallback] = alt - np.einsum("ij,ij->i", alt, t[fallback])[:, None] * t[fallback]
+            norm = np.linalg.norm(seg, axis=1)
+        out[a : b + 1] = seg / norm[:, None]
+    return out

@@ -1,0 +1,176 @@
+"""Rotation-minimising frames by the double reflection method.
+
+Wang, Jüttler, Zheng and Liu, "Computation of rotation minimizing frames", ACM
+Transactions on Graphics 27(1), 2008.  From a frame ``(r_i, t_i)`` at ``x_i`` the next
+one at ``x_{i+1}`` is got by reflecting in the plane bisecting ``x_i x_{i+1}``
+(``v1 = x_{i+1} - x_i``), then in the plane that takes the reflected tangent onto
+``t_{i+1}`` (``v2 = t_{i+1} - t_i^L``).  The error is O(h⁴) per unit length.
+
+The method is a recurrence, but each step is a rotation that does not depend on the
+frame it acts on: two reflections with unit normals ``a`` and ``b`` compose to the
+rotation with quaternion ``(a·b, a × b)``.  So the frames at all nodes are the prefix
+products of the step quaternions, computed in ``log₂ n`` vectorised rounds
+(Hillis–Steele scan) instead of a Python loop.
+
+The frame is computed once for the whole path on a fine grid uniform in arc length,
+starting at ``s = 0`` with the up hint made orthogonal to the tangent, so it does not
+depend on the timing; each sample then takes one more double-reflection step from the
+node before it.  On a closed path the frame comes back twisted by an angle ``φ``
+about the tangent (the path's total torsion); that twist is spread evenly over the
+length so the frame closes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..arclength import ArcLength
+from ..quaternion import multiply, rotate
+from .tangents import path_tangents
+
+Array = NDArray[np.float64]
+
+
+def grid_size(n_segments: int) -> int:
+    """Grid nodes for a path of ``n_segments`` pieces: 32 per piece, 1025 to 65537."""
+    return int(min(65537, max(1025, 32 * n_segments + 1)))
+
+
+def _unit(v: Array) -> tuple[Array, Array]:
+    n = np.linalg.norm(v, axis=-1)
+    return v / np.where(n > 0, n, 1.0)[..., None], n
+
+
+def _perpendicular(t: Array, hint: Array) -> Array:
+    """Unit vectors orthogonal to unit ``t`` (F, 3), as close to ``hint`` as possible."""
+    r = hint - np.einsum("ij,ij->i", hint, t)[:, None] * t
+    r, n = _unit(r)
+    bad = n < 1e-9
+    if bad.any():
+        alt = np.eye(3)[np.argmin(np.abs(t[bad]), axis=1)]
+        r[bad] = _unit(alt - np.einsum("ij,ij->i", alt, t[bad])[:, None] * t[bad])[0]
+    return r
+
+
+def step_quaternions(x: Array, t: Array) -> Array:
+    """Rotations of the double-reflection steps between consecutive nodes, (n-1, 4).
+
+    Parameters
+    ----------
+    x : ndarray, shape (n, 3)
+        Node positions.
+    t : ndarray, shape (n, 3)
+        Unit tangents at the nodes.
+    """
+    v1 = np.diff(x, axis=0)
+    a, c1 = _unit(v1)
+    t0, t1 = t[:-1], t[1:]
+    t_reflected = t0 - 2.0 * np.einsum("ij,ij->i", a, t0)[:, None] * a
+    b, c2 = _unit(t1 - t_reflected)
+    q = np.concatenate([np.einsum("ij,ij->i", a, b)[:, None], np.cross(a, b)], axis=1)
+    # Coincident nodes (v1 = 0) or a tangent reversal (v2 = 0): the shortest rotation
+    # taking t0 to t1 instead, (1 + t0·t1, t0 × t1) normalised.
+    scale = np.linalg.norm(v1, axis=1).max(initial=0.0)
+    bad = (c1 <= 1e-12 * max(scale, 1e-300)) | (c2 <= 1e-12)
+    if bad.any():
+        half = np.concatenate([1.0 + np.einsum("ij,ij->i", t0[bad], t1[bad])[:, None], np.cross(t0[bad], t1[bad])], axis=1)
+        norm = np.linalg.norm(half, axis=1)
+        flat = norm < 1e-12  # t1 = -t0: a half-turn about any axis across t0
+        if flat.any():
+            axis = _perpendicular(t0[bad][flat], np.eye(3)[np.argmin(np.abs(t0[bad][flat]), axis=1)])
+            half[flat] = np.concatenate([np.zeros((int(flat.sum()), 1)), axis], axis=1)
+            norm[flat] = 1.0
+        q[bad] = half / norm[:, None]
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def prefix_products(q: Array) -> Array:
+    """``P_k = q_{k-1} ⋯ q_1 q_0`` for k = 0 .. n, shape (n + 1, 4); ``P_0`` is identity.
+
+    Hillis–Steele scan: ``⌈log₂ n⌉`` rounds, each one vectorised product.
+    """
+    acc = q.copy()
+    shift = 1
+    while shift < len(acc):
+        acc[shift:] = multiply(acc[shift:], acc[:-shift])
+        acc[shift:] /= np.linalg.norm(acc[shift:], axis=1, keepdims=True)
+        shift *= 2
+    return np.concatenate([[[1.0, 0.0, 0.0, 0.0]], acc])
+
+
+def reflect_step(x0: Array, t0: Array, r0: Array, x1: Array, t1: Array) -> Array:
+    """One double-reflection step for each row: ``r1`` at ``(x1, t1)``, shape (F, 3)."""
+    v1 = x1 - x0
+    c1 = np.einsum("ij,ij->i", v1, v1)
+    ok1 = c1 > 1e-300
+    k1 = np.where(ok1, 2.0 / np.where(ok1, c1, 1.0), 0.0)[:, None]
+    r_l = r0 - k1 * np.einsum("ij,ij->i", v1, r0)[:, None] * v1
+    t_l = t0 - k1 * np.einsum("ij,ij->i", v1, t0)[:, None] * v1
+    v2 = t1 - t_l
+    c2 = np.einsum("ij,ij->i", v2, v2)
+    ok2 = c2 > 1e-24
+    k2 = np.where(ok2, 2.0 / np.where(ok2, c2, 1.0), 0.0)[:, None]
+    r1 = r_l - k2 * np.einsum("ij,ij->i", v2, r_l)[:, None] * v2
+    return _perpendicular(t1, r1)
+
+
+def rmf_normals(
+    table: ArcLength,
+    s: Array,
+    positions: Array,
+    tangents: Array,
+    up_hint: Array,
+    nodes: int | None = None,
+) -> tuple[Array, float]:
+    """The rotation-minimising reference vector ``r`` at samples along a path.
+
+    Parameters
+    ----------
+    table : ArcLength
+        The path's arc-length table (its ``path`` is evaluated on the grid).
+    s : ndarray, shape (F,)
+        Arc length of each sample, in [0, L].
+    positions, tangents : ndarray, shape (F, 3)
+        The samples' positions and unit tangents.
+    up_hint : ndarray, shape (3,)
+        ``r`` at ``s = 0`` is this made orthogonal to the tangent there.
+    nodes : int, optional
+        Grid nodes (default :func:`grid_size`).
+
+    Returns
+    -------
+    r : ndarray, shape (F, 3)
+        Unit vectors orthogonal to ``tangents``: the frame's up.
+    closing_twist : float
+        For a closed path, the twist (radians) spread over the loop; else 0.
+    """
+    path = table.path
+    length = table.length
+    n = nodes or grid_size(path.n_segments)
+    s_grid = np.linspace(0.0, length, n)
+    u_grid = table.u_of_s(s_grid)
+    x_grid = path.evaluate(u_grid)
+    t_grid, _ = path_tangents(path, u_grid, length)
+    r_start = _perpendicular(t_grid[:1], np.asarray(up_hint, dtype=np.float64)[None, :])[0]
+    rotations = prefix_products(step_quaternions(x_grid, t_grid))
+    r_grid = _perpendicular(t_grid, rotate(rotations, r_start))
+
+    twist = 0.0
+    if path.cyclic:
+        r_end = r_grid[-1]
+        t0 = t_grid[0]
+        twist = math.atan2(float(np.dot(np.cross(r_start, r_end), t0)), float(np.dot(r_start, r_end)))
+
+    h = length / (n - 1)
+    k = np.clip(np.floor(s / h).astype(np.intp), 0, n - 2)
+    r = reflect_step(x_grid[k], t_grid[k], r_grid[k], positions, tangents)
+    if twist:
+        # Undo the fraction of the closing twist accumulated so far, about the tangent.
+        angle = -twist * (s / length)
+        c, sn = np.cos(angle)[:, None], np.sin(angle)[:, None]
+        r = c * r + sn * np.cross(tangents, r)
+        r = _perpendicular(tangents, r)
+    return r, twist

@@ -1,0 +1,93 @@
+"""Roll about the forward direction: banking into turns, roll keys, the curve's tilt.
+
+Roll angles are right-handed about the forward direction (positive turns the up
+axis clockwise as seen from behind), the same sense as a Blender curve's tilt.
+
+Banking (lecture 3.1: the normal points into the turn; a plane tilts towards it):
+a coordinated turn at speed ``v`` on a curve of curvature ``κ`` needs the bank angle
+``atan(v² κ / g)``, the angle whose tangent is the centripetal over the gravitational
+acceleration.  Pathglide scales it (``bank``; negative banks away from the turn,
+centrifugal), smooths it over time with a Gaussian and limits it — Maya's Bank, Bank
+Scale and Bank Limit, but from the speed the object actually has at each frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..smoothing.kernels import convolve, kernel_weights
+
+Array = NDArray[np.float64]
+
+
+def bank_angles(
+    curvature: Array,
+    forward: Array,
+    up: Array,
+    speed: Array,
+    scale: float,
+    limit_degrees: float,
+    smooth_frames: float,
+    gravity: float,
+) -> Array:
+    """Roll angles (radians, right-handed about forward) that bank into each turn.
+
+    Parameters
+    ----------
+    curvature : ndarray, shape (F, 3)
+        Curvature vectors of the path (towards the centre, length κ).
+    forward, up : ndarray, shape (F, 3)
+        The unrolled frame's unit forward and up directions.
+    speed : ndarray, shape (F,)
+        Speed along the path, scene units per second.
+    scale : float
+        1 for a coordinated turn, negative to bank away from the turn.
+    limit_degrees : float
+        Largest bank angle.
+    smooth_frames : float
+        Gaussian standard deviation in frames (0: no smoothing).
+    gravity : float
+        Scene units per second squared.
+
+    Returns
+    -------
+    ndarray, shape (F,)
+    """
+    side = np.cross(up, forward)  # towards the left of the direction of view
+    lateral = np.einsum("ij,ij->i", curvature, side)  # signed curvature, + turning left
+    bank = scale * np.arctan(speed * speed * lateral / gravity)
+    if smooth_frames > 0 and len(bank) > 1:
+        bank = convolve(bank[:, None], kernel_weights("gaussian", smooth_frames), "clamp", False)[:, 0]
+    limit = np.radians(limit_degrees)
+    # Tilting up towards +side is a negative right-handed turn about forward.
+    return -np.clip(bank, -limit, limit)
+
+
+def roll_from_keys(keys: Array, at: Array) -> Array:
+    """Roll (radians) from keys ``(x, degrees)`` (n, 2) at positions ``at`` (F,).
+
+    Cubic Hermite with Catmull-Rom slopes (flat at the ends), held outside the keys: a
+    smooth roll through every key with no overshoot between two equal keys.
+    """
+    x, y = keys[:, 0], np.radians(keys[:, 1])
+    if len(x) == 1:
+        return np.full(at.shape, y[0])
+    slopes = np.zeros_like(y)
+    slopes[1:-1] = (y[2:] - y[:-2]) / (x[2:] - x[:-2])
+    seg = np.clip(np.searchsorted(x, at, side="right") - 1, 0, len(x) - 2)
+    h = x[seg + 1] - x[seg]
+    t = np.clip((at - x[seg]) / h, 0.0, 1.0)
+    t2, t3 = t * t, t * t * t
+    return (
+        (2 * t3 - 3 * t2 + 1) * y[seg]
+        + (t3 - 2 * t2 + t) * h * slopes[seg]
+        + (-2 * t3 + 3 * t2) * y[seg + 1]
+        + (t3 - t2) * h * slopes[seg + 1]
+    )
+
+
+def apply_roll(forward: Array, up: Array, angle: Array) -> Array:
+    """``up`` turned by ``angle`` (F,) radians, right-handed about unit ``forward``."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    return c * up + s * np.cross(forward, up)

@@ -1,0 +1,299 @@
+"""How an object is oriented along its path: the method and its parameters.
+
+Every front end states an orientation as text, ``NAME[:key=value,...]`` (the CLI's
+``--orientation``, the TOML ``orientation`` key, the panel writes the same fields),
+and :meth:`Orientation.from_text` turns it into one frozen, hashable value.
+
+Methods:
+
+``tangent``
+    Forward along the direction of travel, up towards the up reference (world +Z by
+    default), the curve's own tilt added — Blender's Follow Path.
+``fixed-up``
+    The same with the up reference as given and no tilt unless asked for.
+``frenet``
+    The lecture's Frenet frame: forward ``w = P'``, up ``v = u × w = -N`` (away from
+    the centre of curvature), side ``u = -B``.
+``rmf``
+    Rotation-minimising frame (double reflection): no spin about the tangent.
+``look-at``
+    Forward towards a centre of interest (a point, an object, or a point travelling
+    another curve with ``along=true``).
+``look-ahead``
+    Forward towards the path itself, ``ahead`` units further on, optionally the
+    average of ``points`` such points ``spacing`` apart.
+``keys``
+    Orientation keys at frames or distances, interpolated by ``interp``; optionally
+    relative to, or blended with, a path frame ``base``.
+
+Every method takes ``roll`` (degrees), banking (``bank``, ``bank_limit``,
+``bank_smooth``, ``gravity``) and ``tilt`` on top.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, ClassVar
+
+from ..errors import InvalidParameterError
+from ..options_text import did_you_mean, parse_choice
+from ..quaternion import METHODS as QUATERNION_METHODS
+
+METHODS = ("tangent", "fixed-up", "frenet", "rmf", "look-at", "look-ahead", "keys")
+#: Path frames that ``keys`` can ride on or blend with.
+BASES = ("tangent", "fixed-up", "frenet", "rmf")
+KEYS_BY = ("frame", "distance")
+ROLL_BY = ("time", "distance")
+
+_COMMON = ("roll", "roll_by", "bank", "bank_limit", "bank_smooth", "gravity", "tilt")
+_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "tangent": _COMMON,
+    "fixed-up": _COMMON,
+    "frenet": _COMMON,
+    "rmf": _COMMON,
+    "look-at": _COMMON + ("near", "along"),
+    "look-ahead": _COMMON + ("ahead", "points", "spacing", "near"),
+    "keys": _COMMON + ("interp", "by", "base", "blend", "relative"),
+}
+_BOOLEANS = ("tilt", "along", "relative")
+_WORDS = ("interp", "by", "base", "roll_by")
+
+
+@dataclasses.dataclass(frozen=True)
+class Orientation:
+    """One orientation method with its parameters (see the module for the methods).
+
+    Attributes
+    ----------
+    method : str
+        One of :data:`METHODS`.
+    roll : float
+        Constant roll about the forward direction, degrees; positive turns the up
+        axis clockwise as seen from behind (right-hand rule about forward).
+    bank : float
+        Bank scale: 0 is off, 1 banks by ``atan(v² κ / g)`` into the turn (the angle
+        a coordinated turn needs at the actual speed ``v``), negative values bank
+        away from it (centrifugal).
+    bank_limit : float
+        Largest bank angle, degrees, in (0, 90].
+    bank_smooth : float
+        Standard deviation, in frames, of a Gaussian smoothing of the bank angle
+        (0: none).
+    gravity : float
+        ``g`` in scene units per second squared (9.81 for metres).
+    tilt : bool or None
+        Add the path curve's own tilt as roll.  ``None`` means yes for ``tangent``
+        (as Follow Path does) and no otherwise.
+    near : float or None
+        ``look-at``/``look-ahead``: warn when the centre of interest comes closer
+        than this (scene units); ``None`` is 2 % of the path length.
+    along : bool
+        ``look-at``: the target is a curve and the centre of interest travels it,
+        at the same fraction of its length as the object along its path.
+    ahead : float or None
+        ``look-ahead``: distance along the path to the (first) look-ahead point,
+        scene units; ``None`` is 10 % of the path length.  Past the end of an open
+        path the point continues along the end tangent.
+    points : int
+        ``look-ahead``: how many points are averaged (1: no averaging).
+    spacing : float or None
+        ``look-ahead``: distance between averaged points; ``None`` spreads them
+        over ``ahead`` (``ahead / points``).
+    interp : str
+        ``keys``: one of ``nlerp``, ``slerp``, ``bezier`` (default), ``squad``.
+    by : str
+        ``keys``: key positions are ``frame`` numbers or ``distance`` along the path
+        (scene units).
+    base : str
+        ``keys``: the path frame used by ``relative`` and ``blend``.
+    blend : float
+        ``keys``: 0 uses the keys alone, 1 the base frame alone; in between slerps.
+    relative : bool
+        ``keys``: keys are rotations relative to the base frame, so they ride along.
+    roll_keys : tuple of (x, degrees) or None
+        A roll function: extra roll interpolated (smoothly, Catmull-Rom) between
+        keys at normalised time or distance ``x`` in [0, 1] (see ``roll_by``).
+    roll_by : {"time", "distance"}
+    keys : tuple of (at, w, x, y, z) or None
+        ``keys``: the orientation keys (world rotations, or relative to the base).
+    """
+
+    method: str = "tangent"
+    roll: float = 0.0
+    bank: float = 0.0
+    bank_limit: float = 60.0
+    bank_smooth: float = 0.0
+    gravity: float = 9.81
+    tilt: bool | None = None
+    near: float | None = None
+    along: bool = False
+    ahead: float | None = None
+    points: int = 1
+    spacing: float | None = None
+    interp: str = "bezier"
+    by: str = "frame"
+    base: str = "tangent"
+    blend: float = 0.0
+    relative: bool = False
+    roll_keys: tuple[tuple[float, float], ...] | None = None
+    roll_by: str = "time"
+    keys: tuple[tuple[float, ...], ...] | None = None
+
+    TEXT_FIELDS: ClassVar[tuple[str, ...]] = (
+        "roll", "roll_by", "bank", "bank_limit", "bank_smooth", "gravity", "tilt", "near", "along",
+        "ahead", "points", "spacing", "interp", "by", "base", "blend", "relative",
+    )
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise InvalidParameterError(
+                f"Unknown orientation {self.method!r}{did_you_mean(str(self.method), METHODS, 'orientations')}.",
+                "orientation",
+            )
+        for name in ("roll", "bank", "bank_limit", "bank_smooth", "gravity", "blend"):
+            object.__setattr__(self, name, _finite(getattr(self, name), name))
+        if not 0 < self.bank_limit <= 90:
+            raise InvalidParameterError(f"`bank_limit` must be in (0, 90] degrees, got {self.bank_limit:g}.", "bank_limit")
+        if self.bank_smooth < 0:
+            raise InvalidParameterError(f"`bank_smooth` must be 0 or more frames, got {self.bank_smooth:g}.", "bank_smooth")
+        if not self.gravity > 0:
+            raise InvalidParameterError(f"`gravity` must be positive (scene units per s²), got {self.gravity:g}.", "gravity")
+        if not 0 <= self.blend <= 1:
+            raise InvalidParameterError(f"`blend` must be between 0 and 1, got {self.blend:g}.", "blend")
+        for name in ("near", "spacing"):
+            value = getattr(self, name)
+            if value is not None:
+                if not _finite(value, name) > 0:
+                    raise InvalidParameterError(f"`{name}` must be a positive distance, got {value:g}.", name)
+                object.__setattr__(self, name, float(value))
+        if self.ahead is not None:
+            object.__setattr__(self, "ahead", _finite(self.ahead, "ahead"))
+        if isinstance(self.points, bool) or not isinstance(self.points, int) or not 1 <= self.points <= 1000:
+            raise InvalidParameterError(f"`points` must be a whole number from 1 to 1000, got {self.points!r}.", "points")
+        for name in _BOOLEANS:
+            value = getattr(self, name)
+            if not (isinstance(value, bool) or (name == "tilt" and value is None)):
+                raise InvalidParameterError(f"`{name}` must be true or false, got {value!r}.", name)
+        for name, allowed in (("interp", QUATERNION_METHODS), ("by", KEYS_BY), ("base", BASES), ("roll_by", ROLL_BY)):
+            if getattr(self, name) not in allowed:
+                raise InvalidParameterError(
+                    f"`{name}` must be one of {', '.join(allowed)}, got {getattr(self, name)!r}.", name
+                )
+        if self.method == "keys" and not self.keys:
+            raise InvalidParameterError(
+                "Orientation 'keys' needs orientation keys (`orientation_keys`, or an object whose rotation is keyed).",
+                "orientation_keys",
+            )
+        if self.method != "keys" and self.keys:
+            raise InvalidParameterError(
+                f"Orientation keys are used by the 'keys' orientation, not {self.method!r}.", "orientation_keys"
+            )
+        if self.keys is not None:
+            for i, row in enumerate(self.keys):
+                if len(row) != 5 or not all(isinstance(c, float) and math.isfinite(c) for c in row):
+                    raise InvalidParameterError(
+                        f"Orientation key {i} must be five finite numbers (at, w, x, y, z), got {row!r}.",
+                        "orientation_keys",
+                    )
+        if self.roll_keys is not None:
+            if len(self.roll_keys) < 1:
+                raise InvalidParameterError("`roll_keys` is empty.", "roll_keys")
+            for i, row in enumerate(self.roll_keys):
+                if len(row) != 2 or not all(isinstance(c, float) and math.isfinite(c) for c in row):
+                    raise InvalidParameterError(f"Roll key {i} must be two finite numbers (x, degrees), got {row!r}.", "roll_keys")
+            xs = [r[0] for r in self.roll_keys]
+            for i in range(1, len(xs)):
+                if not xs[i] > xs[i - 1]:
+                    raise InvalidParameterError(
+                        f"Roll keys must be in increasing order; key {i} ({xs[i]:g}) is not after key {i - 1} ({xs[i - 1]:g}).",
+                        "roll_keys",
+                    )
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def uses_tilt(self) -> bool:
+        """Whether the curve's tilt is added (``tilt``, defaulting per method)."""
+        return self.method == "tangent" if self.tilt is None else self.tilt
+
+    @property
+    def needs_target(self) -> bool:
+        return self.method == "look-at"
+
+    @property
+    def frame_method(self) -> str:
+        """The path frame computed underneath (``keys`` rides on its ``base``)."""
+        return self.base if self.method == "keys" else self.method
+
+    # ------------------------------------------------------------------ text
+    @classmethod
+    def from_text(cls, text: str, **extra: Any) -> Orientation:
+        """``"rmf:bank=1,bank_limit=30"`` as an orientation; ``extra`` adds keys.
+
+        Raises
+        ------
+        InvalidParameterError
+            Unknown method or parameter (with the closest one suggested), a parameter
+            the method does not take, a value of the wrong kind.
+        """
+        name, raw = parse_choice(text, "orientation")
+        if name not in METHODS:
+            raise InvalidParameterError(
+                f"Unknown orientation {name!r}{did_you_mean(name, METHODS, 'orientations')}.", "orientation"
+            )
+        allowed = _PARAMETERS[name]
+        values: dict[str, Any] = {}
+        for key, value in raw.items():
+            if key not in cls.TEXT_FIELDS:
+                raise InvalidParameterError(
+                    f"Orientation {name!r}: unknown parameter {key!r}{did_you_mean(key, allowed, 'parameters')}.", key
+                )
+            if key not in allowed:
+                raise InvalidParameterError(
+                    f"Orientation {name!r} takes no {key!r} (it takes {', '.join(allowed)}).", key
+                )
+            values[key] = _convert(key, value)
+        return cls(method=name, **values, **extra)
+
+    def to_text(self) -> str:
+        """The text form with the parameters that differ from their defaults."""
+        defaults = Orientation(method="keys", keys=((0.0, 1.0, 0.0, 0.0, 0.0),))
+        parts = []
+        for key in _PARAMETERS[self.method]:
+            value = getattr(self, key)
+            if value == getattr(defaults, key):
+                continue
+            if isinstance(value, bool):
+                parts.append(f"{key}={'true' if value else 'false'}")
+            elif isinstance(value, float):
+                parts.append(f"{key}={value:.17g}")
+            else:
+                parts.append(f"{key}={value}")
+        return self.method + (":" + ",".join(parts) if parts else "")
+
+
+def _finite(value: object, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InvalidParameterError(f"`{name}` must be a finite number, got {value!r}.", name)
+    return float(value)
+
+
+def _convert(key: str, value: str) -> Any:
+    if key in _BOOLEANS:
+        low = value.lower()
+        if low in ("true", "yes", "on", "1"):
+            return True
+        if low in ("false", "no", "off", "0"):
+            return False
+        raise InvalidParameterError(f"`{key}` must be true or false, got {value!r}.", key)
+    if key in _WORDS:
+        return value
+    try:
+        number = float(value)
+    except ValueError:
+        raise InvalidParameterError(f"`{key}` must be a number, got {value!r}.", key) from None
+    if key == "points":
+        if not number.is_integer():
+            raise InvalidParameterError(f"`points` must be a whole number, got {value!r}.", key)
+        return int(number)
+    return number
