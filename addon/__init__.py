@@ -5,7 +5,8 @@
 - :mod:`.keyframes` -- bulk keyframe writing and removal;
 - :mod:`.bake` -- the one bake function (operator, CLI and API all call it);
 - :mod:`.properties` -- per-object settings and the bake record;
-- :mod:`.operators`, :mod:`.panels`, :mod:`.presets`, :mod:`.path_tools` -- the user interface;
+- :mod:`.operators`, :mod:`.panels`, :mod:`.presets`, :mod:`.path_tools`, :mod:`.timing_ui`,
+  :mod:`.orientation_ui`, :mod:`.smoothing` -- the user interface;
 - :mod:`.cli` -- ``pathglide ...`` and ``blender -c pathglide ...``;
 - :mod:`.api` -- ``pathglide.bake(...)`` for scripts.
 """
@@ -16,10 +17,11 @@ import atexit
 
 import bpy
 
-from . import cli, operators, panels, path_tools, presets, properties, smoothing, timing_ui
+from . import cli, operators, orientation_ui, panels, path_tools, presets, properties, smoothing, timing_ui
 
 _CLASSES = (
-    properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing_ui.CLASSES + panels.CLASSES
+    properties.CLASSES + presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing_ui.CLASSES
+    + orientation_ui.CLASSES + panels.CLASSES
 )
 _register_classes, _unregister_classes = bpy.utils.register_classes_factory(_CLASSES)
 _state: dict[str, object] = {"registered": False, "cli": None, "atexit": False}

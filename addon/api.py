@@ -64,8 +64,12 @@ def bake(
     fit_order: int = 4,
     orientation: str | None = None,
     look_at: Any = None,
-    forward: str = "AUTO",
-    up: str = "AUTO",
+    up: Any = None,
+    forward_axis: str = "AUTO",
+    up_axis: str = "AUTO",
+    roll_keys: Any = None,
+    orientation_keys: Any = None,
+    orientation_keys_object: Any = None,
     spline: int | None = None,
     rotation: str = "quaternion",
     interpolation: str = "bezier",
@@ -105,13 +109,30 @@ def bake(
         its world positions at its location keys.
     fit_control_points, fit_order : int
         Size and order of the fitted B-spline (0 control points: chosen from the data).
-    orientation : {"tangent", "look-at"}, optional
-        Defaults to ``"look-at"`` when ``look_at`` is given, else ``"tangent"``.
+    orientation : str, optional
+        ``NAME[:key=value,...]``: ``"tangent"`` (Follow Path, with the curve's tilt),
+        ``"fixed-up"``, ``"frenet"``, ``"rmf"`` (rotation-minimising), ``"look-at"``,
+        ``"look-ahead:ahead=4,points=5"``, ``"keys:interp=squad"``; every one takes
+        ``roll``, ``bank``, ``bank_limit``, ``bank_smooth``, ``gravity``, ``tilt``
+        (see docs/orientation.md).  Defaults to ``"look-at"`` when ``look_at`` is
+        given, else ``"tangent"``.
     look_at : Object, str or (float, float, float), optional
-        Target object (followed as it moves) or world-space point.
-    forward, up : str
+        Centre of interest: an object (followed as it moves), a world-space point,
+        or with ``look-at:along=true`` a curve the centre of interest travels.
+    up : Object, str or (float, float, float), optional
+        Up reference: an axis (``"+Z"``), a direction, an object (up towards it; a
+        curve: towards its point at the same fraction) or ``"Object:+Z"`` (that
+        object's axis).  World +Z by default.
+    forward_axis, up_axis : str
         Local axes sent forward and up (``"+Y"``, ``"-Z"``, ...), or ``"AUTO"``:
         -Z/+Y for cameras and lights, +Y/+Z for other objects.
+    roll_keys : array_like of rows (x, degrees), optional
+        Extra roll at normalised time (or distance, ``roll_by=distance``).
+    orientation_keys : array_like of rows (at, w, x, y, z) or (at, rx, ry, rz), optional
+        Keys of the ``keys`` orientation at frames (or distances, ``by=distance``):
+        world rotations as quaternions, or XYZ Euler angles in degrees.
+    orientation_keys_object : Object or str, optional
+        Take the keys from this object's keyed rotation instead.
     spline : int, optional
         Spline index for curves with several (the first by default).
     rotation : {"quaternion", "euler"}
@@ -144,8 +165,12 @@ def bake(
     ensure_registered(at_exit=True)
     if isinstance(look_at, bpy.types.Object):
         look_at = look_at.name
-    elif isinstance(look_at, (list, tuple)) and not isinstance(look_at, str):
+    elif isinstance(look_at, (list, tuple, np.ndarray)) and not isinstance(look_at, str):
         look_at = tuple(float(c) for c in look_at)
+    if isinstance(up, bpy.types.Object):
+        up = up.name
+    elif isinstance(up, (list, tuple, np.ndarray)) and not isinstance(up, str):
+        up = tuple(float(c) for c in up)
     points = None
     if not isinstance(path, (str, bpy.types.Object)) and path is not None:
         arr = np.asarray(path, dtype=np.float64)
@@ -180,8 +205,12 @@ def bake(
         timing=timing,
         orientation=orientation,
         look_at=look_at,
-        forward=forward,
         up=up,
+        forward_axis=forward_axis,
+        up_axis=up_axis,
+        roll_keys=rows(roll_keys, "roll_keys"),
+        orientation_keys=rows(orientation_keys, "orientation_keys"),
+        orientation_keys_object=_name_of(orientation_keys_object, "orientation_keys_object"),
         rotation=rotation,
         interpolation=interpolation,
         replace=replace,

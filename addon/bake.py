@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import fnmatch
+import json
 from collections.abc import Iterable, Sequence
 
 import bpy
@@ -27,9 +28,11 @@ from numpy.typing import NDArray
 from .. import __version__
 from ..core.conversion import to_cubic_bezier
 from ..core.errors import InvalidParameterError, PathglideError
+from ..core.frames import parse_axis
 from ..core.local import world_to_local
 from ..core.messages import Message
 from ..core.motion import Motion, MotionSpec, sample
+from ..core.orientation import OrientationInputs
 from ..core.options import BakeOptions
 from ..core.options_text import did_you_mean
 from ..core.report import BakeReport, ObjectReport
@@ -83,8 +86,14 @@ class _Plan:
     spec: MotionSpec | None = None
     target_obj: bpy.types.Object | None = None
     target_point: tuple[float, float, float] | None = None
+    target_source: scene_io.PathSource | None = None  # a curve the centre of interest travels
+    up_obj: bpy.types.Object | None = None  # up towards it, or along its axis
+    up_axis: str | None = None
+    up_vector: tuple[float, float, float] | None = None
+    up_source: scene_io.PathSource | None = None  # a curve U(s)
     parent_space: NDArray[np.float64] | None = None  # (4, 4) or (F, 4, 4)
     target_world: NDArray[np.float64] | None = None  # (F, 4, 4) for an animated target
+    up_world: NDArray[np.float64] | None = None  # (F, 4, 4) for an animated up object
     motion: Motion | None = None
     channels: list[keyframes.Channel] = dataclasses.field(default_factory=list)
     rotation_mode: str = "QUATERNION"
@@ -257,17 +266,54 @@ def _prepare(plan: _Plan, scene: bpy.types.Scene, paths: dict[tuple[object, ...]
     plan.report.add_messages(source.messages)
     start, end = _frame_range(plan, scene, source)
     plan.report.frame_start, plan.report.frame_end = int(start), int(end)
-    plan.spec = opts.motion_spec(start, end, _is_camera_like(obj))
+    fps = scene.render.fps / scene.render.fps_base
+    keys = None
+    if opts.orientation_keys_object is not None:
+        keys_obj = find_object(opts.orientation_keys_object, "orientation_keys_object")
+        if keys_obj == obj:
+            raise InvalidParameterError(
+                f"{obj.name!r} cannot take orientation keys from its own rotation, which the bake replaces; key "
+                "another object (an empty) instead.",
+                "orientation_keys_object",
+            )
+        keys = scene_io.keyed_rotations(scene, keys_obj)
+    plan.spec = opts.motion_spec(start, end, _is_camera_like(obj), fps, keys)
+    if keys is not None and plan.spec.orientation.by != "frame":
+        raise InvalidParameterError(
+            "Keys taken from an object are at frames; drop `by=distance` or give the keys as rows.", "orientation_keys_object"
+        )
     if source.timing is not None:
         plan.spec = dataclasses.replace(plan.spec, timing=source.timing)
-    if plan.spec.orientation == "look-at":
+    if plan.spec.orientation.method == "look-at":
         if isinstance(opts.look_at, str):
             target = find_object(opts.look_at, "look_at")
             if target == obj:
                 raise InvalidParameterError(f"{obj.name!r} cannot look at itself; choose another target.", "look_at")
-            plan.target_obj = target
+            if plan.spec.orientation.along:
+                plan.target_source = _curve_source(target, "look_at", "the centre of interest travels")
+            else:
+                plan.target_obj = target
         else:
             plan.target_point = opts.look_at  # type: ignore[assignment]
+    ref = opts.up_reference
+    if ref is not None and ref.vector is not None:
+        plan.up_vector = ref.vector
+    elif ref is not None:
+        up_obj = find_object(str(ref.object), "up")
+        if up_obj == obj:
+            raise InvalidParameterError(f"{obj.name!r} cannot be its own up reference; choose another object.", "up")
+        if ref.axis is None and up_obj.type in ("CURVE", "CURVES"):
+            plan.up_source = _curve_source(up_obj, "up", "up points towards")
+        else:
+            plan.up_obj, plan.up_axis = up_obj, ref.axis
+
+
+def _curve_source(obj: bpy.types.Object, parameter: str, role: str) -> scene_io.PathSource:
+    """A curve an orientation input travels (centre of interest, up function)."""
+    try:
+        return scene_io.read_path(obj)
+    except PathglideError as exc:
+        raise InvalidParameterError(f"`{parameter}`: {obj.name!r} is the curve {role}, but {exc}", parameter) from None
 
 
 def _frame_range(plan: _Plan, scene: bpy.types.Scene, source: scene_io.PathSource) -> tuple[int, int]:
@@ -309,14 +355,15 @@ def _order_by_targets(plans: list[_Plan]) -> list[_Plan]:
         if s == 2:
             return
         if s == 1:
-            p.fail(f"Look-at targets form a loop ({' -> '.join(chain + [p.obj.name])}); break it.")
+            p.fail(f"Look-at targets and up objects form a loop ({' -> '.join(chain + [p.obj.name])}); break it.")
             return
         state[id(p)] = 1
-        dep = by_obj.get(p.target_obj) if p.target_obj is not None else None
-        if dep is not None:
-            visit(dep, chain + [p.obj.name])
-            if dep.failed and not p.failed:
-                p.fail(f"Its look-at target {dep.obj.name!r} could not be baked.")
+        for other, role in ((p.target_obj, "look-at target"), (p.up_obj, "up object")):
+            dep = by_obj.get(other) if other is not None else None
+            if dep is not None:
+                visit(dep, chain + [p.obj.name])
+                if dep.failed and not p.failed:
+                    p.fail(f"Its {role} {dep.obj.name!r} could not be baked.")
         state[id(p)] = 2
         ordered.append(p)
 
@@ -334,7 +381,7 @@ def _sample_animated(plans: list[_Plan], scene: bpy.types.Scene, in_batch: set[b
     groups: dict[tuple[int, int], tuple[list[bpy.types.Object], list[bpy.types.Object]]] = {}
     for p in plans:
         assert p.spec is not None
-        obj, target = p.obj, p.target_obj
+        obj, target, up_obj = p.obj, p.target_obj, p.up_obj
         try:
             baked_ancestors = [a for a in scene_io.ancestors(obj) if a in in_batch]
             if baked_ancestors:
@@ -342,14 +389,15 @@ def _sample_animated(plans: list[_Plan], scene: bpy.types.Scene, in_batch: set[b
                 raise InvalidParameterError(
                     f"Its parent {a!r} is baked in the same run; bake {a!r} first, then {obj.name!r}.", "object"
                 )
-            if target is not None and target not in in_batch:
-                moved_by = [a for a in scene_io.ancestors(target) if a in in_batch]
-                if moved_by:
-                    raise InvalidParameterError(
-                        f"Its look-at target {target.name!r} is a child of {moved_by[0].name!r}, which is baked "
-                        f"in the same run; bake {moved_by[0].name!r} first.",
-                        "look_at",
-                    )
+            for other, role, parameter in ((target, "look-at target", "look_at"), (up_obj, "up object", "up")):
+                if other is not None and other not in in_batch:
+                    moved_by = [a for a in scene_io.ancestors(other) if a in in_batch]
+                    if moved_by:
+                        raise InvalidParameterError(
+                            f"Its {role} {other.name!r} is a child of {moved_by[0].name!r}, which is baked "
+                            f"in the same run; bake {moved_by[0].name!r} first.",
+                            parameter,
+                        )
             # Validates the parent space now, so one object's problem fails only it.
             p.parent_space = scene_io.parent_space(obj)
         except PathglideError as exc:
@@ -357,8 +405,9 @@ def _sample_animated(plans: list[_Plan], scene: bpy.types.Scene, in_batch: set[b
             continue
         key = (p.spec.frame_start, p.spec.frame_end)
         targets, children = groups.setdefault(key, ([], []))
-        if target is not None and target not in in_batch and scene_io.is_animated(target) and target not in targets:
-            targets.append(target)
+        for other in (target, up_obj):
+            if other is not None and other not in in_batch and scene_io.is_animated(other) and other not in targets:
+                targets.append(other)
         if obj.parent is not None and scene_io.is_animated(obj.parent) or not scene_io.has_plain_parent(obj):
             children.append(obj)
     for (start, end), (targets, children) in groups.items():
@@ -370,30 +419,60 @@ def _sample_animated(plans: list[_Plan], scene: bpy.types.Scene, in_batch: set[b
                 continue
             if p.target_obj is not None and p.target_obj.name in worlds:
                 p.target_world = worlds[p.target_obj.name]
+            if p.up_obj is not None and p.up_obj.name in worlds:
+                p.up_world = worlds[p.up_obj.name]
             if p.obj.name in parents:
                 p.parent_space = parents[p.obj.name]
 
 
-def _target_positions(p: _Plan, batch: dict[bpy.types.Object, _Plan]) -> NDArray[np.float64] | None:
-    """Look-at target positions for a plan: (3,) or (F, 3), or None for tangent."""
+def _object_motion(
+    p: _Plan, other: bpy.types.Object, world: NDArray[np.float64] | None, batch: dict[bpy.types.Object, _Plan], role: str
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Positions (3,) or (F, 3) and rotations (3, 3) or (F, 3, 3) of an input object."""
     assert p.spec is not None
-    if p.spec.orientation != "look-at":
-        return None
-    if p.target_point is not None:
-        return np.asarray(p.target_point, dtype=np.float64)
-    t = p.target_obj
-    assert t is not None
-    dep = batch.get(t)
+    dep = batch.get(other)
     if dep is not None and dep.failed:
-        raise InvalidParameterError(f"Its look-at target {t.name!r} could not be baked.", "look_at")
+        raise InvalidParameterError(f"Its {role} {other.name!r} could not be baked.", "up" if role == "up object" else "look_at")
     if dep is not None and dep.motion is not None:
-        # The target is baked in this run: use its sampled positions, held at its ends
-        # as its keys will hold them.
+        # Baked in this run: its sampled motion, held at its ends as its keys will be.
         idx = np.clip(p.spec.frames.astype(int) - dep.spec.frame_start, 0, len(dep.motion.frames) - 1)  # type: ignore[union-attr]
-        return dep.motion.positions[idx]
-    if p.target_world is not None:
-        return p.target_world[:, :3, 3]
-    return np.array(t.matrix_world.translation, dtype=np.float64)
+        return dep.motion.positions[idx], dep.motion.rotations[idx]
+    m = world if world is not None else scene_io.as_array(other.matrix_world)
+    rot = m[..., :3, :3]
+    return m[..., :3, 3], rot / np.linalg.norm(rot, axis=-2, keepdims=True)
+
+
+def _inputs(p: _Plan, batch: dict[bpy.types.Object, _Plan]) -> OrientationInputs:
+    """Everything the orientation needs from the scene, as arrays."""
+    assert p.spec is not None and p.source is not None
+    inputs = OrientationInputs(tilt=p.source.tilt)
+    if p.target_point is not None:
+        inputs.look_at = np.asarray(p.target_point, dtype=np.float64)
+    elif p.target_obj is not None:
+        inputs.look_at = _object_motion(p, p.target_obj, p.target_world, batch, "look-at target")[0]
+    elif p.target_source is not None:
+        inputs.look_at_path = p.target_source.arclength
+    if p.up_vector is not None:
+        inputs.up = np.asarray(p.up_vector, dtype=np.float64)
+    elif p.up_source is not None:
+        inputs.up_path = p.up_source.arclength
+    elif p.up_obj is not None:
+        positions, rotations = _object_motion(p, p.up_obj, p.up_world, batch, "up object")
+        if p.up_axis is None:
+            inputs.up_points = positions
+        else:
+            index, sign = parse_axis(p.up_axis, "up")
+            inputs.up = sign * rotations[..., :, index]
+    return inputs
+
+
+def _inputs_key(inputs: OrientationInputs) -> tuple[object, ...]:
+    """A cache key for inputs: array bytes, and tables by identity."""
+    out: list[object] = []
+    for field in dataclasses.fields(inputs):
+        value = getattr(inputs, field.name)
+        out.append(value.tobytes() + bytes(str(value.shape), "ascii") if isinstance(value, np.ndarray) else id(value) if value is not None else None)
+    return tuple(out)
 
 
 def _to_channels(p: _Plan) -> None:
@@ -541,7 +620,13 @@ def _write(p: _Plan) -> None:
     p.report.frames_written = len(motion.frames)
     p.report.path_length = motion.path_length
     p.report.max_speed_deviation = motion.max_speed_deviation
+    p.report.orientation = spec.orientation.to_text()
+    p.report.max_angular_velocity = motion.max_angular_velocity
+    p.report.max_angular_velocity_frame = motion.max_angular_velocity_frame
     p.report.add_messages(motion.messages)
+    rec.max_angular_velocity = motion.max_angular_velocity
+    rec.max_angular_velocity_frame = motion.max_angular_velocity_frame or 0
+    rec.warnings_json = json.dumps(p.report.warnings)
 
 
 # ---------------------------------------------------------------------------- entry
@@ -621,10 +706,10 @@ def bake(
             continue
         assert p.source is not None and p.spec is not None
         try:
-            target = _target_positions(p, batch)
-            key = (p.source.name, p.source.spline, p.spec, None if target is None else target.tobytes())
+            inputs = _inputs(p, batch)
+            key = (p.source.name, p.source.spline, p.spec, _inputs_key(inputs))
             if key not in motions:
-                motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, look_at=target)
+                motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs)
             p.motion = motions[key]
             _to_channels(p)
             _check_keys(p)

@@ -103,10 +103,22 @@ def build_parser() -> argparse.ArgumentParser:
     bake.add_argument("--fit-object", metavar="NAME", help="fit to an animated object's positions at its location keys")
     bake.add_argument("--fit-control-points", type=int, default=0, metavar="N", help="control points of the fit (default: from the data)")
     bake.add_argument("--fit-order", type=int, default=4, metavar="K", help="B-spline order of the fit (default: 4, cubic)")
-    bake.add_argument("--orientation", choices=ORIENTATIONS, help="tangent (default) or look-at")
-    bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_look_at, help="object or point to look at")
-    bake.add_argument("--forward", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")
-    bake.add_argument("--up", choices=AXIS_CHOICES, metavar="AXIS", help="local up axis (+X ... -Z, AUTO)")
+    bake.add_argument(
+        "--orientation", metavar="NAME[:k=v,...]",
+        help=f"{', '.join(ORIENTATIONS)} (default: tangent, or look-at with --look-at); "
+        "parameters roll, bank, bank_limit, bank_smooth, tilt, ahead, points, ... (see docs/orientation.md)",
+    )
+    bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_look_at, help="centre of interest: object, point, or curve (with along=true)")
+    bake.add_argument(
+        "--up", metavar="AXIS|X,Y,Z|NAME|NAME:AXIS", type=_look_at,
+        help="up reference: world axis, direction, object (up towards it; a curve: U(s)), or an object's axis",
+    )
+    bake.add_argument("--forward-axis", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")
+    bake.add_argument("--up-axis", choices=AXIS_CHOICES, metavar="AXIS", help="local up axis (+X ... -Z, AUTO)")
+    bake.add_argument("--roll-keys", metavar="KEYS.csv", help="roll keys x,degrees (x: normalised time or distance)")
+    bake.add_argument("--orientation-keys", metavar="KEYS.csv", help="orientation keys at,w,x,y,z or at,rx,ry,rz (degrees)")
+    bake.add_argument("--orientation-keys-from", metavar="NAME", dest="orientation_keys_object",
+                      help="take orientation keys from an object's keyed rotation")
     bake.add_argument("--rotation", choices=ROTATION_FORMATS, help="rotation channels (default: quaternion)")
     bake.add_argument("--interpolation", choices=INTERPOLATIONS, help="key interpolation (default: bezier)")
     bake.add_argument("--replace", action="store_true", help="overwrite existing keys in the baked range")
@@ -203,7 +215,8 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 
 
 # ---------------------------------------------------------------------------- bake
-_BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "forward", "up",
+_BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "up", "forward_axis", "up_axis",
+               "roll_keys", "orientation_keys", "orientation_keys_object",
                "rotation", "interpolation", "family", "preset", "start", "duration", "arrive", "speed",
                "timing_keys", "velocity_keys", "fit_positions", "fit_object")
 
@@ -216,9 +229,14 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
     try:
         for key, columns, required in (
             ("timing_keys", ("t", "s", "v", "a"), 2), ("velocity_keys", ("t", "v"), 2), ("fit_positions", ("t", "x", "y", "z"), 4),
+            ("roll_keys", ("x", "degrees"), 2), ("orientation_keys", ("at", "w", "x", "y", "z"), 4),
         ):
             if key in values:
-                values[key] = tuple(tuple(r) for r in read_table(values[key], columns, required).tolist())
+                rows = read_table(values[key], columns, required).tolist()
+                if key == "orientation_keys":
+                    # Four columns are Euler angles; a fifth makes a quaternion.
+                    rows = [r[:4] if r[4] != r[4] else r for r in rows]
+                values[key] = tuple(tuple(r) for r in rows)
     except PathglideError as exc:
         raise _UsageError(str(exc)) from None
     if args.fit_positions is not None or args.fit_object is not None:

@@ -1,14 +1,19 @@
 """The sidebar panel: 3D viewport > N panel > tab "Pathglide".
 
-A main panel (path and frames) with sub-panels for timing, orientation and baking.
+A main panel (path and frames) with sub-panels for timing, orientation (with its
+centre of interest, and roll and banking) and baking.
 Everything shown is a property of the active object's ``pathglide`` settings.
 """
 
 from __future__ import annotations
 
+import json
+import textwrap
+
 import bpy
 
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
+from .orientation_ui import draw_camera, draw_orientation, draw_roll
 from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
 from .presets import (
     PATHGLIDE_MT_presets,
@@ -149,25 +154,24 @@ class VIEW3D_PT_pathglide_orientation(_PathglidePanel, bpy.types.Panel):
     bl_parent_id = "VIEW3D_PT_pathglide"
 
     def draw(self, context: bpy.types.Context) -> None:
-        layout = self._layout(self)
-        obj = context.active_object
-        settings = obj.pathglide
-        layout.prop(settings, "orientation")
-        if settings.orientation == "LOOK_AT":
-            layout.prop(settings, "look_at_kind")
-            if settings.look_at_kind == "OBJECT":
-                layout.prop(settings, "look_at_object", text="Object")
-                if settings.look_at_object == obj:
-                    layout.label(text="An object cannot look at itself", icon="ERROR")
-            else:
-                layout.prop(settings, "look_at_point", text="Point")
-        col = layout.column(align=True)
-        col.prop(settings, "forward_axis")
-        col.prop(settings, "up_axis")
-        if "AUTO" in (settings.forward_axis, settings.up_axis):
-            camera_like = obj.type in {"CAMERA", "LIGHT"}
-            hint = "-Z forward, +Y up (camera)" if camera_like else "+Y forward, +Z up"
-            layout.label(text=f"Auto: {hint}", icon="INFO")
+        draw_orientation(self._layout(self), context.active_object)
+
+
+class VIEW3D_PT_pathglide_camera(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Centre of Interest"
+    bl_parent_id = "VIEW3D_PT_pathglide_orientation"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        draw_camera(self._layout(self), context.active_object)
+
+
+class VIEW3D_PT_pathglide_roll(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Roll and Banking"
+    bl_parent_id = "VIEW3D_PT_pathglide_orientation"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context: bpy.types.Context) -> None:
+        draw_roll(self._layout(self), context.active_object)
 
 
 class VIEW3D_PT_pathglide_bake(_PathglidePanel, bpy.types.Panel):
@@ -187,11 +191,21 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel, bpy.types.Panel):
         rec = settings.record
         if rec.is_baked:
             layout.label(text=f"Baked frames {rec.frame_start}-{rec.frame_end} into {rec.action_name!r}", icon="CHECKMARK")
+            layout.label(
+                text=f"Fastest turn {rec.max_angular_velocity:.0f}°/s at frame {rec.max_angular_velocity_frame}",
+                icon="ORIENTATION_GIMBAL",
+            )
+            for text in json.loads(rec.warnings_json or "[]")[:4]:
+                box = layout.box()
+                for k, line in enumerate(textwrap.wrap(text, 48)[:4]):
+                    box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
 
 
 CLASSES = (
     VIEW3D_PT_pathglide,
     VIEW3D_PT_pathglide_timing,
     VIEW3D_PT_pathglide_orientation,
+    VIEW3D_PT_pathglide_camera,
+    VIEW3D_PT_pathglide_roll,
     VIEW3D_PT_pathglide_bake,
 )

@@ -8,6 +8,7 @@ panel's properties are converted to and from :class:`~..core.options.BakeOptions
 from __future__ import annotations
 
 import json
+import math
 
 import bpy
 import numpy as np
@@ -24,9 +25,22 @@ from bpy.props import (
 from ..core.errors import InvalidParameterError
 from ..core.interpolation import family_from_text
 from ..core.options import BakeOptions
+from ..core.orientation import Orientation
 from ..core.options_text import parse_choice
 from ..core.timing import TIMINGS, timing_names
 from .compat import pointer_poll
+from .orientation_ui import (
+    BASE_ITEMS,
+    OBJECT_AXIS_ITEMS,
+    ORIENTATION_ITEMS,
+    QUATERNION_ITEMS,
+    TILT_ITEMS,
+    UP_KIND_ITEMS,
+    apply_orientation,
+    apply_orientation_spec,
+    orientation_text_for_preset,
+    orientation_values,
+)
 
 
 def _ident(name: str) -> str:
@@ -54,10 +68,6 @@ TIMING_SOURCE_ITEMS = [
 KEYS_KIND_ITEMS = [
     ("DISTANCE", "Distance Keys", "Keys of distance (t, s[, v[, a]])"),
     ("VELOCITY", "Velocity Sketch", "Velocity keys (t, v), scaled to cover the whole path"),
-]
-ORIENTATION_ITEMS = [
-    ("TANGENT", "Tangent", "Face along the path (the forward axis follows the direction of travel)"),
-    ("LOOK_AT", "Look At", "Face a target object or point"),
 ]
 _AXES = ("+X", "+Y", "+Z", "-X", "-Y", "-Z")
 AXIS_ITEMS = [("AUTO", "Auto", "Cameras and lights: -Z forward, +Y up. Other objects: +Y forward, +Z up")] + [
@@ -92,7 +102,6 @@ LOOK_AT_KIND_ITEMS = [
 
 _FROM_IDENT = {
     "timing": {_ident(name): name for name in timing_names()},
-    "orientation": {"TANGENT": "tangent", "LOOK_AT": "look-at"},
     "axis": {"AUTO": "AUTO", **{_axis_ident(a): a for a in _AXES}},
     "rotation": {"QUATERNION": "quaternion", "EULER": "euler"},
     "interpolation": {"LINEAR": "linear", "BEZIER": "bezier"},
@@ -129,6 +138,10 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     previous_location: FloatVectorProperty(size=3)
     previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
     previous_rotation_euler: FloatVectorProperty(size=3)
+    # What the panel shows about the last bake (the report's figures and warnings).
+    max_angular_velocity: FloatProperty(name="Fastest Turn", description="Degrees per second")
+    max_angular_velocity_frame: IntProperty(name="Fastest Turn Frame")
+    warnings_json: StringProperty(name="Warnings", description="The last bake's warnings, as JSON")
 
 
 def record_channels(record: PATHGLIDE_PG_bake_record) -> list[tuple[str, int]]:
@@ -211,6 +224,64 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     look_at_kind: EnumProperty(name="Target", items=LOOK_AT_KIND_ITEMS, default="OBJECT")
     look_at_object: PointerProperty(name="Target Object", type=bpy.types.Object, description="Object to look at")
     look_at_point: FloatVectorProperty(name="Target Point", size=3, subtype="TRANSLATION")
+    look_along: BoolProperty(
+        name="Travel the Curve", default=False,
+        description="The centre of interest travels the target curve, at the same fraction of its length as the "
+        "object along its path",
+    )
+    near: FloatProperty(
+        name="Warn Closer Than", default=0.0, min=0.0, subtype="DISTANCE",
+        description="Warn when the centre of interest comes closer than this (0: 2% of the path length)",
+    )
+    ahead: FloatProperty(
+        name="Look Ahead", default=0.0, subtype="DISTANCE",
+        description="Distance along the path to the look-ahead point (0: 10% of the path length; past the end the "
+        "path continues along its end tangent)",
+    )
+    ahead_points: IntProperty(
+        name="Points Averaged", default=1, min=1, max=1000, soft_max=32,
+        description="Average this many look-ahead points to steady a shaking camera (too many makes it static)",
+    )
+    ahead_spacing: FloatProperty(
+        name="Spacing", default=0.0, min=0.0, subtype="DISTANCE",
+        description="Distance between the averaged points (0: spread over the look-ahead distance)",
+    )
+    up_kind: EnumProperty(name="Up", items=UP_KIND_ITEMS, default="WORLD")
+    up_vector: FloatVectorProperty(name="Up Direction", size=3, default=(0.0, 0.0, 1.0), subtype="DIRECTION")
+    up_object: PointerProperty(name="Up Object", type=bpy.types.Object, description="Object that gives up")
+    up_object_axis: EnumProperty(name="Up Object Axis", items=OBJECT_AXIS_ITEMS, default="POS_Z")
+    roll: FloatProperty(
+        name="Roll", default=0.0, subtype="ANGLE",
+        description="Constant roll about the forward direction (positive: clockwise seen from behind, as curve tilt)",
+    )
+    roll_keys_json: StringProperty(name="Roll Keys", default="", options={"HIDDEN"},
+                                   description="Roll keys (x, degrees) as JSON rows")
+    roll_by: EnumProperty(
+        name="Roll Keys By",
+        items=[("TIME", "Time", "Roll keys at normalised time"), ("DISTANCE", "Distance", "Roll keys at normalised distance")],
+        default="TIME",
+    )
+    tilt_mode: EnumProperty(name="Curve Tilt", items=TILT_ITEMS, default="AUTO")
+    bank: FloatProperty(
+        name="Bank", default=0.0, soft_min=-2.0, soft_max=2.0,
+        description="Bank into turns from curvature and actual speed (1: a coordinated turn, atan(v²κ/g)); "
+        "negative banks away from the turn",
+    )
+    bank_limit: FloatProperty(name="Bank Limit", default=math.radians(60.0), min=math.radians(0.1),
+                              max=math.radians(90.0), subtype="ANGLE", description="Largest bank angle")
+    bank_smooth: FloatProperty(name="Bank Smoothing", default=0.0, min=0.0, soft_max=24.0,
+                               description="Smooth the bank over this many frames (Gaussian standard deviation)")
+    gravity: FloatProperty(name="Gravity", default=9.81, min=0.001, description="g in scene units per second²")
+    keys_object: PointerProperty(
+        name="Keys From", type=bpy.types.Object,
+        description="Object whose keyed rotations are the orientation keys (key an empty at a few frames)",
+    )
+    keys_interp: EnumProperty(name="Interpolation", items=QUATERNION_ITEMS, default="BEZIER")
+    keys_base: EnumProperty(name="Path Frame", items=BASE_ITEMS, default="TANGENT")
+    keys_relative: BoolProperty(name="Relative to Path", default=False,
+                                description="The keys are rotations relative to the path frame and ride along with it")
+    keys_blend: FloatProperty(name="Blend with Path", default=0.0, min=0.0, max=1.0,
+                              description="0: the keys alone, 1: the path frame alone")
     forward_axis: EnumProperty(name="Forward", items=AXIS_ITEMS, default="AUTO")
     up_axis: EnumProperty(name="Up", items=AXIS_ITEMS, default="AUTO")
     rotation: EnumProperty(name="Rotation", items=ROTATION_ITEMS, default="QUATERNION")
@@ -226,13 +297,6 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
 
 def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
     """The panel's settings as bake options (raises InvalidParameterError if invalid)."""
-    look_at: str | tuple[float, float, float] | None = None
-    orientation = _FROM_IDENT["orientation"][settings.orientation]
-    if orientation == "look-at":
-        if settings.look_at_kind == "POINT":
-            look_at = tuple(float(c) for c in settings.look_at_point)  # type: ignore[assignment]
-        elif settings.look_at_object is not None:
-            look_at = settings.look_at_object.name
     path = settings.path
     return BakeOptions(
         path=path.name if path is not None else None,
@@ -241,10 +305,9 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
         family=family_text(settings) if path is not None and path.type == "MESH" else None,
         frames=None if settings.use_scene_range else (int(settings.frame_start), int(settings.frame_end)),
         **timing_values(settings),
-        orientation=orientation,
-        look_at=look_at,
-        forward=_FROM_IDENT["axis"][settings.forward_axis],
-        up=_FROM_IDENT["axis"][settings.up_axis],
+        **orientation_values(settings),
+        forward_axis=_FROM_IDENT["axis"][settings.forward_axis],
+        up_axis=_FROM_IDENT["axis"][settings.up_axis],
         rotation=_FROM_IDENT["rotation"][settings.rotation],
         interpolation=_FROM_IDENT["interpolation"][settings.interpolation],
         replace=bool(settings.replace),
@@ -296,15 +359,9 @@ def store_options(
     apply_timing_values(settings, {
         "timing": options.timing, "timing_keys": options.timing_keys, "velocity_keys": options.velocity_keys,
     })
-    settings.orientation = _TO_IDENT["orientation"][options.resolved_orientation]
-    if isinstance(options.look_at, tuple):
-        settings.look_at_kind = "POINT"
-        settings.look_at_point = options.look_at
-    elif target is not None:
-        settings.look_at_kind = "OBJECT"
-        settings.look_at_object = target
-    settings.forward_axis = _TO_IDENT["axis"][options.forward]
-    settings.up_axis = _TO_IDENT["axis"][options.up]
+    apply_orientation(settings, options, target)
+    settings.forward_axis = _TO_IDENT["axis"][options.forward_axis]
+    settings.up_axis = _TO_IDENT["axis"][options.up_axis]
     settings.rotation = _TO_IDENT["rotation"][options.rotation]
     settings.interpolation = _TO_IDENT["interpolation"][options.interpolation]
 
@@ -313,12 +370,17 @@ def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: dict[str,
     """Apply a preset's values (core names) to the panel settings."""
     if any(k in values for k in ("timing", "timing_keys", "velocity_keys")):
         apply_timing_values(settings, values)
-    if "orientation" in values:
-        settings.orientation = _TO_IDENT["orientation"][str(values["orientation"])]
-    if "forward" in values:
-        settings.forward_axis = _TO_IDENT["axis"][str(values["forward"]).upper()]
-    if "up" in values:
-        settings.up_axis = _TO_IDENT["axis"][str(values["up"]).upper()]
+    if "orientation" in values or "roll_keys" in values:
+        keys = values.get("roll_keys")
+        rows = tuple(tuple(float(x) for x in r) for r in keys) if keys else None  # type: ignore[union-attr]
+        text = str(values.get("orientation", "tangent"))
+        dummy = ((0.0, 1.0, 0.0, 0.0, 0.0),) if text.split(":")[0].strip() == "keys" else None
+        apply_orientation_spec(settings, Orientation.from_text(text, roll_keys=rows, keys=dummy))
+        settings.roll_keys_json = json.dumps([list(r) for r in rows]) if rows else ""
+    if "forward_axis" in values:
+        settings.forward_axis = _TO_IDENT["axis"][str(values["forward_axis"]).upper()]
+    if "up_axis" in values:
+        settings.up_axis = _TO_IDENT["axis"][str(values["up_axis"]).upper()]
     if "rotation" in values:
         settings.rotation = _TO_IDENT["rotation"][str(values["rotation"])]
     if "interpolation" in values:
@@ -329,9 +391,9 @@ def settings_to_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, obje
     """The panel settings a preset stores (how to move, not what or when)."""
     return {
         **{k: v for k, v in timing_values(settings).items() if v is not None},
-        "orientation": _FROM_IDENT["orientation"][settings.orientation],
-        "forward": _FROM_IDENT["axis"][settings.forward_axis],
-        "up": _FROM_IDENT["axis"][settings.up_axis],
+        **orientation_text_for_preset(settings),
+        "forward_axis": _FROM_IDENT["axis"][settings.forward_axis],
+        "up_axis": _FROM_IDENT["axis"][settings.up_axis],
         "rotation": _FROM_IDENT["rotation"][settings.rotation],
         "interpolation": _FROM_IDENT["interpolation"][settings.interpolation],
     }

@@ -22,6 +22,7 @@ from ..core.interpolation import catmull_rom, family_from_text, through_points
 from ..core.messages import Message
 from ..core.nurbs import blender_nurbs
 from ..core.path import CompositePath, Path
+from ..core.rotation import quaternion_from_matrix
 from ..core.timing import DistanceFunction
 from . import compat
 
@@ -44,6 +45,9 @@ class PathSource:
         For a path fitted to timed positions: the fit, whose timing the bake uses.
     curve : bpy.types.Object or None
         The curve object made for a fitted path, once the bake has made it.
+    tilt : ndarray, shape (m + 1,), or None
+        The curve's tilt (radians) at the path's joints ``u = 0 .. m``; ``None`` when
+        the path has none (a mesh, points, a fit).
     """
 
     name: str
@@ -53,6 +57,7 @@ class PathSource:
     messages: list[Message]
     fit: PositionFit | None = None
     curve: bpy.types.Object | None = None
+    tilt: NDArray[np.float64] | None = None
 
     @property
     def timing(self) -> DistanceFunction | None:
@@ -118,10 +123,11 @@ def read_path(
     """
     name = obj.name
     messages: list[Message] = []
+    tilts: list[NDArray[np.float64] | None] = []
     if obj.type == "CURVE":
-        parts, index = _curve_splines(obj, spline, join_splines, messages)
+        parts, index, tilts = _curve_splines(obj, spline, join_splines, messages)
     elif obj.type == "CURVES":
-        parts, index = _curves_curves(obj, spline, join_splines, messages)
+        parts, index, tilts = _curves_curves(obj, spline, join_splines, messages)
     elif obj.type == "MESH":
         parts, index = [_mesh_chain(obj, family, messages)], 0
     else:
@@ -132,6 +138,7 @@ def read_path(
         )
     if family is not None and obj.type != "MESH":
         messages.append(Message.info(f"`family` applies to mesh paths; the curve {name!r} is followed as drawn."))
+    gaps: list[tuple[int, float]] = []
     if len(parts) > 1:
         path, gaps = CompositePath.join(parts)
         for k, gap in gaps:
@@ -141,6 +148,7 @@ def read_path(
             ))
     else:
         path = parts[0]
+    tilt = _joined_tilt(parts, tilts, {k for k, _ in gaps}) if tilts else None
     try:
         path = path.transformed(as_array(obj.matrix_world))
         table = ArcLength(path)
@@ -157,7 +165,7 @@ def read_path(
             f"The path {name!r} moves during the animation; Pathglide follows it where it is on the "
             f"current frame ({bpy.context.scene.frame_current})."
         ))
-    return PathSource(name, index, path, table, messages)
+    return PathSource(name, index, path, table, messages, tilt=tilt)
 
 
 def points_path(points: NDArray[np.float64], family: str | None = None) -> PathSource:
@@ -199,6 +207,45 @@ def keyed_positions(scene: bpy.types.Scene, obj: bpy.types.Object) -> NDArray[np
     return np.column_stack([np.array(whole, dtype=np.float64) / fps, worlds[:, :3, 3]])
 
 
+def keyed_rotations(scene: bpy.types.Scene, obj: bpy.types.Object) -> tuple[tuple[float, ...], ...]:
+    """World rotations of an object at its rotation keys, rows (frame, w, x, y, z).
+
+    Every frame with a key on any rotation channel (quaternion, Euler, axis-angle,
+    or their deltas) counts; the rotation is the object's evaluated world rotation
+    there, so parents and constraints are included.  Scale is divided out.
+
+    Raises
+    ------
+    PathError
+        The object has no rotation keys.
+    """
+    ad = obj.animation_data
+    frames: set[int] = set()
+    if ad is not None and ad.action is not None:
+        for fc in compat.object_fcurves(obj):
+            if fc.data_path.startswith(("rotation_", "delta_rotation_")):
+                co = np.empty(2 * len(fc.keyframe_points))
+                fc.keyframe_points.foreach_get("co", co)
+                frames.update(int(round(f)) for f in co[0::2].tolist())
+    if not frames:
+        raise PathError(
+            f"{obj.name!r} has no rotation keys to take orientation keys from; key its rotation at a few frames.",
+            "orientation_keys_object",
+        )
+    whole = sorted(frames)
+    worlds = world_matrices_over_frames(scene, [obj], whole)[obj.name][:, :3, :3]
+    norms = np.linalg.norm(worlds, axis=1)
+    if not (norms > 1e-12).all():
+        raise PathError(f"{obj.name!r} is scaled to zero at a rotation key; it has no orientation.", "orientation_keys_object")
+    rot = worlds / norms[:, None, :]
+    # Closest rotation (a sheared or mirrored parent leaves a non-orthogonal matrix).
+    u, _, vt = np.linalg.svd(rot)
+    d = np.sign(np.linalg.det(u @ vt))
+    u[:, :, 2] *= d[:, None]
+    q = quaternion_from_matrix(u @ vt)
+    return tuple((float(f), *map(float, row)) for f, row in zip(whole, q))
+
+
 def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4) -> PathSource:
     """A path and its timing fitted to timed positions (t, x, y, z) in world space."""
     fit = fit_positions(rows[:, 0], rows[:, 1:4], control_points, order)
@@ -228,10 +275,48 @@ def _pick(count: int, spline: int | None, join: bool, name: str, what: str, mess
     return [index]
 
 
-def _curve_splines(obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]) -> tuple[list[Path], int]:
+def _knot_tilt(tilt: NDArray[np.float64], cyclic: bool, part: Path) -> NDArray[np.float64] | None:
+    """Point tilts as values at a part's joints (a closed spline returns to the first)."""
+    knots = np.append(tilt, tilt[0]) if cyclic else tilt
+    return knots if len(knots) == part.n_segments + 1 else None
+
+
+def _joined_tilt(
+    parts: list[Path], tilts: list[NDArray[np.float64] | None], bridged: set[int]
+) -> NDArray[np.float64] | None:
+    """Joint tilts of joined parts; a bridge blends from one part's end to the next's start."""
+    if all(t is None or not np.any(t) for t in tilts):
+        return None
+    out: list[float] = []
+    for k, (part, t) in enumerate(zip(parts, tilts)):
+        knots = t if t is not None else np.zeros(part.n_segments + 1)
+        if k == 0 or (k - 1) in bridged:
+            out.extend(knots)
+        else:
+            out[-1] = float(knots[0])
+            out.extend(knots[1:])
+    return np.array(out)
+
+
+def _curve_splines(
+    obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]
+) -> tuple[list[Path], int, list[NDArray[np.float64] | None]]:
     splines = obj.data.splines
     picked = _pick(len(splines), spline, join, obj.name, "spline", messages)
-    return [_legacy_spline(obj.name, i, splines[i]) for i in picked], picked[0]
+    parts, tilts = [], []
+    for i in picked:
+        sp = splines[i]
+        part = _legacy_spline(obj.name, i, sp)
+        parts.append(part)
+        if sp.type == "BEZIER":
+            tilts.append(_knot_tilt(point_array(sp.bezier_points, "tilt", 1)[:, 0], sp.use_cyclic_u, part))
+        elif sp.type == "POLY":
+            tilts.append(_knot_tilt(point_array(sp.points, "tilt", 1)[:, 0], sp.use_cyclic_u, part))
+        else:
+            if np.any(point_array(sp.points, "tilt", 1)):
+                messages.append(Message.info(f"Spline {i} of {obj.name!r} is a NURBS spline; its tilt is not followed."))
+            tilts.append(None)
+    return parts, picked[0], tilts
 
 
 def _legacy_spline(name: str, index: int, sp: bpy.types.Spline) -> Path:
@@ -298,7 +383,9 @@ def _attribute(curves: bpy.types.Curves, name: str, field: str, width: int, coun
     return out.reshape(count, width) if width > 1 else out
 
 
-def _curves_curves(obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]) -> tuple[list[Path], int]:
+def _curves_curves(
+    obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]
+) -> tuple[list[Path], int, list[NDArray[np.float64] | None]]:
     """Curves of a Curves object: Catmull-Rom, Poly, Bézier and NURBS."""
     cv = obj.data
     n_curves, n_points = len(cv.curves), len(cv.points)
@@ -306,7 +393,9 @@ def _curves_curves(obj: bpy.types.Object, spline: int | None, join: bool, messag
     pos = _attribute(cv, "position", "vector", 3, n_points, 0.0)
     types = _attribute(cv, "curve_type", "value", 1, n_curves, 0.0).astype(int)  # absent: Catmull-Rom
     cyclic = _attribute(cv, "cyclic", "value", 1, n_curves, 0.0).astype(bool)
-    parts = []
+    point_tilt = _attribute(cv, "tilt", "value", 1, n_points, 0.0)
+    parts: list[Path] = []
+    tilts: list[NDArray[np.float64] | None] = []
     for i in picked:
         c = cv.curves[i]
         first, count = c.first_point_index, c.points_length
@@ -333,7 +422,8 @@ def _curves_curves(obj: bpy.types.Object, spline: int | None, join: bool, messag
                 raise PathError(f"{where}: {exc}", exc.parameter) from None
         else:
             raise PathError(f"{where} has a curve type ({kind}) Pathglide does not know.", "path")
-    return parts, picked[0]
+        tilts.append(None if kind == 3 else _knot_tilt(point_tilt[first : first + count], bool(cyclic[i]), parts[-1]))
+    return parts, picked[0], tilts
 
 
 def to_world(obj: bpy.types.Object, local: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -8,6 +8,8 @@ JSON form (one entry per object)::
         {"object": "Drone.001", "status": "baked", "path": "FlightPath", "spline": 0,
          "frame_start": 1, "frame_end": 250, "frames_written": 250,
          "path_length": 18.61248226, "max_speed_deviation": 3.1e-12,
+         "orientation": "rmf:bank=1", "max_angular_velocity": 41.2,
+         "max_angular_velocity_frame": 118,
          "warnings": [], "info": [], "error": null}
       ]
     }
@@ -43,6 +45,13 @@ class ObjectReport:
     max_speed_deviation : float or None
         Largest relative difference between the distance covered in a frame and the
         distance the timing asks for.
+    orientation : str or None
+        The orientation baked, as text.
+    max_angular_velocity : float or None
+        Fastest turn of the object from one frame to the next, degrees per second:
+        whether a camera move is comfortable to watch.
+    max_angular_velocity_frame : int or None
+        The frame at which that turn starts.
     warnings, info : list of str
     error : str or None
         Why the object was not baked.
@@ -57,6 +66,9 @@ class ObjectReport:
     frames_written: int = 0
     path_length: float | None = None
     max_speed_deviation: float | None = None
+    orientation: str | None = None
+    max_angular_velocity: float | None = None
+    max_angular_velocity_frame: int | None = None
     warnings: list[str] = dataclasses.field(default_factory=list)
     info: list[str] = dataclasses.field(default_factory=list)
     error: str | None = None

@@ -14,10 +14,15 @@ Schema (every key optional unless marked; unknown keys are errors that name the 
     spline = 0
     frames = [1, 240]
     timing = "sine"
-    orientation = "look-at"     # "tangent" or "look-at"
+    orientation = "look-at"     # NAME[:key=value,...]: tangent, fixed-up, frenet, rmf,
+                                # look-at, look-ahead, keys (see docs/orientation.md)
     look_at = "Target"          # an object name, or a point [x, y, z]
-    forward = "AUTO"            # "+X" ... "-Z" or "AUTO"
-    up = "AUTO"
+    up = "Empty:+Z"             # up reference: axis, [x, y, z], object, or OBJECT:AXIS
+    forward_axis = "AUTO"       # "+X" ... "-Z" or "AUTO"
+    up_axis = "AUTO"
+    roll_keys = [[0, 0], [1, 30]]            # or "roll.csv": x, degrees
+    orientation_keys = "keys.csv"            # rows at,w,x,y,z or at,rx,ry,rz (degrees)
+    orientation_keys_object = "KeyedEmpty"   # or keys from an object's keyed rotation
     rotation = "quaternion"     # or "euler"
     interpolation = "bezier"    # or "linear"
     replace = false
@@ -73,7 +78,13 @@ class ShotEntry:
 
 
 #: Keys whose value may be a CSV file (relative to the shot file) instead of inline rows.
-_TABLE_KEYS = {"timing_keys": (("t", "s", "v", "a"), 2), "velocity_keys": (("t", "v"), 2), "fit_positions": (("t", "x", "y", "z"), 4)}
+_TABLE_KEYS = {
+    "timing_keys": (("t", "s", "v", "a"), 2),
+    "velocity_keys": (("t", "v"), 2),
+    "fit_positions": (("t", "x", "y", "z"), 4),
+    "roll_keys": (("x", "degrees"), 2),
+    "orientation_keys": (("at", "w", "x", "y", "z"), 4),
+}
 
 
 def parse_shot(
@@ -141,7 +152,9 @@ def parse_shot(
         merged = {**defaults_table, **preset_values, **table}
         for key, (columns, required) in _TABLE_KEYS.items():
             if isinstance(merged.get(key), str):
-                merged[key] = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
+                rows = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
+                # A row without its last optional fields drops them (an Euler orientation key).
+                merged[key] = [r[:4] if key == "orientation_keys" and r[4] != r[4] else r for r in rows]
         options = BakeOptions.from_mapping(merged, where)
         if options.path is None and options.path_points is None:
             raise SpecError(

@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from pathglide.addon import operators, panels, presets
+from pathglide.addon import operators, orientation_ui, panels, presets
 
 import scenes
 
@@ -31,7 +31,7 @@ def setup_follower(name="Follower", path=None, start=1, end=20):
 
 
 def test_naming_and_options_follow_blender_conventions():
-    for cls in operators.CLASSES + presets.CLASSES:
+    for cls in operators.CLASSES + presets.CLASSES + orientation_ui.CLASSES:
         if issubclass(cls, bpy.types.Operator):
             assert cls.__name__.startswith("PATHGLIDE_OT_") and cls.bl_idname.startswith("pathglide.")
             assert "REGISTER" in cls.bl_options
@@ -41,7 +41,13 @@ def test_naming_and_options_follow_blender_conventions():
         assert cls.__name__.startswith("VIEW3D_PT_pathglide")
         assert (cls.bl_space_type, cls.bl_region_type, cls.bl_category) == ("VIEW_3D", "UI", "Pathglide")
         assert getattr(bpy.types, cls.__name__, None) is not None
-    assert {c.bl_parent_id for c in panels.CLASSES[1:]} == {"VIEW3D_PT_pathglide"}
+    # Every sub-panel hangs under a panel registered before it.
+    names = [c.__name__ for c in panels.CLASSES]
+    for k, cls in enumerate(panels.CLASSES[1:], start=1):
+        assert cls.bl_parent_id in names[:k]
+    for cls in panels.CLASSES[1:]:
+        if cls.bl_parent_id != "VIEW3D_PT_pathglide":  # a sub-sub-panel: at most two levels deep
+            assert getattr(panels, cls.bl_parent_id).bl_parent_id == "VIEW3D_PT_pathglide"
 
 
 @pytest.mark.parametrize(
