@@ -186,15 +186,21 @@ def slerp(q0: ArrayLike, q1: ArrayLike, u: ArrayLike, shortest: bool = True) -> 
     """
     a, b = np.asarray(q0, dtype=np.float64), np.asarray(q1, dtype=np.float64)
     t = np.asarray(u, dtype=np.float64)
-    dot = np.sum(a * b, axis=-1)
     if shortest:
-        flip = dot < 0
-        b = np.where(flip[..., None], -b, b)
-        dot = np.abs(dot)
-    dot = np.clip(dot, -1.0, 1.0)
+        # Strictly negative: at exactly a half-turn (dot 0) q1 is kept as given.
+        b = np.where((np.sum(a * b, axis=-1) < 0)[..., None], -b, b)
     # θ from atan2 of |a - b| and |a + b| stays accurate near 0 and near π, where
     # arccos(dot) loses half the digits.
-    theta = 2.0 * np.arctan2(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))
+    return _along_arc(a, b, _arc(a, b), t)
+
+
+def _arc(a: Array, b: Array) -> Array:
+    """Angle on the 4D sphere between unit quaternions, accurate at 0 and π."""
+    return 2.0 * np.arctan2(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))
+
+
+def _along_arc(a: Array, b: Array, theta: Array, t: Array) -> Array:
+    """``sin((1-t)θ)/sin θ · a + sin(tθ)/sin θ · b``; nlerp where θ is tiny."""
     small = theta < _SMALL_ANGLE
     sin_theta = np.where(small, 1.0, np.sin(theta))
     w0 = np.where(small, 1.0 - t, np.sin((1.0 - t) * theta) / sin_theta)
@@ -224,9 +230,17 @@ def bezier(q0: ArrayLike, a: ArrayLike, b: ArrayLike, q1: ArrayLike, u: ArrayLik
     -------
     ndarray, shape (..., 4)
     """
-    p01 = slerp(q0, a, u, shortest=False)
-    p12 = slerp(a, b, u, shortest=False)
-    p23 = slerp(b, q1, u, shortest=False)
+    t = np.asarray(u, dtype=np.float64)
+    return _bezier(np.asarray(q0, dtype=np.float64), np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64),
+                   np.asarray(q1, dtype=np.float64), t, None)
+
+
+def _bezier(q0: Array, a: Array, b: Array, q1: Array, u: Array, arcs: tuple[Array, Array, Array] | None) -> Array:
+    """De Casteljau with slerp; ``arcs`` are the control legs' angles when known."""
+    t01, t12, t23 = arcs if arcs is not None else (_arc(q0, a), _arc(a, b), _arc(b, q1))
+    p01 = _along_arc(q0, a, t01, u)
+    p12 = _along_arc(a, b, t12, u)
+    p23 = _along_arc(b, q1, t23, u)
     p012 = slerp(p01, p12, u, shortest=False)
     p123 = slerp(p12, p23, u, shortest=False)
     return slerp(p012, p123, u, shortest=False)
@@ -330,14 +344,18 @@ def interpolate_keys(keys: ArrayLike, times: ArrayLike, at: ArrayLike, method: s
     if method == "nlerp":
         return nlerp(q0, q1, u)
     if method == "slerp":
-        return slerp(q0, q1, u)
+        # One angle per segment, not per sample (the keys are already in one hemisphere).
+        return _along_arc(q0, q1, _arc(q[:-1], q[1:])[seg], u)
     if method == "squad":
         s = squad_points(q)
-        return squad(q0, s[seg], s[seg + 1], q1, u)
+        outer = _along_arc(q0, q1, _arc(q[:-1], q[1:])[seg], u)
+        inner = _along_arc(s[seg], s[seg + 1], _arc(s[:-1], s[1:])[seg], u)
+        return slerp(outer, inner, 2.0 * u * (1.0 - u), shortest=False)
     omega = key_angular_velocities(q, t)
     dt = np.diff(t)
     # The cubic's end derivative is three times its first leg, so a leg of a third
     # of the arc the key's angular velocity covers in the segment: q_i exp(ω Δt / 3).
     ctrl_out = multiply(q[:-1], exp(omega[:-1] * dt[:, None] / 3.0))
     ctrl_in = multiply(q[1:], exp(-omega[1:] * dt[:, None] / 3.0))
-    return bezier(q0, ctrl_out[seg], ctrl_in[seg], q1, u)
+    arcs = (_arc(q[:-1], ctrl_out)[seg], _arc(ctrl_out, ctrl_in)[seg], _arc(ctrl_in, q[1:])[seg])
+    return _bezier(q0, ctrl_out[seg], ctrl_in[seg], q1, u, arcs)
