@@ -15,7 +15,11 @@ Modules, in the order data flows through them:
 - :mod:`.timing` -- distance-time functions ``s(t)``;
 - :mod:`.smoothing` -- smoothing measured points (neighbour rules, filters, B-spline
   approximation);
-- :mod:`.frames` and :mod:`.rotation` -- orientation frames, quaternions (w, x, y, z);
+- :mod:`.frames` and :mod:`.rotation` -- axes, rotation matrices, conversions;
+  :mod:`.quaternion` -- quaternion algebra and interpolation (w, x, y, z): nlerp, slerp,
+  de Casteljau Bézier, squad; :mod:`.orientation` -- frames along the path (tangent,
+  fixed up, Frenet, rotation-minimising), cameras (look-at, look-ahead), roll, tilt and
+  banking, orientation keys; :mod:`.up` -- the up reference as front ends write it;
 - :mod:`.motion` -- :class:`MotionSpec` in, sampled :class:`Motion` out;
   :mod:`.local` -- world motion to an object's own channels;
 - :mod:`.options`, :mod:`.shot`, :mod:`.presets` -- what front ends ask for;
@@ -29,6 +33,7 @@ from .errors import InvalidParameterError, PathError, PathglideError, SpecError
 from .messages import Message
 from .motion import Motion, MotionSpec, sample
 from .options import BakeOptions
+from .orientation import Orientation, OrientationInputs
 from .path import Path
 from .timing import DistanceFunction, make_timing, timing_from_text
 
@@ -41,6 +46,8 @@ __all__ = [
     "Message",
     "Motion",
     "MotionSpec",
+    "Orientation",
+    "OrientationInputs",
     "Path",
     "PathError",
     "PathglideError",
