@@ -64,7 +64,12 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
         baked = report.objects
         frames = {(o.frame_start, o.frame_end) for o in baked}
         span = f"frames {baked[0].frame_start}-{baked[0].frame_end}" if len(frames) == 1 else "their frame ranges"
-        self.report({"INFO"}, f"Baked {len(baked)} object(s) over {span}.")
+        fastest = max(baked, key=lambda o: o.max_angular_velocity or 0.0)
+        turn = (
+            f" Fastest turn: {fastest.max_angular_velocity:.0f}°/s ({fastest.object}, frame "
+            f"{fastest.max_angular_velocity_frame})." if fastest.max_angular_velocity else ""
+        )
+        self.report({"INFO"}, f"Baked {len(baked)} object(s) over {span}.{turn}")
         return {"FINISHED"}
 
 

@@ -121,8 +121,12 @@ def log(q: ArrayLike) -> Array:
     vec = a[..., 1:]
     s = np.linalg.norm(vec, axis=-1)
     phi = np.arctan2(s, a[..., 0])
-    # phi / sin(phi) -> 1 as phi -> 0; the series keeps full precision there.
-    scale = np.where(s > 1e-8, phi / np.where(s > 1e-8, s, 1.0), 1.0 + phi * phi / 6.0)
+    # phi / sin(phi) -> 1 as phi -> 0, where the series keeps full precision.  Near
+    # phi = pi (w close to -1) sin(phi) = s is small too but phi / s is exact; only
+    # q = -1 itself (the identity, a full turn) has no axis and gives zero.
+    series = (s <= 1e-8) & (a[..., 0] > 0)
+    safe = np.where(s > 0, s, 1.0)
+    scale = np.where(series, 1.0 + phi * phi / 6.0, np.where(s > 0, phi / safe, 0.0))
     return vec * scale[..., None]
 
 

@@ -154,7 +154,7 @@ def plots(images: list[Path]) -> None:
         ax.imshow(plt.imread(img))
         ax.set_title(f"frame {f}", fontsize=9)
         ax.axis("off")
-    fig.suptitle("Pathglide demo: the dart eases along its path; the camera rides a rail looking at it", fontsize=10)
+    fig.suptitle("Pathglide demo: the dart eases along its path, banking into the turns; the camera rides a rail looking at it", fontsize=10)
     fig.tight_layout()
     fig.savefig(SHEET)
     plt.close(fig)
