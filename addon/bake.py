@@ -32,9 +32,9 @@ from ..core.frames import parse_axis
 from ..core.local import world_to_local
 from ..core.messages import Message
 from ..core.motion import Motion, MotionSpec, sample
-from ..core.orientation import OrientationInputs
 from ..core.options import BakeOptions
 from ..core.options_text import did_you_mean
+from ..core.orientation import OrientationInputs
 from ..core.report import BakeReport, ObjectReport
 from ..core.rotation import (
     EULER_ORDERS,

@@ -25,8 +25,8 @@ from bpy.props import (
 from ..core.errors import InvalidParameterError
 from ..core.interpolation import family_from_text
 from ..core.options import BakeOptions
-from ..core.orientation import Orientation
 from ..core.options_text import parse_choice
+from ..core.orientation import Orientation
 from ..core.timing import TIMINGS, timing_names
 from .compat import pointer_poll
 from .orientation_ui import (

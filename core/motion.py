@@ -18,7 +18,6 @@ from .arclength import ArcLength
 from .errors import InvalidParameterError
 from .frames import parse_axis, runs
 from .messages import Message, frame_ranges_text
-from .orientation import METHODS as ORIENTATIONS
 from .orientation import Orientation, OrientationInputs, orient
 from .path import Path
 from .quaternion import angle_between

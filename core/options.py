@@ -20,8 +20,8 @@ from .motion import MAX_FRAME, MotionSpec
 from .options_text import did_you_mean, parse_choice
 from .orientation import Orientation
 from .rotation import matrix_from_euler, quaternion_from_matrix
-from .up import UpReference, parse_up
 from .timing import DistanceFunction, KeyedTiming, VelocitySketch, timing_from_text
+from .up import UpReference, parse_up
 
 #: ``AUTO`` picks -Z forward / +Y up for cameras and lights, +Y / +Z for other objects.
 AXIS_CHOICES = ("AUTO",) + tuple(AXES)

@@ -42,13 +42,12 @@ def _slerp_rows() -> None:
         times[0], times[-1] = 0.0, 1.0
         at = rng.uniform(0, 1, n)
         if count == 2:
-            u = at
-            ours, q = best_of(lambda: quaternion.slerp(keys[0], keys[1], u))
+            ours, q = best_of(lambda keys=keys, at=at: quaternion.slerp(keys[0], keys[1], at))
         else:
-            ours, q = best_of(lambda: quaternion.interpolate_keys(keys, times, at, "slerp"))
+            ours, q = best_of(lambda keys=keys, times=times, at=at: quaternion.interpolate_keys(keys, times, at, "slerp"))
         if Slerp is not None:
             rot = Rotation.from_quat(quaternion.to_xyzw(keys))
-            theirs, ref = best_of(lambda: Slerp(times, rot)(at))
+            theirs, ref = best_of(lambda times=times, rot=rot, at=at: Slerp(times, rot)(at))
             diff = float(np.degrees(quaternion.angle_between(q, quaternion.from_xyzw(ref.as_quat()))).max())
             print(f"| slerp, {count} keys | {ours * 1e3:.1f} ms | {theirs * 1e3:.1f} ms | {diff:.1e}° |")
         else:
