@@ -59,12 +59,21 @@ def _points(points: ArrayLike, minimum: int = 2) -> NDArray[np.float64]:
 
 def _distinct(p: NDArray[np.float64], cyclic: bool) -> tuple[NDArray[np.float64], list[Message]]:
     """Drop points equal to their predecessor (zero chords break the knot spacing);
-    on a closed path, also points at the end equal to the first (the closing chord)."""
-    same = np.all(p[1:] == p[:-1], axis=1)
+    on a closed path, also points at the end equal to the first (the closing chord).
+
+    "Equal" is within 1e-12 of the points' extent: a chord that short is below the
+    resolution of the coordinates (and its length may even underflow to zero).
+    """
+    tol = 1e-12 * float(np.ptp(p, axis=0).max()) if len(p) else 0.0
+
+    def coincide(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.bool_]:
+        return np.all(a == b, axis=-1) | (np.linalg.norm(a - b, axis=-1) <= tol)
+
+    same = coincide(p[1:], p[:-1])
     keep = np.concatenate([[True], ~same])
     if cyclic:
         last = len(p) - 1
-        while last > 0 and (not keep[last] or np.all(p[last] == p[0])):
+        while last > 0 and (not keep[last] or coincide(p[last], p[0])):
             keep[last] = False
             last -= 1
     messages = []

@@ -117,11 +117,12 @@ def _up_reference(
 
 
 def _look_direction(
-    target: Array, positions: Array, frames: Array, near: float, messages: list[Message], what: str
+    target: Array, positions: Array, frames: Array, near: float, length: float, messages: list[Message], what: str
 ) -> Array:
     offset = target - positions
     distance = np.linalg.norm(offset, axis=1)
-    scale = max(float(distance.max(initial=0.0)), 1e-300)
+    # Closer than 1e-9 of the path (or of the farthest target) is "at the object".
+    scale = max(float(distance.max(initial=0.0)), length, 1e-300)
     forward, ok = unit_directions(offset, scale)
     if not ok.any():
         raise InvalidParameterError(f"The {what} is at the object's position on every frame.", "look_at")
@@ -273,7 +274,7 @@ def orient(
             spacing = spec.spacing if spec.spacing is not None else abs(ahead) / spec.points
             target = look_ahead_points(table, s, ahead, spec.points, spacing)
             what = "look-ahead point"
-        forward = _look_direction(np.broadcast_to(target, positions.shape), positions, frames, near, messages, what)
+        forward = _look_direction(np.broadcast_to(target, positions.shape), positions, frames, near, length, messages, what)
 
     rotations, filled = rotation_from_forward_up(forward, up, forward_axis, up_axis)
     if filled.any():

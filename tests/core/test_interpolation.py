@@ -280,3 +280,10 @@ def test_repeated_points_are_dropped_and_reported():
 def test_bad_input(call, match):
     with pytest.raises((InvalidParameterError, PathError), match=match):
         call()
+
+
+def test_points_closer_than_the_coordinates_resolve_are_dropped_as_repeats():
+    """A chord of 1e-200 underflows to length 0; it must count as a repeat, not break the knots."""
+    path, _ = through_points([[0, 0, 0], [1e-200, 0, 0], [1, 0, 0]], "catmull-rom")
+    assert path.n_segments == 1
+    assert np.allclose(path.evaluate([0.0, 1.0]), [[0, 0, 0], [1, 0, 0]])

@@ -187,7 +187,7 @@ def test_rmf_of_a_rotated_helix_through_sample():
     m = np.eye(4)
     m[:3, :3] = np.array([[1, 0, 0], [0, math.cos(angle), -math.sin(angle)], [0, math.sin(angle), math.cos(angle)]])
     m[:3, 3] = (5.0, -2.0, 1.0)
-    helix = analytic.Helix(2.0, 0.5, 3, matrix=m)
+    helix = HELIX.transformed(m)
     frames = 121
     spec = MotionSpec(1, frames, timing=Constant(), orientation="rmf", world_up=tuple(m[:3, 2]))
     motion = sample(helix, spec)
@@ -322,9 +322,9 @@ def orientation_for(method: str, bank: float = 0.0, roll: float = 0.0) -> Orient
     cyclic=st.booleans(),
 )
 def test_every_method_gives_right_handed_orthonormal_rotations(points, axes, method, bank, roll, cyclic):
-    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    assume(steps.min() > 0.05 and np.ptp(points, axis=0).max() > 1.0)
     assume(not cyclic or len(points) >= 3)
+    chords = np.diff(np.concatenate([points, points[:1]]) if cyclic else points, axis=0)
+    assume(np.linalg.norm(chords, axis=1).min() > 0.05 and np.ptp(points, axis=0).max() > 1.0)
     path = catmull_rom(points, cyclic=cyclic)
     spec = MotionSpec(1, 24, timing=Constant(), orientation=orientation_for(method, bank, roll),
                       forward_axis=axes[0], up_axis=axes[1])
@@ -346,7 +346,9 @@ def test_every_axis_pair_sends_forward_and_up_where_the_method_says(method):
         rot = sample(path, spec, look_at=(1, 2, 20)).rotations
         assert_rotations(rot)
         (fi, fs), (ui, us) = AXES[f], AXES[u]
-        if method != "keys":  # keys are world rotations: the axes do not move them
+        if method == "keys":  # keys are world rotations: the axes do not move them
+            np.testing.assert_allclose(rot, base.rotations, atol=1e-12)
+        else:
             np.testing.assert_allclose(rot[:, :, fi] * fs, fwd, atol=1e-12)
             np.testing.assert_allclose(rot[:, :, ui] * us, up, atol=1e-12)
 
@@ -418,7 +420,8 @@ def test_look_ahead_points_at_the_path_ahead_and_past_the_end():
 def test_look_ahead_averages_its_points(text, offsets):
     at = QuadPoints()
     frames = 7
-    motion = sample(s_curve_path(), MotionSpec(1, frames, timing=Constant(), orientation=text, forward_axis="-Z", up_axis="+Y"))
+    spec = MotionSpec(1, frames, timing=Constant(), orientation=text, forward_axis="-Z", up_axis="+Y")
+    motion = sample(s_curve_path(), spec)
     s = np.linspace(0.0, at.length, frames)
     target = np.array([np.mean([at(x + d) for d in offsets], axis=0) for x in s])
     np.testing.assert_allclose(-motion.rotations[:, :, 2], unit(target - motion.positions), atol=1e-8)
@@ -485,9 +488,9 @@ def test_smoothed_banking_stays_within_its_limit_and_spreads_the_change():
     speed = path.length / ((frames - 1) / fps)
     want = math.atan(speed**2 / (5.0 * G))
     limit = math.degrees(want) * 0.7
-    raw = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=f"tangent:bank=1,bank_limit={limit}"))
-    smooth = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps,
-                                     orientation=f"tangent:bank=1,bank_limit={limit},bank_smooth=6"))
+    text = f"tangent:bank=1,bank_limit={limit}"
+    raw = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=text))
+    smooth = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=text + ",bank_smooth=6"))
     for motion in (raw, smooth):
         assert np.abs(motion.roll).max() <= math.radians(limit) + 1e-12
         # far from the joint (frame 121) both are at the limit, left (negative roll) then right

@@ -60,12 +60,6 @@ def about_axis(angles, axis) -> np.ndarray:
     return np.concatenate([np.cos(a / 2), np.sin(a / 2) * np.asarray(axis, float)], axis=-1)
 
 
-def angle_about(q, axis) -> np.ndarray:
-    """Rotation angle of quaternions known to turn about ``axis`` (continuous branch)."""
-    q = np.atleast_2d(q)
-    return 2 * np.unwrap(np.arctan2(q[:, 1:] @ np.asarray(axis, float), q[:, 0]))
-
-
 def random_walk_keys(rng, n, step=0.6) -> np.ndarray:
     """Keys whose consecutive rotations are well under a half-turn apart."""
     rv = np.cumsum(rng.normal(size=(n, 3)) * step, axis=0)
@@ -124,29 +118,28 @@ def test_log_exp_match_scipy_rotation_vectors(seed):
 
 
 @settings(max_examples=50, deadline=None)
-@given(seed=seeds, tiny=st.floats(0.0, 1e-7))
-def test_exp_of_log_is_the_identity_on_unit_quaternions(seed, tiny):
+@given(seed=seeds, tiny=st.floats(1e-150, 1e-7), sign=st.sampled_from([-1.0, 1.0]))
+def test_exp_of_log_is_the_identity_on_unit_quaternions(seed, tiny, sign):
     rng = np.random.default_rng(seed)
     q = random_unit(rng, 16)
-    # and rotations within `tiny` of the identity (w > 0; w < 0 is the xfail below)
+    np.testing.assert_allclose(Q.exp(Q.log(q)), q, atol=1e-14)
+    # and within `tiny` of ±1 (w near -1 is a rotation near a full turn; -1 itself
+    # has no axis, see below)
     n = rng.normal(size=3)
     n /= np.linalg.norm(n)
-    near = np.array([np.concatenate([[np.cos(tiny)], np.sin(tiny) * n])])
-    np.testing.assert_allclose(Q.exp(Q.log(q)), q, atol=1e-14)
+    near = np.array([np.concatenate([[sign * np.cos(tiny)], np.sin(tiny) * n])])
     np.testing.assert_allclose(Q.exp(Q.log(near)), near, atol=1e-15)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="quaternion.log: for w < 0 with a vector part below 1e-8 (rotations within 2e-8 rad of a full "
-    "turn) the small-angle series 1 + phi^2/6 is used although phi is near pi, not near 0, so log returns "
-    "~2.6e-9 x instead of (pi - 1e-9) x and exp(log(q)) is not q (not even the same rotation).",
-)
 def test_log_near_minus_one_is_near_pi():
+    # Found while writing these tests (w < 0 with a vector part below 1e-8 took the
+    # small-angle series); fixed in 79e8d20.  φ = π - ε about +x:
     eps = 1e-9
-    q = np.array([-np.cos(eps), np.sin(eps), 0.0, 0.0])  # phi = pi - eps about +x
+    q = np.array([-np.cos(eps), np.sin(eps), 0.0, 0.0])
     np.testing.assert_allclose(Q.log(q), [np.pi - eps, 0.0, 0.0], rtol=1e-12)
     np.testing.assert_allclose(Q.exp(Q.log(q)), q, atol=1e-15)
+    # q = -1 has no axis: zero, whose exp +1 is the same rotation
+    np.testing.assert_array_equal(Q.log([-1.0, 0.0, 0.0, 0.0]), [0.0, 0.0, 0.0])
 
 
 @settings(max_examples=50, deadline=None)
@@ -185,7 +178,8 @@ def test_slerp_turns_at_constant_angular_velocity(seed):
     total = (rot(q0).inv() * rot(q1)).magnitude()  # the shorter way round, <= pi
     u = np.linspace(0.0, 1.0, 21)
     got = Q.slerp(q0, q1, u)
-    np.testing.assert_allclose((rot(np.broadcast_to(q0, got.shape)).inv() * rot(got)).magnitude(), u * total, atol=1e-12)
+    turned = (rot(np.broadcast_to(q0, got.shape)).inv() * rot(got)).magnitude()
+    np.testing.assert_allclose(turned, u * total, atol=1e-12)
     # and about one fixed axis: every step is the same rotation
     steps = relative_rotvec(got[:-1], got[1:])
     np.testing.assert_allclose(steps, np.broadcast_to(steps[0], steps.shape), atol=1e-12)
@@ -223,6 +217,12 @@ def test_half_turn_keeps_q1_as_given():
     b = Q.slerp([1.0, 0, 0, 0], [0.0, 0, 0, -1], 0.5)
     np.testing.assert_allclose(rot(a).as_rotvec(), [0, 0, np.pi / 2], atol=1e-15)
     np.testing.assert_allclose(rot(b).as_rotvec(), [0, 0, -np.pi / 2], atol=1e-15)
+    # Keys a half-turn apart keep their signs too (no hemisphere flip at dot 0).
+    for sign in (1.0, -1.0):
+        keys = np.array([[1.0, 0, 0, 0], [0.0, 0, 0, sign]])
+        for method in ("slerp", "bezier", "squad"):
+            mid = Q.interpolate_keys(keys, [0.0, 1.0], [0.5], method)[0]
+            np.testing.assert_allclose(rot(mid).as_rotvec(), [0, 0, sign * np.pi / 2], atol=1e-12)
 
 
 def _mp_slerp(q0, q1, u):
@@ -287,7 +287,8 @@ def test_nlerp_stays_on_the_arc_with_the_tangent_reparameterisation(seed):
     u = np.linspace(0.0, 1.0, 11)
     alpha = np.arctan2(u * np.sin(theta), 1 - u + u * np.cos(theta))
     got = Q.nlerp(q0, q1, u)
-    np.testing.assert_allclose((rot(np.broadcast_to(q0, got.shape)).inv() * rot(got)).magnitude(), 2 * alpha, atol=1e-12)
+    turned = (rot(np.broadcast_to(q0, got.shape)).inv() * rot(got)).magnitude()
+    np.testing.assert_allclose(turned, 2 * alpha, atol=1e-12)
     same_rotation(got, Q.slerp(q0, q1, alpha / np.where(theta > 0, theta, 1.0)), 1e-12)
 
 
@@ -362,9 +363,8 @@ def test_bezier_keys_about_one_axis_are_a_cubic_hermite_curve_of_the_angles():
     got = Q.interpolate_keys(about_axis(alpha, AXIS), times, at, "bezier")
     same_rotation(got, about_axis(want, AXIS), 1e-13)
     # slerp about one axis is linear interpolation of the angle
-    same_rotation(
-        Q.interpolate_keys(about_axis(alpha, AXIS), times, at, "slerp"), about_axis(np.interp(at, times, alpha), AXIS), 1e-13
-    )
+    got = Q.interpolate_keys(about_axis(alpha, AXIS), times, at, "slerp")
+    same_rotation(got, about_axis(np.interp(at, times, alpha), AXIS), 1e-13)
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -420,7 +420,8 @@ def test_squad_keys_have_continuous_direction_but_speed_scaled_by_the_spacing():
     np.testing.assert_allclose(cos, 1.0, atol=1e-8)
     # squad is C1 in each segment's own parameter: |ω_left| Δt_left = |ω_right| Δt_right
     dt = np.diff(KEY_TIMES)
-    np.testing.assert_allclose(np.linalg.norm(left, axis=1) * dt[:-1], np.linalg.norm(right, axis=1) * dt[1:], rtol=1e-4)
+    speed_left, speed_right = np.linalg.norm(left, axis=1), np.linalg.norm(right, axis=1)
+    np.testing.assert_allclose(speed_left * dt[:-1], speed_right * dt[1:], rtol=1e-4)
 
 
 def test_slerp_keys_turn_a_corner_at_each_key():
