@@ -17,11 +17,11 @@ from pathlib import Path
 from typing import NoReturn
 
 from .. import __version__
-from ..core.csvio import read_table
+from ..core.csvio import read_orientation_keys, read_table
 from ..core.errors import PathglideError
 from ..core.files import atomic_path, write_text_atomic
-from ..core.motion import ORIENTATIONS
 from ..core.options import AXIS_CHOICES, INTERPOLATIONS, ROTATION_FORMATS, BakeOptions
+from ..core.orientation import METHODS as ORIENTATIONS
 from ..core.report import BakeReport
 from ..core.shot import load_shot
 
@@ -229,14 +229,12 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
     try:
         for key, columns, required in (
             ("timing_keys", ("t", "s", "v", "a"), 2), ("velocity_keys", ("t", "v"), 2), ("fit_positions", ("t", "x", "y", "z"), 4),
-            ("roll_keys", ("x", "degrees"), 2), ("orientation_keys", ("at", "w", "x", "y", "z"), 4),
+            ("roll_keys", ("x", "degrees"), 2),
         ):
             if key in values:
-                rows = read_table(values[key], columns, required).tolist()
-                if key == "orientation_keys":
-                    # Four columns are Euler angles; a fifth makes a quaternion.
-                    rows = [r[:4] if r[4] != r[4] else r for r in rows]
-                values[key] = tuple(tuple(r) for r in rows)
+                values[key] = tuple(tuple(r) for r in read_table(values[key], columns, required).tolist())
+        if "orientation_keys" in values:
+            values["orientation_keys"] = tuple(read_orientation_keys(values["orientation_keys"]))
     except PathglideError as exc:
         raise _UsageError(str(exc)) from None
     if args.fit_positions is not None or args.fit_object is not None:

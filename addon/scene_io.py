@@ -308,10 +308,14 @@ def _curve_splines(
         sp = splines[i]
         part = _legacy_spline(obj.name, i, sp)
         parts.append(part)
-        if sp.type == "BEZIER":
-            tilts.append(_knot_tilt(point_array(sp.bezier_points, "tilt", 1)[:, 0], sp.use_cyclic_u, part))
-        elif sp.type == "POLY":
-            tilts.append(_knot_tilt(point_array(sp.points, "tilt", 1)[:, 0], sp.use_cyclic_u, part))
+        if sp.type in ("BEZIER", "POLY"):
+            tilt = point_array(sp.bezier_points if sp.type == "BEZIER" else sp.points, "tilt", 1)[:, 0]
+            tilts.append(_knot_tilt(tilt, sp.use_cyclic_u, part))
+            if np.any(tilt) and sp.tilt_interpolation != "LINEAR":
+                messages.append(Message.info(
+                    f"Spline {i} of {obj.name!r} has {sp.tilt_interpolation.title()} tilt interpolation; Pathglide "
+                    "interpolates the tilt linearly between points (set Tilt Interpolation to Linear to match)."
+                ))
         else:
             if np.any(point_array(sp.points, "tilt", 1)):
                 messages.append(Message.info(f"Spline {i} of {obj.name!r} is a NURBS spline; its tilt is not followed."))

@@ -180,3 +180,39 @@ def read_points(path: str | Path) -> tuple[NDArray[np.float64] | None, NDArray[n
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
     return parse_points(text, p.name)
+
+
+#: Column names of an orientation-key file: a quaternion, or XYZ Euler angles in degrees.
+QUATERNION_KEY_COLUMNS = ("at", "w", "x", "y", "z")
+EULER_KEY_COLUMNS = ("at", "rx", "ry", "rz")
+
+
+def parse_orientation_keys(text: str, source: str = "keys") -> list[tuple[float, ...]]:
+    """Orientation keys from CSV text: rows ``at,w,x,y,z`` or ``at,rx,ry,rz`` (degrees).
+
+    With a header the names decide (``at,rx,ry,rz`` is Euler); without one, five fields
+    are a quaternion and four are Euler angles, row by row.
+
+    Raises
+    ------
+    SpecError
+        As :func:`parse_table`, with the line.
+    """
+    first = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    header = first.replace(";", ",").replace("\t", ",").split(",")[0].strip()
+    euler = not _is_number(header) and "rx" in first.lower()
+    if euler:
+        return [tuple(r) for r in parse_table(text, EULER_KEY_COLUMNS, 4, source).tolist()]
+    rows = parse_table(text, QUATERNION_KEY_COLUMNS, 4, source).tolist()
+    # A headerless row of four fields is (at, rx, ry, rz): its fifth column is empty.
+    return [tuple(r[:4]) if r[4] != r[4] else tuple(r) for r in rows]
+
+
+def read_orientation_keys(path: str | Path) -> list[tuple[float, ...]]:
+    """Read an orientation-key CSV file (see :func:`parse_orientation_keys`)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+    return parse_orientation_keys(text, p.name)

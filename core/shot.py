@@ -49,7 +49,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .csvio import read_table
+from .csvio import read_orientation_keys, read_table
 from .errors import SpecError
 from .options import BakeOptions
 from .options_text import did_you_mean
@@ -83,7 +83,6 @@ _TABLE_KEYS = {
     "velocity_keys": (("t", "v"), 2),
     "fit_positions": (("t", "x", "y", "z"), 4),
     "roll_keys": (("x", "degrees"), 2),
-    "orientation_keys": (("at", "w", "x", "y", "z"), 4),
 }
 
 
@@ -152,9 +151,9 @@ def parse_shot(
         merged = {**defaults_table, **preset_values, **table}
         for key, (columns, required) in _TABLE_KEYS.items():
             if isinstance(merged.get(key), str):
-                rows = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
-                # A row without its last optional fields drops them (an Euler orientation key).
-                merged[key] = [r[:4] if key == "orientation_keys" and r[4] != r[4] else r for r in rows]
+                merged[key] = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
+        if isinstance(merged.get("orientation_keys"), str):
+            merged["orientation_keys"] = [list(r) for r in read_orientation_keys((base_dir or Path(".")) / merged["orientation_keys"])]
         options = BakeOptions.from_mapping(merged, where)
         if options.path is None and options.path_points is None:
             raise SpecError(
