@@ -110,7 +110,7 @@ def bake(
     fit_control_points, fit_order : int
         Size and order of the fitted B-spline (0 control points: chosen from the data).
     orientation : str, optional
-        ``NAME[:key=value,...]``: ``"tangent"`` (Follow Path, with the curve's tilt),
+        ``NAME[:key=value,...]``: ``"tangent"`` (Follow Path with Z-Up twist, and the curve's tilt),
         ``"fixed-up"``, ``"frenet"``, ``"rmf"`` (rotation-minimising), ``"look-at"``,
         ``"look-ahead:ahead=4,points=5"``, ``"keys:interp=squad"``; every one takes
         ``roll``, ``bank``, ``bank_limit``, ``bank_smooth``, ``gravity``, ``tilt``

@@ -707,7 +707,8 @@ def bake(
         assert p.source is not None and p.spec is not None
         try:
             inputs = _inputs(p, batch)
-            key = (p.source.name, p.source.spline, p.spec, _inputs_key(inputs))
+            # Sources are shared between plans exactly when they are the same path (see `paths`).
+            key = (id(p.source), p.spec, _inputs_key(inputs))
             if key not in motions:
                 motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs)
             p.motion = motions[key]

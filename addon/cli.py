@@ -34,7 +34,14 @@ class _UsageError(Exception):
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that raises instead of exiting, so Blender's process is not killed."""
+    """argparse that raises instead of exiting, so Blender's process is not killed.
+
+    Abbreviated flags are off: ``--up`` must not quietly stand for ``--up-axis``.
+    """
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
 
     def error(self, message: str) -> NoReturn:
         raise _UsageError(f"{self.prog}: error: {message}\n(run '{self.prog} --help' for usage)")
@@ -156,9 +163,28 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Flags whose values may start with "-" (axes such as -Z, points such as -1,2,3).
+_SIGNED_VALUE_FLAGS = ("--up", "--look-at", "--forward-axis", "--up-axis")
+
+
+def _join_signed_values(args: list[str]) -> list[str]:
+    """``--up -Y`` as ``--up=-Y``: argparse would take ``-Y`` for a flag."""
+    out: list[str] = []
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a in _SIGNED_VALUE_FLAGS and i + 1 < len(args) and args[i + 1].startswith("-") and not args[i + 1].startswith("--"):
+            out.append(f"{a}={args[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (never raises for bad input)."""
-    args_list = list(sys.argv[1:] if argv is None else argv)
+    args_list = _join_signed_values(list(sys.argv[1:] if argv is None else argv))
     parser = build_parser()
     try:
         args = parser.parse_args(args_list)

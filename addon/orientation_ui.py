@@ -23,7 +23,7 @@ from ..core.orientation import Orientation
 from ..core.up import up_text
 
 ORIENTATION_ITEMS = [
-    ("TANGENT", "Tangent", "Face along the path with world up and the curve's tilt (Blender's Follow Path)"),
+    ("TANGENT", "Tangent", "Face along the path with world up and the curve's tilt (Follow Path with Z-Up twist)"),
     ("FIXED_UP", "Fixed Up", "Face along the path, up as close as possible to a fixed direction or object"),
     ("FRENET", "Frenet", "The path's Frenet frame: up points away from the centre of each turn"),
     ("RMF", "Rotation Minimising", "Face along the path with no spin about it (no flips, no twist on straights)"),
@@ -49,7 +49,7 @@ QUATERNION_ITEMS = [
     ("NLERP", "Nlerp", "Normalised linear interpolation (fast, nearly slerp for close keys)"),
 ]
 BASE_ITEMS = [
-    ("TANGENT", "Tangent", "Keys ride on / blend with the tangent frame"),
+    ("TANGENT", "Tangent", "Keys ride on / blend with the tangent frame (Follow Path-like)"),
     ("FIXED_UP", "Fixed Up", "Keys ride on / blend with the fixed-up frame"),
     ("FRENET", "Frenet", "Keys ride on / blend with the Frenet frame"),
     ("RMF", "Rotation Minimising", "Keys ride on / blend with the rotation-minimising frame"),
@@ -105,14 +105,20 @@ def orientation_values(settings: Any) -> dict[str, Any]:
             if settings.ahead_spacing > 0:
                 params["spacing"] = f"{settings.ahead_spacing:.7g}"
     keys_object = None
+    keys_rows = None
     if method == "keys":
         params["interp"] = settings.keys_interp.lower()
+        if settings.keys_by != "FRAME":
+            params["by"] = settings.keys_by.lower()
         params["base"] = _method(settings.keys_base)
         if settings.keys_relative:
             params["relative"] = "true"
         if settings.keys_blend:
             params["blend"] = f"{settings.keys_blend:.7g}"
-        keys_object = settings.keys_object.name if settings.keys_object is not None else None
+        if settings.keys_object is not None:
+            keys_object = settings.keys_object.name
+        elif settings.keys_json:
+            keys_rows = tuple(tuple(float(x) for x in row) for row in json.loads(settings.keys_json))
     up: Any = None
     if settings.up_kind == "VECTOR":
         up = tuple(float(c) for c in settings.up_vector)
@@ -128,6 +134,7 @@ def orientation_values(settings: Any) -> dict[str, Any]:
         "look_at": look_at,
         "up": up,
         "roll_keys": roll_keys,
+        "orientation_keys": keys_rows,
         "orientation_keys_object": keys_object,
     }
 
@@ -160,6 +167,10 @@ def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Obj
             settings.up_object_axis = ("POS_" if ref.axis[0] == "+" else "NEG_") + ref.axis[1]
     if options.orientation_keys_object is not None and options.orientation_keys_object in bpy.data.objects:
         settings.keys_object = bpy.data.objects[options.orientation_keys_object]
+        settings.keys_json = ""
+    elif options.orientation_keys is not None:
+        settings.keys_object = None
+        settings.keys_json = json.dumps([list(r) for r in options.orientation_key_rows() or ()])
     settings.roll_keys_json = json.dumps([list(r) for r in options.roll_keys]) if options.roll_keys else ""
 
 
@@ -179,6 +190,7 @@ def apply_orientation_spec(settings: Any, spec: Orientation) -> None:
     settings.ahead_points = spec.points
     settings.ahead_spacing = spec.spacing or 0.0
     settings.keys_interp = spec.interp.upper()
+    settings.keys_by = spec.by.upper()
     settings.keys_base = _ident(spec.base)
     settings.keys_relative = spec.relative
     settings.keys_blend = spec.blend
@@ -207,6 +219,9 @@ def draw_orientation(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
     if method == "KEYS":
         col = layout.column()
         col.prop(settings, "keys_object", text="Keys From")
+        if settings.keys_object is None and settings.keys_json:
+            col.label(text=f"{len(json.loads(settings.keys_json))} keys given by a script or the command line", icon="INFO")
+            col.prop(settings, "keys_by")
         if settings.keys_object == obj:
             col.label(text="Key another object (an empty): this one's rotation is baked over", icon="ERROR")
         col.prop(settings, "keys_interp", text="Interpolation")

@@ -234,7 +234,7 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
         description="Warn when the centre of interest comes closer than this (0: 2% of the path length)",
     )
     ahead: FloatProperty(
-        name="Look Ahead", default=0.0, subtype="DISTANCE",
+        name="Look Ahead", default=0.0, min=0.0, subtype="DISTANCE",
         description="Distance along the path to the look-ahead point (0: 10% of the path length; past the end the "
         "path continues along its end tangent)",
     )
@@ -275,6 +275,15 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     keys_object: PointerProperty(
         name="Keys From", type=bpy.types.Object,
         description="Object whose keyed rotations are the orientation keys (key an empty at a few frames)",
+    )
+    keys_json: StringProperty(
+        name="Orientation Keys", default="", options={"HIDDEN"},
+        description="Orientation keys given as rows (at, w, x, y, z) by a script, the command line or a spec, as JSON",
+    )
+    keys_by: EnumProperty(
+        name="Keys At",
+        items=[("FRAME", "Frames", "Keys at frame numbers"), ("DISTANCE", "Distances", "Keys at distances along the path")],
+        default="FRAME",
     )
     keys_interp: EnumProperty(name="Interpolation", items=QUATERNION_ITEMS, default="BEZIER")
     keys_base: EnumProperty(name="Path Frame", items=BASE_ITEMS, default="TANGENT")

@@ -426,7 +426,15 @@ def _curves_curves(
                 raise PathError(f"{where}: {exc}", exc.parameter) from None
         else:
             raise PathError(f"{where} has a curve type ({kind}) Pathglide does not know.", "path")
-        tilts.append(None if kind == 3 else _knot_tilt(point_tilt[first : first + count], bool(cyclic[i]), parts[-1]))
+        tilt = point_tilt[first : first + count]
+        if kind == 3 and np.any(tilt):
+            messages.append(Message.info(f"Curve {i} of {obj.name!r} is a NURBS curve; its tilt is not followed."))
+        elif kind == 0 and np.any(tilt):
+            messages.append(Message.info(
+                f"Curve {i} of {obj.name!r} is a Catmull-Rom curve; Pathglide interpolates its tilt linearly "
+                "between points."
+            ))
+        tilts.append(None if kind == 3 else _knot_tilt(tilt, bool(cyclic[i]), parts[-1]))
     return parts, picked[0], tilts
 
 

@@ -221,6 +221,11 @@ class BakeOptions:
             )
         if self.up is not None:
             parse_up(self.up)
+            if method == "frenet":
+                raise InvalidParameterError(
+                    "The Frenet frame takes its up from the curve (v = -N); `up` applies to the other orientations.",
+                    "up",
+                )
         if self.orientation_keys_object is not None:
             if not isinstance(self.orientation_keys_object, str) or not self.orientation_keys_object:
                 raise InvalidParameterError(
@@ -482,7 +487,10 @@ class BakeOptions:
         method = parse_choice(text, "orientation")[0] if isinstance(text, str) else None
         stand_in = None
         if method == "look-at" and "look_at" not in data:
-            along = "along=true" in text.replace(" ", "").lower()  # type: ignore[union-attr]
+            try:
+                along = Orientation.from_text(str(text)).along
+            except InvalidParameterError as exc:
+                raise SpecError(f"{where}: {exc}", exc.parameter) from None
             stand_in = cls(orientation=text, look_at="target" if along else (0.0, 0.0, 0.0))
         elif method == "keys" and "orientation_keys" not in data and "orientation_keys_object" not in data:
             stand_in = cls(orientation=text, orientation_keys_object="keys")

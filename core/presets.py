@@ -45,6 +45,9 @@ KIND_KEYS = {
 PRESET_KEYS = KIND_KEYS["motion"]
 _TIMING_KEYS = KIND_KEYS["timing"]
 _META_KEYS = ("label", "description")
+#: Keys of presets saved before the up reference arrived: ``forward``/``up`` were the
+#: local axes then (a preset cannot name objects, so ``up`` is never the reference).
+_LEGACY_KEYS = {"forward": "forward_axis", "up": "up_axis"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,7 +105,7 @@ def load_preset(path: Path, is_user: bool = False, kind: str = "motion") -> Pres
         raise SpecError(f"{where}: invalid TOML: {exc}.", str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError(f"{where}: cannot read it: {exc}.", str(path)) from None
-    values = {k: v for k, v in data.items() if k not in _META_KEYS}
+    values = {_LEGACY_KEYS.get(k, k): v for k, v in data.items() if k not in _META_KEYS}
     allowed = KIND_KEYS[kind]
     for key in values:
         if key not in allowed:

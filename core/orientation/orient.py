@@ -11,6 +11,7 @@ frames.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -232,6 +233,9 @@ def orient(
 
     method = spec.frame_method
     forward, up = tangent, up_ref
+    keys_alone = spec.method == "keys" and not spec.relative and spec.blend == 0
+    if keys_alone:
+        method = "none"  # no path frame needed: its warnings would be about nothing shown
     if method == "frenet":
         ff = frenet_frames(tangent, path.evaluate(u, 1), path.evaluate(u, 2), s, length)
         if ff is None:
@@ -271,13 +275,19 @@ def orient(
             what = "look-at target"
         else:
             ahead = spec.ahead if spec.ahead is not None else 0.1 * length
-            spacing = spec.spacing if spec.spacing is not None else abs(ahead) / spec.points
+            spacing = spec.spacing if spec.spacing is not None else ahead / spec.points
+            if path.cyclic and spec.points == 1 and abs(math.remainder(ahead, length)) < 1e-9 * length:
+                raise InvalidParameterError(
+                    f"`ahead` ({ahead:g}) is a whole number of laps of the closed path ({length:g}): the look-ahead "
+                    "point would be the object itself.",
+                    "ahead",
+                )
             target = look_ahead_points(table, s, ahead, spec.points, spacing)
             what = "look-ahead point"
         forward = _look_direction(np.broadcast_to(target, positions.shape), positions, frames, near, length, messages, what)
 
     rotations, filled = rotation_from_forward_up(forward, up, forward_axis, up_axis)
-    if filled.any():
+    if filled.any() and not keys_alone:
         messages.append(Message.warning(
             f"At frames {_spans(frames, filled)} the view direction is parallel to up; up is carried over from the "
             "neighbouring frames (the object may turn quickly about it)."

@@ -55,7 +55,23 @@ def _perpendicular(t: Array, hint: Array) -> Array:
     return r
 
 
-def step_quaternions(x: Array, t: Array) -> Array:
+def _shortest_rotation(t0: Array, t1: Array, up: Array) -> Array:
+    """Quaternions of the shortest rotations taking unit ``t0`` to ``t1``, (k, 4).
+
+    A reversal (``t1 = -t0``) has no shortest rotation; it becomes a half-turn about
+    ``up`` made orthogonal to ``t0`` (a U-turn that keeps the object upright).
+    """
+    half = np.concatenate([1.0 + np.einsum("ij,ij->i", t0, t1)[:, None], np.cross(t0, t1)], axis=1)
+    norm = np.linalg.norm(half, axis=1)
+    flat = norm < 1e-12
+    if flat.any():
+        axis = _perpendicular(t0[flat], np.broadcast_to(up, t0[flat].shape))
+        half[flat] = np.concatenate([np.zeros((int(flat.sum()), 1)), axis], axis=1)
+        norm[flat] = 1.0
+    return half / norm[:, None]
+
+
+def step_quaternions(x: Array, t: Array, up: Array | None = None) -> Array:
     """Rotations of the double-reflection steps between consecutive nodes, (n-1, 4).
 
     Parameters
@@ -64,7 +80,10 @@ def step_quaternions(x: Array, t: Array) -> Array:
         Node positions.
     t : ndarray, shape (n, 3)
         Unit tangents at the nodes.
+    up : ndarray, shape (3,), optional
+        Axis of the half-turn where the path doubles back (default world +Z).
     """
+    up_hint = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, dtype=np.float64)
     v1 = np.diff(x, axis=0)
     a, c1 = _unit(v1)
     t0, t1 = t[:-1], t[1:]
@@ -76,14 +95,7 @@ def step_quaternions(x: Array, t: Array) -> Array:
     scale = np.linalg.norm(v1, axis=1).max(initial=0.0)
     bad = (c1 <= 1e-12 * max(scale, 1e-300)) | (c2 <= 1e-12)
     if bad.any():
-        half = np.concatenate([1.0 + np.einsum("ij,ij->i", t0[bad], t1[bad])[:, None], np.cross(t0[bad], t1[bad])], axis=1)
-        norm = np.linalg.norm(half, axis=1)
-        flat = norm < 1e-12  # t1 = -t0: a half-turn about any axis across t0
-        if flat.any():
-            axis = _perpendicular(t0[bad][flat], np.eye(3)[np.argmin(np.abs(t0[bad][flat]), axis=1)])
-            half[flat] = np.concatenate([np.zeros((int(flat.sum()), 1)), axis], axis=1)
-            norm[flat] = 1.0
-        q[bad] = half / norm[:, None]
+        q[bad] = _shortest_rotation(t0[bad], t1[bad], up_hint)
     return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
@@ -146,6 +158,8 @@ def rmf_normals(
         Unit vectors orthogonal to ``tangents``: the frame's up.
     closing_twist : float
         For a closed path, the twist (radians) spread over the loop; else 0.
+        Where the path doubles back on itself the frame makes a half-turn about the
+        up hint (a U-turn that stays upright).
     """
     path = table.path
     length = table.length
@@ -154,15 +168,21 @@ def rmf_normals(
     u_grid = table.u_of_s(s_grid)
     x_grid = path.evaluate(u_grid)
     t_grid, _ = path_tangents(path, u_grid, length)
-    r_start = _perpendicular(t_grid[:1], np.asarray(up_hint, dtype=np.float64)[None, :])[0]
-    rotations = prefix_products(step_quaternions(x_grid, t_grid))
+    hint = np.asarray(up_hint, dtype=np.float64)
+    r_start = _perpendicular(t_grid[:1], hint[None, :])[0]
+    rotations = prefix_products(step_quaternions(x_grid, t_grid, hint))
     r_grid = _perpendicular(t_grid, rotate(rotations, r_start))
 
     twist = 0.0
     if path.cyclic:
-        r_end = r_grid[-1]
         t0 = t_grid[0]
+        # Carry the end frame through the seam (a corner there, on a closed polygon)
+        # before comparing it with the start frame about the start tangent.
+        seam = _shortest_rotation(t_grid[-1:], t0[None, :], hint)
+        r_end = _perpendicular(t0[None, :], rotate(seam, r_grid[-1:]))[0]
         twist = math.atan2(float(np.dot(np.cross(r_start, r_end), t0)), float(np.dot(r_start, r_end)))
+        if abs(twist) < 1e-9:
+            twist = 0.0  # rounding, not torsion
 
     h = length / (n - 1)
     k = np.clip(np.floor(s / h).astype(np.intp), 0, n - 2)

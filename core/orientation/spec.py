@@ -8,7 +8,8 @@ Methods:
 
 ``tangent``
     Forward along the direction of travel, up towards the up reference (world +Z by
-    default), the curve's own tilt added — Blender's Follow Path.
+    default), the curve's own tilt added — Blender's Follow Path on a curve whose
+    Twist Method is Z-Up (its Minimum twist is ``rmf``).
 ``fixed-up``
     The same with the up reference as given and no tilt unless asked for.
 ``frenet``
@@ -46,11 +47,15 @@ BASES = ("tangent", "fixed-up", "frenet", "rmf")
 KEYS_BY = ("frame", "distance")
 ROLL_BY = ("time", "distance")
 
-_COMMON = ("roll", "roll_by", "bank", "bank_limit", "bank_smooth", "gravity", "tilt")
+_ROLL = ("roll", "roll_by", "tilt")
+_BANK = ("bank", "bank_limit", "bank_smooth", "gravity")
+_COMMON = _ROLL + _BANK
 _PARAMETERS: dict[str, tuple[str, ...]] = {
     "tangent": _COMMON,
     "fixed-up": _COMMON,
-    "frenet": _COMMON,
+    # Frenet's up is already -N, square to the turn: banking about forward has no
+    # lateral curvature to act on, so it is not offered.
+    "frenet": _ROLL,
     "rmf": _COMMON,
     "look-at": _COMMON + ("near", "along"),
     "look-ahead": _COMMON + ("ahead", "points", "spacing", "near"),
@@ -169,6 +174,20 @@ class Orientation:
                 object.__setattr__(self, name, float(value))
         if self.ahead is not None:
             object.__setattr__(self, "ahead", _finite(self.ahead, "ahead"))
+            if not self.ahead > 0:
+                raise InvalidParameterError(
+                    f"`ahead` must be a positive distance along the path, got {self.ahead:g}.", "ahead"
+                )
+        if self.spacing is not None and self.points == 1:
+            raise InvalidParameterError("`spacing` separates averaged look-ahead points: give `points` > 1 too.", "spacing")
+        if self.roll_by != "time" and self.roll_keys is None:
+            raise InvalidParameterError("`roll_by` says where roll keys are; there are no roll keys.", "roll_by")
+        if self.method == "frenet" and self.bank:
+            raise InvalidParameterError(
+                "Frenet's up already points away from each turn, so it takes no `bank`; bank 'rmf' or 'fixed-up' "
+                "instead.",
+                "bank",
+            )
         if isinstance(self.points, bool) or not isinstance(self.points, int) or not 1 <= self.points <= 1000:
             raise InvalidParameterError(f"`points` must be a whole number from 1 to 1000, got {self.points!r}.", "points")
         for name in _BOOLEANS:

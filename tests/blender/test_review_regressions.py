@@ -186,3 +186,53 @@ def test_the_record_survives_a_renamed_action_as_a_refusal_not_a_loss():
     with pytest.raises(pathglide.BakeError, match="already has keys in frames 1-30"):
         pathglide.bake(a, path, frames=(1, 30))
     assert len(scenes.keys(a, "location", 0)) == 30
+
+
+# ------------------------------------------------------------------ orientation review (2026-12-14)
+def test_objects_on_different_sources_of_one_curve_never_share_a_motion():
+    """The motion cache once keyed on the curve's name: a joined bake reused spline 0's motion."""
+    path = scenes.poly_curve("Two", [(0, 0, 0), (5, 0, 0)])
+    scenes.add_bezier_spline(path.data, [(5, 0, 0), (5, 5, 0)], [(5, -1, 0), (5, 4, 0)], [(5, 1, 0), (5, 6, 0)])
+    first, joined = scenes.empty("First"), scenes.empty("Joined")
+    a, b = scenes.empty("PointsA"), scenes.empty("PointsB")
+    bake([
+        BakeRequest([first], BakeOptions(path="Two", spline=0, frames=(1, 10), timing="constant")),
+        BakeRequest([joined], BakeOptions(path="Two", join_splines=True, frames=(1, 10), timing="constant")),
+        BakeRequest([a], BakeOptions(path_points=((0, 0, 0), (10, 0, 0)), frames=(1, 10), timing="constant")),
+        BakeRequest([b], BakeOptions(path_points=((0, 0, 0), (0, 10, 0)), frames=(1, 10), timing="constant")),
+    ])
+    end = {o.name: scenes.world_matrices(o, [10])[0][:3, 3] for o in (first, joined, a, b)}
+    np.testing.assert_allclose(end["First"], (5, 0, 0), atol=1e-5)
+    np.testing.assert_allclose(end["Joined"], (5, 5, 0), atol=1e-5)
+    np.testing.assert_allclose(end["PointsA"], (10, 0, 0), atol=1e-5)
+    np.testing.assert_allclose(end["PointsB"], (0, 10, 0), atol=1e-5)
+
+
+def test_orientation_keys_given_as_rows_survive_the_panel_round_trip():
+    from pathglide.addon.properties import settings_to_options
+
+    path = scenes.bezier_curve("Path")
+    obj = scenes.empty("Keyed")
+    rows = [[1, 0, 0, 0], [40, 0, 0, 90]]
+    pathglide.bake(obj, path, frames=(1, 40), orientation="keys:interp=slerp,by=frame", orientation_keys=rows)
+    again = settings_to_options(obj.pathglide)
+    assert again.orientation_method == "keys" and "interp=slerp" in again.resolved_orientation
+    np.testing.assert_allclose(np.array(again.orientation_key_rows()), np.array(BakeOptions(
+        orientation="keys", orientation_keys=tuple(tuple(map(float, r)) for r in rows)).orientation_key_rows()))
+    before = scenes.world_matrices(obj, [1, 20, 40])
+    bake([BakeRequest([obj], again)])  # re-bake from the panel's settings: the same motion
+    np.testing.assert_allclose(scenes.world_matrices(obj, [1, 20, 40]), before, atol=1e-6)
+
+
+def test_cli_takes_signed_values_and_no_abbreviated_flags(tmp_path):
+    from pathglide.addon.cli import main
+
+    scenes.bezier_curve("Path")
+    scenes.camera("Cam")
+    src = tmp_path / "in.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    out = tmp_path / "out.blend"
+    common = ["bake", str(src), "-o", str(out), "--path", "Path", "--object", "Cam", "--frames", "1", "10"]
+    assert main(common + ["--orientation", "look-at", "--look-at", "-1,2,-3", "--up", "-Y", "--forward-axis", "-Z"]) == 0
+    # The old flags must not be taken for abbreviations of the new ones.
+    assert main(common + ["--forward", "-Z"]) == 2

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+import analytic
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -34,7 +35,6 @@ from pathglide.core.orientation.tangents import curvature_vectors, path_tangents
 from pathglide.core.orientation.targets import look_ahead_points, points_along, points_at_fraction
 from pathglide.core.timing import Constant
 
-import analytic
 import reference as ref
 
 AXIS_PAIRS = [(f, u) for f in AXES for u in AXES if AXES[f][0] != AXES[u][0]]
@@ -74,7 +74,7 @@ def bezier_derivative(path: BezierPath, u: float, order: int) -> np.ndarray:
     m = path.n_segments
     i = min(int(math.floor(u)), m - 1)
     c = np.asarray(path.control[i], float)
-    for k in range(order):
+    for _ in range(order):
         c = (len(c) - 1) * np.diff(c, axis=0)
     return ref.de_casteljau(c, u - i)
 
@@ -309,6 +309,8 @@ def orientation_for(method: str, bank: float = 0.0, roll: float = 0.0) -> Orient
     if method == "keys":
         keys = ((1.0, 1.0, 0.0, 0.0, 0.0), (12.0, 0.0, 0.6, 0.0, 0.8), (24.0, 0.5, 0.5, -0.5, 0.5))
         return Orientation(method="keys", keys=keys, bank=bank, roll=roll)
+    if method == "frenet":
+        bank = 0.0  # Frenet takes no bank (its up is already square to the turn)
     return Orientation(method=method, bank=bank, roll=roll)
 
 
@@ -605,7 +607,8 @@ def test_frenet_on_a_straight_path_falls_back_to_up():
 @pytest.mark.parametrize("method", ["tangent", "fixed-up", "frenet", "rmf", "look-ahead"])
 def test_vertical_straight_path_is_finite_for_every_frame_method(method):
     path = BezierPath.from_polyline([[1.0, 2, 0], [1.0, 2, 5]])
-    motion = sample(path, MotionSpec(1, 10, timing=Constant(), orientation=f"{method}:bank=1"))
+    text = method if method == "frenet" else f"{method}:bank=1"  # Frenet takes no bank
+    motion = sample(path, MotionSpec(1, 10, timing=Constant(), orientation=text))
     assert_rotations(motion.rotations)
     np.testing.assert_allclose(motion.rotations[:, :, 1], np.broadcast_to(Z, (10, 3)), atol=1e-12)
     assert np.all(np.isfinite(motion.roll)) and np.all(np.isfinite(motion.quaternions))
@@ -630,3 +633,46 @@ def test_zero_speed_start_and_closed_frenet_stay_finite():
         for method in ("frenet", "rmf", "look-ahead"):
             motion = sample(path, MotionSpec(1, 15, orientation=method))
             assert_rotations(motion.rotations)
+
+
+def test_frenet_refuses_bank_and_look_ahead_refuses_nonpositive_or_whole_lap_distances():
+    with pytest.raises(InvalidParameterError, match="takes no 'bank'"):
+        Orientation.from_text("frenet:bank=1")
+    with pytest.raises(InvalidParameterError, match="positive distance"):
+        Orientation.from_text("look-ahead:ahead=0")
+    with pytest.raises(InvalidParameterError, match="`points` > 1"):
+        Orientation.from_text("look-ahead:spacing=2")
+    loop = analytic.circle(3.0)
+    lap = ArcLength(loop).length
+    with pytest.raises(InvalidParameterError, match="whole number of laps"):
+        sample(loop, MotionSpec(1, 10, timing=Constant(), orientation=f"look-ahead:ahead={lap!r}"))
+
+
+def test_rmf_closes_a_closed_polygon_with_a_corner_at_its_start():
+    """A skew quadrilateral transported through its corners comes back untwisted: the
+    closing twist is measured after carrying the end frame through the seam."""
+    corners = np.array([(0, 0, 0), (10, 0, 3), (10, 10, 0), (0, 10, 3)], dtype=float)
+    path = BezierPath.from_polyline(corners, cyclic=True)
+    table = ArcLength(path)
+    # Independent transport: at each corner turn r by the shortest rotation between the
+    # edge directions (straight edges do not turn it), written out with Rodrigues.
+    edges = np.roll(corners, -1, axis=0) - corners
+    d = edges / np.linalg.norm(edges, axis=1, keepdims=True)
+    r = Z - np.dot(Z, d[0]) * d[0]
+    r /= np.linalg.norm(r)
+    for k in range(1, 5):
+        a, b = d[k - 1], d[k % 4]
+        axis = np.cross(a, b)
+        s, c = np.linalg.norm(axis), np.dot(a, b)
+        axis /= s
+        r = r * c + np.cross(axis, r) * s + axis * np.dot(axis, r) * (1 - c)
+    expected = math.atan2(np.dot(np.cross(Z - np.dot(Z, d[0]) * d[0], r), d[0]), np.dot(Z - np.dot(Z, d[0]) * d[0], r))
+    s_at = np.array([0.0])
+    _, twist = rmf_normals(table, s_at, path.evaluate(table.u_of_s(s_at)), path_tangents(path, table.u_of_s(s_at), 1.0)[0], Z)
+    assert abs(twist - expected) < 1e-9
+
+
+def test_rmf_u_turn_keeps_the_object_upright():
+    path = BezierPath.from_polyline([[0.0, 0, 0], [10, 0, 0], [0, 0, 0]])
+    motion = sample(path, MotionSpec(1, 21, timing=Constant(), orientation="rmf"))
+    np.testing.assert_allclose(motion.rotations[:, :, 2], np.broadcast_to(Z, (21, 3)), atol=1e-9)

@@ -116,3 +116,11 @@ def test_keys_and_sketches_in_options():
         BakeOptions(timing_keys=((0, 0), (1, 1)), velocity_keys=((0, 1), (1, 1)))
     with pytest.raises(InvalidParameterError, match="out of time order"):
         BakeOptions(timing_keys=((0, 0), (0.6, 0.5), (0.4, 1)))
+
+
+def test_presets_saved_before_the_up_reference_keep_their_local_axes(tmp_path):
+    """Old presets wrote the local axes as `forward`/`up`; they load as forward_axis/up_axis."""
+    f = tmp_path / "old-camera.toml"
+    f.write_text('label = "Old"\ntiming = "sine"\norientation = "tangent"\nforward = "-Z"\nup = "+Y"\n')
+    preset = load_preset(f, is_user=True)
+    assert preset.values == {"timing": "sine", "orientation": "tangent", "forward_axis": "-Z", "up_axis": "+Y"}
