@@ -127,3 +127,76 @@ def test_presets_apply_save_and_remove():
         bpy.ops.pathglide.preset_remove(name="ease-in-out")
     with pytest.raises(RuntimeError, match="no motion preset called 'nope'"):
         bpy.ops.pathglide.preset_apply(name="nope")
+
+
+def test_every_property_the_panels_draw_exists_on_the_settings():
+    """Panels cannot be drawn headless; at least every `prop(settings, "name")` they make
+    must name a real property (a typo would leave an empty row or raise in the UI)."""
+    import ast
+    import inspect
+
+    from pathglide.addon import orientation_ui, panels, properties
+
+    names = set(properties.PATHGLIDE_PG_settings.bl_rna.properties.keys())
+    used = set()
+    for module in (panels, orientation_ui):
+        for node in ast.walk(ast.parse(inspect.getsource(module))):
+            if (
+                isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "prop"
+                and len(node.args) >= 2 and isinstance(node.args[0], ast.Name) and node.args[0].id == "settings"
+                and isinstance(node.args[1], ast.Constant)
+            ):
+                used.add(node.args[1].value)
+    assert len(used) > 30
+    assert used <= names, sorted(used - names)
+
+
+def test_the_panels_orientation_settings_reach_the_bake(tmp_path):
+    """Set the Orientation, Centre of Interest and Roll and Banking settings as a user
+    would, bake with the operator, and check the result against the world matrices."""
+    import json
+    import math
+
+    path = scenes.bezier_curve("Path")
+    cam = scenes.camera("Cam")  # camera-like: -Z forward, +Y up
+    s = cam.pathglide
+    s.path, s.use_scene_range, s.frame_start, s.frame_end = path, False, 1, 30
+    target = scenes.empty("Target")
+    target.location = (0.0, 0.0, 8.0)
+    s.orientation = "LOOK_AT"
+    s.look_at_object = target
+    s.roll = math.radians(15.0)
+    select(cam)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    m = scenes.world_matrices(cam, [1, 15, 30])
+    for mat in m:
+        view = -mat[:3, 2]
+        to_target = np.array(target.location) - mat[:3, 3]
+        np.testing.assert_allclose(view, to_target / np.linalg.norm(to_target), atol=1e-5)
+    assert cam.pathglide.record.max_angular_velocity > 0
+
+    # Look ahead with averaging, an object's axis as up, banking, roll keys from a CSV.
+    s.orientation = "LOOK_AHEAD"
+    s.ahead, s.ahead_points, s.ahead_spacing = 2.0, 3, 0.5
+    s.up_kind, s.up_object, s.up_object_axis = "OBJECT_AXIS", target, "POS_Y"
+    s.bank, s.bank_limit, s.bank_smooth = 1.0, math.radians(20.0), 2.0
+    csv = tmp_path / "roll.csv"
+    csv.write_text("x,degrees\n0,0\n1,10\n")
+    assert bpy.ops.pathglide.roll_keys_import(filepath=str(csv)) == {"FINISHED"}
+    assert json.loads(s.roll_keys_json) == [[0.0, 0.0], [1.0, 10.0]]
+    from pathglide.addon.properties import settings_to_options
+
+    options = settings_to_options(s)
+    assert options.up == "Target:+Y" and options.roll_keys == ((0.0, 0.0), (1.0, 10.0))
+    spec = options.orientation_spec()
+    assert (spec.method, spec.ahead, spec.points, spec.spacing, spec.bank) == ("look-ahead", 2.0, 3, 0.5, 1.0)
+    assert math.isclose(spec.bank_limit, 20.0, rel_tol=1e-6) and math.isclose(spec.roll, 15.0, rel_tol=1e-6)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    assert all(np.isfinite(scenes.keys(cam, "rotation_quaternion", i)).all() for i in range(4))
+
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,degrees\n0,0\n0,5\n")  # not increasing
+    with pytest.raises(RuntimeError, match="increasing order"):
+        bpy.ops.pathglide.roll_keys_import(filepath=str(bad))
+    assert json.loads(s.roll_keys_json) == [[0.0, 0.0], [1.0, 10.0]]  # unchanged
+    assert bpy.ops.pathglide.roll_keys_clear() == {"FINISHED"} and s.roll_keys_json == ""
