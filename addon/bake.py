@@ -194,12 +194,30 @@ def _check_object(obj: bpy.types.Object) -> list[Message]:
                 "deltas only. Apply or remove that animation first.",
                 "object",
             )
-    if len(obj.constraints):
-        kinds = ", ".join(sorted({c.type.replace("_", " ").title() for c in obj.constraints}))
+    active = [c for c in obj.constraints if c.enabled and c.influence > 0]
+    fighting = [c for c in active if c.type in _OVERRIDING_CONSTRAINTS]
+    if fighting:
+        names = ", ".join(f"{c.name!r} ({c.type.replace('_', ' ').title()})" for c in fighting)
+        messages.append(Message.warning(
+            f"{name!r} has constraints that override its location or rotation: {names}. They fight the bake "
+            "(the baked keys are world-space motion along the path); mute them or set their influence to 0."
+        ))
+    others = [c for c in active if c not in fighting]
+    if others:
+        kinds = ", ".join(sorted({c.type.replace("_", " ").title() for c in others}))
         messages.append(Message.warning(
             f"{name!r} has constraints ({kinds}); they still act on top of the baked keys."
         ))
     return messages
+
+
+#: Constraints that set an object's location or rotation outright, so they override
+#: (fight) baked keys: a Follow Path or Track To left on an object being baked.
+_OVERRIDING_CONSTRAINTS = frozenset({
+    "FOLLOW_PATH", "TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK", "COPY_LOCATION", "COPY_ROTATION",
+    "COPY_TRANSFORMS", "CHILD_OF", "CLAMP_TO", "PIVOT", "SHRINKWRAP", "ARMATURE", "TRANSFORM", "OBJECT_SOLVER",
+    "FOLLOW_TRACK", "CAMERA_SOLVER",
+})
 
 
 def _check_drivers(obj: bpy.types.Object, paths: list[tuple[str, int]]) -> None:
@@ -520,6 +538,11 @@ def _to_channels(p: _Plan) -> None:
             )
 
 
+def _held(rec: bpy.types.PropertyGroup) -> list[dict]:
+    """The user's keys a bake replaced, from its record (see keyframes.hold_keys)."""
+    return json.loads(rec.held_keys_json) if rec.held_keys_json else []
+
+
 def record_matches(obj: bpy.types.Object) -> bool:
     """Whether the object's bake record describes its current action and slot.
 
@@ -528,12 +551,14 @@ def record_matches(obj: bpy.types.Object) -> bool:
     """
     rec = obj.pathglide.record
     action = compat.assigned_action(obj)
-    return (
-        rec.is_baked
-        and action is not None
-        and rec.action_name == action.name
-        and rec.slot_identifier == compat.slot_identifier(obj)
-    )
+    if not (rec.is_baked and action is not None and rec.action_name == action.name):
+        return False
+    slot = compat.slot_identifier(obj)
+    if rec.slot_identifier == slot:
+        return True
+    # Baked in Blender 4.2 (no slots), opened in 4.4+: the legacy action became a
+    # slotted one with a single slot, which is the one the keys went into.
+    return not rec.slot_identifier and compat.is_only_slot(obj)
 
 
 def _check_keys(p: _Plan) -> None:
@@ -556,6 +581,9 @@ def _check_keys(p: _Plan) -> None:
     if record_matches(obj):
         owned = (set(record_channels(rec)), rec.frame_start, rec.frame_end)
     found = keyframes.keys_in_range(obj, paths, spec.frame_start, spec.frame_end, exclude=owned)
+    # Keys the last bake replaced are held in its record, not in the curves: they were
+    # given up once and need no Replace Keys again (the re-bake puts back those outside
+    # its new range).
     if found and not p.options.replace:
         detail = ", ".join(f"{label} ({n} key{'s' if n > 1 else ''})" for label, n in found.items())
         raise InvalidParameterError(
@@ -567,7 +595,7 @@ def _check_keys(p: _Plan) -> None:
     if found:
         p.report.add_messages([Message.warning(
             f"Replaced {sum(found.values())} existing key(s) of {obj.name!r} in frames "
-            f"{spec.frame_start}-{spec.frame_end}."
+            f"{spec.frame_start}-{spec.frame_end}; Clear Bake puts them back exactly."
         )])
     # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
     baked = {c.data_path for c in p.channels}
@@ -588,14 +616,17 @@ def _write(p: _Plan) -> None:
     rec = obj.pathglide.record
     rebake = record_matches(obj)
     if rebake:
-        # Our previous keys go first, wherever they were.
-        keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
+        # Our previous keys go first, wherever they were, and the user's keys the last
+        # bake replaced come back: a re-bake is a Clear Bake followed by a bake.
+        keyframes.take_back(obj, record_channels(rec), rec.frame_start, rec.frame_end, _held(rec))
+        rec.held_keys_json = ""
     elif not rec.is_baked:
         # The first bake: remember what it changes, for Clear Bake.
         rec.previous_rotation_mode = obj.rotation_mode
         rec.previous_location = obj.location
         rec.previous_rotation_quaternion = obj.rotation_quaternion
         rec.previous_rotation_euler = obj.rotation_euler
+        rec.previous_rotation_axis_angle = obj.rotation_axis_angle
     if p.source.fit is not None and p.source.curve is None:
         # A fitted path becomes a curve the user can see and edit (exact for cubic fits).
         conv = to_cubic_bezier(p.source.path)
@@ -603,13 +634,17 @@ def _write(p: _Plan) -> None:
         p.source.curve = new_bezier_curve(f"{obj.name}FitPath", pts, left, right, False, p.scene_collection)
     if p.source.curve is not None:
         p.path_obj = p.source.curve
+    paths = [(c.data_path, c.index) for c in p.channels]
+    # The user's keys this bake replaces (only with Replace Keys) are held exactly.
+    held = keyframes.hold_keys(obj, paths, spec.frame_start, spec.frame_end)
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
     if not rebake:
         rec.created_action = created
     # Record first: keys of a write that fails half-way are still Pathglide's to clear.
     rec.is_baked = True
     rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
-    set_record_channels(rec, [(c.data_path, c.index) for c in p.channels])
+    set_record_channels(rec, paths)
+    rec.held_keys_json = json.dumps(held) if held else ""
     rec.action_name = action.name
     rec.slot_identifier = compat.slot_identifier(obj)
     obj.rotation_mode = p.rotation_mode
@@ -731,9 +766,11 @@ def bake(
 def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
     """Remove Pathglide's keys from objects and restore what the first bake changed.
 
-    Keys outside the baked range and channels Pathglide did not bake are untouched.
-    The rotation mode and the static location and rotation are restored; an action
-    the bake created is removed again once it is empty.  Every object is checked
+    Keys outside the baked range and channels Pathglide did not bake are untouched;
+    the user's keys a bake replaced (Replace Keys) are put back exactly (values,
+    handles and their types, interpolation, easing, key type).  The rotation mode and
+    the static location and rotation are restored; an action the bake created is
+    removed again once it is empty.  Every object is checked
     before any is changed.
 
     Returns
@@ -774,20 +811,27 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
     for obj in baked:
         rec = obj.pathglide.record
         action = compat.assigned_action(obj)
-        keyframes.remove_channels_in_range(obj, record_channels(rec), rec.frame_start, rec.frame_end)
+        keyframes.take_back(obj, record_channels(rec), rec.frame_start, rec.frame_end, _held(rec))
+        rec.held_keys_json = ""
         if rec.created_action and action is not None and compat.action_is_empty(action):
             compat.unassign_action(obj)
             if action.users == 0:
                 bpy.data.actions.remove(action)
-        remaining = {fc.data_path for fc in compat.object_fcurves(obj)}
+        # Static values come back component by component: a user's curve on location X
+        # must not keep the baked Y and Z.
+        remaining = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}
         if rec.previous_rotation_mode:
             obj.rotation_mode = rec.previous_rotation_mode
-        if "location" not in remaining:
-            obj.location = rec.previous_location
-        if "rotation_quaternion" not in remaining:
-            obj.rotation_quaternion = rec.previous_rotation_quaternion
-        if "rotation_euler" not in remaining:
-            obj.rotation_euler = rec.previous_rotation_euler
+        for data_path, previous in (
+            ("location", rec.previous_location),
+            ("rotation_quaternion", rec.previous_rotation_quaternion),
+            ("rotation_euler", rec.previous_rotation_euler),
+            ("rotation_axis_angle", rec.previous_rotation_axis_angle),
+        ):
+            prop = getattr(obj, data_path)
+            for i in range(len(prop)):
+                if (data_path, i) not in remaining:
+                    prop[i] = previous[i]
         rec.is_baked = False
         rec.channels = ""
         rec.action_name = ""

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -63,6 +64,15 @@ def _look_at(text: str) -> str | tuple[float, float, float]:
     return text
 
 
+def _output_arguments(parser: argparse.ArgumentParser) -> None:
+    out = parser.add_mutually_exclusive_group(required=True)
+    out.add_argument("-o", "--output", metavar="OUTPUT.blend", help="file to write (the input is never modified)")
+    out.add_argument(
+        "--in-place", action="store_true",
+        help="write the result over the input file instead (atomically; the previous version is kept as INPUT.blend1)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (also used to document the command line)."""
     parser = _Parser(
@@ -79,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Bake objects along a curve as keyframes. The input file is never modified.",
     )
     bake.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
-    bake.add_argument("-o", "--output", metavar="OUTPUT.blend", required=True, help="file to write")
+    _output_arguments(bake)
     bake.add_argument("--path", metavar="NAME", help="curve object to follow")
     bake.add_argument(
         "--object", metavar="NAME", action="append", dest="objects", default=[],
@@ -132,6 +142,10 @@ def build_parser() -> argparse.ArgumentParser:
     bake.add_argument("--preset", metavar="NAME", help="start from a motion preset (see 'pathglide presets')")
     bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")
     bake.add_argument("--report", metavar="REPORT.json", help="write a JSON report per object")
+    bake.add_argument(
+        "--fail-fast", action="store_true",
+        help="stop at the first object that cannot be baked and write nothing (default: bake the others, exit 1)",
+    )
     bake.set_defaults(func=_cmd_bake)
 
     smooth = sub.add_parser(
@@ -143,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
         "ends (clamp, reflect, extrapolate; keep, extrapolate, follow for cubic), points, degree. Example: --method gaussian:width=8",
     )
     smooth.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
-    smooth.add_argument("-o", "--output", metavar="OUTPUT.blend", required=True, help="file to write")
+    _output_arguments(smooth)
     what = smooth.add_mutually_exclusive_group(required=True)
     what.add_argument("--source", metavar="NAME", help="object to smooth (mesh, curve, Curves, grease pencil, or animated object)")
     what.add_argument("--csv", metavar="POINTS.csv", help="points x,y,z or t,x,y,z (world space) instead of an object")
@@ -323,18 +337,25 @@ def _cmd_bake(args: argparse.Namespace) -> int:
     src, dst = _check_files(args, spec=Path(args.spec) if args.spec else None)
 
     from . import ensure_registered, unregister
-    from .bake import bake
+    from .bake import BakeError, bake
 
     registered_here = ensure_registered()
     try:
         requests = _requests(args)
         if not _open_input(src):
             return EXIT_FAILED
-        report = bake(requests, keep_going=True)
+        try:
+            report = bake(requests, keep_going=not args.fail_fast)
+        except BakeError as exc:  # --fail-fast: one failure, nothing written
+            report = exc.report
+            for entry in report.objects:
+                if entry.error is None:
+                    entry.status = "failed"
+                    entry.error = "not baked: another object failed and --fail-fast was given"
         _print_report(report)
         baked = [o for o in report.objects if o.status == "baked"]
         if baked:
-            failure = _save_output(dst)
+            failure = _save_output(dst, backup=args.in_place)
             if failure is not None:
                 for entry in baked:
                     entry.status, entry.error = "failed", f"the output file could not be written: {failure}"
@@ -381,7 +402,7 @@ def _cmd_smooth(args: argparse.Namespace) -> int:
         result = smooth(source, options, curve=args.curve, name=args.name, rebake=args.rebake, scene=scene)
         for m in result.messages:
             print(f"{PROG}: {'warning: ' if m.level == 'WARNING' else ''}{m.text}", file=sys.stderr)
-        if _save_output(dst) is not None:
+        if _save_output(dst, backup=args.in_place) is not None:
             return EXIT_FAILED
         if args.report and not _write_report(args.report, {**result.to_dict(), "input": str(src), "output": str(dst)}):
             return EXIT_FAILED
@@ -399,11 +420,15 @@ def _check_files(args: argparse.Namespace, spec: Path | None = None) -> tuple[Pa
     checked before Blender opens anything: the input exists and is never the output,
     the output and the report (``args.report``) can be written and overwrite nothing
     the command reads."""
-    src, dst = Path(args.input), Path(args.output)
+    src = Path(args.input)
+    dst = src if args.in_place else Path(args.output)
     if not src.is_file():
         raise _UsageError(f"the input file {str(src)!r} does not exist")
-    if _same_file(src, dst):
-        raise _UsageError("the output must be a different file from the input (the input is never modified)")
+    if not args.in_place and _same_file(src, dst):
+        raise _UsageError(
+            "the output must be a different file from the input (the input is never modified; "
+            "--in-place writes over it on purpose)"
+        )
     _check_writable(dst, "output")
     if args.report is not None:
         for other, what in ((src, "input"), (dst, "output"), (spec, "spec")):
@@ -425,13 +450,20 @@ def _open_input(src: Path) -> bool:
     return True
 
 
-def _save_output(dst: Path) -> str | None:
-    """Save a copy of the open file to ``dst`` atomically; the reason it failed, or None."""
+def _save_output(dst: Path, backup: bool = False) -> str | None:
+    """Save a copy of the open file to ``dst`` atomically; the reason it failed, or None.
+
+    With ``backup`` (``--in-place``) the file being replaced is first copied to
+    ``dst.blend1``, Blender's own name for the previous version.
+    """
     import bpy
 
     try:
         with atomic_path(dst) as tmp:
             bpy.ops.wm.save_as_mainfile(filepath=str(tmp), copy=True, check_existing=False)
+            if backup and dst.exists():
+                with atomic_path(dst.with_name(dst.name + "1")) as previous:
+                    shutil.copy2(dst, previous)
     except (OSError, RuntimeError) as exc:
         print(f"{PROG}: error: cannot write {str(dst)!r}: {str(exc).strip()}", file=sys.stderr)
         return str(exc)

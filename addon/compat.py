@@ -180,6 +180,17 @@ def action_other_users(obj: bpy.types.Object) -> list[str]:
     return others
 
 
+def is_only_slot(obj: bpy.types.Object) -> bool:
+    """Whether the object's assigned slot is the only slot of its action (always True
+    without slots, on 4.2)."""
+    if not SLOTTED_ACTIONS:
+        return True
+    ad = obj.animation_data
+    if ad is None or ad.action is None or ad.action_slot is None:
+        return False
+    return len(ad.action.slots) == 1
+
+
 def slot_identifier(obj: bpy.types.Object) -> str:
     """Identifier of the object's assigned action slot (``""`` on 4.2 or without one)."""
     if not SLOTTED_ACTIONS:

@@ -219,3 +219,114 @@ def remove_channels_in_range(obj: bpy.types.Object, paths: Sequence[tuple[str, i
         else:
             update_keeping_handles(fc, start, end)
     return removed
+
+
+# ---------------------------------------------------------------------------- held keys
+#: Per-key properties a held key keeps (with ``co`` and both handles): everything
+#: that shapes the curve between keys.
+KEY_ENUMS = ("interpolation", "easing", "handle_left_type", "handle_right_type", "type")
+KEY_FLOATS = ("back", "amplitude", "period")
+
+
+def hold_keys(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: float, end: float) -> list[dict]:
+    """Everything about the keys within ``[start, end]`` on these channels, as JSON-able
+    entries, so they can be put back exactly by :func:`put_back` (a bake that replaces
+    the user's keys holds them in its record until Clear Bake).
+
+    Returns
+    -------
+    list of dict
+        ``{"path", "index", "co", "left", "right", <enums>, <floats>}`` per channel with
+        such keys; arrays as lists, one entry per key.
+    """
+    held = []
+    for data_path, index in paths:
+        fc = compat.find_fcurve(obj, data_path, index)
+        if fc is None or not len(fc.keyframe_points):
+            continue
+        hit = np.flatnonzero(_in_range(_frames_of(fc), start, end))
+        if not hit.size:
+            continue
+        kp = fc.keyframe_points
+        n = len(kp)
+        entry: dict = {"path": data_path, "index": index}
+        for name, width in (("co", 2), ("handle_left", 2), ("handle_right", 2)):
+            buf = np.empty(width * n, dtype=np.float64)
+            kp.foreach_get(name, buf)
+            entry[name] = buf.reshape(n, width)[hit].tolist()
+        for name in KEY_ENUMS:
+            buf = np.empty(n, dtype=np.int32)
+            kp.foreach_get(name, buf)
+            entry[name] = buf[hit].tolist()
+        for name in KEY_FLOATS:
+            buf = np.empty(n, dtype=np.float64)
+            kp.foreach_get(name, buf)
+            entry[name] = buf[hit].tolist()
+        held.append(entry)
+    return held
+
+
+def _update_keeping_all_handles(fcurve: bpy.types.FCurve) -> None:
+    """Sort keys and refresh the curve, then give every key its handles back."""
+    kp = fcurve.keyframe_points
+    order = np.argsort(_frames_of(fcurve), kind="stable")
+    left, right = _handles(kp)
+    left, right = left[order], right[order]
+    fcurve.update()
+    kp.foreach_set("handle_left", left.ravel())
+    kp.foreach_set("handle_right", right.ravel())
+
+
+def take_back(
+    obj: bpy.types.Object,
+    paths: Sequence[tuple[str, int]],
+    start: float,
+    end: float,
+    held: Sequence[dict],
+    group: str = TRANSFORM_GROUP,
+) -> int:
+    """Undo a bake's keys: remove keys within ``[start, end]`` on ``paths``, put the
+    held keys back exactly, and drop curves left empty.
+
+    Returns
+    -------
+    int
+        Keys removed.
+    """
+    by_channel = {(h["path"], int(h["index"])): h for h in held}
+    removed = 0
+    for data_path, index in list(paths) + [c for c in by_channel if c not in set(paths)]:
+        fc = compat.find_fcurve(obj, data_path, index)
+        entry = by_channel.get((data_path, index))
+        if fc is None and entry is None:
+            continue
+        if fc is None:
+            fc = compat.ensure_fcurve(obj, data_path, index, group)
+        if (data_path, index) in set(paths):
+            removed += remove_keys_in_range(fc, start, end)
+        if entry is not None:
+            _put_back(fc, entry)
+        if len(fc.keyframe_points) == 0:
+            compat.remove_fcurve(obj, fc)
+        elif entry is not None:
+            _update_keeping_all_handles(fc)
+        else:
+            update_keeping_handles(fc, start, end)
+    return removed
+
+
+def _put_back(fcurve: bpy.types.FCurve, entry: dict) -> None:
+    kp = fcurve.keyframe_points
+    old, n = len(kp), len(entry["co"])
+    kp.add(n)
+    total = old + n
+    for name, width in (("co", 2), ("handle_left", 2), ("handle_right", 2)):
+        buf = np.empty(width * total, dtype=np.float64)
+        kp.foreach_get(name, buf)
+        buf[width * old :] = np.asarray(entry[name], dtype=np.float64).ravel()
+        kp.foreach_set(name, buf)
+    for name, dtype in [(e, np.int32) for e in KEY_ENUMS] + [(f, np.float64) for f in KEY_FLOATS]:
+        buf = np.empty(total, dtype=dtype)
+        kp.foreach_get(name, buf)
+        buf[old:] = np.asarray(entry[name], dtype=dtype)
+        kp.foreach_set(name, buf)

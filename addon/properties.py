@@ -138,6 +138,11 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     previous_location: FloatVectorProperty(size=3)
     previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
     previous_rotation_euler: FloatVectorProperty(size=3)
+    previous_rotation_axis_angle: FloatVectorProperty(size=4, default=(0.0, 0.0, 1.0, 0.0))
+    held_keys_json: StringProperty(
+        name="Held Keys", options={"HIDDEN"},
+        description="The user's keys a bake replaced (Replace Keys), held exactly so Clear Bake puts them back",
+    )
     # What the panel shows about the last bake (the report's figures and warnings).
     max_angular_velocity: FloatProperty(name="Fastest Turn", description="Degrees per second")
     max_angular_velocity_frame: IntProperty(name="Fastest Turn Frame")

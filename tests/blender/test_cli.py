@@ -109,7 +109,8 @@ def test_nothing_baked_writes_no_output(tmp_path, capsys):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["bake", "{src}", "--path", "FlightPath", "--object", "Cam"], "the following arguments are required: -o/--output"),
+        (["bake", "{src}", "--path", "FlightPath", "--object", "Cam"], "one of the arguments -o/--output --in-place is required"),
+        (["bake", "{src}", "-o", "{out}", "--in-place", "--path", "FlightPath", "--object", "Cam"], "not allowed with argument"),
         (["bake", "{src}", "-o", "{out}", "--object", "Cam"], "name the curve to follow with --path"),
         (["bake", "{src}", "-o", "{out}", "--path", "FlightPath"], "name the objects to bake with --object"),
         (["bake", "{src}", "-o", "{out}", "--path", "FlightPath", "--object", "Cam", "--timing", "warp"], "Unknown timing 'warp'"),
@@ -188,3 +189,39 @@ def test_path_source_flags_and_spec_points(tmp_path):
     spec.write_text('[[bake]]\nobjects = ["C"]\npath_points = [[0, 0, 0], [1, 1, 0], [2, 0, 0]]\nfamily = "linear"\nframes = [1, 5]\n')
     assert main(["bake", str(src), "-o", str(out), "--spec", str(spec), "--report", str(rep)]) == 0
     assert json.loads(rep.read_text())["objects"][0]["path_length"] == pytest.approx(2 * np.sqrt(2))
+
+
+def test_in_place_writes_over_the_input_atomically_and_keeps_the_previous_version(tmp_path, capsys):
+    src = make_input(tmp_path)
+    original = src.read_bytes()
+    assert main(["bake", str(src), "--in-place", "--path", "FlightPath", "--object", "Drone.000", "--frames", "1", "20"]) == 0
+    backup = src.with_name(src.name + "1")
+    assert backup.read_bytes() == original  # the previous version, as Blender names it
+    assert src.read_bytes() != original
+    assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]  # no temporary left behind
+    bpy.ops.wm.open_mainfile(filepath=str(src), load_ui=False)
+    assert bpy.data.objects["Drone.000"].pathglide.record.is_baked
+    # A failed bake in place changes nothing at all.
+    before = src.read_bytes()
+    assert main(["bake", str(src), "--in-place", "--path", "FlightPath", "--object", "Ghost"]) == 1
+    assert src.read_bytes() == before and backup.read_bytes() == original
+
+
+def test_fail_fast_stops_at_the_first_failure_and_writes_nothing(tmp_path, capsys):
+    src = make_input(tmp_path)
+    spec = tmp_path / "shot.toml"
+    spec.write_text(
+        '[defaults]\npath = "FlightPath"\nframes = [1, 20]\n'
+        '[[bake]]\nobjects = ["Drone.000"]\n[[bake]]\nobjects = ["Ghost"]\n[[bake]]\nobjects = ["Drone.001"]\n'
+    )
+    out, rep = tmp_path / "o.blend", tmp_path / "r.json"
+    assert main(["bake", str(src), "-o", str(out), "--spec", str(spec), "--fail-fast", "--report", str(rep)]) == 1
+    assert not out.exists()
+    report = json.loads(rep.read_text())
+    assert [o["status"] for o in report["objects"]] == ["failed", "failed", "failed"]
+    assert "There is no object called 'Ghost'" in report["objects"][1]["error"]
+    assert "--fail-fast" in report["objects"][0]["error"]
+    # Without it the batch carries on past the failure, reports it and exits 1.
+    assert main(["bake", str(src), "-o", str(out), "--spec", str(spec), "--report", str(rep)]) == 1
+    report = json.loads(rep.read_text())
+    assert [o["status"] for o in report["objects"]] == ["baked", "failed", "baked"] and out.exists()

@@ -236,3 +236,18 @@ def test_cli_takes_signed_values_and_no_abbreviated_flags(tmp_path):
     assert main(common + ["--orientation", "look-at", "--look-at", "-1,2,-3", "--up", "-Y", "--forward-axis", "-Z"]) == 0
     # The old flags must not be taken for abbreviations of the new ones.
     assert main(common + ["--forward", "-Z"]) == 2
+
+
+def test_constraints_that_fight_the_bake_are_named():
+    path = scenes.bezier_curve("Path")
+    obj = scenes.empty("Follower")
+    old = obj.constraints.new("FOLLOW_PATH")
+    old.name, old.target = "Old Follow Path", path
+    obj.constraints.new("LIMIT_SCALE")
+    report = pathglide.bake(obj, path, frames=(1, 10))
+    warnings = " ".join(report["objects"][0]["warnings"])
+    assert "override its location or rotation: 'Old Follow Path' (Follow Path)" in warnings
+    assert "(Limit Scale); they still act on top" in warnings
+    old.mute = True  # muted: it no longer fights
+    warnings = " ".join(pathglide.bake(obj, path, frames=(1, 10))["objects"][0]["warnings"])
+    assert "override" not in warnings
