@@ -114,6 +114,18 @@ def state(obj: bpy.types.Object) -> dict:
 
 # Each example is a whole Blender scene: 40 in CI, a quarter of the profile's count under
 # HYPOTHESIS_PROFILE=long (500).
+def outside(curve: dict, start: int, end: int) -> dict:
+    """The keys of a curve state outside [start, end], every property."""
+    frames = curve["co"][0::2]
+    keep = [i for i, f in enumerate(frames) if not start - 1e-4 <= f <= end + 1e-4]
+    out = {"group": curve["group"], "extrapolation": curve["extrapolation"]}
+    for name in ("co", "handle_left", "handle_right"):
+        out[name] = [curve[name][2 * i + j] for i in keep for j in (0, 1)]
+    for name in keyframes.KEY_ENUMS + keyframes.KEY_FLOATS:
+        out[name] = [curve[name][i] for i in keep]
+    return out
+
+
 @settings(max_examples=40 if settings.default.max_examples <= 60 else settings.default.max_examples // 4)
 @given(scenario)
 def test_bake_then_clear_gives_back_the_animation_exactly(s):
@@ -124,6 +136,13 @@ def test_bake_then_clear_gives_back_the_animation_exactly(s):
     before = state(obj)
     for (start, end), rotation in s["bakes"]:
         pathglide.bake(obj, path, frames=(start, end), rotation=rotation, replace=True)
+        # While baked: the user's keys outside this range, and channels the bake does
+        # not write, are exactly as they were.
+        during = state(obj)
+        baked = {c for c in during["curves"] if c[0] == "location" or c[0] == f"rotation_{rotation}"}
+        for channel, curve in before["curves"].items():
+            kept = outside(curve, start, end) if channel in baked else curve
+            assert (outside(during["curves"][channel], start, end) if channel in baked else during["curves"][channel]) == kept
     assert obj.pathglide.record.is_baked
     assert pathglide.clear_bake(obj) == ["Subject"]
     assert state(obj) == before
