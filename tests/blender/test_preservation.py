@@ -166,5 +166,5 @@ def test_constraints_and_other_rotation_keys_are_reported():
     obj.constraints.new("TRACK_TO")
     obj.keyframe_insert("rotation_euler", frame=1)
     warnings = pathglide.bake(obj, path, frames=(2, 10))["objects"][0]["warnings"]
-    assert any("has constraints (Track To)" in w for w in warnings)
+    assert any("constraints that override its location or rotation: 'Track To' (Track To)" in w for w in warnings)
     assert any("keeps its keys on rotation_euler" in w for w in warnings)
