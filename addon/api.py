@@ -14,6 +14,8 @@ Example::
 
 from __future__ import annotations
 
+import os
+
 from collections.abc import Iterable
 from typing import Any
 
@@ -44,6 +46,29 @@ def _name_of(value: Any, parameter: str) -> str | None:
     if isinstance(value, str):
         return value
     raise InvalidParameterError(f"`{parameter}` must be an object or a name, got {value!r}.", parameter)
+
+
+def _point_or_name(value: Any, parameter: str) -> Any:
+    """An object as its name, a sequence of three numbers as a point; others unchanged."""
+    if isinstance(value, bpy.types.Object):
+        return value.name
+    if isinstance(value, (list, tuple, np.ndarray)) and not isinstance(value, str):
+        try:
+            return tuple(float(c) for c in value)
+        except (TypeError, ValueError):
+            raise InvalidParameterError(
+                f"`{parameter}` must be an object, a name or a point (x, y, z) of numbers, got {value!r}.", parameter
+            ) from None
+    return value
+
+
+def _whole(value: Any, parameter: str) -> Any:
+    """numpy integers (and pairs of them) as Python ints; anything else unchanged."""
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, (tuple, list, np.ndarray)) and not isinstance(value, str):
+        return tuple(int(v) if isinstance(v, np.integer) else v for v in value)
+    return value
 
 
 def bake(
@@ -163,20 +188,20 @@ def bake(
         An invalid option (its ``parameter`` attribute names it).
     """
     ensure_registered(at_exit=True)
-    if isinstance(look_at, bpy.types.Object):
-        look_at = look_at.name
-    elif isinstance(look_at, (list, tuple, np.ndarray)) and not isinstance(look_at, str):
-        look_at = tuple(float(c) for c in look_at)
-    if isinstance(up, bpy.types.Object):
-        up = up.name
-    elif isinstance(up, (list, tuple, np.ndarray)) and not isinstance(up, str):
-        up = tuple(float(c) for c in up)
+    if scene is not None and not isinstance(scene, bpy.types.Scene):
+        raise InvalidParameterError(f"`scene` must be a scene (bpy.types.Scene), got {type(scene).__name__}.", "scene")
+    look_at = _point_or_name(look_at, "look_at")
+    up = _point_or_name(up, "up")
     points = None
     if not isinstance(path, (str, bpy.types.Object)) and path is not None:
-        arr = np.asarray(path, dtype=np.float64)
+        try:
+            arr = np.asarray(path, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InvalidParameterError("`path` given as points must be rows of three numbers (x, y, z).", "path") from None
         if arr.ndim != 2 or arr.shape[1] != 3:
             raise InvalidParameterError(f"`path` given as points must have shape (n, 3), got {arr.shape}.", "path")
         points = tuple(tuple(float(c) for c in p) for p in arr)
+
     def rows(value: Any, name: str) -> tuple[tuple[float, ...], ...] | None:
         if value is None:
             return None
@@ -185,6 +210,15 @@ def bake(
         except (TypeError, ValueError):
             raise InvalidParameterError(f"`{name}` must be rows of numbers.", name) from None
 
+    names = _names(objects)
+    if not names:
+        raise InvalidParameterError("`objects` is empty: name at least one object to bake.", "objects")
+    frames, spline, start, duration, arrive = (
+        _whole(frames, "frames"), _whole(spline, "spline"), _whole(start, "start"), _whole(duration, "duration"),
+        _whole(arrive, "arrive"),
+    )
+    if isinstance(speed, np.floating):
+        speed = float(speed)
     options = BakeOptions(
         path=_name_of(path, "path") if points is None else None,
         path_points=points,
@@ -201,7 +235,7 @@ def bake(
         join_splines=join_splines,
         family=family,
         spline=spline,
-        frames=tuple(frames) if frames is not None else None,  # type: ignore[arg-type]
+        frames=frames,  # type: ignore[arg-type]
         timing=timing,
         orientation=orientation,
         look_at=look_at,
@@ -215,7 +249,7 @@ def bake(
         interpolation=interpolation,
         replace=replace,
     )
-    report = _bake([BakeRequest(_names(objects), options)], scene=scene)
+    report = _bake([BakeRequest(names, options)], scene=scene)
     return report.to_dict()
 
 
@@ -304,6 +338,8 @@ def smooth(
     if (source is None) == (csv is None):
         raise InvalidParameterError("Give either `source` (an object) or `csv` (a file of points).", "source")
     if csv is not None:
+        if not isinstance(csv, (str, os.PathLike)):
+            raise InvalidParameterError(f"`csv` must be a file name, got {type(csv).__name__}.", "csv")
         src = csv_source(csv)
     else:
         src = read_source(find_object(str(_name_of(source, "source")), "source"), spline=spline, stroke=stroke,

@@ -31,7 +31,7 @@ from ..core.errors import InvalidParameterError, PathglideError
 from ..core.frames import parse_axis
 from ..core.local import world_to_local
 from ..core.messages import Message
-from ..core.motion import Motion, MotionSpec, sample
+from ..core.motion import MAX_FRAME, Motion, MotionSpec, sample
 from ..core.options import BakeOptions
 from ..core.options_text import did_you_mean
 from ..core.orientation import OrientationInputs
@@ -347,7 +347,14 @@ def _frame_range(plan: _Plan, scene: bpy.types.Scene, source: scene_io.PathSourc
         return start, opts.arrive
     if opts.speed is not None:
         seconds = source.arclength.length / opts.speed
-        end = start + max(1, round(seconds * fps))
+        frames = seconds * fps
+        if not frames < MAX_FRAME:
+            raise InvalidParameterError(
+                f"At {opts.speed:.3g} units per second the path ({source.arclength.length:.6g} units) would take more "
+                f"than Blender's {MAX_FRAME} frames; give a higher `speed`.",
+                "speed",
+            )
+        end = start + max(1, round(frames))
         plan.report.add_messages([Message.info(
             f"At {opts.speed:g} units per second the path ({source.arclength.length:.6g} units) takes "
             f"{seconds:.4g} s: frames {start}-{end} at {fps:g} fps."

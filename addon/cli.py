@@ -210,6 +210,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
+    # Python 3.11's argparse turns "--flag=--" into an empty list; every flag here takes
+    # one value (or a fixed number), so an empty list is always a missing value.
+    empty = [k for k, v in vars(args).items() if isinstance(v, list) and not v and k != "objects"]
+    if empty:
+        print(f"{PROG}: error: --{empty[0].replace('_', '-')} needs a value", file=sys.stderr)
+        return EXIT_USAGE
     try:
         return int(args.func(args))
     except _UsageError as exc:

@@ -248,7 +248,14 @@ def keyed_rotations(scene: bpy.types.Scene, obj: bpy.types.Object) -> tuple[tupl
 
 def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4) -> PathSource:
     """A path and its timing fitted to timed positions (t, x, y, z) in world space."""
-    fit = fit_positions(rows[:, 0], rows[:, 1:4], control_points, order)
+    points = rows[:, 1:4]
+    if len(points) and np.isfinite(points).all() and np.ptp(points, axis=0).max() <= 1e-12 * max(1.0, float(np.abs(points).max())):
+        raise PathError(
+            f"The {len(points)} positions to fit never move (all at {tuple(round(float(c), 6) for c in points[0])}); "
+            "there is no path to follow.",
+            "fit_positions",
+        )
+    fit = fit_positions(rows[:, 0], points, control_points, order)
     messages = [Message.info(fit_summary(fit))]
     return PathSource("fitted positions", 0, fit.path, ArcLength(fit.path), messages, fit)
 
@@ -324,6 +331,16 @@ def _curve_splines(
 
 
 def _legacy_spline(name: str, index: int, sp: bpy.types.Spline) -> Path:
+    try:
+        return _legacy_spline_path(name, index, sp)
+    except PathError as exc:
+        where = f"Spline {index} of the curve {name!r}"
+        if str(exc).startswith(where):
+            raise
+        raise PathError(f"{where}: {exc}", exc.parameter) from None
+
+
+def _legacy_spline_path(name: str, index: int, sp: bpy.types.Spline) -> Path:
     where = f"Spline {index} of the curve {name!r}"
     if sp.type == "BEZIER":
         pts = sp.bezier_points

@@ -367,7 +367,12 @@ def smooth(
     if rebake:
         _check_rebake(source)
     times = source.times if options.method == "bspline" else None
-    result = smooth_points(source.points, options, closed=source.closed, times=times)
+    try:
+        result = smooth_points(source.points, options, closed=source.closed, times=times)
+    except PathError as exc:
+        # Name the source, not the core's parameter: "Point 3 of 'GPS' ..." is what to fix.
+        text = str(exc).replace("of `points`", f"of {source.name!r}").replace("`points`", repr(source.name))
+        raise PathError(text, "source") from None
     messages = list(result.messages)
     target = collection or scene.collection
     default = f"{source.name}.smoothed" if source.frames is None else f"{source.name}.smoothed_path"

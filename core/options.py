@@ -250,8 +250,12 @@ class BakeOptions:
             value = getattr(self, name)
             if not isinstance(value, str):
                 raise InvalidParameterError(f"`{name}` must be an axis name such as '+Y', got {value!r}.", name)
-            if value != "AUTO":
-                parse_axis(value, name)
+            if value.strip().upper() == "AUTO":
+                object.__setattr__(self, name, "AUTO")
+            else:
+                # One spelling everywhere ("y", " +Y " -> "+Y"): the panel and records use it.
+                index, sign = parse_axis(value, name)
+                object.__setattr__(self, name, ("+" if sign > 0 else "-") + "XYZ"[index])
         if (
             self.forward_axis != "AUTO"
             and self.up_axis != "AUTO"

@@ -276,6 +276,12 @@ def orient(
         else:
             ahead = spec.ahead if spec.ahead is not None else 0.1 * length
             spacing = spec.spacing if spec.spacing is not None else ahead / spec.points
+            if ahead + spacing * (spec.points - 1) > 1e6 * length:
+                raise InvalidParameterError(
+                    f"`ahead` ({ahead:g}) is more than a million times the path length ({length:g}); the look-ahead "
+                    "point would be lost in rounding.",
+                    "ahead",
+                )
             if path.cyclic and spec.points == 1 and abs(math.remainder(ahead, length)) < 1e-9 * length:
                 raise InvalidParameterError(
                     f"`ahead` ({ahead:g}) is a whole number of laps of the closed path ({length:g}): the look-ahead "

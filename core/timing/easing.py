@@ -88,6 +88,21 @@ class Easing(DistanceFunction):
                 raise InvalidParameterError(f"`{name}` must be finite.", name)
         if self.amplitude < 0 or self.period < 0:
             raise InvalidParameterError("`amplitude` and `period` must not be negative.", "period")
+        # Past these the curves are numerically meaningless (2^(10x) sin(x/period)
+        # overflows; a huge overshoot cancels every digit of the distance).
+        if 0 < self.period < 1e-4:
+            raise InvalidParameterError(
+                f"`period` of {self.kind}-{self.mode} must be 0 (Blender's default) or at least 1e-4 of the duration, "
+                f"got {self.period:g}.",
+                "period",
+            )
+        if abs(self.overshoot) > 1000 or self.amplitude > 1000:
+            name = "overshoot" if abs(self.overshoot) > 1000 else "amplitude"
+            raise InvalidParameterError(
+                f"`{name}` of {self.kind}-{self.mode} must be at most 1000 (it is a multiple of the distance), "
+                f"got {getattr(self, name):g}.",
+                name,
+            )
 
     @property
     def name(self) -> str:  # type: ignore[override]
