@@ -15,7 +15,6 @@ Example::
 from __future__ import annotations
 
 import os
-
 from collections.abc import Iterable
 from typing import Any
 
