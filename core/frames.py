@@ -120,7 +120,12 @@ def rotation_from_forward_up(
     fwd = np.asarray(forward, dtype=np.float64)
     ref = np.broadcast_to(np.asarray(up, dtype=np.float64), fwd.shape)
     perp = ref - np.einsum("ij,ij->i", ref, fwd)[:, None] * fwd
+    # A second projection: when up is within ~1e-6 rad of forward one pass leaves an
+    # error of eps/angle in the orthogonality (classical Gram-Schmidt twice).
+    perp -= np.einsum("ij,ij->i", perp, fwd)[:, None] * fwd
     upn, ok = _normalise(perp, 1.0)
+    upn -= np.einsum("ij,ij->i", upn, fwd)[:, None] * fwd
+    upn, _ = _normalise(upn, 1.0)
     filled = ~ok
     if filled.any():
         if not ok.any():

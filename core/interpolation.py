@@ -451,7 +451,9 @@ class LagrangePath(Path):
 
     def _barycentric(self, xq: NDArray[np.float64], f: NDArray[np.float64]) -> NDArray[np.float64]:
         dx = xq[:, None] - self._x[None, :]
-        exact = dx == 0
+        # Nodes are in [0, 1]: closer than 1e-14 is the node itself (w / dx would
+        # overflow for the subnormal distances just past it).
+        exact = np.abs(dx) < 1e-14
         dx[exact] = 1.0
         k = self._w[None, :] / dx
         with np.errstate(divide="ignore", invalid="ignore"):  # rows at a node are replaced below
