@@ -179,6 +179,19 @@ def points_path(points: NDArray[np.float64], family: str | None = None) -> PathS
     return PathSource("path_points", 0, path, ArcLength(path), list(messages))
 
 
+def _key_frames(obj: bpy.types.Object, prefixes: tuple[str, ...]) -> set[float]:
+    """Frames of the object's keys on channels whose data path starts with a prefix."""
+    ad = obj.animation_data
+    frames: set[float] = set()
+    if ad is not None and ad.action is not None:
+        for fc in compat.object_fcurves(obj):
+            if fc.data_path.startswith(prefixes):
+                co = np.empty(2 * len(fc.keyframe_points))
+                fc.keyframe_points.foreach_get("co", co)
+                frames.update(co[0::2].tolist())
+    return frames
+
+
 def keyed_positions(scene: bpy.types.Scene, obj: bpy.types.Object) -> NDArray[np.float64]:
     """World positions of an animated object at its location keys, rows (t, x, y, z).
 
@@ -190,14 +203,7 @@ def keyed_positions(scene: bpy.types.Scene, obj: bpy.types.Object) -> NDArray[np
     PathError
         The object has no location keys.
     """
-    ad = obj.animation_data
-    frames: set[float] = set()
-    if ad is not None and ad.action is not None:
-        for fc in compat.object_fcurves(obj):
-            if fc.data_path in ("location", "delta_location"):
-                co = np.empty(2 * len(fc.keyframe_points))
-                fc.keyframe_points.foreach_get("co", co)
-                frames.update(co[0::2].tolist())
+    frames = _key_frames(obj, ("location", "delta_location"))
     if len(frames) < 2:
         raise PathError(f"{obj.name!r} has no location keys to fit to (it needs at least two).", "fit_object")
     ordered = sorted(frames)
@@ -219,14 +225,7 @@ def keyed_rotations(scene: bpy.types.Scene, obj: bpy.types.Object) -> tuple[tupl
     PathError
         The object has no rotation keys.
     """
-    ad = obj.animation_data
-    frames: set[int] = set()
-    if ad is not None and ad.action is not None:
-        for fc in compat.object_fcurves(obj):
-            if fc.data_path.startswith(("rotation_", "delta_rotation_")):
-                co = np.empty(2 * len(fc.keyframe_points))
-                fc.keyframe_points.foreach_get("co", co)
-                frames.update(int(round(f)) for f in co[0::2].tolist())
+    frames = {int(round(f)) for f in _key_frames(obj, ("rotation_", "delta_rotation_"))}
     if not frames:
         raise PathError(
             f"{obj.name!r} has no rotation keys to take orientation keys from; key its rotation at a few frames.",

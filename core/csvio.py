@@ -113,13 +113,18 @@ def _is_number(field: str) -> bool:
     return True
 
 
+def _read_text(p: Path) -> str:
+    """A CSV file's text (a BOM dropped); unreadable files are a SpecError naming it."""
+    try:
+        return p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+
+
 def read_table(path: str | Path, columns: Sequence[str], required: int) -> NDArray[np.float64]:
     """Read a CSV file with :func:`parse_table`; unreadable files are a SpecError too."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+    text = _read_text(p)
     return parse_table(text, columns, required, p.name)
 
 
@@ -175,10 +180,7 @@ def _same_width(text: str, delimiter: str, width: int, source: str) -> None:
 def read_points(path: str | Path) -> tuple[NDArray[np.float64] | None, NDArray[np.float64]]:
     """Read a CSV file of points with :func:`parse_points`."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+    text = _read_text(p)
     return parse_points(text, p.name)
 
 
@@ -211,8 +213,5 @@ def parse_orientation_keys(text: str, source: str = "keys") -> list[tuple[float,
 def read_orientation_keys(path: str | Path) -> list[tuple[float, ...]]:
     """Read an orientation-key CSV file (see :func:`parse_orientation_keys`)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(f"{p}: cannot read it: {exc}.", str(p)) from None
+    text = _read_text(p)
     return parse_orientation_keys(text, p.name)
