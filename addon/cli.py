@@ -426,8 +426,12 @@ def _check_files(args: argparse.Namespace, spec: Path | None = None) -> tuple[Pa
     checked before Blender opens anything: the input exists and is never the output,
     the output and the report (``args.report``) can be written and overwrite nothing
     the command reads."""
-    src = Path(args.input)
-    dst = src if args.in_place else Path(args.output)
+    # Absolute paths: Blender resolves a relative path against the folder it started
+    # in, Python against the current one; they differ when a script changed folder.
+    src = Path(args.input).absolute()
+    dst = src if args.in_place else Path(args.output).absolute()
+    if args.report is not None:
+        args.report = str(Path(args.report).absolute())
     if not src.is_file():
         raise _UsageError(f"the input file {str(src)!r} does not exist")
     if not args.in_place and _same_file(src, dst):

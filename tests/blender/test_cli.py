@@ -225,3 +225,16 @@ def test_fail_fast_stops_at_the_first_failure_and_writes_nothing(tmp_path, capsy
     assert main(["bake", str(src), "-o", str(out), "--spec", str(spec), "--report", str(rep)]) == 1
     report = json.loads(rep.read_text())
     assert [o["status"] for o in report["objects"]] == ["baked", "failed", "baked"] and out.exists()
+
+
+def test_relative_paths_are_where_the_caller_is(tmp_path, monkeypatch):
+    """Blender resolves relative paths against the folder it started in; a script that
+    changed folder must still get its output there, and no temporary file anywhere."""
+    src = make_input(tmp_path)
+    here = tmp_path / "here"
+    here.mkdir()
+    monkeypatch.chdir(here)
+    assert main(["bake", str(src), "-o", "out.blend", "--path", "FlightPath", "--object", "Cam",
+                 "--frames", "1", "5", "--report", "r.json"]) == 0
+    assert sorted(p.name for p in here.iterdir()) == ["out.blend", "r.json"]
+    assert not [p for p in Path(__file__).resolve().parents[2].iterdir() if p.name.endswith(".tmp.blend")]
