@@ -53,8 +53,8 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(status)
 
 
-def _look_at(text: str) -> str | tuple[float, float, float]:
-    """``"Target"`` is an object name; ``"1,2,3"`` is a point."""
+def _name_or_point(text: str) -> str | tuple[float, float, float]:
+    """``"Target"`` (or ``"+Z"``, ``"Empty:+Z"``) is kept as text; ``"1,2,3"`` is a point."""
     parts = text.split(",")
     if len(parts) == 3:
         try:
@@ -125,9 +125,9 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"{', '.join(ORIENTATIONS)} (default: tangent, or look-at with --look-at); "
         "parameters roll, bank, bank_limit, bank_smooth, tilt, ahead, points, ... (see docs/orientation.md)",
     )
-    bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_look_at, help="centre of interest: object, point, or curve (with along=true)")
+    bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_name_or_point, help="centre of interest: object, point, or curve (with along=true)")
     bake.add_argument(
-        "--up", metavar="AXIS|X,Y,Z|NAME|NAME:AXIS", type=_look_at,
+        "--up", metavar="AXIS|X,Y,Z|NAME|NAME:AXIS", type=_name_or_point,
         help="up reference: world axis, direction, object (up towards it; a curve: U(s)), or an object's axis",
     )
     bake.add_argument("--forward-axis", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")

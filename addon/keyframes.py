@@ -294,15 +294,16 @@ def take_back(
         Keys removed.
     """
     by_channel = {(h["path"], int(h["index"])): h for h in held}
+    baked = set(paths)
     removed = 0
-    for data_path, index in list(paths) + [c for c in by_channel if c not in set(paths)]:
+    for data_path, index in list(paths) + [c for c in by_channel if c not in baked]:
         fc = compat.find_fcurve(obj, data_path, index)
         entry = by_channel.get((data_path, index))
         if fc is None and entry is None:
             continue
         if fc is None:
             fc = compat.ensure_fcurve(obj, data_path, index, group)
-        if (data_path, index) in set(paths):
+        if (data_path, index) in baked:
             removed += remove_keys_in_range(fc, start, end)
         if entry is not None:
             _put_back(fc, entry)

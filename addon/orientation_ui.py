@@ -19,7 +19,7 @@ from bpy_extras.io_utils import ImportHelper
 from ..core.csvio import read_table
 from ..core.errors import PathglideError
 from ..core.options import BakeOptions
-from ..core.orientation import Orientation
+from ..core.orientation import PLACEHOLDER_KEYS, Orientation
 from ..core.up import up_text
 
 ORIENTATION_ITEMS = [
@@ -55,7 +55,14 @@ BASE_ITEMS = [
     ("RMF", "Rotation Minimising", "Keys ride on / blend with the rotation-minimising frame"),
 ]
 AXIS_NAMES = ("+X", "+Y", "+Z", "-X", "-Y", "-Z")
-OBJECT_AXIS_ITEMS = [(("POS_" if a[0] == "+" else "NEG_") + a[1], a, f"The object's local {a} axis") for a in AXIS_NAMES]
+
+
+def axis_ident(axis: str) -> str:
+    """Axis names to Blender enum identifiers: ``"+Y"`` -> ``"POS_Y"``."""
+    return ("POS_" if axis[0] == "+" else "NEG_") + axis[1]
+
+
+OBJECT_AXIS_ITEMS = [(axis_ident(a), a, f"The object's local {a} axis") for a in AXIS_NAMES]
 
 
 def _method(ident: str) -> str:
@@ -123,7 +130,7 @@ def orientation_values(settings: Any) -> dict[str, Any]:
     if settings.up_kind == "VECTOR":
         up = tuple(float(c) for c in settings.up_vector)
     elif settings.up_kind in ("OBJECT", "OBJECT_AXIS") and settings.up_object is not None:
-        axis = dict((i, n) for i, n, _ in OBJECT_AXIS_ITEMS)[settings.up_object_axis]
+        axis = next(n for i, n, _ in OBJECT_AXIS_ITEMS if i == settings.up_object_axis)
         up = settings.up_object.name + (f":{axis}" if settings.up_kind == "OBJECT_AXIS" else "")
     roll_keys = None
     if settings.roll_keys_json:
@@ -142,7 +149,7 @@ def orientation_values(settings: Any) -> dict[str, Any]:
 def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Object | None) -> None:
     """Show the orientation of finished bake options (or a preset) in the panel."""
     try:
-        spec = options.orientation_spec(((0.0, 1.0, 0.0, 0.0, 0.0),) if options.orientation_method == "keys" else None)
+        spec = options.orientation_spec(PLACEHOLDER_KEYS if options.orientation_method == "keys" else None)
     except PathglideError:
         return
     apply_orientation_spec(settings, spec)
@@ -164,7 +171,7 @@ def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Obj
         settings.up_kind = "OBJECT_AXIS" if ref.axis else "OBJECT"
         settings.up_object = bpy.data.objects[ref.object]
         if ref.axis:
-            settings.up_object_axis = ("POS_" if ref.axis[0] == "+" else "NEG_") + ref.axis[1]
+            settings.up_object_axis = axis_ident(ref.axis)
     if options.orientation_keys_object is not None and options.orientation_keys_object in bpy.data.objects:
         settings.keys_object = bpy.data.objects[options.orientation_keys_object]
         settings.keys_json = ""

@@ -26,7 +26,7 @@ from ..core.errors import InvalidParameterError
 from ..core.interpolation import family_from_text
 from ..core.options import BakeOptions
 from ..core.options_text import parse_choice
-from ..core.orientation import Orientation
+from ..core.orientation import PLACEHOLDER_KEYS, Orientation
 from ..core.timing import TIMINGS, timing_names
 from .compat import pointer_poll
 from .orientation_ui import (
@@ -38,6 +38,7 @@ from .orientation_ui import (
     UP_KIND_ITEMS,
     apply_orientation,
     apply_orientation_spec,
+    axis_ident,
     orientation_text_for_preset,
     orientation_values,
 )
@@ -46,10 +47,6 @@ from .orientation_ui import (
 def _ident(name: str) -> str:
     """Core names to Blender enum identifiers: ``"look-at"`` -> ``"LOOK_AT"``."""
     return name.upper().replace("-", "_")
-
-
-def _axis_ident(axis: str) -> str:
-    return ("POS_" if axis[0] == "+" else "NEG_") + axis[1]
 
 
 def _timing_label(name: str) -> str:
@@ -71,7 +68,7 @@ KEYS_KIND_ITEMS = [
 ]
 _AXES = ("+X", "+Y", "+Z", "-X", "-Y", "-Z")
 AXIS_ITEMS = [("AUTO", "Auto", "Cameras and lights: -Z forward, +Y up. Other objects: +Y forward, +Z up")] + [
-    (_axis_ident(a), a, f"Local {a} axis") for a in _AXES
+    (axis_ident(a), a, f"Local {a} axis") for a in _AXES
 ]
 ROTATION_ITEMS = [
     ("QUATERNION", "Quaternion", "Write rotation_quaternion (no gimbal lock; the default)"),
@@ -102,7 +99,7 @@ LOOK_AT_KIND_ITEMS = [
 
 _FROM_IDENT = {
     "timing": {_ident(name): name for name in timing_names()},
-    "axis": {"AUTO": "AUTO", **{_axis_ident(a): a for a in _AXES}},
+    "axis": {"AUTO": "AUTO", **{axis_ident(a): a for a in _AXES}},
     "rotation": {"QUATERNION": "quaternion", "EULER": "euler"},
     "interpolation": {"LINEAR": "linear", "BEZIER": "bezier"},
     "family": {ident: ident.lower().replace("_", "-") for ident, _, _ in FAMILY_ITEMS},
@@ -388,7 +385,7 @@ def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: dict[str,
         keys = values.get("roll_keys")
         rows = tuple(tuple(float(x) for x in r) for r in keys) if keys else None  # type: ignore[union-attr]
         text = str(values.get("orientation", "tangent"))
-        dummy = ((0.0, 1.0, 0.0, 0.0, 0.0),) if text.split(":")[0].strip() == "keys" else None
+        dummy = PLACEHOLDER_KEYS if text.split(":")[0].strip() == "keys" else None
         apply_orientation_spec(settings, Orientation.from_text(text, roll_keys=rows, keys=dummy))
         settings.roll_keys_json = json.dumps([list(r) for r in rows]) if rows else ""
     if "forward_axis" in values:

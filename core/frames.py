@@ -149,6 +149,22 @@ def rotation_from_forward_up(
     return rot, filled
 
 
+def perpendicular_to(direction: NDArray[np.float64], hint: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Unit vectors orthogonal to unit ``direction`` (F, 3), as close to ``hint`` as possible.
+
+    Where ``hint`` (shape (F, 3)) is parallel to the direction, the world axis least
+    aligned with the direction is used instead, so the result is always defined.
+    """
+    r = hint - np.einsum("ij,ij->i", hint, direction)[:, None] * direction
+    n = np.linalg.norm(r, axis=-1)
+    r = r / np.where(n > 0, n, 1.0)[:, None]
+    bad = n < 1e-9
+    if bad.any():
+        alt = np.eye(3)[np.argmin(np.abs(direction[bad]), axis=1)]
+        r[bad] = perpendicular_to(direction[bad], alt)
+    return r
+
+
 def unit_directions(vectors: ArrayLike, scale: float = 1.0) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Normalise directions; report which ones are too short to define a direction.
 

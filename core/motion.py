@@ -236,10 +236,6 @@ def sample(
     distances = fraction * table.length
     u = table.u_of_s(distances)
     positions = path.evaluate(u)
-    if spec.orientation.needs_target and look_at is None and (inputs is None or (
-        inputs.look_at is None and inputs.look_at_path is None
-    )):
-        raise InvalidParameterError("Orientation 'look-at' needs a target (`look_at`).", "look_at")
     if look_at is not None:
         inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=np.asarray(look_at, dtype=np.float64))
     oriented = orient(

@@ -18,7 +18,7 @@ from .frames import AXES, parse_axis
 from .interpolation import family_from_text
 from .motion import MAX_FRAME, MotionSpec
 from .options_text import did_you_mean, parse_choice
-from .orientation import Orientation
+from .orientation import PLACEHOLDER_KEYS, Orientation
 from .rotation import matrix_from_euler, quaternion_from_matrix
 from .timing import DistanceFunction, KeyedTiming, VelocitySketch, timing_from_text
 from .up import UpReference, parse_up
@@ -240,7 +240,7 @@ class BakeOptions:
             raise InvalidParameterError(
                 f"Orientation keys are used by the 'keys' orientation, but orientation is {method!r}.", "orientation_keys"
             )
-        stand_in = ((0.0, 1.0, 0.0, 0.0, 0.0),) if self.orientation_keys_object is not None else None
+        stand_in = PLACEHOLDER_KEYS if self.orientation_keys_object is not None else None
         spec = self.orientation_spec(stand_in)
         if spec.along and not isinstance(self.look_at, str):
             raise InvalidParameterError(

@@ -10,6 +10,6 @@
 """
 
 from .orient import OrientationInputs, Oriented, orient
-from .spec import BASES, METHODS, Orientation
+from .spec import BASES, METHODS, PLACEHOLDER_KEYS, Orientation
 
-__all__ = ["BASES", "METHODS", "Orientation", "OrientationInputs", "Oriented", "orient"]
+__all__ = ["BASES", "METHODS", "PLACEHOLDER_KEYS", "Orientation", "OrientationInputs", "Oriented", "orient"]

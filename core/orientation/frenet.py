@@ -19,7 +19,7 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
-from ..frames import runs
+from ..frames import perpendicular_to, runs
 from ..quaternion import slerp
 from ..rotation import matrix_from_quaternion, quaternion_from_matrix
 
@@ -119,14 +119,5 @@ def _fill(tangent: Array, normal: Array, binormal: Array, defined: NDArray[np.bo
             frac = np.clip((s[a : b + 1] - s[before]) / span, 0.0, 1.0) if span != 0 else np.linspace(0, 1, b - a + 3)[1:-1]
             out[a : b + 1] = matrix_from_quaternion(slerp(q0, q1, frac))[:, :, 1]
         # Orthogonal to the actual tangent of each filled sample.
-        seg = out[a : b + 1]
-        t = tangent[a : b + 1]
-        seg -= np.einsum("ij,ij->i", seg, t)[:, None] * t
-        norm = np.linalg.norm(seg, axis=1)
-        fallback = norm < 1e-12
-        if fallback.any():  # the held normal is along this tangent: any perpendicular
-            alt = np.eye(3)[np.argmin(np.abs(t[fallback]), axis=1)]
-            seg[fallback] = alt - np.einsum("ij,ij->i", alt, t[fallback])[:, None] * t[fallback]
-            norm = np.linalg.norm(seg, axis=1)
-        out[a : b + 1] = seg / norm[:, None]
+        out[a : b + 1] = perpendicular_to(tangent[a : b + 1], out[a : b + 1])
     return out

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..arclength import ArcLength
+from ..frames import perpendicular_to
 from ..quaternion import multiply, rotate
 from .tangents import path_tangents
 
@@ -44,17 +45,6 @@ def _unit(v: Array) -> tuple[Array, Array]:
     return v / np.where(n > 0, n, 1.0)[..., None], n
 
 
-def _perpendicular(t: Array, hint: Array) -> Array:
-    """Unit vectors orthogonal to unit ``t`` (F, 3), as close to ``hint`` as possible."""
-    r = hint - np.einsum("ij,ij->i", hint, t)[:, None] * t
-    r, n = _unit(r)
-    bad = n < 1e-9
-    if bad.any():
-        alt = np.eye(3)[np.argmin(np.abs(t[bad]), axis=1)]
-        r[bad] = _unit(alt - np.einsum("ij,ij->i", alt, t[bad])[:, None] * t[bad])[0]
-    return r
-
-
 def _shortest_rotation(t0: Array, t1: Array, up: Array) -> Array:
     """Quaternions of the shortest rotations taking unit ``t0`` to ``t1``, (k, 4).
 
@@ -65,7 +55,7 @@ def _shortest_rotation(t0: Array, t1: Array, up: Array) -> Array:
     norm = np.linalg.norm(half, axis=1)
     flat = norm < 1e-12
     if flat.any():
-        axis = _perpendicular(t0[flat], np.broadcast_to(up, t0[flat].shape))
+        axis = perpendicular_to(t0[flat], np.broadcast_to(up, t0[flat].shape))
         half[flat] = np.concatenate([np.zeros((int(flat.sum()), 1)), axis], axis=1)
         norm[flat] = 1.0
     return half / norm[:, None]
@@ -126,7 +116,7 @@ def reflect_step(x0: Array, t0: Array, r0: Array, x1: Array, t1: Array) -> Array
     ok2 = c2 > 1e-24
     k2 = np.where(ok2, 2.0 / np.where(ok2, c2, 1.0), 0.0)[:, None]
     r1 = r_l - k2 * np.einsum("ij,ij->i", v2, r_l)[:, None] * v2
-    return _perpendicular(t1, r1)
+    return perpendicular_to(t1, r1)
 
 
 def rmf_normals(
@@ -169,9 +159,9 @@ def rmf_normals(
     x_grid = path.evaluate(u_grid)
     t_grid, _ = path_tangents(path, u_grid, length)
     hint = np.asarray(up_hint, dtype=np.float64)
-    r_start = _perpendicular(t_grid[:1], hint[None, :])[0]
+    r_start = perpendicular_to(t_grid[:1], hint[None, :])[0]
     rotations = prefix_products(step_quaternions(x_grid, t_grid, hint))
-    r_grid = _perpendicular(t_grid, rotate(rotations, r_start))
+    r_grid = perpendicular_to(t_grid, rotate(rotations, r_start))
 
     twist = 0.0
     if path.cyclic:
@@ -179,7 +169,7 @@ def rmf_normals(
         # Carry the end frame through the seam (a corner there, on a closed polygon)
         # before comparing it with the start frame about the start tangent.
         seam = _shortest_rotation(t_grid[-1:], t0[None, :], hint)
-        r_end = _perpendicular(t0[None, :], rotate(seam, r_grid[-1:]))[0]
+        r_end = perpendicular_to(t0[None, :], rotate(seam, r_grid[-1:]))[0]
         twist = math.atan2(float(np.dot(np.cross(r_start, r_end), t0)), float(np.dot(r_start, r_end)))
         if abs(twist) < 1e-9:
             twist = 0.0  # rounding, not torsion
@@ -192,5 +182,5 @@ def rmf_normals(
         angle = -twist * (s / length)
         c, sn = np.cos(angle)[:, None], np.sin(angle)[:, None]
         r = c * r + sn * np.cross(tangents, r)
-        r = _perpendicular(tangents, r)
+        r = perpendicular_to(tangents, r)
     return r, twist

@@ -62,6 +62,9 @@ _PARAMETERS: dict[str, tuple[str, ...]] = {
     "keys": _COMMON + ("interp", "by", "base", "blend", "relative"),
 }
 _BOOLEANS = ("tilt", "along", "relative")
+#: One identity key: stands in for keys that an object will give at bake time, so the
+#: rest of a ``keys`` orientation can be checked (and shown in the panel) before then.
+PLACEHOLDER_KEYS: tuple[tuple[float, ...], ...] = ((0.0, 1.0, 0.0, 0.0, 0.0),)
 _WORDS = ("interp", "by", "base", "roll_by")
 
 
@@ -236,10 +239,6 @@ class Orientation:
         return self.method == "tangent" if self.tilt is None else self.tilt
 
     @property
-    def needs_target(self) -> bool:
-        return self.method == "look-at"
-
-    @property
     def frame_method(self) -> str:
         """The path frame computed underneath (``keys`` rides on its ``base``)."""
         return self.base if self.method == "keys" else self.method
@@ -276,7 +275,7 @@ class Orientation:
 
     def to_text(self) -> str:
         """The text form with the parameters that differ from their defaults."""
-        defaults = Orientation(method="keys", keys=((0.0, 1.0, 0.0, 0.0, 0.0),))
+        defaults = Orientation(method="keys", keys=PLACEHOLDER_KEYS)
         parts = []
         for key in _PARAMETERS[self.method]:
             value = getattr(self, key)
