@@ -74,20 +74,9 @@ def test_names_that_do_not_exist_suggest_the_closest():
     assert_refused(r"No object in the scene matches 'Bird\*'", "Bird*", "FlightPath", frames=(1, 10))
 
 
-def nurbs_curve(name, coords, order=None):
-    cu = bpy.data.curves.new(name, "CURVE")
-    sp = cu.splines.new("NURBS")
-    sp.points.add(len(coords) - 1)
-    for p, c in zip(sp.points, coords):
-        p.co = c
-    if order is not None:
-        sp.order_u = order
-    return scenes.link(bpy.data.objects.new(name, cu))
-
-
 def test_nurbs_with_order_above_its_point_count():
     # points.add() does not clamp the default order 4 down to the 2 points.
-    path = nurbs_curve("Nurbs", [(0, 0, 0, 1), (1, 0, 0, 1)])
+    path = scenes.nurbs_curve("Nurbs", [(0, 0, 0, 1), (1, 0, 0, 1)])
     assert path.data.splines[0].order_u == 4
     assert_refused(r"Spline 0 of the curve 'Nurbs': .*order \(4\) is above its number of points \(2\)",
                    scenes.empty(), path, frames=(1, 10))
@@ -95,7 +84,7 @@ def test_nurbs_with_order_above_its_point_count():
 
 def test_nurbs_with_a_zero_weight():
     # Points made from Python start with weight 0, which Blender draws at the origin.
-    path = nurbs_curve("Nurbs", [(0, 0, 0, 1), (1, 0, 0, 0), (2, 1, 0, 1), (3, 1, 0, 1)])
+    path = scenes.nurbs_curve("Nurbs", [(0, 0, 0, 1), (1, 0, 0, 0), (2, 1, 0, 1), (3, 1, 0, 1)])
     assert_refused(r"point 1 has NURBS weight 0; weights must be positive", scenes.empty(), path, frames=(1, 10))
 
 

@@ -129,17 +129,6 @@ def s_curve(name: str = "Path") -> bpy.types.Object:
     return scenes.bezier_curve(name)
 
 
-def nurbs_curve(name: str, coords: Sequence[Sequence[float]], order: int | None = None) -> bpy.types.Object:
-    cu = bpy.data.curves.new(name, "CURVE")
-    sp = cu.splines.new("NURBS")
-    sp.points.add(len(coords) - 1)
-    for p, c in zip(sp.points, coords):
-        p.co = c
-    if order is not None:
-        sp.order_u = order
-    return scenes.link(bpy.data.objects.new(name, cu))
-
-
 def line_segments(points: Sequence[Sequence[float]]) -> np.ndarray:
     """A polyline as cubic Bézier segments with evenly spaced handles, (m, 4, 3)."""
     p = np.asarray(points, dtype=float)
@@ -231,7 +220,7 @@ def poly_all_points_equal(tmp):
 
 @case(REJECT, r"Spline 0 of the curve 'Knot': The path has zero length")
 def nurbs_all_points_equal(tmp):
-    path = nurbs_curve("Knot", [(1, 1, 1, 1)] * 5)
+    path = scenes.nurbs_curve("Knot", [(1, 1, 1, 1)] * 5)
     return Run(later(pathglide.bake, drone(), path, frames=(1, 10)))
 
 
@@ -320,7 +309,7 @@ def poly_with_a_single_point(tmp):
 
 @case(REJECT, r"Spline 0 of the curve 'Lone'.*1 point\(s\); a NURBS spline needs at least two")
 def nurbs_with_a_single_point(tmp):
-    path = nurbs_curve("Lone", [(1, 2, 3, 1)], order=2)
+    path = scenes.nurbs_curve("Lone", [(1, 2, 3, 1)], order=2)
     return Run(later(pathglide.bake, drone(), path, frames=(1, 10)))
 
 
@@ -422,13 +411,13 @@ def inf_in_a_poly_point(tmp):
 
 @case(REJECT, r"Spline 0 of the curve 'Bad': Control point 1 is not finite")
 def nan_in_a_nurbs_point(tmp):
-    path = nurbs_curve("Bad", [(0, 0, 0, 1), (1, NAN, 0, 1), (2, 1, 0, 1), (3, 1, 0, 1)])
+    path = scenes.nurbs_curve("Bad", [(0, 0, 0, 1), (1, NAN, 0, 1), (2, 1, 0, 1), (3, 1, 0, 1)])
     return Run(later(pathglide.bake, drone(), path, frames=(1, 10)))
 
 
 @case(REJECT, r"Spline 0 of the curve 'Bad': point 1 has NURBS weight nan; weights must be positive")
 def nan_nurbs_weight(tmp):
-    path = nurbs_curve("Bad", [(0, 0, 0, 1), (1, 0, 0, NAN), (2, 1, 0, 1), (3, 1, 0, 1)])
+    path = scenes.nurbs_curve("Bad", [(0, 0, 0, 1), (1, 0, 0, NAN), (2, 1, 0, 1), (3, 1, 0, 1)])
     return Run(later(pathglide.bake, drone(), path, frames=(1, 10)))
 
 

@@ -67,6 +67,18 @@ def poly_curve(name: str, points: Sequence[Sequence[float]], cyclic: bool = Fals
     return link(bpy.data.objects.new(name, cu))
 
 
+def nurbs_curve(name: str, coords: Sequence[Sequence[float]], order: int | None = None) -> bpy.types.Object:
+    """A curve object with one NURBS spline through control points (x, y, z, w)."""
+    cu = bpy.data.curves.new(name, "CURVE")
+    sp = cu.splines.new("NURBS")
+    sp.points.add(len(coords) - 1)
+    for p, c in zip(sp.points, coords):
+        p.co = c
+    if order is not None:
+        sp.order_u = order
+    return link(bpy.data.objects.new(name, cu))
+
+
 def empty(name: str = "Follower") -> bpy.types.Object:
     return link(bpy.data.objects.new(name, None))
 
