@@ -15,22 +15,10 @@ package's public API.  Nothing here imports Blender until it is needed, so
 
 from __future__ import annotations
 
-import tomllib
 from importlib import import_module
-from pathlib import Path
 from typing import Any
 
-
-def _read_version() -> str:
-    # The extension manifest is the one place the version is written.
-    try:
-        manifest = Path(__file__).with_name("blender_manifest.toml").read_text(encoding="utf-8")
-        return str(tomllib.loads(manifest)["version"])
-    except (OSError, KeyError, tomllib.TOMLDecodeError):
-        return "0+unknown"
-
-
-__version__ = _read_version()
+from .core.version import __version__
 
 # Public names that need Blender, imported on first use.
 _LAZY = {

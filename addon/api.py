@@ -22,11 +22,11 @@ import bpy
 import numpy as np
 
 from ..core.errors import InvalidParameterError
-from ..core.options import BakeOptions
-from . import ensure_registered
-from .bake import BakeRequest, resolve_objects
-from .bake import bake as _bake
-from .bake import clear_bake as _clear_bake
+from ..core.requests.options import BakeOptions
+from .bake.service import BakeRequest, resolve_objects
+from .bake.service import bake as _bake
+from .bake.service import clear_bake as _clear_bake
+from .registration import ensure_registered
 
 
 def _names(objects: Any) -> list[Any]:
@@ -328,9 +328,9 @@ def smooth(
         Bad input (the message names it); nothing is changed.
     """
     from ..core.smoothing import SmoothingOptions
-    from .bake import find_object
-    from .smoothing import csv_source, read_source
-    from .smoothing import smooth as _smooth
+    from .bake.service import find_object
+    from .bake.smooth import smooth as _smooth
+    from .scene.measured import csv_source, read_source
 
     ensure_registered(at_exit=True)
     scene = scene or bpy.context.scene

@@ -17,14 +17,14 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from .. import __version__
-from ..core.csvio import read_orientation_keys, read_table
 from ..core.errors import PathglideError
 from ..core.files import atomic_path, write_text_atomic
-from ..core.options import AXIS_CHOICES, INTERPOLATIONS, ROTATION_FORMATS, BakeOptions
 from ..core.orientation import METHODS as ORIENTATIONS
-from ..core.report import BakeReport
-from ..core.shot import load_shot
+from ..core.requests.options import AXIS_CHOICES, INTERPOLATIONS, ROTATION_FORMATS, BakeOptions
+from ..core.requests.report import BakeReport
+from ..core.requests.shot import load_shot
+from ..core.requests.tables import read_orientation_keys, read_table
+from ..core.version import __version__
 
 PROG = "pathglide"
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
@@ -244,7 +244,7 @@ def console_main() -> None:
 def _cmd_presets(args: argparse.Namespace) -> int:
     import bpy  # noqa: F401  (the user preset folder lives in Blender's configuration)
 
-    from .presets import all_presets, user_preset_dir
+    from .settings.presets import all_presets, user_preset_dir
 
     try:
         presets = all_presets()
@@ -301,8 +301,8 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
 
 
 def _requests(args: argparse.Namespace) -> list:
-    from .bake import BakeRequest
-    from .presets import all_presets
+    from .bake.service import BakeRequest
+    from .settings.presets import all_presets
 
     presets = all_presets()
     if args.spec is not None:
@@ -342,8 +342,8 @@ def _print_report(report: BakeReport) -> None:
 def _cmd_bake(args: argparse.Namespace) -> int:
     src, dst = _check_files(args, spec=Path(args.spec) if args.spec else None)
 
-    from . import ensure_registered, unregister
-    from .bake import BakeError, bake
+    from .bake.service import BakeError, bake
+    from .registration import ensure_registered, unregister_classes
 
     registered_here = ensure_registered()
     try:
@@ -374,7 +374,7 @@ def _cmd_bake(args: argparse.Namespace) -> int:
         return EXIT_OK if report.ok else EXIT_FAILED
     finally:
         if registered_here:
-            unregister()
+            unregister_classes()
 
 
 # ---------------------------------------------------------------------------- smooth
@@ -391,9 +391,10 @@ def _cmd_smooth(args: argparse.Namespace) -> int:
 
     import bpy
 
-    from . import ensure_registered, unregister
-    from .bake import find_object
-    from .smoothing import csv_source, read_source, smooth
+    from .bake.service import find_object
+    from .bake.smooth import smooth
+    from .registration import ensure_registered, unregister_classes
+    from .scene.measured import csv_source, read_source
 
     registered_here = ensure_registered()
     try:
@@ -417,7 +418,7 @@ def _cmd_smooth(args: argparse.Namespace) -> int:
         return EXIT_OK
     finally:
         if registered_here:
-            unregister()
+            unregister_classes()
 
 
 # ---------------------------------------------------------------------------- files

@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import parameters
 from ..errors import InvalidParameterError
-from ..path import Path
+from ..paths.path import Path
 from .closed_form import ClosedForm, quadratic_coefficients
 from .inverse import INVERSE_METHODS, InverseInterpolant, solve
 from .measure import Measure, check_tolerance

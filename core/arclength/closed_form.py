@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InvalidParameterError
-from ..path import Path, PolynomialPath
+from ..paths.path import Path, PolynomialPath
 from .measure import Measure
 
 #: Below ``a <= STRAIGHT * c`` a piece counts as almost straight (see the module docstring).

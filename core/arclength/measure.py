@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidParameterError, PathError
-from ..path import Path
+from ..paths.path import Path
 
 #: Largest table a method may be asked to start from (entries): beyond it a request
 #: (``samples=2**40``) is refused by name instead of failing to allocate terabytes.

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..checks import whole_number
-from ..path import Path
+from ..paths.path import Path
 from .measure import MAX_TABLE_SIZE, Measure, check_table_size, check_tolerance
 
 

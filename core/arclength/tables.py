@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import whole_number
 from ..errors import InvalidParameterError, PathError
-from ..path import Path
+from ..paths.path import Path
 from .measure import MAX_TABLE_SIZE, Measure, check_table_size, check_tolerance
 
 

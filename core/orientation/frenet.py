@@ -19,9 +19,9 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
-from ..frames import perpendicular_to, runs
-from ..quaternion import slerp
-from ..rotation import matrix_from_quaternion, quaternion_from_matrix
+from ..rotations.frames import perpendicular_to, runs
+from ..rotations.matrices import matrix_from_quaternion, quaternion_from_matrix
+from ..rotations.quaternion import slerp
 
 Array = NDArray[np.float64]
 

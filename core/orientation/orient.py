@@ -18,10 +18,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..arclength import ArcLength
 from ..errors import InvalidParameterError
-from ..frames import fill_from_neighbours, parse_axis, rotation_from_forward_up, runs, unit_directions
 from ..messages import Message, frame_ranges_text
-from ..quaternion import interpolate_keys, slerp
-from ..rotation import matrix_from_quaternion, quaternion_from_matrix
+from ..rotations.frames import (
+    fill_from_neighbours,
+    parse_axis,
+    rotation_from_forward_up,
+    runs,
+    unit_directions,
+)
+from ..rotations.matrices import matrix_from_quaternion, quaternion_from_matrix
+from ..rotations.quaternion import interpolate_keys, slerp
 from .frenet import frenet_frames
 from .rmf import rmf_normals
 from .roll import apply_roll, bank_angles, roll_from_keys

@@ -28,8 +28,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..arclength import ArcLength
-from ..frames import perpendicular_to
-from ..quaternion import multiply, rotate
+from ..rotations.frames import perpendicular_to
+from ..rotations.quaternion import multiply, rotate
 from .tangents import path_tangents
 
 Array = NDArray[np.float64]

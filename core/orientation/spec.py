@@ -38,8 +38,8 @@ import math
 from typing import Any, ClassVar
 
 from ..errors import InvalidParameterError
-from ..options_text import did_you_mean, parse_choice
-from ..quaternion import METHODS as QUATERNION_METHODS
+from ..registry import did_you_mean, parse_choice
+from ..rotations.quaternion import METHODS as QUATERNION_METHODS
 
 METHODS = ("tangent", "fixed-up", "frenet", "rmf", "look-at", "look-ahead", "keys")
 #: Path frames that ``keys`` can ride on or blend with.

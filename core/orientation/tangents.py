@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..frames import unit_directions
-from ..path import Path
+from ..paths.path import Path
+from ..rotations.frames import unit_directions
 
 Array = NDArray[np.float64]
 

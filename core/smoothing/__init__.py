@@ -31,8 +31,8 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import float_array, whole_number
 from ..errors import InvalidParameterError, PathError
 from ..messages import Message
-from ..nurbs import BSplinePath
-from ..options_text import did_you_mean, parse_choice
+from ..paths.nurbs import BSplinePath
+from ..registry import did_you_mean, parse_choice
 from .approximation import approximate
 from .kernels import FILTER_ENDS, FILTERS, convolve, kernel_weights
 from .neighbours import CUBIC_ENDS, average_pass, cubic_pass

@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InvalidParameterError
-from ..fitting import basis_matrix_rows, clamped_knots
-from ..nurbs import BSplinePath
+from ..paths.nurbs import BSplinePath
+from ..tracks.fitting import basis_matrix_rows, clamped_knots
 
 
 def chord_parameters(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:

@@ -15,7 +15,7 @@ import dataclasses
 import math
 
 from ..errors import InvalidParameterError
-from ..options_text import did_you_mean, parse_choice
+from ..registry import did_you_mean, parse_choice
 from .base import DistanceFunction, as_time
 from .easing import Easing, easing_names, make_easing
 from .keyed import KeyedTiming, VelocitySketch, pchip_slopes

@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
 from timer import best_of  # noqa: E402
 
 from pathglide.core.arclength import METHODS, ArcLength  # noqa: E402
-from pathglide.core.bezier import BezierPath  # noqa: E402
+from pathglide.core.paths.bezier import BezierPath  # noqa: E402
 
 import reference as ref  # noqa: E402
 

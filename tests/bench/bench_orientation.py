@@ -17,10 +17,10 @@ import sys
 import numpy as np
 import timer
 
-from pathglide.core import quaternion
 from pathglide.core.arclength import ArcLength
-from pathglide.core.interpolation import catmull_rom
 from pathglide.core.orientation import Orientation, OrientationInputs, orient
+from pathglide.core.paths.families import catmull_rom
+from pathglide.core.rotations import quaternion
 
 best_of = functools.partial(timer.best_of, repeats=3)
 

@@ -16,8 +16,8 @@ import sys
 import numpy as np
 import timer
 
-from pathglide.core.fitting import fit_positions
 from pathglide.core.timing import KeyedTiming, VelocitySketch, make_timing
+from pathglide.core.tracks.fitting import fit_positions
 
 best_of = functools.partial(timer.best_of, repeats=5)
 

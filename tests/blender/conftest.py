@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from pathglide import addon  # noqa: E402
-from pathglide.addon.presets import user_preset_dir  # noqa: E402
+from pathglide.addon.settings.presets import user_preset_dir  # noqa: E402
 
 import scenes  # noqa: E402
 

@@ -18,7 +18,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import pathglide
-from pathglide.addon import compat, keyframes
+from pathglide.addon import compat
+from pathglide.addon.bake import keyframes
 
 import scenes
 

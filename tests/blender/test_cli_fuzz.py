@@ -41,8 +41,8 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from pathglide.addon.cli import build_parser, main
-from pathglide.core.options import BakeOptions
 from pathglide.core.orientation import METHODS as ORIENTATIONS
+from pathglide.core.requests.options import BakeOptions
 from pathglide.core.timing import timing_names
 
 import scenes

@@ -10,8 +10,8 @@ import pytest
 from scipy.spatial import cKDTree
 
 import pathglide
-from pathglide.addon.scene_io import read_path
-from pathglide.core.nurbs import check_blender_nurbs
+from pathglide.addon.scene.paths import read_path
+from pathglide.core.paths.nurbs import check_blender_nurbs
 
 import reference as ref
 import scenes
@@ -72,7 +72,7 @@ def test_bake_along_a_nurbs_curve_moves_at_constant_speed():
     from scipy import integrate, optimize
     from scipy.interpolate import BSpline
 
-    from pathglide.core.nurbs import blender_knots
+    from pathglide.core.paths.nurbs import blender_knots
 
     points = np.array([(0, 0, 0), (4, 0, 1), (4, 4, 0), (0, 6, 2), (-3, 3, 0)], float)
     weights = np.array([1, 2, 0.5, 1, 1], float)

@@ -8,7 +8,8 @@ import bpy
 import numpy as np
 import pytest
 
-from pathglide.addon import operators, orientation_ui, panels, presets
+from pathglide.addon.ui import operators, panels, presets
+from pathglide.addon.ui import orientation as orientation_ui
 
 import scenes
 
@@ -135,7 +136,9 @@ def test_every_property_the_panels_draw_exists_on_the_settings():
     import ast
     import inspect
 
-    from pathglide.addon import orientation_ui, panels, properties
+    from pathglide.addon.settings import properties
+    from pathglide.addon.ui import orientation as orientation_ui
+    from pathglide.addon.ui import panels
 
     names = set(properties.PATHGLIDE_PG_settings.bl_rna.properties.keys())
     used = set()
@@ -184,7 +187,7 @@ def test_the_panels_orientation_settings_reach_the_bake(tmp_path):
     csv.write_text("x,degrees\n0,0\n1,10\n")
     assert bpy.ops.pathglide.roll_keys_import(filepath=str(csv)) == {"FINISHED"}
     assert json.loads(s.roll_keys_json) == [[0.0, 0.0], [1.0, 10.0]]
-    from pathglide.addon.properties import settings_to_options
+    from pathglide.addon.settings.options import settings_to_options
 
     options = settings_to_options(s)
     assert options.up == "Target:+Y" and options.roll_keys == ((0.0, 0.0), (1.0, 10.0))

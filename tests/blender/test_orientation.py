@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import pathglide
-from pathglide.core.rotation import EULER_ORDERS
+from pathglide.core.rotations.matrices import EULER_ORDERS
 
 import reference as ref
 import scenes
@@ -98,8 +98,8 @@ def test_look_at_a_target_animated_by_keyframes():
 
 
 def test_look_at_a_target_baked_in_the_same_run():
-    from pathglide.addon.bake import BakeRequest, bake
-    from pathglide.core.options import BakeOptions
+    from pathglide.addon.bake.service import BakeRequest, bake
+    from pathglide.core.requests.options import BakeOptions
 
     scenes.bezier_curve("Path")
     rail = scenes.poly_curve("Rail", [(10, -5, 6), (10, 15, 6)])

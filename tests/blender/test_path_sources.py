@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import pathglide
-from pathglide.addon.scene_io import read_path
-from pathglide.core.interpolation import catmull_rom
+from pathglide.addon.scene.paths import read_path
+from pathglide.core.paths.families import catmull_rom
 
 import reference as ref
 import scenes

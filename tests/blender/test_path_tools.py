@@ -8,9 +8,9 @@ import bpy
 import numpy as np
 import pytest
 
-from pathglide.addon.path_tools import path_facts
-from pathglide.core.bezier import BezierPath
-from pathglide.core.interpolation import through_points
+from pathglide.addon.ui.path_tools import path_facts
+from pathglide.core.paths.bezier import BezierPath
+from pathglide.core.paths.families import through_points
 
 import reference as ref
 import scenes

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import pathglide
-from pathglide.addon.bake import BakeRequest, bake
+from pathglide.addon.bake.service import BakeRequest, bake
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.options import BakeOptions
+from pathglide.core.requests.options import BakeOptions
 
 import scenes
 
@@ -209,7 +209,7 @@ def test_objects_on_different_sources_of_one_curve_never_share_a_motion():
 
 
 def test_orientation_keys_given_as_rows_survive_the_panel_round_trip():
-    from pathglide.addon.properties import settings_to_options
+    from pathglide.addon.settings.options import settings_to_options
 
     path = scenes.bezier_curve("Path")
     obj = scenes.empty("Keyed")

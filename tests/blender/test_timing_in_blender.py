@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 import pathglide
-from pathglide.addon import timing_ui
 from pathglide.addon.cli import main
-from pathglide.addon.properties import settings_to_options
+from pathglide.addon.settings.options import settings_to_options
+from pathglide.addon.ui import timing as timing_ui
 from pathglide.core.timing.easing import KINDS, MODES, Easing
-from pathglide.core.timing_plot import preview_pixels
+from pathglide.core.timing.plot import preview_pixels
 
 import reference as ref
 import scenes
@@ -96,7 +96,7 @@ def test_timing_presets_and_csv_keys(tmp_path):
     obj.pathglide.timing_source = "FUNCTION"
     obj.pathglide.timing = "QUAD_IN"
     bpy.ops.pathglide.preset_add(label="My Quad", kind="timing")
-    from pathglide.addon.presets import all_presets
+    from pathglide.addon.settings.presets import all_presets
 
     assert all_presets("timing")["my-quad"].values == {"timing": "quad-in"}
     bpy.ops.pathglide.preset_remove(name="my-quad", kind="timing")

@@ -19,8 +19,8 @@ import pytest
 from round_trip_producer import user_keys
 
 import pathglide
-from pathglide.addon.bake import BakeRequest, bake
-from pathglide.addon.properties import settings_to_options
+from pathglide.addon.bake.service import BakeRequest, bake
+from pathglide.addon.settings.options import settings_to_options
 
 import scenes
 

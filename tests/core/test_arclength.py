@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from pathglide.core.arclength import ArcLength
-from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError, PathError
+from pathglide.core.paths.bezier import BezierPath
 
 import reference as ref
 
@@ -157,7 +157,7 @@ def test_queries_outside_the_range_are_clamped():
 
 # ---------------------------------------------------------------------------- methods
 from pathglide.core.arclength import METHODS, Tabulated  # noqa: E402
-from pathglide.core.path import PolynomialPath  # noqa: E402
+from pathglide.core.paths.path import PolynomialPath  # noqa: E402
 
 NUMERIC = [m for m in METHODS if m not in ("auto", "closed-form")]
 

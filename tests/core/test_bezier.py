@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError, PathError
+from pathglide.core.paths.bezier import BezierPath
 
 import reference as ref
 

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pathglide.core.chains import walk_chain
 from pathglide.core.errors import PathError
+from pathglide.core.paths.chains import walk_chain
 
 
 @given(st.integers(2, 60), st.integers(0, 2**31), st.booleans())

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from pathglide.core.bezier import BezierPath
-from pathglide.core.continuity import joint_continuity, summary
-from pathglide.core.interpolation import catmull_rom, linear, natural_cubic
-from pathglide.core.nurbs import BSplinePath
+from pathglide.core.paths.bezier import BezierPath
+from pathglide.core.paths.continuity import joint_continuity, summary
+from pathglide.core.paths.families import catmull_rom, linear, natural_cubic
+from pathglide.core.paths.nurbs import BSplinePath
 
 
 def levels(path):

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pathglide.core.bezier import BezierPath
-from pathglide.core.conversion import to_cubic_bezier
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.interpolation import bspline, lagrange, natural_cubic
-from pathglide.core.nurbs import blender_nurbs
-from pathglide.core.path import PolynomialPath
+from pathglide.core.paths.bezier import BezierPath
+from pathglide.core.paths.conversion import to_cubic_bezier
+from pathglide.core.paths.families import bspline, lagrange, natural_cubic
+from pathglide.core.paths.nurbs import blender_nurbs
+from pathglide.core.paths.path import PolynomialPath
 
 import reference as ref
 

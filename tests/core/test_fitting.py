@@ -7,9 +7,9 @@ import pytest
 from scipy.interpolate import make_lsq_spline
 
 from pathglide.core.arclength import ArcLength
-from pathglide.core.csvio import parse_table
 from pathglide.core.errors import InvalidParameterError, SpecError
-from pathglide.core.fitting import FittedTiming, fit_positions
+from pathglide.core.requests.tables import parse_table
+from pathglide.core.tracks.fitting import FittedTiming, fit_positions
 
 
 def noisy_track(j: int = 500, seed: int = 0):

@@ -8,7 +8,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.frames import AXES, fill_from_neighbours, parse_axis, rotation_from_forward_up, runs
+from pathglide.core.rotations.frames import (
+    AXES,
+    fill_from_neighbours,
+    parse_axis,
+    rotation_from_forward_up,
+    runs,
+)
 
 axis_pairs = [(f, u) for f in AXES for u in AXES if AXES[f][0] != AXES[u][0]]
 

@@ -19,7 +19,7 @@ def core_modules() -> list[str]:
 
 def test_core_has_the_expected_modules():
     names = {m.removeprefix("pathglide.core.") for m in core_modules()}
-    assert {"bezier", "arclength", "timing", "rotation", "frames", "motion", "options"} <= names
+    assert {"paths.bezier", "arclength", "timing", "rotations.matrices", "rotations.frames", "motion", "requests.options"} <= names
 
 
 def test_every_core_module_imports_without_blender():

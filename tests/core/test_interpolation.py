@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from scipy.interpolate import BarycentricInterpolator, CubicSpline
 
 from pathglide.core.errors import InvalidParameterError, PathError
-from pathglide.core.interpolation import (
+from pathglide.core.paths.families import (
     FAMILIES,
     catmull_rom,
     hermite,
@@ -226,7 +226,7 @@ def test_lagrange_of_low_degree_stays_an_exact_polynomial(n):
     # Up to a cubic the Lagrange pieces are Bezier-exact and quadratics have a closed
     # form arc length, as for every other family of that degree.
     from pathglide.core.arclength import ArcLength
-    from pathglide.core.conversion import to_cubic_bezier
+    from pathglide.core.paths.conversion import to_cubic_bezier
 
     p = random_points(n + 10, n)
     path, _ = lagrange(p, "chordal")

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.local import nearest_rotation, world_to_local
+from pathglide.core.motion.local import nearest_rotation, world_to_local
 
 
 def random_parent(rng, uniform=True):

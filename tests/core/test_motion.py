@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from pathglide.core.arclength import ArcLength
-from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.motion import MotionSpec, sample
+from pathglide.core.motion.sampling import MotionSpec, sample
+from pathglide.core.paths.bezier import BezierPath
 from pathglide.core.timing import Constant, SineEase
 
 import reference as ref

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.interpolate import BSpline
 
 from pathglide.core.errors import InvalidParameterError, PathError
-from pathglide.core.nurbs import BSplinePath, blender_knots, blender_nurbs, check_blender_nurbs
+from pathglide.core.paths.nurbs import BSplinePath, blender_knots, blender_nurbs, check_blender_nurbs
 
 # Worked examples of Blender's knot vectors (n points, order k; cyclic, endpoint, bezier).
 KNOTS = [

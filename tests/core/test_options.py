@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from pathglide.core.errors import InvalidParameterError, SpecError
-from pathglide.core.options import BakeOptions
+from pathglide.core.requests.options import BakeOptions
 from pathglide.core.timing import SineEase
 
 

@@ -22,17 +22,17 @@ from hypothesis.extra.numpy import arrays
 from scipy import integrate
 
 from pathglide.core.arclength import ArcLength
-from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.frames import AXES
-from pathglide.core.interpolation import catmull_rom
-from pathglide.core.motion import MotionSpec, sample
+from pathglide.core.motion.sampling import MotionSpec, sample
 from pathglide.core.orientation import METHODS, Orientation, OrientationInputs
 from pathglide.core.orientation.frenet import frenet_frames
 from pathglide.core.orientation.rmf import grid_size, rmf_normals
 from pathglide.core.orientation.roll import bank_angles
 from pathglide.core.orientation.tangents import curvature_vectors, path_tangents
 from pathglide.core.orientation.targets import look_ahead_points, points_along, points_at_fraction
+from pathglide.core.paths.bezier import BezierPath
+from pathglide.core.paths.families import catmull_rom
+from pathglide.core.rotations.frames import AXES
 from pathglide.core.timing import Constant
 
 import reference as ref

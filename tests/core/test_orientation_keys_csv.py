@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from pathglide.core.csvio import parse_orientation_keys, read_orientation_keys
 from pathglide.core.errors import SpecError
-from pathglide.core.options import BakeOptions
+from pathglide.core.requests.options import BakeOptions
+from pathglide.core.requests.tables import parse_orientation_keys, read_orientation_keys
 
 
 def test_a_header_names_euler_columns_in_any_order():

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from pathglide.core.errors import InvalidParameterError, PathError
-from pathglide.core.path import PolynomialPath, bernstein_to_power
+from pathglide.core.paths.path import PolynomialPath, bernstein_to_power
 
 import reference as ref
 
@@ -61,14 +61,14 @@ def test_invalid_input():
 
 
 def test_joined_paths_evaluate_piece_by_piece_and_bridges_are_reported():
-    from pathglide.core.bezier import BezierPath
-    from pathglide.core.nurbs import blender_nurbs
-    from pathglide.core.path import CompositePath
+    from pathglide.core.paths.bezier import BezierPath
+    from pathglide.core.paths.joining import join_paths
+    from pathglide.core.paths.nurbs import blender_nurbs
 
     a = BezierPath.from_polyline(np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0]], float))
     b = blender_nurbs(np.array([[2, 0, 0], [3, 1, 0], [4, 0, 0], [5, 1, 0]], float), np.ones(4), 3, endpoint=True)
     c = BezierPath.from_polyline(np.array([[9, 9, 0], [10, 9, 0]], float))
-    joined, gaps = CompositePath.join([a, b, c])
+    joined, gaps = join_paths([a, b, c])
     assert len(gaps) == 1 and gaps[0][0] == 1 and gaps[0][1] == pytest.approx(np.hypot(4, 8))
     assert joined.n_segments == a.n_segments + b.n_segments + 1 + c.n_segments
     np.testing.assert_allclose(joined.evaluate(1.5), a.evaluate(1.5))
@@ -76,5 +76,5 @@ def test_joined_paths_evaluate_piece_by_piece_and_bridges_are_reported():
     np.testing.assert_allclose(joined.evaluate(2.25, 1), b.evaluate(0.25, 1))
     np.testing.assert_allclose(joined.evaluate(joined.n_segments - 0.5), [9.5, 9, 0])
     np.testing.assert_allclose(joined.evaluate(np.array([[0.5, 3.0]])).shape, (1, 2, 3))
-    single, none = CompositePath.join([a])
+    single, none = join_paths([a])
     assert single is a and none == []

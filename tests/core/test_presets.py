@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from pathglide.core.errors import SpecError
-from pathglide.core.options import BakeOptions
-from pathglide.core.presets import (
+from pathglide.core.requests.options import BakeOptions
+from pathglide.core.requests.presets import (
     FACTORY_PRESET_DIR,
     PRESET_KEYS,
     dump_toml,
@@ -80,8 +80,8 @@ def test_dump_toml_values():
 
 
 def test_the_six_lecture_timing_presets():
-    from pathglide.core.options import BakeOptions
-    from pathglide.core.presets import factory_timing
+    from pathglide.core.requests.options import BakeOptions
+    from pathglide.core.requests.presets import factory_timing
 
     presets = load_presets(kind="timing")
     assert {"starts-and-ends-abruptly", "backs-up", "stalls", "smooth-start-and-stop",
@@ -107,7 +107,7 @@ def test_keys_and_sketches_in_options():
     import math
 
     from pathglide.core.errors import InvalidParameterError
-    from pathglide.core.options import BakeOptions
+    from pathglide.core.requests.options import BakeOptions
 
     o = BakeOptions.from_mapping({"velocity_keys": [[0, 0], [0.5, 2], [1, 0]]}, "spec")
     assert o.timing_function().scale == pytest.approx(1.0)

@@ -28,23 +28,23 @@ from scipy.optimize import nnls
 from scipy.spatial.transform import Rotation
 
 from pathglide.core.arclength import ArcLength
-from pathglide.core.bezier import BezierPath
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.frames import rotation_from_forward_up
-from pathglide.core.interpolation import catmull_rom, through_points
-from pathglide.core.motion import MotionSpec, sample
-from pathglide.core.nurbs import BSplinePath, blender_nurbs, check_blender_nurbs
+from pathglide.core.motion.sampling import MotionSpec, sample
 from pathglide.core.orientation import METHODS as ORIENTATION_METHODS
 from pathglide.core.orientation import Orientation
-from pathglide.core.path import CompositePath
-from pathglide.core.quaternion import slerp
-from pathglide.core.rotation import (
+from pathglide.core.paths.bezier import BezierPath
+from pathglide.core.paths.families import catmull_rom, through_points
+from pathglide.core.paths.nurbs import BSplinePath, blender_nurbs, check_blender_nurbs
+from pathglide.core.paths.path import CompositePath
+from pathglide.core.rotations.frames import rotation_from_forward_up
+from pathglide.core.rotations.matrices import (
     EULER_ORDERS,
     euler_continuous,
     euler_from_matrix,
     matrix_from_quaternion,
     quaternion_from_matrix,
 )
+from pathglide.core.rotations.quaternion import slerp
 from pathglide.core.smoothing import smooth_points
 from pathglide.core.timing import Constant, KeyedTiming, VelocitySketch, timing_from_text, timing_names
 

@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 from scipy.interpolate import CubicHermiteSpline
 from scipy.spatial.transform import Rotation, Slerp
 
-from pathglide.core import quaternion as Q
 from pathglide.core.errors import InvalidParameterError
+from pathglide.core.rotations import quaternion as Q
 
 METHODS = ("nlerp", "slerp", "bezier", "squad")
 seeds = st.integers(0, 2**32 - 1)

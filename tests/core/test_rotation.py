@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.rotation import (
+from pathglide.core.rotations.matrices import (
     EULER_ORDERS,
     euler_continuous,
     euler_from_matrix,
@@ -114,7 +114,7 @@ def test_bad_shapes_and_orders():
 @pytest.mark.parametrize("order", EULER_ORDERS)
 @given(seed=seeds)
 def test_matrix_from_euler_matches_scipy_and_inverts(order, seed):
-    from pathglide.core.rotation import matrix_from_euler
+    from pathglide.core.rotations.matrices import matrix_from_euler
 
     rng = np.random.default_rng(seed)
     e = rng.uniform(-np.pi, np.pi, size=(20, 3))

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from pathglide.core.errors import SpecError
-from pathglide.core.presets import load_presets
-from pathglide.core.shot import load_shot, parse_shot
+from pathglide.core.requests.presets import load_presets
+from pathglide.core.requests.shot import load_shot, parse_shot
 
 SHOT = """
 [defaults]

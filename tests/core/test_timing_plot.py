@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pathglide.core.timing import make_timing, timing_from_text
-from pathglide.core.timing_plot import BACKGROUND, DISTANCE, SPEED, plot_pixels, preview_pixels
+from pathglide.core.timing.plot import BACKGROUND, DISTANCE, SPEED, plot_pixels, preview_pixels
 
 
 def painted(img: np.ndarray, colour: tuple[float, ...]) -> np.ndarray:

@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pathglide.core.path import Path
+from pathglide.core.paths.path import Path
 
 Array = NDArray[np.float64]
 

@@ -1,0 +1,67 @@
+"""Registering Pathglide's classes and the ``Object.pathglide`` settings with Blender.
+
+Blender calls :func:`..register` when the extension is enabled; scripts and the
+command line in a Python with the ``bpy`` wheel call :func:`ensure_registered`, which
+does the same unless some copy of Pathglide is registered already.  The ``blender -c
+pathglide`` command is registered by the package (:mod:`pathglide.addon`), not here,
+so the command line can register the classes it needs without importing itself.
+"""
+
+from __future__ import annotations
+
+import atexit
+
+import bpy
+
+from .settings import properties
+from .ui import CLASSES
+from .ui import timing as timing_ui
+
+_register_classes, _unregister_classes = bpy.utils.register_classes_factory(properties.CLASSES + CLASSES)
+_state: dict[str, bool] = {"registered": False, "atexit": False}
+
+
+def register_classes() -> None:
+    """Register every class, the ``Object.pathglide`` settings and the timing pictures."""
+    _register_classes()
+    properties.register_properties()
+    timing_ui.register_previews()
+    _state["registered"] = True
+
+
+def unregister_classes() -> None:
+    """Undo :func:`register_classes`, in reverse order."""
+    timing_ui.unregister_previews()
+    properties.unregister_properties()
+    _unregister_classes()
+    _state["registered"] = False
+
+
+def is_registered() -> bool:
+    """Whether this copy of Pathglide is registered in the running Blender."""
+    return _state["registered"]
+
+
+def ensure_registered(at_exit: bool = False) -> bool:
+    """Register unless this copy (or another enabled copy) already is.
+
+    Blender 4.2/4.5 can crash at exit while classes are still registered, so
+    ``at_exit=True`` unregisters again when Python exits.
+
+    Returns
+    -------
+    bool
+        True when this call registered (the caller may then :func:`unregister_classes`).
+    """
+    if _state["registered"] or hasattr(bpy.types.Object, "pathglide"):
+        return False
+    register_classes()
+    if at_exit and not _state["atexit"]:
+        atexit.register(_unregister_at_exit)
+        _state["atexit"] = True
+    return True
+
+
+def _unregister_at_exit() -> None:
+    if _state["registered"]:
+        unregister_classes()

@@ -1,0 +1,215 @@
+"""The panel's orientation and camera settings: their choices, and their conversion to
+and from bake options."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import bpy
+
+from ...core.errors import PathglideError
+from ...core.orientation import PLACEHOLDER_KEYS, Orientation
+from ...core.requests.options import BakeOptions
+
+ORIENTATION_ITEMS = [
+    ("TANGENT", "Tangent", "Face along the path with world up and the curve's tilt (Follow Path with Z-Up twist)"),
+    ("FIXED_UP", "Fixed Up", "Face along the path, up as close as possible to a fixed direction or object"),
+    ("FRENET", "Frenet", "The path's Frenet frame: up points away from the centre of each turn"),
+    ("RMF", "Rotation Minimising", "Face along the path with no spin about it (no flips, no twist on straights)"),
+    ("LOOK_AT", "Look At", "Face a centre of interest: a point, an object, or a point travelling a curve"),
+    ("LOOK_AHEAD", "Look Ahead", "Face a point further along the path (averaged over several points to steady it)"),
+    ("KEYS", "Orientation Keys", "Interpolate orientations keyed on another object, optionally on top of a path frame"),
+]
+
+
+UP_KIND_ITEMS = [
+    ("WORLD", "World Z", "Up is world +Z"),
+    ("VECTOR", "Direction", "Up is a fixed world direction"),
+    ("OBJECT", "Towards Object", "Up points towards an object (or, for a curve, towards its point at the same fraction)"),
+    ("OBJECT_AXIS", "Object Axis", "Up is an axis of an object, followed as it turns"),
+]
+
+
+TILT_ITEMS = [
+    ("AUTO", "Method Default", "Tangent follows the curve's tilt, the other methods ignore it"),
+    ("FOLLOW", "Follow", "Add the curve's tilt as roll"),
+    ("IGNORE", "Ignore", "Do not use the curve's tilt"),
+]
+
+
+QUATERNION_ITEMS = [
+    ("BEZIER", "Bézier", "De Casteljau with slerp: smooth through every key, even unevenly spaced ones"),
+    ("SQUAD", "Squad", "Shoemake's spherical quadrangle: smooth through the keys"),
+    ("SLERP", "Slerp", "Constant angular velocity between keys (turns sharply at them)"),
+    ("NLERP", "Nlerp", "Normalised linear interpolation (fast, nearly slerp for close keys)"),
+]
+
+
+BASE_ITEMS = [
+    ("TANGENT", "Tangent", "Keys ride on / blend with the tangent frame (Follow Path-like)"),
+    ("FIXED_UP", "Fixed Up", "Keys ride on / blend with the fixed-up frame"),
+    ("FRENET", "Frenet", "Keys ride on / blend with the Frenet frame"),
+    ("RMF", "Rotation Minimising", "Keys ride on / blend with the rotation-minimising frame"),
+]
+
+
+AXIS_NAMES = ("+X", "+Y", "+Z", "-X", "-Y", "-Z")
+
+
+def axis_ident(axis: str) -> str:
+    """Axis names to Blender enum identifiers: ``"+Y"`` -> ``"POS_Y"``."""
+    return ("POS_" if axis[0] == "+" else "NEG_") + axis[1]
+
+
+OBJECT_AXIS_ITEMS = [(axis_ident(a), a, f"The object's local {a} axis") for a in AXIS_NAMES]
+
+
+def _method(ident: str) -> str:
+    return ident.lower().replace("_", "-")
+
+
+def _ident(name: str) -> str:
+    return name.upper().replace("-", "_")
+
+
+def orientation_values(settings: Any) -> dict[str, Any]:
+    """The panel's orientation as BakeOptions fields.
+
+    ``orientation`` (text), ``look_at``, ``up``, ``roll_keys`` and
+    ``orientation_keys_object``; values that do not apply to the method are left out
+    so the options stay valid.
+    """
+    method = _method(settings.orientation)
+    params: dict[str, str] = {}
+    if settings.roll:
+        params["roll"] = f"{math.degrees(settings.roll):.7g}"
+    if settings.roll_keys_json:
+        params["roll_by"] = settings.roll_by.lower()
+    if settings.bank:
+        params["bank"] = f"{settings.bank:.7g}"
+        params["bank_limit"] = f"{math.degrees(settings.bank_limit):.7g}"
+        if settings.bank_smooth:
+            params["bank_smooth"] = f"{settings.bank_smooth:.7g}"
+        params["gravity"] = f"{settings.gravity:.7g}"
+    if settings.tilt_mode != "AUTO":
+        params["tilt"] = "true" if settings.tilt_mode == "FOLLOW" else "false"
+    look_at: Any = None
+    if method in ("look-at", "look-ahead") and settings.near > 0:
+        params["near"] = f"{settings.near:.7g}"
+    if method == "look-at":
+        if settings.look_at_kind == "POINT":
+            look_at = tuple(float(c) for c in settings.look_at_point)
+        elif settings.look_at_object is not None:
+            look_at = settings.look_at_object.name
+            if settings.look_along and settings.look_at_object.type in ("CURVE", "CURVES"):
+                params["along"] = "true"
+    elif method == "look-ahead":
+        if settings.ahead:
+            params["ahead"] = f"{settings.ahead:.7g}"
+        if settings.ahead_points > 1:
+            params["points"] = str(int(settings.ahead_points))
+            if settings.ahead_spacing > 0:
+                params["spacing"] = f"{settings.ahead_spacing:.7g}"
+    keys_object = None
+    keys_rows = None
+    if method == "keys":
+        params["interp"] = settings.keys_interp.lower()
+        if settings.keys_by != "FRAME":
+            params["by"] = settings.keys_by.lower()
+        params["base"] = _method(settings.keys_base)
+        if settings.keys_relative:
+            params["relative"] = "true"
+        if settings.keys_blend:
+            params["blend"] = f"{settings.keys_blend:.7g}"
+        if settings.keys_object is not None:
+            keys_object = settings.keys_object.name
+        elif settings.keys_json:
+            keys_rows = tuple(tuple(float(x) for x in row) for row in json.loads(settings.keys_json))
+    up: Any = None
+    if settings.up_kind == "VECTOR":
+        up = tuple(float(c) for c in settings.up_vector)
+    elif settings.up_kind in ("OBJECT", "OBJECT_AXIS") and settings.up_object is not None:
+        axis = next(n for i, n, _ in OBJECT_AXIS_ITEMS if i == settings.up_object_axis)
+        up = settings.up_object.name + (f":{axis}" if settings.up_kind == "OBJECT_AXIS" else "")
+    roll_keys = None
+    if settings.roll_keys_json:
+        roll_keys = tuple(tuple(float(x) for x in row) for row in json.loads(settings.roll_keys_json))
+    text = method + (":" + ",".join(f"{k}={v}" for k, v in params.items()) if params else "")
+    return {
+        "orientation": text,
+        "look_at": look_at,
+        "up": up,
+        "roll_keys": roll_keys,
+        "orientation_keys": keys_rows,
+        "orientation_keys_object": keys_object,
+    }
+
+
+def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Object | None) -> None:
+    """Show the orientation of finished bake options (or a preset) in the panel."""
+    try:
+        spec = options.orientation_spec(PLACEHOLDER_KEYS if options.orientation_method == "keys" else None)
+    except PathglideError:
+        return
+    apply_orientation_spec(settings, spec)
+    if isinstance(options.look_at, tuple):
+        settings.look_at_kind = "POINT"
+        settings.look_at_point = options.look_at
+    elif target is not None:
+        settings.look_at_kind = "OBJECT"
+        settings.look_at_object = target
+    elif isinstance(options.look_at, str) and options.look_at in bpy.data.objects:
+        settings.look_at_kind = "OBJECT"
+        settings.look_at_object = bpy.data.objects[options.look_at]
+    ref = options.up_reference
+    if ref is None:
+        settings.up_kind = "WORLD"
+    elif ref.vector is not None:
+        settings.up_kind, settings.up_vector = "VECTOR", ref.vector
+    elif ref.object in bpy.data.objects:
+        settings.up_kind = "OBJECT_AXIS" if ref.axis else "OBJECT"
+        settings.up_object = bpy.data.objects[ref.object]
+        if ref.axis:
+            settings.up_object_axis = axis_ident(ref.axis)
+    if options.orientation_keys_object is not None and options.orientation_keys_object in bpy.data.objects:
+        settings.keys_object = bpy.data.objects[options.orientation_keys_object]
+        settings.keys_json = ""
+    elif options.orientation_keys is not None:
+        settings.keys_object = None
+        settings.keys_json = json.dumps([list(r) for r in options.orientation_key_rows() or ()])
+    settings.roll_keys_json = json.dumps([list(r) for r in options.roll_keys]) if options.roll_keys else ""
+
+
+def apply_orientation_spec(settings: Any, spec: Orientation) -> None:
+    """Set the panel's method and parameters from a core orientation."""
+    settings.orientation = _ident(spec.method)
+    settings.roll = math.radians(spec.roll)
+    settings.roll_by = spec.roll_by.upper()
+    settings.bank = spec.bank
+    settings.bank_limit = math.radians(spec.bank_limit)
+    settings.bank_smooth = spec.bank_smooth
+    settings.gravity = spec.gravity
+    settings.tilt_mode = "AUTO" if spec.tilt is None else "FOLLOW" if spec.tilt else "IGNORE"
+    settings.near = spec.near or 0.0
+    settings.look_along = spec.along
+    settings.ahead = spec.ahead or 0.0
+    settings.ahead_points = spec.points
+    settings.ahead_spacing = spec.spacing or 0.0
+    settings.keys_interp = spec.interp.upper()
+    settings.keys_by = spec.by.upper()
+    settings.keys_base = _ident(spec.base)
+    settings.keys_relative = spec.relative
+    settings.keys_blend = spec.blend
+
+
+def orientation_text_for_preset(settings: Any) -> dict[str, Any]:
+    """The panel's orientation for a motion preset: the text and roll keys, no objects."""
+    values = orientation_values(settings)
+    out: dict[str, Any] = {"orientation": values["orientation"]}
+    if values["roll_keys"]:
+        out["roll_keys"] = [list(r) for r in values["roll_keys"]]
+    return out
+
+

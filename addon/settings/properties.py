@@ -1,0 +1,306 @@
+"""Per-object Pathglide settings (``object.pathglide``) and the bake record.
+
+Settings live on each object, so a scene with many followers keeps -- and re-bakes --
+each one's own path, timing and orientation.  This module is the one place where the
+panel's properties are converted to and from :class:`~..core.options.BakeOptions`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import bpy
+from bpy.props import (
+    BoolProperty,
+    EnumProperty,
+    FloatProperty,
+    FloatVectorProperty,
+    IntProperty,
+    PointerProperty,
+    StringProperty,
+)
+
+from ...core.timing import TIMINGS, timing_names
+from ..compat import pointer_poll
+from .orientation import (
+    BASE_ITEMS,
+    OBJECT_AXIS_ITEMS,
+    ORIENTATION_ITEMS,
+    QUATERNION_ITEMS,
+    TILT_ITEMS,
+    UP_KIND_ITEMS,
+    axis_ident,
+)
+
+
+def _ident(name: str) -> str:
+    """Core names to Blender enum identifiers: ``"look-at"`` -> ``"LOOK_AT"``."""
+    return name.upper().replace("-", "_")
+
+
+def _timing_label(name: str) -> str:
+    return name.replace("-in-out", " In-Out").replace("-", " ").title().replace("In-Out", "In-Out")
+
+
+TIMING_ITEMS = [
+    (_ident(name), _timing_label(name), TIMINGS[name].description if name in TIMINGS else f"Blender's {_timing_label(name)} easing")
+    for name in timing_names()
+]
+TIMING_SOURCE_ITEMS = [
+    ("FUNCTION", "Function", "A distance-time function with parameters"),
+    ("KEYS", "Keys", "Keys (t, s[, v[, a]]) or a velocity sketch (t, v), from a preset or a CSV file"),
+    ("DRAWN", "Drawn Curve", "A distance-time curve you draw"),
+]
+KEYS_KIND_ITEMS = [
+    ("DISTANCE", "Distance Keys", "Keys of distance (t, s[, v[, a]])"),
+    ("VELOCITY", "Velocity Sketch", "Velocity keys (t, v), scaled to cover the whole path"),
+]
+_AXES = ("+X", "+Y", "+Z", "-X", "-Y", "-Z")
+AXIS_ITEMS = [("AUTO", "Auto", "Cameras and lights: -Z forward, +Y up. Other objects: +Y forward, +Z up")] + [
+    (axis_ident(a), a, f"Local {a} axis") for a in _AXES
+]
+ROTATION_ITEMS = [
+    ("QUATERNION", "Quaternion", "Write rotation_quaternion (no gimbal lock; the default)"),
+    ("EULER", "Euler", "Write rotation_euler, kept continuous from frame to frame"),
+]
+INTERPOLATION_ITEMS = [
+    ("BEZIER", "Bézier", "Smooth curves between the per-frame keys (as Blender's own Bake Action)"),
+    ("LINEAR", "Linear", "Straight lines between the per-frame keys"),
+]
+FAMILY_ITEMS = [
+    ("LINEAR", "Linear", "Straight lines between the vertices (the mesh's own edges)"),
+    ("CATMULL_ROM", "Catmull-Rom", "A smooth curve through the vertices, local control"),
+    ("KOCHANEK_BARTELS", "Kochanek-Bartels", "Catmull-Rom with tension, continuity and bias"),
+    ("NATURAL_CUBIC", "Natural Cubic", "The C2 spline through the vertices (global control)"),
+    ("BSPLINE", "B-Spline", "A smooth curve near the vertices (they are its control points)"),
+    ("PARABOLIC", "Parabolic Blending", "Blended parabolas through the vertices"),
+    ("LAGRANGE", "Lagrange", "One polynomial through all vertices (oscillates past a few)"),
+]
+PARAMETERISATION_ITEMS = [
+    ("CENTRIPETAL", "Centripetal", "Knots by the square root of the distance: no cusps or loops"),
+    ("CHORDAL", "Chordal", "Knots by the distance between points"),
+    ("UNIFORM", "Uniform", "Equally spaced knots"),
+]
+LOOK_AT_KIND_ITEMS = [
+    ("OBJECT", "Object", "Look at an object (followed as it moves)"),
+    ("POINT", "Point", "Look at a fixed point in world space"),
+]
+
+FROM_IDENT = {
+    "timing": {_ident(name): name for name in timing_names()},
+    "axis": {"AUTO": "AUTO", **{axis_ident(a): a for a in _AXES}},
+    "rotation": {"QUATERNION": "quaternion", "EULER": "euler"},
+    "interpolation": {"LINEAR": "linear", "BEZIER": "bezier"},
+    "family": {ident: ident.lower().replace("_", "-") for ident, _, _ in FAMILY_ITEMS},
+    "parameterisation": {"CENTRIPETAL": "centripetal", "CHORDAL": "chordal", "UNIFORM": "uniform"},
+}
+TO_IDENT = {kind: {v: k for k, v in table.items()} for kind, table in FROM_IDENT.items()}
+
+
+def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
+    return obj.type == "CURVE"
+
+
+class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
+    """What the last bake wrote, so a re-bake replaces it and Clear Bake removes it.
+
+    No methods here: on Blender 4.2 a property group with Python methods, nested in
+    another through a PointerProperty, crashes the process at exit (measured with the
+    bpy wheel, even after unregistering); the helpers are module functions below.
+    """
+
+    is_baked: BoolProperty(name="Baked", default=False)
+    frame_start: IntProperty(name="Baked Start")
+    frame_end: IntProperty(name="Baked End")
+    channels: StringProperty(
+        name="Baked Channels", description='Channels written, e.g. "location:0,1,2;rotation_quaternion:0,1,2,3"'
+    )
+    action_name: StringProperty(name="Action", description="Action the keys were written into")
+    slot_identifier: StringProperty(name="Slot", description="Action slot the keys were written into (4.4+)")
+    created_action: BoolProperty(name="Created Action", description="The bake created the action")
+    previous_rotation_mode: StringProperty(name="Previous Rotation Mode")
+    # Static values from before the first bake, restored by Clear Bake (evaluating the
+    # baked animation overwrites them).
+    previous_location: FloatVectorProperty(size=3)
+    previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
+    previous_rotation_euler: FloatVectorProperty(size=3)
+    previous_rotation_axis_angle: FloatVectorProperty(size=4, default=(0.0, 0.0, 1.0, 0.0))
+    held_keys_json: StringProperty(
+        name="Held Keys", options={"HIDDEN"},
+        description="The user's keys a bake replaced (Replace Keys), held exactly so Clear Bake puts them back",
+    )
+    # What the panel shows about the last bake (the report's figures and warnings).
+    max_angular_velocity: FloatProperty(name="Fastest Turn", description="Degrees per second")
+    max_angular_velocity_frame: IntProperty(name="Fastest Turn Frame")
+    warnings_json: StringProperty(name="Warnings", description="The last bake's warnings, as JSON")
+
+
+def record_channels(record: PATHGLIDE_PG_bake_record) -> list[tuple[str, int]]:
+    """The channels a bake record lists, as (data_path, index) pairs."""
+    out = []
+    for part in filter(None, record.channels.split(";")):
+        path, _, indices = part.partition(":")
+        out.extend((path, int(i)) for i in indices.split(",") if i)
+    return out
+
+
+def set_record_channels(record: PATHGLIDE_PG_bake_record, paths: list[tuple[str, int]]) -> None:
+    """Store (data_path, index) pairs in a bake record."""
+    by_path: dict[str, list[int]] = {}
+    for path, index in paths:
+        by_path.setdefault(path, []).append(index)
+    record.channels = ";".join(f"{p}:{','.join(map(str, ix))}" for p, ix in by_path.items())
+
+
+class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
+    """How one object travels along its path."""
+
+    path: PointerProperty(
+        name="Path", type=bpy.types.Object, description="Curve object to travel along", **pointer_poll(_is_curve)
+    )
+    spline: IntProperty(
+        name="Spline", min=0, default=0, description="Which spline of the curve to follow (0 is the first)"
+    )
+    join_splines: BoolProperty(
+        name="Join Splines",
+        default=False,
+        description="Follow every spline of the curve, one after another (gaps are bridged and reported)",
+    )
+    family: EnumProperty(
+        name="Through Vertices", items=FAMILY_ITEMS, default="LINEAR",
+        description="How a mesh path's vertex chain becomes a curve",
+    )
+    family_parameterisation: EnumProperty(name="Knots", items=PARAMETERISATION_ITEMS, default="CENTRIPETAL")
+    family_tension: FloatProperty(name="Tension", default=0.0, soft_min=-1.0, soft_max=1.0)
+    family_continuity: FloatProperty(name="Continuity", default=0.0, soft_min=-1.0, soft_max=1.0)
+    family_bias: FloatProperty(name="Bias", default=0.0, soft_min=-1.0, soft_max=1.0)
+    family_degree: IntProperty(name="Degree", default=3, min=1, max=9)
+    use_scene_range: BoolProperty(
+        name="Scene Range", default=True, description="Bake over the scene's frame range"
+    )
+    frame_start: IntProperty(name="Start", default=1, description="First frame of the bake")
+    frame_end: IntProperty(name="End", default=250, description="Last frame of the bake")
+    timing_source: EnumProperty(
+        name="Timing", items=TIMING_SOURCE_ITEMS, default="FUNCTION",
+        description="Where the distance-time curve comes from",
+    )
+    timing: EnumProperty(
+        name="Function", items=TIMING_ITEMS, default="SINE",
+        description="How the speed changes along the path",
+    )
+    timing_k1: FloatProperty(name="Ease In Until", default=0.2, min=0.001, max=0.999,
+                             description="Sine cruise: end of the ease in (k1), as a fraction of the time")
+    timing_k2: FloatProperty(name="Ease Out From", default=0.8, min=0.001, max=0.999,
+                             description="Sine cruise: start of the ease out (k2)")
+    timing_t1: FloatProperty(name="Accelerate Until", default=0.25, min=0.001, max=0.999,
+                             description="Parabolic: end of the constant acceleration (t1)")
+    timing_t2: FloatProperty(name="Decelerate From", default=0.75, min=0.001, max=0.999,
+                             description="Parabolic: start of the constant deceleration (t2)")
+    timing_overshoot: FloatProperty(name="Overshoot", default=1.70158, min=0.0, soft_max=5.0,
+                                    description="Back easing: how far past the end it goes (Blender's Back)")
+    timing_amplitude: FloatProperty(name="Amplitude", default=0.0, min=0.0, soft_max=2.0,
+                                    description="Elastic easing: amplitude as a fraction of the distance (0: Blender's default)")
+    timing_period: FloatProperty(name="Period", default=0.0, min=0.0, soft_max=1.0,
+                                 description="Elastic easing: period as a fraction of the duration (0: Blender's default)")
+    timing_keys_kind: EnumProperty(name="Keys", items=KEYS_KIND_ITEMS, default="DISTANCE")
+    timing_keys_json: StringProperty(
+        name="Keys Data", default="", options={"HIDDEN"},
+        description="The keys, as JSON rows (set by presets, CSV import and fits)",
+    )
+    timing_curve: PointerProperty(
+        name="Timing Curve", type=bpy.types.NodeTree,
+        description="Hidden node group whose float curve is the drawn distance-time curve",
+    )
+    orientation: EnumProperty(name="Orientation", items=ORIENTATION_ITEMS, default="TANGENT")
+    look_at_kind: EnumProperty(name="Target", items=LOOK_AT_KIND_ITEMS, default="OBJECT")
+    look_at_object: PointerProperty(name="Target Object", type=bpy.types.Object, description="Object to look at")
+    look_at_point: FloatVectorProperty(name="Target Point", size=3, subtype="TRANSLATION")
+    look_along: BoolProperty(
+        name="Travel the Curve", default=False,
+        description="The centre of interest travels the target curve, at the same fraction of its length as the "
+        "object along its path",
+    )
+    near: FloatProperty(
+        name="Warn Closer Than", default=0.0, min=0.0, subtype="DISTANCE",
+        description="Warn when the centre of interest comes closer than this (0: 2% of the path length)",
+    )
+    ahead: FloatProperty(
+        name="Look Ahead", default=0.0, min=0.0, subtype="DISTANCE",
+        description="Distance along the path to the look-ahead point (0: 10% of the path length; past the end the "
+        "path continues along its end tangent)",
+    )
+    ahead_points: IntProperty(
+        name="Points Averaged", default=1, min=1, max=1000, soft_max=32,
+        description="Average this many look-ahead points to steady a shaking camera (too many makes it static)",
+    )
+    ahead_spacing: FloatProperty(
+        name="Spacing", default=0.0, min=0.0, subtype="DISTANCE",
+        description="Distance between the averaged points (0: spread over the look-ahead distance)",
+    )
+    up_kind: EnumProperty(name="Up", items=UP_KIND_ITEMS, default="WORLD")
+    up_vector: FloatVectorProperty(name="Up Direction", size=3, default=(0.0, 0.0, 1.0), subtype="DIRECTION")
+    up_object: PointerProperty(name="Up Object", type=bpy.types.Object, description="Object that gives up")
+    up_object_axis: EnumProperty(name="Up Object Axis", items=OBJECT_AXIS_ITEMS, default="POS_Z")
+    roll: FloatProperty(
+        name="Roll", default=0.0, subtype="ANGLE",
+        description="Constant roll about the forward direction (positive: clockwise seen from behind, as curve tilt)",
+    )
+    roll_keys_json: StringProperty(name="Roll Keys", default="", options={"HIDDEN"},
+                                   description="Roll keys (x, degrees) as JSON rows")
+    roll_by: EnumProperty(
+        name="Roll Keys By",
+        items=[("TIME", "Time", "Roll keys at normalised time"), ("DISTANCE", "Distance", "Roll keys at normalised distance")],
+        default="TIME",
+    )
+    tilt_mode: EnumProperty(name="Curve Tilt", items=TILT_ITEMS, default="AUTO")
+    bank: FloatProperty(
+        name="Bank", default=0.0, soft_min=-2.0, soft_max=2.0,
+        description="Bank into turns from curvature and actual speed (1: a coordinated turn, atan(v²κ/g)); "
+        "negative banks away from the turn",
+    )
+    bank_limit: FloatProperty(name="Bank Limit", default=math.radians(60.0), min=math.radians(0.1),
+                              max=math.radians(90.0), subtype="ANGLE", description="Largest bank angle")
+    bank_smooth: FloatProperty(name="Bank Smoothing", default=0.0, min=0.0, soft_max=24.0,
+                               description="Smooth the bank over this many frames (Gaussian standard deviation)")
+    gravity: FloatProperty(name="Gravity", default=9.81, min=0.001, description="g in scene units per second²")
+    keys_object: PointerProperty(
+        name="Keys From", type=bpy.types.Object,
+        description="Object whose keyed rotations are the orientation keys (key an empty at a few frames)",
+    )
+    keys_json: StringProperty(
+        name="Orientation Keys", default="", options={"HIDDEN"},
+        description="Orientation keys given as rows (at, w, x, y, z) by a script, the command line or a spec, as JSON",
+    )
+    keys_by: EnumProperty(
+        name="Keys At",
+        items=[("FRAME", "Frames", "Keys at frame numbers"), ("DISTANCE", "Distances", "Keys at distances along the path")],
+        default="FRAME",
+    )
+    keys_interp: EnumProperty(name="Interpolation", items=QUATERNION_ITEMS, default="BEZIER")
+    keys_base: EnumProperty(name="Path Frame", items=BASE_ITEMS, default="TANGENT")
+    keys_relative: BoolProperty(name="Relative to Path", default=False,
+                                description="The keys are rotations relative to the path frame and ride along with it")
+    keys_blend: FloatProperty(name="Blend with Path", default=0.0, min=0.0, max=1.0,
+                              description="0: the keys alone, 1: the path frame alone")
+    forward_axis: EnumProperty(name="Forward", items=AXIS_ITEMS, default="AUTO")
+    up_axis: EnumProperty(name="Up", items=AXIS_ITEMS, default="AUTO")
+    rotation: EnumProperty(name="Rotation", items=ROTATION_ITEMS, default="QUATERNION")
+    interpolation: EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="BEZIER")
+    replace: BoolProperty(
+        name="Replace Keys",
+        default=False,
+        description="Overwrite keys you made on the baked channels within the frame range "
+        "(otherwise the bake stops and says which keys are in the way)",
+    )
+    record: PointerProperty(type=PATHGLIDE_PG_bake_record)
+
+
+CLASSES = (PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
+
+
+def register_properties() -> None:
+    bpy.types.Object.pathglide = PointerProperty(type=PATHGLIDE_PG_settings)
+
+
+def unregister_properties() -> None:
+    del bpy.types.Object.pathglide

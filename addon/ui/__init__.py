@@ -1,0 +1,10 @@
+"""The user interface: panels, operators, menus, timing pictures."""
+
+from . import operators, orientation, panels, path_tools, presets, smoothing, timing
+
+#: Every class the user interface registers, in registration order (menus and
+#: operators before the panels that draw them).
+CLASSES = (
+    presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing.CLASSES
+    + orientation.CLASSES + panels.CLASSES
+)

@@ -1,0 +1,211 @@
+"""The sidebar panel: 3D viewport > N panel > tab "Pathglide".
+
+A main panel (path and frames) with sub-panels for timing, orientation (with its
+centre of interest, and roll and banking) and baking.
+Everything shown is a property of the active object's ``pathglide`` settings.
+"""
+
+from __future__ import annotations
+
+import json
+import textwrap
+
+import bpy
+
+from ..settings.options import drawn_curve_node, family_text, timing_parameter_props
+from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
+from .orientation import draw_camera, draw_orientation, draw_roll
+from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
+from .presets import (
+    PATHGLIDE_MT_presets,
+    PATHGLIDE_MT_presets_remove,
+    PATHGLIDE_MT_timing_presets,
+    PATHGLIDE_MT_timing_presets_remove,
+    PATHGLIDE_OT_preset_add,
+)
+from .smoothing import PATHGLIDE_OT_smooth_path
+from .timing import PATHGLIDE_OT_timing_curve_new, PATHGLIDE_OT_timing_keys_import, preview_icon
+
+
+class _PathglidePanel:
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Pathglide"
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        return context.active_object is not None
+
+    @staticmethod
+    def _layout(panel: bpy.types.Panel) -> bpy.types.UILayout:
+        layout = panel.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        return layout
+
+
+class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Pathglide"
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        return True
+
+    def draw(self, context: bpy.types.Context) -> None:
+        layout = self._layout(self)
+        obj = context.active_object
+        if obj is None:
+            layout.label(text="Select an object to move along a path", icon="INFO")
+            return
+        settings = obj.pathglide
+        row = layout.row(align=True)
+        row.menu(PATHGLIDE_MT_presets.__name__, text="Presets", icon="PRESET")
+        row.operator(PATHGLIDE_OT_preset_add.bl_idname, text="", icon="ADD")
+        row.menu(PATHGLIDE_MT_presets_remove.__name__, text="", icon="REMOVE")
+        row = layout.row(align=True)
+        row.prop(settings, "path")
+        row.operator(PATHGLIDE_OT_path_through_points.bl_idname, text="", icon="CURVE_BEZCURVE")
+        row.operator(PATHGLIDE_OT_smooth_path.bl_idname, text="", icon="MOD_SMOOTH")
+        path = settings.path
+        if path is not None:
+            self._draw_path(layout, obj, settings, path)
+        col = layout.column(heading="Frames")
+        col.prop(settings, "use_scene_range")
+        sub = col.column(align=True)
+        if settings.use_scene_range:
+            sub.enabled = False
+            sub.prop(context.scene, "frame_start", text="Start")
+            sub.prop(context.scene, "frame_end", text="End")
+        else:
+            sub.prop(settings, "frame_start")
+            sub.prop(settings, "frame_end")
+
+
+    @staticmethod
+    def _draw_path(layout: bpy.types.UILayout, obj: bpy.types.Object, settings, path: bpy.types.Object) -> None:
+        if path == obj:
+            layout.label(text="The path is the object itself", icon="ERROR")
+            return
+        count = len(path.data.splines) if path.type == "CURVE" else len(path.data.curves) if path.type == "CURVES" else 1
+        if count > 1:
+            layout.prop(settings, "join_splines")
+            if not settings.join_splines:
+                layout.prop(settings, "spline", text=f"Spline (of {count})")
+        family = None
+        if path.type == "MESH":
+            layout.prop(settings, "family")
+            if settings.family in ("CATMULL_ROM", "NATURAL_CUBIC", "LAGRANGE"):
+                layout.prop(settings, "family_parameterisation")
+            elif settings.family == "KOCHANEK_BARTELS":
+                col = layout.column(align=True)
+                for name in ("family_tension", "family_continuity", "family_bias"):
+                    col.prop(settings, name)
+            elif settings.family == "BSPLINE":
+                layout.prop(settings, "family_degree")
+            family = family_text(settings)
+        spline = None if settings.join_splines else int(settings.spline)
+        facts, continuity = path_facts(path, spline, bool(settings.join_splines), family)
+        box = layout.box().column(align=True)
+        if facts:
+            box.label(text=facts, icon="CURVE_PATH")
+            box.label(text=f"Continuity: {continuity}")
+        else:
+            box.label(text=continuity, icon="ERROR")
+
+
+class VIEW3D_PT_pathglide_timing(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Timing"
+    bl_parent_id = "VIEW3D_PT_pathglide"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        layout = self._layout(self)
+        obj = context.active_object
+        settings = obj.pathglide
+        row = layout.row(align=True)
+        row.menu(PATHGLIDE_MT_timing_presets.__name__, text="Timing Presets", icon="PRESET")
+        add = row.operator(PATHGLIDE_OT_preset_add.bl_idname, text="", icon="ADD")
+        add.kind = "timing"
+        row.menu(PATHGLIDE_MT_timing_presets_remove.__name__, text="", icon="REMOVE")
+        layout.prop(settings, "timing_source")
+        if settings.timing_source == "FUNCTION":
+            layout.prop(settings, "timing")
+            for prop in timing_parameter_props(settings):
+                layout.prop(settings, prop)
+        elif settings.timing_source == "KEYS":
+            layout.prop(settings, "timing_keys_kind")
+            count = settings.timing_keys_json.count("[") - 1 if settings.timing_keys_json else 0
+            layout.label(text=f"{max(count, 0)} key(s)", icon="KEYINGSET")
+            op = layout.operator(PATHGLIDE_OT_timing_keys_import.bl_idname, icon="IMPORT")
+            op.kind = settings.timing_keys_kind
+        else:
+            node = drawn_curve_node(settings)
+            if node is None:
+                layout.operator(PATHGLIDE_OT_timing_curve_new.bl_idname, icon="FCURVE")
+            else:
+                layout.template_curve_mapping(node, "mapping")
+        layout.label(text="Distance (white) and speed (orange) over time:")
+        icon = preview_icon(obj)
+        if icon:
+            layout.template_icon(icon_value=icon, scale=6.0)
+
+
+class VIEW3D_PT_pathglide_orientation(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Orientation"
+    bl_parent_id = "VIEW3D_PT_pathglide"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        draw_orientation(self._layout(self), context.active_object)
+
+
+class VIEW3D_PT_pathglide_camera(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Centre of Interest"
+    bl_parent_id = "VIEW3D_PT_pathglide_orientation"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        draw_camera(self._layout(self), context.active_object)
+
+
+class VIEW3D_PT_pathglide_roll(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Roll and Banking"
+    bl_parent_id = "VIEW3D_PT_pathglide_orientation"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context: bpy.types.Context) -> None:
+        draw_roll(self._layout(self), context.active_object)
+
+
+class VIEW3D_PT_pathglide_bake(_PathglidePanel, bpy.types.Panel):
+    bl_label = "Bake"
+    bl_parent_id = "VIEW3D_PT_pathglide"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        layout = self._layout(self)
+        settings = context.active_object.pathglide
+        layout.prop(settings, "rotation")
+        layout.prop(settings, "interpolation")
+        layout.prop(settings, "replace")
+        row = layout.row(align=True)
+        row.scale_y = 1.4
+        row.operator(PATHGLIDE_OT_bake.bl_idname, text="Bake", icon="REC")
+        row.operator(PATHGLIDE_OT_clear_bake.bl_idname, text="Clear Bake", icon="X")
+        rec = settings.record
+        if rec.is_baked:
+            layout.label(text=f"Baked frames {rec.frame_start}-{rec.frame_end} into {rec.action_name!r}", icon="CHECKMARK")
+            layout.label(
+                text=f"Fastest turn {rec.max_angular_velocity:.0f}°/s at frame {rec.max_angular_velocity_frame}",
+                icon="ORIENTATION_GIMBAL",
+            )
+            for text in json.loads(rec.warnings_json or "[]")[:4]:
+                box = layout.box()
+                for k, line in enumerate(textwrap.wrap(text, 48)[:4]):
+                    box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
+
+
+CLASSES = (
+    VIEW3D_PT_pathglide,
+    VIEW3D_PT_pathglide_timing,
+    VIEW3D_PT_pathglide_orientation,
+    VIEW3D_PT_pathglide_camera,
+    VIEW3D_PT_pathglide_roll,
+    VIEW3D_PT_pathglide_bake,
+)

@@ -1,0 +1,269 @@
+"""Sampled motion along a path: positions and orientations for every frame.
+
+This is where the core's parts meet: the distance-time function gives the distance
+travelled at each frame, the arc-length table turns distance into the path parameter,
+the path gives position and tangent, and :mod:`.frames` turns directions into
+rotations.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..arclength import ArcLength
+from ..errors import InvalidParameterError
+from ..messages import Message, frame_ranges_text
+from ..orientation import Orientation, OrientationInputs, orient
+from ..paths.path import Path
+from ..rotations.frames import parse_axis, runs
+from ..rotations.matrices import hemisphere_continuous, quaternion_from_matrix
+from ..rotations.quaternion import angle_between
+from ..timing import DistanceFunction, SineEase
+
+#: Blender's frame limit (MAXFRAME); keys beyond it cannot be edited in Blender, and
+#: float32 key times stop resolving whole frames far beyond it (2**24).
+MAX_FRAME = 1048574
+
+
+@dataclasses.dataclass(frozen=True)
+class MotionSpec:
+    """How one object moves along one path, in frames.
+
+    Attributes
+    ----------
+    frame_start, frame_end : int
+        First and last frame, inclusive; one sample per frame.  ``frame_end`` must be
+        greater than ``frame_start``.
+    timing : DistanceFunction
+        Normalised distance as a function of normalised time; ``s(0)`` is at the
+        start of the path at ``frame_start``, ``s(1)`` at its end at ``frame_end``.
+    orientation : Orientation or str
+        How the object faces (see :mod:`.orientation`); text such as
+        ``"rmf:bank=1"`` is parsed.
+    forward_axis, up_axis : str
+        Local axes sent forward and up, e.g. ``"+Y"``/``"+Z"`` (Follow Path's default)
+        or ``"-Z"``/``"+Y"`` (cameras and lights).
+    world_up : tuple of 3 float
+        Reference up direction in world space (Blender's world up is +Z).
+    fps : float
+        Frames per second: banking needs real speeds, the report angular velocity.
+    """
+
+    frame_start: int
+    frame_end: int
+    timing: DistanceFunction = SineEase()
+    orientation: Orientation = Orientation()
+    forward_axis: str = "+Y"
+    up_axis: str = "+Z"
+    world_up: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    fps: float = 24.0
+
+    def __post_init__(self) -> None:
+        for name in ("frame_start", "frame_end"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise InvalidParameterError(f"`{name}` must be a whole frame number, got {value!r}.", name)
+            if abs(value) > MAX_FRAME:
+                raise InvalidParameterError(
+                    f"`{name}` ({value}) is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", name
+                )
+        if self.frame_end <= self.frame_start:
+            raise InvalidParameterError(
+                f"The end frame ({self.frame_end}) must be after the start frame ({self.frame_start}).",
+                "frame_end",
+            )
+        if not isinstance(self.timing, DistanceFunction):
+            raise InvalidParameterError(
+                f"`timing` must be a DistanceFunction, got {type(self.timing).__name__}.", "timing"
+            )
+        if isinstance(self.orientation, str):
+            object.__setattr__(self, "orientation", Orientation.from_text(self.orientation))
+        if not isinstance(self.orientation, Orientation):
+            raise InvalidParameterError(
+                f"`orientation` must be an Orientation or its text, got {type(self.orientation).__name__}.",
+                "orientation",
+            )
+        if isinstance(self.fps, bool) or not isinstance(self.fps, (int, float)) or not (math.isfinite(self.fps) and self.fps > 0):
+            raise InvalidParameterError(f"`fps` must be a positive number of frames per second, got {self.fps!r}.", "fps")
+        fi, _ = parse_axis(self.forward_axis, "forward_axis")
+        ui, _ = parse_axis(self.up_axis, "up_axis")
+        if fi == ui:
+            raise InvalidParameterError(
+                f"The forward axis ({self.forward_axis}) and the up axis ({self.up_axis}) must differ.",
+                "up_axis",
+            )
+        up = np.asarray(self.world_up, dtype=np.float64)
+        if up.shape != (3,) or not np.isfinite(up).all() or not np.linalg.norm(up) > 0:
+            raise InvalidParameterError(f"`world_up` must be a non-zero 3D vector, got {self.world_up!r}.", "world_up")
+
+    @property
+    def frames(self) -> NDArray[np.float64]:
+        """Frame numbers, shape (F,), ``F = frame_end - frame_start + 1``."""
+        return np.arange(self.frame_start, self.frame_end + 1, dtype=np.float64)
+
+
+@dataclasses.dataclass
+class Motion:
+    """One object's sampled motion; every array has one row per frame.
+
+    Attributes
+    ----------
+    frames : ndarray, shape (F,)
+        Frame numbers.
+    times : ndarray, shape (F,)
+        Normalised time in [0, 1].
+    distances : ndarray, shape (F,)
+        Arc length travelled, scene units.
+    parameters : ndarray, shape (F,)
+        Path parameter ``u`` at each frame.
+    positions : ndarray, shape (F, 3)
+        World-space positions, on the path.
+    rotations : ndarray, shape (F, 3, 3)
+        World-space rotation matrices (columns: local X, Y, Z axes).
+    quaternions : ndarray, shape (F, 4)
+        The same rotations as unit quaternions **w, x, y, z**, hemisphere-continuous.
+    path_length : float
+        Length of the whole path, scene units.
+    max_speed_deviation : float
+        Largest difference between the distance covered in a frame and the distance
+        the timing asks for, relative to the largest per-frame distance.
+    messages : list of Message
+    angular_velocity : ndarray, shape (F - 1,)
+        Rotation from each frame to the next, degrees per second.
+    roll : ndarray, shape (F,)
+        Roll added about forward (constant, keyed, tilt, banking), radians.
+    """
+
+    frames: NDArray[np.float64]
+    times: NDArray[np.float64]
+    distances: NDArray[np.float64]
+    parameters: NDArray[np.float64]
+    positions: NDArray[np.float64]
+    rotations: NDArray[np.float64]
+    quaternions: NDArray[np.float64]
+    path_length: float
+    max_speed_deviation: float
+    messages: list[Message]
+    angular_velocity: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
+    roll: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def max_angular_velocity(self) -> float:
+        """Fastest turn, degrees per second (0 for a single frame)."""
+        return float(self.angular_velocity.max(initial=0.0))
+
+    @property
+    def max_angular_velocity_frame(self) -> int | None:
+        """Frame at which the fastest turn starts."""
+        if not self.angular_velocity.size:
+            return None
+        return int(self.frames[int(np.argmax(self.angular_velocity))])
+
+
+def sample(
+    path: Path,
+    spec: MotionSpec,
+    *,
+    arclength: ArcLength | None = None,
+    look_at: ArrayLike | None = None,
+    inputs: OrientationInputs | None = None,
+) -> Motion:
+    """Sample an object's motion along a path at every frame of ``spec``.
+
+    Parameters
+    ----------
+    path : Path
+        The path in world space.
+    spec : MotionSpec
+    arclength : ArcLength, optional
+        A prepared table of ``path`` (pass one to share it between objects).
+    look_at : array_like, shape (3,) or (F, 3), optional
+        World-space target for ``orientation="look-at"``: a point, or one point per
+        frame (a moving target).  Required for that orientation, ignored otherwise.
+        Shorthand for ``inputs.look_at``.
+    inputs : OrientationInputs, optional
+        Up references, a centre-of-interest curve, the curve's tilt
+        (see :class:`~.orientation.OrientationInputs`).
+
+    Returns
+    -------
+    Motion
+
+    Raises
+    ------
+    InvalidParameterError
+        ``look_at`` missing or of the wrong shape; the target coincides with the
+        object on every frame.
+    """
+    table = arclength if arclength is not None else ArcLength(path)
+    if table.path is not path:
+        raise InvalidParameterError("`arclength` was prepared for a different path.", "arclength")
+    frames = spec.frames
+    times = (frames - spec.frame_start) / float(spec.frame_end - spec.frame_start)
+    timing = spec.timing
+    fraction = timing.value(times)
+    messages: list[Message] = []
+    if not timing.may_reverse:
+        back = np.flatnonzero(np.diff(fraction) < -1e-12)
+        if back.size:
+            i = int(back[0]) + 1
+            raise InvalidParameterError(
+                f"The timing {timing.text()!r} goes backwards at t = {times[i]:.4g} (frame {frames[i]:g}); choose a "
+                "timing that only moves forward, or keys that go back on purpose.",
+                "timing",
+            )
+    beyond = (fraction < 0) | (fraction > 1)
+    if beyond.any():
+        spans = [(int(frames[a]), int(frames[b])) for a, b in runs(beyond)]
+        messages.append(Message.warning(
+            f"The timing {timing.text()!r} goes past the ends of the path at frames {frame_ranges_text(spans)}; "
+            "the object waits at the end there."
+        ))
+        fraction = np.clip(fraction, 0.0, 1.0)
+    if hasattr(timing, "scale"):
+        messages.append(Message.info(
+            f"The velocity sketch was scaled by {timing.scale:.6g} so that it covers exactly the whole path."
+        ))
+    if not getattr(table, "converged", True):
+        messages.append(Message.warning(
+            f"The arc length did not reach its tolerance (estimated error {table.error_estimate:.3g} of "
+            f"{table.length:.6g}); the path has a sharp kink or extreme weights."
+        ))
+    distances = fraction * table.length
+    u = table.u_of_s(distances)
+    positions = path.evaluate(u)
+    if look_at is not None:
+        inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=np.asarray(look_at, dtype=np.float64))
+    oriented = orient(
+        table, u, distances, positions, frames, times, spec.orientation,
+        fps=spec.fps, forward_axis=spec.forward_axis, up_axis=spec.up_axis, world_up=spec.world_up, inputs=inputs,
+    )
+    messages.extend(oriented.messages)
+    rotations = oriented.rotations
+    quaternions = hemisphere_continuous(quaternion_from_matrix(rotations))
+    angular = np.degrees(angle_between(quaternions[:-1], quaternions[1:])) * spec.fps
+
+    achieved = np.diff(table.s_of_u(u))
+    wanted = np.diff(distances)
+    biggest = float(np.max(np.abs(wanted))) if wanted.size else 0.0
+    deviation = float(np.max(np.abs(achieved - wanted)) / biggest) if biggest > 0 else 0.0
+    if not math.isfinite(deviation):  # pragma: no cover - defensive
+        deviation = math.inf
+    return Motion(
+        frames=frames,
+        times=times,
+        distances=distances,
+        parameters=u,
+        positions=positions,
+        rotations=rotations,
+        quaternions=quaternions,
+        path_length=table.length,
+        max_speed_deviation=deviation,
+        messages=messages,
+        angular_velocity=angular,
+        roll=oriented.roll,
+    )

@@ -1,0 +1,636 @@
+"""Curves through (or near) points: the interpolation families of the lecture.
+
+Every family returns a :class:`~.path.Path` on the segment grid, one piece per pair of
+neighbouring points (B-splines: one piece per knot span).  The cubic families return
+an exact :class:`~.bezier.BezierPath`, so the result converts to a Blender Bézier
+curve without loss.
+
+=================  ========  =========  ===============================================
+family             passes    control    continuity at joints
+=================  ========  =========  ===============================================
+linear             yes       local      C0
+catmull-rom        yes       local      C1 (G1 for centripetal/chordal)
+kochanek-bartels   yes       local      C1 when continuity = 0, else C0
+hermite            yes       local      C1 with the given tangents
+natural-cubic      yes       global     C2
+bspline            no        local      C(degree - 1) (uniform knots)
+parabolic          yes       local      C1
+lagrange           yes       global     C-infinity (one polynomial; oscillates)
+=================  ========  =========  ===============================================
+"""
+
+from __future__ import annotations
+
+from math import comb
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..checks import float_array, whole_number
+from ..errors import InvalidParameterError, PathError
+from ..messages import Message
+from .bezier import BezierPath
+from .nurbs import BSplinePath
+from .path import Path, PolynomialPath, _affine
+
+#: Family names accepted by :func:`through_points` (and the panel and CLI).
+FAMILIES = (
+    "linear", "catmull-rom", "kochanek-bartels", "hermite", "natural-cubic", "bspline", "parabolic", "lagrange",
+)
+#: Knot spacing of the parameterised families: the exponent of the chord length.
+PARAMETERISATIONS = {"uniform": 0.0, "centripetal": 0.5, "chordal": 1.0}
+#: Lagrange interpolation through more points than this gets a warning.
+LAGRANGE_WARN_POINTS = 6
+#: ... and through more than this is refused (the polynomial is numerically useless).
+LAGRANGE_MAX_POINTS = 30
+
+
+def _points(points: ArrayLike, minimum: int = 2) -> NDArray[np.float64]:
+    p = float_array(points, "points")
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise PathError(f"`points` must have shape (n, 3), got {p.shape}.", "points")
+    if len(p) < minimum:
+        raise PathError(f"This curve needs at least {minimum} points, got {len(p)}.", "points")
+    bad = np.flatnonzero(~np.isfinite(p).all(axis=1))
+    if bad.size:
+        raise PathError(f"Point {int(bad[0])} is not finite (NaN or inf).", "points")
+    return p
+
+
+def _distinct(p: NDArray[np.float64], cyclic: bool) -> tuple[NDArray[np.float64], list[Message]]:
+    """Drop points equal to their predecessor (zero chords break the knot spacing);
+    on a closed path, also points at the end equal to the first (the closing chord).
+
+    "Equal" is within 1e-12 of the points' extent: a chord that short is below the
+    resolution of the coordinates (and its length may even underflow to zero).
+    """
+    tol = 1e-12 * float(np.ptp(p, axis=0).max()) if len(p) else 0.0
+
+    def coincide(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.bool_]:
+        return np.all(a == b, axis=-1) | (np.linalg.norm(a - b, axis=-1) <= tol)
+
+    same = coincide(p[1:], p[:-1])
+    keep = np.concatenate([[True], ~same])
+    if cyclic:
+        last = len(p) - 1
+        while last > 0 and (not keep[last] or coincide(p[last], p[0])):
+            keep[last] = False
+            last -= 1
+    messages = []
+    if not keep.all():
+        dropped = np.flatnonzero(~keep).tolist()
+        messages.append(Message.info(
+            f"Repeated point(s) {dropped[:10]} dropped (a point equal to the one before it"
+            + (", or to the first point of a closed path)." if cyclic else ").")
+        ))
+    q = p[keep]
+    if len(q) < 2:
+        raise PathError("All the points coincide; there is no path through them.", "points")
+    if cyclic and len(q) < 3:
+        raise PathError(
+            f"A closed path needs at least 3 distinct points, got {len(q)} once repeats are dropped.", "points"
+        )
+    return q, messages
+
+
+def _hermite_to_bezier(
+    p0: NDArray, p1: NDArray, m0: NDArray, m1: NDArray, cyclic: bool, widths: NDArray | None = None
+) -> BezierPath:
+    """Cubic Hermite pieces (end points, end tangents per unit parameter) as Bézier."""
+    control = np.stack([p0, p0 + m0 / 3.0, p1 - m1 / 3.0, p1], axis=1)
+    return BezierPath(control, cyclic, widths)
+
+
+def _neighbours(p: NDArray[np.float64], cyclic: bool, ends: str) -> NDArray[np.float64]:
+    """Points with one neighbour added at each end: P[-1], P[0], ..., P[n-1], P[n]."""
+    if cyclic:
+        return np.concatenate([p[-1:], p, p[:2]])
+    if ends == "repeat":
+        first, last = p[:1], p[-1:]
+    elif ends == "extrapolate":
+        first, last = 2 * p[:1] - p[1:2], 2 * p[-1:] - p[-2:-1]
+    else:
+        raise InvalidParameterError(f"`ends` must be 'extrapolate' or 'repeat', got {ends!r}.", "ends")
+    return np.concatenate([first, p, last])
+
+
+def _knot_steps(q: NDArray[np.float64], alpha: float) -> NDArray[np.float64]:
+    return np.linalg.norm(np.diff(q, axis=0), axis=1) ** alpha
+
+
+# ---------------------------------------------------------------------------- families
+def linear(points: ArrayLike, cyclic: bool = False) -> BezierPath:
+    """The polygon through the points (exact Bézier form, uniform speed per edge)."""
+    return BezierPath.from_polyline(_points(points), cyclic=cyclic)
+
+
+def catmull_rom(points: ArrayLike, parameterisation: str = "centripetal", cyclic: bool = False, ends: str = "extrapolate") -> BezierPath:
+    """Catmull-Rom spline: uniform, centripetal or chordal (Barry-Goldman form).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+    parameterisation : {"uniform", "centripetal", "chordal"}
+        Knot spacing ``|P[i+1] - P[i]| ** alpha`` with alpha 0, 1/2, 1.  Centripetal
+        never forms cusps or self-intersections within a segment.
+    cyclic : bool
+    ends : {"extrapolate", "repeat"}
+        Phantom end points of an open curve: reflected (``2 P[0] - P[1]``) or the end
+        point repeated (as Blender's Curves objects do).
+
+    Returns
+    -------
+    BezierPath
+        ``n - 1`` segments (``n`` when cyclic).
+    """
+    if parameterisation not in PARAMETERISATIONS:
+        raise InvalidParameterError(
+            f"`parameterisation` must be one of {', '.join(PARAMETERISATIONS)}, got {parameterisation!r}.",
+            "parameterisation",
+        )
+    p = _points(points)
+    if parameterisation != "uniform":
+        p, _ = _distinct(p, cyclic)
+    q = _neighbours(p, cyclic, ends)
+    dt = _knot_steps(q, PARAMETERISATIONS[parameterisation])
+    count = len(p) if cyclic else len(p) - 1
+    i = np.arange(count)
+    p0, p1, p2, p3 = q[i], q[i + 1], q[i + 2], q[i + 3]
+    d0, d1, d2 = dt[i, None], dt[i + 1, None], dt[i + 2, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        m1 = (p1 - p0) / d0 - (p2 - p0) / (d0 + d1) + (p2 - p1) / d1
+        m2 = (p2 - p1) / d1 - (p3 - p1) / (d1 + d2) + (p3 - p2) / d2
+    # A repeated phantom end point (zero chord) has no difference quotient: drop that term.
+    m1 = np.where(d0 > 0, m1, (p2 - p1) / d1)
+    m2 = np.where(d2 > 0, m2, (p2 - p1) / d1)
+    return _hermite_to_bezier(p1, p2, m1 * d1, m2 * d1, cyclic, d1[:, 0])
+
+
+def kochanek_bartels(
+    points: ArrayLike,
+    tension: ArrayLike = 0.0,
+    continuity: ArrayLike = 0.0,
+    bias: ArrayLike = 0.0,
+    cyclic: bool = False,
+) -> BezierPath:
+    """Kochanek-Bartels (TCB) spline, uniform parameter; (0, 0, 0) is Catmull-Rom.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+    tension, continuity, bias : float or array_like, shape (n,)
+        Per point or for all: tension 1 stops at the point, -1 loosens; continuity
+        breaks the tangent (a corner at -1/1); bias leans the curve to one side.
+    """
+    p = _points(points)
+    n = len(p)
+    params = []
+    for name, value in (("tension", tension), ("continuity", continuity), ("bias", bias)):
+        v = float_array(value, name, InvalidParameterError)
+        if v.ndim == 0:
+            v = np.full(n, float(v))
+        if v.shape != (n,) or not np.isfinite(v).all():
+            raise InvalidParameterError(f"`{name}` must be a number or one number per point ({n}).", name)
+        params.append(v)
+    t, c, b = params
+    q = np.concatenate([p[-1:], p, p[:1]]) if cyclic else _neighbours(p, False, "extrapolate")
+    before, after = q[1:-1] - q[:-2], q[2:] - q[1:-1]  # P[i] - P[i-1], P[i+1] - P[i]
+    k = (1 - t)[:, None] / 2
+    outgoing = k * ((1 + c) * (1 + b))[:, None] * before + k * ((1 - c) * (1 - b))[:, None] * after
+    incoming = k * ((1 - c) * (1 + b))[:, None] * before + k * ((1 + c) * (1 - b))[:, None] * after
+    count = n if cyclic else n - 1
+    i = np.arange(count)
+    j = (i + 1) % n
+    return _hermite_to_bezier(p[i], p[j], outgoing[i], incoming[j], cyclic)
+
+
+def hermite(points: ArrayLike, tangents: ArrayLike, cyclic: bool = False) -> BezierPath:
+    """Cubic Hermite spline with the given tangents (per unit of segment parameter).
+
+    Parameters
+    ----------
+    points, tangents : array_like, shape (n, 3)
+    """
+    p = _points(points)
+    m = np.array(tangents, dtype=np.float64)
+    if m.shape != p.shape or not np.isfinite(m).all():
+        raise InvalidParameterError(f"`tangents` must be finite with the shape of `points` {p.shape}.", "tangents")
+    count = len(p) if cyclic else len(p) - 1
+    i = np.arange(count)
+    j = (i + 1) % len(p)
+    return _hermite_to_bezier(p[i], p[j], m[i], m[j], cyclic)
+
+
+def _solve_tridiagonal(lower: NDArray, diag: NDArray, upper: NDArray, rhs: NDArray) -> NDArray:
+    """Thomas algorithm; rhs shape (n, k).  Diagonally dominant systems only."""
+    n = len(diag)
+    c = np.zeros(n)
+    d = np.zeros_like(rhs)
+    c[0] = upper[0] / diag[0]
+    d[0] = rhs[0] / diag[0]
+    for i in range(1, n):
+        denom = diag[i] - lower[i] * c[i - 1]
+        c[i] = upper[i] / denom if i < n - 1 else 0.0
+        d[i] = (rhs[i] - lower[i] * d[i - 1]) / denom
+    x = np.empty_like(rhs)
+    x[-1] = d[-1]
+    for i in range(n - 2, -1, -1):
+        x[i] = d[i] - c[i] * x[i + 1]
+    return x
+
+
+def natural_cubic(points: ArrayLike, parameterisation: str = "chordal", cyclic: bool = False) -> BezierPath:
+    """The C2 cubic spline through the points, natural (zero curvature) at open ends.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+    parameterisation : {"uniform", "centripetal", "chordal"}
+        Knot spacing; chordal makes the parameter follow the distance between points.
+    cyclic : bool
+        A periodic spline through the points (C2 at the closing joint too).
+
+    Notes
+    -----
+    Solves for the tangents ``D`` with respect to the knot parameter:
+    ``h[i] D[i-1] + 2 (h[i-1] + h[i]) D[i] + h[i-1] D[i+1] = 3 (h[i] dP[i-1] / h[i-1] + h[i-1] dP[i] / h[i])``,
+    a tridiagonal (cyclic: periodic tridiagonal) system solved in O(n).
+    """
+    if parameterisation not in PARAMETERISATIONS:
+        raise InvalidParameterError(
+            f"`parameterisation` must be one of {', '.join(PARAMETERISATIONS)}, got {parameterisation!r}.",
+            "parameterisation",
+        )
+    p, _ = _distinct(_points(points), cyclic)
+    q = np.concatenate([p, p[:1]]) if cyclic else p
+    h = _knot_steps(q, PARAMETERISATIONS[parameterisation])
+    dp = np.diff(q, axis=0)
+    n = len(p)
+    if cyclic:
+        if n < 3:
+            raise PathError("A cyclic spline needs at least 3 distinct points.", "points")
+        hp = np.roll(h, 1)  # h[i-1]
+        dpp = np.roll(dp, 1, axis=0)
+        diag = 2 * (hp + h)
+        rhs = 3 * (h[:, None] * dpp / hp[:, None] + hp[:, None] * dp / h[:, None])
+        lower, upper = h.copy(), hp.copy()  # coefficients of D[i-1] and D[i+1]
+        # Periodic system by Sherman-Morrison: A = T + u v^T with the corner terms.
+        gamma = -diag[0]
+        diag_mod = diag.copy()
+        diag_mod[0] -= gamma
+        diag_mod[-1] -= lower[0] * upper[-1] / gamma
+        uvec = np.zeros(n)
+        uvec[0], uvec[-1] = gamma, upper[-1]
+        y = _solve_tridiagonal(lower, diag_mod, upper, rhs)
+        z = _solve_tridiagonal(lower, diag_mod, upper, uvec[:, None])[:, 0]
+        vz = z[0] + lower[0] / gamma * z[-1]
+        vy = y[0] + lower[0] / gamma * y[-1]
+        d = y - np.outer(z, vy / (1.0 + vz))
+        i = np.arange(n)
+        j = (i + 1) % n
+        return _hermite_to_bezier(p[i], p[j], d[i] * h[:, None], d[j] * h[:, None], True, h)
+    if n == 2:
+        return linear(p)
+    diag = np.empty(n)
+    lower = np.zeros(n)
+    upper = np.zeros(n)
+    rhs = np.empty((n, 3))
+    diag[0], upper[0], rhs[0] = 2.0, 1.0, 3 * dp[0] / h[0]
+    diag[-1], lower[-1], rhs[-1] = 2.0, 1.0, 3 * dp[-1] / h[-1]
+    diag[1:-1] = 2 * (h[:-1] + h[1:])
+    lower[1:-1] = h[1:]
+    upper[1:-1] = h[:-1]
+    rhs[1:-1] = 3 * (h[1:, None] * dp[:-1] / h[:-1, None] + h[:-1, None] * dp[1:] / h[1:, None])
+    d = _solve_tridiagonal(lower, diag, upper, rhs)
+    return _hermite_to_bezier(p[:-1], p[1:], d[:-1] * h[:, None], d[1:] * h[:, None], False, h)
+
+
+def uniform_knots(n_control: int, degree: int, clamped: bool = True) -> NDArray[np.float64]:
+    """Uniform knots for a B-spline; clamped (open uniform) ones end at the end points."""
+    d = int(degree)
+    if clamped:
+        inner = np.arange(1, n_control - d, dtype=np.float64)
+        return np.concatenate([np.zeros(d + 1), inner, np.full(d + 1, float(n_control - d))])
+    return np.arange(n_control + d + 1, dtype=np.float64)
+
+
+def bspline(
+    points: ArrayLike,
+    degree: int = 3,
+    knots: ArrayLike | str = "clamped",
+    cyclic: bool = False,
+) -> BSplinePath:
+    """B-spline with the points as control points (approximating: it passes near them).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        Control points, at least ``degree + 1`` (open) or 2 (cyclic).
+    degree : int
+    knots : {"clamped", "uniform"} or array_like
+        ``clamped`` (open uniform: starts and ends on the end points), ``uniform``, or
+        an explicit non-decreasing knot vector (a non-uniform B-spline) of length
+        ``n + degree + 1`` (cyclic: ``n + 2 degree + 1``).
+    """
+    p = _points(points)
+    d = whole_number(degree, "degree", 1)
+    if isinstance(knots, str):
+        if knots not in ("clamped", "uniform"):
+            raise InvalidParameterError(f"`knots` must be 'clamped', 'uniform' or a knot vector, got {knots!r}.", "knots")
+        n_used = len(p) + (d if cyclic else 0)
+        t = uniform_knots(n_used, d, clamped=(knots == "clamped" and not cyclic))
+    else:
+        t = float_array(knots, "knots")
+    return BSplinePath(p, t, d, cyclic=cyclic)
+
+
+def parabolic(points: ArrayLike, cyclic: bool = False) -> BezierPath:
+    """Piecewise parabolic blending (Overhauser), chord-length parabolas.
+
+    On the segment from ``P[i]`` to ``P[i+1]`` the parabola through ``P[i-1], P[i],
+    P[i+1]`` and the one through ``P[i], P[i+1], P[i+2]`` are blended linearly; each
+    parabola is parameterised by the chord lengths of its three points.  The end
+    segments of an open curve use their single parabola.  The result is a C1 cubic
+    through every point; with equal chords it is the uniform Catmull-Rom spline.
+    """
+    p, _ = _distinct(_points(points), cyclic)
+    n = len(p)
+    if n == 2:
+        return linear(p, cyclic)
+    q = np.concatenate([p, p[:1]]) if cyclic else p
+    chord = np.linalg.norm(np.diff(q, axis=0), axis=1)
+
+    def parabola_tangent(a: NDArray, b: NDArray, c: NDArray, ha: NDArray, hb: NDArray) -> NDArray:
+        """Derivative at ``b`` (parameter 0) of the parabola through a, b, c at -ha, 0, hb."""
+        return ((b - a) * hb[:, None] / ha[:, None] + (c - b) * ha[:, None] / hb[:, None]) / (ha + hb)[:, None]
+
+    count = n if cyclic else n - 1
+    i = np.arange(count)
+    j = (i + 1) % n
+    h = chord[i]
+    # Tangent of the blend at each end of a segment: blending two parabolas linearly
+    # gives a cubic whose end tangents are those parabolas' tangents (per unit length).
+    if cyclic:
+        prev = (i - 1) % n
+        nxt = (i + 2) % n
+        t0 = parabola_tangent(p[prev], p[i], p[j], chord[prev], h)
+        t1 = parabola_tangent(p[i], p[j], p[nxt], h, chord[j % len(chord)])
+    else:
+        t0 = np.empty((count, 3))
+        t1 = np.empty((count, 3))
+        inner = i >= 1
+        t0[inner] = parabola_tangent(p[i[inner] - 1], p[i[inner]], p[j[inner]], chord[i[inner] - 1], h[inner])
+        last = j <= n - 2
+        t1[last] = parabola_tangent(p[i[last]], p[j[last]], p[j[last] + 1], h[last], chord[j[last]])
+        # End segments: the one parabola through their three points, at its ends.
+        a, b, c = p[0], p[1], p[2]
+        t0[0] = _parabola_end_tangent(a, b, c, chord[0], chord[1], at_start=True)
+        a, b, c = p[-3], p[-2], p[-1]
+        t1[-1] = _parabola_end_tangent(a, b, c, chord[-2], chord[-1], at_start=False)
+    return _hermite_to_bezier(p[i], p[j], t0 * h[:, None], t1 * h[:, None], cyclic, h)
+
+
+def _parabola_end_tangent(a: NDArray, b: NDArray, c: NDArray, hab: float, hbc: float, at_start: bool) -> NDArray:
+    """Tangent (per unit length) of the parabola through a, b, c (at 0, hab, hab + hbc)
+    at ``a`` or at ``c``."""
+    s1, s2 = hab, hab + hbc
+    # q(s) = a + beta s + gamma s^2 with q(s1) = b, q(s2) = c.
+    m = np.array([[s1, s1 * s1], [s2, s2 * s2]])
+    beta, gamma = np.linalg.solve(m, np.stack([b - a, c - a]))
+    return beta if at_start else beta + 2 * gamma * s2
+
+
+class LagrangePath(Path):
+    """The single polynomial through all points, evaluated in barycentric form.
+
+    The barycentric formula is numerically stable where a power or Bernstein
+    expansion of a high-degree polynomial is not; derivatives come from the
+    differentiation matrix at the nodes, interpolated the same way.  Piece ``i`` spans
+    the knot interval ``[tau[i], tau[i+1]]``.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+    tau : array_like, shape (n,)
+        Increasing knots (the parameter at each point).
+    """
+
+    def __init__(self, points: ArrayLike, tau: ArrayLike) -> None:
+        p = np.array(points, dtype=np.float64)
+        t = np.array(tau, dtype=np.float64)
+        span = t[-1] - t[0]
+        x = (t - t[0]) / span  # nodes in [0, 1]: weights neither overflow nor underflow
+        diff = x[:, None] - x[None, :]
+        np.fill_diagonal(diff, 1.0)
+        w = 1.0 / diff.prod(axis=1)
+        w /= np.abs(w).max()
+        d = (w[None, :] / w[:, None]) / diff
+        np.fill_diagonal(d, 0.0)
+        np.fill_diagonal(d, -d.sum(axis=1))
+        self._x, self._w, self._d = x, w, d
+        self._tau, self._span = t, span
+        self._values = [p]  # values of the n-th derivative (per unit of tau) at the nodes
+        self._widths = np.diff(t)
+
+    @property
+    def n_segments(self) -> int:
+        return len(self._x) - 1
+
+    @property
+    def cyclic(self) -> bool:
+        return False
+
+    @property
+    def knot_widths(self) -> NDArray[np.float64]:
+        return self._widths
+
+    def _node_values(self, n: int) -> NDArray[np.float64]:
+        while len(self._values) <= n:
+            self._values.append((self._d @ self._values[-1]) / self._span)
+        return self._values[n]
+
+    def _barycentric(self, xq: NDArray[np.float64], f: NDArray[np.float64]) -> NDArray[np.float64]:
+        dx = xq[:, None] - self._x[None, :]
+        # Nodes are in [0, 1]: closer than 1e-14 is the node itself (w / dx would
+        # overflow for the subnormal distances just past it).
+        exact = np.abs(dx) < 1e-14
+        dx[exact] = 1.0
+        k = self._w[None, :] / dx
+        with np.errstate(divide="ignore", invalid="ignore"):  # rows at a node are replaced below
+            out = (k @ f) / k.sum(axis=1)[:, None]
+        hit = exact.any(axis=1)
+        out[hit] = f[np.argmax(exact[hit], axis=1)]
+        return out
+
+    def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        if not isinstance(n, (int, np.integer)) or n < 0:
+            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
+        seg, t = self.locate(u)
+        shape = np.shape(seg)
+        seg, t = seg.ravel(), t.ravel()
+        if n >= len(self._x):
+            return np.zeros(shape + (3,))
+        tau = self._tau[seg] + t * self._widths[seg]
+        out = self._barycentric((tau - self._tau[0]) / self._span, self._node_values(n))
+        return (out * self._widths[seg, None] ** n).reshape(shape + (3,))
+
+    def transformed(self, matrix: ArrayLike) -> LagrangePath:
+        m = _affine(matrix)
+        return LagrangePath(self._values[0] @ m[:3, :3].T + m[:3, 3], self._tau)
+
+
+def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[LagrangePath, list[Message]]:
+    """The single polynomial of degree ``n - 1`` through all points (global control).
+
+    Offered for comparison: past a few points it oscillates between them (Runge's
+    phenomenon); a warning says so past :data:`LAGRANGE_WARN_POINTS` points.
+
+    Returns
+    -------
+    path : LagrangePath
+        One piece per interval between points, each a stretch of the one polynomial.
+    messages : list of Message
+    """
+    if parameterisation not in PARAMETERISATIONS:
+        raise InvalidParameterError(
+            f"`parameterisation` must be one of {', '.join(PARAMETERISATIONS)}, got {parameterisation!r}.",
+            "parameterisation",
+        )
+    p, messages = _distinct(_points(points), False)
+    n = len(p)
+    if n > LAGRANGE_MAX_POINTS:
+        raise InvalidParameterError(
+            f"Lagrange interpolation through {n} points is numerically meaningless (limit {LAGRANGE_MAX_POINTS}); "
+            "use natural-cubic or catmull-rom.",
+            "points",
+        )
+    if n > LAGRANGE_WARN_POINTS:
+        messages.append(Message.warning(
+            f"Lagrange interpolation through {n} points oscillates between them; natural-cubic or catmull-rom "
+            "follow the points more faithfully."
+        ))
+    tau = np.concatenate([[0.0], np.cumsum(_knot_steps(p, PARAMETERISATIONS[parameterisation]))])
+    exact = LagrangePath(p, tau)
+    if n <= 4:
+        # Cubic or lower: the pieces as polynomials (well conditioned at this degree),
+        # so conversion to Bézier and the closed-form arc length stay exact.
+        return _as_polynomial(exact, n - 1), messages
+    return exact, messages
+
+
+def _as_polynomial(path: Path, degree: int) -> PolynomialPath:
+    """The pieces of a path known to be polynomials of ``degree``, in Bézier form,
+    from ``degree + 1`` samples of each piece."""
+    x = np.linspace(0.0, 1.0, degree + 1)
+    bern = np.array([[comb(degree, j) * xi**j * (1 - xi) ** (degree - j) for j in range(degree + 1)] for xi in x])
+    m = path.n_segments
+    samples = path.evaluate_piece(np.repeat(np.arange(m), degree + 1), np.tile(x, m)).reshape(m, degree + 1, 3)
+    control = np.linalg.solve(bern[None, :, :], samples)
+    return PolynomialPath.from_bezier(control, knot_widths=path.knot_widths)
+
+
+def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool = False, **params: object) -> tuple[Path, list[Message]]:
+    """A path through (or, for ``bspline``, near) points, by family name.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+    family : str
+        One of :data:`FAMILIES`.
+    cyclic : bool
+        Close the path (not for ``lagrange``).
+    **params
+        The family's own parameters (``parameterisation``, ``tension``, ``degree``...).
+
+    Returns
+    -------
+    path : Path
+    messages : list of Message
+    """
+    makers = {
+        "linear": linear, "catmull-rom": catmull_rom, "kochanek-bartels": kochanek_bartels, "hermite": hermite,
+        "natural-cubic": natural_cubic, "bspline": bspline, "parabolic": parabolic,
+    }
+    if family == "lagrange":
+        if cyclic:
+            raise InvalidParameterError("Lagrange interpolation cannot make a closed path.", "cyclic")
+        return lagrange(points, **params)  # type: ignore[arg-type]
+    if family not in makers:
+        raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILIES)}.", "family")
+    messages: list[Message] = []
+    if cyclic and not (family == "bspline" and not isinstance(params.get("knots", "clamped"), str)):
+        points, params, messages = _without_closing_repeats(_points(points), params)
+    try:
+        return makers[family](points, cyclic=cyclic, **params), messages  # type: ignore[operator]
+    except TypeError as exc:
+        raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
+
+
+#: Family parameters given per point, trimmed with the points they belong to.
+_PER_POINT = ("tension", "continuity", "bias", "tangents")
+
+
+def _without_closing_repeats(
+    p: NDArray[np.float64], params: dict[str, object]
+) -> tuple[NDArray[np.float64], dict[str, object], list[Message]]:
+    """A closed path listed with its first point again at the end (once or more) is
+    the same loop: the repeats would add a zero-length closing piece, or for the
+    uniform families a kink and an extra loop."""
+    n = len(p)
+    keep = n
+    while keep > 1 and np.all(p[keep - 1] == p[0]):
+        keep -= 1
+    if keep == n:
+        return p, params, []
+    trimmed = dict(params)
+    for key in _PER_POINT:
+        value = params.get(key)
+        if value is not None and np.ndim(value) >= 1 and len(value) == n:  # type: ignore[arg-type]
+            trimmed[key] = np.asarray(value)[:keep]
+    dropped = list(range(keep, n))
+    return p[:keep], trimmed, [Message.info(
+        f"Point(s) {dropped[:10]} dropped: a closed path's last point(s) equal to its first."
+    )]
+
+
+# Parameter types of the families, for the NAME[:key=value,...] text form.
+_PARAM_TYPES: dict[str, type] = {
+    "parameterisation": str, "ends": str, "knots": str, "tension": float, "continuity": float, "bias": float,
+    "degree": int,
+}
+_FAMILY_PARAMS = {
+    "linear": (), "catmull-rom": ("parameterisation", "ends"), "kochanek-bartels": ("tension", "continuity", "bias"),
+    "hermite": (), "natural-cubic": ("parameterisation",), "bspline": ("degree", "knots"), "parabolic": (),
+    "lagrange": ("parameterisation",),
+}
+
+
+def family_from_text(text: str) -> tuple[str, dict[str, object]]:
+    """Parse ``"catmull-rom:parameterisation=chordal"`` into a family and its parameters.
+
+    Raises
+    ------
+    InvalidParameterError
+        Unknown family or parameter, or a value of the wrong type.
+    """
+    from ..registry import parse_choice
+
+    name, raw = parse_choice(text, "family")
+    if name not in _FAMILY_PARAMS:
+        raise InvalidParameterError(f"Unknown family {name!r}; choose one of: {', '.join(FAMILIES)}.", "family")
+    if name == "hermite":
+        raise InvalidParameterError("The hermite family needs tangents; it is available from Python only.", "family")
+    params: dict[str, object] = {}
+    for key, value in raw.items():
+        if key not in _FAMILY_PARAMS[name]:
+            allowed = ", ".join(_FAMILY_PARAMS[name]) or "none"
+            raise InvalidParameterError(f"Family {name!r} has no parameter {key!r} (its parameters: {allowed}).", f"family.{key}")
+        kind = _PARAM_TYPES[key]
+        try:
+            params[key] = kind(value)
+        except ValueError:
+            raise InvalidParameterError(
+                f"Family parameter {key!r} must be {'a whole number' if kind is int else 'a number'}, got {value!r}.",
+                f"family.{key}",
+            ) from None
+    return name, params

@@ -1,0 +1,35 @@
+"""Joining paths end to start (a curve's splines followed one after another)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .bezier import BezierPath
+from .path import CompositePath, Path
+
+
+def join_paths(parts: list[Path], tolerance: float = 1e-6) -> tuple[Path, list[tuple[int, float]]]:
+    """Join paths end to start; a gap wider than ``tolerance`` (relative to the
+    size of the whole) is bridged by a straight segment and reported.
+
+    Returns
+    -------
+    path : Path
+        The one part itself, or a :class:`~.path.CompositePath`.
+    gaps : list of (int, float)
+        ``(k, distance)``: the end of part ``k`` was this far from the start of
+        part ``k + 1`` and a bridge was inserted.
+    """
+    ends = [(p.evaluate(0.0), p.evaluate(float(p.n_segments))) for p in parts]
+    pts = np.array([e for pair in ends for e in pair])
+    size = float(np.ptp(pts, axis=0).max()) or 1.0
+    out: list[Path] = []
+    gaps = []
+    for k, part in enumerate(parts):
+        if k:
+            gap = float(np.linalg.norm(ends[k][0] - ends[k - 1][1]))
+            if gap > tolerance * size:
+                out.append(BezierPath.from_polyline(np.array([ends[k - 1][1], ends[k][0]])))
+                gaps.append((k - 1, gap))
+        out.append(part)
+    return (out[0] if len(out) == 1 else CompositePath(out)), gaps

@@ -1,0 +1,109 @@
+"""The bake report: what happened to each object, as the API returns it and ``--report`` writes it.
+
+JSON form (one entry per object)::
+
+    {
+      "pathglide": "0.1.0", "blender": "4.5.17", "ok": true,
+      "objects": [
+        {"object": "Drone.001", "status": "baked", "path": "FlightPath", "spline": 0,
+         "frame_start": 1, "frame_end": 250, "frames_written": 250,
+         "path_length": 18.61248226, "max_speed_deviation": 3.1e-12,
+         "orientation": "rmf:bank=1", "max_angular_velocity": 41.2,
+         "max_angular_velocity_frame": 118,
+         "warnings": [], "info": [], "error": null}
+      ]
+    }
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Literal
+
+from ..messages import Message
+
+Status = Literal["baked", "failed"]
+
+
+@dataclasses.dataclass
+class ObjectReport:
+    """Outcome for one object.
+
+    Attributes
+    ----------
+    object : str
+        The object's name.
+    status : {"baked", "failed"}
+    path : str or None
+        Name of the curve followed.
+    spline : int or None
+    frame_start, frame_end : int or None
+    frames_written : int
+        Keys written per channel (0 when failed).
+    path_length : float or None
+        Length of the followed path, scene units.
+    max_speed_deviation : float or None
+        Largest relative difference between the distance covered in a frame and the
+        distance the timing asks for.
+    orientation : str or None
+        The orientation baked, as text.
+    max_angular_velocity : float or None
+        Fastest turn of the object from one frame to the next, degrees per second:
+        whether a camera move is comfortable to watch.
+    max_angular_velocity_frame : int or None
+        The frame at which that turn starts.
+    warnings, info : list of str
+    error : str or None
+        Why the object was not baked.
+    """
+
+    object: str
+    status: Status = "failed"
+    path: str | None = None
+    spline: int | None = None
+    frame_start: int | None = None
+    frame_end: int | None = None
+    frames_written: int = 0
+    path_length: float | None = None
+    max_speed_deviation: float | None = None
+    orientation: str | None = None
+    max_angular_velocity: float | None = None
+    max_angular_velocity_frame: int | None = None
+    warnings: list[str] = dataclasses.field(default_factory=list)
+    info: list[str] = dataclasses.field(default_factory=list)
+    error: str | None = None
+
+    def add_messages(self, messages: list[Message]) -> None:
+        for m in messages:
+            target = self.warnings if m.level == "WARNING" else self.info
+            if m.text not in target:
+                target.append(m.text)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+@dataclasses.dataclass
+class BakeReport:
+    """Outcome of one bake call (one or many objects)."""
+
+    objects: list[ObjectReport] = dataclasses.field(default_factory=list)
+    pathglide: str = ""
+    blender: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """True when every object was baked (and there was at least one)."""
+        return bool(self.objects) and all(o.status == "baked" for o in self.objects)
+
+    @property
+    def failures(self) -> list[ObjectReport]:
+        return [o for o in self.objects if o.status != "baked"]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "pathglide": self.pathglide,
+            "blender": self.blender,
+            "ok": self.ok,
+            "objects": [o.to_dict() for o in self.objects],
+        }

@@ -1,0 +1,173 @@
+"""Shot files: many bakes described in one TOML file (``pathglide bake --spec``).
+
+Schema (every key optional unless marked; unknown keys are errors that name the key)::
+
+    [defaults]                  # values for every [[bake]] below
+    path = "FlightPath"
+    frames = [1, 240]
+    timing = "sine"
+
+    [[bake]]                    # one or more
+    objects = ["Drone*"]        # required: names or globs (* ? [...])
+    preset = "ease-in-out"      # a preset's values, before this table's own
+    path = "FlightPath"         # required here or in [defaults]
+    spline = 0
+    frames = [1, 240]
+    timing = "sine"
+    orientation = "look-at"     # NAME[:key=value,...]: tangent, fixed-up, frenet, rmf,
+                                # look-at, look-ahead, keys (see docs/orientation.md)
+    look_at = "Target"          # an object name, or a point [x, y, z]
+    up = "Empty:+Z"             # up reference: axis, [x, y, z], object, or OBJECT:AXIS
+    forward_axis = "AUTO"       # "+X" ... "-Z" or "AUTO"
+    up_axis = "AUTO"
+    roll_keys = [[0, 0], [1, 30]]            # or "roll.csv": x, degrees
+    orientation_keys = "keys.csv"            # rows at,w,x,y,z or at,rx,ry,rz (degrees)
+    orientation_keys_object = "KeyedEmpty"   # or keys from an object's keyed rotation
+    rotation = "quaternion"     # or "euler"
+    interpolation = "bezier"    # or "linear"
+    replace = false
+    join_splines = false        # follow every spline of the path in turn
+    family = "catmull-rom"      # how a mesh path's vertices (or path_points) become a curve
+    path_points = [[0, 0, 0], [4, 2, 1]]   # instead of `path`: points to pass through
+    timing_keys = "keys.csv"    # or rows [[t, s], ...]; also velocity_keys (t, v)
+    fit_positions = "track.csv" # instead of `path`: fit a path and timing to t,x,y,z rows
+    fit_control_points = 0      # 0: chosen from the data
+    fit_order = 4
+    start = 1                   # with one of duration / arrive / speed instead of frames
+    duration = 120
+    arrive = 121
+    speed = 2.5                 # average scene units per second
+
+Values given in ``[[bake]]`` override the preset, which overrides ``[defaults]``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ..errors import SpecError
+from ..registry import did_you_mean
+from .options import BakeOptions
+from .presets import Preset
+from .tables import read_orientation_keys, read_table
+
+_TOP_KEYS = ("defaults", "bake")
+_ENTRY_ONLY = ("objects", "preset")
+
+
+@dataclasses.dataclass(frozen=True)
+class ShotEntry:
+    """One ``[[bake]]`` table.
+
+    Attributes
+    ----------
+    objects : tuple of str
+        Object names or glob patterns.
+    options : BakeOptions
+    where : str
+        ``"shot.toml, [[bake]] 2"``, for messages.
+    """
+
+    objects: tuple[str, ...]
+    options: BakeOptions
+    where: str
+
+
+#: Keys whose value may be a CSV file (relative to the shot file) instead of inline rows.
+_TABLE_KEYS = {
+    "timing_keys": (("t", "s", "v", "a"), 2),
+    "velocity_keys": (("t", "v"), 2),
+    "fit_positions": (("t", "x", "y", "z"), 4),
+    "roll_keys": (("x", "degrees"), 2),
+}
+
+
+def parse_shot(
+    text: str, source: str = "spec", presets: Mapping[str, Preset] | None = None, base_dir: Path | None = None
+) -> list[ShotEntry]:
+    """Parse a shot file's text.
+
+    Parameters
+    ----------
+    text : str
+        TOML.
+    source : str
+        File name for messages.
+    presets : mapping of str to Preset, optional
+        Presets that ``preset = "..."`` may name.
+    base_dir : Path, optional
+        Folder that CSV file names (``timing_keys = "keys.csv"``) are relative to.
+
+    Raises
+    ------
+    SpecError
+        Invalid TOML (with line and column), an unknown key (with the closest known
+        key), a missing ``objects`` or ``path``, or an invalid value.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"{source}: invalid TOML: {exc}.", source) from None
+    for key in data:
+        if key not in _TOP_KEYS:
+            raise SpecError(f"{source}: unknown top-level key {key!r}{did_you_mean(key, _TOP_KEYS, 'known keys')}.", key)
+    defaults_table = data.get("defaults", {})
+    if not isinstance(defaults_table, dict):
+        raise SpecError(f"{source}: [defaults] must be a table.", "defaults")
+    for key in _ENTRY_ONLY:
+        if key in defaults_table:
+            raise SpecError(f"{source}: [defaults] cannot set {key!r}; give it in each [[bake]].", key)
+    BakeOptions.check_partial(defaults_table, f"{source}, [defaults]")
+
+    tables = data.get("bake")
+    if not isinstance(tables, list) or not tables:
+        raise SpecError(f"{source}: no [[bake]] tables; add at least one.", "bake")
+    entries = []
+    for number, table in enumerate(tables, start=1):
+        where = f"{source}, [[bake]] {number}"
+        if not isinstance(table, dict):
+            raise SpecError(f"{where}: must be a table.", "bake")
+        table = dict(table)
+        objects = table.pop("objects", None)
+        if isinstance(objects, str):
+            objects = [objects]
+        if not isinstance(objects, list) or not objects or not all(isinstance(o, str) and o for o in objects):
+            raise SpecError(f"{where}: 'objects' must be a name or a list of names.", "objects")
+        preset_values: Mapping[str, Any] = {}
+        preset_name = table.pop("preset", None)
+        if preset_name is not None:
+            known = presets or {}
+            if not isinstance(preset_name, str) or preset_name not in known:
+                raise SpecError(
+                    f"{where}: unknown preset {preset_name!r}{did_you_mean(str(preset_name), known, 'presets')}.",
+                    "preset",
+                )
+            preset_values = known[preset_name].values
+        # Later tables win: [defaults] < preset < this [[bake]].
+        merged = {**defaults_table, **preset_values, **table}
+        for key, (columns, required) in _TABLE_KEYS.items():
+            if isinstance(merged.get(key), str):
+                merged[key] = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
+        if isinstance(merged.get("orientation_keys"), str):
+            merged["orientation_keys"] = [list(r) for r in read_orientation_keys((base_dir or Path(".")) / merged["orientation_keys"])]
+        options = BakeOptions.from_mapping(merged, where)
+        if options.path is None and options.path_points is None:
+            raise SpecError(
+                f"{where}: no 'path'; name the curve to follow (or give 'path_points') here or in [defaults].", "path"
+            )
+        entries.append(ShotEntry(tuple(objects), options, where))
+    return entries
+
+
+def load_shot(path: str | Path, presets: Mapping[str, Preset] | None = None) -> list[ShotEntry]:
+    """Read and parse a shot file (see :func:`parse_shot`)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"{p}: cannot read the spec file: {exc}.", str(p)) from None
+    return parse_shot(text, p.name, presets, p.parent)
