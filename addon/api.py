@@ -23,9 +23,9 @@ import numpy as np
 
 from ..core.errors import InvalidParameterError
 from ..core.requests.options import BakeOptions
-from .bake.service import BakeRequest, resolve_objects
-from .bake.service import bake as _bake
-from .bake.service import clear_bake as _clear_bake
+from .bake import BakeRequest, resolve_objects
+from .bake import bake as _bake
+from .bake import clear_bake as _clear_bake
 from .registration import ensure_registered
 
 
@@ -328,7 +328,7 @@ def smooth(
         Bad input (the message names it); nothing is changed.
     """
     from ..core.smoothing import SmoothingOptions
-    from .bake.service import find_object
+    from .bake import find_object
     from .bake.smooth import smooth as _smooth
     from .scene.measured import csv_source, read_source
 

@@ -301,7 +301,7 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
 
 
 def _requests(args: argparse.Namespace) -> list:
-    from .bake.service import BakeRequest
+    from .bake import BakeRequest
     from .settings.presets import all_presets
 
     presets = all_presets()
@@ -342,7 +342,7 @@ def _print_report(report: BakeReport) -> None:
 def _cmd_bake(args: argparse.Namespace) -> int:
     src, dst = _check_files(args, spec=Path(args.spec) if args.spec else None)
 
-    from .bake.service import BakeError, bake
+    from .bake import BakeError, bake
     from .registration import ensure_registered, unregister_classes
 
     registered_here = ensure_registered()
@@ -391,7 +391,7 @@ def _cmd_smooth(args: argparse.Namespace) -> int:
 
     import bpy
 
-    from .bake.service import find_object
+    from .bake import find_object
     from .bake.smooth import smooth
     from .registration import ensure_registered, unregister_classes
     from .scene.measured import csv_source, read_source

@@ -43,7 +43,7 @@ def _timing_label(name: str) -> str:
 
 
 TIMING_ITEMS = [
-    (_ident(name), _timing_label(name), TIMINGS[name].description if name in TIMINGS else f"Blender's {_timing_label(name)} easing")
+    (_ident(name), _timing_label(name), TIMINGS.entry(name).description)
     for name in timing_names()
 ]
 TIMING_SOURCE_ITEMS = [

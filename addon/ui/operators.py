@@ -10,7 +10,7 @@ from __future__ import annotations
 import bpy
 
 from ...core.errors import PathglideError
-from ..bake.service import BakeError, BakeRequest, bake, clear_bake
+from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..settings.options import settings_to_options
 
 

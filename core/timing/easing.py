@@ -208,20 +208,3 @@ class Easing(DistanceFunction):
 def easing_names() -> list[str]:
     """Every easing name, ``sine-in`` ... ``elastic-in-out``."""
     return [f"{k}-{m}" for k in KINDS for m in MODES]
-
-
-def make_easing(name: str, **params: float) -> Easing:
-    """An easing by name (``"back-out"``) with its parameters."""
-    for mode in ("in-out", "in", "out"):
-        if name.endswith("-" + mode):
-            kind = name[: -len(mode) - 1]
-            if kind in KINDS:
-                allowed = {"back": {"overshoot"}, "elastic": {"amplitude", "period"}}.get(kind, set())
-                for key in params:
-                    if key not in allowed:
-                        names = ", ".join(sorted(allowed)) or "none"
-                        raise InvalidParameterError(
-                            f"Timing {name!r} has no parameter {key!r} (its parameters: {names}).", f"timing.{key}"
-                        )
-                return Easing(kind, mode, **params)
-    raise InvalidParameterError(f"Unknown easing {name!r}.", "timing")

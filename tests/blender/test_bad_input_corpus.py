@@ -646,14 +646,16 @@ def _bad_timing_parameter(index: int, name: str) -> tuple[str, str]:
         return "t1=0.9,t2=0.1", r"`t1` \(0\.9\) must not be after `t2` \(0\.1\)"
     if name.startswith("back-"):
         value, why = [("nan", "must be finite"), ("inf", "must be finite"), ("fast", "must be a number")][index % 3]
-        return f"overshoot={value}", rf"Timing parameter 'overshoot' {why}, got '{value}'"
+        return f"overshoot={value}", rf"Timing '{name}': `overshoot` {why}, got '{value}'"
     if name.startswith("elastic-"):
         return [("amplitude=-1", r"`amplitude` and `period` must not be negative"),
                 ("period=-0.5", r"`amplitude` and `period` must not be negative"),
-                ("period=1e400", r"Timing parameter 'period' must be finite, got '1e400'")][index % 3]
+                ("period=1e400", rf"Timing '{name}': `period` must be finite, got '1e400'")][index % 3]
     # Parameter-free functions: a parameter of another function is unknown here.
     key = ("overshoot", "amplitude", "k1", "period", "speed")[index % 5]
-    return f"{key}=0.5", rf"Timing '{re.escape(name)}' has no parameter '{key}' \(its parameters: none\)"
+    if key == "speed":  # no timing has it
+        return f"{key}=0.5", rf"Timing '{re.escape(name)}': unknown parameter 'speed' \(it takes no parameters\)"
+    return f"{key}=0.5", rf"Timing '{re.escape(name)}' takes no '{key}' \(it takes no parameters\)"
 
 
 for _i, _name in enumerate(timing_names()):
@@ -661,7 +663,7 @@ for _i, _name in enumerate(timing_names()):
     _timing_case(_name, _params, _match)
 
 _timing_case("sine-cruise", "k2=1", r"`k2` must be between 0 and 1 \(exclusive\), got 1")
-_timing_case("parabolic", "t2=nan", r"Timing parameter 't2' must be finite, got 'nan'")
+_timing_case("parabolic", "t2=nan", r"Timing 'parabolic': `t2` must be finite, got 'nan'")
 _timing_case("sine-cruise", "k1=0.2,k1=0.3", r"`timing` parameter 'k1' is given twice")
 _timing_case("sine-cruise", "k1", r"`timing` parameters must look like key=value, got 'k1'")
 _timing_case("elastic-in", "period=1e-308", r"`period` of elastic-in must be 0")

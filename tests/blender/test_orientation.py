@@ -98,7 +98,7 @@ def test_look_at_a_target_animated_by_keyframes():
 
 
 def test_look_at_a_target_baked_in_the_same_run():
-    from pathglide.addon.bake.service import BakeRequest, bake
+    from pathglide.addon.bake import BakeRequest, bake
     from pathglide.core.requests.options import BakeOptions
 
     scenes.bezier_curve("Path")

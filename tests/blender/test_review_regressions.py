@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import pathglide
-from pathglide.addon.bake.service import BakeRequest, bake
+from pathglide.addon.bake import BakeRequest, bake
 from pathglide.core.errors import InvalidParameterError
 from pathglide.core.requests.options import BakeOptions
 

@@ -19,7 +19,7 @@ import pytest
 from round_trip_producer import user_keys
 
 import pathglide
-from pathglide.addon.bake.service import BakeRequest, bake
+from pathglide.addon.bake import BakeRequest, bake
 from pathglide.addon.settings.options import settings_to_options
 
 import scenes
