@@ -34,7 +34,7 @@ def test_zip_holds_only_the_extension(extension_zip):
     assert extension_zip.name == f"pathglide-{pathglide.__version__}.zip"
     names = zipfile.ZipFile(extension_zip).namelist()
     assert "blender_manifest.toml" in names and "__init__.py" in names
-    assert "core/arclength/inverse.py" in names and "addon/bake/service.py" in names and "presets/motion/ease-in-out.toml" in names
+    assert "core/arclength/inverse.py" in names and "addon/bake/__init__.py" in names and "presets/motion/ease-in-out.toml" in names
     for bad in ("tests/", "__pycache__", ".venv", ".git", "demo/", "docs/", "tools/", "Makefile", "pyproject.toml", ".pyc"):
         assert not any(bad in n for n in names), bad
 
