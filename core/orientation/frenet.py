@@ -10,6 +10,12 @@ frame is interpolated across such a stretch from the defined frames on either si
 (slerp by arc length, then made orthogonal to the actual tangent) and held past the
 ends.  Where the binormal reverses between neighbouring samples (an S-bend: the
 curve turns the other way) the normal flips; :func:`frenet_frames` reports where.
+
+The ``frenet`` orientation (:func:`frenet_directions`) sends forward along ``T`` and
+up along ``v = -N``, away from the centre of curvature (Parent, *Computer
+Animation: Algorithms and Techniques*, ch. 3, on the Frenet frame and its
+failures).  It takes roll and tilt but no banking: its up is already square to the
+turn, so banking about forward would have no lateral curvature to act on.
 """
 
 from __future__ import annotations
@@ -19,9 +25,13 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
+from ..messages import Message
 from ..rotations.frames import perpendicular_to, runs
 from ..rotations.matrices import matrix_from_quaternion, quaternion_from_matrix
 from ..rotations.quaternion import slerp
+from .context import OrientationContext
+from .method import Directions, register
+from .parameters import ROLL
 
 Array = NDArray[np.float64]
 
@@ -121,3 +131,33 @@ def _fill(tangent: Array, normal: Array, binormal: Array, defined: NDArray[np.bo
         # Orthogonal to the actual tangent of each filled sample.
         out[a : b + 1] = perpendicular_to(tangent[a : b + 1], out[a : b + 1])
     return out
+
+
+def frenet_directions(context: OrientationContext) -> Directions:
+    """Forward ``T`` and up ``-N`` at F samples, saying where the frame was filled or flips.
+
+    On a straight path (no normal anywhere) up is the up reference instead.
+    """
+    path, u = context.path, context.u
+    ff = frenet_frames(context.tangent, path.evaluate(u, 1), path.evaluate(u, 2), context.s, context.length)
+    if ff is None:
+        context.messages.append(Message.warning(
+            "The path is straight, so the Frenet frame has no normal; the up reference is used instead."
+        ))
+        return Directions(context.tangent, context.up)
+    if not ff.defined.all():
+        context.messages.append(Message.info(
+            f"At frames {context.frames_text(~ff.defined)} the path is straight or inflects (P'' ∥ P'); the "
+            "Frenet frame is interpolated from its neighbours there."
+        ))
+    if ff.flips.size:
+        frames = context.frames
+        context.messages.append(Message.warning(
+            f"The Frenet normal flips at frame{'s' if ff.flips.size > 1 else ''} "
+            f"{', '.join(str(int(frames[i])) for i in ff.flips[:5])}{' ...' if ff.flips.size > 5 else ''}, "
+            "where the path turns the other way (an S-bend); 'rmf' or 'fixed-up' keep up steady."
+        ))
+    return Directions(context.tangent, ff.up)
+
+
+register("frenet", frenet_directions, ROLL, "the Frenet frame: forward along T, up along -N (away from the turn)")

@@ -18,6 +18,9 @@ depend on the timing; each sample then takes one more double-reflection step fro
 node before it.  On a closed path the frame comes back twisted by an angle ``φ``
 about the tangent (the path's total torsion); that twist is spread evenly over the
 length so the frame closes.
+
+The ``rmf`` orientation (:func:`rmf_directions`) sends forward along the tangent and
+up along ``r``, started from the up reference at the start of the path.
 """
 
 from __future__ import annotations
@@ -28,8 +31,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..arclength import ArcLength
+from ..messages import Message
 from ..rotations.frames import perpendicular_to
 from ..rotations.quaternion import multiply, rotate
+from .context import OrientationContext
+from .method import Directions, register
+from .parameters import COMMON
 from .tangents import path_tangents
 
 Array = NDArray[np.float64]
@@ -184,3 +191,23 @@ def rmf_normals(
         r = c * r + sn * np.cross(tangents, r)
         r = perpendicular_to(tangents, r)
     return r, twist
+
+
+def rmf_directions(context: OrientationContext) -> Directions:
+    """Forward along the tangent, up the rotation-minimising ``r`` (F, 3), at F samples.
+
+    ``r`` starts from the up reference at the sample nearest the start (a moving up
+    reference is read there only); a closed path's closing twist is reported.
+    """
+    up_ref, s = context.up, context.s
+    hint = up_ref if up_ref.ndim == 1 else up_ref[int(np.argmin(s))]
+    up, twist = rmf_normals(context.table, s, context.positions, context.tangent, hint)
+    if twist:
+        context.messages.append(Message.info(
+            f"The closed path twists the rotation-minimising frame by {np.degrees(twist):.3g}° per loop; the "
+            "twist is spread evenly so the frame closes."
+        ))
+    return Directions(context.tangent, up)
+
+
+register("rmf", rmf_directions, COMMON, "rotation-minimising frame (double reflection): no spin about the tangent")

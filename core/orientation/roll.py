@@ -9,6 +9,9 @@ a coordinated turn at speed ``v`` on a curve of curvature ``κ`` needs the bank 
 acceleration.  Pathglide scales it (``bank``; negative banks away from the turn,
 centrifugal), smooths it over time with a Gaussian and limits it — Maya's Bank, Bank
 Scale and Bank Limit, but from the speed the object actually has at each frame.
+
+:func:`roll_on_top` adds all of it to the rotations of any orientation method, about
+the object's own forward direction.
 """
 
 from __future__ import annotations
@@ -16,7 +19,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import InvalidParameterError
+from ..messages import Message
+from ..rotations.frames import parse_axis, rotation_from_forward_up
 from ..smoothing.kernels import convolve, kernel_weights
+from .context import OrientationContext
+from .tangents import curvature_vectors
 
 Array = NDArray[np.float64]
 
@@ -91,3 +99,83 @@ def apply_roll(forward: Array, up: Array, angle: Array) -> Array:
     """``up`` turned by ``angle`` (F,) radians, right-handed about unit ``forward``."""
     c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
     return c * up + s * np.cross(forward, up)
+
+
+def curve_tilt(context: OrientationContext) -> Array:
+    """The path curve's tilt at the samples (F,), radians: its joints' tilt, linear in ``u``.
+
+    Raises
+    ------
+    InvalidParameterError
+        Not one tilt per joint of the path.
+    """
+    joints = context.path.n_segments + 1
+    knots = np.asarray(context.inputs.tilt, dtype=np.float64)
+    if knots.shape != (joints,):
+        raise InvalidParameterError(f"`tilt` needs one value per joint ({joints}), got shape {knots.shape}.", "tilt")
+    return np.interp(context.u, np.arange(joints, dtype=np.float64), knots)
+
+
+def set_roll(context: OrientationContext) -> Array:
+    """Constant roll, roll keys and the curve's tilt (where used) at F samples, radians."""
+    spec = context.spec
+    roll = np.full(len(context.s), np.radians(spec.roll))
+    if spec.roll_keys is not None:
+        x = context.times if spec.roll_by == "time" else context.fraction
+        roll = roll + roll_from_keys(np.asarray(spec.roll_keys, dtype=np.float64), x)
+    if spec.uses_tilt and context.inputs.tilt is not None:
+        roll = roll + curve_tilt(context)
+    return roll
+
+
+def banking(context: OrientationContext, view: Array, view_up: Array, fps: float) -> Array:
+    """Bank angles (F,), radians, at the speed the samples travel; the peak reported.
+
+    Parameters
+    ----------
+    context : OrientationContext
+    view, view_up : ndarray, shape (F, 3)
+        The unrolled object's forward and up directions.
+    fps : float
+        Frames per second, for the speed.
+    """
+    spec, s = context.spec, context.s
+    speed = np.abs(np.gradient(s)) * fps if len(s) > 1 else np.zeros(1)
+    bank = bank_angles(
+        curvature_vectors(context.path, context.u), view, view_up, speed,
+        spec.bank, spec.bank_limit, spec.bank_smooth, spec.gravity,
+    )
+    peak = int(np.argmax(np.abs(bank)))
+    limited = np.isclose(abs(bank[peak]), np.radians(spec.bank_limit))
+    context.messages.append(Message.info(
+        f"Banking reaches {np.degrees(abs(bank[peak])):.3g}° at frame {int(context.frames[peak])}"
+        + (f" (limited to {spec.bank_limit:g}°)." if limited else ".")
+    ))
+    return bank
+
+
+def roll_on_top(
+    context: OrientationContext, rotations: Array, fps: float, forward_axis: str, up_axis: str
+) -> tuple[Array, Array, Array]:
+    """Rotations (F, 3, 3) turned about the object's forward axis by roll, tilt and banking.
+
+    Returns
+    -------
+    rotations : ndarray, shape (F, 3, 3)
+    roll : ndarray, shape (F,)
+        The total roll added, radians.
+    bank : ndarray, shape (F,)
+        Its banking part (zero without ``bank``).
+    """
+    fi, fs = parse_axis(forward_axis, "forward_axis")
+    ui, us = parse_axis(up_axis, "up_axis")
+    view = rotations[:, :, fi] * fs
+    view_up = rotations[:, :, ui] * us
+    roll = set_roll(context)
+    bank = np.zeros(len(context.s))
+    if context.spec.bank:
+        bank = banking(context, view, view_up, fps)
+        roll = roll + bank
+    if np.any(roll):
+        rotations, _ = rotation_from_forward_up(view, apply_roll(view, view_up, roll), forward_axis, up_axis)
+    return rotations, roll, bank

@@ -2,7 +2,10 @@
 
 Every front end states an orientation as text, ``NAME[:key=value,...]`` (the CLI's
 ``--orientation``, the TOML ``orientation`` key, the panel writes the same fields),
-and :meth:`Orientation.from_text` turns it into one frozen, hashable value.
+and :meth:`Orientation.from_text` turns it into one frozen, hashable value.  The
+names and the parameters each method takes are registered in :data:`ORIENTATIONS`,
+each method by its own module (:mod:`.tangent`, :mod:`.frenet`, :mod:`.rmf`,
+:mod:`.look_at`, :mod:`.look_ahead`, :mod:`.keys`); this module checks the values.
 
 Methods:
 
@@ -27,45 +30,34 @@ Methods:
     Orientation keys at frames or distances, interpolated by ``interp``; optionally
     relative to, or blended with, a path frame ``base``.
 
-Every method takes ``roll`` (degrees), banking (``bank``, ``bank_limit``,
-``bank_smooth``, ``gravity``) and ``tilt`` on top.
+Every method takes ``roll`` (degrees), roll keys and ``tilt`` on top, and every one
+but ``frenet`` banking (``bank``, ``bank_limit``, ``bank_smooth``, ``gravity``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, ClassVar
+from typing import Any
 
 from ..errors import InvalidParameterError
-from ..registry import did_you_mean, parse_choice
+from ..registry import Registry, did_you_mean, format_parameters
 from ..rotations.quaternion import METHODS as QUATERNION_METHODS
 
-METHODS = ("tangent", "fixed-up", "frenet", "rmf", "look-at", "look-ahead", "keys")
+#: Every orientation method by name, with its parameters.  Each method registers
+#: itself in its own module (:func:`.method.register`); importing
+#: :mod:`pathglide.core.orientation` imports them all.
+ORIENTATIONS: Registry[Orientation] = Registry("orientation")
 #: Path frames that ``keys`` can ride on or blend with.
 BASES = ("tangent", "fixed-up", "frenet", "rmf")
 KEYS_BY = ("frame", "distance")
 ROLL_BY = ("time", "distance")
 
-_ROLL = ("roll", "roll_by", "tilt")
-_BANK = ("bank", "bank_limit", "bank_smooth", "gravity")
-_COMMON = _ROLL + _BANK
-_PARAMETERS: dict[str, tuple[str, ...]] = {
-    "tangent": _COMMON,
-    "fixed-up": _COMMON,
-    # Frenet's up is already -N, square to the turn: banking about forward has no
-    # lateral curvature to act on, so it is not offered.
-    "frenet": _ROLL,
-    "rmf": _COMMON,
-    "look-at": _COMMON + ("near", "along"),
-    "look-ahead": _COMMON + ("ahead", "points", "spacing", "near"),
-    "keys": _COMMON + ("interp", "by", "base", "blend", "relative"),
-}
-_BOOLEANS = ("tilt", "along", "relative")
 #: One identity key: stands in for keys that an object will give at bake time, so the
 #: rest of a ``keys`` orientation can be checked (and shown in the panel) before then.
+#: No longer needed for that (``keys`` may be missing until :func:`.orient.orient`);
+#: kept for the callers that still pass it.
 PLACEHOLDER_KEYS: tuple[tuple[float, ...], ...] = ((0.0, 1.0, 0.0, 0.0, 0.0),)
-_WORDS = ("interp", "by", "base", "roll_by")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -75,7 +67,7 @@ class Orientation:
     Attributes
     ----------
     method : str
-        One of :data:`METHODS`.
+        A registered method (:data:`ORIENTATIONS`).
     roll : float
         Constant roll about the forward direction, degrees; positive turns the up
         axis clockwise as seen from behind (right-hand rule about forward).
@@ -125,6 +117,8 @@ class Orientation:
     roll_by : {"time", "distance"}
     keys : tuple of (at, w, x, y, z) or None
         ``keys``: the orientation keys (world rotations, or relative to the base).
+        ``None`` until bake time when an object's keyed rotation gives them;
+        :func:`.orient.orient` refuses a ``keys`` orientation still without keys.
     """
 
     method: str = "tangent"
@@ -148,15 +142,10 @@ class Orientation:
     roll_by: str = "time"
     keys: tuple[tuple[float, ...], ...] | None = None
 
-    TEXT_FIELDS: ClassVar[tuple[str, ...]] = (
-        "roll", "roll_by", "bank", "bank_limit", "bank_smooth", "gravity", "tilt", "near", "along",
-        "ahead", "points", "spacing", "interp", "by", "base", "blend", "relative",
-    )
-
     def __post_init__(self) -> None:
-        if self.method not in METHODS:
+        if not isinstance(self.method, str) or self.method not in ORIENTATIONS:
             raise InvalidParameterError(
-                f"Unknown orientation {self.method!r}{did_you_mean(str(self.method), METHODS, 'orientations')}.",
+                f"Unknown orientation {self.method!r}{did_you_mean(str(self.method), ORIENTATIONS, 'orientations')}.",
                 "orientation",
             )
         for name in ("roll", "bank", "bank_limit", "bank_smooth", "gravity", "blend"):
@@ -193,7 +182,7 @@ class Orientation:
             )
         if isinstance(self.points, bool) or not isinstance(self.points, int) or not 1 <= self.points <= 1000:
             raise InvalidParameterError(f"`points` must be a whole number from 1 to 1000, got {self.points!r}.", "points")
-        for name in _BOOLEANS:
+        for name in ("tilt", "along", "relative"):
             value = getattr(self, name)
             if not (isinstance(value, bool) or (name == "tilt" and value is None)):
                 raise InvalidParameterError(f"`{name}` must be true or false, got {value!r}.", name)
@@ -202,11 +191,6 @@ class Orientation:
                 raise InvalidParameterError(
                     f"`{name}` must be one of {', '.join(allowed)}, got {getattr(self, name)!r}.", name
                 )
-        if self.method == "keys" and not self.keys:
-            raise InvalidParameterError(
-                "Orientation 'keys' needs orientation keys (`orientation_keys`, or an object whose rotation is keyed).",
-                "orientation_keys",
-            )
         if self.method != "keys" and self.keys:
             raise InvalidParameterError(
                 f"Orientation keys are used by the 'keys' orientation, not {self.method!r}.", "orientation_keys"
@@ -248,70 +232,28 @@ class Orientation:
     def from_text(cls, text: str, **extra: Any) -> Orientation:
         """``"rmf:bank=1,bank_limit=30"`` as an orientation; ``extra`` adds keys.
 
+        The one parser of that syntax, :meth:`Registry.parse` of :data:`ORIENTATIONS`.
+
         Raises
         ------
         InvalidParameterError
             Unknown method or parameter (with the closest one suggested), a parameter
             the method does not take, a value of the wrong kind.
         """
-        name, raw = parse_choice(text, "orientation")
-        if name not in METHODS:
-            raise InvalidParameterError(
-                f"Unknown orientation {name!r}{did_you_mean(name, METHODS, 'orientations')}.", "orientation"
-            )
-        allowed = _PARAMETERS[name]
-        values: dict[str, Any] = {}
-        for key, value in raw.items():
-            if key not in cls.TEXT_FIELDS:
-                raise InvalidParameterError(
-                    f"Orientation {name!r}: unknown parameter {key!r}{did_you_mean(key, allowed, 'parameters')}.", key
-                )
-            if key not in allowed:
-                raise InvalidParameterError(
-                    f"Orientation {name!r} takes no {key!r} (it takes {', '.join(allowed)}).", key
-                )
-            values[key] = _convert(key, value)
-        return cls(method=name, **values, **extra)
+        return ORIENTATIONS.parse(text, **extra)
 
     def to_text(self) -> str:
-        """The text form with the parameters that differ from their defaults."""
-        defaults = Orientation(method="keys", keys=PLACEHOLDER_KEYS)
-        parts = []
-        for key in _PARAMETERS[self.method]:
-            value = getattr(self, key)
-            if value == getattr(defaults, key):
-                continue
-            if isinstance(value, bool):
-                parts.append(f"{key}={'true' if value else 'false'}")
-            elif isinstance(value, float):
-                parts.append(f"{key}={value:.17g}")
-            else:
-                parts.append(f"{key}={value}")
-        return self.method + (":" + ",".join(parts) if parts else "")
+        """The text form with the method's parameters that differ from their defaults."""
+        defaults = {f.name: f.default for f in dataclasses.fields(self)}
+        changed = {
+            p.name: getattr(self, p.name)
+            for p in ORIENTATIONS.entry(self.method).parameters
+            if getattr(self, p.name) != defaults[p.name]
+        }
+        return format_parameters(self.method, changed)
 
 
 def _finite(value: object, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise InvalidParameterError(f"`{name}` must be a finite number, got {value!r}.", name)
     return float(value)
-
-
-def _convert(key: str, value: str) -> Any:
-    if key in _BOOLEANS:
-        low = value.lower()
-        if low in ("true", "yes", "on", "1"):
-            return True
-        if low in ("false", "no", "off", "0"):
-            return False
-        raise InvalidParameterError(f"`{key}` must be true or false, got {value!r}.", key)
-    if key in _WORDS:
-        return value
-    try:
-        number = float(value)
-    except ValueError:
-        raise InvalidParameterError(f"`{key}` must be a number, got {value!r}.", key) from None
-    if key == "points":
-        if not number.is_integer():
-            raise InvalidParameterError(f"`points` must be a whole number, got {value!r}.", key)
-        return int(number)
-    return number

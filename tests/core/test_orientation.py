@@ -24,7 +24,7 @@ from scipy import integrate
 from pathglide.core.arclength import ArcLength
 from pathglide.core.errors import InvalidParameterError
 from pathglide.core.motion.sampling import MotionSpec, sample
-from pathglide.core.orientation import METHODS, Orientation, OrientationInputs
+from pathglide.core.orientation import METHODS, ORIENTATIONS, Orientation, OrientationInputs
 from pathglide.core.orientation.frenet import frenet_frames
 from pathglide.core.orientation.rmf import grid_size, rmf_normals
 from pathglide.core.orientation.roll import bank_angles
@@ -586,6 +586,37 @@ def test_orientation_text_parses_and_round_trips():
     assert (o.method, o.bank, o.bank_limit) == ("rmf", 1.0, 30.0)
     assert Orientation.from_text(o.to_text()) == o
     assert MotionSpec(1, 5, orientation="rmf:bank=1,bank_limit=30").orientation == o
+
+
+@pytest.mark.parametrize("text", [
+    "tangent:roll=12.5,tilt=false", "fixed-up:bank=1,bank_limit=30,bank_smooth=2,gravity=3.5", "frenet:roll=-7,tilt=true",
+    "look-at:near=0.5,along=true", "look-ahead:ahead=3,points=4,spacing=0.25,near=1",
+    "keys:interp=squad,by=distance,base=rmf,blend=0.25,relative=true",
+])
+def test_every_methods_parameters_round_trip_through_text(text):
+    o = Orientation.from_text(text)
+    assert o.to_text() == text  # the registered parameters, in order, defaults left out
+    assert Orientation.from_text(o.to_text()) == o
+
+
+def test_the_registry_names_every_method_and_its_parameters():
+    assert METHODS == tuple(ORIENTATIONS.names())
+    assert METHODS == ("tangent", "fixed-up", "frenet", "rmf", "look-at", "look-ahead", "keys")
+    assert ORIENTATIONS.build("rmf", bank=1.0) == Orientation(method="rmf", bank=1.0)
+    with pytest.raises(InvalidParameterError, match=r"Orientation 'frenet' takes no 'bank' \(it takes roll, roll_by, tilt\)"):
+        ORIENTATIONS.build("frenet", bank=1.0)
+
+
+def test_keys_may_come_at_bake_time_but_orient_needs_them():
+    # An object's keyed rotation gives the keys at bake time, so the spec may have none...
+    spec = Orientation(method="keys")
+    assert spec.keys is None and spec.to_text() == "keys"
+    assert Orientation.from_text("keys:relative=true").keys is None
+    # ... but orienting without them is refused.
+    with pytest.raises(InvalidParameterError, match=r"Orientation 'keys' needs orientation keys \(`orientation_keys`, "
+                       r"or an object whose rotation is keyed\)\.") as info:
+        sample(s_curve_path(), MotionSpec(1, 10, timing=Constant(), orientation=spec))
+    assert info.value.parameter == "orientation_keys"
 
 
 def test_look_at_target_on_the_object_every_frame_is_refused():

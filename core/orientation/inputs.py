@@ -1,0 +1,106 @@
+"""What an orientation needs from the scene, resolved to numbers and checked.
+
+The front ends resolve objects and curves (a look-at target, an up object, the path
+curve's tilt) into :class:`OrientationInputs`; :func:`up_reference` turns its up
+into one direction per sample.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..arclength import ArcLength
+from ..errors import InvalidParameterError
+from .targets import points_at_fraction
+
+Array = NDArray[np.float64]
+
+
+@dataclasses.dataclass
+class OrientationInputs:
+    """What an orientation needs from the scene, resolved to numbers.
+
+    Attributes
+    ----------
+    look_at : ndarray, shape (3,) or (F, 3), optional
+        Centre of interest for ``look-at``: a point, or one per frame (a moving
+        object).
+    look_at_path : ArcLength, optional
+        With ``along=true``: the curve the centre of interest travels, ``C(s)``, at
+        the object's fraction of its own path.
+    up : ndarray, shape (3,) or (F, 3), optional
+        Up reference direction (world +Z when nothing is given), or one per frame
+        (an object's axis).
+    up_points : ndarray, shape (3,) or (F, 3), optional
+        An up function ``U(s)`` as points: up is ``U(s) - P(s)`` (the lecture's
+        ``u = w × (U(s) − P(s))``).
+    up_path : ArcLength, optional
+        ``U(s)`` as a curve, at the object's fraction of its own path.
+    tilt : ndarray, shape (m + 1,), optional
+        The path curve's tilt (radians) at its joints ``u = 0 .. m``, interpolated
+        linearly in ``u`` as Blender's default tilt interpolation does.
+    """
+
+    look_at: Array | None = None
+    look_at_path: ArcLength | None = None
+    up: Array | None = None
+    up_points: Array | None = None
+    up_path: ArcLength | None = None
+    tilt: Array | None = None
+
+
+def checked_vectors(value: ArrayLike, count: int, name: str) -> Array:
+    """``value`` as one point or direction, shape (3,), or one per sample, (count, 3).
+
+    Raises
+    ------
+    InvalidParameterError
+        Another shape, or non-finite values; the message names ``name``.
+    """
+    a = np.asarray(value, dtype=np.float64)
+    if a.shape not in ((3,), (count, 3)) or not np.isfinite(a).all():
+        raise InvalidParameterError(
+            f"`{name}` must be a finite point or direction, shape (3,) or ({count}, 3), got shape {a.shape}"
+            + ("" if np.isfinite(a).all() else " with non-finite values") + ".",
+            name,
+        )
+    return a
+
+
+def up_reference(inputs: OrientationInputs, positions: Array, fraction: Array, world_up: Array) -> Array:
+    """The up reference at F samples: ``U(s) - P(s)``, an up direction, or world up.
+
+    Parameters
+    ----------
+    inputs : OrientationInputs
+        ``up_path`` wins over ``up_points``, which wins over ``up``.
+    positions : ndarray, shape (F, 3)
+        ``P(s)`` at the samples.
+    fraction : ndarray, shape (F,)
+        Each sample's fraction of the path length (where ``up_path`` is read).
+    world_up : ndarray, shape (3,)
+        Up when ``inputs`` gives none.
+
+    Returns
+    -------
+    ndarray, shape (3,) or (F, 3)
+
+    Raises
+    ------
+    InvalidParameterError
+        An up of the wrong shape, non-finite or zero.
+    """
+    count = len(positions)
+    if inputs.up_path is not None:
+        return points_at_fraction(inputs.up_path, fraction) - positions
+    if inputs.up_points is not None:
+        return checked_vectors(inputs.up_points, count, "up") - positions
+    if inputs.up is not None:
+        up = checked_vectors(inputs.up, count, "up")
+        if not (np.linalg.norm(up, axis=-1) > 0).all():
+            raise InvalidParameterError("`up` must be a non-zero direction.", "up")
+        return up
+    return world_up
