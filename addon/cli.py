@@ -19,11 +19,12 @@ from typing import NoReturn
 
 from ..core.errors import PathglideError
 from ..core.files import atomic_path, write_text_atomic
-from ..core.orientation import METHODS as ORIENTATIONS
-from ..core.requests.options import AXIS_CHOICES, INTERPOLATIONS, ROTATION_FORMATS, BakeOptions
+from ..core.requests.options import OPTIONS, BakeOptions, check_partial
 from ..core.requests.report import BakeReport
+from ..core.requests.schema import Schema
 from ..core.requests.shot import load_shot
-from ..core.requests.tables import read_orientation_keys, read_table
+from ..core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
+from ..core.requests.values import Axis, NameOrPoint, Up
 from ..core.version import __version__
 
 PROG = "pathglide"
@@ -53,17 +54,6 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(status)
 
 
-def _name_or_point(text: str) -> str | tuple[float, float, float]:
-    """``"Target"`` (or ``"+Z"``, ``"Empty:+Z"``) is kept as text; ``"1,2,3"`` is a point."""
-    parts = text.split(",")
-    if len(parts) == 3:
-        try:
-            return tuple(float(p) for p in parts)  # type: ignore[return-value]
-        except ValueError:
-            pass
-    return text
-
-
 def _output_arguments(parser: argparse.ArgumentParser) -> None:
     out = parser.add_mutually_exclusive_group(required=True)
     out.add_argument("-o", "--output", metavar="OUTPUT.blend", help="file to write (the input is never modified)")
@@ -90,55 +80,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bake.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
     _output_arguments(bake)
-    bake.add_argument("--path", metavar="NAME", help="curve object to follow")
     bake.add_argument(
         "--object", metavar="NAME", action="append", dest="objects", default=[],
         help="object to bake (repeatable; globs such as 'Drone*' match the scene's objects)",
     )
-    bake.add_argument("--spline", metavar="N", type=int, help="spline index of the path (default: the first)")
-    bake.add_argument("--join-splines", action="store_true", help="follow all splines of the path in order")
-    bake.add_argument(
-        "--family", metavar="NAME[:k=v,...]",
-        help="how a mesh path's vertices become a curve: linear (default), catmull-rom, natural-cubic, ...",
-    )
-    bake.add_argument("--frames", metavar=("START", "END"), type=int, nargs=2, help="frame range (default: the scene's)")
-    bake.add_argument(
-        "--timing", metavar="NAME[:k=v,...]",
-        help="distance-time function or timing preset: constant, sine, sine-cruise:k1=0.2,k2=0.8, parabolic, cubic, "
-        "quad-in-out, back-out:overshoot=2, ... (default: sine)",
-    )
-    bake.add_argument("--timing-keys", metavar="KEYS.csv", help="timing keys t,s[,v[,a]] (normalised) from a CSV file")
-    bake.add_argument("--velocity-keys", metavar="KEYS.csv", help="a velocity sketch t,v from a CSV file")
-    bake.add_argument("--start", type=int, metavar="FRAME", help="first frame, with --duration, --arrive or --speed")
-    bake.add_argument("--duration", type=int, metavar="FRAMES", help="length of the bake in frames")
-    bake.add_argument("--arrive", type=int, metavar="FRAME", help="frame at which the object arrives")
-    bake.add_argument("--speed", type=float, metavar="UNITS/S", help="average speed; the end frame follows")
-    bake.add_argument(
-        "--fit-positions", metavar="TRACK.csv",
-        help="fit a path and its timing to timed positions t,x,y,z (seconds, world space) instead of --path",
-    )
-    bake.add_argument("--fit-object", metavar="NAME", help="fit to an animated object's positions at its location keys")
-    bake.add_argument("--fit-control-points", type=int, default=0, metavar="N", help="control points of the fit (default: from the data)")
-    bake.add_argument("--fit-order", type=int, default=4, metavar="K", help="B-spline order of the fit (default: 4, cubic)")
-    bake.add_argument(
-        "--orientation", metavar="NAME[:k=v,...]",
-        help=f"{', '.join(ORIENTATIONS)} (default: tangent, or look-at with --look-at); "
-        "parameters roll, bank, bank_limit, bank_smooth, tilt, ahead, points, ... (see docs/orientation.md)",
-    )
-    bake.add_argument("--look-at", metavar="NAME|X,Y,Z", type=_name_or_point, help="centre of interest: object, point, or curve (with along=true)")
-    bake.add_argument(
-        "--up", metavar="AXIS|X,Y,Z|NAME|NAME:AXIS", type=_name_or_point,
-        help="up reference: world axis, direction, object (up towards it; a curve: U(s)), or an object's axis",
-    )
-    bake.add_argument("--forward-axis", choices=AXIS_CHOICES, metavar="AXIS", help="local forward axis (+X ... -Z, AUTO)")
-    bake.add_argument("--up-axis", choices=AXIS_CHOICES, metavar="AXIS", help="local up axis (+X ... -Z, AUTO)")
-    bake.add_argument("--roll-keys", metavar="KEYS.csv", help="roll keys x,degrees (x: normalised time or distance)")
-    bake.add_argument("--orientation-keys", metavar="KEYS.csv", help="orientation keys at,w,x,y,z or at,rx,ry,rz (degrees)")
-    bake.add_argument("--orientation-keys-from", metavar="NAME", dest="orientation_keys_object",
-                      help="take orientation keys from an object's keyed rotation")
-    bake.add_argument("--rotation", choices=ROTATION_FORMATS, help="rotation channels (default: quaternion)")
-    bake.add_argument("--interpolation", choices=INTERPOLATIONS, help="key interpolation (default: bezier)")
-    bake.add_argument("--replace", action="store_true", help="overwrite existing keys in the baked range")
     bake.add_argument("--preset", metavar="NAME", help="start from a motion preset (see 'pathglide presets')")
     bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")
     bake.add_argument("--report", metavar="REPORT.json", help="write a JSON report per object")
@@ -146,6 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--fail-fast", action="store_true",
         help="stop at the first object that cannot be baked and write nothing (default: bake the others, exit 1)",
     )
+    OPTIONS.add_arguments(bake)
     bake.set_defaults(func=_cmd_bake)
 
     smooth = sub.add_parser(
@@ -153,23 +99,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="smooth a measured path into a new curve, saved in a new .blend file",
         description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a CSV "
         "of points into a new curve object. The input file is never modified.",
-        epilog="Methods: average, cubic, box, tent, gaussian, bspline; parameters passes, width (sample steps), "
-        "ends (clamp, reflect, extrapolate; keep, extrapolate, follow for cubic), points, degree. Example: --method gaussian:width=8",
+        epilog="Example: --method gaussian:width=8",
     )
     smooth.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
     _output_arguments(smooth)
-    what = smooth.add_mutually_exclusive_group(required=True)
-    what.add_argument("--source", metavar="NAME", help="object to smooth (mesh, curve, Curves, grease pencil, or animated object)")
-    what.add_argument("--csv", metavar="POINTS.csv", help="points x,y,z or t,x,y,z (world space) instead of an object")
-    smooth.add_argument("--method", metavar="NAME[:k=v,...]", default="average", help="smoothing method (default: average)")
-    smooth.add_argument("--spline", metavar="N", type=int, help="spline of a curve object (default: the first)")
-    smooth.add_argument("--stroke", metavar="N", type=int, help="stroke of a grease pencil's active layer (default: the last)")
-    smooth.add_argument("--animation", action="store_true", help="smooth the object's motion, not its points")
-    smooth.add_argument("--frames", metavar=("START", "END"), type=int, nargs=2, help="frame range of the motion")
-    smooth.add_argument("--curve", choices=("bezier", "poly"), default="bezier", help="spline kind of the new curve")
-    smooth.add_argument("--name", metavar="NAME", help="name of the new curve (default: SOURCE.smoothed)")
-    smooth.add_argument("--rebake", action="store_true", help="also add a copy of the animated object that follows the smoothed motion")
     smooth.add_argument("--report", metavar="REPORT.json", help="write what was done as JSON")
+    SMOOTH_OPTIONS.add_arguments(smooth)
     smooth.set_defaults(func=_cmd_smooth)
 
     presets = sub.add_parser("presets", help="list the motion presets", description="List the motion presets.")
@@ -178,7 +113,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: Flags whose values may start with "-" (axes such as -Z, points such as -1,2,3).
-_SIGNED_VALUE_FLAGS = ("--up", "--look-at", "--forward-axis", "--up-axis")
+_SIGNED_VALUE_FLAGS = tuple(
+    str(o.cli_flag) for o in OPTIONS if o.cli_flag and isinstance(o.value, (Axis, NameOrPoint, Up))
+)
 
 
 def _join_signed_values(args: list[str]) -> list[str]:
@@ -261,43 +198,23 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 
 
 # ---------------------------------------------------------------------------- bake
-_BAKE_FLAGS = ("path", "spline", "frames", "timing", "orientation", "look_at", "up", "forward_axis", "up_axis",
-               "roll_keys", "orientation_keys", "orientation_keys_object",
-               "rotation", "interpolation", "family", "preset", "start", "duration", "arrive", "speed",
-               "timing_keys", "velocity_keys", "fit_positions", "fit_object")
+def _usage(exc: PathglideError, schema: Schema = OPTIONS) -> _UsageError:
+    """A usage error whose message spells options as flags (```speed``` as ``--speed``)."""
+    return _UsageError(schema.translate(str(exc), "cli"))
 
 
 def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
     """Bake flags as options; a --preset gives the values the flags leave out."""
-    values = {k: getattr(args, k) for k in _BAKE_FLAGS if k != "preset" and getattr(args, k) is not None}
-    if "frames" in values:
-        values["frames"] = tuple(values["frames"])
     try:
-        for key, columns, required in (
-            ("timing_keys", ("t", "s", "v", "a"), 2), ("velocity_keys", ("t", "v"), 2), ("fit_positions", ("t", "x", "y", "z"), 4),
-            ("roll_keys", ("x", "degrees"), 2),
-        ):
-            if key in values:
-                values[key] = tuple(tuple(r) for r in read_table(values[key], columns, required).tolist())
-        if "orientation_keys" in values:
-            values["orientation_keys"] = tuple(read_orientation_keys(values["orientation_keys"]))
+        values = OPTIONS.from_cli(args)
+        if args.preset is not None:
+            if args.preset not in presets:
+                known = ", ".join(sorted(presets)) or "none"
+                raise _UsageError(f"unknown preset {args.preset!r} (presets: {known})")
+            values = {**check_partial(presets[args.preset].values, f"preset {args.preset!r}"), **values}
+        return BakeOptions(**values)
     except PathglideError as exc:
-        raise _UsageError(str(exc)) from None
-    if args.fit_positions is not None or args.fit_object is not None:
-        values["fit_control_points"], values["fit_order"] = args.fit_control_points, args.fit_order
-    if args.replace:
-        values["replace"] = True
-    if args.join_splines:
-        values["join_splines"] = True
-    if args.preset is not None:
-        if args.preset not in presets:
-            known = ", ".join(sorted(presets)) or "none"
-            raise _UsageError(f"unknown preset {args.preset!r} (presets: {known})")
-        values = {**presets[args.preset].values, **values}
-    try:
-        return BakeOptions.from_mapping(values, "command line")
-    except PathglideError as exc:
-        raise _UsageError(str(exc)) from None
+        raise _usage(exc) from None
 
 
 def _requests(args: argparse.Namespace) -> list:
@@ -306,13 +223,11 @@ def _requests(args: argparse.Namespace) -> list:
 
     presets = all_presets()
     if args.spec is not None:
-        clash = [f"--{k.replace('_', '-')}" for k in _BAKE_FLAGS if getattr(args, k) is not None]
+        clash = [str(OPTIONS[name].cli_flag) for name in OPTIONS.given(args)]
+        if args.preset is not None:
+            clash.insert(0, "--preset")
         if args.objects:
             clash.insert(0, "--object")
-        if args.replace:
-            clash.append("--replace")
-        if args.join_splines:
-            clash.append("--join-splines")
         if clash:
             raise _UsageError(f"--spec describes the whole bake; drop {', '.join(clash)} or move them into the spec")
         if not Path(args.spec).is_file():
@@ -330,13 +245,17 @@ def _requests(args: argparse.Namespace) -> list:
 
 
 def _print_report(report: BakeReport) -> None:
+    """The report's messages on stderr, options named by their flags (the JSON report keeps the keys)."""
+    def say(text: str | None) -> str:
+        return OPTIONS.translate(str(text), "cli")
+
     for entry in report.objects:
         for text in entry.info:
-            print(f"{PROG}: {entry.object}: {text}", file=sys.stderr)
+            print(f"{PROG}: {entry.object}: {say(text)}", file=sys.stderr)
         for text in entry.warnings:
-            print(f"{PROG}: warning: {entry.object}: {text}", file=sys.stderr)
+            print(f"{PROG}: warning: {entry.object}: {say(text)}", file=sys.stderr)
         if entry.status != "baked":
-            print(f"{PROG}: error: {entry.object}: {entry.error}", file=sys.stderr)
+            print(f"{PROG}: error: {entry.object}: {say(entry.error)}", file=sys.stderr)
 
 
 def _cmd_bake(args: argparse.Namespace) -> int:
@@ -379,34 +298,27 @@ def _cmd_bake(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- smooth
 def _cmd_smooth(args: argparse.Namespace) -> int:
-    from ..core.smoothing import SmoothingOptions
-
     src, dst = _check_files(args)
-    if args.csv is not None and (args.spline is not None or args.stroke is not None or args.animation or args.frames or args.rebake):
-        raise _UsageError("--spline, --stroke, --animation, --frames and --rebake need --source, not --csv")
     try:
-        options = SmoothingOptions.from_text(args.method)
+        options = SmoothOptions(**SMOOTH_OPTIONS.from_cli(args))
     except PathglideError as exc:
-        raise _UsageError(f"--method: {exc}") from None
+        raise _usage(exc, SMOOTH_OPTIONS) from None
 
     import bpy
 
-    from .bake import find_object
     from .bake.smooth import smooth
     from .registration import ensure_registered, unregister_classes
-    from .scene.measured import csv_source, read_source
+    from .scene.measured import csv_source, object_source
 
     registered_here = ensure_registered()
     try:
-        source = csv_source(args.csv) if args.csv is not None else None
+        source = csv_source(options.csv) if options.csv is not None else None
         if not _open_input(src):
             return EXIT_FAILED
-        scene = bpy.context.scene
         if source is None:
-            obj = find_object(args.source, "source")
-            source = read_source(obj, spline=args.spline, stroke=args.stroke, animation=True if args.animation else None,
-                                 frames=tuple(args.frames) if args.frames else None, scene=scene)
-        result = smooth(source, options, curve=args.curve, name=args.name, rebake=args.rebake, scene=scene)
+            source = object_source(options, bpy.context.scene)
+        result = smooth(source, options.method, curve=options.curve, name=options.name, rebake=options.rebake,
+                        scene=bpy.context.scene)
         for m in result.messages:
             print(f"{PROG}: {'warning: ' if m.level == 'WARNING' else ''}{m.text}", file=sys.stderr)
         if _save_output(dst, backup=args.in_place) is not None:

@@ -21,9 +21,11 @@ from numpy.typing import NDArray
 
 from ...core.checks import whole_number
 from ...core.errors import InvalidParameterError, PathError
+from ...core.requests.smooth import SmoothOptions
 from ...core.requests.tables import read_points
 from .. import compat
 from .arrays import point_array
+from .objects import find_object
 from .paths import mesh_chain
 from .transforms import to_world, world_matrices_over_frames
 
@@ -185,3 +187,13 @@ def csv_source(path: str | Path) -> SmoothSource:
     p = Path(path)
     times, points = read_points(p)
     return SmoothSource(p.stem, points, False, f"the {len(points)} points of {p.name}", times=times)
+
+
+def object_source(options: SmoothOptions, scene: bpy.types.Scene | None = None) -> SmoothSource:
+    """The points of the object that smoothing options name (see :func:`read_source`)."""
+    if options.source is None:
+        raise InvalidParameterError("These options smooth a CSV file (`csv`), not an object: use csv_source.", "source")
+    return read_source(
+        find_object(options.source, "source"), spline=options.spline, stroke=options.stroke,
+        animation=options.animation, frames=options.frames, scene=scene,
+    )

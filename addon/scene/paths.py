@@ -18,7 +18,7 @@ from ...core.errors import PathError
 from ...core.messages import Message
 from ...core.paths.bezier import BezierPath
 from ...core.paths.chains import walk_chain
-from ...core.paths.families import catmull_rom, family_from_text, through_points
+from ...core.paths.families import Family, catmull_rom
 from ...core.paths.joining import join_paths
 from ...core.paths.nurbs import blender_nurbs
 from ...core.paths.path import Path
@@ -82,7 +82,7 @@ def read_path(
     obj: bpy.types.Object,
     spline: int | None = None,
     join_splines: bool = False,
-    family: str | None = None,
+    family: Family | None = None,
 ) -> PathSource:
     """The path of a curve, mesh or Curves object, in world space.
 
@@ -97,9 +97,9 @@ def read_path(
     join_splines : bool
         Follow all splines one after another; a gap between the end of one and the
         start of the next is bridged by a straight segment and reported.
-    family : str, optional
-        ``NAME[:key=value,...]``: how a mesh's vertex chain becomes a path (default
-        ``linear``, the mesh's own edges; see :mod:`...core.interpolation`).
+    family : Family, optional
+        How a mesh's vertex chain becomes a path (default ``linear``, the mesh's own
+        edges; see :mod:`...core.paths.families`).
 
     Raises
     ------
@@ -153,14 +153,13 @@ def read_path(
     return PathSource(name, index, path, table, messages, tilt=tilt)
 
 
-def points_path(points: NDArray[np.float64], family: str | None = None) -> PathSource:
+def points_path(points: NDArray[np.float64], family: Family | None = None) -> PathSource:
     """A path through world-space points (a spec file's ``path_points``).
 
     ``family`` defaults to centripetal Catmull-Rom: it passes through every point
     without cusps or overshooting loops.
     """
-    name, params = family_from_text(family) if family is not None else ("catmull-rom", {})
-    path, messages = through_points(points, name, **params)
+    path, messages = (family or Family("catmull-rom")).through(points)
     return PathSource("path_points", 0, path, ArcLength(path), list(messages))
 
 
@@ -410,12 +409,11 @@ def mesh_chain(obj: bpy.types.Object, loose: bool = False) -> tuple[NDArray[np.f
     return co[order], closed, "edge loop" if closed else "edge chain"
 
 
-def _mesh_chain(obj: bpy.types.Object, family: str | None, messages: list[Message]) -> Path:
+def _mesh_chain(obj: bpy.types.Object, family: Family | None, messages: list[Message]) -> Path:
     """A mesh's vertex chain, walked from an end (or around a loop), as a path."""
     points, closed, _ = mesh_chain(obj)
-    name, params = family_from_text(family) if family is not None else ("linear", {})
     try:
-        path, msgs = through_points(points, name, cyclic=closed, **params)
+        path, msgs = (family or Family("linear")).through(points, cyclic=closed)
     except PathError as exc:
         raise PathError(f"The mesh {obj.name!r}: {exc}", exc.parameter) from None
     messages.extend(msgs)

@@ -7,23 +7,28 @@ panel) and from them (so the panel shows what the command line or a script baked
 
 from __future__ import annotations
 
+import dataclasses
 import json
+from collections.abc import Mapping
+from typing import Any
 
 import bpy
 import numpy as np
 
 from ...core.errors import InvalidParameterError
-from ...core.orientation import PLACEHOLDER_KEYS, Orientation
-from ...core.paths.families import family_from_text
-from ...core.registry import parse_choice
-from ...core.requests.options import BakeOptions
-from .orientation import (
-    apply_orientation,
-    apply_orientation_spec,
-    orientation_text_for_preset,
-    orientation_values,
-)
+from ...core.orientation import Orientation
+from ...core.paths.families import FAMILIES, Family
+from ...core.requests.options import OPTIONS, BakeOptions, check_partial
+from ...core.requests.timing_presets import TIMING_PRESET_KEYS
+from ...core.timing import TIMINGS, KeyedTiming, SineEase, VelocitySketch
+from .orientation import apply_orientation, apply_orientation_spec, orientation_values, preset_orientation
 from .properties import FROM_IDENT, TO_IDENT, PATHGLIDE_PG_settings
+
+
+def _float32(value: float) -> float:
+    """A panel float as the number it means: Blender stores float32, whose seven
+    significant digits say all it holds (0.3 is kept as 0.3, not 0.30000001)."""
+    return float(f"{value:.7g}")
 
 
 def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
@@ -33,7 +38,7 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
         path=path.name if path is not None else None,
         spline=None if settings.join_splines else int(settings.spline),
         join_splines=bool(settings.join_splines),
-        family=family_text(settings) if path is not None and path.type == "MESH" else None,
+        family=panel_family(settings) if path is not None and path.type == "MESH" else None,
         frames=None if settings.use_scene_range else (int(settings.frame_start), int(settings.frame_end)),
         **timing_values(settings),
         **orientation_values(settings),
@@ -45,19 +50,43 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
     )
 
 
-def family_text(settings: PATHGLIDE_PG_settings) -> str:
-    """The panel's family settings as ``NAME[:key=value,...]``."""
+#: The panel property of each family parameter.
+_FAMILY_PROPS = {
+    "parameterisation": "family_parameterisation", "tension": "family_tension", "continuity": "family_continuity",
+    "bias": "family_bias", "degree": "family_degree",
+}
+
+
+def panel_family(settings: PATHGLIDE_PG_settings) -> Family:
+    """The panel's interpolation family with the parameters it shows."""
     name = FROM_IDENT["family"][settings.family]
-    params = {
-        "catmull-rom": {"parameterisation": FROM_IDENT["parameterisation"][settings.family_parameterisation]},
-        "natural-cubic": {"parameterisation": FROM_IDENT["parameterisation"][settings.family_parameterisation]},
-        "lagrange": {"parameterisation": FROM_IDENT["parameterisation"][settings.family_parameterisation]},
-        "kochanek-bartels": {
-            "tension": settings.family_tension, "continuity": settings.family_continuity, "bias": settings.family_bias,
-        },
-        "bspline": {"degree": settings.family_degree},
-    }.get(name, {})
-    return name + (":" + ",".join(f"{k}={v}" for k, v in params.items()) if params else "")
+    params: dict[str, Any] = {}
+    for parameter in FAMILIES.entry(name).parameters:
+        prop = _FAMILY_PROPS.get(parameter.name)
+        if prop is None:
+            continue  # not in the panel (ends, knots): the family's default
+        value = getattr(settings, prop)
+        if parameter.name == "parameterisation":
+            value = FROM_IDENT["parameterisation"][value]
+        elif isinstance(value, float):
+            value = _float32(value)
+        params[parameter.name] = value
+    return FAMILIES.build(name, **params)
+
+
+def family_text(settings: PATHGLIDE_PG_settings) -> str:
+    """The panel's family as text, for the panel's own labels."""
+    return panel_family(settings).to_text()
+
+
+def _apply_family(settings: PATHGLIDE_PG_settings, family: Family) -> None:
+    ident = TO_IDENT["family"].get(family.name)
+    if ident is not None:
+        settings.family = ident
+    for key, value in family.parameters:
+        prop = _FAMILY_PROPS.get(key)
+        if prop is not None:
+            setattr(settings, prop, str(value).upper() if key == "parameterisation" else value)
 
 
 def store_options(
@@ -73,15 +102,7 @@ def store_options(
     settings.spline = spline
     settings.join_splines = options.join_splines
     if options.family is not None:
-        name, params = family_from_text(options.family)
-        ident = {v: k for k, v in FROM_IDENT["family"].items()}.get(name)
-        if ident is not None:
-            settings.family = ident
-        for key, prop in (("tension", "family_tension"), ("continuity", "family_continuity"), ("bias", "family_bias"), ("degree", "family_degree")):
-            if key in params:
-                setattr(settings, prop, params[key])
-        if "parameterisation" in params:
-            settings.family_parameterisation = str(params["parameterisation"]).upper()
+        _apply_family(settings, options.family)
     if options.frames is not None:
         settings.use_scene_range = False
         settings.frame_start, settings.frame_end = options.frames
@@ -97,54 +118,49 @@ def store_options(
     settings.interpolation = TO_IDENT["interpolation"][options.interpolation]
 
 
-def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: dict[str, object]) -> None:
-    """Apply a preset's values (core names) to the panel settings."""
-    if any(k in values for k in ("timing", "timing_keys", "velocity_keys")):
-        apply_timing_values(settings, values)
-    if "orientation" in values or "roll_keys" in values:
-        keys = values.get("roll_keys")
-        rows = tuple(tuple(float(x) for x in r) for r in keys) if keys else None  # type: ignore[union-attr]
-        text = str(values.get("orientation", "tangent"))
-        dummy = PLACEHOLDER_KEYS if text.split(":")[0].strip() == "keys" else None
-        apply_orientation_spec(settings, Orientation.from_text(text, roll_keys=rows, keys=dummy))
+def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: Mapping[str, object], where: str = "preset") -> None:
+    """Apply a preset's values (as its file holds them) to the panel settings.
+
+    Raises
+    ------
+    SpecError
+        A value the preset states badly (checked before anything changes).
+    """
+    typed = check_partial(values, where)
+    if any(k in typed for k in TIMING_PRESET_KEYS):
+        apply_timing_values(settings, typed)
+    if "orientation" in typed or "roll_keys" in typed:
+        orientation = typed.get("orientation") or Orientation()
+        rows = typed.get("roll_keys")
+        apply_orientation_spec(settings, dataclasses.replace(orientation, roll_keys=rows) if rows else orientation)
         settings.roll_keys_json = json.dumps([list(r) for r in rows]) if rows else ""
-    if "forward_axis" in values:
-        settings.forward_axis = TO_IDENT["axis"][str(values["forward_axis"]).upper()]
-    if "up_axis" in values:
-        settings.up_axis = TO_IDENT["axis"][str(values["up_axis"]).upper()]
-    if "rotation" in values:
-        settings.rotation = TO_IDENT["rotation"][str(values["rotation"])]
-    if "interpolation" in values:
-        settings.interpolation = TO_IDENT["interpolation"][str(values["interpolation"])]
+    for key, table in (("forward_axis", "axis"), ("up_axis", "axis"), ("rotation", "rotation"), ("interpolation", "interpolation")):
+        if key in typed:
+            setattr(settings, key, TO_IDENT[table][typed[key]])
 
 
 def settings_to_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
-    """The panel settings a preset stores (how to move, not what or when)."""
-    return {
+    """The panel settings a motion preset stores (how to move, not what or when), as TOML values."""
+    values = {
         **{k: v for k, v in timing_values(settings).items() if v is not None},
-        **orientation_text_for_preset(settings),
+        **preset_orientation(settings),
         "forward_axis": FROM_IDENT["axis"][settings.forward_axis],
         "up_axis": FROM_IDENT["axis"][settings.up_axis],
         "rotation": FROM_IDENT["rotation"][settings.rotation],
         "interpolation": FROM_IDENT["interpolation"][settings.interpolation],
     }
+    return {k: OPTIONS[k].value.to_data(v) for k, v in values.items()}
+
+
+def timing_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
+    """The panel's timing as a timing preset stores it, as TOML values."""
+    return {k: OPTIONS[k].value.to_data(v) for k, v in timing_values(settings).items() if v is not None}
 
 
 # ---------------------------------------------------------------------------- timing
-_TIMING_PARAMS = {
-    "sine-cruise": (("k1", "timing_k1"), ("k2", "timing_k2")),
-    "parabolic": (("t1", "timing_t1"), ("t2", "timing_t2")),
-}
-
-
-def _param_props(name: str) -> tuple[tuple[str, str], ...]:
-    if name in _TIMING_PARAMS:
-        return _TIMING_PARAMS[name]
-    if name.startswith("back-"):
-        return (("overshoot", "timing_overshoot"),)
-    if name.startswith("elastic-"):
-        return (("amplitude", "timing_amplitude"), ("period", "timing_period"))
-    return ()
+def _param_props(name: str) -> list[tuple[str, str]]:
+    """(parameter, panel property) of a named timing: the property is ``timing_<parameter>``."""
+    return [(p.name, f"timing_{p.name}") for p in TIMINGS.entry(name).parameters]
 
 
 def timing_parameter_props(settings: PATHGLIDE_PG_settings) -> list[str]:
@@ -163,7 +179,7 @@ def drawn_curve_node(settings: PATHGLIDE_PG_settings) -> bpy.types.Node | None:
     return next((n for n in tree.nodes if n.bl_idname == "ShaderNodeFloatCurve"), None)
 
 
-def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
+def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, Any]:
     """The panel's timing as BakeOptions fields: ``timing``, ``timing_keys``, ``velocity_keys``.
 
     Raises
@@ -174,10 +190,8 @@ def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
     source = settings.timing_source
     if source == "FUNCTION":
         name = FROM_IDENT["timing"][settings.timing]
-        params = {key: getattr(settings, prop) for key, prop in _param_props(name)}
-        # Blender stores these as float32: seven digits say all they hold.
-        text = name + (":" + ",".join(f"{k}={v:.7g}" for k, v in params.items()) if params else "")
-        return {"timing": text, "timing_keys": None, "velocity_keys": None}
+        params = {key: _float32(getattr(settings, prop)) for key, prop in _param_props(name)}
+        return {"timing": TIMINGS.build(name, **params), "timing_keys": None, "velocity_keys": None}
     if source == "KEYS":
         try:
             rows = tuple(tuple(float(x) for x in row) for row in json.loads(settings.timing_keys_json or "[]"))
@@ -186,7 +200,7 @@ def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
         if not rows:
             raise InvalidParameterError("There are no timing keys: apply a timing preset or import a CSV file.", "timing_keys")
         kind = "velocity_keys" if settings.timing_keys_kind == "VELOCITY" else "timing_keys"
-        return {"timing": "sine", "timing_keys": None, "velocity_keys": None, kind: rows}
+        return {"timing": SineEase(), "timing_keys": None, "velocity_keys": None, kind: rows}
     node = drawn_curve_node(settings)
     if node is None:
         raise InvalidParameterError("There is no drawn timing curve yet: press Draw Timing Curve.", "timing")
@@ -195,26 +209,25 @@ def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
     curve = mapping.curves[0]
     t = np.linspace(0.0, 1.0, DRAWN_SAMPLES)
     s = [mapping.evaluate(curve, float(x)) for x in t]
-    return {"timing": "sine", "timing_keys": tuple(zip(t.tolist(), s)), "velocity_keys": None}
+    return {"timing": SineEase(), "timing_keys": tuple(zip(t.tolist(), s)), "velocity_keys": None}
 
 
-def apply_timing_values(settings: PATHGLIDE_PG_settings, values: dict[str, object]) -> None:
-    """Set the panel's timing from BakeOptions fields (a preset, a finished bake)."""
+def apply_timing_values(settings: PATHGLIDE_PG_settings, values: Mapping[str, Any]) -> None:
+    """Set the panel's timing from typed BakeOptions fields (a preset, a finished bake)."""
     keys = values.get("timing_keys")
     velocity = values.get("velocity_keys")
+    timing = values.get("timing")
+    # A timing preset named as the timing (``--timing backs-up``) is keys or a sketch itself.
+    if keys is None and velocity is None and isinstance(timing, (KeyedTiming, VelocitySketch)):
+        keys, velocity = (timing.keys, None) if isinstance(timing, KeyedTiming) else (None, timing.keys)
     if keys is not None or velocity is not None:
         settings.timing_keys_kind = "VELOCITY" if velocity is not None else "DISTANCE"
         settings.timing_keys_json = json.dumps([list(map(float, row)) for row in (velocity if velocity is not None else keys)])
         settings.timing_source = "KEYS"
         return
-    text = values.get("timing")
-    if text is None:
+    if timing is None or timing.name not in TO_IDENT["timing"]:
         return
-    name, params = parse_choice(str(text), "timing")
-    if name not in TO_IDENT["timing"]:
-        return  # a factory timing preset named as a timing: keep the panel as it is
-    settings.timing = TO_IDENT["timing"][name]
-    for key, prop in _param_props(name):
-        if key in params:
-            setattr(settings, prop, float(params[key]))
+    settings.timing = TO_IDENT["timing"][timing.name]
+    for key, prop in _param_props(timing.name):
+        setattr(settings, prop, float(getattr(timing, key)))
     settings.timing_source = "FUNCTION"

@@ -9,8 +9,8 @@ from typing import Any
 
 import bpy
 
-from ...core.errors import PathglideError
-from ...core.orientation import PLACEHOLDER_KEYS, Orientation
+from ...core.orientation import ORIENTATIONS, Orientation
+from ...core.orientation.up import UpReference, parse_up
 from ...core.requests.options import BakeOptions
 
 ORIENTATION_ITEMS = [
@@ -74,44 +74,50 @@ def _ident(name: str) -> str:
     return name.upper().replace("-", "_")
 
 
-def orientation_values(settings: Any) -> dict[str, Any]:
-    """The panel's orientation as BakeOptions fields.
+def _float32(value: float) -> float:
+    """A panel float as the number it means (float32 holds seven significant digits)."""
+    return float(f"{value:.7g}")
 
-    ``orientation`` (text), ``look_at``, ``up``, ``roll_keys`` and
-    ``orientation_keys_object``; values that do not apply to the method are left out
-    so the options stay valid.
+
+def orientation_values(settings: Any) -> dict[str, Any]:
+    """The panel's orientation as typed BakeOptions fields.
+
+    ``orientation`` (an :class:`~...core.orientation.Orientation`), ``look_at``,
+    ``up``, ``roll_keys``, ``orientation_keys`` and ``orientation_keys_object``;
+    parameters are given only where they differ from the method's defaults, and
+    values that do not apply to the method are left out, so the options stay valid.
     """
     method = _method(settings.orientation)
-    params: dict[str, str] = {}
+    params: dict[str, Any] = {}
     if settings.roll:
-        params["roll"] = f"{math.degrees(settings.roll):.7g}"
+        params["roll"] = _float32(math.degrees(settings.roll))
     if settings.roll_keys_json:
         params["roll_by"] = settings.roll_by.lower()
     if settings.bank:
-        params["bank"] = f"{settings.bank:.7g}"
-        params["bank_limit"] = f"{math.degrees(settings.bank_limit):.7g}"
+        params["bank"] = _float32(settings.bank)
+        params["bank_limit"] = _float32(math.degrees(settings.bank_limit))
         if settings.bank_smooth:
-            params["bank_smooth"] = f"{settings.bank_smooth:.7g}"
-        params["gravity"] = f"{settings.gravity:.7g}"
+            params["bank_smooth"] = _float32(settings.bank_smooth)
+        params["gravity"] = _float32(settings.gravity)
     if settings.tilt_mode != "AUTO":
-        params["tilt"] = "true" if settings.tilt_mode == "FOLLOW" else "false"
+        params["tilt"] = settings.tilt_mode == "FOLLOW"
     look_at: Any = None
     if method in ("look-at", "look-ahead") and settings.near > 0:
-        params["near"] = f"{settings.near:.7g}"
+        params["near"] = _float32(settings.near)
     if method == "look-at":
         if settings.look_at_kind == "POINT":
             look_at = tuple(float(c) for c in settings.look_at_point)
         elif settings.look_at_object is not None:
             look_at = settings.look_at_object.name
             if settings.look_along and settings.look_at_object.type in ("CURVE", "CURVES"):
-                params["along"] = "true"
+                params["along"] = True
     elif method == "look-ahead":
         if settings.ahead:
-            params["ahead"] = f"{settings.ahead:.7g}"
+            params["ahead"] = _float32(settings.ahead)
         if settings.ahead_points > 1:
-            params["points"] = str(int(settings.ahead_points))
+            params["points"] = int(settings.ahead_points)
             if settings.ahead_spacing > 0:
-                params["spacing"] = f"{settings.ahead_spacing:.7g}"
+                params["spacing"] = _float32(settings.ahead_spacing)
     keys_object = None
     keys_rows = None
     if method == "keys":
@@ -120,25 +126,24 @@ def orientation_values(settings: Any) -> dict[str, Any]:
             params["by"] = settings.keys_by.lower()
         params["base"] = _method(settings.keys_base)
         if settings.keys_relative:
-            params["relative"] = "true"
+            params["relative"] = True
         if settings.keys_blend:
-            params["blend"] = f"{settings.keys_blend:.7g}"
+            params["blend"] = _float32(settings.keys_blend)
         if settings.keys_object is not None:
             keys_object = settings.keys_object.name
         elif settings.keys_json:
             keys_rows = tuple(tuple(float(x) for x in row) for row in json.loads(settings.keys_json))
-    up: Any = None
+    up: UpReference | None = None
     if settings.up_kind == "VECTOR":
-        up = tuple(float(c) for c in settings.up_vector)
+        up = parse_up(tuple(float(c) for c in settings.up_vector))
     elif settings.up_kind in ("OBJECT", "OBJECT_AXIS") and settings.up_object is not None:
         axis = next(n for i, n, _ in OBJECT_AXIS_ITEMS if i == settings.up_object_axis)
-        up = settings.up_object.name + (f":{axis}" if settings.up_kind == "OBJECT_AXIS" else "")
+        up = UpReference(object=settings.up_object.name, axis=axis if settings.up_kind == "OBJECT_AXIS" else None)
     roll_keys = None
     if settings.roll_keys_json:
         roll_keys = tuple(tuple(float(x) for x in row) for row in json.loads(settings.roll_keys_json))
-    text = method + (":" + ",".join(f"{k}={v}" for k, v in params.items()) if params else "")
     return {
-        "orientation": text,
+        "orientation": ORIENTATIONS.build(method, **params),
         "look_at": look_at,
         "up": up,
         "roll_keys": roll_keys,
@@ -148,12 +153,8 @@ def orientation_values(settings: Any) -> dict[str, Any]:
 
 
 def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Object | None) -> None:
-    """Show the orientation of finished bake options (or a preset) in the panel."""
-    try:
-        spec = options.orientation_spec(PLACEHOLDER_KEYS if options.orientation_method == "keys" else None)
-    except PathglideError:
-        return
-    apply_orientation_spec(settings, spec)
+    """Show the orientation of finished bake options in the panel."""
+    apply_orientation_spec(settings, options.orientation_spec())
     if isinstance(options.look_at, tuple):
         settings.look_at_kind = "POINT"
         settings.look_at_point = options.look_at
@@ -163,7 +164,7 @@ def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Obj
     elif isinstance(options.look_at, str) and options.look_at in bpy.data.objects:
         settings.look_at_kind = "OBJECT"
         settings.look_at_object = bpy.data.objects[options.look_at]
-    ref = options.up_reference
+    ref = options.up
     if ref is None:
         settings.up_kind = "WORLD"
     elif ref.vector is not None:
@@ -178,7 +179,7 @@ def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Obj
         settings.keys_json = ""
     elif options.orientation_keys is not None:
         settings.keys_object = None
-        settings.keys_json = json.dumps([list(r) for r in options.orientation_key_rows() or ()])
+        settings.keys_json = json.dumps([list(r) for r in options.orientation_keys])
     settings.roll_keys_json = json.dumps([list(r) for r in options.roll_keys]) if options.roll_keys else ""
 
 
@@ -204,12 +205,10 @@ def apply_orientation_spec(settings: Any, spec: Orientation) -> None:
     settings.keys_blend = spec.blend
 
 
-def orientation_text_for_preset(settings: Any) -> dict[str, Any]:
-    """The panel's orientation for a motion preset: the text and roll keys, no objects."""
+def preset_orientation(settings: Any) -> dict[str, Any]:
+    """The panel's orientation for a motion preset: the method and its roll keys, no objects."""
     values = orientation_values(settings)
     out: dict[str, Any] = {"orientation": values["orientation"]}
     if values["roll_keys"]:
-        out["roll_keys"] = [list(r) for r in values["roll_keys"]]
+        out["roll_keys"] = values["roll_keys"]
     return out
-
-

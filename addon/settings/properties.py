@@ -1,13 +1,16 @@
 """Per-object Pathglide settings (``object.pathglide``) and the bake record.
 
 Settings live on each object, so a scene with many followers keeps -- and re-bakes --
-each one's own path, timing and orientation.  This module is the one place where the
-panel's properties are converted to and from :class:`~..core.options.BakeOptions`.
+each one's own path, timing and orientation.  The properties that show one bake option
+as it is (a switch, a choice) are made from the option schema by :func:`panel_property`;
+the others are declared here, and ``tests/blender/test_schema_panel.py`` holds them to
+the schema.  Their conversion to and from bake options is :mod:`.options`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import bpy
 from bpy.props import (
@@ -20,6 +23,9 @@ from bpy.props import (
     StringProperty,
 )
 
+from ...core.requests.options import OPTIONS
+from ...core.requests.schema import Option
+from ...core.requests.values import Choice, Switch
 from ...core.timing import TIMINGS, timing_names
 from ..compat import pointer_poll
 from .orientation import (
@@ -97,6 +103,29 @@ FROM_IDENT = {
 TO_IDENT = {kind: {v: k for k, v in table.items()} for kind, table in FROM_IDENT.items()}
 
 
+def tooltip(option: Option) -> str:
+    """An option's help as a tooltip sentence."""
+    text = option.help[:1].upper() + option.help[1:]
+    return text + (f" ({option.unit})" if option.unit else "")
+
+
+def panel_property(name: str, items: list[tuple[str, str, str]] | None = None) -> Any:
+    """The panel property of a bake option, made from its schema entry (label, tooltip,
+    default); ``items`` gives an enum's labels and tooltips, in the choices' order."""
+    option = OPTIONS[name]
+    default = OPTIONS.defaults[name]
+    common: dict[str, Any] = {"name": option.title, "description": tooltip(option)}
+    if isinstance(option.value, Switch):
+        return BoolProperty(default=bool(default), **common)
+    if isinstance(option.value, Choice):
+        choices = option.value.choices
+        entries = items or [(c.upper(), c.title(), c) for c in choices]
+        if [e[0] for e in entries] != [c.upper() for c in choices]:
+            raise ValueError(f"the panel's items for {name!r} must be the choices {choices}")
+        return EnumProperty(items=entries, default=str(default).upper(), **common)
+    raise TypeError(f"{name!r} ({type(option.value).__name__}) is declared in the panel by hand")
+
+
 def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
     return obj.type == "CURVE"
 
@@ -161,11 +190,7 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     spline: IntProperty(
         name="Spline", min=0, default=0, description="Which spline of the curve to follow (0 is the first)"
     )
-    join_splines: BoolProperty(
-        name="Join Splines",
-        default=False,
-        description="Follow every spline of the curve, one after another (gaps are bridged and reported)",
-    )
+    join_splines: panel_property("join_splines")
     family: EnumProperty(
         name="Through Vertices", items=FAMILY_ITEMS, default="LINEAR",
         description="How a mesh path's vertex chain becomes a curve",
@@ -284,14 +309,9 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
                               description="0: the keys alone, 1: the path frame alone")
     forward_axis: EnumProperty(name="Forward", items=AXIS_ITEMS, default="AUTO")
     up_axis: EnumProperty(name="Up", items=AXIS_ITEMS, default="AUTO")
-    rotation: EnumProperty(name="Rotation", items=ROTATION_ITEMS, default="QUATERNION")
-    interpolation: EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="BEZIER")
-    replace: BoolProperty(
-        name="Replace Keys",
-        default=False,
-        description="Overwrite keys you made on the baked channels within the frame range "
-        "(otherwise the bake stops and says which keys are in the way)",
-    )
+    rotation: panel_property("rotation", items=ROTATION_ITEMS)
+    interpolation: panel_property("interpolation", items=INTERPOLATION_ITEMS)
+    replace: panel_property("replace")
     record: PointerProperty(type=PATHGLIDE_PG_bake_record)
 
 

@@ -13,12 +13,7 @@ from bpy.props import EnumProperty, StringProperty
 
 from ...core.errors import PathglideError
 from ...core.requests.presets import remove_preset, save_preset
-from ..settings.options import (
-    apply_timing_values,
-    preset_values_to_settings,
-    settings_to_preset_values,
-    timing_values,
-)
+from ..settings.options import preset_values_to_settings, settings_to_preset_values, timing_preset_values
 from ..settings.presets import all_presets, user_preset_dir
 
 KIND_ITEMS = [
@@ -93,11 +88,11 @@ class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
         if preset is None:
             self.report({"ERROR"}, f"There is no {self.kind} preset called {self.name!r}.")
             return {"CANCELLED"}
-        settings = context.active_object.pathglide
-        if self.kind == "timing":
-            apply_timing_values(settings, dict(preset.values))
-        else:
-            preset_values_to_settings(settings, dict(preset.values))
+        try:
+            preset_values_to_settings(context.active_object.pathglide, preset.values, f"preset {preset.name!r}")
+        except PathglideError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
         self.report({"INFO"}, f"Applied the preset {preset.label!r}.")
         return {"FINISHED"}
 
@@ -125,7 +120,7 @@ class PATHGLIDE_OT_preset_add(bpy.types.Operator):
     def execute(self, context: bpy.types.Context) -> set[str]:
         settings = context.active_object.pathglide
         try:
-            values = timing_values(settings) if self.kind == "timing" else settings_to_preset_values(settings)
+            values = timing_preset_values(settings) if self.kind == "timing" else settings_to_preset_values(settings)
             path = save_preset(
                 user_preset_dir(self.kind, create=True), self.label, values, self.description_text, self.kind
             )

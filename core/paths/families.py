@@ -21,7 +21,10 @@ lagrange           yes       global     C-infinity (one polynomial; oscillates)
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
 from math import comb
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,12 +32,13 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import float_array, whole_number
 from ..errors import InvalidParameterError, PathError
 from ..messages import Message
+from ..registry import Parameter, Registry, format_parameters
 from .bezier import BezierPath
 from .nurbs import BSplinePath
 from .path import Path, PolynomialPath, _affine
 
-#: Family names accepted by :func:`through_points` (and the panel and CLI).
-FAMILIES = (
+#: Family names accepted by :func:`through_points` (:data:`FAMILIES` reads them from text).
+FAMILY_NAMES = (
     "linear", "catmull-rom", "kochanek-bartels", "hermite", "natural-cubic", "bspline", "parabolic", "lagrange",
 )
 #: Knot spacing of the parameterised families: the exponent of the chord length.
@@ -556,7 +560,7 @@ def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool 
             raise InvalidParameterError("Lagrange interpolation cannot make a closed path.", "cyclic")
         return lagrange(points, **params)  # type: ignore[arg-type]
     if family not in makers:
-        raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILIES)}.", "family")
+        raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILY_NAMES)}.", "family")
     messages: list[Message] = []
     if cyclic and not (family == "bspline" and not isinstance(params.get("knots", "clamped"), str)):
         points, params, messages = _without_closing_repeats(_points(points), params)
@@ -593,44 +597,56 @@ def _without_closing_repeats(
     )]
 
 
-# Parameter types of the families, for the NAME[:key=value,...] text form.
-_PARAM_TYPES: dict[str, type] = {
-    "parameterisation": str, "ends": str, "knots": str, "tension": float, "continuity": float, "bias": float,
-    "degree": int,
-}
-_FAMILY_PARAMS = {
-    "linear": (), "catmull-rom": ("parameterisation", "ends"), "kochanek-bartels": ("tension", "continuity", "bias"),
-    "hermite": (), "natural-cubic": ("parameterisation",), "bspline": ("degree", "knots"), "parabolic": (),
-    "lagrange": ("parameterisation",),
-}
+@dataclasses.dataclass(frozen=True)
+class Family:
+    """An interpolation family and its parameters: how points become a path.
 
-
-def family_from_text(text: str) -> tuple[str, dict[str, object]]:
-    """Parse ``"catmull-rom:parameterisation=chordal"`` into a family and its parameters.
-
-    Raises
-    ------
-    InvalidParameterError
-        Unknown family or parameter, or a value of the wrong type.
+    Attributes
+    ----------
+    name : str
+        One of :data:`FAMILY_NAMES` (``"catmull-rom"``).
+    parameters : tuple of (str, value)
+        The family's own parameters (``(("parameterisation", "chordal"),)``), in the
+        order the family declares them.
     """
-    from ..registry import parse_choice
 
-    name, raw = parse_choice(text, "family")
-    if name not in _FAMILY_PARAMS:
-        raise InvalidParameterError(f"Unknown family {name!r}; choose one of: {', '.join(FAMILIES)}.", "family")
-    if name == "hermite":
-        raise InvalidParameterError("The hermite family needs tangents; it is available from Python only.", "family")
-    params: dict[str, object] = {}
-    for key, value in raw.items():
-        if key not in _FAMILY_PARAMS[name]:
-            allowed = ", ".join(_FAMILY_PARAMS[name]) or "none"
-            raise InvalidParameterError(f"Family {name!r} has no parameter {key!r} (its parameters: {allowed}).", f"family.{key}")
-        kind = _PARAM_TYPES[key]
-        try:
-            params[key] = kind(value)
-        except ValueError:
-            raise InvalidParameterError(
-                f"Family parameter {key!r} must be {'a whole number' if kind is int else 'a number'}, got {value!r}.",
-                f"family.{key}",
-            ) from None
-    return name, params
+    name: str = "catmull-rom"
+    parameters: tuple[tuple[str, Any], ...] = ()
+
+    def through(self, points: ArrayLike, cyclic: bool = False) -> tuple[Path, list[Message]]:
+        """The path through (or near) ``points``, shape (n, 3); see :func:`through_points`."""
+        return through_points(points, self.name, cyclic=cyclic, **dict(self.parameters))
+
+    def to_text(self) -> str:
+        """The text form ``NAME[:key=value,...]`` (:data:`FAMILIES` reads it back)."""
+        return format_parameters(self.name, dict(self.parameters))
+
+
+def _family(name: str, order: tuple[str, ...]) -> Callable[..., Family]:
+    def build(**params: Any) -> Family:
+        return Family(name, tuple((key, params[key]) for key in order if key in params))
+
+    return build
+
+
+def _hermite_from_text(**params: Any) -> Family:
+    raise InvalidParameterError("The hermite family needs tangents; it is available from Python only.", "family")
+
+
+_PARAMETERISATION = Parameter("parameterisation", str, "knot spacing: uniform, centripetal or chordal")
+#: The families that text can name (the command line's ``--family``, shot files, the API).
+FAMILIES: Registry[Family] = Registry("family")
+for _name, _params, _what in (
+    ("linear", (), "straight lines between the points"),
+    ("catmull-rom", (_PARAMETERISATION, Parameter("ends", str, "end tangents: extrapolate")),
+     "a smooth curve through the points, local control"),
+    ("kochanek-bartels", (Parameter("tension", float), Parameter("continuity", float), Parameter("bias", float)),
+     "Catmull-Rom with tension, continuity and bias"),
+    ("natural-cubic", (_PARAMETERISATION,), "the C2 spline through the points (global control)"),
+    ("bspline", (Parameter("degree", int), Parameter("knots", str, "clamped or uniform")),
+     "a smooth curve near the points (they are its control points)"),
+    ("parabolic", (), "blended parabolas through the points"),
+    ("lagrange", (_PARAMETERISATION,), "one polynomial through all the points (oscillates past a few)"),
+):
+    FAMILIES.add(_name, _family(_name, tuple(p.name for p in _params)), _params, _what)
+FAMILIES.add("hermite", _hermite_from_text, (), "Hermite with given tangents (Python only)")

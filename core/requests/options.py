@@ -1,283 +1,204 @@
-"""Bake options: one request as every front end states it.
+"""Bake options: one request as every front end states it, declared once.
 
-The panel, the command line, a TOML shot file, a preset and the Python API each
-convert their own input into :class:`BakeOptions` in one place; the Blender layer
-resolves the names in it to objects and, per object, to a core
-:class:`~.motion.MotionSpec`.
+Each field of :class:`BakeOptions` is an option of the schema (:mod:`.schema`): its
+type, default, unit, help and its name in each front end are written here and nowhere
+else.  The command line's flags, the shot files' and presets' keys, the Python API's
+keywords and the panel's simple properties are made from these declarations.
+
+Values inside are typed: ``timing`` is a :class:`~..timing.DistanceFunction`,
+``orientation`` an :class:`~..orientation.Orientation`, ``family`` a
+:class:`~..paths.families.Family`, ``up`` an :class:`~..orientation.up.UpReference`.
+Text (``"sine-cruise:k1=0.2"``) is read only at the edges, by :func:`read_options`
+(TOML tables, API keywords) and the command line (:meth:`.schema.Schema.from_cli`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidParameterError, SpecError
-from ..motion.sampling import MAX_FRAME, MotionSpec
-from ..orientation import PLACEHOLDER_KEYS, Orientation
-from ..orientation.up import UpReference, parse_up
-from ..paths.families import family_from_text
-from ..registry import did_you_mean, parse_choice
-from ..rotations.frames import AXES, parse_axis
-from ..rotations.matrices import matrix_from_euler, quaternion_from_matrix
-from ..timing import DistanceFunction, KeyedTiming, VelocitySketch, timing_from_text
+from ..errors import InvalidParameterError, PathglideError, SpecError
+from ..motion.sampling import MotionSpec
+from ..orientation import Orientation
+from ..orientation.up import UpReference
+from ..paths.families import Family
+from ..rotations.frames import parse_axis
+from ..timing import DistanceFunction, SineEase
+from .schema import Schema, option, schema_of
+from .timing_presets import FACTORY_TIMINGS, TIMING_KEYS, VELOCITY_KEYS, effective_timing
+from .values import (
+    Axis,
+    Choice,
+    Frame,
+    FrameRange,
+    Name,
+    NameOrPoint,
+    Number,
+    OrientationKeys,
+    Points,
+    Switch,
+    Table,
+    Up,
+    Whole,
+    family_value,
+    orientation_value,
+    timing_value,
+)
 
-#: ``AUTO`` picks -Z forward / +Y up for cameras and lights, +Y / +Z for other objects.
-AXIS_CHOICES = ("AUTO",) + tuple(AXES)
 ROTATION_FORMATS = ("quaternion", "euler")
 INTERPOLATIONS = ("bezier", "linear")
 
 Point = tuple[float, float, float]
+Rows = tuple[tuple[float, ...], ...]
 
 
 @dataclasses.dataclass(frozen=True)
 class BakeOptions:
-    """Settings of one bake, shared by every object it names.
+    """Settings of one bake, shared by every object it names (each field is an option)."""
 
-    Attributes
-    ----------
-    path : str or None
-        Name of the curve object to follow.
-    spline : int or None
-        Index of the spline to follow in a curve with several; ``None`` takes the
-        first and says so when there are more.
-    frames : (int, int) or None
-        First and last frame, inclusive; ``None`` uses the scene's frame range.
-    timing : str
-        Distance-time function, ``NAME[:key=value,...]`` (see :mod:`.timing`).
-    orientation : str or None
-        ``NAME[:key=value,...]``, a method of :mod:`.orientation` (``"tangent"``,
-        ``"rmf:bank=1"``, ``"look-ahead:ahead=5,points=4"`` ...); ``None`` means
-        look-at when ``look_at`` is given and tangent otherwise.
-    look_at : str, (float, float, float) or None
-        Centre of interest of the look-at orientation: an object name or a
-        world-space point (a curve travelled with ``look-at:along=true``).
-    up : str, (float, float, float) or None
-        Up reference (see :mod:`.up`): an axis (``"+Z"``), a vector, an object
-        (``U(s)`` is its position, or a curve's point), or an object's axis
-        (``"Empty:+Z"``).  ``None`` is world +Z.
-    forward_axis, up_axis : str
-        Local axes sent forward and up (``"+Y"``, ``"-Z"``...) or ``"AUTO"``.
-    roll_keys : tuple of (x, degrees) or None
-        A roll function on top of the orientation, at normalised time (or distance,
-        ``roll_by=distance`` in the orientation text).
-    orientation_keys : tuple of (at, w, x, y, z) or (at, rx, ry, rz) or None
-        Keys of the ``keys`` orientation: at a frame (or a distance) a world rotation
-        as a quaternion, or as XYZ Euler angles in degrees.
-    orientation_keys_object : str or None
-        The ``keys`` orientation takes its keys from this object instead: its world
-        rotation at each frame where its rotation is keyed.
-    rotation : {"quaternion", "euler"}
-        Rotation channels written; Euler angles are kept continuous.
-    interpolation : {"bezier", "linear"}
-        Interpolation of the baked keys between frames: Bézier with automatic
-        handles (smooth sub-frames, as Blender's own Bake Action) or straight lines.
-    replace : bool
-        Replace keys the user made in the baked channels and range (otherwise the
-        bake refuses and says which keys are in the way).
-    join_splines : bool
-        Follow all the splines of the path one after another (gaps are bridged by a
-        straight segment and reported).
-    family : str or None
-        ``NAME[:key=value,...]``: the interpolation family that turns points (a mesh
-        path's vertices, ``path_points``) into a path; ``None`` is ``linear`` for
-        meshes and centripetal ``catmull-rom`` for points.
-    path_points : tuple of (x, y, z) or None
-        World-space points to pass through, instead of a path object.
-    timing_keys : tuple of (t, s[, v[, a]]) or None
-        Keys of a smooth distance-time curve (normalised); replaces ``timing``.
-    velocity_keys : tuple of (t, v) or None
-        A velocity sketch, scaled to cover the path exactly; replaces ``timing``.
-    start : int or None
-        First frame when ``frames`` is not given (default: the scene's start).
-    duration : int or None
-        Length of the bake in frames (the end is ``start + duration``).
-    arrive : int or None
-        The frame the object arrives at the end of its timing (the end frame).
-    speed : float or None
-        Average speed in scene units per second; the end frame follows from the path
-        length and the scene's frame rate.
-    fit_positions : tuple of (t, x, y, z) or None
-        Timed positions (seconds) to fit a path and its timing to, instead of a path.
-    fit_object : str or None
-        Fit to an animated object instead: its world positions at its location keys.
-    fit_control_points, fit_order : int
-        Size and order of the fitted B-spline (0 control points: chosen from the data).
-    """
+    # ------------------------------------------------------------------ what to follow
+    path: str | None = option(
+        None, Name(), "curve object to follow (a Bézier, Poly or NURBS curve, a mesh edge chain, a Curves object)",
+        "path", panel="path", label="Path",
+    )
+    spline: int | None = option(
+        None, Whole(0, "a spline index (0, 1, ...)"),
+        "which spline of a curve with several to follow (default: the first, and a note when there are more)",
+        "path", panel="spline", label="Spline",
+    )
+    join_splines: bool = option(
+        False, Switch(), "follow every spline of the path one after another (gaps are bridged and reported)",
+        "path", panel="join_splines", label="Join Splines", generated=True,
+    )
+    family: Family | None = option(
+        None, family_value(),
+        "how points become a path (a mesh's vertices, path_points): linear, catmull-rom, kochanek-bartels, "
+        "natural-cubic, bspline, parabolic, lagrange (default: linear for meshes, centripetal catmull-rom for points)",
+        "path", panel="family", label="Through Vertices",
+    )
+    path_points: tuple[Point, ...] | None = option(
+        None, Points(), "world-space points to pass through, instead of a path object", "path", flag=None,
+    )
+    fit_positions: Rows | None = option(
+        None, Table(("t", "x", "y", "z"), 4, exact=True),
+        "fit a path and its timing to timed positions t,x,y,z (seconds, world space) instead of a path",
+        "path", metavar="TRACK.csv",
+    )
+    fit_object: str | None = option(
+        None, Name(), "fit to an animated object's world positions at its location keys", "path",
+    )
+    fit_control_points: int = option(
+        0, Whole(0), "control points of the fitted B-spline (0: chosen from the data)", "path",
+    )
+    fit_order: int = option(4, Whole(2), "B-spline order of the fit (4: cubic)", "path", metavar="K")
 
-    path: str | None = None
-    spline: int | None = None
-    frames: tuple[int, int] | None = None
-    timing: str = "sine"
-    orientation: str | None = None
-    look_at: str | Point | None = None
-    up: str | Point | None = None
-    forward_axis: str = "AUTO"
-    up_axis: str = "AUTO"
-    roll_keys: tuple[tuple[float, ...], ...] | None = None
-    orientation_keys: tuple[tuple[float, ...], ...] | None = None
-    orientation_keys_object: str | None = None
-    rotation: str = "quaternion"
-    interpolation: str = "bezier"
-    replace: bool = False
-    join_splines: bool = False
-    family: str | None = None
-    path_points: tuple[Point, ...] | None = None
-    timing_keys: tuple[tuple[float, ...], ...] | None = None
-    velocity_keys: tuple[tuple[float, ...], ...] | None = None
-    start: int | None = None
-    duration: int | None = None
-    arrive: int | None = None
-    speed: float | None = None
-    fit_positions: tuple[tuple[float, ...], ...] | None = None
-    fit_object: str | None = None
-    fit_control_points: int = 0
-    fit_order: int = 4
+    # ------------------------------------------------------------------ when
+    frames: tuple[int, int] | None = option(
+        None, FrameRange(), "first and last frame, inclusive (default: the scene's frame range)", "frames",
+        panel="frame_start", label="Start",
+    )
+    start: int | None = option(
+        None, Frame(), "first frame, with duration, arrive or speed (default: the scene's start)", "frames",
+    )
+    duration: int | None = option(None, Frame(1), "length of the bake", "frames", unit="frames", metavar="FRAMES")
+    arrive: int | None = option(None, Frame(), "the frame the object arrives at the end of its timing", "frames")
+    speed: float | None = option(
+        None, Number(True, "a positive number of units per second"),
+        "average speed; the end frame follows from the path length and the frame rate", "frames",
+        unit="scene units per second", metavar="UNITS/S",
+    )
+
+    # ------------------------------------------------------------------ timing
+    timing: DistanceFunction = option(
+        SineEase(), timing_value(FACTORY_TIMINGS.lookup),
+        "distance-time function or timing preset: constant, sine, sine-cruise:k1=0.2,k2=0.8, parabolic, cubic, "
+        "Blender's easings (quad-in-out, back-out:overshoot=2, ...), backs-up, ...",
+        "timing", panel="timing", label="Function",
+    )
+    timing_keys: Rows | None = option(
+        None, TIMING_KEYS, "timing keys t,s[,v[,a]] (normalised); replace the timing function", "timing",
+        metavar="KEYS.csv",
+    )
+    velocity_keys: Rows | None = option(
+        None, VELOCITY_KEYS, "a velocity sketch t,v, scaled to cover the path exactly; replaces the timing function",
+        "timing", metavar="KEYS.csv",
+    )
+
+    # ------------------------------------------------------------------ orientation
+    orientation: Orientation | None = option(
+        None, orientation_value(),
+        "tangent, fixed-up, frenet, rmf, look-at, look-ahead or keys, with parameters roll, bank, bank_limit, "
+        "bank_smooth, tilt, ahead, points, ... (see docs/orientation.md; default: look-at with look_at, else tangent)",
+        "orientation", panel="orientation", label="Orientation",
+    )
+    look_at: str | Point | None = option(
+        None, NameOrPoint(), "centre of interest: an object, a point, or a curve travelled (with along=true)",
+        "orientation", panel="look_at_object", label="Target Object",
+    )
+    up: UpReference | None = option(
+        None, Up(), "up reference: a world axis, a direction, an object (up towards it; a curve: U(s)), or an "
+        "object's axis NAME:AXIS (default: world +Z)", "orientation", panel="up_kind", label="Up",
+    )
+    forward_axis: str = option(
+        "AUTO", Axis(), "local axis sent forward: +X ... -Z, or AUTO (-Z for cameras and lights, else +Y)",
+        "orientation", panel="forward_axis", label="Forward",
+    )
+    up_axis: str = option(
+        "AUTO", Axis(), "local axis sent up: +X ... -Z, or AUTO (+Y for cameras and lights, else +Z)",
+        "orientation", panel="up_axis", label="Up",
+    )
+    roll_keys: Rows | None = option(
+        None, Table(("x", "degrees"), 2), "roll keys x,degrees on top of the orientation (x: normalised time, or "
+        "distance with roll_by=distance)", "orientation", metavar="KEYS.csv",
+    )
+    orientation_keys: Rows | None = option(
+        None, OrientationKeys(), "keys of the keys orientation: at,w,x,y,z or at,rx,ry,rz (XYZ Euler, degrees), at "
+        "frames (or distances with by=distance)", "orientation", metavar="KEYS.csv",
+    )
+    orientation_keys_object: str | None = option(
+        None, Name(), "take the keys orientation's keys from this object's keyed rotation", "orientation",
+        flag="--orientation-keys-from", panel="keys_object", label="Keys From",
+    )
+
+    # ------------------------------------------------------------------ the keys written
+    rotation: str = option(
+        "quaternion", Choice(ROTATION_FORMATS), "rotation channels written (Euler angles are kept continuous)",
+        "keys", panel="rotation", label="Rotation", generated=True,
+    )
+    interpolation: str = option(
+        "bezier", Choice(INTERPOLATIONS),
+        "interpolation of the keys between frames: bezier (automatic handles, as Bake Action) or linear",
+        "keys", panel="interpolation", label="Interpolation", generated=True,
+    )
+    replace: bool = option(
+        False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "
+        "stops and says which keys are in the way)", "keys", panel="replace", label="Replace Keys", generated=True,
+    )
 
     def __post_init__(self) -> None:
-        if self.path is not None and (not isinstance(self.path, str) or not self.path):
-            raise InvalidParameterError(f"`path` must be an object name, got {self.path!r}.", "path")
-        if self.spline is not None and (
-            isinstance(self.spline, bool) or not isinstance(self.spline, int) or self.spline < 0
-        ):
-            raise InvalidParameterError(f"`spline` must be a spline index (0, 1, ...), got {self.spline!r}.", "spline")
-        if self.frames is not None:
-            fr = self.frames
-            if (
-                not isinstance(fr, tuple)
-                or len(fr) != 2
-                or any(isinstance(f, bool) or not isinstance(f, int) for f in fr)
-            ):
-                raise InvalidParameterError(f"`frames` must be two whole frame numbers, got {fr!r}.", "frames")
-            if fr[1] <= fr[0]:
-                raise InvalidParameterError(
-                    f"The end frame ({fr[1]}) must be after the start frame ({fr[0]}).", "frames"
-                )
-            if max(abs(fr[0]), abs(fr[1])) > MAX_FRAME:
-                raise InvalidParameterError(
-                    f"`frames` {fr} is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", "frames"
-                )
-        self._check_units()
-        self._check_fit()
-        if self.timing_keys is not None and self.velocity_keys is not None:
-            raise InvalidParameterError("Give timing keys or velocity keys, not both.", "velocity_keys")
-        self.timing_function()  # validates the timing text or keys
+        OPTIONS.check_fields(self)
+        self._check_path()
+        self._check_frames()
+        effective_timing(self.timing, self.timing_keys, self.velocity_keys)  # keys checked here
         self._check_orientation()
-        if self.rotation not in ROTATION_FORMATS:
-            raise InvalidParameterError(
-                f"`rotation` must be one of {', '.join(ROTATION_FORMATS)}, got {self.rotation!r}.", "rotation"
-            )
-        if self.interpolation not in INTERPOLATIONS:
-            raise InvalidParameterError(
-                f"`interpolation` must be one of {', '.join(INTERPOLATIONS)}, got {self.interpolation!r}.",
-                "interpolation",
-            )
-        if not isinstance(self.replace, bool):
-            raise InvalidParameterError(f"`replace` must be true or false, got {self.replace!r}.", "replace")
-        if not isinstance(self.join_splines, bool):
-            raise InvalidParameterError(f"`join_splines` must be true or false, got {self.join_splines!r}.", "join_splines")
+
+    # ------------------------------------------------------------------ rules between options
+    def _check_path(self) -> None:
         if self.join_splines and self.spline is not None:
             raise InvalidParameterError("Choose one spline (`spline`) or join them all (`join_splines`), not both.", "spline")
-        if self.family is not None:
-            family_from_text(self.family)
-        if self.path_points is not None:
-            pts = self.path_points
-            if (
-                not isinstance(pts, tuple)
-                or len(pts) < 2
-                or not all(
-                    isinstance(p, tuple) and len(p) == 3 and all(isinstance(c, (int, float)) and math.isfinite(c) for c in p)
-                    for p in pts
-                )
-            ):
-                raise InvalidParameterError(
-                    "`path_points` must be at least two finite points (x, y, z).", "path_points"
-                )
-            if self.path is not None:
-                raise InvalidParameterError("Give a path object (`path`) or points (`path_points`), not both.", "path_points")
+        if self.path_points is not None and self.path is not None:
+            raise InvalidParameterError("Give a path object (`path`) or points (`path_points`), not both.", "path_points")
+        if self.fit_object is not None:
+            if self.fit_positions is not None:
+                raise InvalidParameterError("Fit to positions or to an object, not both.", "fit_object")
+            if self.path is not None or self.path_points is not None:
+                raise InvalidParameterError("A fit makes its own path: drop `path` or `fit_object`.", "fit_object")
+        if self.fit_positions is not None and (self.path is not None or self.path_points is not None):
+            raise InvalidParameterError("A fit makes its own path: drop `path` or `fit_positions`.", "fit_positions")
 
-    def _check_orientation(self) -> None:
-        if self.orientation is not None and not isinstance(self.orientation, str):
-            raise InvalidParameterError(f"`orientation` must be text, got {self.orientation!r}.", "orientation")
-        method = self.orientation_method
-        if self.look_at is not None:
-            if isinstance(self.look_at, str):
-                if not self.look_at:
-                    raise InvalidParameterError("`look_at` must name an object or give a point.", "look_at")
-            elif not (
-                isinstance(self.look_at, tuple)
-                and len(self.look_at) == 3
-                and all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in self.look_at)
-            ):
-                raise InvalidParameterError(
-                    f"`look_at` must be an object name or a point (x, y, z), got {self.look_at!r}.", "look_at"
-                )
-        if method == "look-at" and self.look_at is None:
-            raise InvalidParameterError("Orientation 'look-at' needs a target (a centre of interest): set `look_at`.", "look_at")
-        if method != "look-at" and self.look_at is not None:
-            raise InvalidParameterError(
-                f"`look_at` is only used by the 'look-at' orientation, but orientation is {method!r}.", "look_at"
-            )
-        if self.up is not None:
-            parse_up(self.up)
-            if method == "frenet":
-                raise InvalidParameterError(
-                    "The Frenet frame takes its up from the curve (v = -N); `up` applies to the other orientations.",
-                    "up",
-                )
-        if self.orientation_keys_object is not None:
-            if not isinstance(self.orientation_keys_object, str) or not self.orientation_keys_object:
-                raise InvalidParameterError(
-                    f"`orientation_keys_object` must be an object name, got {self.orientation_keys_object!r}.",
-                    "orientation_keys_object",
-                )
-            if self.orientation_keys is not None:
-                raise InvalidParameterError(
-                    "Give orientation keys or an object to take them from, not both.", "orientation_keys_object"
-                )
-        if (self.orientation_keys is not None or self.orientation_keys_object is not None) and method != "keys":
-            raise InvalidParameterError(
-                f"Orientation keys are used by the 'keys' orientation, but orientation is {method!r}.", "orientation_keys"
-            )
-        stand_in = PLACEHOLDER_KEYS if self.orientation_keys_object is not None else None
-        spec = self.orientation_spec(stand_in)
-        if spec.along and not isinstance(self.look_at, str):
-            raise InvalidParameterError(
-                "`along=true` makes the centre of interest travel a curve: `look_at` must name a curve object.", "look_at"
-            )
-        for name in ("forward_axis", "up_axis"):
-            value = getattr(self, name)
-            if not isinstance(value, str):
-                raise InvalidParameterError(f"`{name}` must be an axis name such as '+Y', got {value!r}.", name)
-            if value.strip().upper() == "AUTO":
-                object.__setattr__(self, name, "AUTO")
-            else:
-                # One spelling everywhere ("y", " +Y " -> "+Y"): the panel and records use it.
-                index, sign = parse_axis(value, name)
-                object.__setattr__(self, name, ("+" if sign > 0 else "-") + "XYZ"[index])
-        if (
-            self.forward_axis != "AUTO"
-            and self.up_axis != "AUTO"
-            and parse_axis(self.forward_axis, "forward_axis")[0] == parse_axis(self.up_axis, "up_axis")[0]
-        ):
-            raise InvalidParameterError(
-                f"`forward_axis` ({self.forward_axis}) and `up_axis` ({self.up_axis}) must be different axes.", "up_axis"
-            )
-
-    def _check_units(self) -> None:
-        for name in ("start", "duration", "arrive"):
-            value = getattr(self, name)
-            if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
-                raise InvalidParameterError(f"`{name}` must be a whole number of frames, got {value!r}.", name)
-            if value is not None and abs(value) > MAX_FRAME:
-                raise InvalidParameterError(f"`{name}` ({value}) is outside Blender's frame range.", name)
-        if self.duration is not None and self.duration < 1:
-            raise InvalidParameterError(f"`duration` must be at least 1 frame, got {self.duration}.", "duration")
-        if self.speed is not None and not (
-            isinstance(self.speed, (int, float)) and not isinstance(self.speed, bool) and math.isfinite(self.speed) and self.speed > 0
-        ):
-            raise InvalidParameterError(f"`speed` must be a positive number of units per second, got {self.speed!r}.", "speed")
+    def _check_frames(self) -> None:
         ends = [n for n in ("duration", "arrive", "speed") if getattr(self, n) is not None]
         if len(ends) > 1:
             raise InvalidParameterError(f"Give one of `duration`, `arrive` and `speed`, not {' and '.join(ends)}.", ends[1])
@@ -289,67 +210,66 @@ class BakeOptions:
                 f"The arrival frame ({self.arrive}) must be after the start frame ({self.start}).", "arrive"
             )
 
-    def _check_fit(self) -> None:
-        for name, low in (("fit_control_points", 0), ("fit_order", 2)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < low:
-                raise InvalidParameterError(f"`{name}` must be a whole number of at least {low}, got {value!r}.", name)
-        if self.fit_object is not None:
-            if not isinstance(self.fit_object, str) or not self.fit_object:
-                raise InvalidParameterError(f"`fit_object` must be an object name, got {self.fit_object!r}.", "fit_object")
-            if self.fit_positions is not None:
-                raise InvalidParameterError("Fit to positions or to an object, not both.", "fit_object")
-            if self.path is not None or self.path_points is not None:
-                raise InvalidParameterError("A fit makes its own path: drop `path` or `fit_object`.", "fit_object")
-        if self.fit_positions is None:
-            return
-        rows = self.fit_positions
-        if not isinstance(rows, tuple) or not all(isinstance(r, tuple) and len(r) == 4 for r in rows):
-            raise InvalidParameterError("`fit_positions` must be rows of (t, x, y, z).", "fit_positions")
-        if self.path is not None or self.path_points is not None:
-            raise InvalidParameterError("A fit makes its own path: drop `path` or `fit_positions`.", "fit_positions")
+    def _check_orientation(self) -> None:
+        method = self.orientation_method
+        if method == "look-at" and self.look_at is None:
+            raise InvalidParameterError("Orientation 'look-at' needs a target (a centre of interest): set `look_at`.", "look_at")
+        if method != "look-at" and self.look_at is not None:
+            raise InvalidParameterError(
+                f"`look_at` is only used by the 'look-at' orientation, but orientation is {method!r}.", "look_at"
+            )
+        if self.up is not None and method == "frenet":
+            raise InvalidParameterError(
+                "The Frenet frame takes its up from the curve (v = -N); `up` applies to the other orientations.", "up"
+            )
+        if self.orientation_keys_object is not None and self.orientation_keys is not None:
+            raise InvalidParameterError(
+                "Give orientation keys or an object to take them from, not both.", "orientation_keys_object"
+            )
+        keyed = self.orientation_keys is not None or self.orientation_keys_object is not None
+        if keyed and method != "keys":
+            raise InvalidParameterError(
+                f"Orientation keys are used by the 'keys' orientation, but orientation is {method!r}.", "orientation_keys"
+            )
+        if method == "keys" and not keyed:
+            raise InvalidParameterError(
+                "Orientation 'keys' needs orientation keys (`orientation_keys`, or an object whose rotation is keyed).",
+                "orientation_keys",
+            )
+        spec = self.orientation_spec()  # roll keys and keys checked with the method
+        if spec.along and not isinstance(self.look_at, str):
+            raise InvalidParameterError(
+                "`along=true` makes the centre of interest travel a curve: `look_at` must name a curve object.", "look_at"
+            )
+        if (
+            self.forward_axis != "AUTO"
+            and self.up_axis != "AUTO"
+            and parse_axis(self.forward_axis, "forward_axis")[0] == parse_axis(self.up_axis, "up_axis")[0]
+        ):
+            raise InvalidParameterError(
+                f"`forward_axis` ({self.forward_axis}) and `up_axis` ({self.up_axis}) must be different axes.", "up_axis"
+            )
 
     # ------------------------------------------------------------------ derived
     @property
-    def resolved_orientation(self) -> str:
-        """The orientation text, with ``None`` resolved from ``look_at``."""
+    def resolved_orientation(self) -> Orientation:
+        """The orientation, with ``None`` resolved: look-at when ``look_at`` is given, else tangent."""
         if self.orientation is not None:
             return self.orientation
-        return "look-at" if self.look_at is not None else "tangent"
+        return Orientation("look-at" if self.look_at is not None else "tangent")
 
     @property
     def orientation_method(self) -> str:
         """The orientation's method name (``"rmf"`` for ``"rmf:bank=1"``)."""
-        return parse_choice(self.resolved_orientation, "orientation")[0]
+        return self.resolved_orientation.method
 
     @property
     def up_reference(self) -> UpReference | None:
-        """The parsed ``up``, or ``None`` for world +Z."""
-        return None if self.up is None else parse_up(self.up)
+        """The up reference, or ``None`` for world +Z."""
+        return self.up
 
-    def orientation_key_rows(self) -> tuple[tuple[float, ...], ...] | None:
-        """``orientation_keys`` as rows (at, w, x, y, z); Euler rows converted."""
-        if self.orientation_keys is None:
-            return None
-        rows = _float_rows(self.orientation_keys, "orientation_keys")
-        out = []
-        for i, row in enumerate(rows):
-            if len(row) == 5:
-                out.append(row)
-            elif len(row) == 4:
-                q = quaternion_from_matrix(matrix_from_euler([math.radians(c) for c in row[1:]], "XYZ"))
-                out.append((row[0], *(float(c) for c in q)))
-            else:
-                raise InvalidParameterError(
-                    f"Orientation key {i} must be (at, w, x, y, z) or (at, rx, ry, rz) in degrees, got {len(row)} numbers.",
-                    "orientation_keys",
-                )
-        if not out:
-            raise InvalidParameterError("`orientation_keys` is empty.", "orientation_keys")
-        return tuple(out)
-
-    def orientation_spec(self, keys: tuple[tuple[float, ...], ...] | None = None) -> Orientation:
-        """The core :class:`~.orientation.Orientation`, with roll keys and orientation keys.
+    def orientation_spec(self, keys: Rows | None = None) -> Orientation:
+        """The core :class:`~..orientation.Orientation` with the roll keys and orientation keys.
 
         Parameters
         ----------
@@ -358,31 +278,15 @@ class BakeOptions:
         """
         extra: dict[str, Any] = {}
         if self.roll_keys is not None:
-            extra["roll_keys"] = _float_rows(self.roll_keys, "roll_keys")
-        rows = keys if keys is not None else self.orientation_key_rows()
+            extra["roll_keys"] = self.roll_keys
+        rows = keys if keys is not None else self.orientation_keys
         if rows is not None:
             extra["keys"] = rows
-        return Orientation.from_text(self.resolved_orientation, **extra)
+        return dataclasses.replace(self.resolved_orientation, **extra) if extra else self.resolved_orientation
 
     def timing_function(self) -> DistanceFunction:
-        """The distance-time function: keys or a sketch when given, else :attr:`timing`.
-
-        A name that is not a function may be a factory timing preset
-        (``"backs-up"``).
-        """
-        if self.timing_keys is not None:
-            return KeyedTiming(_float_rows(self.timing_keys, "timing_keys"))
-        if self.velocity_keys is not None:
-            return VelocitySketch(_float_rows(self.velocity_keys, "velocity_keys"))
-        try:
-            return timing_from_text(self.timing)
-        except InvalidParameterError as exc:
-            from .presets import factory_timing
-
-            preset = factory_timing(self.timing)
-            if preset is None:
-                raise exc from None
-            return preset
+        """The distance-time function: keys or a sketch when given, else :attr:`timing`."""
+        return effective_timing(self.timing, self.timing_keys, self.velocity_keys)
 
     def axes_for(self, is_camera_like: bool) -> tuple[str, str]:
         """Forward and up axes with ``AUTO`` resolved for an object kind.
@@ -408,7 +312,7 @@ class BakeOptions:
         frame_end: int,
         is_camera_like: bool,
         fps: float = 24.0,
-        keys: tuple[tuple[float, ...], ...] | None = None,
+        keys: Rows | None = None,
     ) -> MotionSpec:
         """The core spec for one object, with the frame range and rate decided by the caller.
 
@@ -426,96 +330,67 @@ class BakeOptions:
         )
 
     def replaced(self, **changes: Any) -> BakeOptions:
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (checked again)."""
         return dataclasses.replace(self, **changes)
 
     # ------------------------------------------------------------------ mappings
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
-        return tuple(f.name for f in dataclasses.fields(cls))
+        return OPTIONS.names()
 
     @classmethod
-    def from_mapping(cls, data: Mapping[str, Any], where: str, base: BakeOptions | None = None) -> BakeOptions:
-        """Options from a TOML table (a shot file entry or a preset).
-
-        Parameters
-        ----------
-        data : mapping
-            Keys are field names; ``frames`` is a list of two integers and a
-            ``look_at`` point a list of three numbers.
-        where : str
-            Where the table came from (``"shot.toml, [[bake]] 2"``), for messages.
-        base : BakeOptions, optional
-            Values for keys the table does not give.
-
-        Raises
-        ------
-        SpecError
-            Unknown key (with the closest known key suggested), wrong type, or an
-            invalid value; the message starts with ``where`` and names the key.
-        """
-        names = cls.field_names()
-        values: dict[str, Any] = {}
-        for key, value in data.items():
-            if key not in names:
-                raise SpecError(f"{where}: unknown key {key!r}{did_you_mean(key, names, 'known keys')}.", key)
-            if key == "frames" and isinstance(value, list):
-                value = tuple(value)
-            if key in ("look_at", "up") and isinstance(value, list):
-                value = tuple(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v for v in value)
-            if key in ("path_points", "timing_keys", "velocity_keys", "roll_keys", "orientation_keys") and isinstance(value, list):
-                value = tuple(
-                    tuple(float(c) if isinstance(c, (int, float)) and not isinstance(c, bool) else c for c in p)
-                    if isinstance(p, list) else p
-                    for p in value
-                )
-            values[key] = value
-        try:
-            return dataclasses.replace(base, **values) if base is not None else cls(**values)
-        except InvalidParameterError as exc:
-            raise SpecError(f"{where}: {exc}", exc.parameter) from None
-
-    @classmethod
-    def check_partial(cls, data: Mapping[str, Any], where: str) -> None:
-        """Validate a table that holds only some of the settings (defaults, a preset).
-
-        Such a table may ask for the look-at orientation without naming the target,
-        which the scene or a later table supplies; every value is still checked.
-
-        Raises
-        ------
-        SpecError
-            As :meth:`from_mapping`.
-        """
-        text = data.get("orientation")
-        method = parse_choice(text, "orientation")[0] if isinstance(text, str) else None
-        stand_in = None
-        if method == "look-at" and "look_at" not in data:
-            try:
-                along = Orientation.from_text(str(text)).along
-            except InvalidParameterError as exc:
-                raise SpecError(f"{where}: {exc}", exc.parameter) from None
-            stand_in = cls(orientation=text, look_at="target" if along else (0.0, 0.0, 0.0))
-        elif method == "keys" and "orientation_keys" not in data and "orientation_keys_object" not in data:
-            stand_in = cls(orientation=text, orientation_keys_object="keys")
-        cls.from_mapping(data, where, base=stand_in)
+    def from_mapping(
+        cls, data: Mapping[str, Any], where: str, base: BakeOptions | None = None, base_dir: Path | None = None
+    ) -> BakeOptions:
+        """Options from a TOML table (a shot file entry or a preset), see :func:`read_options`."""
+        return read_options(data, where, base=base, base_dir=base_dir)
 
     def to_mapping(self, keys: tuple[str, ...] | None = None) -> dict[str, Any]:
-        """Fields as TOML-friendly values (tuples become lists, ``None`` is left out)."""
-        out: dict[str, Any] = {}
-        for name in keys or self.field_names():
-            value = getattr(self, name)
-            if value is None:
-                continue
-            if isinstance(value, tuple):
-                value = [list(v) if isinstance(v, tuple) else v for v in value]
-            out[name] = value
-        return out
+        """Fields as TOML-friendly values (typed values as their text, ``None`` left out)."""
+        return OPTIONS.to_data(self, keys)
 
 
-def _float_rows(rows: object, name: str) -> tuple[tuple[float, ...], ...]:
-    """Rows of numbers as tuples of floats, or an error naming the option."""
-    try:
-        return tuple(tuple(float(x) for x in row) for row in rows)  # type: ignore[union-attr]
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"`{name}` must be rows of numbers, got {rows!r}.", name) from None
+#: The schema of bake options: every front end is built from it.
+OPTIONS: Schema = schema_of(BakeOptions)
+
+
+def read_options(
+    data: Mapping[str, Any],
+    where: str,
+    base: BakeOptions | None = None,
+    base_dir: Path | None = None,
+    unknown: str = "key",
+    error: type[PathglideError] = SpecError,
+) -> BakeOptions:
+    """Bake options from a mapping of TOML values or Python arguments (text read here).
+
+    Parameters
+    ----------
+    data : mapping
+        Option names to values.  ``frames`` may be a list of two integers, a point a
+        list of three numbers, rows a CSV file name (relative to ``base_dir``).
+    where : str
+        Where the table came from (``"shot.toml, [[bake]] 2"``), for messages.
+    base : BakeOptions, optional
+        Values for keys the mapping does not give.
+
+    Raises
+    ------
+    SpecError (or ``error``)
+        An unknown key (the closest one suggested), a wrong type or an invalid value;
+        the message starts with ``where`` and names the key.
+    """
+    return OPTIONS.build(OPTIONS.read(data, where, base_dir, unknown, error), where, base, error)
+
+
+def check_partial(data: Mapping[str, Any], where: str, base_dir: Path | None = None) -> dict[str, Any]:
+    """Check a table that holds only some settings (``[defaults]``, a preset): every value
+    is read and checked, rules between options wait for the whole entry.  Returns the
+    typed values.
+
+    Raises
+    ------
+    SpecError
+        As :func:`read_options`.
+    """
+    return OPTIONS.read(data, where, base_dir)

@@ -30,17 +30,15 @@ from typing import Any
 
 from ..errors import SpecError
 from ..files import write_text_atomic
-from ..timing import DistanceFunction
-from .options import BakeOptions
+from .options import BakeOptions, check_partial, read_options
+from .timing_presets import FACTORY_PRESET_ROOT, TIMING_PRESET_KEYS
 
-#: Folder of the factory presets shipped with the package (one subfolder per kind).
-FACTORY_PRESET_ROOT = Path(__file__).resolve().parents[2] / "presets"
 FACTORY_PRESET_DIR = FACTORY_PRESET_ROOT / "motion"
 
 #: Fields of BakeOptions each kind of preset may set.
 KIND_KEYS = {
     "motion": ("timing", "timing_keys", "velocity_keys", "orientation", "forward_axis", "up_axis", "roll_keys", "rotation", "interpolation"),
-    "timing": ("timing", "timing_keys", "velocity_keys"),
+    "timing": TIMING_PRESET_KEYS,
 }
 PRESET_KEYS = KIND_KEYS["motion"]
 _TIMING_KEYS = KIND_KEYS["timing"]
@@ -86,7 +84,7 @@ class Preset:
         values = dict(self.values)
         if any(k in values for k in _TIMING_KEYS):
             values = {"timing": "sine", "timing_keys": None, "velocity_keys": None, **values}
-        return BakeOptions.from_mapping(values, f"preset {self.name!r}", base=options)
+        return read_options(values, f"preset {self.name!r}", base=options)
 
 
 def load_preset(path: Path, is_user: bool = False, kind: str = "motion") -> Preset:
@@ -116,7 +114,7 @@ def load_preset(path: Path, is_user: bool = False, kind: str = "motion") -> Pres
     for key in _META_KEYS:
         if key in data and not isinstance(data[key], str):
             raise SpecError(f"{where}: {key!r} must be text.", key)
-    BakeOptions.check_partial(values, where)
+    check_partial(values, where, path.parent)
     name = path.stem
     label = data.get("label") or name.replace("-", " ").title()
     return Preset(name, label, data.get("description", ""), values, path, is_user)
@@ -142,15 +140,6 @@ def load_presets(factory_dir: Path | None = None, user_dir: Path | None = None, 
                 if not is_user:
                     raise
     return found
-
-
-def factory_timing(name: str) -> DistanceFunction | None:
-    """The distance-time function of a factory timing preset, or None if there is none."""
-    path = FACTORY_PRESET_ROOT / "timing" / f"{name}.toml"
-    if not path.is_file():
-        return None
-    preset = load_preset(path, False, "timing")
-    return preset.apply(BakeOptions()).timing_function()
 
 
 def preset_file_name(label: str) -> str:
@@ -186,7 +175,7 @@ def save_preset(directory: Path, label: str, values: Mapping[str, Any], descript
     kept = {k: v for k, v in values.items() if k in KIND_KEYS[kind] and v is not None}
     name = preset_file_name(label)
     path = Path(directory) / f"{name}.toml"
-    BakeOptions.check_partial(kept, f"preset {path.name}")
+    check_partial(kept, f"preset {path.name}")
     meta = {"label": label.strip(), "description": description}
     write_text_atomic(path, dump_toml({**meta, **kept}))
     return path

@@ -51,9 +51,8 @@ from typing import Any
 
 from ..errors import SpecError
 from ..registry import did_you_mean
-from .options import BakeOptions
+from .options import BakeOptions, check_partial, read_options
 from .presets import Preset
-from .tables import read_orientation_keys, read_table
 
 _TOP_KEYS = ("defaults", "bake")
 _ENTRY_ONLY = ("objects", "preset")
@@ -75,15 +74,6 @@ class ShotEntry:
     objects: tuple[str, ...]
     options: BakeOptions
     where: str
-
-
-#: Keys whose value may be a CSV file (relative to the shot file) instead of inline rows.
-_TABLE_KEYS = {
-    "timing_keys": (("t", "s", "v", "a"), 2),
-    "velocity_keys": (("t", "v"), 2),
-    "fit_positions": (("t", "x", "y", "z"), 4),
-    "roll_keys": (("x", "degrees"), 2),
-}
 
 
 def parse_shot(
@@ -121,7 +111,7 @@ def parse_shot(
     for key in _ENTRY_ONLY:
         if key in defaults_table:
             raise SpecError(f"{source}: [defaults] cannot set {key!r}; give it in each [[bake]].", key)
-    BakeOptions.check_partial(defaults_table, f"{source}, [defaults]")
+    check_partial(defaults_table, f"{source}, [defaults]", base_dir)
 
     tables = data.get("bake")
     if not isinstance(tables, list) or not tables:
@@ -149,12 +139,7 @@ def parse_shot(
             preset_values = known[preset_name].values
         # Later tables win: [defaults] < preset < this [[bake]].
         merged = {**defaults_table, **preset_values, **table}
-        for key, (columns, required) in _TABLE_KEYS.items():
-            if isinstance(merged.get(key), str):
-                merged[key] = read_table((base_dir or Path(".")) / merged[key], columns, required).tolist()
-        if isinstance(merged.get("orientation_keys"), str):
-            merged["orientation_keys"] = [list(r) for r in read_orientation_keys((base_dir or Path(".")) / merged["orientation_keys"])]
-        options = BakeOptions.from_mapping(merged, where)
+        options = read_options(merged, where, base_dir=base_dir)
         if options.path is None and options.path_points is None:
             raise SpecError(
                 f"{where}: no 'path'; name the curve to follow (or give 'path_points') here or in [defaults].", "path"

@@ -2,7 +2,7 @@
 
 One entry point, :func:`smooth_points`, with the method and its parameters in a
 :class:`SmoothingOptions`; the text form ``"gaussian:width=8,ends=reflect"`` is read
-by :meth:`SmoothingOptions.from_text`.  Methods (mission.md §3.3):
+by :meth:`SmoothingOptions.from_text` (the registry :data:`SMOOTHING_METHODS`).  Methods (mission.md §3.3):
 
 ========== ==================================================== =========================
 method     what                                                 parameters
@@ -23,7 +23,8 @@ the end points and straight lines).  Every result reports how far the points mov
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, ClassVar
+import functools
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,21 +33,11 @@ from ..checks import float_array, whole_number
 from ..errors import InvalidParameterError, PathError
 from ..messages import Message
 from ..paths.nurbs import BSplinePath
-from ..registry import did_you_mean, parse_choice
+from ..registry import Parameter, Registry
 from .approximation import approximate
 from .kernels import FILTER_ENDS, FILTERS, convolve, kernel_weights
 from .neighbours import CUBIC_ENDS, average_pass, cubic_pass
 
-METHODS = ("average", "cubic", "box", "tent", "gaussian", "bspline")
-
-_PARAMETERS: dict[str, tuple[str, ...]] = {
-    "average": ("passes",),
-    "cubic": ("passes", "ends"),
-    "box": ("passes", "width", "ends"),
-    "tent": ("passes", "width", "ends"),
-    "gaussian": ("passes", "width", "ends"),
-    "bspline": ("points", "degree"),
-}
 _MIN_POINTS = {"average": 3, "cubic": 5, "box": 2, "tent": 2, "gaussian": 2, "bspline": 2}
 _DEFAULT_WIDTH = {"box": 3.0, "tent": 2.0, "gaussian": 2.0}
 
@@ -83,10 +74,7 @@ class SmoothingOptions:
     FIELDS: ClassVar[tuple[str, ...]] = ("passes", "width", "ends", "points", "degree")
 
     def __post_init__(self) -> None:
-        if self.method not in METHODS:
-            raise InvalidParameterError(
-                f"Unknown smoothing method {self.method!r}{did_you_mean(str(self.method), METHODS, 'methods')}.", "method"
-            )
+        SMOOTHING_METHODS.entry(self.method)  # an unknown method names the closest
         object.__setattr__(self, "passes", whole_number(self.passes, "passes", 1, 10_000))
         object.__setattr__(self, "points", whole_number(self.points, "points", 0))
         object.__setattr__(self, "degree", whole_number(self.degree, "degree", 1, 9))
@@ -113,53 +101,35 @@ class SmoothingOptions:
     @classmethod
     def from_text(cls, text: str) -> SmoothingOptions:
         """``"gaussian:width=8,ends=reflect,passes=2"`` as options (the CLI's ``--method``)."""
-        name, raw = parse_choice(text, "method")
-        return cls.from_mapping({"method": name, **raw}, name)
-
-    @classmethod
-    def from_mapping(cls, data: dict[str, Any], where: str = "smoothing") -> SmoothingOptions:
-        """Options from a mapping whose values may be text (``{"width": "8"}``)."""
-        method = data.get("method", "average")
-        if method not in METHODS:
-            # Before the parameters: their errors would only hide this one.
-            raise InvalidParameterError(
-                f"Unknown smoothing method {method!r}{did_you_mean(str(method), METHODS, 'methods')}.", "method"
-            )
-        values: dict[str, Any] = {"method": method}
-        allowed = _PARAMETERS[method]
-        for key, value in data.items():
-            if key == "method":
-                continue
-            if key not in cls.FIELDS:
-                raise InvalidParameterError(
-                    f"{where}: unknown parameter {key!r}{did_you_mean(key, allowed, 'parameters')}.", key
-                )
-            if key not in allowed:
-                raise InvalidParameterError(
-                    f"{where}: {method!r} takes no {key!r} (it takes {', '.join(allowed)}).", key
-                )
-            values[key] = _convert(key, value)
-        return cls(**values)
+        return SMOOTHING_METHODS.parse(text)
 
     def to_text(self) -> str:
         """The text form, with every parameter of the method (round-trips :meth:`from_text`)."""
         parts = [f"{k}={getattr(self, k):g}" if isinstance(getattr(self, k), float) else f"{k}={getattr(self, k)}"
-                 for k in _PARAMETERS[self.method]]
+                 for k in SMOOTHING_METHODS.entry(self.method).parameter_names]
         return f"{self.method}:{','.join(parts)}"
 
 
-def _convert(key: str, value: Any) -> Any:
-    if not isinstance(value, str):
-        return value
-    if key == "ends":
-        return value
-    try:
-        number = float(value)
-    except ValueError:
-        raise InvalidParameterError(f"`{key}` must be a number, got {value!r}.", key) from None
-    if key == "width":
-        return number
-    return int(number) if number.is_integer() else number
+_PASSES = Parameter("passes", int, "times the rule or filter is applied")
+_WIDTH = Parameter("width", float, "filter width in sample steps")
+_ENDS = Parameter("ends", str, "what happens at the ends of an open path")
+
+#: Every smoothing method and the parameters it takes.
+SMOOTHING_METHODS: Registry[SmoothingOptions] = Registry("method", "smoothing method")
+for _name, _params, _what in (
+    ("average", (_PASSES,), "the lecture's 1/4-1/2-1/4 neighbour averaging"),
+    ("cubic", (_PASSES, _ENDS), "the lecture's cubic neighbour rule, with the parabola end rule"),
+    ("box", (_PASSES, _WIDTH, _ENDS), "convolution with a box filter"),
+    ("tent", (_PASSES, _WIDTH, _ENDS), "convolution with a tent filter"),
+    ("gaussian", (_PASSES, _WIDTH, _ENDS), "convolution with a Gaussian filter"),
+    ("bspline", (Parameter("points", int, "control points (0: chosen from the data)"),
+                 Parameter("degree", int, "polynomial degree, 1 to 9")),
+     "least-squares B-spline approximation (does not pass through the data)"),
+):
+    SMOOTHING_METHODS.add(_name, functools.partial(SmoothingOptions, _name), _params, _what)
+
+#: The method names, in order.
+METHODS = tuple(SMOOTHING_METHODS.names())
 
 
 @dataclasses.dataclass
@@ -311,4 +281,4 @@ def smooth_points(
     return Smoothed(out, p, closed, opts, curve, messages)
 
 
-__all__ = ["METHODS", "Smoothed", "SmoothingOptions", "check_points", "smooth_points"]
+__all__ = ["METHODS", "SMOOTHING_METHODS", "Smoothed", "SmoothingOptions", "check_points", "smooth_points"]

@@ -1223,10 +1223,11 @@ _cli_flag_case("object_misspelled", [], r"error: Dron: There is no object called
                code=1, base=("--path", "Path", "--object", "Dron"))
 _cli_flag_case("path_misspelled", [], r"There is no object called 'Pth' \(path\) \(did you mean 'Path'\?\)",
                code=1, base=("--path", "Pth", "--object", "Drone"))
-_cli_flag_case("look_at_nan_point", ["--look-at", "nan,0,0"], r"`look_at` must be an object name or a point \(x, y, z\), got \(nan")
-_cli_flag_case("speed_infinite", ["--speed", "inf"], r"`speed` must be a positive number of units per second, got inf")
-_cli_flag_case("speed_so_small_the_duration_overflows", ["--speed", "5e-324"], r"(`speed`|frame range)", code=1)
-_cli_flag_case("timing_empty", ["--timing", ""], r"`timing` needs a name, got ''")
+# The command line names options by their flags (the Python API by keyword, ```speed```).
+_cli_flag_case("look_at_nan_point", ["--look-at", "nan,0,0"], r"--look-at must be an object name or a point \(x, y, z\), got \(nan")
+_cli_flag_case("speed_infinite", ["--speed", "inf"], r"--speed must be a positive number of units per second, got inf")
+_cli_flag_case("speed_so_small_the_duration_overflows", ["--speed", "5e-324"], r"(--speed|frame range)", code=1)
+_cli_flag_case("timing_empty", ["--timing", ""], r"--timing needs a name, got ''")
 _cli_flag_case("orientation_misspelled", ["--orientation", "look-ahaed"],
                r"Unknown orientation 'look-ahaed' \(did you mean 'look-ahead'\?\)")
 

@@ -188,9 +188,10 @@ def test_the_panels_orientation_settings_reach_the_bake(tmp_path):
     assert bpy.ops.pathglide.roll_keys_import(filepath=str(csv)) == {"FINISHED"}
     assert json.loads(s.roll_keys_json) == [[0.0, 0.0], [1.0, 10.0]]
     from pathglide.addon.settings.options import settings_to_options
+    from pathglide.core.orientation.up import UpReference
 
     options = settings_to_options(s)
-    assert options.up == "Target:+Y" and options.roll_keys == ((0.0, 0.0), (1.0, 10.0))
+    assert options.up == UpReference(object="Target", axis="+Y") and options.roll_keys == ((0.0, 0.0), (1.0, 10.0))
     spec = options.orientation_spec()
     assert (spec.method, spec.ahead, spec.points, spec.spacing, spec.bank) == ("look-ahead", 2.0, 3, 0.5, 1.0)
     assert math.isclose(spec.bank_limit, 20.0, rel_tol=1e-6) and math.isclose(spec.roll, 15.0, rel_tol=1e-6)

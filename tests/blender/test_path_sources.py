@@ -8,7 +8,7 @@ import pytest
 
 import pathglide
 from pathglide.addon.scene.paths import read_path
-from pathglide.core.paths.families import catmull_rom
+from pathglide.core.paths.families import FAMILIES, catmull_rom
 
 import reference as ref
 import scenes
@@ -41,7 +41,7 @@ def test_a_mesh_loop_closes_and_families_smooth_it():
     mesh = mesh_object("Loop", verts, [(i, (i + 1) % 12) for i in range(12)])
     src = read_path(mesh)
     assert src.path.cyclic and src.path.n_segments == 12
-    smooth = read_path(mesh, family="natural-cubic:parameterisation=chordal")
+    smooth = read_path(mesh, family=FAMILIES.parse("natural-cubic:parameterisation=chordal"))
     # The closed natural spline through 12 points of a circle is close to the circle.
     r = np.linalg.norm(smooth.path.evaluate(np.linspace(0, 12, 200))[:, :2], axis=1)
     assert np.abs(r - 4).max() < 2e-3

@@ -10,7 +10,8 @@ import pytest
 import pathglide
 from pathglide.addon.bake import BakeRequest, bake
 from pathglide.core.errors import InvalidParameterError
-from pathglide.core.requests.options import BakeOptions
+from pathglide.core.requests.options import BakeOptions, read_options
+from pathglide.core.timing import Constant
 
 import scenes
 
@@ -81,7 +82,7 @@ def test_a_curve_parent_with_path_animation():
     rig.data.eval_time = 60.0
     child = scenes.empty("Child")
     child.parent = rig
-    pathglide.bake(child, path, frames=(1, 20), timing="constant")
+    pathglide.bake(child, path, frames=(1, 20), timing=Constant())
     pos = scenes.world_matrices(child, [1, 10, 20])[:, :3, 3]
     np.testing.assert_allclose(pos[0], (0, 0, 0), atol=1e-5)
     np.testing.assert_allclose(pos[2], (10, 10, 0), atol=1e-5)
@@ -196,10 +197,10 @@ def test_objects_on_different_sources_of_one_curve_never_share_a_motion():
     first, joined = scenes.empty("First"), scenes.empty("Joined")
     a, b = scenes.empty("PointsA"), scenes.empty("PointsB")
     bake([
-        BakeRequest([first], BakeOptions(path="Two", spline=0, frames=(1, 10), timing="constant")),
-        BakeRequest([joined], BakeOptions(path="Two", join_splines=True, frames=(1, 10), timing="constant")),
-        BakeRequest([a], BakeOptions(path_points=((0, 0, 0), (10, 0, 0)), frames=(1, 10), timing="constant")),
-        BakeRequest([b], BakeOptions(path_points=((0, 0, 0), (0, 10, 0)), frames=(1, 10), timing="constant")),
+        BakeRequest([first], BakeOptions(path="Two", spline=0, frames=(1, 10), timing=Constant())),
+        BakeRequest([joined], BakeOptions(path="Two", join_splines=True, frames=(1, 10), timing=Constant())),
+        BakeRequest([a], BakeOptions(path_points=((0, 0, 0), (10, 0, 0)), frames=(1, 10), timing=Constant())),
+        BakeRequest([b], BakeOptions(path_points=((0, 0, 0), (0, 10, 0)), frames=(1, 10), timing=Constant())),
     ])
     end = {o.name: scenes.world_matrices(o, [10])[0][:3, 3] for o in (first, joined, a, b)}
     np.testing.assert_allclose(end["First"], (5, 0, 0), atol=1e-5)
@@ -216,9 +217,9 @@ def test_orientation_keys_given_as_rows_survive_the_panel_round_trip():
     rows = [[1, 0, 0, 0], [40, 0, 0, 90]]
     pathglide.bake(obj, path, frames=(1, 40), orientation="keys:interp=slerp,by=frame", orientation_keys=rows)
     again = settings_to_options(obj.pathglide)
-    assert again.orientation_method == "keys" and "interp=slerp" in again.resolved_orientation
-    np.testing.assert_allclose(np.array(again.orientation_key_rows()), np.array(BakeOptions(
-        orientation="keys", orientation_keys=tuple(tuple(map(float, r)) for r in rows)).orientation_key_rows()))
+    assert again.orientation_method == "keys" and again.resolved_orientation.interp == "slerp"
+    np.testing.assert_allclose(np.array(again.orientation_keys), np.array(read_options(
+        {"orientation": "keys", "orientation_keys": rows}, "test").orientation_keys))
     before = scenes.world_matrices(obj, [1, 20, 40])
     bake([BakeRequest([obj], again)])  # re-bake from the panel's settings: the same motion
     np.testing.assert_allclose(scenes.world_matrices(obj, [1, 20, 40]), before, atol=1e-6)

@@ -12,6 +12,7 @@ import pathglide
 from pathglide.addon.cli import main
 from pathglide.addon.settings.options import settings_to_options
 from pathglide.addon.ui import timing as timing_ui
+from pathglide.core.timing import Parabolic
 from pathglide.core.timing.easing import KINDS, MODES, Easing
 from pathglide.core.timing.plot import preview_pixels
 
@@ -65,7 +66,7 @@ def test_panel_settings_become_options_and_the_picture_follows():
     st.timing = "PARABOLIC"
     st.timing_t1, st.timing_t2 = 0.3, 0.6
     opts = settings_to_options(st)
-    assert opts.timing == "parabolic:t1=0.3,t2=0.6"
+    assert opts.timing == Parabolic(t1=0.3, t2=0.6)
     timing_ui.preview_icon(obj)  # as the panel does when it draws
     preview = timing_ui.preview_of(obj)
     before = np.array(preview.image_pixels_float[:])

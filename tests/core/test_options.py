@@ -5,21 +5,22 @@ from __future__ import annotations
 import pytest
 
 from pathglide.core.errors import InvalidParameterError, SpecError
-from pathglide.core.requests.options import BakeOptions
-from pathglide.core.timing import SineEase
+from pathglide.core.orientation import Orientation
+from pathglide.core.requests.options import BakeOptions, check_partial, read_options
+from pathglide.core.timing import Constant, SineEase
 
 
 def test_defaults():
     o = BakeOptions(path="Path")
     assert o.timing_function() == SineEase()
-    assert o.resolved_orientation == "tangent"
+    assert o.resolved_orientation == Orientation("tangent")
     assert o.axes_for(False) == ("+Y", "+Z")
     assert o.axes_for(True) == ("-Z", "+Y")
 
 
 def test_look_at_implies_the_look_at_orientation():
-    assert BakeOptions(look_at="Target").resolved_orientation == "look-at"
-    assert BakeOptions(look_at=(1.0, 2.0, 3.0)).resolved_orientation == "look-at"
+    assert BakeOptions(look_at="Target").orientation_method == "look-at"
+    assert BakeOptions(look_at=(1.0, 2.0, 3.0)).orientation_method == "look-at"
 
 
 def test_auto_axis_avoids_an_explicit_partner():
@@ -29,7 +30,7 @@ def test_auto_axis_avoids_an_explicit_partner():
 
 
 def test_motion_spec_for_an_object():
-    spec = BakeOptions(timing="constant", look_at="T").motion_spec(1, 50, is_camera_like=True)
+    spec = BakeOptions(timing=Constant(), look_at="T").motion_spec(1, 50, is_camera_like=True)
     assert (spec.frame_start, spec.frame_end, spec.orientation.method) == (1, 50, "look-at")
     assert (spec.forward_axis, spec.up_axis) == ("-Z", "+Y")
 
@@ -56,9 +57,17 @@ def test_motion_spec_for_an_object():
     ],
 )
 def test_invalid_options_name_the_parameter(kwargs, parameter, match):
+    # As the Python API and TOML state them: text is read at this edge.
     with pytest.raises(InvalidParameterError, match=match) as info:
-        BakeOptions(**kwargs)
+        read_options(kwargs, "test", error=InvalidParameterError)
     assert info.value.parameter == parameter
+
+
+def test_typed_values_inside_refuse_text():
+    with pytest.raises(InvalidParameterError, match="`timing` must be a DistanceFunction") as info:
+        BakeOptions(timing="sine")  # type: ignore[arg-type]
+    assert info.value.parameter == "timing"
+    assert read_options({"timing": "sine-cruise:k1=0.3"}, "x").timing.k1 == 0.3
 
 
 def test_from_mapping_converts_lists_and_rejects_unknown_keys():
@@ -71,9 +80,9 @@ def test_from_mapping_converts_lists_and_rejects_unknown_keys():
 
 
 def test_partial_tables_may_name_look_at_without_a_target():
-    BakeOptions.check_partial({"orientation": "look-at", "timing": "constant"}, "preset x")
+    assert check_partial({"orientation": "look-at", "timing": "constant"}, "preset x")["timing"] == Constant()
     with pytest.raises(SpecError, match="preset x: Unknown timing"):
-        BakeOptions.check_partial({"timing": "nope"}, "preset x")
+        check_partial({"timing": "nope"}, "preset x")
 
 
 def test_to_mapping_round_trip():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pathglide.core.errors import SpecError
-from pathglide.core.requests.options import BakeOptions
+from pathglide.core.requests.options import read_options
 from pathglide.core.requests.tables import parse_orientation_keys, read_orientation_keys
 
 
@@ -20,7 +20,7 @@ def test_a_header_names_euler_columns_in_any_order():
 def test_without_a_header_five_fields_are_a_quaternion_and_four_are_euler_degrees():
     rows = parse_orientation_keys("1,1,0,0,0\n20,0,0,90\n")
     assert rows == [(1.0, 1.0, 0.0, 0.0, 0.0), (20.0, 0.0, 0.0, 90.0)]
-    keys = BakeOptions(orientation="keys", orientation_keys=tuple(rows)).orientation_key_rows()
+    keys = read_options({"orientation": "keys", "orientation_keys": rows}, "test").orientation_keys
     # 90° about Z is the quaternion (cos 45°, 0, 0, sin 45°), built here by hand.
     assert np.allclose(keys[1], (20.0, math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4)))
 

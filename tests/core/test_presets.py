@@ -25,7 +25,7 @@ def test_factory_presets_load_and_apply():
         assert not preset.is_user and preset.label and preset.description
         assert set(preset.values) <= set(PRESET_KEYS)
     applied = presets["camera-look-at"].apply(BakeOptions(path="P", look_at="T"))
-    assert applied.resolved_orientation == "look-at" and applied.forward_axis == "-Z"
+    assert applied.orientation_method == "look-at" and applied.forward_axis == "-Z"
 
 
 def test_user_presets_save_override_and_remove(tmp_path):
@@ -80,8 +80,10 @@ def test_dump_toml_values():
 
 
 def test_the_six_lecture_timing_presets():
-    from pathglide.core.requests.options import BakeOptions
-    from pathglide.core.requests.presets import factory_timing
+    from pathglide.core.requests.options import BakeOptions, read_options
+    from pathglide.core.requests.timing_presets import FACTORY_TIMINGS
+
+    factory_timing = FACTORY_TIMINGS.lookup
 
     presets = load_presets(kind="timing")
     assert {"starts-and-ends-abruptly", "backs-up", "stalls", "smooth-start-and-stop",
@@ -98,8 +100,8 @@ def test_the_six_lecture_timing_presets():
     assert np.all(waits[t <= 0.3] == 0) and waits[-1] == pytest.approx(0.8)
     assert np.all(np.diff(waits) >= -1e-15)
     # By name wherever a timing is asked for, and applied as a preset.
-    assert BakeOptions(timing="backs-up").timing_function().may_reverse
-    applied = presets["stalls"].apply(BakeOptions(timing="sine"))
+    assert read_options({"timing": "backs-up"}, "x").timing_function().may_reverse
+    applied = presets["stalls"].apply(BakeOptions())
     assert applied.timing_keys is not None and applied.timing_function().value(0.5) == pytest.approx(0.45)
 
 

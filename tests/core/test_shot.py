@@ -7,6 +7,7 @@ import pytest
 from pathglide.core.errors import SpecError
 from pathglide.core.requests.presets import load_presets
 from pathglide.core.requests.shot import load_shot, parse_shot
+from pathglide.core.timing import Constant, SineEase
 
 SHOT = """
 [defaults]
@@ -29,10 +30,10 @@ def test_defaults_preset_and_entry_precedence():
     entries = parse_shot(SHOT, "shot.toml", load_presets())
     assert [e.objects for e in entries] == [("Drone*", "Lead"), ("Cam",)]
     first, cam = entries[0].options, entries[1].options
-    assert (first.path, first.frames, first.timing) == ("Flight", (1, 120), "constant")
+    assert (first.path, first.frames, first.timing) == ("Flight", (1, 120), Constant())
     # The preset overrides [defaults]; the entry overrides the preset.
-    assert cam.timing == "sine" and cam.forward_axis == "-Z" and cam.frames == (10, 100)
-    assert cam.resolved_orientation == "look-at" and cam.look_at == "Lead"
+    assert cam.timing == SineEase() and cam.forward_axis == "-Z" and cam.frames == (10, 100)
+    assert cam.orientation_method == "look-at" and cam.look_at == "Lead"
     assert entries[1].where == "shot.toml, [[bake]] 2"
 
 

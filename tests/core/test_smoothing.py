@@ -307,7 +307,7 @@ def test_nan_rows_are_named():
 @pytest.mark.parametrize("text, message", [
     ("box:width=0", "`width` must be positive"),
     ("tent:width=-1", "`width` must be positive"),
-    ("gaussian:width=nan", "`width` must be positive"),
+    ("gaussian:width=nan", "`width` must be finite"),
     ("gaussian:width=20", r"`width` 20 is wider than the data \(10 points span 9 sample steps\)"),
     ("gaussian:width=wide", "`width` must be a number"),
     ("gausian", "did you mean 'gaussian'"),
