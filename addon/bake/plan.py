@@ -1,0 +1,345 @@
+"""Plan: what each object follows, over which frames, and what it looks at.
+
+The second phase of :func:`..bake`, and the only code that reads
+:class:`~...core.requests.options.BakeOptions`: it turns a target's options into
+an :class:`ObjectPlan` of scene objects, a path and a core
+:class:`~...core.motion.sampling.MotionSpec`, so that later phases never look at
+the options again (they only carry them to
+:func:`~..settings.options.store_options`).  Planning reads the scene and writes
+nothing.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Hashable, Sequence
+
+import bpy
+import numpy as np
+
+from ...core.errors import InvalidParameterError, PathglideError
+from ...core.messages import Message
+from ...core.motion.sampling import MAX_FRAME, MotionSpec
+from ...core.orientation.up import UpReference
+from ...core.requests.options import BakeOptions
+from ...core.requests.report import ObjectReport
+from ..scene.keys import keyed_positions, keyed_rotations
+from ..scene.paths import PathSource, fitted_path, points_path, read_path
+from .checks import check_object
+from .resolve import Target, find_object
+
+Point = tuple[float, float, float]
+
+
+@dataclasses.dataclass(frozen=True)
+class Fixed:
+    """A fixed world value: the look-at point, or the up direction, ``(3,)``."""
+
+    value: Point
+
+
+@dataclasses.dataclass(frozen=True)
+class FromObject:
+    """An object's world position at each frame, or with ``axis`` its local axis there.
+
+    Attributes
+    ----------
+    obj : bpy.types.Object
+    axis : str or None
+        ``"+Z"``, ``"-X"`` ... for an up object's axis; ``None`` for its position.
+    """
+
+    obj: bpy.types.Object
+    axis: str | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class AlongCurve:
+    """A curve travelled at the object's fraction of its own path: ``C(s)`` or ``U(s)``."""
+
+    source: PathSource
+
+
+#: What an orientation input (look-at target, up reference) is made of.
+Input = Fixed | FromObject | AlongCurve
+
+
+@dataclasses.dataclass(frozen=True)
+class ObjectPlan:
+    """Everything decided about one object before its motion is sampled.
+
+    Attributes
+    ----------
+    target : Target
+        The object, its options (for the record only) and its report.
+    source : PathSource
+        The path followed.  Shared by the plans that follow the same path.
+    path_obj : bpy.types.Object or None
+        The curve followed; ``None`` for points or a fit (the write makes a curve).
+    spec : MotionSpec
+        The core's spec: frame range, timing, orientation, axes, frame rate.
+    look_at : Fixed, FromObject, AlongCurve or None
+        The centre of interest of a look-at orientation; ``None`` otherwise.
+    up : Fixed, FromObject, AlongCurve or None
+        The up reference; ``None`` is world +Z.
+    quaternion : bool
+        Write rotation as quaternions (else Euler angles in the object's order).
+    interpolation : {"BEZIER", "LINEAR"}
+        Blender's interpolation of the keys written.
+    replace : bool
+        Replace the user's keys in the baked channels and range.
+    """
+
+    target: Target
+    source: PathSource
+    path_obj: bpy.types.Object | None
+    spec: MotionSpec
+    look_at: Input | None
+    up: Input | None
+    quaternion: bool
+    interpolation: str
+    replace: bool
+
+    @property
+    def obj(self) -> bpy.types.Object:
+        return self.target.obj
+
+    @property
+    def report(self) -> ObjectReport:
+        return self.target.report
+
+    @property
+    def look_at_object(self) -> bpy.types.Object | None:
+        """The object looked at, when the centre of interest is one (not a curve travelled)."""
+        return self.look_at.obj if isinstance(self.look_at, FromObject) else None
+
+    @property
+    def up_object(self) -> bpy.types.Object | None:
+        """The object up is taken from, when it is one (its position or an axis)."""
+        return self.up.obj if isinstance(self.up, FromObject) else None
+
+
+class PathCache:
+    """Paths read once per bake, by what they are read from; failures are kept too.
+
+    Plans with the same key share one :class:`PathSource` (and so one sampled motion
+    when the rest of their specs agree).
+    """
+
+    def __init__(self) -> None:
+        self._sources: dict[Hashable, PathSource | PathglideError] = {}
+
+    def get(self, key: Hashable, read: Callable[[], PathSource]) -> PathSource:
+        """The path for ``key``, read now if it was not yet; raises what reading raised."""
+        if key not in self._sources:
+            try:
+                self._sources[key] = read()
+            except PathglideError as exc:
+                self._sources[key] = exc
+        source = self._sources[key]
+        if isinstance(source, PathglideError):
+            raise source
+        return source
+
+
+def plan_all(targets: Sequence[Target], scene: bpy.types.Scene) -> list[ObjectPlan]:
+    """Plans for the targets that can be planned; the others' reports say why not."""
+    paths = PathCache()
+    plans = []
+    for target in targets:
+        try:
+            plans.append(plan_object(target, scene, paths))
+        except PathglideError as exc:
+            target.fail(str(exc))
+    return plans
+
+
+def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache) -> ObjectPlan:
+    """The plan of one object; its report gets the path, frames and planning messages.
+
+    Raises
+    ------
+    PathglideError
+        The object cannot be baked, or its options name something that cannot be used.
+    """
+    obj, opts, report = target.obj, target.options, target.report
+    report.add_messages(check_object(obj))
+    source, path_obj = _path_source(target, scene, paths)
+    report.path, report.spline = source.name, source.spline
+    report.add_messages(source.messages)
+    start, end = _frame_range(opts, scene, source, report)
+    report.frame_start, report.frame_end = int(start), int(end)
+    spec = _motion_spec(obj, opts, scene, source, start, end)
+    look_at = _look_at(obj, opts.look_at, spec.orientation.along) if spec.orientation.method == "look-at" else None
+    return ObjectPlan(
+        target=target,
+        source=source,
+        path_obj=path_obj,
+        spec=spec,
+        look_at=look_at,
+        up=_up(obj, opts.up_reference),
+        quaternion=opts.rotation == "quaternion",
+        interpolation="LINEAR" if opts.interpolation == "linear" else "BEZIER",
+        replace=bool(opts.replace),
+    )
+
+
+def _path_source(
+    target: Target, scene: bpy.types.Scene, paths: PathCache
+) -> tuple[PathSource, bpy.types.Object | None]:
+    """The path to follow (a fit, points or a curve) and the curve object, if any."""
+    obj, opts = target.obj, target.options
+    if opts.fit_positions is not None or opts.fit_object is not None:
+        key = ("<fit>", opts.fit_positions, opts.fit_object, opts.fit_control_points, opts.fit_order)
+        return paths.get(key, lambda: _fitted(obj, opts, scene)), None
+    if opts.path_points is not None:
+        key = ("<points>", opts.path_points, opts.family)
+        return paths.get(key, lambda: points_path(np.array(opts.path_points), opts.family)), None
+    if opts.path is None:
+        raise InvalidParameterError(f"No path for {obj.name!r}: choose the curve to follow.", "path")
+    path_obj = find_object(opts.path, "path")
+    if path_obj == obj:
+        raise InvalidParameterError(
+            f"{obj.name!r} is the path itself; choose another object to move along it.", "object"
+        )
+    key = (path_obj.name, opts.spline, opts.join_splines, opts.family)
+    return paths.get(key, lambda: read_path(path_obj, opts.spline, opts.join_splines, opts.family)), path_obj
+
+
+def _fitted(obj: bpy.types.Object, opts: BakeOptions, scene: bpy.types.Scene) -> PathSource:
+    """A path fitted to timed positions: given, or where another object is keyed."""
+    if opts.fit_object is not None:
+        source_obj = find_object(opts.fit_object, "fit_object")
+        if source_obj == obj:
+            raise InvalidParameterError(
+                f"{obj.name!r} cannot be fitted to its own animation while it is baked; duplicate it first.",
+                "fit_object",
+            )
+        rows = keyed_positions(scene, source_obj)
+    else:
+        rows = np.array(opts.fit_positions)
+    return fitted_path(rows, opts.fit_control_points, opts.fit_order)
+
+
+def _frame_range(
+    opts: BakeOptions, scene: bpy.types.Scene, source: PathSource, report: ObjectReport
+) -> tuple[int, int]:
+    """First and last frame: given, or from a duration, an arrival, a speed or a fit.
+
+    A range worked out from a speed or a fit's recorded time is explained in ``report``.
+    """
+    if opts.frames is not None:
+        return opts.frames
+    start = opts.start if opts.start is not None else scene.frame_start
+    fps = _fps(scene)
+    if opts.duration is not None:
+        return start, start + opts.duration
+    if opts.arrive is not None:
+        return start, opts.arrive
+    if opts.speed is not None:
+        return _range_at_speed(opts.speed, start, fps, source.arclength.length, report)
+    if source.duration is not None:
+        end = start + max(1, round(source.duration * fps))
+        report.add_messages([Message.info(
+            f"The recorded positions span {source.duration:.4g} s: frames {start}-{end} at {fps:g} fps."
+        )])
+        return start, end
+    return start, scene.frame_end
+
+
+def _range_at_speed(speed: float, start: int, fps: float, length: float, report: ObjectReport) -> tuple[int, int]:
+    """Frames to travel ``length`` scene units at ``speed`` units per second."""
+    seconds = length / speed
+    frames = seconds * fps
+    if not frames < MAX_FRAME:
+        raise InvalidParameterError(
+            f"At {speed:.3g} units per second the path ({length:.6g} units) would take more "
+            f"than Blender's {MAX_FRAME} frames; give a higher `speed`.",
+            "speed",
+        )
+    end = start + max(1, round(frames))
+    report.add_messages([Message.info(
+        f"At {speed:g} units per second the path ({length:.6g} units) takes "
+        f"{seconds:.4g} s: frames {start}-{end} at {fps:g} fps."
+    )])
+    return start, end
+
+
+def _fps(scene: bpy.types.Scene) -> float:
+    """The scene's frame rate, frames per second."""
+    return scene.render.fps / scene.render.fps_base
+
+
+def _is_camera_like(obj: bpy.types.Object) -> bool:
+    # Cameras and (spot, area, sun) lights point along their local -Z.
+    return obj.type in {"CAMERA", "LIGHT"}
+
+
+def _motion_spec(
+    obj: bpy.types.Object, opts: BakeOptions, scene: bpy.types.Scene, source: PathSource, start: int, end: int
+) -> MotionSpec:
+    """The core spec; a fitted path's recorded timing replaces the options' timing."""
+    keys = _orientation_keys(obj, opts.orientation_keys_object, scene)
+    spec = opts.motion_spec(start, end, _is_camera_like(obj), _fps(scene), keys)
+    if keys is not None and spec.orientation.by != "frame":
+        raise InvalidParameterError(
+            "Keys taken from an object are at frames; drop `by=distance` or give the keys as rows.", "orientation_keys_object"
+        )
+    if source.timing is not None:
+        spec = dataclasses.replace(spec, timing=source.timing)
+    return spec
+
+
+def _orientation_keys(
+    obj: bpy.types.Object, name: str | None, scene: bpy.types.Scene
+) -> tuple[tuple[float, ...], ...] | None:
+    """Rows (frame, w, x, y, z) where the object called ``name`` has rotation keys."""
+    if name is None:
+        return None
+    keys_obj = find_object(name, "orientation_keys_object")
+    if keys_obj == obj:
+        raise InvalidParameterError(
+            f"{obj.name!r} cannot take orientation keys from its own rotation, which the bake replaces; key "
+            "another object (an empty) instead.",
+            "orientation_keys_object",
+        )
+    return keyed_rotations(scene, keys_obj)
+
+
+def _look_at(obj: bpy.types.Object, look_at: str | Point | None, along: bool) -> Input | None:
+    """The centre of interest: a point, an object, or (``along``) a curve it travels.
+
+    ``None`` when none is given: the core's look-at says what is missing.
+    """
+    if look_at is None:
+        return None
+    if not isinstance(look_at, str):
+        return Fixed(look_at)
+    target = find_object(look_at, "look_at")
+    if target == obj:
+        raise InvalidParameterError(f"{obj.name!r} cannot look at itself; choose another target.", "look_at")
+    if along:
+        return AlongCurve(_curve_source(target, "look_at", "the centre of interest travels"))
+    return FromObject(target)
+
+
+def _up(obj: bpy.types.Object, ref: UpReference | None) -> Input | None:
+    """The up reference: a direction, a curve ``U(s)``, an object's position or axis."""
+    if ref is None:
+        return None
+    if ref.vector is not None:
+        return Fixed(ref.vector)
+    up_obj = find_object(str(ref.object), "up")
+    if up_obj == obj:
+        raise InvalidParameterError(f"{obj.name!r} cannot be its own up reference; choose another object.", "up")
+    if ref.axis is None and up_obj.type in ("CURVE", "CURVES"):
+        return AlongCurve(_curve_source(up_obj, "up", "up points towards"))
+    return FromObject(up_obj, ref.axis)
+
+
+def _curve_source(obj: bpy.types.Object, parameter: str, role: str) -> PathSource:
+    """A curve an orientation input travels (centre of interest, up function)."""
+    try:
+        return read_path(obj)
+    except PathglideError as exc:
+        raise InvalidParameterError(f"`{parameter}`: {obj.name!r} is the curve {role}, but {exc}", parameter) from None

@@ -1,0 +1,149 @@
+"""Resolve: from requests (objects, names, glob patterns) to the objects a bake targets.
+
+The first phase of :func:`..bake`: it reads nothing but names.  Every object gets
+its :class:`~...core.requests.report.ObjectReport` here, so the report lists the
+objects in the order they were asked for, with the ones that could not be found.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import fnmatch
+from collections.abc import Iterable, Sequence
+
+import bpy
+
+from ...core.errors import InvalidParameterError, PathglideError
+from ...core.registry import did_you_mean
+from ...core.requests.options import BakeOptions
+from ...core.requests.report import BakeReport, ObjectReport
+
+
+class BakeError(PathglideError):
+    """A bake that did not happen; ``report`` says what failed for each object."""
+
+    def __init__(self, message: str, report: BakeReport) -> None:
+        super().__init__(message, "objects")
+        self.report = report
+
+
+@dataclasses.dataclass
+class BakeRequest:
+    """Objects to bake with one set of options.
+
+    Attributes
+    ----------
+    objects : sequence of str or bpy.types.Object
+        Objects, names, or glob patterns (``"Drone*"``) matched in the scene.
+    options : BakeOptions
+    where : str
+        Where the request came from (a shot file entry), prefixed to its errors.
+    """
+
+    objects: Sequence[str | bpy.types.Object]
+    options: BakeOptions
+    where: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class Target:
+    """One object to bake, with the options it was asked for.
+
+    Attributes
+    ----------
+    obj : bpy.types.Object
+    options : BakeOptions
+        Read by the plan phase only (:mod:`.plan`); later phases carry it to
+        :func:`~..settings.options.store_options` untouched.
+    report : ObjectReport
+        The object's entry in the bake report, filled in by every phase.
+    prefix : str
+        Where the request came from (``"shot.toml [[bake]] 2: "``), for messages.
+    """
+
+    obj: bpy.types.Object
+    options: BakeOptions
+    report: ObjectReport
+    prefix: str = ""
+
+    def fail(self, message: str) -> None:
+        """Mark the object failed; a later failure replaces an earlier message."""
+        self.report.status = "failed"
+        self.report.error = self.prefix + message
+
+
+def find_object(name: str, what: str) -> bpy.types.Object:
+    """The object called ``name``; the error suggests the closest name."""
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        names = [o.name for o in bpy.data.objects]
+        raise InvalidParameterError(f"There is no object called {name!r} ({what}){did_you_mean(name, names, 'objects')}.", what)
+    return obj
+
+
+def resolve_objects(patterns: Iterable[str | bpy.types.Object], scene: bpy.types.Scene) -> list[bpy.types.Object]:
+    """Objects from objects, names and glob patterns, in order, without repeats.
+
+    A pattern with ``*``, ``?`` or ``[`` matches the names of the scene's objects;
+    any other string is an exact name.
+
+    Raises
+    ------
+    InvalidParameterError
+        A name that does not exist or a pattern that matches nothing.
+    """
+    out: list[bpy.types.Object] = []
+    for item in patterns:
+        if isinstance(item, bpy.types.Object):
+            found = [item]
+        elif isinstance(item, str) and any(c in item for c in "*?["):
+            found = sorted((o for o in scene.objects if fnmatch.fnmatchcase(o.name, item)), key=lambda o: o.name)
+            if not found:
+                raise InvalidParameterError(f"No object in the scene matches {item!r}.", "objects")
+        elif isinstance(item, str):
+            found = [find_object(item, "object")]
+        else:
+            raise InvalidParameterError(f"Objects must be given as objects or names, got {item!r}.", "objects")
+        out.extend(o for o in found if o not in out)
+    return out
+
+
+def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[list[ObjectReport], list[Target]]:
+    """Every object the requests name, each once.
+
+    Each name is resolved on its own, so one unknown name fails only itself; an
+    object named twice in one request is baked once, and an object that an earlier
+    request already bakes fails (two sets of options cannot both be its keys).
+
+    Returns
+    -------
+    reports : list of ObjectReport
+        One per name that failed and per object, in the order asked for.
+    targets : list of Target
+        The objects to plan, in the same order; their reports are among ``reports``.
+    """
+    reports: list[ObjectReport] = []
+    targets: list[Target] = []
+    taken: set[bpy.types.Object] = set()
+    for req in requests:
+        prefix = f"{req.where}: " if req.where else ""
+        in_request: set[bpy.types.Object] = set()
+        for item in req.objects:
+            try:
+                objects = resolve_objects([item], scene)
+            except PathglideError as exc:
+                label = item if isinstance(item, str) else getattr(item, "name", repr(item))
+                reports.append(ObjectReport(object=label, error=prefix + str(exc)))
+                continue
+            for obj in objects:
+                if obj in in_request:
+                    continue  # overlapping names or globs within one request
+                in_request.add(obj)
+                target = Target(obj, req.options, ObjectReport(object=obj.name), prefix)
+                reports.append(target.report)
+                if obj in taken:
+                    target.fail(f"{obj.name!r} is already baked by an earlier entry of this bake.")
+                    continue
+                taken.add(obj)
+                targets.append(target)
+    return reports, targets

@@ -1,0 +1,207 @@
+"""Sample: each planned object's motion, in the core, as the channels to write.
+
+The third phase of :func:`..bake`; it reads the scene and writes nothing.  Objects
+are sampled so that a look-at target or up object baked in the same run comes
+first: the objects depending on it then see its baked motion, not its current one.
+Plans with the same path, spec and inputs share one sampled motion.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+
+import bpy
+import numpy as np
+from numpy.typing import NDArray
+
+from ...core.errors import InvalidParameterError, PathglideError
+from ...core.motion.sampling import Motion, sample
+from ...core.orientation import OrientationInputs
+from ...core.rotations.frames import parse_axis
+from ..scene.arrays import as_array
+from .animated import Placement, place
+from .channels import check_storable, rotation_mode, to_channels
+from .checks import check_channels, check_keys_in_the_way, rotation_keys_left
+from .keyframes import Channel
+from .plan import AlongCurve, Fixed, FromObject, Input, ObjectPlan
+
+
+@dataclasses.dataclass(frozen=True)
+class Sampled:
+    """One object's motion, ready to write.
+
+    Attributes
+    ----------
+    plan : ObjectPlan
+    motion : Motion
+        The world motion, one row per frame (F frames).
+    channels : tuple of Channel
+        Local location and rotation channels, F values each.
+    rotation_mode : str
+        The object's rotation mode for these channels (``"QUATERNION"``, ``"XYZ"`` ...).
+    """
+
+    plan: ObjectPlan
+    motion: Motion
+    channels: tuple[Channel, ...]
+    rotation_mode: str
+
+    @property
+    def paths(self) -> list[tuple[str, int]]:
+        """The channels as (data_path, index)."""
+        return [(c.data_path, c.index) for c in self.channels]
+
+
+#: Sampled motions by (path source identity, spec, inputs key).
+_MotionCache = dict[tuple[object, ...], Motion]
+
+
+def sample_all(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> list[Sampled]:
+    """The sampled motions of the plans that can be sampled, in the plans' order.
+
+    The others' reports say why not; an object depending on one of them fails too.
+    """
+    placements = place(plans, scene)
+    in_batch = {p.obj for p in plans}
+    done: dict[bpy.types.Object, Sampled] = {}
+    baked = _Baked(in_batch, done)
+    motions: _MotionCache = {}
+    for p in order_by_targets([p for p in plans if p.obj in placements]):
+        try:
+            done[p.obj] = _sample_one(p, placements[p.obj], baked, motions)
+        except PathglideError as exc:
+            p.target.fail(str(exc))
+    return [done[p.obj] for p in plans if p.obj in done]
+
+
+def order_by_targets(plans: Sequence[ObjectPlan]) -> list[ObjectPlan]:
+    """Plans ordered so a look-at target or up object baked in the same run comes first.
+
+    Plans in a loop of targets, and plans whose target is in one, fail and are left out.
+    """
+    by_obj = {p.obj: p for p in plans}
+    ordered: list[ObjectPlan] = []
+    state: dict[bpy.types.Object, int] = {}  # 1 visiting, 2 done
+    failed: set[bpy.types.Object] = set()
+
+    def fail(p: ObjectPlan, message: str) -> None:
+        failed.add(p.obj)
+        p.target.fail(message)
+
+    def visit(p: ObjectPlan, chain: list[str]) -> None:
+        s = state.get(p.obj)
+        if s == 2:
+            return
+        if s == 1:
+            fail(p, f"Look-at targets and up objects form a loop ({' -> '.join(chain + [p.obj.name])}); break it.")
+            return
+        state[p.obj] = 1
+        for other, role in ((p.look_at_object, "look-at target"), (p.up_object, "up object")):
+            dep = by_obj.get(other) if other is not None else None
+            if dep is not None:
+                visit(dep, chain + [p.obj.name])
+                if dep.obj in failed and p.obj not in failed:
+                    fail(p, f"Its {role} {dep.obj.name!r} could not be baked.")
+        state[p.obj] = 2
+        ordered.append(p)
+
+    for p in plans:
+        visit(p, [])
+    return [p for p in ordered if p.obj not in failed]
+
+
+@dataclasses.dataclass(frozen=True)
+class _Baked:
+    """The objects of this bake, and those sampled so far (``done`` grows as they are)."""
+
+    in_batch: set[bpy.types.Object]
+    done: Mapping[bpy.types.Object, Sampled]
+
+
+def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _MotionCache) -> Sampled:
+    """Sample one plan, convert it to channels and check the keys it would write."""
+    inputs = _inputs(p, placement, baked)
+    # Sources are shared between plans exactly when they are the same path (see PathCache).
+    key = (id(p.source), p.spec, _inputs_key(inputs))
+    if key not in motions:
+        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs)
+    motion = motions[key]
+    obj, mode = p.obj, rotation_mode(p.obj, p.quaternion)
+    channels, messages = to_channels(obj, motion, placement.parent_space, mode)
+    p.report.add_messages(messages)
+    check_storable(obj, channels)
+    s = Sampled(p, motion, channels, mode)
+    check_channels(obj, s.paths)
+    p.report.add_messages(check_keys_in_the_way(obj, s.paths, p.spec.frame_start, p.spec.frame_end, p.replace))
+    # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
+    p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
+    return s
+
+
+def _inputs(p: ObjectPlan, placement: Placement, baked: _Baked) -> OrientationInputs:
+    """Everything the orientation needs from the scene, as arrays."""
+    inputs = OrientationInputs(tilt=p.source.tilt)
+    if p.look_at is not None:
+        _set_look_at(inputs, p.look_at, p, placement, baked)
+    if p.up is not None:
+        _set_up(inputs, p.up, p, placement, baked)
+    return inputs
+
+
+def _set_look_at(inputs: OrientationInputs, look_at: Input, p: ObjectPlan, placement: Placement, baked: _Baked) -> None:
+    if isinstance(look_at, Fixed):
+        inputs.look_at = np.asarray(look_at.value, dtype=np.float64)
+    elif isinstance(look_at, FromObject):
+        inputs.look_at = _object_motion(p, look_at.obj, placement, baked, "look-at target")[0]
+    elif isinstance(look_at, AlongCurve):
+        inputs.look_at_path = look_at.source.arclength
+
+
+def _set_up(inputs: OrientationInputs, up: Input, p: ObjectPlan, placement: Placement, baked: _Baked) -> None:
+    if isinstance(up, Fixed):
+        inputs.up = np.asarray(up.value, dtype=np.float64)
+    elif isinstance(up, AlongCurve):
+        inputs.up_path = up.source.arclength
+    elif isinstance(up, FromObject):
+        positions, rotations = _object_motion(p, up.obj, placement, baked, "up object")
+        if up.axis is None:
+            inputs.up_points = positions
+        else:
+            index, sign = parse_axis(up.axis, "up")
+            inputs.up = sign * rotations[..., :, index]
+
+
+def _object_motion(
+    p: ObjectPlan, other: bpy.types.Object, placement: Placement, baked: _Baked, role: str
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Positions ``(3,)`` or ``(F, 3)`` and rotations ``(3, 3)`` or ``(F, 3, 3)`` of an input object.
+
+    An object baked in this run gives its sampled motion, held at its ends as its
+    keys will be; a moving one its sampled world matrices; any other its current one.
+    """
+    if other in baked.in_batch:
+        dep = baked.done.get(other)
+        if dep is None:  # ordered before this plan, so it failed
+            raise InvalidParameterError(
+                f"Its {role} {other.name!r} could not be baked.", "up" if role == "up object" else "look_at"
+            )
+        motion = dep.motion
+        idx = np.clip(p.spec.frames.astype(int) - dep.plan.spec.frame_start, 0, len(motion.frames) - 1)
+        return motion.positions[idx], motion.rotations[idx]
+    world = placement.worlds.get(other)
+    m = world if world is not None else as_array(other.matrix_world)
+    rot = m[..., :3, :3]
+    return m[..., :3, 3], rot / np.linalg.norm(rot, axis=-2, keepdims=True)
+
+
+def _inputs_key(inputs: OrientationInputs) -> tuple[object, ...]:
+    """A cache key for inputs: array bytes, and tables by identity."""
+    out: list[object] = []
+    for field in dataclasses.fields(inputs):
+        value = getattr(inputs, field.name)
+        if isinstance(value, np.ndarray):
+            out.append(value.tobytes() + bytes(str(value.shape), "ascii"))
+        else:
+            out.append(id(value) if value is not None else None)
+    return tuple(out)

@@ -1,0 +1,104 @@
+"""Write: the keys of one sampled object, its bake record and its report.
+
+The last phase of :func:`..bake`, and the only one that changes the scene.  A
+re-bake first takes back the previous bake's keys (a Clear Bake followed by a
+bake); the record is written before the keys, so that the keys of a write that
+fails half-way are still Pathglide's to clear.
+"""
+
+from __future__ import annotations
+
+import json
+
+import bpy
+
+from ...core.paths.conversion import to_cubic_bezier
+from .. import compat
+from ..scene.curves import new_bezier_curve
+from ..settings.options import store_options
+from ..settings.properties import set_record_channels
+from . import keyframes
+from .records import record_matches, take_back
+from .sample import Sampled
+
+
+def write(s: Sampled, collection: bpy.types.Collection) -> None:
+    """Write the object's channels in bulk, record them, and fill in its report.
+
+    Parameters
+    ----------
+    collection : bpy.types.Collection
+        Where the curve made for a fitted path goes.
+    """
+    p, obj = s.plan, s.plan.obj
+    rebake = record_matches(obj)
+    if rebake:
+        # Our previous keys go first, wherever they were, and the user's keys the last
+        # bake replaced come back.
+        take_back(obj)
+    elif not obj.pathglide.record.is_baked:
+        _remember_static(obj)
+    path_obj = _path_object(s, collection)
+    # The user's keys this bake replaces (only with Replace Keys) are held exactly.
+    held = keyframes.hold_keys(obj, s.paths, p.spec.frame_start, p.spec.frame_end)
+    action, created = compat.ensure_action(obj, f"{obj.name}Action")
+    if not rebake:
+        obj.pathglide.record.created_action = created
+    _record(s, held, action)
+    obj.rotation_mode = s.rotation_mode
+    keyframes.write_channels(obj, s.motion.frames, s.channels, p.interpolation)
+    store_options(obj.pathglide, p.target.options, path_obj, p.source.spline, p.look_at_object)
+    _report(s)
+
+
+def _remember_static(obj: bpy.types.Object) -> None:
+    """On the first bake, what it changes besides keys, for Clear Bake to restore."""
+    rec = obj.pathglide.record
+    rec.previous_rotation_mode = obj.rotation_mode
+    rec.previous_location = obj.location
+    rec.previous_rotation_quaternion = obj.rotation_quaternion
+    rec.previous_rotation_euler = obj.rotation_euler
+    rec.previous_rotation_axis_angle = obj.rotation_axis_angle
+
+
+def _path_object(s: Sampled, collection: bpy.types.Collection) -> bpy.types.Object | None:
+    """The curve followed; a fitted path becomes one the first time it is written.
+
+    The curve is kept on the shared :class:`~..scene.paths.PathSource`, so objects
+    fitted to the same positions in one bake share one curve.
+    """
+    source = s.plan.source
+    if source.fit is not None and source.curve is None:
+        # A curve the user can see and edit (exact for cubic fits).
+        conv = to_cubic_bezier(source.path)
+        pts, left, right = conv.path.to_spline()
+        source.curve = new_bezier_curve(f"{s.plan.obj.name}FitPath", pts, left, right, False, collection)
+    return source.curve if source.curve is not None else s.plan.path_obj
+
+
+def _record(s: Sampled, held: list[dict], action: bpy.types.Action) -> None:
+    """What this bake writes: channels, frames, the keys it replaces, action and slot."""
+    obj, spec = s.plan.obj, s.plan.spec
+    rec = obj.pathglide.record
+    rec.is_baked = True
+    rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
+    set_record_channels(rec, s.paths)
+    rec.held_keys_json = json.dumps(held) if held else ""
+    rec.action_name = action.name
+    rec.slot_identifier = compat.slot_identifier(obj)
+
+
+def _report(s: Sampled) -> None:
+    """The object's report, and the facts the panel shows from its record."""
+    report, motion, rec = s.plan.report, s.motion, s.plan.obj.pathglide.record
+    report.status = "baked"
+    report.frames_written = len(motion.frames)
+    report.path_length = motion.path_length
+    report.max_speed_deviation = motion.max_speed_deviation
+    report.orientation = s.plan.spec.orientation.to_text()
+    report.max_angular_velocity = motion.max_angular_velocity
+    report.max_angular_velocity_frame = motion.max_angular_velocity_frame
+    report.add_messages(motion.messages)
+    rec.max_angular_velocity = motion.max_angular_velocity
+    rec.max_angular_velocity_frame = motion.max_angular_velocity_frame or 0
+    rec.warnings_json = json.dumps(report.warnings)
