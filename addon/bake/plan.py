@@ -24,9 +24,10 @@ from ...core.orientation.up import UpReference
 from ...core.requests.options import BakeOptions
 from ...core.requests.report import ObjectReport
 from ..scene.keys import keyed_positions, keyed_rotations
+from ..scene.objects import find_object
 from ..scene.paths import PathSource, fitted_path, points_path, read_path
 from .checks import check_object
-from .resolve import Target, find_object
+from .resolve import Target
 
 Point = tuple[float, float, float]
 

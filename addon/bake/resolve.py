@@ -8,15 +8,14 @@ objects in the order they were asked for, with the ones that could not be found.
 from __future__ import annotations
 
 import dataclasses
-import fnmatch
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 import bpy
 
-from ...core.errors import InvalidParameterError, PathglideError
-from ...core.registry import did_you_mean
+from ...core.errors import PathglideError
 from ...core.requests.options import BakeOptions
 from ...core.requests.report import BakeReport, ObjectReport
+from ..scene.objects import resolve_objects
 
 
 class BakeError(PathglideError):
@@ -70,42 +69,6 @@ class Target:
         """Mark the object failed; a later failure replaces an earlier message."""
         self.report.status = "failed"
         self.report.error = self.prefix + message
-
-
-def find_object(name: str, what: str) -> bpy.types.Object:
-    """The object called ``name``; the error suggests the closest name."""
-    obj = bpy.data.objects.get(name)
-    if obj is None:
-        names = [o.name for o in bpy.data.objects]
-        raise InvalidParameterError(f"There is no object called {name!r} ({what}){did_you_mean(name, names, 'objects')}.", what)
-    return obj
-
-
-def resolve_objects(patterns: Iterable[str | bpy.types.Object], scene: bpy.types.Scene) -> list[bpy.types.Object]:
-    """Objects from objects, names and glob patterns, in order, without repeats.
-
-    A pattern with ``*``, ``?`` or ``[`` matches the names of the scene's objects;
-    any other string is an exact name.
-
-    Raises
-    ------
-    InvalidParameterError
-        A name that does not exist or a pattern that matches nothing.
-    """
-    out: list[bpy.types.Object] = []
-    for item in patterns:
-        if isinstance(item, bpy.types.Object):
-            found = [item]
-        elif isinstance(item, str) and any(c in item for c in "*?["):
-            found = sorted((o for o in scene.objects if fnmatch.fnmatchcase(o.name, item)), key=lambda o: o.name)
-            if not found:
-                raise InvalidParameterError(f"No object in the scene matches {item!r}.", "objects")
-        elif isinstance(item, str):
-            found = [find_object(item, "object")]
-        else:
-            raise InvalidParameterError(f"Objects must be given as objects or names, got {item!r}.", "objects")
-        out.extend(o for o in found if o not in out)
-    return out
 
 
 def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[list[ObjectReport], list[Target]]:

@@ -22,7 +22,7 @@ from ...core.requests.options import OPTIONS, BakeOptions, check_partial
 from ...core.requests.timing_presets import TIMING_PRESET_KEYS
 from ...core.timing import TIMINGS, KeyedTiming, SineEase, VelocitySketch
 from .orientation import apply_orientation, apply_orientation_spec, orientation_values, preset_orientation
-from .properties import FROM_IDENT, TO_IDENT, PATHGLIDE_PG_settings
+from .properties import FROM_IDENT, TO_IDENT, PATHGLIDE_PG_settings, generated_values, set_generated_values
 
 
 def _float32(value: float) -> float:
@@ -34,19 +34,17 @@ def _float32(value: float) -> float:
 def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
     """The panel's settings as bake options (raises InvalidParameterError if invalid)."""
     path = settings.path
+    generated = generated_values(settings)
     return BakeOptions(
         path=path.name if path is not None else None,
-        spline=None if settings.join_splines else int(settings.spline),
-        join_splines=bool(settings.join_splines),
+        spline=None if generated["join_splines"] else int(settings.spline),
         family=panel_family(settings) if path is not None and path.type == "MESH" else None,
         frames=None if settings.use_scene_range else (int(settings.frame_start), int(settings.frame_end)),
         **timing_values(settings),
         **orientation_values(settings),
         forward_axis=FROM_IDENT["axis"][settings.forward_axis],
         up_axis=FROM_IDENT["axis"][settings.up_axis],
-        rotation=FROM_IDENT["rotation"][settings.rotation],
-        interpolation=FROM_IDENT["interpolation"][settings.interpolation],
-        replace=bool(settings.replace),
+        **generated,
     )
 
 
@@ -100,7 +98,9 @@ def store_options(
     if path is not None:
         settings.path = path
     settings.spline = spline
-    settings.join_splines = options.join_splines
+    # Replace Keys stays as the user set it: the keys in the range are Pathglide's now,
+    # and a re-bake from the panel must not quietly replace keys added later.
+    set_generated_values(settings, {o.name: getattr(options, o.name) for o in OPTIONS if o.generated and o.name != "replace"})
     if options.family is not None:
         _apply_family(settings, options.family)
     if options.frames is not None:
@@ -114,8 +114,6 @@ def store_options(
     apply_orientation(settings, options, target)
     settings.forward_axis = TO_IDENT["axis"][options.forward_axis]
     settings.up_axis = TO_IDENT["axis"][options.up_axis]
-    settings.rotation = TO_IDENT["rotation"][options.rotation]
-    settings.interpolation = TO_IDENT["interpolation"][options.interpolation]
 
 
 def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: Mapping[str, object], where: str = "preset") -> None:
@@ -134,9 +132,10 @@ def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: Mapping[s
         rows = typed.get("roll_keys")
         apply_orientation_spec(settings, dataclasses.replace(orientation, roll_keys=rows) if rows else orientation)
         settings.roll_keys_json = json.dumps([list(r) for r in rows]) if rows else ""
-    for key, table in (("forward_axis", "axis"), ("up_axis", "axis"), ("rotation", "rotation"), ("interpolation", "interpolation")):
+    for key in ("forward_axis", "up_axis"):
         if key in typed:
-            setattr(settings, key, TO_IDENT[table][typed[key]])
+            setattr(settings, key, TO_IDENT["axis"][typed[key]])
+    set_generated_values(settings, {k: v for k, v in typed.items() if OPTIONS[k].generated})
 
 
 def settings_to_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:
@@ -146,10 +145,10 @@ def settings_to_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, obje
         **preset_orientation(settings),
         "forward_axis": FROM_IDENT["axis"][settings.forward_axis],
         "up_axis": FROM_IDENT["axis"][settings.up_axis],
-        "rotation": FROM_IDENT["rotation"][settings.rotation],
-        "interpolation": FROM_IDENT["interpolation"][settings.interpolation],
+        **generated_values(settings),
     }
-    return {k: OPTIONS[k].value.to_data(v) for k, v in values.items()}
+    motion = OPTIONS.preset_keys("motion")
+    return {k: OPTIONS[k].value.to_data(v) for k, v in values.items() if k in motion}
 
 
 def timing_preset_values(settings: PATHGLIDE_PG_settings) -> dict[str, object]:

@@ -95,8 +95,6 @@ LOOK_AT_KIND_ITEMS = [
 FROM_IDENT = {
     "timing": {_ident(name): name for name in timing_names()},
     "axis": {"AUTO": "AUTO", **{axis_ident(a): a for a in _AXES}},
-    "rotation": {"QUATERNION": "quaternion", "EULER": "euler"},
-    "interpolation": {"LINEAR": "linear", "BEZIER": "bezier"},
     "family": {ident: ident.lower().replace("_", "-") for ident, _, _ in FAMILY_ITEMS},
     "parameterisation": {"CENTRIPETAL": "centripetal", "CHORDAL": "chordal", "UNIFORM": "uniform"},
 }
@@ -124,6 +122,26 @@ def panel_property(name: str, items: list[tuple[str, str, str]] | None = None) -
             raise ValueError(f"the panel's items for {name!r} must be the choices {choices}")
         return EnumProperty(items=entries, default=str(default).upper(), **common)
     raise TypeError(f"{name!r} ({type(option.value).__name__}) is declared in the panel by hand")
+
+
+def generated_values(settings: Any) -> dict[str, Any]:
+    """The bake options whose panel properties :func:`panel_property` made, read from the panel."""
+    out: dict[str, Any] = {}
+    for option in OPTIONS:
+        if option.generated:
+            value = getattr(settings, str(option.panel))
+            if isinstance(option.value, Choice):
+                value = option.value.choices[[c.upper() for c in option.value.choices].index(value)]
+            out[option.name] = value
+    return out
+
+
+def set_generated_values(settings: Any, values: dict[str, Any]) -> None:
+    """Show bake options in the panel properties :func:`panel_property` made."""
+    for name, value in values.items():
+        option = OPTIONS[name]
+        assert option.generated, f"{name!r} has a panel property written by hand"
+        setattr(settings, str(option.panel), str(value).upper() if isinstance(option.value, Choice) else value)
 
 
 def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:

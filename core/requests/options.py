@@ -115,15 +115,15 @@ class BakeOptions:
         SineEase(), timing_value(FACTORY_TIMINGS.lookup),
         "distance-time function or timing preset: constant, sine, sine-cruise:k1=0.2,k2=0.8, parabolic, cubic, "
         "Blender's easings (quad-in-out, back-out:overshoot=2, ...), backs-up, ...",
-        "timing", panel="timing", label="Function",
+        "timing", panel="timing", label="Function", preset="timing",
     )
     timing_keys: Rows | None = option(
         None, TIMING_KEYS, "timing keys t,s[,v[,a]] (normalised); replace the timing function", "timing",
-        metavar="KEYS.csv",
+        metavar="KEYS.csv", preset="timing",
     )
     velocity_keys: Rows | None = option(
         None, VELOCITY_KEYS, "a velocity sketch t,v, scaled to cover the path exactly; replaces the timing function",
-        "timing", metavar="KEYS.csv",
+        "timing", metavar="KEYS.csv", preset="timing",
     )
 
     # ------------------------------------------------------------------ orientation
@@ -131,7 +131,7 @@ class BakeOptions:
         None, orientation_value(),
         "tangent, fixed-up, frenet, rmf, look-at, look-ahead or keys, with parameters roll, bank, bank_limit, "
         "bank_smooth, tilt, ahead, points, ... (see docs/orientation.md; default: look-at with look_at, else tangent)",
-        "orientation", panel="orientation", label="Orientation",
+        "orientation", panel="orientation", label="Orientation", preset="motion",
     )
     look_at: str | Point | None = option(
         None, NameOrPoint(), "centre of interest: an object, a point, or a curve travelled (with along=true)",
@@ -143,15 +143,15 @@ class BakeOptions:
     )
     forward_axis: str = option(
         "AUTO", Axis(), "local axis sent forward: +X ... -Z, or AUTO (-Z for cameras and lights, else +Y)",
-        "orientation", panel="forward_axis", label="Forward",
+        "orientation", panel="forward_axis", label="Forward", preset="motion",
     )
     up_axis: str = option(
         "AUTO", Axis(), "local axis sent up: +X ... -Z, or AUTO (+Y for cameras and lights, else +Z)",
-        "orientation", panel="up_axis", label="Up",
+        "orientation", panel="up_axis", label="Up", preset="motion",
     )
     roll_keys: Rows | None = option(
         None, Table(("x", "degrees"), 2), "roll keys x,degrees on top of the orientation (x: normalised time, or "
-        "distance with roll_by=distance)", "orientation", metavar="KEYS.csv",
+        "distance with roll_by=distance)", "orientation", metavar="KEYS.csv", preset="motion",
     )
     orientation_keys: Rows | None = option(
         None, OrientationKeys(), "keys of the keys orientation: at,w,x,y,z or at,rx,ry,rz (XYZ Euler, degrees), at "
@@ -165,12 +165,12 @@ class BakeOptions:
     # ------------------------------------------------------------------ the keys written
     rotation: str = option(
         "quaternion", Choice(ROTATION_FORMATS), "rotation channels written (Euler angles are kept continuous)",
-        "keys", panel="rotation", label="Rotation", generated=True,
+        "keys", panel="rotation", label="Rotation", generated=True, preset="motion",
     )
     interpolation: str = option(
         "bezier", Choice(INTERPOLATIONS),
         "interpolation of the keys between frames: bezier (automatic handles, as Bake Action) or linear",
-        "keys", panel="interpolation", label="Interpolation", generated=True,
+        "keys", panel="interpolation", label="Interpolation", generated=True, preset="motion",
     )
     replace: bool = option(
         False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "

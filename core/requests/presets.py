@@ -30,16 +30,13 @@ from typing import Any
 
 from ..errors import SpecError
 from ..files import write_text_atomic
-from .options import BakeOptions, check_partial, read_options
-from .timing_presets import FACTORY_PRESET_ROOT, TIMING_PRESET_KEYS
+from .options import OPTIONS, BakeOptions, check_partial, read_options
+from .timing_presets import FACTORY_PRESET_ROOT
 
 FACTORY_PRESET_DIR = FACTORY_PRESET_ROOT / "motion"
 
-#: Fields of BakeOptions each kind of preset may set.
-KIND_KEYS = {
-    "motion": ("timing", "timing_keys", "velocity_keys", "orientation", "forward_axis", "up_axis", "roll_keys", "rotation", "interpolation"),
-    "timing": TIMING_PRESET_KEYS,
-}
+#: Fields of BakeOptions each kind of preset may set (the schema says which).
+KIND_KEYS = {kind: OPTIONS.preset_keys(kind) for kind in ("motion", "timing")}
 PRESET_KEYS = KIND_KEYS["motion"]
 _TIMING_KEYS = KIND_KEYS["timing"]
 _META_KEYS = ("label", "description")

@@ -2,10 +2,13 @@
 
 An options dataclass (:class:`~.options.BakeOptions`, :class:`~.smooth.SmoothOptions`)
 declares each field with :func:`option`: its default, its value kind (:mod:`.values`),
-its help text and unit, and its name in each front end.  From that one declaration:
+its help text and unit, its name in each front end and whether presets may set it.
+From that one declaration:
 
 - the command line's flags (:meth:`Schema.add_arguments`, :meth:`Schema.from_cli`);
-- the TOML keys of shot files and presets (:meth:`Schema.read`, :meth:`Schema.to_data`);
+- the TOML keys of shot files and presets (:meth:`Schema.read`, :meth:`Schema.to_data`,
+  :meth:`Schema.preset_keys`), and the reference page ``docs/options.md``
+  (:func:`reference`);
 - the Python API's keywords, signature and docstring (:meth:`Schema.read`,
   :meth:`Schema.signature`, :meth:`Schema.docstring`);
 - the panel's simple properties (``addon/settings/properties.py`` builds them with the
@@ -69,7 +72,11 @@ class Option:
     label : str
         The panel's label for it (messages in the panel use it).
     generated : bool
-        The panel property is made from this declaration (label, help, default).
+        The panel property is made from this declaration (label, help, default), and
+        read and set with it.
+    preset : str or None
+        Which presets may set it: ``"timing"`` (timing and motion presets),
+        ``"motion"`` (motion presets), or None (what and when are never in a preset).
     """
 
     name: str
@@ -82,6 +89,7 @@ class Option:
     panel: str | None = None
     label: str = ""
     generated: bool = False
+    preset: str | None = None
 
     @property
     def cli_flag(self) -> str | None:
@@ -114,7 +122,7 @@ def option(
     """Declare a field of an options dataclass as an option (see the module).
 
     ``front_ends`` are the other :class:`Option` attributes (``unit``, ``flag``,
-    ``metavar``, ``panel``, ``label``, ``generated``).
+    ``metavar``, ``panel``, ``label``, ``generated``, ``preset``).
     """
     if section not in SECTIONS:
         raise ValueError(f"unknown section {section!r}")
@@ -148,6 +156,11 @@ class Schema:
 
     def names(self) -> tuple[str, ...]:
         return tuple(self.options)
+
+    def preset_keys(self, kind: str) -> tuple[str, ...]:
+        """The options a preset of ``kind`` (``"motion"``, ``"timing"``) may set."""
+        kinds = {"timing": ("timing",), "motion": ("timing", "motion")}[kind]
+        return tuple(o.name for o in self.options.values() if o.preset in kinds)
 
     # ------------------------------------------------------------------ checking (inside)
     def check_fields(self, instance: Any) -> None:
