@@ -10,8 +10,14 @@ from __future__ import annotations
 import bpy
 
 from ...core.errors import PathglideError
+from ...core.requests.options import OPTIONS
 from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..settings.options import settings_to_options
+
+
+def _panel_words(message: str) -> str:
+    """A message with options named by the panel's labels (```replace``` as "Replace Keys")."""
+    return OPTIONS.translate(message, "panel")
 
 
 def _bake_candidates(context: bpy.types.Context) -> list[bpy.types.Object]:
@@ -50,17 +56,17 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
             try:
                 requests.append(BakeRequest([obj], settings_to_options(obj.pathglide)))
             except PathglideError as exc:
-                self.report({"ERROR"}, f"{obj.name}: {exc}")
+                self.report({"ERROR"}, f"{obj.name}: {_panel_words(str(exc))}")
                 return {"CANCELLED"}
         try:
             report = bake(requests, scene=context.scene)
         except BakeError as exc:
             for failed in exc.report.failures:
-                self.report({"ERROR"}, failed.error or f"{failed.object}: not baked")
+                self.report({"ERROR"}, _panel_words(failed.error or f"{failed.object}: not baked"))
             return {"CANCELLED"}
         for entry in report.objects:
             for text in entry.warnings:
-                self.report({"WARNING"}, text)
+                self.report({"WARNING"}, _panel_words(text))
         baked = report.objects
         frames = {(o.frame_start, o.frame_end) for o in baked}
         span = f"frames {baked[0].frame_start}-{baked[0].frame_end}" if len(frames) == 1 else "their frame ranges"

@@ -97,7 +97,7 @@ class BakeOptions:
     # ------------------------------------------------------------------ when
     frames: tuple[int, int] | None = option(
         None, FrameRange(), "first and last frame, inclusive (default: the scene's frame range)", "frames",
-        panel="frame_start", label="Start",
+        panel="frame_start", label="Frame Range",
     )
     start: int | None = option(
         None, Frame(), "first frame, with duration, arrive or speed (default: the scene's start)", "frames",

@@ -103,13 +103,14 @@ class Option:
         """The panel's label, or the name in words."""
         return self.label or self.name.replace("_", " ").title()
 
-    def spelled(self, frontend: Frontend) -> str:
-        """The option's name in a front end: ``--join-splines``, ``Join Splines``, ``join_splines``."""
-        if frontend == "cli" and self.cli_flag:
+    def spelled(self, frontend: Frontend) -> str | None:
+        """The option's name in a front end (``--join-splines``, ``"Join Splines"``), or None
+        when that front end has no control of its own for it."""
+        if frontend == "cli":
             return self.cli_flag
         if frontend == "panel" and self.panel:
             return f'"{self.title}"'
-        return self.name
+        return None
 
 
 def option(
@@ -321,7 +322,8 @@ class Schema:
 
         def spell(match: re.Match[str]) -> str:
             opt = self.options.get(match.group(1))
-            return opt.spelled(frontend) if opt is not None else match.group(0)
+            spelled = opt.spelled(frontend) if opt is not None else None
+            return spelled or match.group(0)
 
         return re.sub(r"`([a-z_]+)`", spell, message)
 
