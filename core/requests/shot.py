@@ -1,6 +1,6 @@
 """Shot files: many bakes described in one TOML file (``pathglide bake --spec``).
 
-Schema (every key optional unless marked; unknown keys are errors that name the key)::
+A shot file (every key optional unless marked; unknown keys are errors that name the key)::
 
     [defaults]                  # values for every [[bake]] below
     path = "FlightPath"
@@ -10,33 +10,9 @@ Schema (every key optional unless marked; unknown keys are errors that name the 
     [[bake]]                    # one or more
     objects = ["Drone*"]        # required: names or globs (* ? [...])
     preset = "ease-in-out"      # a preset's values, before this table's own
-    path = "FlightPath"         # required here or in [defaults]
-    spline = 0
-    frames = [1, 240]
-    timing = "sine"
-    orientation = "look-at"     # NAME[:key=value,...]: tangent, fixed-up, frenet, rmf,
-                                # look-at, look-ahead, keys (see docs/orientation.md)
-    look_at = "Target"          # an object name, or a point [x, y, z]
-    up = "Empty:+Z"             # up reference: axis, [x, y, z], object, or OBJECT:AXIS
-    forward_axis = "AUTO"       # "+X" ... "-Z" or "AUTO"
-    up_axis = "AUTO"
-    roll_keys = [[0, 0], [1, 30]]            # or "roll.csv": x, degrees
-    orientation_keys = "keys.csv"            # rows at,w,x,y,z or at,rx,ry,rz (degrees)
-    orientation_keys_object = "KeyedEmpty"   # or keys from an object's keyed rotation
-    rotation = "quaternion"     # or "euler"
-    interpolation = "bezier"    # or "linear"
-    replace = false
-    join_splines = false        # follow every spline of the path in turn
-    family = "catmull-rom"      # how a mesh path's vertices (or path_points) become a curve
-    path_points = [[0, 0, 0], [4, 2, 1]]   # instead of `path`: points to pass through
-    timing_keys = "keys.csv"    # or rows [[t, s], ...]; also velocity_keys (t, v)
-    fit_positions = "track.csv" # instead of `path`: fit a path and timing to t,x,y,z rows
-    fit_control_points = 0      # 0: chosen from the data
-    fit_order = 4
-    start = 1                   # with one of duration / arrive / speed instead of frames
-    duration = 120
-    arrive = 121
-    speed = 2.5                 # average scene units per second
+    orientation = "look-at"     # any bake option, by its name (docs/options.md)
+    look_at = "Target"
+    roll_keys = "roll.csv"      # rows inline, or a CSV file relative to this file
 
 Values given in ``[[bake]]`` override the preset, which overrides ``[defaults]``.
 """
