@@ -1,6 +1,6 @@
 """The panel's timing tools: the s(t)/v(t) picture, the drawn curve, keys from CSV, presets.
 
-The picture is drawn by the core (:mod:`...core.timing_plot`) into an image preview
+The picture is drawn by the core (:mod:`...core.timing.plot`) into an image preview
 of a ``bpy.utils.previews`` collection, one per object (keyed by its session id, so
 renaming objects does not swap their pictures).  The panel redraws a picture when the
 timing it shows has changed -- its settings, keys or drawn curve points, compared as a

@@ -2,7 +2,7 @@
 
 This is where the core's parts meet: the distance-time function gives the distance
 travelled at each frame, the arc-length table turns distance into the path parameter,
-the path gives position and tangent, and :mod:`.frames` turns directions into
+the path gives position and tangent, and :mod:`..rotations.frames` turns directions into
 rotations.
 """
 

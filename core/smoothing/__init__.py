@@ -2,7 +2,9 @@
 
 One entry point, :func:`smooth_points`, with the method and its parameters in a
 :class:`SmoothingOptions`; the text form ``"gaussian:width=8,ends=reflect"`` is read
-by :meth:`SmoothingOptions.from_text` (the registry :data:`SMOOTHING_METHODS`).  Methods (mission.md §3.3):
+by :meth:`SmoothingOptions.from_text` (the registry :data:`SMOOTHING_METHODS`).
+Methods (smoothing of paths, after Denisiuk, *Animacja komputerowa: interpolacja*, and
+Parent, *Computer Animation: Algorithms and Techniques*, ch. 3):
 
 ========== ==================================================== =========================
 method     what                                                 parameters

@@ -1,4 +1,5 @@
-"""The lecture's distance-time functions, exactly as in mission.md section 2.2.
+"""The lecture's distance-time functions, exactly as it gives them (Denisiuk, *Animacja komputerowa: interpolacja*, speed control; Parent, *Computer
+Animation: Algorithms and Techniques*, ch. 3, ease-in/ease-out).
 
 The parabolic function's third piece is misprinted in the lecture (``v0 t1^2 / 2`` and
 ``(t - t1)`` twice); the form here is the corrected one, continuous in distance and
