@@ -8,8 +8,11 @@ import bpy
 import numpy as np
 import pytest
 
+import pathglide
+from pathglide.addon.bake import BakeRequest, bake
 from pathglide.addon.ui import operators, panels, presets
 from pathglide.addon.ui import orientation as orientation_ui
+from pathglide.core.requests.options import read_options
 
 import scenes
 
@@ -204,3 +207,19 @@ def test_the_panels_orientation_settings_reach_the_bake(tmp_path):
         bpy.ops.pathglide.roll_keys_import(filepath=str(bad))
     assert json.loads(s.roll_keys_json) == [[0.0, 0.0], [1.0, 10.0]]  # unchanged
     assert bpy.ops.pathglide.roll_keys_clear() == {"FINISHED"} and s.roll_keys_json == ""
+
+
+def test_orientation_keys_given_as_rows_survive_the_panel_round_trip():
+    from pathglide.addon.settings.options import settings_to_options
+
+    path = scenes.bezier_curve("Path")
+    obj = scenes.empty("Keyed")
+    rows = [[1, 0, 0, 0], [40, 0, 0, 90]]
+    pathglide.bake(obj, path, frames=(1, 40), orientation="keys:interp=slerp,by=frame", orientation_keys=rows)
+    again = settings_to_options(obj.pathglide)
+    assert again.orientation_method == "keys" and again.resolved_orientation.interp == "slerp"
+    np.testing.assert_allclose(np.array(again.orientation_keys), np.array(read_options(
+        {"orientation": "keys", "orientation_keys": rows}, "test").orientation_keys))
+    before = scenes.world_matrices(obj, [1, 20, 40])
+    bake([BakeRequest([obj], again)])  # re-bake from the panel's settings: the same motion
+    np.testing.assert_allclose(scenes.world_matrices(obj, [1, 20, 40]), before, atol=1e-6)

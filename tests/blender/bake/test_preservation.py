@@ -7,8 +7,11 @@ import numpy as np
 import pytest
 
 import pathglide
+from pathglide.core.errors import InvalidParameterError
 
 import scenes
+
+SLOTTED = hasattr(bpy.types, "ActionSlot")
 
 
 def curve_state(obj):
@@ -168,3 +171,115 @@ def test_constraints_and_other_rotation_keys_are_reported():
     warnings = pathglide.bake(obj, path, frames=(2, 10))["objects"][0]["warnings"]
     assert any("constraints that override its location or rotation: 'Track To' (Track To)" in w for w in warnings)
     assert any("keeps its keys on rotation_euler" in w for w in warnings)
+
+
+def test_keys_in_another_slot_of_the_action_are_the_users():
+    if not SLOTTED:
+        pytest.skip("slots exist from Blender 4.4")
+    path = scenes.bezier_curve("Path")
+    a = scenes.empty("A")
+    pathglide.bake(a, path, frames=(1, 50))
+    alt = a.animation_data.action.slots.new(id_type="OBJECT", name="Alt")
+    a.animation_data.action_slot = alt
+    scenes.keyframe_location(a, [10, 20], [(1, 0, 0), (2, 0, 0)])
+    # Re-baking elsewhere must not touch the user's keys 10 and 20 of slot "Alt".
+    pathglide.bake(a, path, frames=(60, 100))
+    frames = scenes.keys(a, "location", 0)[:, 0]
+    assert {10.0, 20.0} <= set(frames.tolist())
+    with pytest.raises(pathglide.BakeError, match="already has keys in frames 1-50"):
+        pathglide.bake(a, path, frames=(1, 50))  # keys 10, 20 in the way: refused
+    # Back to the first slot: its baked keys are no longer what the record describes.
+    a.animation_data.action_slot = a.animation_data.action.slots[0]
+    before = scenes.fcurve_snapshot()
+    with pytest.raises(InvalidParameterError, match=r"slot 'OBAlt'\) but now uses the action 'AAction' \(slot 'OBA'\)"):
+        pathglide.clear_bake(a)
+    assert scenes.fcurve_snapshot() == before
+
+
+def test_clear_bake_refuses_an_action_shared_after_the_bake():
+    path = scenes.bezier_curve("Path")
+    a = scenes.empty("A")
+    pathglide.bake(a, path, frames=(1, 30))
+    b = a.copy()  # Alt+D-like: the copy shares the action and carries the record
+    bpy.context.scene.collection.objects.link(b)
+    before = scenes.fcurve_snapshot()
+    with pytest.raises(InvalidParameterError, match="shares its action with 'A'"):
+        pathglide.clear_bake(b)
+    assert scenes.fcurve_snapshot() == before
+
+
+def test_clear_bake_refuses_when_the_action_was_swapped():
+    path = scenes.bezier_curve("Path")
+    a = scenes.empty("A")
+    a.rotation_mode = "XYZ"
+    pathglide.bake(a, path, frames=(1, 30))
+    a.animation_data.action = bpy.data.actions.new("Mine")
+    before = scenes.fcurve_snapshot()
+    with pytest.raises(InvalidParameterError, match="was baked into the action 'AAction'.* now uses the action 'Mine'"):
+        pathglide.clear_bake(a)
+    assert scenes.fcurve_snapshot() == before and a.rotation_mode == "QUATERNION"
+
+
+def test_an_action_played_by_another_object_in_the_nla_is_shared():
+    path = scenes.bezier_curve("Path")
+    a, b = scenes.empty("A"), scenes.empty("B")
+    a.keyframe_insert("scale", frame=1)
+    track = b.animation_data_create().nla_tracks.new()
+    track.strips.new("Play", 1, a.animation_data.action)
+    with pytest.raises(pathglide.BakeError, match="shares its animation .* with 'B'"):
+        pathglide.bake(a, path, frames=(1, 20))
+
+
+def test_animated_deltas_muted_curves_and_modifiers_are_refused():
+    path = scenes.bezier_curve("Path")
+    a = scenes.empty("A")
+    a.keyframe_insert("delta_location", frame=1)
+    with pytest.raises(pathglide.BakeError, match=r"animated delta transforms \(delta_location\)"):
+        pathglide.bake(a, path, frames=(10, 20))
+    b = scenes.empty("B")
+    scenes.keyframe_location(b, [1], [(0, 0, 0)])
+    scenes.fcurve(b, "location", 1).modifiers.new("NOISE")
+    with pytest.raises(pathglide.BakeError, match=r"location\[1\] of 'B' has F-Curve modifiers \(Noise\)"):
+        pathglide.bake(b, path, frames=(10, 20))
+    c = scenes.empty("C")
+    scenes.keyframe_location(c, [1], [(0, 0, 0)])
+    scenes.fcurve(c, "location", 2).mute = True
+    with pytest.raises(pathglide.BakeError, match=r"location\[2\] of 'C' is muted"):
+        pathglide.bake(c, path, frames=(10, 20))
+
+
+def test_an_euler_rebake_after_a_quaternion_bake_keeps_the_users_order():
+    path = scenes.bezier_curve("Path")
+    a = scenes.empty("A")
+    a.rotation_mode = "ZXY"
+    pathglide.bake(a, path, frames=(1, 20))
+    pathglide.bake(a, path, frames=(1, 20), rotation="euler")
+    assert a.rotation_mode == "ZXY"
+    pathglide.clear_bake(a)
+    assert a.rotation_mode == "ZXY"
+
+
+def test_the_record_survives_a_renamed_action_as_a_refusal_not_a_loss():
+    path = scenes.bezier_curve("Path")
+    a = scenes.empty("A")
+    pathglide.bake(a, path, frames=(1, 30))
+    a.animation_data.action.name = "Renamed"
+    # The keys are no longer recognised as Pathglide's: the bake refuses instead of guessing.
+    with pytest.raises(pathglide.BakeError, match="already has keys in frames 1-30"):
+        pathglide.bake(a, path, frames=(1, 30))
+    assert len(scenes.keys(a, "location", 0)) == 30
+
+
+def test_constraints_that_fight_the_bake_are_named():
+    path = scenes.bezier_curve("Path")
+    obj = scenes.empty("Follower")
+    old = obj.constraints.new("FOLLOW_PATH")
+    old.name, old.target = "Old Follow Path", path
+    obj.constraints.new("LIMIT_SCALE")
+    report = pathglide.bake(obj, path, frames=(1, 10))
+    warnings = " ".join(report["objects"][0]["warnings"])
+    assert "override its location or rotation: 'Old Follow Path' (Follow Path)" in warnings
+    assert "(Limit Scale); they still act on top" in warnings
+    old.mute = True  # muted: it no longer fights
+    warnings = " ".join(pathglide.bake(obj, path, frames=(1, 10))["objects"][0]["warnings"])
+    assert "override" not in warnings

@@ -237,4 +237,18 @@ def test_relative_paths_are_where_the_caller_is(tmp_path, monkeypatch):
     assert main(["bake", str(src), "-o", "out.blend", "--path", "FlightPath", "--object", "Cam",
                  "--frames", "1", "5", "--report", "r.json"]) == 0
     assert sorted(p.name for p in here.iterdir()) == ["out.blend", "r.json"]
-    assert not [p for p in Path(__file__).resolve().parents[2].iterdir() if p.name.endswith(".tmp.blend")]
+    assert not [p for p in Path(__file__).resolve().parents[3].iterdir() if p.name.endswith(".tmp.blend")]
+
+
+def test_cli_takes_signed_values_and_no_abbreviated_flags(tmp_path):
+    from pathglide.addon.cli import main
+
+    scenes.bezier_curve("Path")
+    scenes.camera("Cam")
+    src = tmp_path / "in.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    out = tmp_path / "out.blend"
+    common = ["bake", str(src), "-o", str(out), "--path", "Path", "--object", "Cam", "--frames", "1", "10"]
+    assert main(common + ["--orientation", "look-at", "--look-at", "-1,2,-3", "--up", "-Y", "--forward-axis", "-Z"]) == 0
+    # The old flags must not be taken for abbreviations of the new ones.
+    assert main(common + ["--forward", "-Z"]) == 2

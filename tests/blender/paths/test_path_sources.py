@@ -7,8 +7,11 @@ import numpy as np
 import pytest
 
 import pathglide
+from pathglide.addon.bake import BakeRequest, bake
 from pathglide.addon.scene.paths import read_path
 from pathglide.core.paths.families import FAMILIES, catmull_rom
+from pathglide.core.requests.options import BakeOptions
+from pathglide.core.timing import Constant
 
 import reference as ref
 import scenes
@@ -143,3 +146,22 @@ def test_curves_poly_bezier_and_nurbs_match_blender(kind):
     assert ref.distance_to_path(src.path, drawn).max() < 1e-5
     # And the path covers what Blender draws, end to end.
     np.testing.assert_allclose(src.path.evaluate(0.0), drawn[0], atol=1e-5)
+
+
+def test_objects_on_different_sources_of_one_curve_never_share_a_motion():
+    """The motion cache once keyed on the curve's name: a joined bake reused spline 0's motion."""
+    path = scenes.poly_curve("Two", [(0, 0, 0), (5, 0, 0)])
+    scenes.add_bezier_spline(path.data, [(5, 0, 0), (5, 5, 0)], [(5, -1, 0), (5, 4, 0)], [(5, 1, 0), (5, 6, 0)])
+    first, joined = scenes.empty("First"), scenes.empty("Joined")
+    a, b = scenes.empty("PointsA"), scenes.empty("PointsB")
+    bake([
+        BakeRequest([first], BakeOptions(path="Two", spline=0, frames=(1, 10), timing=Constant())),
+        BakeRequest([joined], BakeOptions(path="Two", join_splines=True, frames=(1, 10), timing=Constant())),
+        BakeRequest([a], BakeOptions(path_points=((0, 0, 0), (10, 0, 0)), frames=(1, 10), timing=Constant())),
+        BakeRequest([b], BakeOptions(path_points=((0, 0, 0), (0, 10, 0)), frames=(1, 10), timing=Constant())),
+    ])
+    end = {o.name: scenes.world_matrices(o, [10])[0][:3, 3] for o in (first, joined, a, b)}
+    np.testing.assert_allclose(end["First"], (5, 0, 0), atol=1e-5)
+    np.testing.assert_allclose(end["Joined"], (5, 5, 0), atol=1e-5)
+    np.testing.assert_allclose(end["PointsA"], (10, 0, 0), atol=1e-5)
+    np.testing.assert_allclose(end["PointsB"], (0, 10, 0), atol=1e-5)

@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import math
 
+import bpy
 import mathutils
 import numpy as np
+import pytest
 
 import pathglide
+from pathglide.addon.bake import BakeRequest, bake
+from pathglide.core.requests.options import BakeOptions
+from pathglide.core.timing import Constant
 
 import reference as ref
 import scenes
@@ -91,3 +96,59 @@ def test_parent_baked_in_the_same_run_is_refused():
     else:
         raise AssertionError("expected a BakeError")
     assert parent.animation_data is None and child.animation_data is None
+
+
+def test_a_curve_parent_with_path_animation():
+    path = scenes.poly_curve("Path", [(0, 0, 0), (10, 0, 0), (10, 10, 0)])
+    rig = scenes.poly_curve("Rig", [(0, 0, 5), (0, 4, 5)])
+    rig.data.use_path = True
+    rig.data.eval_time = 60.0
+    child = scenes.empty("Child")
+    child.parent = rig
+    pathglide.bake(child, path, frames=(1, 20), timing=Constant())
+    pos = scenes.world_matrices(child, [1, 10, 20])[:, :3, 3]
+    np.testing.assert_allclose(pos[0], (0, 0, 0), atol=1e-5)
+    np.testing.assert_allclose(pos[2], (10, 10, 0), atol=1e-5)
+    # Frame 10 is 9/19 of the way along the 20-unit L: on its first leg.
+    np.testing.assert_allclose(pos[1], (20 * 9 / 19, 0, 0), atol=1e-5)
+
+
+def test_dependencies_on_objects_baked_in_the_same_run_are_refused():
+    scenes.bezier_curve("Path")
+    scenes.poly_curve("Rail", [(10, -5, 6), (10, 15, 6)])
+    drone, cam, grand, child = scenes.empty("Drone"), scenes.camera("Cam"), scenes.empty("G"), scenes.empty("C")
+    tip = scenes.empty("Tip")
+    tip.parent = drone
+    with pytest.raises(pathglide.BakeError, match="target 'Tip' is a child of 'Drone', which is baked in the same run"):
+        bake([BakeRequest([drone], BakeOptions(path="Path", frames=(1, 20))),
+              BakeRequest([cam], BakeOptions(path="Rail", frames=(1, 20), look_at="Tip"))])
+    mid = scenes.empty("Mid")
+    mid.parent, child.parent = grand, mid
+    with pytest.raises(pathglide.BakeError, match="Its parent 'G' is baked in the same run"):
+        bake([BakeRequest([grand], BakeOptions(path="Path", frames=(1, 20))),
+              BakeRequest([child], BakeOptions(path="Rail", frames=(1, 20)))])
+
+
+def test_one_bad_parent_does_not_fail_the_others():
+    scenes.bezier_curve("Path")
+    mesh = scenes.link(bpy.data.objects.new("M", bpy.data.meshes.new("M")))
+    mesh.data.vertices.add(1)
+    bad, good = scenes.empty("Bad"), scenes.empty("Good")
+    bad.parent, bad.parent_type = mesh, "VERTEX"
+    bad.constraints.new("COPY_SCALE")
+    report = bake([BakeRequest([bad, good], BakeOptions(path="Path", frames=(1, 10)))], keep_going=True)
+    assert [o.status for o in report.objects] == ["failed", "baked"]
+    assert "vertex parent and constraints" in report.objects[0].error
+
+
+def test_values_a_key_cannot_hold_are_refused_and_a_zero_delta_quaternion_is_compensated():
+    path = scenes.bezier_curve("Path")
+    parent, child = scenes.empty("P"), scenes.empty("A")
+    parent.scale = (1e-38, 1e-38, 1e-38)
+    child.parent = parent
+    with pytest.raises(pathglide.BakeError, match="a key cannot hold"):
+        pathglide.bake(child, path, frames=(1, 10))
+    z, plain = scenes.empty("Z"), scenes.empty("Plain")
+    z.delta_rotation_quaternion = (0, 0, 0, 0)  # Blender reads this as a half turn about X
+    pathglide.bake([z, plain], path, frames=(1, 10))
+    np.testing.assert_allclose(scenes.world_matrices(z, [5]), scenes.world_matrices(plain, [5]), atol=1e-6)

@@ -112,7 +112,7 @@ def rank(module: str) -> tuple[str, int] | None:
 
 def test_every_module_has_a_layer():
     unplaced = sorted(m for m in package_files() if m and rank(m) is None)
-    assert not unplaced, f"give these a layer in tests/core/test_layers.py: {unplaced}"
+    assert not unplaced, f"give these a layer in tests/core/package/test_layers.py: {unplaced}"
 
 
 def test_the_core_never_imports_the_blender_side():

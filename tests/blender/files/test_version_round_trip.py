@@ -24,7 +24,7 @@ from pathglide.addon.settings.options import settings_to_options
 
 import scenes
 
-PRODUCER = Path(__file__).resolve().parent.parent / "support" / "round_trip_producer.py"
+PRODUCER = Path(__file__).resolve().parents[2] / "support" / "round_trip_producer.py"
 
 
 @pytest.fixture(scope="module")

@@ -123,3 +123,9 @@ def test_one_bad_object_means_nothing_is_baked():
 def test_invalid_options(kwargs, match):
     path = scenes.bezier_curve("Path")
     assert_refused(match, scenes.empty(), path, frames=(1, 10), **kwargs)
+
+
+def test_frames_outside_blenders_range_are_refused():
+    path = scenes.bezier_curve("Path")
+    with pytest.raises(InvalidParameterError, match="outside Blender's frame range"):
+        pathglide.bake(scenes.empty(), path, frames=(1, 2**25))

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 import pathglide
+from pathglide.addon.bake import BakeRequest, bake
+from pathglide.core.requests.options import BakeOptions
 from pathglide.core.rotations.matrices import EULER_ORDERS
 
 import reference as ref
@@ -114,6 +116,18 @@ def test_look_at_a_target_baked_in_the_same_run():
     flyer_pos = scenes.world_matrices(flyer, FRAMES)[:, :3, 3]
     np.testing.assert_allclose(unit(-mats[:, :3, 2]), unit(flyer_pos - mats[:, :3, 3]), atol=1e-5)
     assert rail.animation_data is None
+
+
+def test_a_target_that_fails_late_fails_its_dependents():
+    scenes.bezier_curve("Path")
+    scenes.poly_curve("Rail", [(10, -5, 6), (10, 15, 6)])
+    drone, cam = scenes.empty("Drone"), scenes.camera("Cam")
+    scenes.keyframe_location(drone, [10], [(0, 0, 0)])  # in the way: the drone is refused
+    report = bake([BakeRequest([drone], BakeOptions(path="Path", frames=(1, 20))),
+                   BakeRequest([cam], BakeOptions(path="Rail", frames=(1, 20), look_at="Drone"))], keep_going=True)
+    assert [o.status for o in report.objects] == ["failed", "failed"]
+    assert "look-at target 'Drone' could not be baked" in report.objects[1].error
+    assert cam.animation_data is None
 
 
 def test_euler_output_is_continuous_and_matches_the_quaternion_bake():
