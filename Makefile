@@ -1,5 +1,6 @@
 # Pathglide developer commands.  `make demo` and `make test` are the two a new user needs;
 # each creates .venv/ on first use (Python 3.11, the bpy wheel, test dependencies).
+# `make lint typecheck` runs ruff and mypy, as CI does.
 #
 # Other Blender versions:  make test-blender VENV=.venv-4.2 BPY_VERSION=4.2.23
 
@@ -11,7 +12,7 @@ STAMP       := $(VENV)/.pathglide-bpy-$(BPY_VERSION)
 # A hung Blender process must never hang the build (see docs/testing.md).
 TIMEOUT     ?= timeout --kill-after=30
 
-.PHONY: demo test test-core test-blender bench build validate clean venv
+.PHONY: demo test test-core test-blender lint typecheck bench build validate clean venv
 
 venv: $(STAMP)
 
@@ -36,6 +37,20 @@ test-core: $(STAMP)
 test-blender: $(STAMP)
 	$(TIMEOUT) 1800 $(PY) -m pytest tests/blender -q
 
+# The whole tree, tests included (settings in pyproject.toml).  Not `ruff format`: the
+# code is not formatted that way.
+lint: $(STAMP)
+	$(TIMEOUT) 300 $(PY) -m ruff check .
+
+# mypy imports the package by its name, `pathglide`, which is the repository root
+# itself (package-dir in pyproject.toml): mypy does not run the import hook of the
+# editable install, so it finds the package through a link named pathglide in
+# $(MYPY_PATH), and names files by that link.  Settings in pyproject.toml.
+MYPY_PATH := $(VENV)/mypy-path
+typecheck: $(STAMP)
+	@mkdir -p $(MYPY_PATH) && ln -sfn "$(CURDIR)" $(MYPY_PATH)/pathglide
+	MYPYPATH=$(MYPY_PATH) $(TIMEOUT) 600 $(PY) -m mypy -p pathglide.core -p pathglide.addon
+
 bench: $(STAMP)
 	$(TIMEOUT) 1800 $(PY) tests/bench/run_all.py
 
@@ -45,4 +60,4 @@ build: $(STAMP)
 validate: build
 
 clean:
-	rm -rf dist build *.egg-info .pytest_cache demo/*.blend demo/*.blend1 demo/*.png demo/frames
+	rm -rf dist build *.egg-info .pytest_cache .mypy_cache .ruff_cache demo/*.blend demo/*.blend1 demo/*.png demo/frames

@@ -36,6 +36,7 @@ from .bake import bake as _bake
 from .bake import clear_bake as _clear_bake
 from .bake.smooth import smooth as _smooth
 from .registration import ensure_registered
+from .scene.context import current_scene
 from .scene.measured import csv_source, object_source
 
 
@@ -59,7 +60,7 @@ def _plain(value: Any) -> Any:
 def _scene(scene: Any) -> bpy.types.Scene:
     if scene is not None and not isinstance(scene, bpy.types.Scene):
         raise InvalidParameterError(f"`scene` must be a scene (bpy.types.Scene), got {type(scene).__name__}.", "scene")
-    return scene or bpy.context.scene
+    return scene or current_scene()
 
 
 def _keywords(values: Mapping[str, Any]) -> dict[str, Any]:
@@ -90,6 +91,7 @@ def bake(objects: Any, path: Any = None, *, scene: bpy.types.Scene | None = None
     return report.to_dict()
 
 
+# What inspect.signature and help() show; mypy does not know that functions have __signature__.
 bake.__signature__ = OPTIONS.signature(  # type: ignore[attr-defined]
     leading=[
         inspect.Parameter("objects", inspect.Parameter.POSITIONAL_OR_KEYWORD),
@@ -163,6 +165,7 @@ def smooth(source: Any = None, method: Any = "average", *, scene: bpy.types.Scen
     return result.to_dict()
 
 
+# As for bake.
 smooth.__signature__ = SMOOTH_OPTIONS.signature(  # type: ignore[attr-defined]
     leading=[
         inspect.Parameter("source", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),

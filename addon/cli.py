@@ -15,7 +15,7 @@ import shutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from ..core.errors import PathglideError
 from ..core.files import atomic_path, write_text_atomic
@@ -41,9 +41,9 @@ class _Parser(argparse.ArgumentParser):
     Abbreviated flags are off: ``--up`` must not quietly stand for ``--up-axis``.
     """
 
-    def __init__(self, *args: object, **kwargs: object) -> None:
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("allow_abbrev", False)
-        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         raise _UsageError(f"{self.prog}: error: {message}\n(run '{self.prog} --help' for usage)")

@@ -25,7 +25,7 @@ Blender         F-Curves of an object         create an F-Curve
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import bpy
 from bpy_extras import anim_utils
@@ -35,7 +35,8 @@ SLOTTED_ACTIONS: bool = hasattr(bpy.types, "ActionSlot")
 
 #: ``fcurve_ensure_for_datablock`` takes ``group_name`` (Blender 5.0; not 4.4/4.5).
 _ENSURE_TAKES_GROUP: bool = SLOTTED_ACTIONS and (
-    "group_name" in bpy.types.Action.bl_rna.functions["fcurve_ensure_for_datablock"].parameters
+    # A type's ``bl_rna`` is its Struct (the stubs say BlenderRNA, which has no functions).
+    "group_name" in cast(bpy.types.Struct, bpy.types.Action.bl_rna).functions["fcurve_ensure_for_datablock"].parameters
 )
 
 
@@ -76,14 +77,15 @@ def ensure_action(obj: bpy.types.Object, name: str) -> tuple[bpy.types.Action, b
         True when this call created the action.
     """
     ad = obj.animation_data or obj.animation_data_create()
-    created = ad.action is None
-    if created:
+    action = ad.action
+    created = action is None
+    if action is None:
         # Assign before creating any F-Curve: on slotted Blender the F-Curves must go
         # into the channelbag of the slot the object uses (see the module docstring).
-        ad.action = bpy.data.actions.new(name)
+        action = ad.action = bpy.data.actions.new(name)
     if SLOTTED_ACTIONS and ad.action_slot is None:
-        ad.action_slot = ad.action.slots.new(id_type="OBJECT", name=obj.name)
-    return ad.action, created
+        ad.action_slot = action.slots.new(id_type="OBJECT", name=obj.name)
+    return action, created
 
 
 def _channelbag(obj: bpy.types.Object) -> Any:
@@ -129,7 +131,8 @@ def ensure_fcurve(obj: bpy.types.Object, data_path: str, index: int, group: str)
     if not SLOTTED_ACTIONS:
         return action.fcurves.new(data_path, index=index, action_group=group)
     if _ENSURE_TAKES_GROUP:
-        return action.fcurve_ensure_for_datablock(obj, data_path, index=index, group_name=group)
+        # Blender 5.0 only: the stubs are 4.5's.
+        return action.fcurve_ensure_for_datablock(obj, data_path, index=index, group_name=group)  # type: ignore[call-arg]
     fcurve = action.fcurve_ensure_for_datablock(obj, data_path, index=index)
     bag = _channelbag(obj)
     if bag is not None:
@@ -246,11 +249,13 @@ def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, b
     """
     import numpy as np
 
-    data = obj.data
+    # Either generation of grease pencil (4.2's GPENCIL is not in the 4.5 stubs).
+    data: Any = obj.data
+    kind: str = obj.type
     layer = data.layers.active
     if layer is None:
         raise LookupError(f"the grease pencil {obj.name!r} has no active layer")
-    if obj.type == "GPENCIL":
+    if kind == "GPENCIL":
         frame = layer.active_frame
         if frame is None:
             raise LookupError(f"layer {layer.info!r} of {obj.name!r} has no drawing at the current frame")
@@ -271,7 +276,7 @@ def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, b
     position = drawing.attributes.get("position")
     count = len(position.data) if position is not None else 0
     co = np.empty(3 * count)
-    if count:
+    if count and position is not None:
         position.data.foreach_get("vector", co)
     offsets = np.empty(len(drawing.curve_offsets), dtype=np.int64)
     drawing.curve_offsets.foreach_get("value", offsets)

@@ -17,8 +17,19 @@ from .settings import properties
 from .ui import CLASSES
 from .ui import timing as timing_ui
 
-_register_classes, _unregister_classes = bpy.utils.register_classes_factory(properties.CLASSES + CLASSES)
+_CLASSES: tuple[type, ...] = properties.CLASSES + CLASSES
 _state: dict[str, bool] = {"registered": False, "atexit": False}
+
+
+# What bpy.utils.register_classes_factory makes (its stub says it returns None).
+def _register_classes() -> None:
+    for cls in _CLASSES:
+        bpy.utils.register_class(cls)
+
+
+def _unregister_classes() -> None:
+    for cls in reversed(_CLASSES):
+        bpy.utils.unregister_class(cls)
 
 
 def register_classes() -> None:

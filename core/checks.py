@@ -18,8 +18,8 @@ def whole_number(value: object, name: str, minimum: int, maximum: int | None = N
     ok = isinstance(value, (int, np.integer, float, np.floating)) and not isinstance(value, bool)
     if ok and isinstance(value, (float, np.floating)):
         ok = bool(np.isfinite(value)) and float(value).is_integer()
-    if ok:
-        number = int(value)  # type: ignore[call-overload]
+    if ok and isinstance(value, (int, np.integer, float, np.floating)):
+        number = int(value)
         if number >= minimum and (maximum is None or number <= maximum):
             return number
     bounds = f"at least {minimum}" if maximum is None else f"from {minimum} to {maximum}"

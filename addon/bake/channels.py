@@ -9,6 +9,7 @@ quaternion or continuous Euler channels.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal, cast
 
 import bpy
 import numpy as np
@@ -28,19 +29,23 @@ from ...core.rotations.matrices import (
     quaternion_from_matrix,
 )
 from ..scene.arrays import as_array
+from ..settings.properties import settings_of
 from .keyframes import Channel
 
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
 
+#: The rotation modes a bake sets (``Object.rotation_mode``).
+RotationMode = Literal["QUATERNION", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
 
-def rotation_mode(obj: bpy.types.Object, quaternion: bool) -> str:
+
+def rotation_mode(obj: bpy.types.Object, quaternion: bool) -> RotationMode:
     """The rotation mode the bake sets: ``"QUATERNION"`` or the user's Euler order."""
     if quaternion:
         return "QUATERNION"
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     # A quaternion bake changed the mode; the user's Euler order is in the record.
     mode = rec.previous_rotation_mode if rec.is_baked and obj.rotation_mode == "QUATERNION" else obj.rotation_mode
-    return mode if mode in EULER_ORDERS else "XYZ"
+    return cast(RotationMode, mode) if mode in EULER_ORDERS else "XYZ"
 
 
 def to_channels(

@@ -42,13 +42,14 @@ def check_object(obj: bpy.types.Object) -> list[Message]:
             "(Object > Relations > Make Local, or a library override) to bake it.",
             "object",
         )
-    messages = _check_animation(obj) if obj.animation_data is not None else []
+    ad = obj.animation_data
+    messages = _check_animation(obj, ad) if ad is not None else []
     return messages + _constraint_warnings(obj)
 
 
-def _check_animation(obj: bpy.types.Object) -> list[Message]:
+def _check_animation(obj: bpy.types.Object, ad: bpy.types.AnimData) -> list[Message]:
     """Refuse animation data the bake cannot own; warn about NLA tracks."""
-    name, ad = obj.name, obj.animation_data
+    name = obj.name
     if ad.use_tweak_mode:
         raise InvalidParameterError(f"{name!r} is in NLA tweak mode; leave tweak mode before baking.", "object")
     action = ad.action
@@ -57,8 +58,8 @@ def _check_animation(obj: bpy.types.Object) -> list[Message]:
             f"The action {action.name!r} of {name!r} is linked from a library; make it local to bake.",
             "object",
         )
-    others = compat.action_other_users(obj)
-    if others:
+    others = compat.action_other_users(obj)  # none without an action
+    if others and action is not None:
         raise InvalidParameterError(
             f"{name!r} shares its animation (action {action.name!r}) with {', '.join(map(repr, others))}; "
             "baking would move them too. Make the action single-user first.",

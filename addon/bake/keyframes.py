@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
+from typing import cast
 
 import bpy
 import numpy as np
@@ -20,9 +21,8 @@ from .. import compat
 #: Group Blender itself files object transform channels under.
 TRANSFORM_GROUP = "Object Transforms"
 
-_INTERPOLATION_VALUES = {
-    key: item.value for key, item in bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items.items()
-}
+_INTERPOLATION = cast(bpy.types.EnumProperty, bpy.types.Keyframe.bl_rna.properties["interpolation"])
+_INTERPOLATION_VALUES = {key: item.value for key, item in _INTERPOLATION.enum_items.items()}
 
 
 @dataclasses.dataclass(frozen=True)

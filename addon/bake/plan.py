@@ -191,7 +191,7 @@ def _path_source(
     """The path to follow (a fit, points or a curve) and the curve object, if any."""
     obj, opts = target.obj, target.options
     if opts.fit_positions is not None or opts.fit_object is not None:
-        key = ("<fit>", opts.fit_positions, opts.fit_object, opts.fit_control_points, opts.fit_order)
+        key: tuple[object, ...] = ("<fit>", opts.fit_positions, opts.fit_object, opts.fit_control_points, opts.fit_order)
         return paths.get(key, lambda: _fitted(obj, opts, scene)), None
     if opts.path_points is not None:
         key = ("<points>", opts.path_points, opts.family)

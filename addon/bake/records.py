@@ -16,7 +16,7 @@ import bpy
 
 from ...core.errors import InvalidParameterError
 from .. import compat
-from ..settings.properties import record_channels
+from ..settings.properties import PATHGLIDE_PG_bake_record, record_channels, settings_of
 from . import keyframes
 
 
@@ -26,7 +26,7 @@ def record_matches(obj: bpy.types.Object) -> bool:
     Only then are the keys in the recorded range Pathglide's own: after the user
     assigns another action or slot (or renames the action) they are the user's.
     """
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     action = compat.assigned_action(obj)
     if not (rec.is_baked and action is not None and rec.action_name == action.name):
         return False
@@ -42,18 +42,18 @@ def owned_keys(obj: bpy.types.Object) -> tuple[set[tuple[str, int]], float, floa
     """The keys of the object's last bake: (channels, first frame, last frame), if it has any."""
     if not record_matches(obj):
         return None
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     return set(record_channels(rec)), rec.frame_start, rec.frame_end
 
 
-def held_keys(rec: bpy.types.PropertyGroup) -> list[dict]:
+def held_keys(rec: PATHGLIDE_PG_bake_record) -> list[dict]:
     """The user's keys a bake replaced, from its record (see keyframes.hold_keys)."""
     return json.loads(rec.held_keys_json) if rec.held_keys_json else []
 
 
 def take_back(obj: bpy.types.Object) -> None:
     """Remove the recorded bake's keys and put back the user's keys it replaced."""
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     keyframes.take_back(obj, record_channels(rec), rec.frame_start, rec.frame_end, held_keys(rec))
     rec.held_keys_json = ""
 
@@ -79,7 +79,7 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
         An object is linked from a library, shares its action with another object,
         or no longer uses the action and slot its bake went into; nothing is changed.
     """
-    baked = [o for o in objects if o.pathglide.record.is_baked]
+    baked = [o for o in objects if settings_of(o).record.is_baked]
     for obj in baked:
         _check_clearable(obj)
     for obj in baked:
@@ -89,7 +89,7 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
 
 def _check_clearable(obj: bpy.types.Object) -> None:
     """Refuse to clear a bake whose keys may no longer be Pathglide's alone."""
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     if obj.library is not None:
         raise InvalidParameterError(f"{obj.name!r} is linked from a library; it cannot be changed.", "object")
     if not record_matches(obj):
@@ -115,7 +115,7 @@ def _check_clearable(obj: bpy.types.Object) -> None:
 
 def _clear(obj: bpy.types.Object) -> None:
     """Take the bake's keys back, drop an action it created, restore the static values."""
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     action = compat.assigned_action(obj)
     take_back(obj)
     if rec.created_action and action is not None and compat.action_is_empty(action):

@@ -21,7 +21,7 @@ from ...core.orientation import OrientationInputs
 from ...core.rotations.frames import parse_axis
 from ..scene.arrays import as_array
 from .animated import Placement, place
-from .channels import check_storable, rotation_mode, to_channels
+from .channels import RotationMode, check_storable, rotation_mode, to_channels
 from .checks import check_channels, check_keys_in_the_way, rotation_keys_left
 from .keyframes import Channel
 from .plan import AlongCurve, Fixed, FromObject, Input, ObjectPlan
@@ -45,7 +45,7 @@ class Sampled:
     plan: ObjectPlan
     motion: Motion
     channels: tuple[Channel, ...]
-    rotation_mode: str
+    rotation_mode: RotationMode
 
     @property
     def paths(self) -> list[tuple[str, int]]:

@@ -29,6 +29,7 @@ import bpy
 from ...core.requests.report import BakeReport
 from ...core.version import __version__
 from .. import compat
+from ..scene.context import current_scene
 from .plan import plan_all
 from .resolve import BakeError, BakeRequest, resolve
 from .sample import sample_all
@@ -62,7 +63,7 @@ def bake(
     BakeError
         Without ``keep_going``, when any object cannot be baked (its report says why).
     """
-    scene = scene or bpy.context.scene
+    scene = scene or current_scene()
     # Scripts often move objects just before baking; matrix_world is only brought up
     # to date by an evaluation, so evaluate before reading anything.
     for view_layer in scene.view_layers:

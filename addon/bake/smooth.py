@@ -12,6 +12,7 @@ The sources it reads are in :mod:`..scene.measured`.
 from __future__ import annotations
 
 import dataclasses
+from typing import cast
 
 import bpy
 import numpy as np
@@ -23,6 +24,7 @@ from ...core.paths.families import through_points
 from ...core.smoothing import Smoothed, SmoothingOptions, smooth_points
 from .. import compat
 from ..scene.arrays import as_array
+from ..scene.context import current_scene
 from ..scene.curves import new_bezier_curve, new_poly_curve
 from ..scene.measured import SmoothSource
 from ..scene.transforms import world_matrices_over_frames
@@ -126,7 +128,9 @@ def _rebake_copy(source: SmoothSource, s: Smoothed, scene: bpy.types.Scene, coll
     dup.name = f"{obj.name}.smoothed"
     action = compat.assigned_action(obj)
     if action is not None:
-        dup.animation_data.action = action.copy()
+        copied = dup.animation_data  # copied with the object, as its action is
+        assert copied is not None
+        copied.action = action.copy()
     collection.objects.link(dup)
     compat.ensure_action(dup, f"{dup.name}Action")
     for fc in compat.object_fcurves(dup):
@@ -182,7 +186,7 @@ def smooth(
         raise InvalidParameterError(f"`curve` must be one of {', '.join(CURVE_KINDS)}, got {curve!r}.", "curve")
     if name is not None and (not isinstance(name, str) or not name.strip()):
         raise InvalidParameterError(f"`name` must be a non-empty text, got {name!r}.", "name")
-    scene = scene or bpy.context.scene
+    scene = scene or current_scene()
     if rebake:
         _check_rebake(source)
     times = source.times if options.method == "bspline" else None
@@ -202,7 +206,7 @@ def smooth(
         try:
             rebaked = _rebake_copy(source, result, scene, target)
         except PathglideError:
-            data = obj.data
+            data = cast(bpy.types.Curve, obj.data)
             bpy.data.objects.remove(obj)
             bpy.data.curves.remove(data)
             raise

@@ -16,7 +16,7 @@ from ...core.paths.conversion import to_cubic_bezier
 from .. import compat
 from ..scene.curves import new_bezier_curve
 from ..settings.options import store_options
-from ..settings.properties import set_record_channels
+from ..settings.properties import set_record_channels, settings_of
 from . import keyframes
 from .records import record_matches, take_back
 from .sample import Sampled
@@ -36,24 +36,24 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         # Our previous keys go first, wherever they were, and the user's keys the last
         # bake replaced come back.
         take_back(obj)
-    elif not obj.pathglide.record.is_baked:
+    elif not settings_of(obj).record.is_baked:
         _remember_static(obj)
     path_obj = _path_object(s, collection)
     # The user's keys this bake replaces (only with Replace Keys) are held exactly.
     held = keyframes.hold_keys(obj, s.paths, p.spec.frame_start, p.spec.frame_end)
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
     if not rebake:
-        obj.pathglide.record.created_action = created
+        settings_of(obj).record.created_action = created
     _record(s, held, action)
     obj.rotation_mode = s.rotation_mode
     keyframes.write_channels(obj, s.motion.frames, s.channels, p.interpolation)
-    store_options(obj.pathglide, p.target.options, path_obj, p.source.spline, p.look_at_object)
+    store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
     _report(s)
 
 
 def _remember_static(obj: bpy.types.Object) -> None:
     """On the first bake, what it changes besides keys, for Clear Bake to restore."""
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     rec.previous_rotation_mode = obj.rotation_mode
     rec.previous_location = obj.location
     rec.previous_rotation_quaternion = obj.rotation_quaternion
@@ -79,7 +79,7 @@ def _path_object(s: Sampled, collection: bpy.types.Collection) -> bpy.types.Obje
 def _record(s: Sampled, held: list[dict], action: bpy.types.Action) -> None:
     """What this bake writes: channels, frames, the keys it replaces, action and slot."""
     obj, spec = s.plan.obj, s.plan.spec
-    rec = obj.pathglide.record
+    rec = settings_of(obj).record
     rec.is_baked = True
     rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
     set_record_channels(rec, s.paths)
@@ -90,7 +90,7 @@ def _record(s: Sampled, held: list[dict], action: bpy.types.Action) -> None:
 
 def _report(s: Sampled) -> None:
     """The object's report, and the facts the panel shows from its record."""
-    report, motion, rec = s.plan.report, s.motion, s.plan.obj.pathglide.record
+    report, motion, rec = s.plan.report, s.motion, settings_of(s.plan.obj).record
     report.status = "baked"
     report.frames_written = len(motion.frames)
     report.path_length = motion.path_length

@@ -3,11 +3,14 @@ through points.  Pathglide never edits a curve of the user's; it makes new ones.
 
 from __future__ import annotations
 
+from typing import cast
+
 import bpy
 import numpy as np
 from numpy.typing import NDArray
 
-_FREE = bpy.types.BezierSplinePoint.bl_rna.properties["handle_left_type"].enum_items["FREE"].value
+_HANDLE_TYPE = cast(bpy.types.EnumProperty, bpy.types.BezierSplinePoint.bl_rna.properties["handle_left_type"])
+_FREE = _HANDLE_TYPE.enum_items["FREE"].value
 
 
 def new_bezier_curve(name: str, points: NDArray, left: NDArray, right: NDArray, cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
+from typing import cast
 
 import bpy
 import numpy as np
@@ -25,6 +26,7 @@ from ...core.requests.smooth import SmoothOptions
 from ...core.requests.tables import read_points
 from .. import compat
 from .arrays import point_array
+from .context import current_scene
 from .objects import find_object
 from .paths import mesh_chain
 from .transforms import to_world, world_matrices_over_frames
@@ -100,7 +102,7 @@ def read_source(
     PathError, InvalidParameterError
         Nothing to smooth, an index out of range; the message names the object.
     """
-    scene = scene or bpy.context.scene
+    scene = scene or current_scene()
     spline = None if spline is None else whole_number(spline, "spline", -(2**31))
     stroke = None if stroke is None else whole_number(stroke, "stroke", -(2**31))
     use_motion = animation if animation is not None else obj.type not in GEOMETRY_TYPES
@@ -139,7 +141,7 @@ def _motion_source(obj: bpy.types.Object, frames: tuple[int, int] | None, scene:
 def _mesh_source(obj: bpy.types.Object) -> SmoothSource:
     # With edges they must form one chain (a branch is an error naming the vertex);
     # without, the vertices are taken in index order (an imported point track).
-    local, closed, how = mesh_chain(obj, loose=len(obj.data.edges) == 0)
+    local, closed, how = mesh_chain(obj, loose=len(cast(bpy.types.Mesh, obj.data).edges) == 0)
     if how == "vertex order":
         how = "vertices (in index order: it has no edges)"
     return SmoothSource(obj.name, to_world(obj, local), closed,
@@ -147,15 +149,16 @@ def _mesh_source(obj: bpy.types.Object) -> SmoothSource:
 
 
 def _curve_source(obj: bpy.types.Object, spline: int | None) -> SmoothSource:
-    i = _pick(len(obj.data.splines), spline, "spline", obj.name)
-    sp = obj.data.splines[i]
+    splines = cast(bpy.types.Curve, obj.data).splines
+    i = _pick(len(splines), spline, "spline", obj.name)
+    sp = splines[i]
     co = point_array(sp.bezier_points, "co", 3) if sp.type == "BEZIER" else point_array(sp.points, "co", 4)[:, :3]
     return SmoothSource(obj.name, to_world(obj, co), bool(sp.use_cyclic_u),
                         f"the points of spline {i} of {obj.name!r} ({len(co)} points)", obj=obj)
 
 
 def _curves_source(obj: bpy.types.Object, spline: int | None) -> SmoothSource:
-    curves = obj.data
+    curves = cast(bpy.types.Curves, obj.data)
     i = _pick(len(curves.curves), spline, "spline", obj.name)
     c = curves.curves[i]
     co = point_array(curves.points, "position", 3)[c.first_point_index : c.first_point_index + c.points_length]

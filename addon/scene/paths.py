@@ -8,6 +8,7 @@ changes the scene except the current frame, which is always restored.
 from __future__ import annotations
 
 import dataclasses
+from typing import cast
 
 import bpy
 import numpy as np
@@ -25,6 +26,7 @@ from ...core.paths.path import Path
 from ...core.timing import DistanceFunction
 from ...core.tracks.fitting import FittedTiming, PositionFit, fit_positions, fit_summary
 from .arrays import as_array, point_array
+from .context import current_scene
 from .transforms import is_animated
 
 
@@ -140,7 +142,7 @@ def read_path(
     except PathError as exc:
         where = f"Spline {index} of the curve {name!r}" if obj.type != "MESH" else f"The mesh {name!r}"
         raise PathError(f"{where}: {exc}", exc.parameter) from None
-    if obj.type == "CURVE" and (obj.data.shape_keys is not None or len(obj.modifiers)):
+    if obj.type == "CURVE" and (cast(bpy.types.Curve, obj.data).shape_keys is not None or len(obj.modifiers)):
         messages.append(Message.warning(
             f"The curve {name!r} has shape keys or modifiers; Pathglide follows its control points as drawn "
             "in Edit Mode."
@@ -148,7 +150,7 @@ def read_path(
     if is_animated(obj):
         messages.append(Message.warning(
             f"The path {name!r} moves during the animation; Pathglide follows it where it is on the "
-            f"current frame ({bpy.context.scene.frame_current})."
+            f"current frame ({current_scene().frame_current})."
         ))
     return PathSource(name, index, path, table, messages, tilt=tilt)
 
@@ -225,7 +227,7 @@ def _joined_tilt(
 def _curve_splines(
     obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]
 ) -> tuple[list[Path], int, list[NDArray[np.float64] | None]]:
-    splines = obj.data.splines
+    splines = cast(bpy.types.Curve, obj.data).splines
     picked = _pick(len(splines), spline, join, obj.name, "spline", messages)
     parts, tilts = [], []
     for i in picked:
@@ -268,10 +270,10 @@ def _legacy_spline_path(name: str, index: int, sp: bpy.types.Spline) -> Path:
             cyclic=sp.use_cyclic_u,
         )
     if sp.type == "POLY":
-        pts = sp.points
-        if len(pts) < 2:
-            raise PathError(f"{where} has {len(pts)} point(s); a path needs at least two.", "path")
-        return BezierPath.from_polyline(point_array(pts, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
+        poly = sp.points
+        if len(poly) < 2:
+            raise PathError(f"{where} has {len(poly)} point(s); a path needs at least two.", "path")
+        return BezierPath.from_polyline(point_array(poly, "co", 4)[:, :3], cyclic=sp.use_cyclic_u)
     if sp.type == "NURBS":
         co = point_array(sp.points, "co", 4)
         bad = np.flatnonzero(~(co[:, 3] > 0))
@@ -325,7 +327,7 @@ def _curves_curves(
     obj: bpy.types.Object, spline: int | None, join: bool, messages: list[Message]
 ) -> tuple[list[Path], int, list[NDArray[np.float64] | None]]:
     """Curves of a Curves object: Catmull-Rom, Poly, Bézier and NURBS."""
-    cv = obj.data
+    cv = cast(bpy.types.Curves, obj.data)
     n_curves, n_points = len(cv.curves), len(cv.points)
     picked = _pick(n_curves, spline, join, obj.name, "curve", messages)
     pos = _attribute(cv, "position", "vector", 3, n_points, 0.0)
@@ -396,7 +398,7 @@ def mesh_chain(obj: bpy.types.Object, loose: bool = False) -> tuple[NDArray[np.f
         Unless ``loose``: no vertices or edges, a branch, several parts; the message
         names the mesh and the vertex.
     """
-    mesh = obj.data
+    mesh = cast(bpy.types.Mesh, obj.data)
     co = point_array(mesh.vertices, "co", 3) if len(mesh.vertices) else np.zeros((0, 3))
     edges = np.empty(2 * len(mesh.edges), dtype=np.int64)
     mesh.edges.foreach_get("vertices", edges)

@@ -7,6 +7,7 @@ restored.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from typing import cast
 
 import bpy
 import numpy as np
@@ -43,7 +44,7 @@ def has_plain_parent(obj: bpy.types.Object) -> bool:
         return True
     if obj.parent_type != "OBJECT":
         return False
-    return not (parent.type == "CURVE" and parent.data.use_path)
+    return not (parent.type == "CURVE" and cast(bpy.types.Curve, parent.data).use_path)
 
 
 def is_animated(obj: bpy.types.Object) -> bool:

@@ -171,7 +171,7 @@ def timing_parameter_props(settings: PATHGLIDE_PG_settings) -> list[str]:
 DRAWN_SAMPLES = 65
 
 
-def drawn_curve_node(settings: PATHGLIDE_PG_settings) -> bpy.types.Node | None:
+def drawn_curve_node(settings: PATHGLIDE_PG_settings) -> bpy.types.ShaderNodeFloatCurve | None:
     tree = settings.timing_curve
     if tree is None:
         return None
@@ -201,9 +201,9 @@ def timing_values(settings: PATHGLIDE_PG_settings) -> dict[str, Any]:
         kind = "velocity_keys" if settings.timing_keys_kind == "VELOCITY" else "timing_keys"
         return {"timing": SineEase(), "timing_keys": None, "velocity_keys": None, kind: rows}
     node = drawn_curve_node(settings)
-    if node is None:
+    mapping = node.mapping if node is not None else None  # a float curve node always has its mapping
+    if mapping is None:
         raise InvalidParameterError("There is no drawn timing curve yet: press Draw Timing Curve.", "timing")
-    mapping = node.mapping
     mapping.initialize()
     curve = mapping.curves[0]
     t = np.linspace(0.0, 1.0, DRAWN_SAMPLES)
@@ -219,9 +219,10 @@ def apply_timing_values(settings: PATHGLIDE_PG_settings, values: Mapping[str, An
     # A timing preset named as the timing (``--timing backs-up``) is keys or a sketch itself.
     if keys is None and velocity is None and isinstance(timing, (KeyedTiming, VelocitySketch)):
         keys, velocity = (timing.keys, None) if isinstance(timing, KeyedTiming) else (None, timing.keys)
-    if keys is not None or velocity is not None:
+    rows = velocity if velocity is not None else keys
+    if rows is not None:
         settings.timing_keys_kind = "VELOCITY" if velocity is not None else "DISTANCE"
-        settings.timing_keys_json = json.dumps([list(map(float, row)) for row in (velocity if velocity is not None else keys)])
+        settings.timing_keys_json = json.dumps([list(map(float, row)) for row in rows])
         settings.timing_source = "KEYS"
         return
     if timing is None or timing.name not in TO_IDENT["timing"]:

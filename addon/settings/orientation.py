@@ -169,7 +169,7 @@ def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Obj
         settings.up_kind = "WORLD"
     elif ref.vector is not None:
         settings.up_kind, settings.up_vector = "VECTOR", ref.vector
-    elif ref.object in bpy.data.objects:
+    elif ref.object is not None and ref.object in bpy.data.objects:
         settings.up_kind = "OBJECT_AXIS" if ref.axis else "OBJECT"
         settings.up_object = bpy.data.objects[ref.object]
         if ref.axis:

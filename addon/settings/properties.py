@@ -184,7 +184,7 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
 
 def record_channels(record: PATHGLIDE_PG_bake_record) -> list[tuple[str, int]]:
     """The channels a bake record lists, as (data_path, index) pairs."""
-    out = []
+    out: list[tuple[str, int]] = []
     for part in filter(None, record.channels.split(";")):
         path, _, indices = part.partition(":")
         out.extend((path, int(i)) for i in indices.split(",") if i)
@@ -336,9 +336,17 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
 CLASSES = (PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
 
 
+def settings_of(obj: bpy.types.Object) -> PATHGLIDE_PG_settings:
+    """``obj.pathglide``: the object's Pathglide settings, typed."""
+    return obj.pathglide  # type: ignore[attr-defined]  # added by register_properties(), unknown to the bpy stubs
+
+
+# Blender adds a property to one of its own types by assigning to the type, which the
+# bpy stubs do not declare.
 def register_properties() -> None:
-    bpy.types.Object.pathglide = PointerProperty(type=PATHGLIDE_PG_settings)
+    # (The stubs also say PointerProperty returns None; it returns the property's definition.)
+    bpy.types.Object.pathglide = PointerProperty(type=PATHGLIDE_PG_settings)  # type: ignore[attr-defined,func-returns-value]
 
 
 def unregister_properties() -> None:
-    del bpy.types.Object.pathglide
+    del bpy.types.Object.pathglide  # type: ignore[attr-defined]

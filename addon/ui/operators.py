@@ -13,6 +13,8 @@ from ...core.errors import PathglideError
 from ...core.requests.options import OPTIONS
 from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..settings.options import settings_to_options
+from ..settings.properties import settings_of
+from .context import OperatorResult, active_object
 
 
 def _panel_words(message: str) -> str:
@@ -23,7 +25,7 @@ def _panel_words(message: str) -> str:
 def _bake_candidates(context: bpy.types.Context) -> list[bpy.types.Object]:
     """The active object and every other selected object that has a path set."""
     active = context.active_object
-    objects = [o for o in context.selected_objects if o.pathglide.path is not None and o != active]
+    objects = [o for o in context.selected_objects if settings_of(o).path is not None and o != active]
     return ([active] if active is not None else []) + objects
 
 
@@ -45,16 +47,16 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
         if obj.library is not None:
             cls.poll_message_set("The active object is linked from a library; make it local to bake it")
             return False
-        if obj.pathglide.path is None:
+        if settings_of(obj).path is None:
             cls.poll_message_set("Choose a path (a curve object) for the active object")
             return False
         return True
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
         requests = []
         for obj in _bake_candidates(context):
             try:
-                requests.append(BakeRequest([obj], settings_to_options(obj.pathglide)))
+                requests.append(BakeRequest([obj], settings_to_options(settings_of(obj))))
             except PathglideError as exc:
                 self.report({"ERROR"}, f"{obj.name}: {_panel_words(str(exc))}")
                 return {"CANCELLED"}
@@ -94,15 +96,16 @@ class PATHGLIDE_OT_clear_bake(bpy.types.Operator):
         if obj is None:
             cls.poll_message_set("Select a baked object")
             return False
-        if not obj.pathglide.record.is_baked:
+        if not settings_of(obj).record.is_baked:
             cls.poll_message_set("The active object has no Pathglide bake to clear")
             return False
         return True
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        objects = [context.active_object] + [o for o in context.selected_objects if o != context.active_object]
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        active = active_object(context)
+        objects = [active] + [o for o in context.selected_objects if o != active]
         try:
-            cleared = clear_bake(o for o in objects if o.pathglide.record.is_baked)
+            cleared = clear_bake(o for o in objects if settings_of(o).record.is_baked)
         except PathglideError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}

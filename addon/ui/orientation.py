@@ -7,6 +7,7 @@ converted to bake options in :mod:`..settings.orientation`.
 from __future__ import annotations
 
 import json
+from typing import TYPE_CHECKING
 
 import bpy
 from bpy_extras.io_utils import ImportHelper
@@ -14,12 +15,14 @@ from bpy_extras.io_utils import ImportHelper
 from ...core.errors import PathglideError
 from ...core.orientation import Orientation
 from ...core.requests.tables import read_table
+from ..settings.properties import settings_of
+from .context import OperatorResult, active_object
 
 
 # ---------------------------------------------------------------------------- drawing
 def draw_orientation(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
     """The Orientation panel: method, up reference, roll and banking."""
-    settings = obj.pathglide
+    settings = settings_of(obj)
     layout.prop(settings, "orientation")
     method = settings.orientation
     if method == "KEYS":
@@ -57,7 +60,7 @@ def draw_orientation(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
 
 def draw_camera(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
     """The Camera panel: centre of interest, look-ahead and its averaging, the warning distance."""
-    settings = obj.pathglide
+    settings = settings_of(obj)
     method = settings.orientation
     if method == "LOOK_AT":
         layout.prop(settings, "look_at_kind")
@@ -85,7 +88,7 @@ def draw_camera(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
 
 def draw_roll(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
     """The Roll & Banking panel."""
-    settings = obj.pathglide
+    settings = settings_of(obj)
     layout.prop(settings, "roll")
     row = layout.row(align=True)
     count = len(json.loads(settings.roll_keys_json)) if settings.roll_keys_json else 0
@@ -105,7 +108,8 @@ def draw_roll(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
 
 
 # ---------------------------------------------------------------------------- operators
-class PATHGLIDE_OT_roll_keys_import(bpy.types.Operator, ImportHelper):
+# The ignore: ImportHelper's stub has check() return None (it returns a bool, as Operator's).
+class PATHGLIDE_OT_roll_keys_import(bpy.types.Operator, ImportHelper):  # type: ignore[misc]
     """Import roll keys (x, degrees) from a CSV file; x is normalised time or distance"""
 
     bl_idname = "pathglide.roll_keys_import"
@@ -114,6 +118,8 @@ class PATHGLIDE_OT_roll_keys_import(bpy.types.Operator, ImportHelper):
 
     filename_ext = ".csv"
     filter_glob: bpy.props.StringProperty(default="*.csv;*.txt", options={"HIDDEN"})
+    if TYPE_CHECKING:
+        filepath: str  # ImportHelper's property, which its stub leaves out
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
@@ -122,11 +128,11 @@ class PATHGLIDE_OT_roll_keys_import(bpy.types.Operator, ImportHelper):
             return False
         return True
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        settings = context.active_object.pathglide
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        settings = settings_of(active_object(context))
         try:
             rows = read_table(self.filepath, ("x", "degrees"), 2).tolist()
-            Orientation(roll_keys=tuple(tuple(float(x) for x in r) for r in rows))
+            Orientation(roll_keys=tuple((float(x), float(degrees)) for x, degrees in rows))
         except PathglideError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -145,13 +151,13 @@ class PATHGLIDE_OT_roll_keys_clear(bpy.types.Operator):
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
         obj = context.active_object
-        if obj is None or not obj.pathglide.roll_keys_json:
+        if obj is None or not settings_of(obj).roll_keys_json:
             cls.poll_message_set("There are no roll keys")
             return False
         return True
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        context.active_object.pathglide.roll_keys_json = ""
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        settings_of(active_object(context)).roll_keys_json = ""
         return {"FINISHED"}
 
 

@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import json
 import textwrap
+from typing import cast
 
 import bpy
 
-from ..settings.options import drawn_curve_node, family_text, timing_parameter_props
+from ..settings.options import drawn_curve_node, panel_family, timing_parameter_props
+from ..settings.properties import PATHGLIDE_PG_settings, settings_of
+from .context import active_object, layout_of
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
 from .orientation import draw_camera, draw_orientation, draw_roll
 from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
@@ -27,7 +30,9 @@ from .smoothing import PATHGLIDE_OT_smooth_path
 from .timing import PATHGLIDE_OT_timing_curve_new, PATHGLIDE_OT_timing_keys_import, preview_icon
 
 
-class _PathglidePanel:
+class _PathglidePanel(bpy.types.Panel):
+    """What every Pathglide panel shares (not registered itself)."""
+
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = "Pathglide"
@@ -38,13 +43,13 @@ class _PathglidePanel:
 
     @staticmethod
     def _layout(panel: bpy.types.Panel) -> bpy.types.UILayout:
-        layout = panel.layout
+        layout = layout_of(panel)
         layout.use_property_split = True
         layout.use_property_decorate = False
         return layout
 
 
-class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
+class VIEW3D_PT_pathglide(_PathglidePanel):
     bl_label = "Pathglide"
 
     @classmethod
@@ -57,7 +62,7 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
         if obj is None:
             layout.label(text="Select an object to move along a path", icon="INFO")
             return
-        settings = obj.pathglide
+        settings = settings_of(obj)
         row = layout.row(align=True)
         row.menu(PATHGLIDE_MT_presets.__name__, text="Presets", icon="PRESET")
         row.operator(PATHGLIDE_OT_preset_add.bl_idname, text="", icon="ADD")
@@ -82,11 +87,17 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
 
 
     @staticmethod
-    def _draw_path(layout: bpy.types.UILayout, obj: bpy.types.Object, settings, path: bpy.types.Object) -> None:
+    def _draw_path(
+        layout: bpy.types.UILayout, obj: bpy.types.Object, settings: PATHGLIDE_PG_settings, path: bpy.types.Object
+    ) -> None:
         if path == obj:
             layout.label(text="The path is the object itself", icon="ERROR")
             return
-        count = len(path.data.splines) if path.type == "CURVE" else len(path.data.curves) if path.type == "CURVES" else 1
+        data = path.data
+        count = (
+            len(cast(bpy.types.Curve, data).splines) if path.type == "CURVE"
+            else len(cast(bpy.types.Curves, data).curves) if path.type == "CURVES" else 1
+        )
         if count > 1:
             layout.prop(settings, "join_splines")
             if not settings.join_splines:
@@ -102,7 +113,7 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
                     col.prop(settings, name)
             elif settings.family == "BSPLINE":
                 layout.prop(settings, "family_degree")
-            family = family_text(settings)
+            family = panel_family(settings)
         spline = None if settings.join_splines else int(settings.spline)
         facts, continuity = path_facts(path, spline, bool(settings.join_splines), family)
         box = layout.box().column(align=True)
@@ -113,14 +124,14 @@ class VIEW3D_PT_pathglide(_PathglidePanel, bpy.types.Panel):
             box.label(text=continuity, icon="ERROR")
 
 
-class VIEW3D_PT_pathglide_timing(_PathglidePanel, bpy.types.Panel):
+class VIEW3D_PT_pathglide_timing(_PathglidePanel):
     bl_label = "Timing"
     bl_parent_id = "VIEW3D_PT_pathglide"
 
     def draw(self, context: bpy.types.Context) -> None:
         layout = self._layout(self)
-        obj = context.active_object
-        settings = obj.pathglide
+        obj = active_object(context)
+        settings = settings_of(obj)
         row = layout.row(align=True)
         row.menu(PATHGLIDE_MT_timing_presets.__name__, text="Timing Presets", icon="PRESET")
         add = row.operator(PATHGLIDE_OT_preset_add.bl_idname, text="", icon="ADD")
@@ -149,38 +160,38 @@ class VIEW3D_PT_pathglide_timing(_PathglidePanel, bpy.types.Panel):
             layout.template_icon(icon_value=icon, scale=6.0)
 
 
-class VIEW3D_PT_pathglide_orientation(_PathglidePanel, bpy.types.Panel):
+class VIEW3D_PT_pathglide_orientation(_PathglidePanel):
     bl_label = "Orientation"
     bl_parent_id = "VIEW3D_PT_pathglide"
 
     def draw(self, context: bpy.types.Context) -> None:
-        draw_orientation(self._layout(self), context.active_object)
+        draw_orientation(self._layout(self), active_object(context))
 
 
-class VIEW3D_PT_pathglide_camera(_PathglidePanel, bpy.types.Panel):
+class VIEW3D_PT_pathglide_camera(_PathglidePanel):
     bl_label = "Centre of Interest"
     bl_parent_id = "VIEW3D_PT_pathglide_orientation"
 
     def draw(self, context: bpy.types.Context) -> None:
-        draw_camera(self._layout(self), context.active_object)
+        draw_camera(self._layout(self), active_object(context))
 
 
-class VIEW3D_PT_pathglide_roll(_PathglidePanel, bpy.types.Panel):
+class VIEW3D_PT_pathglide_roll(_PathglidePanel):
     bl_label = "Roll and Banking"
     bl_parent_id = "VIEW3D_PT_pathglide_orientation"
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context: bpy.types.Context) -> None:
-        draw_roll(self._layout(self), context.active_object)
+        draw_roll(self._layout(self), active_object(context))
 
 
-class VIEW3D_PT_pathglide_bake(_PathglidePanel, bpy.types.Panel):
+class VIEW3D_PT_pathglide_bake(_PathglidePanel):
     bl_label = "Bake"
     bl_parent_id = "VIEW3D_PT_pathglide"
 
     def draw(self, context: bpy.types.Context) -> None:
         layout = self._layout(self)
-        settings = context.active_object.pathglide
+        settings = settings_of(active_object(context))
         layout.prop(settings, "rotation")
         layout.prop(settings, "interpolation")
         layout.prop(settings, "replace")

@@ -10,6 +10,7 @@ otherwise a Bézier approximation within a tolerance, and the report says how cl
 from __future__ import annotations
 
 import re
+from typing import cast
 
 import bpy
 import numpy as np
@@ -19,11 +20,12 @@ from numpy.typing import NDArray
 from ...core.errors import PathglideError
 from ...core.paths.continuity import joint_continuity, summary
 from ...core.paths.conversion import to_cubic_bezier
-from ...core.paths.families import through_points
+from ...core.paths.families import Family, through_points
 from ..scene.curves import new_bezier_curve
 from ..scene.paths import curves_fingerprint, mesh_chain, read_path
 from ..scene.transforms import to_world
 from ..settings.properties import FAMILY_ITEMS, PARAMETERISATION_ITEMS
+from .context import OperatorResult, layout_of, present
 
 
 def _natural_key(name: str) -> list[object]:
@@ -42,7 +44,7 @@ def gather_points(context: bpy.types.Context) -> tuple[NDArray[np.float64], bool
         pts = np.array([np.array(o.matrix_world.translation, dtype=np.float64) for o in empties])
         return pts, False, f"{len(empties)} selected empties"
     obj = context.active_object
-    if obj is not None and obj.type == "MESH" and len(obj.data.vertices) >= 2:
+    if obj is not None and obj.type == "MESH" and len(cast(bpy.types.Mesh, obj.data).vertices) >= 2:
         local, closed, how = mesh_chain(obj, loose=True)
         where = how if how == "vertex order" else f"its {how}"
         return to_world(obj, local), closed, f"the vertices of {obj.name!r} ({where})"
@@ -74,13 +76,13 @@ class PATHGLIDE_OT_path_through_points(bpy.types.Operator):
     def poll(cls, context: bpy.types.Context) -> bool:
         empties = [o for o in context.selected_objects if o.type == "EMPTY"]
         obj = context.active_object
-        if len(empties) >= 2 or (obj is not None and obj.type == "MESH" and len(obj.data.vertices) >= 2):
+        if len(empties) >= 2 or (obj is not None and obj.type == "MESH" and len(cast(bpy.types.Mesh, obj.data).vertices) >= 2):
             return True
         cls.poll_message_set("Select two or more empties, or make a mesh with two or more vertices active")
         return False
 
     def draw(self, context: bpy.types.Context) -> None:
-        layout = self.layout
+        layout = layout_of(self)
         layout.use_property_split = True
         layout.prop(self, "family")
         if self.family in ("CATMULL_ROM", "NATURAL_CUBIC", "LAGRANGE"):
@@ -105,7 +107,7 @@ class PATHGLIDE_OT_path_through_points(bpy.types.Operator):
             params["degree"] = self.degree
         return name, params
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
         try:
             points, closed, source = gather_points(context)
             name, params = self._params()
@@ -116,11 +118,11 @@ class PATHGLIDE_OT_path_through_points(bpy.types.Operator):
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         pts, left, right = conv.path.to_spline()
-        obj = new_bezier_curve("Path", pts, left, right, conv.path.cyclic, context.collection)
+        obj = new_bezier_curve("Path", pts, left, right, conv.path.cyclic, present(context.collection, "a collection"))
         for o in context.selected_objects:
             o.select_set(False)
         obj.select_set(True)
-        context.view_layer.objects.active = obj
+        present(context.view_layer, "a view layer").objects.active = obj
         for m in messages:
             self.report({"WARNING" if m.level == "WARNING" else "INFO"}, m.text)
         how = "exactly" if conv.exact else f"within {conv.max_error:.3g} (a Bézier copy of a higher-degree curve)"
@@ -134,7 +136,7 @@ class PATHGLIDE_OT_path_through_points(bpy.types.Operator):
 _INFO_CACHE: dict[tuple[object, ...], tuple[str, str]] = {}
 
 
-def path_facts(obj: bpy.types.Object, spline: int | None, join: bool, family: str | None) -> tuple[str, str]:
+def path_facts(obj: bpy.types.Object, spline: int | None, join: bool, family: Family | None) -> tuple[str, str]:
     """(``"18.61 m, 3 segments"``, continuity summary), or ("", error) -- for the panel.
 
     Cached on the path's geometry, so redrawing the panel costs a few array reads.
@@ -156,7 +158,7 @@ def _fingerprint(obj: bpy.types.Object) -> tuple[object, ...]:
     parts: list[object] = [tuple(np.array(obj.matrix_world, dtype=np.float64).ravel().round(12))]
     data = obj.data
     if obj.type == "CURVE":
-        for sp in data.splines:
+        for sp in cast(bpy.types.Curve, data).splines:
             coll = sp.bezier_points if sp.type == "BEZIER" else sp.points
             width = 3 if sp.type == "BEZIER" else 4
             arr = np.empty(width * len(coll))
@@ -171,13 +173,14 @@ def _fingerprint(obj: bpy.types.Object) -> tuple[object, ...]:
                 extra[3 * len(coll) :] = h
             parts.append((sp.type, sp.use_cyclic_u, sp.order_u, sp.use_endpoint_u, sp.use_bezier_u, arr.tobytes(), extra.tobytes()))
     elif obj.type == "MESH":
-        co = np.empty(3 * len(data.vertices))
-        data.vertices.foreach_get("co", co)
-        ed = np.empty(2 * len(data.edges), dtype=np.int64)
-        data.edges.foreach_get("vertices", ed)
+        mesh = cast(bpy.types.Mesh, data)
+        co = np.empty(3 * len(mesh.vertices))
+        mesh.vertices.foreach_get("co", co)
+        ed = np.empty(2 * len(mesh.edges), dtype=np.int64)
+        mesh.edges.foreach_get("vertices", ed)
         parts.append((co.tobytes(), ed.tobytes()))
     elif obj.type == "CURVES":
-        parts.append(curves_fingerprint(data))
+        parts.append(curves_fingerprint(cast(bpy.types.Curves, data)))
     return tuple(parts)
 
 

@@ -15,6 +15,8 @@ from ...core.errors import PathglideError
 from ...core.requests.presets import remove_preset, save_preset
 from ..settings.options import preset_values_to_settings, settings_to_preset_values, timing_preset_values
 from ..settings.presets import all_presets, user_preset_dir
+from ..settings.properties import settings_of
+from .context import OperatorResult, active_object, layout_of, present
 
 KIND_ITEMS = [
     ("motion", "Motion", "Timing, orientation and axes together"),
@@ -51,7 +53,7 @@ class PATHGLIDE_MT_presets(bpy.types.Menu):
     bl_description = "Apply a saved combination of timing and orientation settings"
 
     def draw(self, context: bpy.types.Context) -> None:
-        _draw_preset_menu(self.layout, "motion")
+        _draw_preset_menu(layout_of(self), "motion")
 
 
 class PATHGLIDE_MT_timing_presets(bpy.types.Menu):
@@ -59,7 +61,7 @@ class PATHGLIDE_MT_timing_presets(bpy.types.Menu):
     bl_description = "Apply a saved distance-time curve: the lecture's examples and your own"
 
     def draw(self, context: bpy.types.Context) -> None:
-        _draw_preset_menu(self.layout, "timing")
+        _draw_preset_menu(layout_of(self), "timing")
 
 
 class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
@@ -83,13 +85,13 @@ class PATHGLIDE_OT_preset_apply(bpy.types.Operator):
         preset = all_presets(properties.kind).get(properties.name)
         return preset.description if preset is not None and preset.description else cls.bl_description
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
         preset = all_presets(self.kind).get(self.name)
         if preset is None:
             self.report({"ERROR"}, f"There is no {self.kind} preset called {self.name!r}.")
             return {"CANCELLED"}
         try:
-            preset_values_to_settings(context.active_object.pathglide, preset.values, f"preset {preset.name!r}")
+            preset_values_to_settings(settings_of(active_object(context)), preset.values, f"preset {preset.name!r}")
         except PathglideError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -114,11 +116,11 @@ class PATHGLIDE_OT_preset_add(bpy.types.Operator):
             return False
         return True
 
-    def invoke(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
-        return context.window_manager.invoke_props_dialog(self)
+    def invoke(self, context: bpy.types.Context, event: bpy.types.Event) -> OperatorResult:
+        return present(context.window_manager, "a window manager").invoke_props_dialog(self)
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        settings = context.active_object.pathglide
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        settings = settings_of(active_object(context))
         try:
             values = timing_preset_values(settings) if self.kind == "timing" else settings_to_preset_values(settings)
             path = save_preset(
@@ -140,7 +142,7 @@ class PATHGLIDE_OT_preset_remove(bpy.types.Operator):
     name: StringProperty(name="Preset")
     kind: EnumProperty(name="Kind", items=KIND_ITEMS, default="motion", options={"HIDDEN"})
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
         preset = all_presets(self.kind).get(self.name)
         if preset is None:
             self.report({"ERROR"}, f"There is no {self.kind} preset called {self.name!r}.")
@@ -158,14 +160,14 @@ class PATHGLIDE_MT_presets_remove(bpy.types.Menu):
     bl_label = "Remove User Preset"
 
     def draw(self, context: bpy.types.Context) -> None:
-        _draw_remove_menu(self.layout, "motion")
+        _draw_remove_menu(layout_of(self), "motion")
 
 
 class PATHGLIDE_MT_timing_presets_remove(bpy.types.Menu):
     bl_label = "Remove User Timing Preset"
 
     def draw(self, context: bpy.types.Context) -> None:
-        _draw_remove_menu(self.layout, "timing")
+        _draw_remove_menu(layout_of(self), "timing")
 
 
 CLASSES = (

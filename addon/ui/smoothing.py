@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import bpy
 
 from ...core.errors import PathglideError
@@ -10,6 +12,7 @@ from .. import compat
 from ..bake.smooth import smooth
 from ..scene.measured import GEOMETRY_TYPES, read_source
 from ..scene.transforms import is_animated
+from .context import OperatorResult, active_object, layout_of
 
 # ---------------------------------------------------------------------------- operator
 _METHOD_ITEMS = [
@@ -87,7 +90,7 @@ class PATHGLIDE_OT_smooth_path(bpy.types.Operator):
         return False
 
     def draw(self, context: bpy.types.Context) -> None:
-        layout = self.layout
+        layout = layout_of(self)
         layout.use_property_split = True
         layout.prop(self, "source")
         obj = context.active_object
@@ -111,7 +114,7 @@ class PATHGLIDE_OT_smooth_path(bpy.types.Operator):
 
     def smoothing_options(self) -> SmoothingOptions:
         method = self.method.lower()
-        values: dict[str, object] = {"method": method}
+        values: dict[str, Any] = {"method": method}
         if method == "bspline":
             values.update(points=self.points, degree=self.degree)
         else:
@@ -120,10 +123,10 @@ class PATHGLIDE_OT_smooth_path(bpy.types.Operator):
             values.update(width=self.width, ends=self.filter_ends.lower())
         if method == "cubic":
             values["ends"] = self.cubic_ends.lower()
-        return SmoothingOptions(**values)  # type: ignore[arg-type]
+        return SmoothingOptions(**values)
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        obj = context.active_object
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        obj = active_object(context)
         try:
             animation = None if self.source == "AUTO" else self.source == "MOTION"
             src = read_source(obj, spline=self.spline, stroke=self.stroke, animation=animation, scene=context.scene)

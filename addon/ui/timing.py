@@ -11,6 +11,8 @@ CurveMapping cannot be a property of its own).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import bpy
 import bpy.utils.previews
 from bpy.props import EnumProperty, StringProperty
@@ -19,12 +21,14 @@ from bpy_extras.io_utils import ImportHelper
 from ...core.errors import PathglideError
 from ...core.requests.options import BakeOptions
 from ...core.requests.tables import read_table
+from ...core.timing import DistanceFunction
 from ...core.timing.plot import preview_pixels
 from ..settings.options import apply_timing_values, drawn_curve_node, timing_values
-from ..settings.properties import KEYS_KIND_ITEMS
+from ..settings.properties import KEYS_KIND_ITEMS, settings_of
+from .context import OperatorResult, active_object
 
 PREVIEW_SIZE = (160, 80)
-_state: dict[str, object] = {"previews": None}
+_state: dict[str, bpy.utils.previews.ImagePreviewCollection | None] = {"previews": None}
 _drawn: dict[int, object] = {}  # session id -> fingerprint of the timing its picture shows
 
 
@@ -36,13 +40,13 @@ def register_previews() -> None:
 def unregister_previews() -> None:
     previews = _state["previews"]
     if previews is not None:
-        bpy.utils.previews.remove(previews)  # type: ignore[arg-type]
+        bpy.utils.previews.remove(previews)
         _state["previews"] = None
 
 
-def current_timing(obj: bpy.types.Object):  # noqa: ANN201 - a DistanceFunction
+def current_timing(obj: bpy.types.Object) -> DistanceFunction:
     """The distance-time function the object's settings describe (may raise)."""
-    return BakeOptions(**timing_values(obj.pathglide)).timing_function()
+    return BakeOptions(**timing_values(settings_of(obj))).timing_function()
 
 
 def _key(obj: bpy.types.Object) -> str:
@@ -52,18 +56,19 @@ def _key(obj: bpy.types.Object) -> str:
 def preview_of(obj: bpy.types.Object) -> bpy.types.ImagePreview | None:
     """The object's timing picture as last drawn, or None."""
     previews = _state["previews"]
-    return None if previews is None else previews.get(_key(obj))  # type: ignore[attr-defined]
+    return None if previews is None else previews.get(_key(obj))
 
 
 def _fingerprint(obj: bpy.types.Object) -> object:
     """What the picture depends on, cheap to compare on every redraw of the panel."""
-    settings = obj.pathglide
+    settings = settings_of(obj)
     if settings.timing_source == "DRAWN":
         node = drawn_curve_node(settings)
-        if node is None:
+        mapping = node.mapping if node is not None else None  # a float curve node always has its mapping
+        if node is None or mapping is None:
             return ("DRAWN", None)
-        points = node.mapping.curves[0].points
-        return ("DRAWN", node.name, tuple((tuple(p.location), p.handle_type) for p in points))
+        points = mapping.curves[0].points
+        return ("DRAWN", node.name, tuple((p.location.to_tuple(), p.handle_type) for p in points))
     try:
         return repr(sorted(timing_values(settings).items()))
     except PathglideError as exc:
@@ -76,13 +81,14 @@ def refresh_preview(obj: bpy.types.Object) -> int:
     if previews is None:
         return 0
     fingerprint = _fingerprint(obj)
-    preview = preview_of(obj) or previews.new(_key(obj))  # type: ignore[attr-defined]
+    preview = preview_of(obj) or previews.new(_key(obj))
     try:
         pixels = preview_pixels(current_timing(obj), *PREVIEW_SIZE)
     except PathglideError:
         return 0
     preview.image_size = PREVIEW_SIZE
-    preview.image_pixels_float.foreach_set(pixels)  # bulk: item by item takes 10 ms
+    # Bulk: item by item takes 10 ms.  (A float array; the stubs say one float.)
+    preview.image_pixels_float.foreach_set(pixels)  # type: ignore[attr-defined]
     _drawn[obj.session_uid] = fingerprint
     return int(preview.icon_id)
 
@@ -110,9 +116,9 @@ class PATHGLIDE_OT_timing_curve_new(bpy.types.Operator):
             return False
         return True
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        obj = context.active_object
-        settings = obj.pathglide
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        obj = active_object(context)
+        settings = settings_of(obj)
         if drawn_curve_node(settings) is None:
             tree = bpy.data.node_groups.new(f".pathglide-timing-{obj.name}", "ShaderNodeTree")
             tree.use_fake_user = True
@@ -123,7 +129,8 @@ class PATHGLIDE_OT_timing_curve_new(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class PATHGLIDE_OT_timing_keys_import(bpy.types.Operator, ImportHelper):
+# The ignore: ImportHelper's stub has check() return None (it returns a bool, as Operator's).
+class PATHGLIDE_OT_timing_keys_import(bpy.types.Operator, ImportHelper):  # type: ignore[misc]
     bl_idname = "pathglide.timing_keys_import"
     bl_label = "Import Timing Keys"
     bl_description = "Read timing keys (t, s[, v[, a]]) or a velocity sketch (t, v) from a CSV file"
@@ -132,6 +139,8 @@ class PATHGLIDE_OT_timing_keys_import(bpy.types.Operator, ImportHelper):
     filename_ext = ".csv"
     filter_glob: StringProperty(default="*.csv;*.txt", options={"HIDDEN"})
     kind: EnumProperty(name="Keys", items=KEYS_KIND_ITEMS, default="DISTANCE")
+    if TYPE_CHECKING:
+        filepath: str  # ImportHelper's property, which its stub leaves out
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
@@ -140,13 +149,13 @@ class PATHGLIDE_OT_timing_keys_import(bpy.types.Operator, ImportHelper):
             return False
         return True
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        settings = context.active_object.pathglide
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        settings = settings_of(active_object(context))
         velocity = self.kind == "VELOCITY"
         try:
             table = read_table(self.filepath, ("t", "v") if velocity else ("t", "s", "v", "a"), 2)
             rows = tuple(tuple(r) for r in table.tolist())
-            values = {"velocity_keys": rows} if velocity else {"timing_keys": rows}
+            values: dict[str, Any] = {"velocity_keys": rows} if velocity else {"timing_keys": rows}
             BakeOptions(**values).timing_function()  # checks the keys before they are kept
         except PathglideError as exc:
             self.report({"ERROR"}, str(exc))

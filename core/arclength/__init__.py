@@ -24,6 +24,8 @@ invert their own table by linear interpolation, as the lecture does.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -62,7 +64,7 @@ METHOD_OPTIONS = {
 }
 
 
-def _build(path: Path, tolerance: float, method: str, options: dict) -> Measure:
+def _build(path: Path, tolerance: float, method: str, options: dict[str, Any]) -> Measure:
     if method not in METHOD_OPTIONS:
         raise InvalidParameterError(f"Unknown arc-length method {method!r}; choose one of: {', '.join(METHODS)}.", "method")
     unknown = sorted(set(options) - set(METHOD_OPTIONS[method]))
@@ -191,8 +193,8 @@ class ArcLength:
         ss = np.clip(parameters(s, "s"), 0.0, self.length)
         shape = ss.shape
         flat = ss.ravel()
-        if self._table_inverse:
-            u = self._measure.linear_inverse(flat)  # type: ignore[attr-defined]
+        if self._table_inverse and isinstance(self._measure, ChordTable | AdaptiveSubdivision):
+            u = self._measure.linear_inverse(flat)
         elif self.inverse == "hybrid" and isinstance(self._measure, GaussLegendre | ClosedForm):
             # The interpolant costs about three root-finding queries per table
             # interval to build and almost nothing per query after; build it only once

@@ -171,7 +171,7 @@ class InverseInterpolant:
         seg0 = np.minimum(np.floor(u0).astype(np.intp), m - 1)
         seg1 = np.clip(np.ceil(u1).astype(np.intp) - 1, 0, m - 1)
 
-        def derivatives(seg: NDArray[np.intp], t: NDArray[np.float64]) -> tuple[NDArray, NDArray, NDArray]:
+        def derivatives(seg: NDArray[np.intp], t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
             d1 = path.evaluate_piece(seg, t, 1)
             d2 = path.evaluate_piece(seg, t, 2)
             speed = np.linalg.norm(d1, axis=1)

@@ -98,7 +98,7 @@ class GaussLegendre(Measure):
         return width * (self.path.speed(pts) @ self._weights)
 
     def _blind_spots(
-        self, starts: NDArray[np.float64], width: NDArray[np.float64], left: NDArray, right: NDArray
+        self, starts: NDArray[np.float64], width: NDArray[np.float64], left: NDArray[np.float64], right: NDArray[np.float64]
     ) -> NDArray[np.float64]:
         """Bound on what the halves ``[a, a + w/2]``, ``[a + w/2, a + w]`` cannot see
         between their outermost nodes and their ends, shape (k,).
@@ -128,7 +128,7 @@ class GaussLegendre(Measure):
         """Speed at the rule's nodes of each interval, shape (k, order)."""
         return self.path.speed(starts[..., None] + width[..., None] * self._nodes)
 
-    def _rule_pair(self, segs: NDArray[np.intp], n: int) -> tuple[NDArray, NDArray, NDArray]:
+    def _rule_pair(self, segs: NDArray[np.intp], n: int) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Intervals of ``n`` per segment: their starts, their lengths, and the lengths
         of their halves (shape (k, 2n))."""
         j = np.arange(n, dtype=np.float64) / n
@@ -162,7 +162,7 @@ class GaussLegendre(Measure):
         starts = (np.arange(m)[:, None] + np.arange(n0)[None, :] / n0).ravel()
         width = np.full(starts.shape, 1.0 / n0)
         coarse = self.interval_lengths(starts, width)
-        total_guess = max(float(coarse.sum()), np.finfo(float).tiny)
+        total_guess = max(float(coarse.sum()), float(np.finfo(float).tiny))
         done_a: list[NDArray[np.float64]] = []
         done_len: list[NDArray[np.float64]] = []
         err = 0.0
@@ -185,7 +185,7 @@ class GaussLegendre(Measure):
         a = np.concatenate(done_a)
         lengths = np.concatenate(done_len)
         order = np.argsort(a, kind="stable")
-        self.converged = err <= tolerance * max(float(lengths.sum()), np.finfo(float).tiny)
+        self.converged = err <= tolerance * max(float(lengths.sum()), float(np.finfo(float).tiny))
         return np.concatenate([a[order], [float(m)]]), lengths[order], err
 
     def s_in_interval(self, j: NDArray[np.intp], u: NDArray[np.float64]) -> NDArray[np.float64]:

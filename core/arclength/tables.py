@@ -59,7 +59,7 @@ def _cubic_slopes(
 class _InterpolatedTable(Measure):
     """A table of (u, s) with linear or cubic interpolation between entries."""
 
-    def __init__(self, path: Path, knots: NDArray, cumulative: NDArray, error: float, interpolation: str) -> None:
+    def __init__(self, path: Path, knots: NDArray[np.float64], cumulative: NDArray[np.float64], error: float, interpolation: str) -> None:
         if interpolation not in ("linear", "cubic"):
             raise InvalidParameterError(
                 f"`interpolation` must be 'linear' or 'cubic', got {interpolation!r}.", "interpolation"
@@ -104,14 +104,14 @@ def _uniform_knots(m: int, n: int) -> NDArray[np.float64]:
     return np.concatenate([(np.arange(m)[:, None] + np.arange(n)[None, :] / n).ravel(), [float(m)]])
 
 
-def _interleave(a: NDArray, b: NDArray) -> NDArray:
+def _interleave(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     """``a[0], b[0], a[1], b[1], ..., a[-1]`` for ``len(b) == len(a) - 1``."""
     out = np.empty((len(a) + len(b),) + a.shape[1:], dtype=a.dtype)
     out[0::2], out[1::2] = a, b
     return out
 
 
-def _midpoint_miss(table: _InterpolatedTable, mid: NDArray, first_half: NDArray, second_half: NDArray) -> NDArray:
+def _midpoint_miss(table: _InterpolatedTable, mid: NDArray[np.float64], first_half: NDArray[np.float64], second_half: NDArray[np.float64]) -> NDArray[np.float64]:
     """How far the table's interpolated ``s`` at each interval's midpoint is from the
     length measured by the two half chords, shape (J,).
 
@@ -335,7 +335,7 @@ class Tabulated(_InterpolatedTable):
                     f"(u = {uu[i]:g}). Check that row for a misprint.",
                     "table",
                 )
-        self.path = None  # type: ignore[assignment]
+        self.path = None  # type: ignore[assignment]  # a table read from numbers has no path
         self.knots, self.cumulative = uu, ss
         self.length = float(ss[-1] - ss[0])
         self.error_estimate = 0.0

@@ -67,7 +67,7 @@ class MotionSpec:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
                 raise InvalidParameterError(f"`{name}` must be a whole frame number, got {value!r}.", name)
-            if abs(value) > MAX_FRAME:
+            if abs(int(value)) > MAX_FRAME:
                 raise InvalidParameterError(
                     f"`{name}` ({value}) is outside Blender's frame range (-{MAX_FRAME} to {MAX_FRAME}).", name
                 )

@@ -60,10 +60,11 @@ def parse_up(value: object) -> UpReference:
     if isinstance(value, tuple):
         if len(value) != 3 or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in value):
             raise InvalidParameterError(f"`up` must be a direction (x, y, z), got {value!r}.", "up")
-        vec = tuple(float(c) for c in value)
+        x, y, z = (float(c) for c in value)
+        vec = (x, y, z)
         if not all(math.isfinite(c) for c in vec) or not any(vec):
             raise InvalidParameterError(f"`up` must be a finite, non-zero direction, got {value!r}.", "up")
-        return UpReference(vector=vec)  # type: ignore[arg-type]
+        return UpReference(vector=vec)
     if not isinstance(value, str) or not value.strip():
         raise InvalidParameterError(f"`up` must be an axis, a direction, an object or OBJECT:AXIS, got {value!r}.", "up")
     text = value.strip()

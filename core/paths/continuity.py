@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .path import Path
 
@@ -72,7 +73,7 @@ def joint_continuity(path: Path, rtol: float = 1e-6) -> list[Joint]:
     joints = []
     for k in range(len(pairs)):
         (p0, p1), (d0, d1), (s0, s1) = ((a[k], b[k]) for a, b in sides[:3])
-        n0, n1 = np.linalg.norm(d0), np.linalg.norm(d1)
+        n0, n1 = float(np.linalg.norm(d0)), float(np.linalg.norm(d1))
         arrive = _direction([a[k] for a, _ in raw[1:]], size, arriving=True)
         leave = _direction([b[k] for _, b in raw[1:]], size, arriving=False)
         if arrive is None or leave is None:
@@ -95,7 +96,9 @@ def joint_continuity(path: Path, rtol: float = 1e-6) -> list[Joint]:
     return joints
 
 
-def _direction(derivatives: list[np.ndarray], size: float, arriving: bool, rtol: float = 1e-9) -> np.ndarray | None:
+def _direction(
+    derivatives: list[NDArray[np.float64]], size: float, arriving: bool, rtol: float = 1e-9
+) -> NDArray[np.float64] | None:
     """Unit direction of travel through one side of a joint, shape (3,), or None.
 
     The first derivative that does not vanish gives it: where a handle sits on its

@@ -76,7 +76,7 @@ def to_cubic_bezier(path: Path, tolerance: float = 1e-5, max_depth: int = 14) ->
     return _approximate(path, tolerance * _size(path), max_depth)
 
 
-def _hermite_control(path: Path, seg: NDArray[np.intp], a: NDArray, b: NDArray) -> NDArray[np.float64]:
+def _hermite_control(path: Path, seg: NDArray[np.intp], a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     p0, p1 = path.evaluate_piece(seg, a), path.evaluate_piece(seg, b)
     h = (b - a)[:, None]
     d0, d1 = path.evaluate_piece(seg, a, 1) * h, path.evaluate_piece(seg, b, 1) * h
@@ -87,7 +87,7 @@ def _approximate(path: Path, tol: float, max_depth: int) -> BezierConversion:
     probe = np.linspace(0, 1, 11)[1:-1]
     seg = np.arange(path.n_segments)
     lo, hi = np.zeros(len(seg)), np.ones(len(seg))
-    done: list[tuple[int, float, float, NDArray, float]] = []
+    done: list[tuple[int, float, float, NDArray[np.float64], float]] = []
     for depth in range(max_depth + 1):
         ctrl = _hermite_control(path, seg, lo, hi)
         bez = BezierPath(ctrl)

@@ -98,7 +98,7 @@ def _distinct(p: NDArray[np.float64], cyclic: bool) -> tuple[NDArray[np.float64]
 
 
 def _hermite_to_bezier(
-    p0: NDArray, p1: NDArray, m0: NDArray, m1: NDArray, cyclic: bool, widths: NDArray | None = None
+    p0: NDArray[np.float64], p1: NDArray[np.float64], m0: NDArray[np.float64], m1: NDArray[np.float64], cyclic: bool, widths: NDArray[np.float64] | None = None
 ) -> BezierPath:
     """Cubic Hermite pieces (end points, end tangents per unit parameter) as Bézier."""
     control = np.stack([p0, p0 + m0 / 3.0, p1 - m1 / 3.0, p1], axis=1)
@@ -225,7 +225,7 @@ def hermite(points: ArrayLike, tangents: ArrayLike, cyclic: bool = False) -> Bez
     return _hermite_to_bezier(p[i], p[j], m[i], m[j], cyclic)
 
 
-def _solve_tridiagonal(lower: NDArray, diag: NDArray, upper: NDArray, rhs: NDArray) -> NDArray:
+def _solve_tridiagonal(lower: NDArray[np.float64], diag: NDArray[np.float64], upper: NDArray[np.float64], rhs: NDArray[np.float64]) -> NDArray[np.float64]:
     """Thomas algorithm; rhs shape (n, k).  Diagonally dominant systems only."""
     n = len(diag)
     c = np.zeros(n)
@@ -364,7 +364,7 @@ def parabolic(points: ArrayLike, cyclic: bool = False) -> BezierPath:
     q = np.concatenate([p, p[:1]]) if cyclic else p
     chord = np.linalg.norm(np.diff(q, axis=0), axis=1)
 
-    def parabola_tangent(a: NDArray, b: NDArray, c: NDArray, ha: NDArray, hb: NDArray) -> NDArray:
+    def parabola_tangent(a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64], ha: NDArray[np.float64], hb: NDArray[np.float64]) -> NDArray[np.float64]:
         """Derivative at ``b`` (parameter 0) of the parabola through a, b, c at -ha, 0, hb."""
         return ((b - a) * hb[:, None] / ha[:, None] + (c - b) * ha[:, None] / hb[:, None]) / (ha + hb)[:, None]
 
@@ -394,7 +394,7 @@ def parabolic(points: ArrayLike, cyclic: bool = False) -> BezierPath:
     return _hermite_to_bezier(p[i], p[j], t0 * h[:, None], t1 * h[:, None], cyclic, h)
 
 
-def _parabola_end_tangent(a: NDArray, b: NDArray, c: NDArray, hab: float, hbc: float, at_start: bool) -> NDArray:
+def _parabola_end_tangent(a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64], hab: float, hbc: float, at_start: bool) -> NDArray[np.float64]:
     """Tangent (per unit length) of the parabola through a, b, c (at 0, hab, hab + hbc)
     at ``a`` or at ``c``."""
     s1, s2 = hab, hab + hbc
@@ -483,7 +483,7 @@ class LagrangePath(Path):
         return LagrangePath(self._values[0] @ m[:3, :3].T + m[:3, 3], self._tau)
 
 
-def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[LagrangePath, list[Message]]:
+def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[LagrangePath | PolynomialPath, list[Message]]:
     """The single polynomial of degree ``n - 1`` through all points (global control).
 
     Offered for comparison: past a few points it oscillates between them (Runge's
@@ -491,8 +491,10 @@ def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[Lagr
 
     Returns
     -------
-    path : LagrangePath
-        One piece per interval between points, each a stretch of the one polynomial.
+    path : LagrangePath or PolynomialPath
+        One piece per interval between points, each a stretch of the one polynomial;
+        through at most 4 points (a cubic or lower) the same pieces as a
+        :class:`PolynomialPath`.
     messages : list of Message
     """
     if parameterisation not in PARAMETERISATIONS:
@@ -551,21 +553,27 @@ def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool 
     path : Path
     messages : list of Message
     """
-    makers = {
+    # Called with the family's own parameters by name: a name it does not take is a
+    # TypeError, reported as an InvalidParameterError below.
+    makers: dict[str, Callable[..., Path]] = {
         "linear": linear, "catmull-rom": catmull_rom, "kochanek-bartels": kochanek_bartels, "hermite": hermite,
         "natural-cubic": natural_cubic, "bspline": bspline, "parabolic": parabolic,
     }
     if family == "lagrange":
         if cyclic:
             raise InvalidParameterError("Lagrange interpolation cannot make a closed path.", "cyclic")
-        return lagrange(points, **params)  # type: ignore[arg-type]
+        through_all: Callable[..., tuple[Path, list[Message]]] = lagrange
+        try:
+            return through_all(points, **params)
+        except TypeError as exc:
+            raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
     if family not in makers:
         raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILY_NAMES)}.", "family")
     messages: list[Message] = []
     if cyclic and not (family == "bspline" and not isinstance(params.get("knots", "clamped"), str)):
         points, params, messages = _without_closing_repeats(_points(points), params)
     try:
-        return makers[family](points, cyclic=cyclic, **params), messages  # type: ignore[operator]
+        return makers[family](points, cyclic=cyclic, **params), messages
     except TypeError as exc:
         raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
 
@@ -575,8 +583,8 @@ _PER_POINT = ("tension", "continuity", "bias", "tangents")
 
 
 def _without_closing_repeats(
-    p: NDArray[np.float64], params: dict[str, object]
-) -> tuple[NDArray[np.float64], dict[str, object], list[Message]]:
+    p: NDArray[np.float64], params: dict[str, Any]
+) -> tuple[NDArray[np.float64], dict[str, Any], list[Message]]:
     """A closed path listed with its first point again at the end (once or more) is
     the same loop: the repeats would add a zero-length closing piece, or for the
     uniform families a kink and an extra loop."""
@@ -589,7 +597,7 @@ def _without_closing_repeats(
     trimmed = dict(params)
     for key in _PER_POINT:
         value = params.get(key)
-        if value is not None and np.ndim(value) >= 1 and len(value) == n:  # type: ignore[arg-type]
+        if value is not None and np.ndim(value) >= 1 and np.shape(value)[0] == n:
             trimmed[key] = np.asarray(value)[:keep]
     dropped = list(range(keep, n))
     return p[:keep], trimmed, [Message.info(

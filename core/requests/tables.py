@@ -82,7 +82,7 @@ def parse_table(
                 f"{source}: line {number}: {len(fields)} fields, expected at most {width if header_seen else len(columns)}.",
                 "row",
             )
-        row = []
+        row: list[float] = []
         for name, i in zip(columns, order):
             field = fields[i] if 0 <= i < len(fields) else ""
             if not field:

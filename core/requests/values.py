@@ -55,7 +55,7 @@ class Value(ABC, Generic[T]):
 
     def check(self, value: Any, name: str) -> T:
         """A typed value, checked and normalised; raises InvalidParameterError naming ``name``."""
-        return value  # type: ignore[no-any-return]
+        return value
 
     def from_text(self, text: str, name: str) -> T:
         """The value from text (a command-line flag)."""
@@ -252,9 +252,9 @@ class FrameRange(Value[tuple[int, int]]):
 def _point(value: Any) -> Point | None:
     """Three finite numbers as a point, or None."""
     if isinstance(value, (tuple, list, np.ndarray)) and len(value) == 3 and all(_is_number(c) for c in value):
-        point = tuple(float(c) for c in value)
-        if all(math.isfinite(c) for c in point):
-            return point  # type: ignore[return-value]
+        x, y, z = (float(c) for c in value)
+        if all(math.isfinite(c) for c in (x, y, z)):
+            return (x, y, z)
     return None
 
 
@@ -347,7 +347,9 @@ class Named(Value[T]):
         to_text: Callable[[T], str] | None = None,
     ) -> None:
         self.parse = parse
-        self.kind = kind
+        # ``type`` above: an abstract class (DistanceFunction) cannot be passed as a
+        # ``type[T]``; the values it admits are the T's all the same.
+        self.kind: type[T] = kind
         self.example = example
         self.fallback = fallback
         self.text_of = to_text
@@ -446,7 +448,7 @@ class OrientationKeys(Table):
 
     def check(self, value: Any, name: str) -> Rows:
         rows = _float_rows(value, name)
-        out = []
+        out: list[tuple[float, ...]] = []
         for i, row in enumerate(rows):
             if len(row) == 5:
                 out.append(row)
@@ -474,10 +476,11 @@ class Points(Value[tuple[Point, ...]]):
     def check(self, value: Any, name: str) -> tuple[Point, ...]:
         if isinstance(value, np.ndarray):
             value = value.tolist()
-        points = tuple(_point(p) for p in value) if isinstance(value, (list, tuple)) else ()
-        if len(points) < 2 or any(p is None for p in points):
+        maybe = tuple(_point(p) for p in value) if isinstance(value, (list, tuple)) else ()
+        points = tuple(p for p in maybe if p is not None)
+        if len(points) < 2 or len(points) != len(maybe):
             raise InvalidParameterError(f"`{name}` must be at least two finite points (x, y, z).", name)
-        return points  # type: ignore[return-value]
+        return points
 
     def to_data(self, value: tuple[Point, ...]) -> Any:
         return [list(p) for p in value]

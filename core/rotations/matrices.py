@@ -224,5 +224,5 @@ def euler_continuous(euler: ArrayLike, order: str = "XYZ") -> NDArray[np.float64
             if d < best_d:
                 best, best_d = shifted, d
         out[f] = best
-        prev = best  # type: ignore[assignment]
+        prev = best
     return out

@@ -236,7 +236,7 @@ def smooth_points(
         raise PathError(f"{method!r} smoothing needs at least {need} points, got {len(p)}.", "points")
     if method in FILTERS:
         span = len(p) if closed else len(p) - 1
-        if opts.width > span:  # type: ignore[operator]
+        if opts.width > span:  # type: ignore[operator]  # not None for the filters (__post_init__)
             raise InvalidParameterError(
                 f"`width` {opts.width:g} is wider than the data ({len(p)} points span {span} sample steps).", "width"
             )
@@ -251,7 +251,7 @@ def smooth_points(
         for _ in range(opts.passes):
             out = cubic_pass(out, closed, opts.ends or "keep")
     elif method in FILTERS:
-        weights = kernel_weights(method, opts.width)  # type: ignore[arg-type]
+        weights = kernel_weights(method, opts.width)  # type: ignore[arg-type]  # as above
         for _ in range(opts.passes):
             out = convolve(out, weights, opts.ends or "extrapolate", closed)
     else:

@@ -45,6 +45,7 @@ class DistanceFunction(ABC):
 
     def parameters(self) -> dict[str, object]:
         """The function's parameters by name (empty for parameter-free functions)."""
+        # Every concrete distance function is a dataclass; this base class is not.
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}  # type: ignore[arg-type]
 
     def text(self) -> str:

@@ -105,7 +105,7 @@ class Easing(DistanceFunction):
             )
 
     @property
-    def name(self) -> str:  # type: ignore[override]
+    def name(self) -> str:  # type: ignore[override]  # a class attribute elsewhere; per instance here
         return f"{self.kind}-{self.mode}"
 
     @property

@@ -16,7 +16,7 @@ distance holds its first or last value.
 from __future__ import annotations
 
 import dataclasses
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -93,6 +93,13 @@ class KeyedTiming(DistanceFunction):
     keys: tuple[Key, ...]
     name: ClassVar[str] = "keys"
     description: ClassVar[str] = "A smooth curve through keys (t, s[, v[, a]])"
+    if TYPE_CHECKING:
+        # Made by __post_init__ (the class is frozen); declared for the type checker
+        # only, so that at run time they are not dataclass fields.
+        _t: NDArray[np.float64] = dataclasses.field(init=False, repr=False, compare=False)
+        _h: NDArray[np.float64] = dataclasses.field(init=False, repr=False, compare=False)
+        _coeffs: NDArray[np.float64] = dataclasses.field(init=False, repr=False, compare=False)
+        _reverse: bool = dataclasses.field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         rows = [tuple(float(x) for x in k) for k in self.keys]
@@ -133,11 +140,11 @@ class KeyedTiming(DistanceFunction):
 
     @property
     def may_reverse(self) -> bool:
-        return self._reverse  # type: ignore[attr-defined,no-any-return]
+        return self._reverse
 
     @property
     def degree(self) -> int:
-        return len(self._coeffs) - 1  # type: ignore[attr-defined]
+        return len(self._coeffs) - 1
 
     def parameters(self) -> dict[str, object]:
         return {"keys": len(self.keys)}
@@ -146,14 +153,14 @@ class KeyedTiming(DistanceFunction):
         return f"keys ({len(self.keys)})"
 
     def _locate(self, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
-        tk = self._t  # type: ignore[attr-defined]
+        tk = self._t
         tt = np.clip(np.asarray(t, dtype=np.float64), tk[0], tk[-1])
         j = np.clip(np.searchsorted(tk, tt, side="right") - 1, 0, len(tk) - 2)
-        return j, (tt - tk[j]) / self._h[j]  # type: ignore[attr-defined]
+        return j, (tt - tk[j]) / self._h[j]
 
     def value(self, t: ArrayLike) -> NDArray[np.float64]:
         j, x = self._locate(as_time(t))
-        c = self._coeffs  # type: ignore[attr-defined]
+        c = self._coeffs
         out = c[-1][j].copy()
         for k in range(len(c) - 2, -1, -1):
             out = out * x + c[k][j]
@@ -162,13 +169,13 @@ class KeyedTiming(DistanceFunction):
     def derivative(self, t: ArrayLike) -> NDArray[np.float64]:
         tt = as_time(t)
         j, x = self._locate(tt)
-        c = self._coeffs  # type: ignore[attr-defined]
+        c = self._coeffs
         out = (len(c) - 1) * c[-1][j]
         for k in range(len(c) - 2, 0, -1):
             out = out * x + k * c[k][j]
-        tk = self._t  # type: ignore[attr-defined]
+        tk = self._t
         outside = (tt < tk[0]) | (tt > tk[-1])
-        return np.where(outside, 0.0, out / self._h[j])  # type: ignore[attr-defined]
+        return np.where(outside, 0.0, out / self._h[j])
 
     @classmethod
     def from_samples(cls, t: ArrayLike, s: ArrayLike) -> KeyedTiming:
@@ -193,6 +200,13 @@ class VelocitySketch(DistanceFunction):
     keys: tuple[Key, ...]
     name: ClassVar[str] = "velocity"
     description: ClassVar[str] = "A sketched velocity, scaled to cover the path exactly"
+    if TYPE_CHECKING:
+        # Made by __post_init__, as in KeyedTiming.
+        _t: NDArray[np.float64] = dataclasses.field(init=False, repr=False, compare=False)
+        _v: NDArray[np.float64] = dataclasses.field(init=False, repr=False, compare=False)
+        _area: NDArray[np.float64] = dataclasses.field(init=False, repr=False, compare=False)
+        _scale: float = dataclasses.field(init=False, repr=False, compare=False)
+        _reverse: bool = dataclasses.field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         rows = np.array([tuple(float(x) for x in k) for k in self.keys], dtype=np.float64)
@@ -231,11 +245,11 @@ class VelocitySketch(DistanceFunction):
     @property
     def scale(self) -> float:
         """Factor applied to the sketched velocities so the distance is the whole path."""
-        return self._scale  # type: ignore[attr-defined,no-any-return]
+        return self._scale
 
     @property
     def may_reverse(self) -> bool:
-        return self._reverse  # type: ignore[attr-defined,no-any-return]
+        return self._reverse
 
     def parameters(self) -> dict[str, object]:
         return {"keys": len(self.keys)}
@@ -245,11 +259,11 @@ class VelocitySketch(DistanceFunction):
 
     def value(self, t: ArrayLike) -> NDArray[np.float64]:
         tt = as_time(t)
-        tk, vk, area = self._t, self._v, self._area  # type: ignore[attr-defined]
+        tk, vk, area = self._t, self._v, self._area
         j = np.clip(np.searchsorted(tk, tt, side="right") - 1, 0, len(tk) - 2)
         dt = tt - tk[j]
         slope = (vk[j + 1] - vk[j]) / (tk[j + 1] - tk[j])
         return (area[j] + vk[j] * dt + 0.5 * slope * dt * dt) * self.scale
 
     def derivative(self, t: ArrayLike) -> NDArray[np.float64]:
-        return np.interp(as_time(t), self._t, self._v) * self.scale  # type: ignore[attr-defined]
+        return np.interp(as_time(t), self._t, self._v) * self.scale
