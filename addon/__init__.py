@@ -1,6 +1,6 @@
 """The Blender side of Pathglide: everything that imports ``bpy``.
 
-Layers, each importing only those below it (``tests/core/test_layers.py`` holds it):
+Layers, each importing only those below it (``tests/core/package/test_layers.py`` holds it):
 
 - :mod:`.ui` -- panels, operators, menus, timing pictures;
 - :mod:`.cli` and :mod:`.api` -- ``pathglide ...`` / ``blender -c pathglide ...`` and

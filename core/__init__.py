@@ -4,7 +4,7 @@ Nothing here imports Blender (``bpy``, ``mathutils``, ``bmesh``, ``gpu``); a tes
 imports every module in plain CPython to keep it that way.
 
 Packages, in the order data flows through them (each imports only the ones before
-it and the plumbing; ``tests/core/test_layers.py`` holds that):
+it and the plumbing; ``tests/core/package/test_layers.py`` holds that):
 
 - :mod:`.paths` -- the path interface (``evaluate(u, n)`` on the segment grid), Bézier
   chains, B-splines and NURBS, curves through points (the lecture's families), mesh

@@ -3,7 +3,7 @@
 Settings live on each object, so a scene with many followers keeps -- and re-bakes --
 each one's own path, timing and orientation.  The properties that show one bake option
 as it is (a switch, a choice) are made from the option schema by :func:`panel_property`;
-the others are declared here, and ``tests/blender/test_schema_panel.py`` holds them to
+the others are declared here, and ``tests/blender/front_ends/test_schema_front_ends.py`` holds them to
 the schema.  Their conversion to and from bake options is :mod:`.options`.
 """
 
