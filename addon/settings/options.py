@@ -72,11 +72,6 @@ def panel_family(settings: PATHGLIDE_PG_settings) -> Family:
     return FAMILIES.build(name, **params)
 
 
-def family_text(settings: PATHGLIDE_PG_settings) -> str:
-    """The panel's family as text, for the panel's own labels."""
-    return panel_family(settings).to_text()
-
-
 def _apply_family(settings: PATHGLIDE_PG_settings, family: Family) -> None:
     ident = TO_IDENT["family"].get(family.name)
     if ident is not None:

@@ -13,12 +13,12 @@ from typing import cast
 
 import bpy
 
-from ..settings.options import drawn_curve_node, panel_family, timing_parameter_props
+from ..settings.options import drawn_curve_node, timing_parameter_props
 from ..settings.properties import PATHGLIDE_PG_settings, settings_of
 from .context import active_object, layout_of
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
 from .orientation import draw_camera, draw_orientation, draw_roll
-from .path_tools import PATHGLIDE_OT_path_through_points, path_facts
+from .path_tools import PATHGLIDE_OT_path_through_points, settings_path_facts
 from .presets import (
     PATHGLIDE_MT_presets,
     PATHGLIDE_MT_presets_remove,
@@ -102,7 +102,6 @@ class VIEW3D_PT_pathglide(_PathglidePanel):
             layout.prop(settings, "join_splines")
             if not settings.join_splines:
                 layout.prop(settings, "spline", text=f"Spline (of {count})")
-        family = None
         if path.type == "MESH":
             layout.prop(settings, "family")
             if settings.family in ("CATMULL_ROM", "NATURAL_CUBIC", "LAGRANGE"):
@@ -113,9 +112,7 @@ class VIEW3D_PT_pathglide(_PathglidePanel):
                     col.prop(settings, name)
             elif settings.family == "BSPLINE":
                 layout.prop(settings, "family_degree")
-            family = panel_family(settings)
-        spline = None if settings.join_splines else int(settings.spline)
-        facts, continuity = path_facts(path, spline, bool(settings.join_splines), family)
+        facts, continuity = settings_path_facts(settings)
         box = layout.box().column(align=True)
         if facts:
             box.label(text=facts, icon="CURVE_PATH")

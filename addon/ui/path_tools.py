@@ -24,7 +24,8 @@ from ...core.paths.families import Family, through_points
 from ..scene.curves import new_bezier_curve
 from ..scene.paths import curves_fingerprint, mesh_chain, read_path
 from ..scene.transforms import to_world
-from ..settings.properties import FAMILY_ITEMS, PARAMETERISATION_ITEMS
+from ..settings.options import panel_family
+from ..settings.properties import FAMILY_ITEMS, PARAMETERISATION_ITEMS, PATHGLIDE_PG_settings
 from .context import OperatorResult, layout_of, present
 
 
@@ -152,6 +153,16 @@ def path_facts(obj: bpy.types.Object, spline: int | None, join: bool, family: Fa
         except PathglideError as exc:
             _INFO_CACHE[key] = ("", str(exc))
     return _INFO_CACHE[key]
+
+
+def settings_path_facts(settings: PATHGLIDE_PG_settings) -> tuple[str, str]:
+    """:func:`path_facts` of the path an object's settings name, as the panel shows it."""
+    path = settings.path
+    if path is None:
+        return "", "No path chosen"
+    family = panel_family(settings) if path.type == "MESH" else None
+    spline = None if settings.join_splines else int(settings.spline)
+    return path_facts(path, spline, bool(settings.join_splines), family)
 
 
 def _fingerprint(obj: bpy.types.Object) -> tuple[object, ...]:

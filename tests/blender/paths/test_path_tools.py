@@ -94,3 +94,17 @@ def test_path_facts_follow_changes_to_a_curves_object():
     hair.data.set_types(type="POLY")
     facts, continuity = path_facts(hair, None, False, None)
     assert facts == "Length 12, 3 segment(s)" and continuity.startswith("C0 at joints 1 (90.0°), 2")
+
+
+def test_the_panel_shows_the_facts_of_a_mesh_path():
+    """The panel passes the mesh family it shows (a typed Family) to the facts it draws."""
+    from pathglide.addon.ui.path_tools import settings_path_facts
+
+    mesh = scenes.mesh_chain("Chain", np.array([[0, 0, 0], [1, 0, 0], [2, 1, 0], [3, 1, 0]], float))
+    obj = scenes.empty("Rider")
+    obj.pathglide.path = mesh
+    obj.pathglide.family = "CATMULL_ROM"
+    facts, continuity = settings_path_facts(obj.pathglide)
+    assert facts.startswith("Length ") and "3 segment(s)" in facts, (facts, continuity)
+    obj.pathglide.family = "LINEAR"
+    assert settings_path_facts(obj.pathglide)[1].startswith("C0")
