@@ -25,7 +25,7 @@ from bpy.props import (
 
 from ...core.requests.options import OPTIONS
 from ...core.requests.schema import Option
-from ...core.requests.values import Choice, Switch
+from ...core.requests.values import Choice, Switch, Whole
 from ...core.timing import TIMINGS, timing_names
 from ..compat import pointer_poll
 from .orientation import (
@@ -115,6 +115,8 @@ def panel_property(name: str, items: list[tuple[str, str, str]] | None = None) -
     common: dict[str, Any] = {"name": option.title, "description": tooltip(option)}
     if isinstance(option.value, Switch):
         return BoolProperty(default=bool(default), **common)
+    if isinstance(option.value, Whole) and option.value.minimum is not None:
+        return IntProperty(default=int(default), min=option.value.minimum, **common)
     if isinstance(option.value, Choice):
         choices = option.value.choices
         entries = items or [(c.upper(), c.title(), c) for c in choices]

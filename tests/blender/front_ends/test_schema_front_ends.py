@@ -71,6 +71,8 @@ def test_the_panel_shows_options_with_the_schema_s_words():
             assert prop.name == opt.title and prop.description == tooltip(opt)
             default = OPTIONS.defaults[opt.name]
             assert prop.default == (default.upper() if isinstance(default, str) else default)
+            if getattr(opt.value, "minimum", None) is not None:
+                assert prop.hard_min == opt.value.minimum
 
 
 def test_the_panel_reads_and_shows_its_generated_options():
