@@ -112,9 +112,10 @@ class Whole(Value[int]):
 
     def from_text(self, text: str, name: str) -> int:
         try:
-            return self.check(int(text), name)
+            number = int(text)
         except ValueError:
             raise InvalidParameterError(f"`{name}` must be {self.what}, got {text!r}.", name) from None
+        return self.check(number, name)
 
 
 class Frame(Whole):
