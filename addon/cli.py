@@ -289,7 +289,9 @@ def _cmd_bake(args: argparse.Namespace) -> int:
             return EXIT_FAILED
         if baked:
             frames = sorted({o.frames_written for o in baked})
-            print(f"Baked {len(baked)} object(s) ({'/'.join(map(str, frames))} frames) into {dst}")
+            steps = sorted({o.step for o in baked if o.step > 1})
+            keys = f", a key every {'/'.join(map(str, steps))} frames" if steps else ""
+            print(f"Baked {len(baked)} object(s) ({'/'.join(map(str, frames))} frames{keys}) into {dst}")
         return EXIT_OK if report.ok else EXIT_FAILED
     finally:
         if registered_here:

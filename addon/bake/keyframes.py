@@ -144,6 +144,22 @@ def remove_keys_in_range(fcurve: bpy.types.FCurve, start: float, end: float) -> 
     return int(doomed.size)
 
 
+def evaluate_channels(obj: bpy.types.Object, channels: Sequence[Channel], frames: NDArray[np.float64]) -> NDArray[np.float64]:
+    """What the object's F-Curves of ``channels`` give at ``frames``, shape (F, len(channels)).
+
+    Blender's own evaluation (handles, interpolation, easing), one call per frame and
+    channel: there is no bulk evaluation in the API.
+    """
+    out = np.empty((len(frames), len(channels)), dtype=np.float64)
+    for j, ch in enumerate(channels):
+        fc = compat.find_fcurve(obj, ch.data_path, ch.index)
+        if fc is None:
+            raise KeyError(f"{obj.name!r} has no F-Curve {ch.label}")
+        evaluate = fc.evaluate
+        out[:, j] = [evaluate(float(f)) for f in frames]
+    return out
+
+
 def write_channels(
     obj: bpy.types.Object,
     frames: NDArray[np.float64],

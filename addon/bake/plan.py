@@ -87,6 +87,8 @@ class ObjectPlan:
         Write rotation as quaternions (else Euler angles in the object's order).
     interpolation : {"BEZIER", "LINEAR"}
         Blender's interpolation of the keys written.
+    step : int
+        A key every ``step`` frames (and on the last).
     replace : bool
         Replace the user's keys in the baked channels and range.
     """
@@ -99,6 +101,7 @@ class ObjectPlan:
     up: Input | None
     quaternion: bool
     interpolation: str
+    step: int
     replace: bool
 
     @property
@@ -181,6 +184,7 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache) -> Obj
         up=_up(obj, opts.up_reference),
         quaternion=opts.rotation == "quaternion",
         interpolation="LINEAR" if opts.interpolation == "linear" else "BEZIER",
+        step=opts.step,
         replace=bool(opts.replace),
     )
 

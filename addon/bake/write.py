@@ -11,8 +11,12 @@ from __future__ import annotations
 import json
 
 import bpy
+import numpy as np
 
+from ...core.messages import Message
+from ...core.motion.keying import errors_between_keys, key_indices
 from ...core.paths.conversion import to_cubic_bezier
+from ...core.rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from .. import compat
 from ..scene.curves import new_bezier_curve
 from ..settings.options import store_options
@@ -46,9 +50,13 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         settings_of(obj).record.created_action = created
     _record(s, held, action)
     obj.rotation_mode = s.rotation_mode
-    keyframes.write_channels(obj, s.motion.frames, s.channels, p.interpolation)
+    keyed = key_indices(len(s.motion.frames), p.step)
+    channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
+    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation)
     store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
-    _report(s)
+    _report(s, len(keyed))
+    if len(keyed) < len(s.motion.frames):
+        _report_error_between_keys(s)
 
 
 def _remember_static(obj: bpy.types.Object) -> None:
@@ -88,11 +96,13 @@ def _record(s: Sampled, held: list[dict], action: bpy.types.Action) -> None:
     rec.slot_identifier = compat.slot_identifier(obj)
 
 
-def _report(s: Sampled) -> None:
+def _report(s: Sampled, keys: int) -> None:
     """The object's report, and the facts the panel shows from its record."""
     report, motion, rec = s.plan.report, s.motion, settings_of(s.plan.obj).record
     report.status = "baked"
     report.frames_written = len(motion.frames)
+    report.step, report.keys_written = s.plan.step, keys
+    report.max_error_between_keys = report.max_angle_error_between_keys = 0.0
     report.path_length = motion.path_length
     report.max_speed_deviation = motion.max_speed_deviation
     report.orientation = s.plan.spec.orientation.to_text()
@@ -102,3 +112,22 @@ def _report(s: Sampled) -> None:
     rec.max_angular_velocity = motion.max_angular_velocity
     rec.max_angular_velocity_frame = motion.max_angular_velocity_frame or 0
     rec.warnings_json = json.dumps(report.warnings)
+
+
+def _report_error_between_keys(s: Sampled) -> None:
+    """How far the keyed motion strays from the exact one at the frames without keys."""
+    obj, frames = s.plan.obj, s.motion.frames
+    exact = np.column_stack([c.values for c in s.channels])
+    keyed = keyframes.evaluate_channels(obj, s.channels, frames)
+    if s.rotation_mode == "QUATERNION":
+        exact_q, keyed_q = exact[:, 3:7], keyed[:, 3:7]
+    else:
+        exact_q = quaternion_from_matrix(matrix_from_euler(exact[:, 3:6], s.rotation_mode))
+        keyed_q = quaternion_from_matrix(matrix_from_euler(keyed[:, 3:6], s.rotation_mode))
+    distance, angle = errors_between_keys(exact[:, :3], keyed[:, :3], exact_q, keyed_q)
+    report = s.plan.report
+    report.max_error_between_keys, report.max_angle_error_between_keys = distance, angle
+    report.add_messages([Message.info(
+        f"A key every {s.plan.step} frames: the motion between keys is within {distance:.3g} of the exact one "
+        f"and {angle:.3g}° of its rotation."
+    )])

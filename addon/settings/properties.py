@@ -331,6 +331,7 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     up_axis: EnumProperty(name="Up", items=AXIS_ITEMS, default="AUTO")
     rotation: panel_property("rotation", items=ROTATION_ITEMS)
     interpolation: panel_property("interpolation", items=INTERPOLATION_ITEMS)
+    step: panel_property("step")
     replace: panel_property("replace")
     record: PointerProperty(type=PATHGLIDE_PG_bake_record)
 

@@ -172,6 +172,11 @@ class BakeOptions:
         "interpolation of the keys between frames: bezier (automatic handles, as Bake Action) or linear",
         "keys", panel="interpolation", label="Interpolation", generated=True, preset="motion",
     )
+    step: int = option(
+        1, Whole(1), "write a key every N frames (and on the last frame); the report gives the largest "
+        "error of the motion between keys", "keys", unit="frames", metavar="N", panel="step", label="Key Every",
+        generated=True,
+    )
     replace: bool = option(
         False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "
         "stops and says which keys are in the way)", "keys", panel="replace", label="Replace Keys", generated=True,

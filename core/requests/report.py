@@ -6,7 +6,8 @@ JSON form (one entry per object)::
       "pathglide": "0.1.0", "blender": "4.5.17", "ok": true,
       "objects": [
         {"object": "Drone.001", "status": "baked", "path": "FlightPath", "spline": 0,
-         "frame_start": 1, "frame_end": 250, "frames_written": 250,
+         "frame_start": 1, "frame_end": 250, "frames_written": 250, "step": 1,
+         "keys_written": 250, "max_error_between_keys": 0.0, "max_angle_error_between_keys": 0.0,
          "path_length": 18.61248226, "max_speed_deviation": 3.1e-12,
          "orientation": "rmf:bank=1", "max_angular_velocity": 41.2,
          "max_angular_velocity_frame": 118,
@@ -39,7 +40,16 @@ class ObjectReport:
     spline : int or None
     frame_start, frame_end : int or None
     frames_written : int
-        Keys written per channel (0 when failed).
+        Frames baked (0 when failed).
+    step : int
+        A key every ``step`` frames (and on the last).
+    keys_written : int
+        Keys written per channel.
+    max_error_between_keys : float or None
+        Largest distance between the keyed motion and the exact one, at the frames
+        without keys (scene units of the object's own space; 0 with a key per frame).
+    max_angle_error_between_keys : float or None
+        Largest angle between the keyed rotation and the exact one there, degrees.
     path_length : float or None
         Length of the followed path, scene units.
     max_speed_deviation : float or None
@@ -64,6 +74,10 @@ class ObjectReport:
     frame_start: int | None = None
     frame_end: int | None = None
     frames_written: int = 0
+    step: int = 1
+    keys_written: int = 0
+    max_error_between_keys: float | None = None
+    max_angle_error_between_keys: float | None = None
     path_length: float | None = None
     max_speed_deviation: float | None = None
     orientation: str | None = None
