@@ -32,11 +32,11 @@ from . import tangent, frenet, rmf, look_at, look_ahead, keys  # noqa: F401
 # isort: on
 from .inputs import OrientationInputs
 from .orient import Oriented, orient
-from .spec import BASES, ORIENTATIONS, PLACEHOLDER_KEYS, Orientation
+from .spec import BASES, ORIENTATIONS, Orientation
 
 #: Every orientation method's name, in registration order.
 METHODS: tuple[str, ...] = tuple(ORIENTATIONS.names())
 
 __all__ = [
-    "BASES", "METHODS", "ORIENTATIONS", "PLACEHOLDER_KEYS", "Orientation", "OrientationInputs", "Oriented", "orient",
+    "BASES", "METHODS", "ORIENTATIONS", "Orientation", "OrientationInputs", "Oriented", "orient",
 ]

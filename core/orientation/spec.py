@@ -53,12 +53,6 @@ BASES = ("tangent", "fixed-up", "frenet", "rmf")
 KEYS_BY = ("frame", "distance")
 ROLL_BY = ("time", "distance")
 
-#: One identity key: stands in for keys that an object will give at bake time, so the
-#: rest of a ``keys`` orientation can be checked (and shown in the panel) before then.
-#: No longer needed for that (``keys`` may be missing until :func:`.orient.orient`);
-#: kept for the callers that still pass it.
-PLACEHOLDER_KEYS: tuple[tuple[float, ...], ...] = ((0.0, 1.0, 0.0, 0.0, 0.0),)
-
 
 @dataclasses.dataclass(frozen=True)
 class Orientation:
