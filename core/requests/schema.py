@@ -53,7 +53,7 @@ class Option:
     Attributes
     ----------
     name : str
-        The field name, the TOML key and the Python keyword (``"join_splines"``).
+        The field name, the TOML key and the Python keyword (``"fit_order"``).
     value : Value
         How values are checked and read (:mod:`.values`).
     help : str
@@ -63,7 +63,7 @@ class Option:
     unit : str
         The unit of a number (``"frames"``, ``"scene units per second"``), if any.
     flag : str or None
-        The command-line flag; ``""`` derives ``--join-splines`` from the name, None
+        The command-line flag; ``""`` derives ``--fit-order`` from the name, None
         means the option is not on the command line.
     metavar : str
         The command line's placeholder (default: the value kind's).
@@ -104,7 +104,7 @@ class Option:
         return self.label or self.name.replace("_", " ").title()
 
     def spelled(self, frontend: Frontend) -> str | None:
-        """The option's name in a front end (``--join-splines``, ``"Join Splines"``), or None
+        """The option's name in a front end (``--replace``, ``"Replace Keys"``), or None
         when that front end has no control of its own for it."""
         if frontend == "cli":
             return self.cli_flag
