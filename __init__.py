@@ -18,10 +18,10 @@ from __future__ import annotations
 from importlib import import_module
 from typing import Any
 
-from .core.version import __version__
-
-# Public names that need Blender, imported on first use.
+# Public names imported on first use: the ones that need Blender, and the version (so
+# that importing this file on its own, as test collectors do, imports nothing else).
 _LAZY = {
+    "__version__": ".core.version",
     "bake": ".addon.api",
     "clear_bake": ".addon.api",
     "smooth": ".addon.api",
@@ -29,7 +29,7 @@ _LAZY = {
     "main": ".addon.cli",
 }
 
-__all__ = ["__version__", "register", "unregister", *sorted(_LAZY)]
+__all__ = ["register", "unregister", *sorted(_LAZY)]
 
 
 def __getattr__(name: str) -> Any:
