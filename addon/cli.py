@@ -239,9 +239,10 @@ def _requests(args: argparse.Namespace) -> list:
         return [BakeRequest(list(e.objects), e.options, e.where) for e in entries]
     if not args.objects:
         raise _UsageError("name the objects to bake with --object NAME (or use --spec)")
-    if args.path is None and args.fit_positions is None and args.fit_object is None:
+    options = _options_from_args(args, presets)
+    if not options.names_a_path:
         raise _UsageError("name the curve to follow with --path NAME (or use --fit-positions, --fit-object or --spec)")
-    return [BakeRequest(list(args.objects), _options_from_args(args, presets))]
+    return [BakeRequest(list(args.objects), options)]
 
 
 def _print_report(report: BakeReport) -> None:

@@ -269,6 +269,11 @@ class BakeOptions:
         return self.resolved_orientation.method
 
     @property
+    def names_a_path(self) -> bool:
+        """Whether the options say what to follow: a path, points, or positions to fit."""
+        return any(v is not None for v in (self.path, self.path_points, self.fit_positions, self.fit_object))
+
+    @property
     def up_reference(self) -> UpReference | None:
         """The up reference, or ``None`` for world +Z."""
         return self.up

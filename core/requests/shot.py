@@ -116,9 +116,11 @@ def parse_shot(
         # Later tables win: [defaults] < preset < this [[bake]].
         merged = {**defaults_table, **preset_values, **table}
         options = read_options(merged, where, base_dir=base_dir)
-        if options.path is None and options.path_points is None:
+        if not options.names_a_path:
             raise SpecError(
-                f"{where}: no 'path'; name the curve to follow (or give 'path_points') here or in [defaults].", "path"
+                f"{where}: no 'path'; name the curve to follow (or give 'path_points', 'fit_positions' or "
+                "'fit_object') here or in [defaults].",
+                "path",
             )
         entries.append(ShotEntry(tuple(objects), options, where))
     return entries

@@ -252,3 +252,22 @@ def test_cli_takes_signed_values_and_no_abbreviated_flags(tmp_path):
     assert main(common + ["--orientation", "look-at", "--look-at", "-1,2,-3", "--up", "-Y", "--forward-axis", "-Z"]) == 0
     # The old flags must not be taken for abbreviations of the new ones.
     assert main(common + ["--forward", "-Z"]) == 2
+
+
+def test_a_shot_file_fits_to_a_track(tmp_path):
+    """fit_positions in a shot file (a CSV next to it): a new curve, and the object follows the recorded timing."""
+    src = make_input(tmp_path)
+    t = np.linspace(0.0, 2.0, 25)
+    rows = np.column_stack([t, 3 * t, np.sin(t), 0.5 * t])
+    (tmp_path / "track.csv").write_text("t,x,y,z\n" + "".join(",".join(f"{v:.9g}" for v in r) + "\n" for r in rows))
+    spec = tmp_path / "shot.toml"
+    spec.write_text('[[bake]]\nobjects = ["Drone.000"]\nfit_positions = "track.csv"\nstart = 1\n')
+    out, rep = tmp_path / "o.blend", tmp_path / "r.json"
+    assert main(["bake", str(src), "-o", str(out), "--spec", str(spec), "--report", str(rep)]) == 0
+    (entry,) = json.loads(rep.read_text())["objects"]
+    assert entry["status"] == "baked" and entry["frame_end"] == 49  # 2 s at 24 frames per second
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    assert "Drone.000FitPath" in bpy.data.objects
+    drone = bpy.data.objects["Drone.000"]
+    bpy.context.scene.frame_set(49)
+    np.testing.assert_allclose(drone.matrix_world.translation, rows[-1, 1:], atol=0.05)

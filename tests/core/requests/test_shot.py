@@ -69,3 +69,16 @@ def test_load_shot_reads_files(tmp_path):
     assert len(load_shot(path, load_presets())) == 2
     with pytest.raises(SpecError, match="cannot read the spec file"):
         load_shot(tmp_path / "missing.toml")
+
+
+def test_a_fit_is_something_to_follow(tmp_path):
+    """A [[bake]] may fit a path to positions (inline or a CSV file) or to an object, instead of naming a path."""
+    (tmp_path / "track.csv").write_text("t,x,y,z\n0,0,0,0\n1,1,0,0\n2,2,1,0\n3,3,1,1\n")
+    text = (
+        '[[bake]]\nobjects = ["A"]\nfit_positions = "track.csv"\n'
+        '[[bake]]\nobjects = ["B"]\nfit_positions = [[0, 0, 0, 0], [1, 1, 0, 0], [2, 2, 1, 0]]\n'
+        '[[bake]]\nobjects = ["C"]\nfit_object = "KeyedEmpty"\n'
+    )
+    a, b, c = parse_shot(text, "s.toml", base_dir=tmp_path)
+    assert a.options.fit_positions[-1] == (3.0, 3.0, 1.0, 1.0)
+    assert len(b.options.fit_positions) == 3 and c.options.fit_object == "KeyedEmpty"
