@@ -80,6 +80,10 @@ def _article(word: str) -> str:
     return "an" if word[:1] in "aeiou" else "a"
 
 
+#: Object types :func:`read_path` follows: curves, Curves objects and mesh edge chains.
+PATH_OBJECT_TYPES = ("CURVE", "CURVES", "MESH")
+
+
 def read_path(
     obj: bpy.types.Object,
     spline: int | None = None,

@@ -28,6 +28,7 @@ from ...core.requests.schema import Option
 from ...core.requests.values import Choice, Switch, Whole
 from ...core.timing import TIMINGS, timing_names
 from ..compat import pointer_poll
+from ..scene.paths import PATH_OBJECT_TYPES
 from .orientation import (
     BASE_ITEMS,
     OBJECT_AXIS_ITEMS,
@@ -146,8 +147,9 @@ def set_generated_values(settings: Any, values: dict[str, Any]) -> None:
         setattr(settings, str(option.panel), str(value).upper() if isinstance(option.value, Choice) else value)
 
 
-def _is_curve(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
-    return obj.type == "CURVE"
+def is_path_object(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> bool:
+    """The panel's path picker offers what the bake can follow: curves, Curves, mesh chains."""
+    return obj.type in PATH_OBJECT_TYPES
 
 
 class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
@@ -205,7 +207,8 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     """How one object travels along its path."""
 
     path: PointerProperty(
-        name="Path", type=bpy.types.Object, description="Curve object to travel along", **pointer_poll(_is_curve)
+        name="Path", type=bpy.types.Object, description="The curve, Curves object or mesh edge chain to travel along",
+        **pointer_poll(is_path_object),
     )
     spline: IntProperty(
         name="Spline", min=0, default=0, description="Which spline of the curve to follow (0 is the first)"

@@ -223,3 +223,13 @@ def test_orientation_keys_given_as_rows_survive_the_panel_round_trip():
     before = scenes.world_matrices(obj, [1, 20, 40])
     bake([BakeRequest([obj], again)])  # re-bake from the panel's settings: the same motion
     np.testing.assert_allclose(scenes.world_matrices(obj, [1, 20, 40]), before, atol=1e-6)
+
+
+def test_the_path_picker_offers_every_kind_of_path():
+    from pathglide.addon.settings.properties import is_path_object
+
+    settings = scenes.empty("Rider").pathglide
+    mesh = scenes.mesh_chain("Chain", np.array([[0, 0, 0], [1, 0, 0], [2, 1, 0]], float))
+    curves = scenes.curves_object([[0, 0, 0], [1, 1, 0], [2, 0, 1], [3, 1, 1]])
+    assert all(is_path_object(settings, o) for o in (scenes.bezier_curve("Path"), mesh, curves))
+    assert not is_path_object(settings, scenes.camera("Cam"))
