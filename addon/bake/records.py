@@ -122,6 +122,10 @@ def _clear(obj: bpy.types.Object) -> None:
         compat.unassign_action(obj)
         if action.users == 0:
             bpy.data.actions.remove(action)
+    ad = obj.animation_data
+    if rec.created_animation_data and ad is not None and ad.action is None and not len(ad.drivers) and not len(ad.nla_tracks):
+        # The first bake added the animation data; nothing else uses it now.
+        obj.animation_data_clear()
     # Static values come back component by component: a user's curve on location X
     # must not keep the baked Y and Z.
     remaining = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}

@@ -39,6 +39,7 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     if rebake:
         # Our previous keys go first, wherever they were, and the user's keys the last
         # bake replaced come back.
+        _say_what_a_rebake_removes(s)
         take_back(obj)
     elif not settings_of(obj).record.is_baked:
         _remember_static(obj)
@@ -59,9 +60,21 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         _report_error_between_keys(s)
 
 
+def _say_what_a_rebake_removes(s: Sampled) -> None:
+    """A re-bake replaces the previous bake: say so when that removes keys outside the new range."""
+    rec, spec = settings_of(s.plan.obj).record, s.plan.spec
+    if rec.frame_start < spec.frame_start or rec.frame_end > spec.frame_end:
+        s.plan.report.add_messages([Message.warning(
+            f"{s.plan.obj.name!r} was baked on frames {rec.frame_start}-{rec.frame_end}; this bake of frames "
+            f"{spec.frame_start}-{spec.frame_end} replaces it, so its keys outside {spec.frame_start}-"
+            f"{spec.frame_end} are gone (Clear Bake and Undo still restore what was there before Pathglide)."
+        )])
+
+
 def _remember_static(obj: bpy.types.Object) -> None:
     """On the first bake, what it changes besides keys, for Clear Bake to restore."""
     rec = settings_of(obj).record
+    rec.created_animation_data = obj.animation_data is None
     rec.previous_rotation_mode = obj.rotation_mode
     rec.previous_location = obj.location
     rec.previous_rotation_quaternion = obj.rotation_quaternion

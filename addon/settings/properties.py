@@ -169,6 +169,9 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     action_name: StringProperty(name="Action", description="Action the keys were written into")
     slot_identifier: StringProperty(name="Slot", description="Action slot the keys were written into (4.4+)")
     created_action: BoolProperty(name="Created Action", description="The bake created the action")
+    created_animation_data: BoolProperty(
+        name="Created Animation Data", description="The object had no animation data before the first bake"
+    )
     previous_rotation_mode: StringProperty(name="Previous Rotation Mode")
     # Static values from before the first bake, restored by Clear Bake (evaluating the
     # baked animation overwrites them).

@@ -95,8 +95,13 @@ def test_rebaking_another_range_removes_the_old_keys():
     path = scenes.bezier_curve("Path")
     obj = scenes.empty()
     pathglide.bake(obj, path, frames=(1, 60))
-    pathglide.bake(obj, path, frames=(30, 40))
+    report = pathglide.bake(obj, path, frames=(30, 40))
     np.testing.assert_array_equal(scenes.keys(obj, "location", 0)[:, 0], np.arange(30, 41))
+    # Said, not silent: the first bake's keys outside the new range are gone.
+    assert any("was baked on frames 1-60; this bake of frames 30-40 replaces it" in w
+               for w in report["objects"][0]["warnings"])
+    same = pathglide.bake(obj, path, frames=(30, 40))
+    assert not any("replaces it" in w for w in same["objects"][0]["warnings"])
     rec = obj.pathglide.record
     assert (rec.frame_start, rec.frame_end) == (30, 40)
 
@@ -121,7 +126,7 @@ def test_clear_bake_restores_the_object():
     bpy.context.scene.frame_set(15)
     assert obj.rotation_mode == "QUATERNION"
     assert pathglide.clear_bake(obj) == ["Follower"]
-    assert obj.animation_data.action is None
+    assert obj.animation_data is None  # the bake made it; nothing is left in it
     assert not bpy.data.actions
     assert obj.rotation_mode == "YZX"
     np.testing.assert_allclose(obj.location, (1, 2, 3), atol=1e-6)
