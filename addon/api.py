@@ -30,6 +30,7 @@ import numpy as np
 
 from ..core.errors import InvalidParameterError
 from ..core.requests.options import OPTIONS, read_options
+from ..core.requests.report import BakeReport
 from ..core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
 from .bake import BakeRequest, resolve_objects
 from .bake import bake as _bake
@@ -67,7 +68,7 @@ def _keywords(values: Mapping[str, Any]) -> dict[str, Any]:
     return {k: _plain(v) for k, v in values.items()}
 
 
-def bake(objects: Any, path: Any = None, *, scene: bpy.types.Scene | None = None, **options: Any) -> dict[str, Any]:
+def bake(objects: Any, path: Any = None, *, scene: bpy.types.Scene | None = None, **options: Any) -> BakeReport:
     """Bake objects along a curve as keyframes."""
     ensure_registered(at_exit=True)
     scene = _scene(scene)
@@ -87,8 +88,7 @@ def bake(objects: Any, path: Any = None, *, scene: bpy.types.Scene | None = None
     elif path is not None:
         values["path"] = _plain(path)
     opts = read_options(values, "", unknown="keyword", error=InvalidParameterError)
-    report = _bake([BakeRequest(names, opts)], scene=scene)
-    return report.to_dict()
+    return _bake([BakeRequest(names, opts)], scene=scene)
 
 
 # What inspect.signature and help() show; mypy does not know that functions have __signature__.
@@ -117,10 +117,11 @@ scene : bpy.types.Scene, optional
 
 Returns
 -------
-dict
-    The report, as ``pathglide bake --report`` writes it: ``{{"ok": True,
-    "objects": [{{"object": ..., "path_length": ..., "frames_written": ...,
-    "max_speed_deviation": ..., "warnings": [...]}}, ...]}}``.
+BakeReport
+    What happened to each object (the same type as ``BakeError.report``), read by
+    attribute (``report.objects[0].path_length``) or by key as the JSON that
+    ``pathglide bake --report`` writes (``report["objects"][0]["path_length"]``);
+    ``report.to_dict()`` is that JSON.
 
 Raises
 ------

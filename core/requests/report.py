@@ -1,5 +1,10 @@
 """The bake report: what happened to each object, as the API returns it and ``--report`` writes it.
 
+``pathglide.bake`` returns a :class:`BakeReport` and ``pathglide.BakeError.report`` is
+one too: read it by attribute (``report.objects[0].path_length``) or by key, as its
+JSON (``report["objects"][0]["path_length"]``); :meth:`BakeReport.to_dict` gives the
+JSON itself.
+
 JSON form (one entry per object)::
 
     {
@@ -26,8 +31,27 @@ from ..messages import Message
 Status = Literal["baked", "failed"]
 
 
+class _ReadsAsItsJson:
+    """Read a report by key, as its JSON form (``report["ok"]``), as well as by attribute."""
+
+    def to_dict(self) -> dict[str, Any]:
+        raise NotImplementedError
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self.keys():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def keys(self) -> list[str]:
+        """The keys of the JSON form."""
+        return list(self.to_dict())
+
+    def get(self, key: str, default: Any = None) -> Any:
+        return self[key] if key in self.keys() else default
+
+
 @dataclasses.dataclass
-class ObjectReport:
+class ObjectReport(_ReadsAsItsJson):
     """Outcome for one object.
 
     Attributes
@@ -98,7 +122,7 @@ class ObjectReport:
 
 
 @dataclasses.dataclass
-class BakeReport:
+class BakeReport(_ReadsAsItsJson):
     """Outcome of one bake call (one or many objects)."""
 
     objects: list[ObjectReport] = dataclasses.field(default_factory=list)

@@ -1346,6 +1346,8 @@ def file_state() -> str:
 
 
 def _messages(report: Any) -> list[str]:
+    if hasattr(report, "to_dict"):  # a BakeReport
+        report = report.to_dict()
     if isinstance(report, dict) and "objects" in report:
         return [m for o in report["objects"] for m in o.get("warnings", []) + o.get("info", [])]
     if isinstance(report, dict):

@@ -26,7 +26,11 @@ def test_api_report_is_the_cli_report(tmp_path):
     api = pathglide.bake("Drone", "Path", frames=(1, 30), timing="constant")
     for key in ("input", "output"):
         cli.pop(key)
-    assert api == cli
+    assert api.to_dict() == cli
+    # One type for what bake returns and what BakeError carries, read by key as its JSON too.
+    assert isinstance(api, pathglide.core.requests.report.BakeReport)
+    assert api["objects"][0]["path_length"] == api.objects[0].path_length == cli["objects"][0]["path_length"]
+    assert api["ok"] is True and api.get("missing") is None
 
 
 def test_bake_error_carries_the_report():
