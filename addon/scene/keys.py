@@ -13,7 +13,7 @@ from .. import compat
 from .transforms import world_matrices_over_frames
 
 
-def _key_frames(obj: bpy.types.Object, prefixes: tuple[str, ...]) -> set[float]:
+def key_frames(obj: bpy.types.Object, prefixes: tuple[str, ...]) -> set[float]:
     """Frames of the object's keys on channels whose data path starts with a prefix."""
     ad = obj.animation_data
     frames: set[float] = set()
@@ -37,7 +37,7 @@ def keyed_positions(scene: bpy.types.Scene, obj: bpy.types.Object) -> NDArray[np
     PathError
         The object has no location keys.
     """
-    frames = _key_frames(obj, ("location", "delta_location"))
+    frames = key_frames(obj, ("location", "delta_location"))
     if len(frames) < 2:
         raise PathError(f"{obj.name!r} has no location keys to fit to (it needs at least two).", "fit_object")
     ordered = sorted(frames)
@@ -59,7 +59,7 @@ def keyed_rotations(scene: bpy.types.Scene, obj: bpy.types.Object) -> tuple[tupl
     PathError
         The object has no rotation keys.
     """
-    frames = {int(round(f)) for f in _key_frames(obj, ("rotation_", "delta_rotation_"))}
+    frames = {int(round(f)) for f in key_frames(obj, ("rotation_", "delta_rotation_"))}
     if not frames:
         raise PathError(
             f"{obj.name!r} has no rotation keys to take orientation keys from; key its rotation at a few frames.",

@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 from typing import cast
 
@@ -27,9 +28,10 @@ from ...core.requests.tables import read_points
 from .. import compat
 from .arrays import point_array
 from .context import current_scene
+from .keys import key_frames
 from .objects import find_object
 from .paths import mesh_chain
-from .transforms import to_world, world_matrices_over_frames
+from .transforms import ancestors, to_world, world_matrices_over_frames
 
 GEOMETRY_TYPES = ("MESH", "CURVE", "CURVES", *compat.GREASE_PENCIL_TYPES)
 
@@ -127,15 +129,31 @@ def _motion_source(obj: bpy.types.Object, frames: tuple[int, int] | None, scene:
         if isinstance(frames, (str, bytes)) or not hasattr(frames, "__len__") or len(frames) != 2:
             raise InvalidParameterError(f"`frames` must be (start, end), got {frames!r}.", "frames")
         frames = (whole_number(frames[0], "frames", -(2**20)), whole_number(frames[1], "frames", -(2**20)))
-    start, end = frames if frames is not None else (scene.frame_start, scene.frame_end)
+    how = ""
+    if frames is not None:
+        start, end = frames
+    else:
+        start, end, how = _motion_range(obj, scene)
     if end <= start:
         raise InvalidParameterError(f"The frame range {start}-{end} is empty; the end must come after the start.", "frames")
     frame_list = np.arange(int(start), int(end) + 1)
     pts = world_matrices_over_frames(scene, [obj], frame_list)[name][:, :3, 3].copy()
     if np.ptp(pts, axis=0).max() == 0.0:
         raise PathError(f"{name!r} does not move in frames {start}-{end}; there is no motion to smooth.", "source")
-    return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}", frame_list, obj,
+    return SmoothSource(name, pts, False, f"the motion of {name!r} in frames {start}-{end}{how}", frame_list, obj,
                         frame_list.astype(np.float64))
+
+
+def _motion_range(obj: bpy.types.Object, scene: bpy.types.Scene) -> tuple[int, int, str]:
+    """The frames a motion is smoothed over when none are given: where the object (or a
+    parent) is keyed, else the scene's range -- a camera keyed on 1-120 in a 250-frame
+    scene has no motion after 120, and smoothing 130 still points would drag the end."""
+    frames: set[float] = set()
+    for o in [obj, *ancestors(obj)]:
+        frames |= key_frames(o, ("",))
+    if len(frames) >= 2:
+        return int(math.floor(min(frames))), int(math.ceil(max(frames))), " (its keyed range)"
+    return scene.frame_start, scene.frame_end, " (the scene's range)"
 
 
 def _mesh_source(obj: bpy.types.Object) -> SmoothSource:

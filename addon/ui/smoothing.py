@@ -7,6 +7,7 @@ from typing import Any
 import bpy
 
 from ...core.errors import PathglideError
+from ...core.requests.smooth import SMOOTH_OPTIONS
 from ...core.smoothing import SmoothingOptions
 from .. import compat
 from ..bake.smooth import smooth
@@ -59,7 +60,10 @@ class PATHGLIDE_OT_smooth_path(bpy.types.Operator):
     )
     bl_options = {"REGISTER", "UNDO"}
 
-    method: bpy.props.EnumProperty(name="Method", items=_METHOD_ITEMS, default="GAUSSIAN")
+    # One default for the panel, the command line and Python: the schema's.
+    method: bpy.props.EnumProperty(
+        name="Method", items=_METHOD_ITEMS, default=SMOOTH_OPTIONS.defaults["method"].method.upper()
+    )
     passes: bpy.props.IntProperty(name="Passes", default=1, min=1, soft_max=50, max=10_000)
     width: bpy.props.FloatProperty(
         name="Width", default=2.0, min=0.01, soft_max=50.0, precision=2,

@@ -346,3 +346,25 @@ def test_cli_csv_and_bad_usage(tmp_path, capsys):
     assert main(["smooth", str(src), "--source", "Nope", "-o", str(tmp_path / "y.blend")]) == 1
     assert "There is no object called 'Nope'" in capsys.readouterr().err
     assert not (tmp_path / "y.blend").exists()
+
+
+def test_a_motion_is_smoothed_over_its_keyed_range_by_default():
+    """A camera keyed on 1-60 in a 250-frame scene: 60 points, not 250 (190 of them standing still)."""
+    cam, _ = shaky_camera()
+    bpy.context.scene.frame_end = 250
+    report = pathglide.smooth("HandHeld")
+    assert report["points"] == 60 and "frames 1-60 (its keyed range)" in report["description"]
+    assert pathglide.smooth("HandHeld", frames=(1, 100), name="Longer")["points"] == 100
+    still = scenes.camera("Still")
+    still.parent = cam  # moved only by its (keyed) parent
+    assert pathglide.smooth("Still", animation=True)["points"] == 60
+
+
+def test_one_default_method_in_every_front_end():
+    import inspect
+
+    from pathglide.core.requests.smooth import SMOOTH_OPTIONS
+
+    panel = bpy.ops.pathglide.smooth_path.get_rna_type().properties["method"].default
+    python = inspect.signature(pathglide.smooth).parameters["method"].default
+    assert panel.lower() == SMOOTH_OPTIONS.defaults["method"].method == python == "average"
