@@ -61,22 +61,22 @@ class BakeOptions:
     # ------------------------------------------------------------------ what to follow
     path: str | None = option(
         None, Name(), "curve object to follow (a Bézier, Poly or NURBS curve, a mesh edge chain, a Curves object)",
-        "path", panel="path", label="Path",
+        "path", panel="path", label="Path", place="Pathglide",
     )
     spline: int | None = option(
         None, Whole(0, "a spline index (0, 1, ...)"),
         "which spline of a curve with several to follow (default: the first, and a note when there are more)",
-        "path", panel="spline", label="Spline",
+        "path", panel="spline", label="Spline", place="Pathglide",
     )
     join_splines: bool = option(
         False, Switch(), "follow every spline of the path one after another (gaps are bridged and reported)",
-        "path", panel="join_splines", label="Join Splines", generated=True,
+        "path", panel="join_splines", label="Join Splines", place="Pathglide", generated=True,
     )
     family: Family | None = option(
         None, family_value(),
         "how points become a path (a mesh's vertices, path_points): linear, catmull-rom, kochanek-bartels, "
         "natural-cubic, bspline, parabolic, lagrange (default: linear for meshes, centripetal catmull-rom for points)",
-        "path", panel="family", label="Through Vertices",
+        "path", panel="family", label="Through Vertices", place="Pathglide",
     )
     path_points: tuple[Point, ...] | None = option(
         None, Points(), "world-space points to pass through, instead of a path object", "path", flag=None,
@@ -97,7 +97,7 @@ class BakeOptions:
     # ------------------------------------------------------------------ when
     frames: tuple[int, int] | None = option(
         None, FrameRange(), "first and last frame, inclusive (default: the scene's frame range)", "frames",
-        panel="frame_start", label="Frame Range",
+        panel="frame_start", label="Frame Range", place="Pathglide",
     )
     start: int | None = option(
         None, Frame(), "first frame, with duration, arrive or speed (default: the scene's start)", "frames",
@@ -115,7 +115,7 @@ class BakeOptions:
         SineEase(), timing_value(FACTORY_TIMINGS.lookup),
         "distance-time function or timing preset: constant, sine, sine-cruise:k1=0.2,k2=0.8, parabolic, cubic, "
         "Blender's easings (quad-in-out, back-out:overshoot=2, ...), backs-up, ...",
-        "timing", panel="timing", label="Function", preset="timing",
+        "timing", panel="timing", label="Function", place="Timing", preset="timing",
     )
     timing_keys: Rows | None = option(
         None, TIMING_KEYS, "timing keys t,s[,v[,a]] (normalised); replace the timing function", "timing",
@@ -135,19 +135,19 @@ class BakeOptions:
     )
     look_at: str | Point | None = option(
         None, NameOrPoint(), "centre of interest: an object, a point, or a curve travelled (with along=true)",
-        "orientation", panel="look_at_object", label="Target Object",
+        "orientation", panel="look_at_object", label="Target", place="Centre of Interest",
     )
     up: UpReference | None = option(
         None, Up(), "up reference: a world axis, a direction, an object (up towards it; a curve: U(s)), or an "
-        "object's axis NAME:AXIS (default: world +Z)", "orientation", panel="up_kind", label="Up",
+        "object's axis NAME:AXIS (default: world +Z)", "orientation", panel="up_kind", label="Up", place="Orientation",
     )
     forward_axis: str = option(
         "AUTO", Axis(), "local axis sent forward: +X ... -Z, or AUTO (-Z for cameras and lights, else +Y)",
-        "orientation", panel="forward_axis", label="Forward", preset="motion",
+        "orientation", panel="forward_axis", label="Forward", place="Orientation", preset="motion",
     )
     up_axis: str = option(
         "AUTO", Axis(), "local axis sent up: +X ... -Z, or AUTO (+Y for cameras and lights, else +Z)",
-        "orientation", panel="up_axis", label="Up", preset="motion",
+        "orientation", panel="up_axis", label="Up Axis", place="Orientation", preset="motion",
     )
     roll_keys: Rows | None = option(
         None, Table(("x", "degrees"), 2), "roll keys x,degrees on top of the orientation (x: normalised time, or "
@@ -159,27 +159,27 @@ class BakeOptions:
     )
     orientation_keys_object: str | None = option(
         None, Name(), "take the keys orientation's keys from this object's keyed rotation", "orientation",
-        flag="--orientation-keys-from", panel="keys_object", label="Keys From",
+        flag="--orientation-keys-from", panel="keys_object", label="Keys From", place="Orientation",
     )
 
     # ------------------------------------------------------------------ the keys written
     rotation: str = option(
         "quaternion", Choice(ROTATION_FORMATS), "rotation channels written (Euler angles are kept continuous)",
-        "keys", panel="rotation", label="Rotation", generated=True, preset="motion",
+        "keys", panel="rotation", label="Rotation", place="Bake", generated=True, preset="motion",
     )
     interpolation: str = option(
         "bezier", Choice(INTERPOLATIONS),
         "interpolation of the keys between frames: bezier (automatic handles, as Bake Action) or linear",
-        "keys", panel="interpolation", label="Interpolation", generated=True, preset="motion",
+        "keys", panel="interpolation", label="Interpolation", place="Bake", generated=True, preset="motion",
     )
     step: int = option(
         1, Whole(1), "write a key every N frames (and on the last frame); the report gives the largest "
-        "error of the motion between keys", "keys", unit="frames", metavar="N", panel="step", label="Key Every",
+        "error of the motion between keys", "keys", unit="frames", metavar="N", panel="step", label="Key Every", place="Bake",
         generated=True,
     )
     replace: bool = option(
         False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "
-        "stops and says which keys are in the way)", "keys", panel="replace", label="Replace Keys", generated=True,
+        "stops and says which keys are in the way)", "keys", panel="replace", label="Replace Keys", place="Bake", generated=True,
     )
 
     def __post_init__(self) -> None:

@@ -39,7 +39,7 @@ def _table(schema: Schema, title: str) -> list[str]:
         data = None if default is None else opt.value.to_data(default)
         shown = "" if data is None else f"`{str(data).lower() if isinstance(data, bool) else data}`"
         flag = f"`{opt.cli_flag}`" if opt.cli_flag else "–"
-        panel = opt.title if opt.panel else "–"
+        panel = (f"{opt.place} › {opt.title}" if opt.place else opt.title) if opt.panel else "–"
         unit = f" ({opt.unit})" if opt.unit else ""
         lines.append(
             f"| `{opt.name}` | {flag} | {panel} | {_cell(opt.value.python)} | {shown} | {_cell(opt.help)}{unit} |"

@@ -70,7 +70,10 @@ class Option:
     panel : str or None
         The property of ``object.pathglide`` that shows the option, or None.
     label : str
-        The panel's label for it (messages in the panel use it).
+        The panel's label for it.
+    place : str
+        The sub-panel it is in (``"Bake"``); messages in the panel name the control as
+        ``"Bake › Replace Keys"``.
     generated : bool
         The panel property is made from this declaration (label, help, default), and
         read and set with it.
@@ -88,6 +91,7 @@ class Option:
     metavar: str = ""
     panel: str | None = None
     label: str = ""
+    place: str = ""
     generated: bool = False
     preset: str | None = None
 
@@ -109,7 +113,7 @@ class Option:
         if frontend == "cli":
             return self.cli_flag
         if frontend == "panel" and self.panel:
-            return f'"{self.title}"'
+            return f'"{self.place} › {self.title}"' if self.place else f'"{self.title}"'
         return None
 
 
@@ -123,7 +127,7 @@ def option(
     """Declare a field of an options dataclass as an option (see the module).
 
     ``front_ends`` are the other :class:`Option` attributes (``unit``, ``flag``,
-    ``metavar``, ``panel``, ``label``, ``generated``, ``preset``).
+    ``metavar``, ``panel``, ``label``, ``place``, ``generated``, ``preset``).
     """
     if section not in SECTIONS:
         raise ValueError(f"unknown section {section!r}")

@@ -96,5 +96,5 @@ def test_panel_errors_use_the_panel_s_labels():
     bpy.context.view_layer.objects.active = cam
     cam.pathglide.path = path
     cam.pathglide.orientation = "LOOK_AT"  # and no target chosen
-    with pytest.raises(RuntimeError, match='needs a target .*: set "Target Object"'):
+    with pytest.raises(RuntimeError, match='needs a target .*: set "Centre of Interest › Target"'):
         bpy.ops.pathglide.bake()

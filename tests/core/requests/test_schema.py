@@ -69,7 +69,7 @@ def test_a_new_option_is_one_declaration():
 def test_messages_name_the_option_as_each_front_end_does():
     message = "`replace` is off and `speed` is too high; `bank` belongs to the orientation."
     assert OPTIONS.translate(message, "cli") == "--replace is off and --speed is too high; `bank` belongs to the orientation."
-    assert OPTIONS.translate(message, "panel").startswith('"Replace Keys" is off and `speed`')
+    assert OPTIONS.translate(message, "panel").startswith('"Bake › Replace Keys" is off and `speed`')
     assert OPTIONS.translate(message, "python") == message
     assert OPTIONS.translate("`orientation_keys_object`", "cli") == "--orientation-keys-from"
 
