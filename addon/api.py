@@ -30,6 +30,7 @@ import numpy as np
 
 from ..core.errors import InvalidParameterError
 from ..core.requests.options import OPTIONS, read_options
+from ..core.requests.presets import find_preset
 from ..core.requests.report import BakeReport
 from ..core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
 from .bake import BakeRequest, resolve_objects
@@ -39,6 +40,7 @@ from .bake.smooth import smooth as _smooth
 from .registration import ensure_registered
 from .scene.context import current_scene
 from .scene.measured import csv_source, object_source
+from .settings.presets import all_presets
 
 
 def _names(objects: Any) -> list[Any]:
@@ -68,7 +70,9 @@ def _keywords(values: Mapping[str, Any]) -> dict[str, Any]:
     return {k: _plain(v) for k, v in values.items()}
 
 
-def bake(objects: Any, path: Any = None, *, scene: bpy.types.Scene | None = None, **options: Any) -> BakeReport:
+def bake(
+    objects: Any, path: Any = None, *, preset: str | None = None, scene: bpy.types.Scene | None = None, **options: Any
+) -> BakeReport:
     """Bake objects along a curve as keyframes."""
     ensure_registered(at_exit=True)
     scene = _scene(scene)
@@ -87,6 +91,9 @@ def bake(objects: Any, path: Any = None, *, scene: bpy.types.Scene | None = None
         values["path_points"] = arr
     elif path is not None:
         values["path"] = _plain(path)
+    if preset is not None:
+        # The preset's values first, the keywords over them (as a shot file's [[bake]]).
+        values = {**find_preset(all_presets(), preset).values, **values}
     opts = read_options(values, "", unknown="keyword", error=InvalidParameterError)
     return _bake([BakeRequest(names, opts)], scene=scene)
 
@@ -96,6 +103,7 @@ bake.__signature__ = OPTIONS.signature(  # type: ignore[attr-defined]
     leading=[
         inspect.Parameter("objects", inspect.Parameter.POSITIONAL_OR_KEYWORD),
         inspect.Parameter("path", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("preset", inspect.Parameter.KEYWORD_ONLY, default=None),
     ],
     trailing=[inspect.Parameter("scene", inspect.Parameter.KEYWORD_ONLY, default=None)],
 )
@@ -111,6 +119,9 @@ objects : Object, str, or iterable of them
 path : Object, str, or array_like of shape (n, 3)
     What to follow, in world space: a curve object (Bézier, Poly, NURBS), a mesh
     whose edges form a chain, a Curves object -- or points to pass through.
+preset : str, optional
+    A motion preset, by name or label (``pathglide presets`` lists them); the keywords
+    given override its values.
 {OPTIONS.docstring(skip=("path", "path_points"))}
 scene : bpy.types.Scene, optional
     The context scene by default.

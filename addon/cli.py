@@ -20,6 +20,7 @@ from typing import Any, NoReturn
 from ..core.errors import PathglideError
 from ..core.files import atomic_path, write_text_atomic
 from ..core.requests.options import OPTIONS, BakeOptions, check_partial
+from ..core.requests.presets import find_preset
 from ..core.requests.report import BakeReport
 from ..core.requests.schema import Schema
 from ..core.requests.shot import load_shot
@@ -84,7 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--object", metavar="NAME", action="append", dest="objects", default=[],
         help="object to bake (repeatable; globs such as 'Drone*' match the scene's objects)",
     )
-    bake.add_argument("--preset", metavar="NAME", help="start from a motion preset (see 'pathglide presets')")
+    bake.add_argument(
+        "--preset", metavar="NAME", help="start from a motion preset, by name or label (see 'pathglide presets')"
+    )
     bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")
     bake.add_argument("--report", metavar="REPORT.json", help="write a JSON report per object")
     bake.add_argument(
@@ -107,7 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     SMOOTH_OPTIONS.add_arguments(smooth)
     smooth.set_defaults(func=_cmd_smooth)
 
-    presets = sub.add_parser("presets", help="list the motion presets", description="List the motion presets.")
+    presets = sub.add_parser(
+        "presets", help="list the motion and timing presets", description="List the motion and timing presets."
+    )
     presets.set_defaults(func=_cmd_presets)
     return parser
 
@@ -179,21 +184,21 @@ def console_main() -> None:
 
 # ---------------------------------------------------------------------------- presets
 def _cmd_presets(args: argparse.Namespace) -> int:
-    import bpy  # noqa: F401  (the user preset folder lives in Blender's configuration)
-
     from .settings.presets import all_presets, user_preset_dir
 
     try:
-        presets = all_presets()
+        kinds = {kind: all_presets(kind) for kind in ("motion", "timing")}
     except PathglideError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return EXIT_FAILED
-    width = max((len(n) for n in presets), default=4)
-    for name, preset in sorted(presets.items()):
-        kind = "user" if preset.is_user else "factory"
-        settings = ", ".join(f"{k}={v}" for k, v in preset.values.items())
-        print(f"{name:<{width}}  {kind:<7}  {preset.description}  [{settings}]")
-    print(f"\nUser presets are read from {user_preset_dir()}")
+    width = max((len(n) for presets in kinds.values() for n in presets), default=4)
+    for kind, presets in kinds.items():
+        print(f"{kind.title()} presets ({'--preset NAME' if kind == 'motion' else '--timing NAME'}):")
+        for name, preset in sorted(presets.items()):
+            origin = "user" if preset.is_user else "factory"
+            settings = ", ".join(f"{k}={v}" for k, v in preset.values.items())
+            print(f"  {name:<{width}}  {origin:<7}  {preset.label}: {preset.description}  [{settings}]")
+    print(f"\nUser presets are read from {user_preset_dir('motion')} and {user_preset_dir('timing')}")
     return EXIT_OK
 
 
@@ -208,10 +213,8 @@ def _options_from_args(args: argparse.Namespace, presets: dict) -> BakeOptions:
     try:
         values = OPTIONS.from_cli(args)
         if args.preset is not None:
-            if args.preset not in presets:
-                known = ", ".join(sorted(presets)) or "none"
-                raise _UsageError(f"unknown preset {args.preset!r} (presets: {known})")
-            values = {**check_partial(presets[args.preset].values, f"preset {args.preset!r}"), **values}
+            preset = find_preset(presets, args.preset)
+            values = {**check_partial(preset.values, f"preset {preset.name!r}"), **values}
         return BakeOptions(**values)
     except PathglideError as exc:
         raise _usage(exc) from None

@@ -30,6 +30,7 @@ from typing import Any
 
 from ..errors import SpecError
 from ..files import write_text_atomic
+from ..registry import did_you_mean
 from .options import OPTIONS, BakeOptions, check_partial, read_options
 from .timing_presets import FACTORY_PRESET_ROOT
 
@@ -137,6 +138,27 @@ def load_presets(factory_dir: Path | None = None, user_dir: Path | None = None, 
                 if not is_user:
                     raise
     return found
+
+
+def find_preset(presets: Mapping[str, Preset], wanted: object, where: str = "") -> Preset:
+    """The preset called ``wanted``: by its name (``"camera-chase"``) or its label
+    (``"Camera: Chase (Look Ahead)"``, in any case).
+
+    Raises
+    ------
+    SpecError
+        No such preset; the closest name is suggested.
+    """
+    prefix = f"{where}: " if where else ""
+    if isinstance(wanted, str):
+        if wanted in presets:
+            return presets[wanted]
+        by_label = {p.label.casefold(): p for p in presets.values()}
+        if wanted.strip().casefold() in by_label:
+            return by_label[wanted.strip().casefold()]
+    known = "none" if not presets else ", ".join(sorted(presets))
+    hint = did_you_mean(str(wanted), presets, "presets") if presets else f" (presets: {known})"
+    raise SpecError(f"{prefix}unknown preset {wanted!r}{hint}.", "preset")
 
 
 def preset_file_name(label: str) -> str:

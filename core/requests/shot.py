@@ -28,7 +28,7 @@ from typing import Any
 from ..errors import SpecError
 from ..registry import did_you_mean
 from .options import BakeOptions, check_partial, read_options
-from .presets import Preset
+from .presets import Preset, find_preset
 
 _TOP_KEYS = ("defaults", "bake")
 _ENTRY_ONLY = ("objects", "preset")
@@ -106,13 +106,7 @@ def parse_shot(
         preset_values: Mapping[str, Any] = {}
         preset_name = table.pop("preset", None)
         if preset_name is not None:
-            known = presets or {}
-            if not isinstance(preset_name, str) or preset_name not in known:
-                raise SpecError(
-                    f"{where}: unknown preset {preset_name!r}{did_you_mean(str(preset_name), known, 'presets')}.",
-                    "preset",
-                )
-            preset_values = known[preset_name].values
+            preset_values = find_preset(presets or {}, preset_name, where).values
         # Later tables win: [defaults] < preset < this [[bake]].
         merged = {**defaults_table, **preset_values, **table}
         options = read_options(merged, where, base_dir=base_dir)

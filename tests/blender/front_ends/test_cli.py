@@ -271,3 +271,26 @@ def test_a_shot_file_fits_to_a_track(tmp_path):
     drone = bpy.data.objects["Drone.000"]
     bpy.context.scene.frame_set(49)
     np.testing.assert_allclose(drone.matrix_world.translation, rows[-1, 1:], atol=0.05)
+
+
+def test_presets_by_name_or_label_in_every_front_end(tmp_path, capsys):
+    from pathglide.addon.settings.presets import user_preset_dir
+    from pathglide.core.requests.presets import save_preset
+
+    src = make_input(tmp_path)
+    # A preset the panel would save (the same folder for every front end).
+    save_preset(user_preset_dir("motion", create=True), "Slow Orbit", {"timing": "constant", "orientation": "rmf"})
+    assert main(["presets"]) == 0
+    listing = capsys.readouterr().out
+    assert "Motion presets" in listing and "Timing presets" in listing and "backs-up" in listing
+    assert "slow-orbit" in listing and "user" in listing
+    rep = tmp_path / "r.json"
+    for wanted in ("Slow Orbit", "slow-orbit", "slow orbit"):
+        assert main(["bake", str(src), "-o", str(tmp_path / "o.blend"), "--path", "FlightPath", "--object", "Cam",
+                     "--preset", wanted, "--report", str(rep)]) == 0
+        assert json.loads(rep.read_text())["objects"][0]["orientation"] == "rmf"
+    bpy.ops.wm.open_mainfile(filepath=str(src))
+    report = pathglide.bake("Cam", "FlightPath", preset="Camera: Chase (Look Ahead)", frames=(1, 20))
+    assert report.objects[0].orientation == "look-ahead:points=4"
+    with pytest.raises(pathglide.core.errors.SpecError, match=r"unknown preset 'camera-chace' \(did you mean 'camera-chase'\?\)"):
+        pathglide.bake("Cam", "FlightPath", preset="camera-chace")

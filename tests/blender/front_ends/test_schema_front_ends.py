@@ -39,7 +39,7 @@ def test_the_command_line_has_one_flag_per_option_from_the_schema(command, schem
 
 
 @pytest.mark.parametrize("function, schema, leading", [
-    (pathglide.bake, OPTIONS, ["objects", "path"]),
+    (pathglide.bake, OPTIONS, ["objects", "path", "preset"]),
     (pathglide.smooth, SMOOTH_OPTIONS, ["source", "method"]),
 ])
 def test_the_python_api_takes_every_option_as_a_keyword(function, schema, leading):
