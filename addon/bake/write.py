@@ -118,7 +118,10 @@ def _report(s: Sampled, keys: int) -> None:
     report.max_error_between_keys = report.max_angle_error_between_keys = 0.0
     report.path_length = motion.path_length
     report.max_speed_deviation = motion.max_speed_deviation
+    report.timing = s.plan.spec.timing.text()
     report.orientation = s.plan.spec.orientation.to_text()
+    report.max_speed, report.mean_speed = motion.max_speed, motion.mean_speed
+    report.max_bank_angle, report.max_bank_angle_frame = motion.max_bank_angle, motion.max_bank_angle_frame
     report.max_angular_velocity = motion.max_angular_velocity
     report.max_angular_velocity_frame = motion.max_angular_velocity_frame
     report.add_messages(motion.messages)

@@ -25,7 +25,7 @@ from bpy.props import (
 
 from ...core.requests.options import OPTIONS
 from ...core.requests.schema import Option
-from ...core.requests.values import Choice, Switch, Whole
+from ...core.requests.values import Choice, Number, Switch, Whole
 from ...core.timing import TIMINGS, timing_names
 from ..compat import pointer_poll
 from ..scene.paths import PATH_OBJECT_TYPES
@@ -118,6 +118,8 @@ def panel_property(name: str, items: list[tuple[str, str, str]] | None = None) -
         return BoolProperty(default=bool(default), **common)
     if isinstance(option.value, Whole) and option.value.minimum is not None:
         return IntProperty(default=int(default), min=option.value.minimum, **common)
+    if isinstance(option.value, Number) and option.value.minimum is not None:
+        return FloatProperty(default=float(default), min=option.value.minimum, **common)
     if isinstance(option.value, Choice):
         choices = option.value.choices
         entries = items or [(c.upper(), c.title(), c) for c in choices]
@@ -338,6 +340,7 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     rotation: panel_property("rotation", items=ROTATION_ITEMS)
     interpolation: panel_property("interpolation", items=INTERPOLATION_ITEMS)
     step: panel_property("step")
+    turn_warning: panel_property("turn_warning")
     replace: panel_property("replace")
     record: PointerProperty(type=PATHGLIDE_PG_bake_record)
 

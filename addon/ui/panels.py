@@ -192,6 +192,7 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         layout.prop(settings, "rotation")
         layout.prop(settings, "interpolation")
         layout.prop(settings, "step")
+        layout.prop(settings, "turn_warning")
         layout.prop(settings, "replace")
         row = layout.row(align=True)
         row.scale_y = 1.4

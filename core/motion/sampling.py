@@ -51,6 +51,9 @@ class MotionSpec:
         Reference up direction in world space (Blender's world up is +Z).
     fps : float
         Frames per second: banking needs real speeds, the report angular velocity.
+    turn_warning : float
+        Warn where the object turns faster than this, degrees per second (0: never): a
+        snap at a polyline's corner or a spin at a fit's end is otherwise only a number.
     """
 
     frame_start: int
@@ -61,6 +64,7 @@ class MotionSpec:
     up_axis: str = "+Z"
     world_up: tuple[float, float, float] = (0.0, 0.0, 1.0)
     fps: float = 24.0
+    turn_warning: float = 360.0
 
     def __post_init__(self) -> None:
         for name in ("frame_start", "frame_end"):
@@ -89,6 +93,12 @@ class MotionSpec:
             )
         if isinstance(self.fps, bool) or not isinstance(self.fps, (int, float)) or not (math.isfinite(self.fps) and self.fps > 0):
             raise InvalidParameterError(f"`fps` must be a positive number of frames per second, got {self.fps!r}.", "fps")
+        if isinstance(self.turn_warning, bool) or not isinstance(self.turn_warning, (int, float)) or not (
+            math.isfinite(self.turn_warning) and self.turn_warning >= 0
+        ):
+            raise InvalidParameterError(
+                f"`turn_warning` must be 0 (never) or more degrees per second, got {self.turn_warning!r}.", "turn_warning"
+            )
         fi, _ = parse_axis(self.forward_axis, "forward_axis")
         ui, _ = parse_axis(self.up_axis, "up_axis")
         if fi == ui:
@@ -136,6 +146,10 @@ class Motion:
         Rotation from each frame to the next, degrees per second.
     roll : ndarray, shape (F,)
         Roll added about forward (constant, keyed, tilt, banking), radians.
+    bank : ndarray, shape (F,)
+        The banking part of the roll, radians (zero without banking).
+    fps : float
+        Frames per second of the samples.
     """
 
     frames: NDArray[np.float64]
@@ -150,6 +164,35 @@ class Motion:
     messages: list[Message]
     angular_velocity: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
     roll: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
+    bank: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
+    fps: float = 24.0
+
+    @property
+    def speeds(self) -> NDArray[np.float64]:
+        """Speed along the path from each frame to the next, scene units per second, shape (F - 1,)."""
+        return np.abs(np.diff(self.distances)) * self.fps
+
+    @property
+    def max_speed(self) -> float:
+        """Fastest speed along the path, scene units per second (0 for a single frame)."""
+        return float(self.speeds.max(initial=0.0))
+
+    @property
+    def mean_speed(self) -> float:
+        """Distance travelled over time taken, scene units per second (0 for a single frame)."""
+        return float(self.speeds.mean()) if len(self.frames) > 1 else 0.0
+
+    @property
+    def max_bank_angle(self) -> float:
+        """Largest bank angle, degrees (0 without banking)."""
+        return float(np.degrees(np.abs(self.bank).max(initial=0.0)))
+
+    @property
+    def max_bank_angle_frame(self) -> int | None:
+        """The frame of the largest bank angle, or None without banking."""
+        if not self.bank.size or not np.any(self.bank):
+            return None
+        return int(self.frames[int(np.argmax(np.abs(self.bank)))])
 
     @property
     def max_angular_velocity(self) -> float:
@@ -246,6 +289,16 @@ def sample(
     rotations = oriented.rotations
     quaternions = hemisphere_continuous(quaternion_from_matrix(rotations))
     angular = np.degrees(angle_between(quaternions[:-1], quaternions[1:])) * spec.fps
+    if spec.turn_warning > 0 and angular.size and angular.max() > spec.turn_warning:
+        fast = np.append(angular > spec.turn_warning, False)
+        peak = int(np.argmax(angular))
+        messages.append(Message.warning(
+            f"The object turns faster than {spec.turn_warning:g}°/s at frames "
+            f"{frame_ranges_text([(int(frames[a]), int(frames[b])) for a, b in runs(fast)])} (up to "
+            f"{angular[peak]:.4g}°/s at frame {int(frames[peak])}): a snap or a spin. A smooth path (a curve, or "
+            "the catmull-rom family for a mesh), gentler timing or more frames slow it; `turn_warning` sets this "
+            "threshold."
+        ))
 
     achieved = np.diff(table.s_of_u(u))
     wanted = np.diff(distances)
@@ -266,4 +319,6 @@ def sample(
         messages=messages,
         angular_velocity=angular,
         roll=oriented.roll,
+        bank=oriented.bank,
+        fps=spec.fps,
     )

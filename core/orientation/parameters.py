@@ -42,6 +42,7 @@ BANK: tuple[Parameter, ...] = (
     Number("bank", float, "bank scale: 1 banks into turns by atan(v² κ / g), negative away, 0 off"),
     Number("bank_limit", float, "largest bank angle, degrees, in (0, 90]"),
     Number("bank_smooth", float, "Gaussian smoothing of the bank angle, standard deviation in frames"),
+    Number("bank_rate", float, "fastest the bank may roll, degrees per second (default 90, 0: no limit)"),
     Number("gravity", float, "g in scene units per second squared (9.81 for metres)"),
 )
 

@@ -72,6 +72,26 @@ def bank_angles(
     return -np.clip(bank, -limit, limit)
 
 
+def limit_rate(angles: Array, step: float) -> Array:
+    """Angles (F,) changed as little as needed so that no two neighbours differ by more than ``step``.
+
+    The average of a forward and a backward slew-rate limiter, so the ramp that replaces
+    a jump is centred on it rather than lagging behind.  Each pass is two running
+    extrema (``maximum.accumulate`` of ``a + i·step`` limits the fall, ``minimum`` of
+    ``a - i·step`` the rise), vectorised; a sequence that already keeps the limit is
+    returned unchanged, and values stay within the input's range.
+    """
+    if step <= 0 or len(angles) < 2:
+        return angles
+    i = np.arange(len(angles)) * step
+
+    def forward(a: Array) -> Array:
+        fallen = np.maximum.accumulate(a + i) - i
+        return np.minimum.accumulate(fallen - i) + i
+
+    return 0.5 * (forward(angles) + forward(angles[::-1])[::-1])
+
+
 def roll_from_keys(keys: Array, at: Array) -> Array:
     """Roll (radians) from keys ``(x, degrees)`` (n, 2) at positions ``at`` (F,).
 
@@ -137,18 +157,27 @@ def banking(context: OrientationContext, view: Array, view_up: Array, fps: float
     view, view_up : ndarray, shape (F, 3)
         The unrolled object's forward and up directions.
     fps : float
-        Frames per second, for the speed.
+        Frames per second, for the speed and the roll rate.
     """
-    spec, s = context.spec, context.s
+    spec, s, frames = context.spec, context.s, context.frames
     speed = np.abs(np.gradient(s)) * fps if len(s) > 1 else np.zeros(1)
-    bank = bank_angles(
+    free = bank_angles(
         curvature_vectors(context.path, context.u), view, view_up, speed,
         spec.bank, spec.bank_limit, spec.bank_smooth, spec.gravity,
     )
+    bank = limit_rate(free, np.radians(spec.bank_rate) / fps) if spec.bank_rate > 0 else free
+    held = np.abs(bank - free) > 1e-9
+    if held.any():
+        fastest = float(np.degrees(np.abs(np.diff(free)).max()) * fps)
+        context.messages.append(Message.info(
+            f"Banking rolls at most {spec.bank_rate:g}°/s (`bank_rate`): it was held back at frames "
+            f"{context.frames_text(held)}, where it would have rolled up to {fastest:.3g}°/s (the path's curvature "
+            "jumps there; `bank_smooth` spreads it further)."
+        ))
     peak = int(np.argmax(np.abs(bank)))
     limited = np.isclose(abs(bank[peak]), np.radians(spec.bank_limit))
     context.messages.append(Message.info(
-        f"Banking reaches {np.degrees(abs(bank[peak])):.3g}° at frame {int(context.frames[peak])}"
+        f"Banking reaches {np.degrees(abs(bank[peak])):.3g}° at frame {int(frames[peak])}"
         + (f" (limited to {spec.bank_limit:g}°)." if limited else ".")
     ))
     return bank

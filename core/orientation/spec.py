@@ -31,7 +31,7 @@ Methods:
     relative to, or blended with, a path frame ``base``.
 
 Every method takes ``roll`` (degrees), roll keys and ``tilt`` on top, and every one
-but ``frenet`` banking (``bank``, ``bank_limit``, ``bank_smooth``, ``gravity``).
+but ``frenet`` banking (``bank``, ``bank_limit``, ``bank_smooth``, ``bank_rate``, ``gravity``).
 """
 
 from __future__ import annotations
@@ -74,6 +74,11 @@ class Orientation:
     bank_smooth : float
         Standard deviation, in frames, of a Gaussian smoothing of the bank angle
         (0: none).
+    bank_rate : float
+        Fastest the bank angle may change, degrees per second (0: no limit).  Where
+        the curvature jumps (a Bézier joint, G1 but not G2) the bank would otherwise
+        roll in a single frame; by default it rolls at most 90°/s, as a person
+        watching can follow.
     gravity : float
         ``g`` in scene units per second squared (9.81 for metres).
     tilt : bool or None
@@ -120,6 +125,7 @@ class Orientation:
     bank: float = 0.0
     bank_limit: float = 60.0
     bank_smooth: float = 0.0
+    bank_rate: float = 90.0
     gravity: float = 9.81
     tilt: bool | None = None
     near: float | None = None
@@ -142,12 +148,16 @@ class Orientation:
                 f"Unknown orientation {self.method!r}{did_you_mean(str(self.method), ORIENTATIONS, 'orientations')}.",
                 "orientation",
             )
-        for name in ("roll", "bank", "bank_limit", "bank_smooth", "gravity", "blend"):
+        for name in ("roll", "bank", "bank_limit", "bank_smooth", "bank_rate", "gravity", "blend"):
             object.__setattr__(self, name, _finite(getattr(self, name), name))
         if not 0 < self.bank_limit <= 90:
             raise InvalidParameterError(f"`bank_limit` must be in (0, 90] degrees, got {self.bank_limit:g}.", "bank_limit")
         if self.bank_smooth < 0:
             raise InvalidParameterError(f"`bank_smooth` must be 0 or more frames, got {self.bank_smooth:g}.", "bank_smooth")
+        if self.bank_rate < 0:
+            raise InvalidParameterError(
+                f"`bank_rate` must be 0 (no limit) or more degrees per second, got {self.bank_rate:g}.", "bank_rate"
+            )
         if not self.gravity > 0:
             raise InvalidParameterError(f"`gravity` must be positive (scene units per s²), got {self.gravity:g}.", "gravity")
         if not 0 <= self.blend <= 1:

@@ -157,6 +157,12 @@ class BakeOptions:
         None, OrientationKeys(), "keys of the keys orientation: at,w,x,y,z or at,rx,ry,rz (XYZ Euler, degrees), at "
         "frames (or distances with by=distance)", "orientation", metavar="KEYS.csv",
     )
+    turn_warning: float = option(
+        360.0, Number(minimum=0.0, what="0 (never) or more degrees per second"),
+        "warn where the object turns faster than this (a snap at a corner, a spin at a fit's end); 0: never",
+        "orientation", unit="degrees per second", metavar="DEG/S", panel="turn_warning", label="Warn Turns Above",
+        place="Bake", generated=True,
+    )
     orientation_keys_object: str | None = option(
         None, Name(), "take the keys orientation's keys from this object's keyed rotation", "orientation",
         flag="--orientation-keys-from", panel="keys_object", label="Keys From", place="Orientation",
@@ -337,6 +343,7 @@ class BakeOptions:
             forward_axis=fwd,
             up_axis=up,
             fps=float(fps),
+            turn_warning=self.turn_warning,
         )
 
     def replaced(self, **changes: Any) -> BakeOptions:

@@ -79,8 +79,16 @@ class ObjectReport(_ReadsAsItsJson):
     max_speed_deviation : float or None
         Largest relative difference between the distance covered in a frame and the
         distance the timing asks for.
+    timing : str or None
+        The distance-time function baked, as text.
     orientation : str or None
         The orientation baked, as text.
+    max_speed, mean_speed : float or None
+        Fastest speed along the path and distance over time, scene units per second.
+    max_bank_angle : float or None
+        Largest bank angle, degrees (0 without banking).
+    max_bank_angle_frame : int or None
+        Its frame.
     max_angular_velocity : float or None
         Fastest turn of the object from one frame to the next, degrees per second:
         whether a camera move is comfortable to watch.
@@ -104,7 +112,12 @@ class ObjectReport(_ReadsAsItsJson):
     max_angle_error_between_keys: float | None = None
     path_length: float | None = None
     max_speed_deviation: float | None = None
+    timing: str | None = None
     orientation: str | None = None
+    max_speed: float | None = None
+    mean_speed: float | None = None
+    max_bank_angle: float | None = None
+    max_bank_angle_frame: int | None = None
     max_angular_velocity: float | None = None
     max_angular_velocity_frame: int | None = None
     warnings: list[str] = dataclasses.field(default_factory=list)

@@ -138,17 +138,19 @@ class Frame(Whole):
 
 
 class Number(Value[float]):
-    """A finite number; ``positive`` refuses zero and below."""
+    """A finite number; ``positive`` refuses zero and below, ``minimum`` what is below it."""
 
     python = "float"
     metavar = "X"
 
-    def __init__(self, positive: bool = False, what: str = "a finite number") -> None:
+    def __init__(self, positive: bool = False, what: str = "a finite number", minimum: float | None = None) -> None:
         self.positive = positive
         self.what = what
+        self.minimum = minimum
 
     def check(self, value: Any, name: str) -> float:
-        if not (_is_number(value) and math.isfinite(value) and (not self.positive or value > 0)):
+        ok = _is_number(value) and math.isfinite(value) and (not self.positive or value > 0)
+        if not ok or (self.minimum is not None and value < self.minimum):
             raise InvalidParameterError(f"`{name}` must be {self.what}, got {value!r}.", name)
         return float(value)
 

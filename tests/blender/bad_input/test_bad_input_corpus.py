@@ -487,7 +487,7 @@ def coordinates_of_a_million(tmp):
         # float32 keys of a million hold about 0.06: relative accuracy 1e-7 of the length.
         assert_follows(obj, line_segments(exact), [1, 7, 14, 20, 31], (1, 31), rel=1e-7, length=length)
 
-    return Run(later(pathglide.bake, obj, path, frames=(1, 31), timing="constant"), check)
+    return Run(later(pathglide.bake, obj, path, frames=(1, 31), timing="constant", turn_warning=0), check)  # corners snap
 
 
 @case(HANDLE)
@@ -505,7 +505,7 @@ def coordinates_of_a_millionth(tmp):
         assert_follows(obj, line_segments(exact), [1, 7, 14, 20, 31], (1, 31), rel=1e-6, length=length)
         assert_proper_rotations(obj, [1, 10, 20, 31])
 
-    return Run(later(pathglide.bake, obj, path, frames=(1, 31), timing="constant"), check)
+    return Run(later(pathglide.bake, obj, path, frames=(1, 31), timing="constant", turn_warning=0), check)  # corners snap
 
 
 @case(HANDLE)

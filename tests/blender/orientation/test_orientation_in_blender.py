@@ -71,7 +71,9 @@ def test_look_at_a_static_object():
     target = scenes.empty("Target")
     target.location = (2.0, 5.0, 8.0)
     cam = scenes.camera()
-    report = pathglide.bake(cam, path, frames=(1, 21), look_at=target)
+    # The camera whips round as the path passes the target (over 1000°/s in 21 frames):
+    # that warning is not what this test is about.
+    report = pathglide.bake(cam, path, frames=(1, 21), look_at=target, turn_warning=0)
     assert report["objects"][0]["warnings"] == []
     mats = scenes.world_matrices(cam, FRAMES)
     np.testing.assert_allclose(unit(-mats[:, :3, 2]), unit(np.array(target.location) - mats[:, :3, 3]), atol=1e-5)

@@ -62,7 +62,7 @@ def test_tangent_orientation_points_the_forward_axis_along_the_path():
 def test_zero_speed_at_the_start_still_has_a_direction():
     # The first handle sits on its knot: P'(0) = 0, the direction is that of P''(0).
     ctrl = np.array([[[0, 0, 0], [0, 0, 0], [1, 1, 0], [2, 0, 0]]], float)
-    motion = sample(BezierPath(ctrl), MotionSpec(1, 5, timing=Constant()))
+    motion = sample(BezierPath(ctrl), MotionSpec(1, 5, timing=Constant(), turn_warning=0))  # a fast 5-frame turn
     d = np.array([1.0, 1.0, 0.0]) / np.sqrt(2)
     np.testing.assert_allclose(motion.rotations[0][:, 1], d, atol=1e-12)
     assert not motion.messages

@@ -491,15 +491,20 @@ def test_smoothed_banking_stays_within_its_limit_and_spreads_the_change():
     want = math.atan(speed**2 / (5.0 * G))
     limit = math.degrees(want) * 0.7
     text = f"tangent:bank=1,bank_limit={limit}"
-    raw = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=text))
+    raw = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=text + ",bank_rate=0"))
     smooth = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=text + ",bank_smooth=6"))
-    for motion in (raw, smooth):
+    by_default = sample(path, MotionSpec(1, frames, timing=Constant(), fps=fps, orientation=text))
+    for motion in (raw, smooth, by_default):
         assert np.abs(motion.roll).max() <= math.radians(limit) + 1e-12
         # far from the joint (frame 121) both are at the limit, left (negative roll) then right
         np.testing.assert_allclose(motion.roll[:90], -math.radians(limit), atol=1e-12)
         np.testing.assert_allclose(motion.roll[-90:], math.radians(limit), atol=1e-12)
     assert np.abs(np.diff(raw.roll)).max() == pytest.approx(2 * math.radians(limit), abs=1e-9)
     assert np.abs(np.diff(smooth.roll)).max() < 0.25 * np.abs(np.diff(raw.roll)).max()
+    # By default the bank rolls no faster than 90°/s (bank_rate), and the report says where it was held back.
+    assert np.degrees(np.abs(np.diff(by_default.roll)).max()) * fps <= 90.0 + 1e-9
+    assert any("Banking rolls at most 90°/s" in t and "frames 1" in t for t in messages(by_default))
+    assert not any("rolls at most" in t for t in messages(raw))
 
 
 def test_bank_angles_formula_on_its_own():

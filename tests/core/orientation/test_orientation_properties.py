@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 from scipy.spatial.transform import Rotation
 from strategies import AXES, AXIS_PAIRS, bezier_paths, examples, seeds, unit
 
@@ -81,3 +82,18 @@ def test_path_frames_send_the_forward_axis_along_the_tangent(method, drawn, axes
     np.testing.assert_allclose(forward[moving], unit(d[moving]), atol=1e-9)
     # (1e-6 kept from before the fix of 2026-12-14, see test_frames_stay_orthonormal_when_forward_is_nearly_up)
     np.testing.assert_allclose(np.einsum("ij,ij->i", forward, up), 0.0, atol=1e-6)
+
+
+@given(
+    arrays(np.float64, st.integers(2, 60), elements=st.floats(-3, 3)),
+    st.floats(1e-3, 1.0),
+)
+def test_the_bank_rate_limit_keeps_its_bound_and_changes_nothing_it_need_not(angles, step):
+    from pathglide.core.orientation.roll import limit_rate
+
+    out = limit_rate(angles, step)
+    assert np.abs(np.diff(out)).max() <= step * (1 + 1e-9) + 1e-12
+    assert out.min() >= angles.min() - 1e-12 and out.max() <= angles.max() + 1e-12
+    np.testing.assert_allclose(limit_rate(out, step), out, atol=1e-12)  # a limited sequence stays as it is
+    ramp = np.cumsum(np.full(len(angles), step * 0.5))
+    np.testing.assert_allclose(limit_rate(ramp, step), ramp, rtol=0, atol=1e-12)
