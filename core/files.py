@@ -19,11 +19,13 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it to ``path``.
 
     The caller writes the whole file to the yielded path (for example Blender's
-    ``save_as_mainfile``); if the block raises, the temporary file is removed and
-    ``path`` is untouched.
+    ``save_as_mainfile``); if the block raises (an interruption too), the temporary
+    file is removed and ``path`` is untouched.  The folder must exist: a missing one
+    is more often a typing mistake than a wish.
     """
     dest = Path(path)
-    dest.parent.mkdir(parents=True, exist_ok=True)
+    if not dest.parent.is_dir():
+        raise FileNotFoundError(f"the folder {str(dest.parent)!r} does not exist")
     # The temporary file is not created here: Blender keeps a backup ("name.blend1")
     # of any file it saves over, and there must be nothing to back up.
     # It keeps the destination's suffix, which Blender may insist on (".blend").

@@ -22,7 +22,7 @@ do are written and the others are reported.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import bpy
 
@@ -35,12 +35,16 @@ from .resolve import BakeError, BakeRequest, resolve
 from .sample import sample_all
 from .write import write
 
+#: ``progress(stage, done, total)``: stage is "plan", "sample" or "write", counts are objects.
+Progress = Callable[[str, int, int], None]
+
 
 def bake(
     requests: Sequence[BakeRequest],
     *,
     scene: bpy.types.Scene | None = None,
     keep_going: bool = False,
+    progress: Progress | None = None,
 ) -> BakeReport:
     """Bake objects along paths; the operator, command line and Python API all call this.
 
@@ -53,6 +57,8 @@ def bake(
     keep_going : bool
         Write the objects that can be baked even when others fail.  Without it, a
         single failure means nothing is written and :class:`BakeError` is raised.
+    progress : callable, optional
+        Told how far the bake is (the command line's progress line on a terminal).
 
     Returns
     -------
@@ -69,12 +75,18 @@ def bake(
     for view_layer in scene.view_layers:
         view_layer.update()
     report = BakeReport(pathglide=__version__, blender=compat.blender_version_string())
+    tell = progress or (lambda stage, done, total: None)
     reports, targets = resolve(requests, scene)
     report.objects.extend(reports)
-    sampled = sample_all(plan_all(targets, scene), scene)
+    tell("plan", 0, len(targets))
+    plans = plan_all(targets, scene)
+    tell("sample", 0, len(plans))
+    sampled = sample_all(plans, scene)
     failures = [o for o in report.objects if o.status != "baked" and o.error]
     if failures and not keep_going:
         raise BakeError("Nothing was baked: " + " ".join(o.error or "" for o in failures), report)
-    for s in sampled:
+    for done, s in enumerate(sampled):
+        tell("write", done, len(sampled))
         write(s, scene.collection)
+    tell("write", len(sampled), len(sampled))
     return report

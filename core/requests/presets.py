@@ -196,6 +196,7 @@ def save_preset(directory: Path, label: str, values: Mapping[str, Any], descript
     path = Path(directory) / f"{name}.toml"
     check_partial(kept, f"preset {path.name}")
     meta = {"label": label.strip(), "description": description}
+    Path(directory).mkdir(parents=True, exist_ok=True)  # the user's preset folder, on first use
     write_text_atomic(path, dump_toml({**meta, **kept}))
     return path
 

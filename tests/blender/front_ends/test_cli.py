@@ -47,10 +47,15 @@ def test_bake_from_the_shell(tmp_path):
     src = make_input(tmp_path)
     before = digest(src)
     out, rep = tmp_path / "out" / "baked.blend", tmp_path / "report.json"
-    res = run("bake", str(src), "-o", str(out), "--path", "FlightPath", "--object", "Drone*",
-              "--frames", "1", "40", "--timing", "constant", "--report", str(rep), tmp_path=tmp_path)
+    flags = ("--path", "FlightPath", "--object", "Drone*", "--frames", "1", "40", "--timing", "constant")
+    res = run("bake", str(src), "-o", str(out), *flags, tmp_path=tmp_path)
+    assert res.returncode == 2 and "the output folder" in res.stderr and "does not exist" in res.stderr
+    assert not out.parent.exists()  # a typing mistake is not a folder made
+    out.parent.mkdir()
+    res = run("bake", str(src), "-o", str(out), *flags, "--report", str(rep), tmp_path=tmp_path)
     assert res.returncode == 0, res.stderr
     assert "Baked 3 object(s) (40 frames)" in res.stdout
+    assert "Read blend" not in res.stdout + res.stderr and "Saved" not in res.stdout + res.stderr
     assert "Traceback" not in res.stderr
     assert digest(src) == before  # the input is never modified
     report = json.loads(rep.read_text())

@@ -34,7 +34,8 @@ def test_the_command_line_has_one_flag_per_option_from_the_schema(command, schem
         assert action.help.startswith(opt.help.replace("%", "%%"))
         assert action.default is None  # "not given": the dataclass's default applies
     extra = {d for d in actions if d not in schema} - {"help", "input", "output", "in_place", "objects", "preset",
-                                                        "spec", "report", "fail_fast", "func"}
+                                                        "spec", "report", "fail_fast", "func", "quiet",
+                                                        "verbose"}
     assert not extra, f"flags not in the schema: {extra}"
 
 

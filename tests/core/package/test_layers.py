@@ -184,5 +184,5 @@ def test_no_import_cycles_not_even_inside_functions():
 def test_the_checker_sees_relative_imports_inside_functions(tmp_path):
     # The test above can only fail if edges() finds imports in function bodies.
     found = {(a, b) for a, b, _ in edges()}
-    assert ("addon.cli", "addon.bake") in found  # imported inside _requests()
+    assert ("", "addon") in found  # imported inside register()
     assert ("core.requests.options", "core.requests.schema") in found

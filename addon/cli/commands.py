@@ -1,0 +1,216 @@
+"""The commands: ``bake``, ``clear``, ``smooth`` and ``presets``.
+
+Each reads its flags into typed options (the schema, :mod:`...core.requests`), checks the
+files before Blender opens anything, calls the same function the panel and the Python
+API call, and returns an exit code: 0 done, 1 something could not be done (said), 2 bad
+usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from ...core.errors import PathglideError
+from ...core.requests.options import OPTIONS, BakeOptions, check_partial
+from ...core.requests.presets import find_preset
+from ...core.requests.report import BakeReport
+from ...core.requests.schema import Schema
+from ...core.requests.shot import load_shot
+from ...core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
+from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
+from ..bake.smooth import smooth
+from ..registration import ensure_registered, unregister_classes
+from ..scene.context import current_scene
+from ..scene.measured import csv_source, object_source
+from ..settings.presets import all_presets, user_preset_dir
+from ..settings.properties import settings_of
+from .files import check_files, open_input, save_output, say_if_large
+from .output import Output
+from .parser import UsageError
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+def usage(exc: PathglideError, schema: Schema = OPTIONS) -> UsageError:
+    """A usage error whose message spells options as flags (```speed``` as ``--speed``)."""
+    return UsageError(schema.translate(str(exc), "cli"))
+
+
+class _Registered:
+    """The classes registered for the command's length (Blender 4.2/4.5 can crash at exit otherwise)."""
+
+    def __enter__(self) -> None:
+        self.here = ensure_registered()
+
+    def __exit__(self, *exc: object) -> None:
+        if self.here:
+            unregister_classes()
+
+
+# ---------------------------------------------------------------------------- bake
+def _options_from_args(args: argparse.Namespace, presets: dict[str, Any]) -> BakeOptions:
+    """Bake flags as options; a --preset gives the values the flags leave out."""
+    try:
+        values = OPTIONS.from_cli(args)
+        if args.preset is not None:
+            preset = find_preset(presets, args.preset)
+            values = {**check_partial(preset.values, f"preset {preset.name!r}"), **values}
+        return BakeOptions(**values)
+    except PathglideError as exc:
+        raise usage(exc) from None
+
+
+def _requests(args: argparse.Namespace) -> list[BakeRequest]:
+    presets = all_presets()
+    if args.spec is not None:
+        clash = [str(OPTIONS[name].cli_flag) for name in OPTIONS.given(args)]
+        if args.preset is not None:
+            clash.insert(0, "--preset")
+        if args.objects:
+            clash.insert(0, "--object")
+        if clash:
+            raise UsageError(f"--spec describes the whole bake; drop {', '.join(clash)} or move them into the spec")
+        if not Path(args.spec).is_file():
+            raise UsageError(f"the spec file {args.spec!r} does not exist")
+        try:
+            entries = load_shot(args.spec, presets)
+        except PathglideError as exc:
+            raise UsageError(str(exc)) from None
+        return [BakeRequest(list(e.objects), e.options, e.where) for e in entries]
+    if not args.objects:
+        raise UsageError("name the objects to bake with --object NAME (or use --spec)")
+    options = _options_from_args(args, presets)
+    if not options.names_a_path:
+        raise UsageError("name the curve to follow with --path NAME (or use --fit-positions, --fit-object or --spec)")
+    return [BakeRequest(list(args.objects), options)]
+
+
+def _say_report(report: BakeReport, out: Output) -> None:
+    """The report's messages, options named by their flags (the JSON report keeps the keys)."""
+    for entry in report.objects:
+        for text in entry.info:
+            out.note(f"{entry.object}: {text}")
+        for text in entry.warnings:
+            out.warning(f"{entry.object}: {text}")
+        if entry.status != "baked":
+            out.error(f"{entry.object}: {entry.error}")
+
+
+def _report_dict(report: BakeReport, src: Path, dst: Path, written: bool) -> dict[str, Any]:
+    data = report.to_dict()
+    data["input"] = str(src)
+    data["output"] = str(dst) if written else None
+    return data
+
+
+def cmd_bake(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args, spec=Path(args.spec) if args.spec else None)
+    with _Registered():
+        requests = _requests(args)
+        if not open_input(src, out):
+            return EXIT_FAILED
+        try:
+            report = bake(requests, keep_going=not args.fail_fast, progress=out.progress)
+        except BakeError as exc:  # --fail-fast: one failure, nothing written
+            report = exc.report
+            for entry in report.objects:
+                if entry.error is None:
+                    entry.status = "failed"
+                    entry.error = "not baked: another object failed and --fail-fast was given"
+        out.end_progress()
+        _say_report(report, out)
+        baked = [o for o in report.objects if o.status == "baked"]
+        if baked:
+            say_if_large(sum(o.keys_written * 7 for o in baked), dst, out)
+            failure = save_output(dst, out, backup=args.in_place)
+            if failure is not None:
+                for entry in baked:
+                    entry.status, entry.error = "failed", f"the output file could not be written: {failure}"
+                baked = []
+        if not out.write_report(args.report, _report_dict(report, src, dst, bool(baked))):
+            return EXIT_FAILED
+        if baked:
+            frames = sorted({o.frames_written for o in baked})
+            steps = sorted({o.step for o in baked if o.step > 1})
+            keys = f", a key every {'/'.join(map(str, steps))} frames" if steps else ""
+            out.summary(f"Baked {len(baked)} object(s) ({'/'.join(map(str, frames))} frames{keys}) into {dst}")
+        return EXIT_OK if report.ok else EXIT_FAILED
+
+
+# ---------------------------------------------------------------------------- clear
+def cmd_clear(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    with _Registered():
+        if not open_input(src, out):
+            return EXIT_FAILED
+        scene = current_scene()
+        try:
+            objects = resolve_objects(args.objects, scene) if args.objects else list(scene.objects)
+            cleared = clear_bake([o for o in objects if settings_of(o).record.is_baked])
+        except PathglideError as exc:
+            out.error(str(exc))
+            return EXIT_FAILED
+        if not cleared:
+            out.warning("no object had a Pathglide bake to clear; nothing was written")
+            return EXIT_OK if out.write_report(args.report, {"cleared": [], "input": str(src), "output": None}) else EXIT_FAILED
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        if not out.write_report(args.report, {"cleared": cleared, "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
+        out.summary(f"Cleared the bake of {len(cleared)} object(s) into {dst}: {', '.join(cleared)}")
+        return EXIT_OK
+
+
+# ---------------------------------------------------------------------------- smooth
+def cmd_smooth(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    try:
+        options = SmoothOptions(**SMOOTH_OPTIONS.from_cli(args))
+    except PathglideError as exc:
+        raise usage(exc, SMOOTH_OPTIONS) from None
+    with _Registered():
+        source = csv_source(options.csv) if options.csv is not None else None
+        if not open_input(src, out):
+            return EXIT_FAILED
+        if source is None:
+            source = object_source(options, current_scene())
+        result = smooth(source, options.method, curve=options.curve, name=options.name, rebake=options.rebake,
+                        scene=current_scene())
+        for m in result.messages:
+            (out.warning if m.level == "WARNING" else out.note)(m.text, SMOOTH_OPTIONS)
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        if not out.write_report(args.report, {**result.to_dict(), "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
+        out.summary(f"Smoothed {len(result.smoothed.points)} points into {result.curve.name!r} in {dst} "
+                    f"(moved at most {result.smoothed.max_moved:.4g}, RMS {result.smoothed.rms_moved:.4g})")
+        return EXIT_OK
+
+
+# ---------------------------------------------------------------------------- presets
+def cmd_presets(args: argparse.Namespace) -> int:
+    out = Output()
+    try:
+        kinds = {kind: all_presets(kind) for kind in ("motion", "timing")}
+    except PathglideError as exc:
+        out.error(str(exc))
+        return EXIT_FAILED
+    width = max((len(n) for presets in kinds.values() for n in presets), default=4)
+    lines = []
+    for kind, presets in kinds.items():
+        lines.append(f"{kind.title()} presets ({'--preset NAME' if kind == 'motion' else '--timing NAME'}):")
+        for name, preset in sorted(presets.items()):
+            origin = "user" if preset.is_user else "factory"
+            settings = ", ".join(f"{k}={v}" for k, v in preset.values.items())
+            lines.append(f"  {name:<{width}}  {origin:<7}  {preset.label}: {preset.description}  [{settings}]")
+    lines.append(f"\nUser presets are read from {user_preset_dir('motion')} and {user_preset_dir('timing')}")
+    print("\n".join(lines))
+    return EXIT_OK
+
+
+COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "presets": cmd_presets}

@@ -1,0 +1,137 @@
+"""The command line's argument parser: the commands, their own flags, and the options'
+flags made from the schema."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any, NoReturn
+
+from ...core.requests.options import OPTIONS
+from ...core.requests.smooth import SMOOTH_OPTIONS
+from ...core.requests.values import Axis, NameOrPoint, Up
+from ...core.version import __version__
+
+PROG = "pathglide"
+
+
+class UsageError(Exception):
+    """Bad usage: exit code 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that raises instead of exiting, so Blender's process is not killed.
+
+    Abbreviated flags are off: ``--up`` must not quietly stand for ``--up-axis``.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: error: {message}\n(run '{self.prog} --help' for usage)")
+
+    def exit(self, status: int = 0, message: str | None = None) -> NoReturn:
+        if message:
+            sys.stderr.write(message)
+        raise SystemExit(status)
+
+
+def _files(parser: argparse.ArgumentParser, report_help: str) -> None:
+    """INPUT.blend, -o/--in-place, --report, and how much the command says."""
+    parser.add_argument("input", metavar="INPUT.blend", help="file to read (never modified)")
+    out = parser.add_mutually_exclusive_group(required=True)
+    out.add_argument("-o", "--output", metavar="OUTPUT.blend", help="file to write (the input is never modified)")
+    out.add_argument(
+        "--in-place", action="store_true",
+        help="write the result over the input file instead (atomically; the previous version is kept as INPUT.blend1)",
+    )
+    parser.add_argument("--report", metavar="REPORT.json", help=report_help + " ('-': to standard output)")
+    talk = parser.add_mutually_exclusive_group()
+    talk.add_argument("-q", "--quiet", action="store_true", help="print errors only")
+    talk.add_argument("-v", "--verbose", action="store_true", help="also print what Blender says (opening, saving)")
+
+
+def _objects(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument(
+        "--object", metavar="NAME", action="append", dest="objects", default=[],
+        help=f"object to {what} (repeatable; globs such as 'Drone*' match the scene's objects)",
+    )
+
+
+def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
+    """The argument parser; ``commands`` maps each command's name to its function."""
+    parser = Parser(
+        prog=PROG,
+        description="Pathglide: bake objects and cameras along curves, exactly and fast.",
+        epilog="Run 'pathglide COMMAND --help' for a command's options.",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+
+    bake = sub.add_parser(
+        "bake",
+        help="bake objects along a path into a new .blend file",
+        description="Bake objects along a curve as keyframes. The input file is never modified.",
+    )
+    _files(bake, "write a JSON report per object")
+    _objects(bake, "bake")
+    bake.add_argument(
+        "--preset", metavar="NAME", help="start from a motion preset, by name or label (see 'pathglide presets')"
+    )
+    bake.add_argument("--spec", metavar="SHOT.toml", help="bake every [[bake]] of a TOML shot file")
+    bake.add_argument(
+        "--fail-fast", action="store_true",
+        help="stop at the first object that cannot be baked and write nothing (default: bake the others, exit 1)",
+    )
+    OPTIONS.add_arguments(bake)
+    bake.set_defaults(func=commands["bake"])
+
+    clear = sub.add_parser(
+        "clear",
+        help="remove Pathglide's bakes from objects, into a new .blend file",
+        description="Clear the bakes of objects: Pathglide's keys go, the animation they replaced comes back. "
+        "The input file is never modified.",
+    )
+    _files(clear, "write the names of the objects cleared as JSON")
+    _objects(clear, "clear (default: every baked object)")
+    clear.set_defaults(func=commands["clear"])
+
+    smooth = sub.add_parser(
+        "smooth",
+        help="smooth a measured path into a new curve, saved in a new .blend file",
+        description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a CSV "
+        "of points into a new curve object. The input file is never modified.",
+        epilog="Example: --method gaussian:width=8",
+    )
+    _files(smooth, "write what was done as JSON")
+    SMOOTH_OPTIONS.add_arguments(smooth)
+    smooth.set_defaults(func=commands["smooth"])
+
+    presets = sub.add_parser(
+        "presets", help="list the motion and timing presets", description="List the motion and timing presets."
+    )
+    presets.set_defaults(func=commands["presets"])
+    return parser
+
+
+#: Flags whose values may start with "-" (axes such as -Z, points such as -1,2,3).
+SIGNED_VALUE_FLAGS = tuple(
+    str(o.cli_flag) for o in OPTIONS if o.cli_flag and isinstance(o.value, (Axis, NameOrPoint, Up))
+)
+
+
+def join_signed_values(args: list[str]) -> list[str]:
+    """``--up -Y`` as ``--up=-Y``: argparse would take ``-Y`` for a flag."""
+    out: list[str] = []
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a in SIGNED_VALUE_FLAGS and i + 1 < len(args) and args[i + 1].startswith("-") and not args[i + 1].startswith("--"):
+            out.append(f"{a}={args[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
