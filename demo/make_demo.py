@@ -26,6 +26,8 @@ os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="pathgli
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
+from pathglide.addon.cli.output import Output  # noqa: E402
+
 SCENE = HERE / "pathglide-demo-scene.blend"
 BAKED = HERE / "pathglide-demo.blend"
 REPORT = HERE / "report.json"
@@ -120,14 +122,17 @@ def bake_with_the_cli() -> None:
 
 
 def render_contact_sheet(frames_dir: Path) -> list[Path]:
-    bpy.ops.wm.open_mainfile(filepath=str(BAKED))
-    scene = bpy.context.scene
-    out = []
-    for f in SHEET_FRAMES:
-        scene.frame_set(f)
-        scene.render.filepath = str(frames_dir / f"frame-{f:04d}.png")
-        bpy.ops.render.render(write_still=True)
-        out.append(Path(scene.render.filepath))
+    # Cycles logs every tile and sample; the demo says what it made instead.
+    with Output().blender_speaking():
+        bpy.ops.wm.open_mainfile(filepath=str(BAKED))
+        scene = bpy.context.scene
+        out = []
+        for f in SHEET_FRAMES:
+            scene.frame_set(f)
+            scene.render.filepath = str(frames_dir / f"frame-{f:04d}.png")
+            bpy.ops.render.render(write_still=True)
+            out.append(Path(scene.render.filepath))
+    print(f"Rendered {len(out)} frames with Cycles for the contact sheet.")
     return out
 
 

@@ -41,4 +41,6 @@ def test_every_source_package_is_installed():
         for top in ("core", "addon")
         for init in (ROOT / top).rglob("__init__.py")
     }
+    # The factory presets are data packages: every folder of presets/ is listed.
+    found |= {f"pathglide.presets.{d.name}" for d in (ROOT / "presets").iterdir() if d.is_dir()}
     assert set(packages) == found
