@@ -29,8 +29,9 @@ _cli: list[object] = []
 def register() -> None:
     """Register the classes, the ``Object.pathglide`` settings and ``blender -c pathglide``."""
     registration.register_classes()
-    # It returns the handle unregister_cli_command takes (the stubs say None).
-    _cli.append(bpy.utils.register_cli_command("pathglide", cli.main))  # type: ignore[func-returns-value]
+    if not _cli:
+        # It returns the handle unregister_cli_command takes (the stubs say None).
+        _cli.append(bpy.utils.register_cli_command("pathglide", cli.main))  # type: ignore[func-returns-value]
 
 
 def unregister() -> None:

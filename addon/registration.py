@@ -10,6 +10,8 @@ so the command line can register the classes it needs without importing itself.
 from __future__ import annotations
 
 import atexit
+import sys
+from types import ModuleType
 
 import bpy
 
@@ -33,7 +35,18 @@ def _unregister_classes() -> None:
 
 
 def register_classes() -> None:
-    """Register every class, the ``Object.pathglide`` settings and the timing pictures."""
+    """Register every class, the ``Object.pathglide`` settings and the timing pictures.
+
+    Either order of a script works: baking first (which registers this copy through
+    :func:`ensure_registered`) and then enabling the extension finds this copy
+    registered and leaves it so; enabling another copy (the ``bl_ext`` one after the
+    ``pathglide`` package of a Python environment, or the other way round) takes over
+    from the copy registered before, instead of failing with "already registered".
+    """
+    if _state["registered"]:
+        return
+    for other in _other_registered_copies():
+        other.unregister_classes()
     _register_classes()
     properties.register_properties()
     timing_ui.register_previews()
@@ -46,6 +59,16 @@ def unregister_classes() -> None:
     properties.unregister_properties()
     _unregister_classes()
     _state["registered"] = False
+
+
+def _other_registered_copies() -> list[ModuleType]:
+    """The registration modules of other copies of Pathglide that are registered now."""
+    own = sys.modules[__name__]
+    return [
+        module for name, module in list(sys.modules.items())
+        if name.endswith(".addon.registration") and module is not own
+        and getattr(module, "is_registered", lambda: False)()
+    ]
 
 
 def is_registered() -> bool:

@@ -57,3 +57,24 @@ def test_zip_installs_enables_and_bakes_in_a_fresh_blender(extension_zip, tmp_pa
     assert seen["cli_main"] == 0 and seen["cli_bake"] == 0
     assert (tmp_path / "from-zip-cli.blend").exists()
     assert seen["unregistered"]
+
+
+@pytest.mark.parametrize("order", ["bake-then-enable", "enable-then-bake", "with-the-package"])
+def test_a_script_may_bake_and_enable_in_either_order(extension_zip, tmp_path, order):
+    """After an install in an earlier process, a script's next start: no "already registered"."""
+    env = {**os.environ, "BLENDER_USER_RESOURCES": str(tmp_path / "user")}
+    install = (
+        "import bpy, sys, addon_utils; bpy.ops.wm.read_factory_settings(use_empty=True); "
+        "bpy.ops.extensions.package_install_files(filepath=sys.argv[1], repo='user_default', enable_on_install=True); "
+        "addon_utils.disable('bl_ext.user_default.pathglide', default_set=True)"
+    )
+    res = subprocess.run([sys.executable, "-c", install, str(extension_zip)], capture_output=True, text=True,
+                         timeout=300, env=env, cwd=tmp_path)
+    assert res.returncode == 0, res.stderr[-2000:]
+    res = subprocess.run([sys.executable, str(SUPPORT / "zip_script_orders.py"), order], capture_output=True,
+                         text=True, timeout=300, env=env, cwd=tmp_path)
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-3000:]  # includes: no crash at exit
+    assert "already registered" not in out and "Traceback" not in out, out[-3000:]
+    seen = json.loads(next(x for x in res.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
+    assert seen["first"] and seen["enabled"] and seen["again"] and seen["unregistered"], seen
