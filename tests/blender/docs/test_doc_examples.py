@@ -1,0 +1,124 @@
+"""Every example in README.md and docs/ runs, as written, against a scene that has what
+the examples name (FlightPath, Drone.001, Cam, Rail, GPS, ...).
+
+Fenced blocks marked ``python``, ``sh`` and ``toml`` are run; ``json`` is parsed; blocks
+meant to be read only are marked ``py``, ``text`` or nothing (CONTRIBUTING.md says so).
+``blender -b -c pathglide ...`` runs as ``pathglide ...``: the same ``main``, without a
+Blender binary here; ``make ...`` lines are the README's own commands, which CI runs.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import shlex
+import tomllib
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+
+import pathglide
+from pathglide.addon.cli import main
+
+import reference as ref
+import scenes
+
+ROOT = Path(__file__).resolve().parents[3]
+PAGES = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").glob("*.md"))]
+RUN = ("python", "sh", "toml", "json")
+
+
+def examples() -> list[tuple[str, str, str]]:
+    """(id, language, code) of every fenced block of a language that is run."""
+    out = []
+    for page in PAGES:
+        text = page.read_text(encoding="utf-8")
+        for n, (lang, body) in enumerate(re.findall(r"^```(\w*)\n(.*?)^```", text, flags=re.S | re.M)):
+            if lang in RUN:
+                line = text[: text.find(body)].count("\n") + 1
+                out.append((f"{page.relative_to(ROOT)}:{line}", lang, body))
+    return out
+
+
+def build_scene(folder: Path) -> None:
+    """Every object the examples name, saved as the files they open."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scenes.bezier_curve("FlightPath")
+    for name in ("Drone", "Drone.000", "Drone.001", "Drone.002", "Plane", "Probe", "Horizon"):
+        scenes.empty(name)
+    bpy.data.objects["Horizon"].location = (0, 0, 30)
+    for name in ("Cam", "ChaseCam"):
+        scenes.camera(name)
+    scenes.poly_curve("Rail", [(10, -5, 6), (10, 15, 6)])
+    scenes.poly_curve("CameraRail", [(-10, -5, 4), (-10, 15, 4)])
+    scenes.auto_bezier_curve("Track", [(0, 0, 0), (10, 0, 0), (10, 10, 1), (0, 10, 1)])
+    t = np.linspace(0, 2 * math.pi, 120)
+    noise = np.random.default_rng(3).normal(0, 0.05, (120, 3))
+    scenes.mesh_chain("GPS", np.column_stack([10 * np.cos(t), 10 * np.sin(t), 0 * t]) + noise)
+    hand = scenes.camera("HandHeldCam")
+    scenes.keyframe_location(hand, range(1, 61), [tuple(p) for p in np.column_stack([t[:60], 0 * t[:60], 2 + noise[:60, 2]])])
+    bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, 240
+    for name in ("shot.blend", "track.blend"):
+        bpy.ops.wm.save_as_mainfile(filepath=str(folder / name), copy=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.wm.save_as_mainfile(filepath=str(folder / "empty.blend"), copy=True)
+    (folder / "drone.csv").write_text("t,x,y,z\n" + "".join(
+        f"{i / 4:g},{x:.6g},{y:.6g},{z:.6g}\n" for i, (x, y, z) in enumerate(np.column_stack(
+            [3 * np.cos(t[::2]), 3 * np.sin(t[::2]), 0.1 * t[::2]]) + noise[::2])))
+    (folder / "shot.toml").write_text(
+        '[defaults]\npath = "FlightPath"\nframes = [1, 240]\n\n[[bake]]\nobjects = ["Drone*"]\ntiming = "sine"\n'
+    )
+    bpy.ops.wm.open_mainfile(filepath=str(folder / "shot.blend"))
+
+
+def run_shell(code: str) -> None:
+    for line in code.replace("\\\n", " ").splitlines():
+        line = line.split("  #")[0].strip()
+        if not line or line.startswith("#") or line.startswith("make "):
+            continue
+        words = shlex.split(line)
+        if words[:4] == ["blender", "-b", "-c", "pathglide"]:
+            words = ["pathglide", *words[4:]]
+        assert words[0] == "pathglide", f"not a Pathglide command: {line}"
+        assert main(words[1:]) == 0, line
+
+
+def python_names() -> dict[str, object]:
+    """What the Python examples take as given: arrays their comments describe."""
+    p, left, right = ref.S_CURVE_POINTS, ref.S_CURVE_LEFT, ref.S_CURVE_RIGHT
+    t = np.linspace(0, 6, 200)
+    half = math.sqrt(0.5)
+    return {
+        "bpy": bpy, "np": np, "pathglide": pathglide,
+        "points": p, "handles_left": left, "handles_right": right,
+        "track": np.column_stack([t, np.sin(t), 0 * t]) + np.random.default_rng(1).normal(0, 0.05, (200, 3)),
+        "q0": np.array([1.0, 0, 0, 0]), "q1": np.array([half, 0, 0, half]), "u": np.linspace(0, 1, 11),
+        "keys": np.array([[1.0, 0, 0, 0], [half, 0, 0, half], [0, 0, 0, 1.0]]), "times": np.array([1.0, 10, 20]),
+        "at": np.linspace(1, 20, 40),
+    }
+
+
+@pytest.mark.parametrize("where, lang, code", examples(), ids=[e[0] for e in examples()])
+def test_the_example_runs(where, lang, code, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    build_scene(tmp_path)
+    if lang == "sh":
+        run_shell(code)
+    elif lang == "python":
+        exec(compile(code, where, "exec"), python_names())  # noqa: S102 - the documentation's own code
+    elif lang == "toml":
+        data = tomllib.loads(code)
+        if "bake" in data:  # a shot file: bake it
+            spec = tmp_path / "example.toml"
+            spec.write_text(code)
+            assert main(["bake", "shot.blend", "-o", "out.blend", "--spec", str(spec)]) == 0
+    else:
+        json.loads(code)
+
+
+def test_there_are_examples_to_run():
+    kinds = {lang for _, lang, _ in examples()}
+    assert {"python", "sh", "toml"} <= kinds and len(examples()) >= 10
