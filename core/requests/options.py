@@ -102,7 +102,10 @@ class BakeOptions:
     start: int | None = option(
         None, Frame(), "first frame, with duration, arrive or speed (default: the scene's start)", "frames",
     )
-    duration: int | None = option(None, Frame(1), "length of the bake", "frames", unit="frames", metavar="FRAMES")
+    duration: int | None = option(
+        None, Frame(1), "time from the start frame to the end frame (the end is start + duration: 50 bakes 51 keys)",
+        "frames", unit="frames", metavar="FRAMES",
+    )
     arrive: int | None = option(None, Frame(), "the frame the object arrives at the end of its timing", "frames")
     speed: float | None = option(
         None, Number(True, "a positive number of units per second"),

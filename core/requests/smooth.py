@@ -48,7 +48,7 @@ class SmoothOptions:
     )
     curve: str = option("bezier", Choice(CURVE_KINDS), "spline kind of the new curve", "smoothing")
     name: str | None = option(
-        None, Name("a non-empty text"), "name of the new curve (default: SOURCE.smoothed)", "smoothing",
+        None, Name("a non-empty text"), "name of the new curve (default: SOURCE.smoothed; SOURCE.smoothed_path for a motion)", "smoothing",
     )
     rebake: bool = option(
         False, Switch(), "also add a copy of the animated object that follows the smoothed motion", "smoothing",

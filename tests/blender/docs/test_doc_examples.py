@@ -36,7 +36,7 @@ def examples() -> list[tuple[str, str, str]]:
     out = []
     for page in PAGES:
         text = page.read_text(encoding="utf-8")
-        for n, (lang, body) in enumerate(re.findall(r"^```(\w*)\n(.*?)^```", text, flags=re.S | re.M)):
+        for lang, body in re.findall(r"^```(\w*)\n(.*?)^```", text, flags=re.S | re.M):
             if lang in RUN:
                 line = text[: text.find(body)].count("\n") + 1
                 out.append((f"{page.relative_to(ROOT)}:{line}", lang, body))
