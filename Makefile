@@ -12,7 +12,7 @@ STAMP       := $(VENV)/.pathglide-bpy-$(BPY_VERSION)
 # A hung Blender process must never hang the build (see docs/testing.md).
 TIMEOUT     ?= timeout --kill-after=30
 
-.PHONY: demo test test-core test-blender lint typecheck bench build validate clean venv
+.PHONY: demo test test-core test-blender lint typecheck docs bench build validate clean venv
 
 venv: $(STAMP)
 
@@ -50,6 +50,10 @@ MYPY_PATH := $(VENV)/mypy-path
 typecheck: $(STAMP)
 	@mkdir -p $(MYPY_PATH) && ln -sfn "$(CURDIR)" $(MYPY_PATH)/pathglide
 	MYPYPATH=$(MYPY_PATH) $(TIMEOUT) 600 $(PY) -m mypy -p pathglide.core -p pathglide.addon
+
+# docs/options.md from the option schema (a test checks that it is current).
+docs: $(STAMP)
+	$(TIMEOUT) 300 $(PY) tools/options_reference.py
 
 bench: $(STAMP)
 	$(TIMEOUT) 1800 $(PY) tests/bench/run_all.py
