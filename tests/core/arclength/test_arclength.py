@@ -258,7 +258,7 @@ def test_auto_takes_the_closed_form_or_adaptive_quadrature():
         ArcLength(s_curve(), inverse="regula-falsi")
 
 
-# The lecture's worked forward-differencing table (mission.md 2.1).
+# The lecture's worked forward-differencing table (Denisiuk, arc length by forward differencing).
 LECTURE_U = np.round(np.arange(21) * 0.05, 2)
 LECTURE_G = [0.000, 0.080, 0.150, 0.230, 0.320, 0.400, 0.500, 0.600, 0.720, 0.800, 0.860, 0.900, 0.150,
              0.920, 0.932, 0.944, 0.959, 0.972, 0.984, 0.998, 1.000]

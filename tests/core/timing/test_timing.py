@@ -1,4 +1,4 @@
-"""Distance-time functions against the formulas of mission.md 2.2 and scipy."""
+"""Distance-time functions against the lecture's formulas (Denisiuk, speed control) and scipy."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ PI = math.pi
 
 # ---------------------------------------------------------------------------- the lecture's formulas
 def sine_cruise_ref(t, k1, k2):
-    """mission.md, written out independently."""
+    """The lecture's formula, written out independently."""
     f = 2 * k1 / PI + k2 - k1 + 2 * (1 - k2) / PI
     if t < k1:
         return (2 * k1 / PI) * (math.sin(PI * t / (2 * k1) - PI / 2) + 1) / f
