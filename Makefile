@@ -1,5 +1,7 @@
 # Pathglide developer commands.  `make demo` and `make test` are the two a new user needs;
-# each creates .venv/ on first use (Python 3.11, the bpy wheel, test dependencies).
+# each creates .venv/ on first use: Python 3.11 and the bpy wheel, with what the demo
+# needs (requirements-run.txt) for `make demo`, and the test and lint tools too
+# (requirements-dev.txt) for everything else.
 # `make lint typecheck` runs ruff and mypy, as CI does.
 #
 # Other Blender versions:  make test-blender VENV=.venv-4.2 BPY_VERSION=4.2.23
@@ -8,6 +10,7 @@ PYTHON      ?= python3.11
 BPY_VERSION ?= 4.5.17
 VENV        ?= .venv
 PY          := $(VENV)/bin/python
+RUN_STAMP   := $(VENV)/.pathglide-bpy-$(BPY_VERSION)-run
 STAMP       := $(VENV)/.pathglide-bpy-$(BPY_VERSION)
 # A hung Blender process must never hang the build (see docs/testing.md).
 TIMEOUT     ?= timeout --kill-after=30
@@ -16,16 +19,20 @@ TIMEOUT     ?= timeout --kill-after=30
 
 venv: $(STAMP)
 
-$(STAMP): requirements-dev.txt pyproject.toml
+$(RUN_STAMP): requirements-run.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info[:2] == (3, 11) else "Python 3.11 is required (the bpy wheels are built for it); set PYTHON=...")'
+	@rm -f $(VENV)/.pathglide-bpy-*
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -r requirements-dev.txt "bpy==$(BPY_VERSION)"
+	$(PY) -m pip install --quiet -r requirements-run.txt "bpy==$(BPY_VERSION)"
 	$(PY) -m pip install --quiet --no-deps -e .
-	@rm -f $(VENV)/.pathglide-bpy-*
 	@touch $@
 
-demo: $(STAMP)
+$(STAMP): $(RUN_STAMP) requirements-dev.txt
+	$(PY) -m pip install --quiet -r requirements-dev.txt "bpy==$(BPY_VERSION)"
+	@touch $@
+
+demo: $(RUN_STAMP)
 	$(TIMEOUT) 900 $(PY) demo/make_demo.py
 	@$(TIMEOUT) 300 $(PY) tools/build_extension.py --quiet
 
