@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from ...core.checks import whole_number
 from ...core.errors import InvalidParameterError, PathError
 from ...core.requests.smooth import SmoothOptions
-from ...core.requests.tables import read_points
+from ...core.tables import read_points
 from .. import compat
 from .arrays import point_array
 from .context import current_scene

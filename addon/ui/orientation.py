@@ -14,7 +14,7 @@ from bpy_extras.io_utils import ImportHelper
 
 from ...core.errors import PathglideError
 from ...core.orientation import Orientation
-from ...core.requests.tables import read_table
+from ...core.tables import read_table
 from ..settings.properties import settings_of
 from .context import OperatorResult, active_object
 

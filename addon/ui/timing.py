@@ -20,7 +20,7 @@ from bpy_extras.io_utils import ImportHelper
 
 from ...core.errors import PathglideError
 from ...core.requests.options import BakeOptions
-from ...core.requests.tables import read_table
+from ...core.tables import read_table
 from ...core.timing import DistanceFunction
 from ...core.timing.plot import preview_pixels
 from ..settings.options import apply_timing_values, drawn_curve_node, timing_values

@@ -3,6 +3,5 @@
 - :mod:`.options` -- :class:`BakeOptions`, one bake's settings;
 - :mod:`.shot` -- shot files (TOML), many bakes in one file;
 - :mod:`.presets` -- motion and timing presets (TOML data);
-- :mod:`.tables` -- CSV tables of keys and points;
 - :mod:`.report` -- the report of a bake.
 """

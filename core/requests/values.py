@@ -33,8 +33,8 @@ from ..orientation.up import UpReference, parse_up, up_text
 from ..paths.families import FAMILIES, Family
 from ..rotations.frames import AXES, parse_axis
 from ..rotations.matrices import matrix_from_euler, quaternion_from_matrix
+from ..tables import read_orientation_keys, read_table
 from ..timing import TIMINGS, DistanceFunction
-from .tables import read_orientation_keys, read_table
 
 T = TypeVar("T")
 Point = tuple[float, float, float]

@@ -37,6 +37,7 @@ from ..messages import Message
 from ..paths.nurbs import BSplinePath
 from ..registry import Parameter, Registry
 from .approximation import approximate
+from .irregular import OVER, chord_coordinate, local_linear, spacing_varies
 from .kernels import FILTER_ENDS, FILTERS, convolve, kernel_weights
 from .neighbours import CUBIC_ENDS, average_pass, cubic_pass
 
@@ -55,8 +56,14 @@ class SmoothingOptions:
     passes : int
         Times the rule or filter is applied (not for ``bspline``), at least 1.
     width : float, optional
-        Filter width in sample steps: the box's full width, the tent's radius, the
-        Gaussian's standard deviation.  ``None`` takes 3, 2 and 2.
+        Filter width: the box's full width, the tent's radius, the Gaussian's standard
+        deviation -- in sample steps (``over=index``), seconds (``time``) or scene units
+        (``distance``).  ``None`` takes 3, 2 and 2 steps (typical steps of the data for
+        ``time`` and ``distance``).
+    over : {"index", "time", "distance"}
+        Filters only: what the width measures.  ``index`` is the lecture's rule for
+        evenly sampled points; ``time`` and ``distance`` suit uneven samples (a track
+        that pauses, a receiver that logs faster when it moves), see :mod:`.irregular`.
     ends : str, optional
         ``cubic``: ``keep`` (default), ``extrapolate`` or ``follow``; filters: ``clamp``,
         ``reflect`` or ``extrapolate`` (default).  Unused for a closed path.
@@ -72,20 +79,33 @@ class SmoothingOptions:
     ends: str | None = None
     points: int = 0
     degree: int = 3
+    over: str = "index"
 
-    FIELDS: ClassVar[tuple[str, ...]] = ("passes", "width", "ends", "points", "degree")
+    FIELDS: ClassVar[tuple[str, ...]] = ("passes", "width", "ends", "points", "degree", "over")
 
     def __post_init__(self) -> None:
         SMOOTHING_METHODS.entry(self.method)  # an unknown method names the closest
         object.__setattr__(self, "passes", whole_number(self.passes, "passes", 1, 10_000))
         object.__setattr__(self, "points", whole_number(self.points, "points", 0))
         object.__setattr__(self, "degree", whole_number(self.degree, "degree", 1, 9))
-        if self.method in FILTERS:
+        if self.over not in OVER:
+            raise InvalidParameterError(f"`over` must be one of {', '.join(OVER)}, got {self.over!r}.", "over")
+        if self.over != "index" and self.method not in FILTERS:
+            raise InvalidParameterError(f"`over` is for the filters ({', '.join(FILTERS)}), not {self.method!r}.", "over")
+        if self.over != "index" and self.ends not in (None, "extrapolate"):
+            raise InvalidParameterError(
+                f"`ends` applies to smoothing by index; over {self.over} the ends are kept by the local line fit "
+                "(as `extrapolate` does).",
+                "ends",
+            )
+        if self.method in FILTERS and self.over != "index" and self.width is None:
+            pass  # chosen from the data's typical step (smooth_points)
+        elif self.method in FILTERS:
             width = _DEFAULT_WIDTH[self.method] if self.width is None else self.width
             if isinstance(width, bool) or not isinstance(width, (int, float, np.integer, np.floating)):
-                raise InvalidParameterError(f"`width` must be a number of sample steps, got {width!r}.", "width")
+                raise InvalidParameterError(f"`width` must be a number ({_UNIT[self.over]}), got {width!r}.", "width")
             if not (np.isfinite(width) and width > 0):
-                raise InvalidParameterError(f"`width` must be positive (in sample steps), got {width!r}.", "width")
+                raise InvalidParameterError(f"`width` must be positive ({_UNIT[self.over]}), got {width!r}.", "width")
             object.__setattr__(self, "width", float(width))
         elif self.width is not None:
             raise InvalidParameterError(f"`width` is for the filters ({', '.join(FILTERS)}), not {self.method!r}.", "width")
@@ -106,24 +126,31 @@ class SmoothingOptions:
         return SMOOTHING_METHODS.parse(text)
 
     def to_text(self) -> str:
-        """The text form, with every parameter of the method (round-trips :meth:`from_text`)."""
-        parts = [f"{k}={getattr(self, k):g}" if isinstance(getattr(self, k), float) else f"{k}={getattr(self, k)}"
-                 for k in SMOOTHING_METHODS.entry(self.method).parameter_names]
+        """The text form, with every parameter of the method (round-trips :meth:`from_text`);
+        ``over`` when it is not ``index``, ``width`` when it is set."""
+        parts = []
+        for k in SMOOTHING_METHODS.entry(self.method).parameter_names:
+            value = getattr(self, k)
+            if (k == "over" and value == "index") or value is None:
+                continue
+            parts.append(f"{k}={value:g}" if isinstance(value, float) else f"{k}={value}")
         return f"{self.method}:{','.join(parts)}"
 
 
 _PASSES = Parameter("passes", int, "times the rule or filter is applied")
 _WIDTH = Parameter("width", float, "filter width in sample steps")
 _ENDS = Parameter("ends", str, "what happens at the ends of an open path")
+_OVER = Parameter("over", str, "what the width measures: index (sample steps), time (seconds), distance (units)")
+_UNIT = {"index": "sample steps", "time": "seconds", "distance": "scene units along the path"}
 
 #: Every smoothing method and the parameters it takes.
 SMOOTHING_METHODS: Registry[SmoothingOptions] = Registry("method", "smoothing method")
 for _name, _params, _what in (
     ("average", (_PASSES,), "the lecture's 1/4-1/2-1/4 neighbour averaging"),
     ("cubic", (_PASSES, _ENDS), "the lecture's cubic neighbour rule, with the parabola end rule"),
-    ("box", (_PASSES, _WIDTH, _ENDS), "convolution with a box filter"),
-    ("tent", (_PASSES, _WIDTH, _ENDS), "convolution with a tent filter"),
-    ("gaussian", (_PASSES, _WIDTH, _ENDS), "convolution with a Gaussian filter"),
+    ("box", (_PASSES, _WIDTH, _ENDS, _OVER), "convolution with a box filter"),
+    ("tent", (_PASSES, _WIDTH, _ENDS, _OVER), "convolution with a tent filter"),
+    ("gaussian", (_PASSES, _WIDTH, _ENDS, _OVER), "convolution with a Gaussian filter"),
     ("bspline", (Parameter("points", int, "control points (0: chosen from the data)"),
                  Parameter("degree", int, "polynomial degree, 1 to 9")),
      "least-squares B-spline approximation (does not pass through the data)"),
@@ -207,9 +234,11 @@ def smooth_points(
         The points form a loop: no ends, every rule wraps around.  Give the loop
         without repeating its first point at the end (a repeated one is dropped).
     times : array_like, shape (n,), optional
-        ``bspline`` only: parameterise the curve by these non-decreasing times
-        (frames of an animation) instead of chord length, so that the smoothed
-        point ``i`` is where the object should be at time ``i``.
+        When each point was recorded (non-decreasing).  ``bspline`` is then
+        parameterised by them instead of chord length, so that the smoothed point ``i``
+        is where the object should be at time ``i``; the filters need them for
+        ``over=time``, and say when they vary enough that smoothing by index weighs
+        neighbours unevenly.
 
     Returns
     -------
@@ -234,14 +263,17 @@ def smooth_points(
     need = max(_MIN_POINTS[method], opts.degree + 1 if method == "bspline" else 0)
     if len(p) < need:
         raise PathError(f"{method!r} smoothing needs at least {need} points, got {len(p)}.", "points")
-    if method in FILTERS:
+    if method in FILTERS and opts.over == "index":
         span = len(p) if closed else len(p) - 1
-        if opts.width > span:  # type: ignore[operator]  # not None for the filters (__post_init__)
+        if opts.width > span:  # type: ignore[operator]  # not None over the index (__post_init__)
             raise InvalidParameterError(
                 f"`width` {opts.width:g} is wider than the data ({len(p)} points span {span} sample steps).", "width"
             )
-    if times is not None and method != "bspline":
-        raise InvalidParameterError("`times` only applies to 'bspline' (the other methods keep one point per sample).", "times")
+    if times is not None and method not in FILTERS and method != "bspline":
+        raise InvalidParameterError(
+            "`times` applies to 'bspline' and the filters (the neighbour rules take one point per sample).", "times"
+        )
+    stamps = None if times is None else _check_times(times, len(p))
     out = p
     curve = None
     if method == "average":
@@ -250,21 +282,37 @@ def smooth_points(
     elif method == "cubic":
         for _ in range(opts.passes):
             out = cubic_pass(out, closed, opts.ends or "keep")
+    elif method in FILTERS and opts.over != "index":
+        if closed:
+            raise InvalidParameterError(f"`over={opts.over}` smooths an open track; a closed loop is smoothed by index.", "over")
+        if opts.over == "time":
+            if stamps is None:
+                raise InvalidParameterError("`over=time` needs the times the points were recorded (t,x,y,z or GPX).", "over")
+            coordinate = stamps
+        else:
+            coordinate = chord_coordinate(p)
+        width = opts.width
+        if width is None:
+            steps = np.diff(coordinate)
+            typical = float(np.median(steps[steps > 0])) if (steps > 0).any() else 1.0
+            width = _DEFAULT_WIDTH[method] * typical
+            messages.append(Message.info(
+                f"Width {width:.4g} {_UNIT[opts.over]}: {_DEFAULT_WIDTH[method]:g} typical steps (set `width` to choose)."
+            ))
+        out = local_linear(p, coordinate, method, width, opts.passes)
     elif method in FILTERS:
+        if stamps is not None and (uneven := spacing_varies(stamps)) is not None:
+            messages.append(Message.info(
+                f"The points are unevenly spaced in time (steps from {uneven[0]:.3g} s to {uneven[1]:.3g} s); smoothing "
+                "by index weighs them unevenly -- `over=time` smooths by time instead."
+            ))
         weights = kernel_weights(method, opts.width)  # type: ignore[arg-type]  # as above
         for _ in range(opts.passes):
             out = convolve(out, weights, opts.ends or "extrapolate", closed)
     else:
-        params = None
-        if times is not None:
-            if closed:
-                raise InvalidParameterError("`times` cannot parameterise a closed loop.", "times")
-            params = float_array(times, "times", InvalidParameterError)
-            if params.shape != (len(p),) or not np.isfinite(params).all():
-                raise InvalidParameterError(f"`times` must be {len(p)} finite numbers, one per point.", "times")
-            back = np.flatnonzero(np.diff(params) < 0)
-            if back.size:
-                raise InvalidParameterError(f"`times` decrease at point {int(back[0]) + 1}.", "times")
+        params = stamps
+        if params is not None and closed:
+            raise InvalidParameterError("`times` cannot parameterise a closed loop.", "times")
         distinct = len(p) if params is not None else int(1 + np.count_nonzero(np.any(np.diff(p, axis=0) != 0, axis=1)))
         if distinct == 1:
             raise InvalidParameterError("All the points are at the same place: there is no path to approximate.", "points")
@@ -281,6 +329,17 @@ def smooth_points(
             messages.append(Message.info(f"B-spline approximation with {m} control points (set `points` to choose)."))
         curve, out = approximate(p, m, opts.degree, closed, params)
     return Smoothed(out, p, closed, opts, curve, messages)
+
+
+def _check_times(times: ArrayLike, count: int) -> NDArray[np.float64]:
+    """Times, one per point, finite and non-decreasing."""
+    params = float_array(times, "times", InvalidParameterError)
+    if params.shape != (count,) or not np.isfinite(params).all():
+        raise InvalidParameterError(f"`times` must be {count} finite numbers, one per point.", "times")
+    back = np.flatnonzero(np.diff(params) < 0)
+    if back.size:
+        raise InvalidParameterError(f"`times` decrease at point {int(back[0]) + 1}.", "times")
+    return params
 
 
 __all__ = ["METHODS", "SMOOTHING_METHODS", "Smoothed", "SmoothingOptions", "check_points", "smooth_points"]

@@ -9,7 +9,7 @@ import pytest
 
 from pathglide.core.errors import SpecError
 from pathglide.core.requests.options import read_options
-from pathglide.core.requests.tables import parse_orientation_keys, read_orientation_keys
+from pathglide.core.tables import parse_orientation_keys, read_orientation_keys
 
 
 def test_a_header_names_euler_columns_in_any_order():

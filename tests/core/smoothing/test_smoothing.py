@@ -367,7 +367,7 @@ def test_closing_repeat_is_dropped():
 
 # ------------------------------------------------------------------------- CSV of points
 def test_csv_points_with_and_without_times_and_headers():
-    from pathglide.core.requests.tables import parse_points
+    from pathglide.core.tables import parse_points
 
     t, p = parse_points("1,2,3\n4,5,6\n")
     assert t is None and p.tolist() == [[1, 2, 3], [4, 5, 6]]
@@ -389,7 +389,7 @@ def test_csv_points_with_and_without_times_and_headers():
 ])
 def test_bad_csv_points_give_the_line(text, message):
     from pathglide.core.errors import SpecError
-    from pathglide.core.requests.tables import parse_points
+    from pathglide.core.tables import parse_points
 
     with pytest.raises(SpecError, match=message):
         parse_points(text, "track.csv")

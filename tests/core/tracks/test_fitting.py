@@ -8,7 +8,7 @@ from scipy.interpolate import make_lsq_spline
 
 from pathglide.core.arclength import ArcLength
 from pathglide.core.errors import InvalidParameterError, SpecError
-from pathglide.core.requests.tables import parse_table
+from pathglide.core.tables import parse_table
 from pathglide.core.tracks.fitting import FittedTiming, fit_positions
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import SpecError
+from .errors import SpecError
 
 
 def _number(field: str) -> float:

@@ -1,0 +1,65 @@
+"""Gaps and glitches of a real-looking ride, found by robust rules and named."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from tracks import ride
+
+from pathglide.core.errors import InvalidParameterError, PathError
+from pathglide.core.tracks.cleaning import CleaningOptions, clean_track, find_glitches
+
+
+def test_the_ride_s_segments_pauses_and_glitch():
+    r = ride()
+    clean = clean_track(r.logged, r.times, r.segments, source="lake.gpx")
+    assert clean.glitches == (r.glitch,)
+    starts = [i for i, _ in clean.gaps]
+    segment_starts = [int(np.flatnonzero(r.segments == k)[0]) for k in range(1, 7)]
+    assert sorted(starts) == sorted(segment_starts + r.pauses)
+    assert len(clean.pieces) == 9 and clean.points == 299  # the glitch left out
+    assert all(np.all(np.diff(p.times) > 0) for p in clean.pieces)
+    texts = [m.text for m in clean.messages]
+    assert any("1 glitch(es) in lake.gpx at point(s) 150" in t and "left out" in t for t in texts)
+    assert any("2 gap(s)" in t and "s without a point" in t for t in texts)
+    kept = clean_track(r.logged, r.times, r.segments, CleaningOptions(keep_glitches=True))
+    assert kept.points == 300 and kept.glitches == (r.glitch,)
+
+
+def test_without_times_a_jump_splits_and_a_spike_is_a_glitch():
+    x = np.linspace(0, 100, 101)
+    p = np.column_stack([x, 0 * x, 0 * x])
+    p[60:] += [5000.0, 0, 0]  # the receiver lost its fix and came back far away
+    p[30] += [0, 80.0, 0]
+    clean = clean_track(p)
+    assert [i for i, _ in clean.gaps] == [60] and clean.glitches == (30,)
+
+
+def test_times_that_go_backwards_are_named_and_repeats_merged():
+    p = np.column_stack([np.arange(5.0), np.zeros(5), np.zeros(5)])
+    with pytest.raises(PathError, match=r"go backwards at point 3 \(2 s after 3 s\)"):
+        clean_track(p, [0.0, 1.0, 3.0, 2.0, 4.0])
+    clean = clean_track(p, [0.0, 1.0, 1.0, 2.0, 3.0])
+    assert clean.points == 4
+    missing = clean_track(p, [0.0, np.nan, 2.0, 3.0, 4.0])
+    assert missing.pieces[0].times[1] == 1.0 and "had no time" in missing.messages[0].text
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(gap_time=0.5), "must be more than 1"), (dict(glitch_speed=-1), "0 \\(off\\) or a positive multiple"),
+])
+def test_thresholds_are_checked(kwargs, match):
+    with pytest.raises(InvalidParameterError, match=match):
+        CleaningOptions(**kwargs)
+
+
+@given(st.integers(10, 200), st.floats(0.1, 50), st.integers(0, 2**31))
+def test_an_even_clean_line_has_no_gaps_and_no_glitches(n, step, seed):
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.8, 1.2, n)) * step
+    p = np.column_stack([t, 0.3 * t, np.zeros(n)]) + rng.normal(0, 0.01 * step, (n, 3))
+    clean = clean_track(p, t)
+    assert clean.gaps == () and clean.glitches == () and clean.points == n
+    assert len(find_glitches(p, t, 8.0)) == 0
