@@ -36,10 +36,10 @@ from ..core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
 from .bake import BakeRequest, resolve_objects
 from .bake import bake as _bake
 from .bake import clear_bake as _clear_bake
-from .bake.smooth import smooth as _smooth
+from .bake.smooth import smooth_as_asked
 from .registration import ensure_registered
 from .scene.context import current_scene
-from .scene.measured import csv_source, object_source
+from .scene.measured import source_of
 from .settings.presets import all_presets
 
 
@@ -166,14 +166,16 @@ def smooth(source: Any = None, method: Any = "average", *, scene: bpy.types.Scen
     """Smooth a measured path into a new curve object; the source is not changed."""
     ensure_registered(at_exit=True)
     scene = _scene(scene)
-    if "csv" in options and not isinstance(options["csv"], (str, os.PathLike)) and options["csv"] is not None:
-        raise InvalidParameterError(f"`csv` must be a file name, got {type(options['csv']).__name__}.", "csv")
+    for key in ("track", "csv"):
+        given = options.get(key)
+        if given is not None and not isinstance(given, (str, os.PathLike)):
+            raise InvalidParameterError(f"`{key}` must be a file name, got {type(given).__name__}.", key)
     values = _keywords({"source": source, "method": method, **options})
-    if isinstance(values.get("csv"), os.PathLike):
-        values["csv"] = os.fspath(values["csv"])
+    for key in ("track", "csv"):
+        if isinstance(values.get(key), os.PathLike):
+            values[key] = os.fspath(values[key])
     opts = SmoothOptions(**SMOOTH_OPTIONS.read(values, "", unknown="keyword", error=InvalidParameterError))
-    src = csv_source(opts.csv) if opts.csv is not None else object_source(opts, scene)
-    result = _smooth(src, opts.method, curve=opts.curve, name=opts.name, rebake=opts.rebake, scene=scene)
+    result = smooth_as_asked(opts, source_of(opts, scene), scene)
     return result.to_dict()
 
 

@@ -16,7 +16,7 @@ from types import ModuleType
 import bpy
 
 from .settings import properties
-from .ui import CLASSES
+from .ui import CLASSES, MENUS
 from .ui import timing as timing_ui
 
 _CLASSES: tuple[type, ...] = properties.CLASSES + CLASSES
@@ -35,7 +35,8 @@ def _unregister_classes() -> None:
 
 
 def register_classes() -> None:
-    """Register every class, the ``Object.pathglide`` settings and the timing pictures.
+    """Register every class, the ``Object.pathglide`` settings, the timing pictures and
+    the menu entries (File › Import).
 
     Either order of a script works: baking first (which registers this copy through
     :func:`ensure_registered`) and then enabling the extension finds this copy
@@ -50,11 +51,15 @@ def register_classes() -> None:
     _register_classes()
     properties.register_properties()
     timing_ui.register_previews()
+    for menu, draw in MENUS:
+        getattr(bpy.types, menu).append(draw)
     _state["registered"] = True
 
 
 def unregister_classes() -> None:
     """Undo :func:`register_classes`, in reverse order."""
+    for menu, draw in reversed(MENUS):
+        getattr(bpy.types, menu).remove(draw)
     timing_ui.unregister_previews()
     properties.unregister_properties()
     _unregister_classes()

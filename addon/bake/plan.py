@@ -23,6 +23,8 @@ from ...core.motion.sampling import MAX_FRAME, MotionSpec
 from ...core.orientation.up import UpReference
 from ...core.requests.options import BakeOptions
 from ...core.requests.report import ObjectReport
+from ...core.tracks.cleaning import CleaningOptions
+from ...core.tracks.track_fit import NO_CLEANING
 from ..scene.keys import keyed_positions, keyed_rotations
 from ..scene.objects import find_object
 from ..scene.paths import PathSource, fitted_path, points_path, read_path
@@ -173,6 +175,10 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache) -> Obj
     report.add_messages(source.messages)
     start, end = _frame_range(opts, scene, source, report)
     report.frame_start, report.frame_end = int(start), int(end)
+    if source.fit is not None and source.duration is not None:
+        report.fit_residual_max, report.fit_residual_rms = source.fit.max_residual, source.fit.rms
+        if end > start:
+            report.time_lapse = source.duration / ((end - start) / _fps(scene))
     spec = _motion_spec(obj, opts, scene, source, start, end)
     look_at = _look_at(obj, opts.look_at, spec.orientation.along) if spec.orientation.method == "look-at" else None
     return ObjectPlan(
@@ -195,7 +201,8 @@ def _path_source(
     """The path to follow (a fit, points or a curve) and the curve object, if any."""
     obj, opts = target.obj, target.options
     if opts.fit_positions is not None or opts.fit_object is not None:
-        key: tuple[object, ...] = ("<fit>", opts.fit_positions, opts.fit_object, opts.fit_control_points, opts.fit_order)
+        key: tuple[object, ...] = ("<fit>", opts.fit_positions, opts.fit_object, opts.fit_control_points, opts.fit_order,
+                                   opts.fit_gaps, opts.fit_keep_glitches)
         return paths.get(key, lambda: _fitted(obj, opts, scene)), None
     if opts.path_points is not None:
         key = ("<points>", opts.path_points, opts.family)
@@ -220,10 +227,11 @@ def _fitted(obj: bpy.types.Object, opts: BakeOptions, scene: bpy.types.Scene) ->
                 f"{obj.name!r} cannot be fitted to its own animation while it is baked; duplicate it first.",
                 "fit_object",
             )
-        rows = keyed_positions(scene, source_obj)
-    else:
-        rows = np.array(opts.fit_positions)
-    return fitted_path(rows, opts.fit_control_points, opts.fit_order)
+        # Keys are placed, not measured: one piece, nothing left out.
+        return fitted_path(keyed_positions(scene, source_obj), opts.fit_control_points, opts.fit_order,
+                           opts.fit_gaps, NO_CLEANING, f"the keyed motion of {source_obj.name!r}")
+    return fitted_path(np.array(opts.fit_positions), opts.fit_control_points, opts.fit_order, opts.fit_gaps,
+                       CleaningOptions(keep_glitches=opts.fit_keep_glitches))
 
 
 def _frame_range(
@@ -233,14 +241,19 @@ def _frame_range(
 
     A range worked out from a speed or a fit's recorded time is explained in ``report``.
     """
-    if opts.frames is not None:
-        return opts.frames
-    start = opts.start if opts.start is not None else scene.frame_start
     fps = _fps(scene)
-    if opts.duration is not None:
-        return start, start + opts.duration
-    if opts.arrive is not None:
-        return start, opts.arrive
+    start = opts.start if opts.start is not None else scene.frame_start
+    given: tuple[int, int] | None = None
+    if opts.frames is not None:
+        given = opts.frames
+    elif opts.duration is not None:
+        given = (start, start + opts.duration)
+    elif opts.arrive is not None:
+        given = (start, opts.arrive)
+    if given is not None:
+        if source.duration is not None:
+            report.add_messages([_time_lapse(source.duration, given, fps)])
+        return given
     if opts.speed is not None:
         return _range_at_speed(opts.speed, start, fps, source.arclength.length, report)
     if source.duration is not None:
@@ -250,6 +263,19 @@ def _frame_range(
         )])
         return start, end
     return start, scene.frame_end
+
+
+def _time_lapse(recorded: float, frames: tuple[int, int], fps: float) -> Message:
+    """What a frame range does to a recording's time: the factor it plays faster by."""
+    played = (frames[1] - frames[0]) / fps
+    if played <= 0:
+        return Message.info(f"The recorded {recorded:.4g} s are played in no time (frames {frames[0]}-{frames[1]}).")
+    factor = recorded / played
+    how = "a time-lapse" if factor > 1 else "slow motion" if factor < 1 else "real time"
+    return Message.info(
+        f"The recorded {recorded:.4g} s play in frames {frames[0]}-{frames[1]} ({played:.4g} s at {fps:g} fps): "
+        f"{how}, {factor:.4g}x."
+    )
 
 
 def _range_at_speed(speed: float, start: int, fps: float, length: float, report: ObjectReport) -> tuple[int, int]:

@@ -19,13 +19,18 @@ import numpy as np
 
 from ...core.errors import InvalidParameterError, PathError, PathglideError
 from ...core.messages import Message
+from ...core.paths.bezier import BezierPath
 from ...core.paths.conversion import to_cubic_bezier
 from ...core.paths.families import through_points
+from ...core.paths.joining import bridged
+from ...core.requests.smooth import SmoothOptions
 from ...core.smoothing import Smoothed, SmoothingOptions, smooth_points
+from ...core.smoothing.kernels import FILTERS
+from ...core.smoothing.pieces import SmoothedTrack, smooth_track
 from .. import compat
 from ..scene.arrays import as_array
 from ..scene.context import current_scene
-from ..scene.curves import new_bezier_curve, new_poly_curve
+from ..scene.curves import Spline, new_curve
 from ..scene.measured import SmoothSource
 from ..scene.transforms import world_matrices_over_frames
 from . import keyframes
@@ -47,6 +52,9 @@ class SmoothResult:
     rebaked : bpy.types.Object, optional
         The new copy of an animated source that follows the smoothed positions.
     messages : list of Message
+    track : SmoothedTrack, optional
+        A track: each piece and what smoothing made of it (``smoothed`` then has every
+        piece's points one after another).
     """
 
     curve: bpy.types.Object
@@ -54,6 +62,7 @@ class SmoothResult:
     source: SmoothSource
     rebaked: bpy.types.Object | None = None
     messages: list[Message] = dataclasses.field(default_factory=list)
+    track: SmoothedTrack | None = None
 
     def to_dict(self) -> dict[str, object]:
         s = self.smoothed
@@ -66,25 +75,50 @@ class SmoothResult:
             "curve": self.curve.name,
             "max_moved": s.max_moved,
             "rms_moved": s.rms_moved,
+            "pieces": len(self.track.pieces) if self.track is not None else 1,
             "rebaked": self.rebaked.name if self.rebaked is not None else None,
             "messages": [str(m) for m in self.messages],
         }
 
 
-def _make_curve(s: Smoothed, kind: str, name: str, collection: bpy.types.Collection, tolerance: float) -> tuple[bpy.types.Object, list[Message]]:
+def _spline(s: Smoothed, kind: str, tolerance: float) -> tuple[Spline, list[Message], BezierPath | None]:
+    """One spline drawing smoothed points: a Poly through them, or a Bézier -- the
+    B-spline itself, or centripetal Catmull-Rom through the points (no cusps or loops,
+    exact as Bézier)."""
     if kind == "poly":
-        return new_poly_curve(name, s.points, s.closed, collection), []
+        return ("poly", s.points, s.closed), [], None
     messages: list[Message] = []
     if s.curve is not None:
         conv = to_cubic_bezier(s.curve, tolerance=tolerance)
         if not conv.exact:
             messages.append(Message.info(f"The degree-{s.options.degree} B-spline was copied as Bézier within {conv.max_error:.3g}."))
     else:
-        # Centripetal Catmull-Rom through the smoothed points: no cusps or loops, exact as Bézier.
         path, _ = through_points(s.points, "catmull-rom", cyclic=s.closed, parameterisation="centripetal")
         conv = to_cubic_bezier(path)
     pts, left, right = conv.path.to_spline()
-    return new_bezier_curve(name, pts, left, right, conv.path.cyclic, collection), messages
+    return ("bezier", pts, left, right, conv.path.cyclic), messages, conv.path
+
+
+def _make_curve(parts: list[Smoothed], kind: str, name: str, collection: bpy.types.Collection,
+                tolerance: float, join: bool) -> tuple[bpy.types.Object, list[Message]]:
+    """A new curve with one spline per smoothed part, or (``join``) one spline through
+    them all with straight bridges over the gaps."""
+    splines: list[Spline] = []
+    paths: list[BezierPath] = []
+    messages: list[Message] = []
+    for part in parts:
+        spline, said, path = _spline(part, kind, tolerance)
+        splines.append(spline)
+        if path is not None:
+            paths.append(path)
+        messages += [m for m in said if m not in messages]
+    if join and len(parts) > 1:
+        if kind == "poly":
+            splines = [("poly", np.concatenate([p.points for p in parts]), False)]
+        else:
+            pts, left, right = bridged(paths).to_spline()
+            splines = [("bezier", pts, left, right, False)]
+    return new_curve(name, splines, collection), messages
 
 
 def _check_rebake(source: SmoothSource) -> bpy.types.Object:
@@ -152,6 +186,7 @@ def smooth(
     name: str | None = None,
     collection: bpy.types.Collection | None = None,
     rebake: bool = False,
+    join_pieces: bool = False,
     tolerance: float = 1e-5,
     scene: bpy.types.Scene | None = None,
 ) -> SmoothResult:
@@ -174,6 +209,9 @@ def smooth(
     rebake : bool
         For a motion source: also make a copy of the object that follows the
         smoothed positions at the same frames (its own timing kept).
+    join_pieces : bool
+        A track in pieces (split at its gaps): one spline with straight, unsmoothed
+        bridges over the gaps instead of one spline per piece.
     tolerance : float
         Bézier copy of a B-spline above cubic: largest distance, relative to its size.
 
@@ -189,17 +227,18 @@ def smooth(
     scene = scene or current_scene()
     if rebake:
         _check_rebake(source)
-    times = source.times if options.method == "bspline" else None
-    try:
-        result = smooth_points(source.points, options, closed=source.closed, times=times)
-    except PathError as exc:
-        # Name the source, not the core's parameter: "Point 3 of 'GPS' ..." is what to fix.
-        text = str(exc).replace("of `points`", f"of {source.name!r}").replace("`points`", repr(source.name))
-        raise PathError(text, "source") from None
-    messages = list(result.messages)
+    track: SmoothedTrack | None = None
+    if source.pieces:
+        track = _smooth_track(source, options)
+        result = track.combined()
+        parts = [p.smoothed for p in track.pieces]
+    else:
+        result = _smooth_one(source, options)
+        parts = [result]
+    messages = [*source.messages, *result.messages]
     target = collection or scene.collection
     default = f"{source.name}.smoothed" if source.frames is None else f"{source.name}.smoothed_path"
-    obj, extra = _make_curve(result, curve, name or default, target, tolerance)
+    obj, extra = _make_curve(parts, curve, name or default, target, tolerance, join_pieces)
     messages += extra
     rebaked = None
     if rebake:
@@ -214,6 +253,35 @@ def smooth(
         f"Smoothed {source.description} into {obj.name!r}: {result.summary()}."
         + (f" {rebaked.name!r} follows the smoothed motion." if rebaked is not None else "")
     ))
-    return SmoothResult(obj, result, source, rebaked, messages)
+    return SmoothResult(obj, result, source, rebaked, messages, track)
+
+
+def smooth_as_asked(options: SmoothOptions, source: SmoothSource, scene: bpy.types.Scene | None = None) -> SmoothResult:
+    """:func:`smooth` with what :class:`SmoothOptions` ask (the command line and the API)."""
+    return smooth(source, options.method, curve=options.curve, name=options.name, rebake=options.rebake,
+                  join_pieces=options.join_pieces, scene=scene)
+
+
+def _named(exc: PathError, source: SmoothSource) -> PathError:
+    # Name the source, not the core's parameter: "Point 3 of 'GPS' ..." is what to fix.
+    text = str(exc).replace("of `points`", f"of {source.name!r}").replace("`points`", repr(source.name))
+    return PathError(text, "source")
+
+
+def _smooth_one(source: SmoothSource, options: SmoothingOptions) -> Smoothed:
+    # The times go to the methods that use them: bspline's parameters, the filters'
+    # `over=time` (and their note that uneven samples weigh unevenly by index).
+    use_times = options.method == "bspline" or options.method in FILTERS
+    try:
+        return smooth_points(source.points, options, closed=source.closed, times=source.times if use_times else None)
+    except PathError as exc:
+        raise _named(exc, source) from None
+
+
+def _smooth_track(source: SmoothSource, options: SmoothingOptions) -> SmoothedTrack:
+    try:
+        return smooth_track(source.pieces, options, source.name)
+    except PathError as exc:
+        raise _named(exc, source) from None
 
 

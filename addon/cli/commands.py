@@ -20,10 +20,10 @@ from ...core.requests.schema import Schema
 from ...core.requests.shot import load_shot
 from ...core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
 from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
-from ..bake.smooth import smooth
+from ..bake.smooth import smooth_as_asked
 from ..registration import ensure_registered, unregister_classes
 from ..scene.context import current_scene
-from ..scene.measured import csv_source, object_source
+from ..scene.measured import source_of
 from ..settings.presets import all_presets, user_preset_dir
 from ..settings.properties import settings_of
 from .files import check_files, open_input, save_output, say_if_large
@@ -174,13 +174,11 @@ def cmd_smooth(args: argparse.Namespace) -> int:
     except PathglideError as exc:
         raise usage(exc, SMOOTH_OPTIONS) from None
     with _Registered():
-        source = csv_source(options.csv) if options.csv is not None else None
+        # A bad track file fails before the .blend is read.
+        source = source_of(options) if options.track_file is not None else None
         if not open_input(src, out):
             return EXIT_FAILED
-        if source is None:
-            source = object_source(options, current_scene())
-        result = smooth(source, options.method, curve=options.curve, name=options.name, rebake=options.rebake,
-                        scene=current_scene())
+        result = smooth_as_asked(options, source or source_of(options, current_scene()), current_scene())
         for m in result.messages:
             (out.warning if m.level == "WARNING" else out.note)(m.text, SMOOTH_OPTIONS)
         if save_output(dst, out, backup=args.in_place) is not None:

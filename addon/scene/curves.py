@@ -1,9 +1,11 @@
-"""New curve objects: a Bézier spline from exact control points and handles, a Poly spline
-through points.  Pathglide never edits a curve of the user's; it makes new ones."""
+"""New curve objects: Bézier splines from exact control points and handles, Poly splines
+through points, one or several in a curve.  Pathglide never edits a curve of the user's;
+it makes new ones."""
 
 from __future__ import annotations
 
-from typing import cast
+from collections.abc import Sequence
+from typing import Any, cast
 
 import bpy
 import numpy as np
@@ -13,10 +15,36 @@ _HANDLE_TYPE = cast(bpy.types.EnumProperty, bpy.types.BezierSplinePoint.bl_rna.p
 _FREE = _HANDLE_TYPE.enum_items["FREE"].value
 
 
-def new_bezier_curve(name: str, points: NDArray, left: NDArray, right: NDArray, cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:
-    """A new curve object with one Bézier spline (free handles), in world space."""
+#: One spline of a new curve: ("bezier", points, left handles, right handles, cyclic) or
+#: ("poly", points, cyclic); arrays of shape (n, 3), world space.
+Spline = tuple[Any, ...]
+
+
+def new_curve(name: str, splines: Sequence[Spline], collection: bpy.types.Collection) -> bpy.types.Object:
+    """A new curve object with one spline per entry of ``splines`` (see :data:`Spline`)."""
     cu = bpy.data.curves.new(name, "CURVE")
     cu.dimensions = "3D"
+    for spline in splines:
+        if spline[0] == "bezier":
+            _add_bezier(cu, *spline[1:])
+        else:
+            _add_poly(cu, *spline[1:])
+    obj = bpy.data.objects.new(name, cu)
+    collection.objects.link(obj)
+    return obj
+
+
+def new_bezier_curve(name: str, points: NDArray, left: NDArray, right: NDArray, cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:
+    """A new curve object with one Bézier spline (free handles), in world space."""
+    return new_curve(name, [("bezier", points, left, right, cyclic)], collection)
+
+
+def new_poly_curve(name: str, points: NDArray[np.float64], cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:
+    """A new curve object with one Poly spline through points, in world space."""
+    return new_curve(name, [("poly", points, cyclic)], collection)
+
+
+def _add_bezier(cu: bpy.types.Curve, points: NDArray, left: NDArray, right: NDArray, cyclic: bool) -> None:
     sp = cu.splines.new("BEZIER")
     sp.bezier_points.add(len(points) - 1)
     bp = sp.bezier_points
@@ -27,20 +55,12 @@ def new_bezier_curve(name: str, points: NDArray, left: NDArray, right: NDArray, 
     bp.foreach_set("handle_left", np.asarray(left, dtype=np.float32).ravel())
     bp.foreach_set("handle_right", np.asarray(right, dtype=np.float32).ravel())
     sp.use_cyclic_u = cyclic
-    obj = bpy.data.objects.new(name, cu)
-    collection.objects.link(obj)
-    return obj
 
 
-def new_poly_curve(name: str, points: NDArray[np.float64], cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:
-    cu = bpy.data.curves.new(name, "CURVE")
-    cu.dimensions = "3D"
+def _add_poly(cu: bpy.types.Curve, points: NDArray[np.float64], cyclic: bool) -> None:
     sp = cu.splines.new("POLY")
     sp.points.add(len(points) - 1)
     co = np.ones((len(points), 4), dtype=np.float32)
     co[:, :3] = points
     sp.points.foreach_set("co", co.ravel())
     sp.use_cyclic_u = cyclic
-    obj = bpy.data.objects.new(name, cu)
-    collection.objects.link(obj)
-    return obj

@@ -6,8 +6,10 @@
 - a grease pencil: one stroke of the active layer at the current frame (legacy on
   4.2, the new Grease Pencil from 4.3; see :mod:`..compat`);
 - any object's animation: its world position at every frame of a range;
-- a CSV file of points ``x,y,z`` or ``t,x,y,z`` (:func:`csv_source`); with times,
-  the B-spline approximation is parameterised by them.
+- a measured track: a GPX file or a CSV of ``x,y,z`` / ``t,x,y,z`` (:func:`track_source`),
+  split at its gaps and cleared of its glitches, smoothed piece by piece; with times,
+  the B-spline approximation is parameterised by them and the filters can smooth over
+  time.
 """
 
 from __future__ import annotations
@@ -23,8 +25,10 @@ from numpy.typing import NDArray
 
 from ...core.checks import whole_number
 from ...core.errors import InvalidParameterError, PathError
+from ...core.messages import Message
 from ...core.requests.smooth import SmoothOptions
-from ...core.tables import read_points
+from ...core.tracks.cleaning import CleaningOptions, TrackPiece, clean_track
+from ...core.tracks.reading import read_track
 from .. import compat
 from .arrays import point_array
 from .context import current_scene
@@ -52,9 +56,14 @@ class SmoothSource:
         For an animation: the frame of each point.
     obj : bpy.types.Object, optional
     times : ndarray, shape (n,), optional
-        When each point was recorded (a motion's frames, a CSV's ``t`` column):
-        ``bspline`` is then parameterised by time, so the smoothed point ``i`` is
-        the curve at the time of point ``i``.
+        When each point was recorded (a motion's frames, a track's times): ``bspline``
+        is then parameterised by time, so the smoothed point ``i`` is the curve at the
+        time of point ``i``, and the filters can smooth ``over=time``.
+    pieces : tuple of TrackPiece
+        A track: its pieces, split at its gaps and cleared of its glitches
+        (:mod:`...core.tracks.cleaning`); each is smoothed on its own.
+    messages : list of Message
+        What reading the source found (a track's gaps, glitches, projection).
     """
 
     name: str
@@ -64,6 +73,8 @@ class SmoothSource:
     frames: NDArray[np.int64] | None = None
     obj: bpy.types.Object | None = None
     times: NDArray[np.float64] | None = None
+    pieces: tuple[TrackPiece, ...] = ()
+    messages: list[Message] = dataclasses.field(default_factory=list)
 
 
 def _pick(count: int, index: int | None, what: str, name: str) -> int:
@@ -197,23 +208,36 @@ def _stroke_source(obj: bpy.types.Object, stroke: int | None) -> SmoothSource:
                         f"stroke {i} of layer {layer!r} of {obj.name!r} ({len(co)} points)", obj=obj)
 
 
-def csv_source(path: str | Path) -> SmoothSource:
-    """Points from a CSV file: columns ``x,y,z`` or ``t,x,y,z`` (a header may name them).
+def track_source(path: str | Path, cleaning: CleaningOptions | None = None,
+                 origin: tuple[float, float, float] | None = None) -> SmoothSource:
+    """A measured track from a file (GPX, or CSV of ``x,y,z`` / ``t,x,y,z``), split at its
+    gaps and cleared of its glitches (see :mod:`...core.tracks`).
 
     Raises
     ------
-    SpecError
-        An unreadable file, a bad row (the message gives its line).
+    SpecError, PathError
+        An unreadable file, a bad row or point (the message gives its line), times that
+        go backwards.
     """
-    p = Path(path)
-    times, points = read_points(p)
-    return SmoothSource(p.stem, points, False, f"the {len(points)} points of {p.name}", times=times)
+    raw = read_track(path, origin)
+    clean = clean_track(raw.points, raw.times, raw.pieces, cleaning, Path(path).name)
+    return SmoothSource(
+        raw.name, raw.points, False, raw.description, times=raw.times, pieces=clean.pieces,
+        messages=[*raw.messages, *clean.messages],
+    )
 
 
-def object_source(options: SmoothOptions, scene: bpy.types.Scene | None = None) -> SmoothSource:
-    """The points of the object that smoothing options name (see :func:`read_source`)."""
-    if options.source is None:
-        raise InvalidParameterError("These options smooth a CSV file (`csv`), not an object: use csv_source.", "source")
+def csv_source(path: str | Path) -> SmoothSource:
+    """Points from a CSV file: columns ``x,y,z`` or ``t,x,y,z`` (a track, with the defaults)."""
+    return track_source(path)
+
+
+def source_of(options: SmoothOptions, scene: bpy.types.Scene | None = None) -> SmoothSource:
+    """What smoothing options name: their track file (:func:`track_source`, with their
+    cleaning and origin) or their scene object (:func:`read_source`)."""
+    if options.track_file is not None:
+        return track_source(options.track_file, options.cleaning, options.origin)
+    assert options.source is not None  # one of the two (SmoothOptions)
     return read_source(
         find_object(options.source, "source"), spline=options.spline, stroke=options.stroke,
         animation=options.animation, frames=options.frames, scene=scene,

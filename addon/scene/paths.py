@@ -24,7 +24,9 @@ from ...core.paths.joining import join_paths
 from ...core.paths.nurbs import blender_nurbs
 from ...core.paths.path import Path
 from ...core.timing import DistanceFunction
-from ...core.tracks.fitting import FittedTiming, PositionFit, fit_positions, fit_summary
+from ...core.tracks.cleaning import CleaningOptions
+from ...core.tracks.fitting import FittedTiming
+from ...core.tracks.track_fit import TrackFit, fit_track
 from .arrays import as_array, point_array
 from .context import current_scene
 from .transforms import is_animated
@@ -44,7 +46,7 @@ class PathSource:
     arclength : ArcLength
     messages : list of Message
         Choices made on the user's behalf (which spline), things ignored.
-    fit : PositionFit or None
+    fit : TrackFit or None
         For a path fitted to timed positions: the fit, whose timing the bake uses.
     curve : bpy.types.Object or None
         The curve object made for a fitted path, once the bake has made it.
@@ -58,7 +60,7 @@ class PathSource:
     path: Path
     arclength: ArcLength
     messages: list[Message]
-    fit: PositionFit | None = None
+    fit: TrackFit | None = None
     curve: bpy.types.Object | None = None
     tilt: NDArray[np.float64] | None = None
 
@@ -169,8 +171,10 @@ def points_path(points: NDArray[np.float64], family: Family | None = None) -> Pa
     return PathSource("path_points", 0, path, ArcLength(path), list(messages))
 
 
-def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4) -> PathSource:
-    """A path and its timing fitted to timed positions (t, x, y, z) in world space."""
+def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4, gaps: str = "bridge",
+                cleaning: CleaningOptions | None = None, name: str = "the track") -> PathSource:
+    """A path and its timing fitted to timed positions (t, x, y, z) in world space, piece
+    by piece (:func:`~...core.tracks.track_fit.fit_track`; ``cleaning`` as there)."""
     points = rows[:, 1:4]
     if len(points) and np.isfinite(points).all() and np.ptp(points, axis=0).max() <= 1e-12 * max(1.0, float(np.abs(points).max())):
         raise PathError(
@@ -178,8 +182,8 @@ def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int =
             "there is no path to follow.",
             "fit_positions",
         )
-    fit = fit_positions(rows[:, 0], points, control_points, order)
-    messages = [Message.info(fit_summary(fit))]
+    fit = fit_track(rows[:, 0], points, control_points, order, gaps, cleaning, name)
+    messages = [*fit.messages, Message.info(fit.summary())]
     return PathSource("fitted positions", 0, fit.path, ArcLength(fit.path), messages, fit)
 
 

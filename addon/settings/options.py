@@ -35,8 +35,13 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
     """The panel's settings as bake options (raises InvalidParameterError if invalid)."""
     path = settings.path
     generated = generated_values(settings)
+    fit = None
+    if path is None and settings.fit_file.strip():
+        # The file is read at each bake: a track re-recorded is fitted anew.
+        fit = OPTIONS["fit_positions"].value.from_text(bpy.path.abspath(settings.fit_file.strip()), "fit_positions")
     return BakeOptions(
         path=path.name if path is not None else None,
+        fit_positions=fit,
         spline=None if generated["join_splines"] else int(settings.spline),
         family=panel_family(settings) if path is not None and path.type == "MESH" else None,
         frames=None if settings.use_scene_range else (int(settings.frame_start), int(settings.frame_end)),

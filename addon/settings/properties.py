@@ -219,6 +219,16 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
         name="Spline", min=0, default=0, description="Which spline of the curve to follow (0 is the first)"
     )
     join_splines: panel_property("join_splines")
+    fit_file: StringProperty(
+        name="Fit to Track", subtype="FILE_PATH",
+        description="No path: fit a path and its timing to a measured track instead (a GPX file, or a CSV of "
+        "t,x,y,z in seconds and world space), split at its gaps, its glitches left out",
+    )
+    fit_gaps: panel_property("fit_gaps", items=[
+        ("BRIDGE", "Bridge", "Keep moving over a gap, at a constant speed"),
+        ("HOLD", "Hold", "Wait where the recording stopped, then cross the gap at the track's speed"),
+    ])
+    fit_keep_glitches: panel_property("fit_keep_glitches")
     family: EnumProperty(
         name="Through Vertices", items=FAMILY_ITEMS, default="LINEAR",
         description="How a mesh path's vertex chain becomes a curve",
@@ -351,6 +361,12 @@ CLASSES = (PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
 def settings_of(obj: bpy.types.Object) -> PATHGLIDE_PG_settings:
     """``obj.pathglide``: the object's Pathglide settings, typed."""
     return obj.pathglide  # type: ignore[attr-defined]  # added by register_properties(), unknown to the bpy stubs
+
+
+def has_path(obj: bpy.types.Object) -> bool:
+    """Whether the panel says what the object travels: a path, or a track to fit."""
+    settings = settings_of(obj)
+    return settings.path is not None or bool(settings.fit_file.strip())
 
 
 # Blender adds a property to one of its own types by assigning to the type, which the

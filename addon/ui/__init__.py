@@ -8,3 +8,6 @@ CLASSES = (
     presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing.CLASSES
     + orientation.CLASSES + panels.CLASSES
 )
+
+#: The entries Pathglide adds to Blender's menus: (menu class name, draw function).
+MENUS = (("TOPBAR_MT_file_import", smoothing.draw_import_menu),)

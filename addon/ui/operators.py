@@ -13,7 +13,7 @@ from ...core.errors import PathglideError
 from ...core.requests.options import OPTIONS
 from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..settings.options import settings_to_options
-from ..settings.properties import settings_of
+from ..settings.properties import has_path, settings_of
 from .context import OperatorResult, active_object
 
 
@@ -25,7 +25,7 @@ def _panel_words(message: str) -> str:
 def _bake_candidates(context: bpy.types.Context) -> list[bpy.types.Object]:
     """The active object and every other selected object that has a path set."""
     active = context.active_object
-    objects = [o for o in context.selected_objects if settings_of(o).path is not None and o != active]
+    objects = [o for o in context.selected_objects if has_path(o) and o != active]
     return ([active] if active is not None else []) + objects
 
 
@@ -47,8 +47,8 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
         if obj.library is not None:
             cls.poll_message_set("The active object is linked from a library; make it local to bake it")
             return False
-        if settings_of(obj).path is None:
-            cls.poll_message_set("Choose a path (a curve object) for the active object")
+        if not has_path(obj):
+            cls.poll_message_set("Choose a path (a curve object) or a track to fit for the active object")
             return False
         return True
 

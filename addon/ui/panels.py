@@ -74,6 +74,12 @@ class VIEW3D_PT_pathglide(_PathglidePanel):
         path = settings.path
         if path is not None:
             self._draw_path(layout, obj, settings, path)
+        else:
+            layout.prop(settings, "fit_file")
+            if settings.fit_file.strip():
+                col = layout.column(align=True)
+                col.prop(settings, "fit_gaps")
+                col.prop(settings, "fit_keep_glitches")
         col = layout.column(heading="Frames")
         col.prop(settings, "use_scene_range")
         sub = col.column(align=True)

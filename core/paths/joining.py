@@ -8,6 +8,18 @@ from .bezier import BezierPath
 from .path import CompositePath, Path
 
 
+def bridged(parts: list[BezierPath]) -> BezierPath:
+    """Open Bézier paths one after another as one, the end of each joined to the start of
+    the next by a straight segment (none where they already meet)."""
+    control = [parts[0].control]
+    for prev, part in zip(parts, parts[1:]):
+        a, b = prev.control[-1, 3], part.control[0, 0]
+        if not np.array_equal(a, b):
+            control.append(BezierPath.from_polyline(np.array([a, b])).control)
+        control.append(part.control)
+    return BezierPath(np.concatenate(control))
+
+
 def join_paths(parts: list[Path], tolerance: float = 1e-6) -> tuple[Path, list[tuple[int, float]]]:
     """Join paths end to start; a gap wider than ``tolerance`` (relative to the
     size of the whole) is bridged by a straight segment and reported.

@@ -26,6 +26,7 @@ from ..orientation.up import UpReference
 from ..paths.families import Family
 from ..rotations.frames import parse_axis
 from ..timing import DistanceFunction, SineEase
+from ..tracks.track_fit import GAP_MODES
 from .schema import Schema, option, schema_of
 from .timing_presets import FACTORY_TIMINGS, TIMING_KEYS, VELOCITY_KEYS, effective_timing
 from .values import (
@@ -40,6 +41,7 @@ from .values import (
     Points,
     Switch,
     Table,
+    Track,
     Up,
     Whole,
     family_value,
@@ -82,9 +84,10 @@ class BakeOptions:
         None, Points(), "world-space points to pass through, instead of a path object", "path", flag=None,
     )
     fit_positions: Rows | None = option(
-        None, Table(("t", "x", "y", "z"), 4, exact=True),
-        "fit a path and its timing to timed positions t,x,y,z (seconds, world space) instead of a path",
-        "path", metavar="TRACK.csv",
+        None, Track(),
+        "fit a path and its timing to a measured track instead of a path: a GPX file, or timed positions t,x,y,z "
+        "(seconds, world space; a CSV file or rows); split at its gaps, its glitches left out",
+        "path",
     )
     fit_object: str | None = option(
         None, Name(), "fit to an animated object's world positions at its location keys", "path",
@@ -93,6 +96,15 @@ class BakeOptions:
         0, Whole(0), "control points of the fitted B-spline (0: chosen from the data)", "path",
     )
     fit_order: int = option(4, Whole(2), "B-spline order of the fit (4: cubic)", "path", metavar="K")
+    fit_gaps: str = option(
+        "bridge", Choice(GAP_MODES), "how a fit crosses the gaps of a track: bridge (keep moving, at a constant "
+        "speed over the gap) or hold (wait where the recording stopped, then cross at the track's speed)", "path",
+        panel="fit_gaps", label="Gaps", place="Pathglide › Fit", generated=True,
+    )
+    fit_keep_glitches: bool = option(
+        False, Switch(), "keep the glitches a fit finds in a track (they are still reported)", "path",
+        panel="fit_keep_glitches", label="Keep Glitches", place="Pathglide › Fit", generated=True,
+    )
 
     # ------------------------------------------------------------------ when
     frames: tuple[int, int] | None = option(

@@ -94,6 +94,12 @@ class ObjectReport(_ReadsAsItsJson):
         whether a camera move is comfortable to watch.
     max_angular_velocity_frame : int or None
         The frame at which that turn starts.
+    fit_residual_max, fit_residual_rms : float or None
+        A fitted path: largest and RMS distance of the recorded positions from it at
+        their times, scene units.
+    time_lapse : float or None
+        A fitted path: recorded seconds per second of animation (1 plays the recording
+        in real time, 10 ten times faster).
     warnings, info : list of str
     error : str or None
         Why the object was not baked.
@@ -120,6 +126,9 @@ class ObjectReport(_ReadsAsItsJson):
     max_bank_angle_frame: int | None = None
     max_angular_velocity: float | None = None
     max_angular_velocity_frame: int | None = None
+    fit_residual_max: float | None = None
+    fit_residual_rms: float | None = None
+    time_lapse: float | None = None
     warnings: list[str] = dataclasses.field(default_factory=list)
     info: list[str] = dataclasses.field(default_factory=list)
     error: str | None = None

@@ -35,6 +35,7 @@ from ..rotations.frames import AXES, parse_axis
 from ..rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from ..tables import read_orientation_keys, read_table
 from ..timing import TIMINGS, DistanceFunction
+from ..tracks.reading import track_rows
 
 T = TypeVar("T")
 Point = tuple[float, float, float]
@@ -297,6 +298,34 @@ class NameOrPoint(Value["str | Point"]):
         return value if isinstance(value, str) else list(value)
 
 
+class GeoPoint(Value[tuple[float, float, float]]):
+    """A place on the Earth: latitude and longitude in degrees, and an elevation in metres."""
+
+    python = "(float, float[, float])"
+    metavar = "LAT,LON[,ELE]"
+
+    def check(self, value: Any, name: str) -> tuple[float, float, float]:
+        if isinstance(value, (list, np.ndarray)):
+            value = tuple(value)
+        if isinstance(value, tuple) and len(value) == 2:
+            value = (*value, 0.0)
+        if not (isinstance(value, tuple) and len(value) == 3 and all(_is_number(c) and math.isfinite(c) for c in value)):
+            raise InvalidParameterError(f"`{name}` must be latitude,longitude[,elevation], got {value!r}.", name)
+        lat, lon, ele = (float(c) for c in value)
+        if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+            raise InvalidParameterError(f"`{name}`: latitude {lat:g} or longitude {lon:g} is out of range.", name)
+        return (lat, lon, ele)
+
+    def from_text(self, text: str, name: str) -> tuple[float, float, float]:
+        try:
+            return self.check(tuple(float(p) for p in text.split(",")), name)
+        except ValueError:
+            raise InvalidParameterError(f"`{name}` must be latitude,longitude[,elevation], got {text!r}.", name) from None
+
+    def to_data(self, value: tuple[float, float, float]) -> Any:
+        return list(value)
+
+
 class Up(Value[UpReference]):
     """An up reference: an axis, a direction, an object, or an object's axis (:mod:`..orientation.up`)."""
 
@@ -439,6 +468,21 @@ class Table(Value[Rows]):
         return [list(r) for r in value]
 
 
+class Track(Table):
+    """Timed positions (t, x, y, z): given inline, a CSV file, or a GPX file (its times in
+    seconds from the first, its points in metres east, north and up of the first)."""
+
+    metavar = "TRACK.gpx|.csv"
+
+    def __init__(self) -> None:
+        super().__init__(("t", "x", "y", "z"), 4, exact=True)
+
+    def read(self, path: Path, name: str) -> Rows:
+        if path.suffix.lower() == ".gpx":
+            return self.check(track_rows(path).tolist(), name)
+        return super().read(path, name)
+
+
 class OrientationKeys(Table):
     """Orientation keys: rows (at, w, x, y, z), or (at, rx, ry, rz) in XYZ Euler degrees.
 
@@ -504,7 +548,7 @@ def family_value() -> Named[Family]:
     return Named(FAMILIES.parse, Family, "catmull-rom", to_text=lambda f: f.to_text())
 
 __all__ = [
-    "AXIS_CHOICES", "Axis", "Choice", "Frame", "FrameRange", "Name", "NameOrPoint", "Named", "Number",
-    "OrientationKeys", "Points", "Switch", "Table", "Up", "Value", "Whole", "family_value", "orientation_value",
+    "AXIS_CHOICES", "Axis", "Choice", "Frame", "FrameRange", "GeoPoint", "Name", "NameOrPoint", "Named", "Number",
+    "OrientationKeys", "Points", "Switch", "Table", "Track", "Up", "Value", "Whole", "family_value", "orientation_value",
     "point_from_text", "timing_value",
 ]

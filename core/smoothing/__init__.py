@@ -293,12 +293,8 @@ def smooth_points(
             coordinate = chord_coordinate(p)
         width = opts.width
         if width is None:
-            steps = np.diff(coordinate)
-            typical = float(np.median(steps[steps > 0])) if (steps > 0).any() else 1.0
-            width = _DEFAULT_WIDTH[method] * typical
-            messages.append(Message.info(
-                f"Width {width:.4g} {_UNIT[opts.over]}: {_DEFAULT_WIDTH[method]:g} typical steps (set `width` to choose)."
-            ))
+            width, note = default_width(opts, np.diff(coordinate))
+            messages.append(note)
         out = local_linear(p, coordinate, method, width, opts.passes)
     elif method in FILTERS:
         if stamps is not None and (uneven := spacing_varies(stamps)) is not None:
@@ -331,6 +327,29 @@ def smooth_points(
     return Smoothed(out, p, closed, opts, curve, messages)
 
 
+def default_width(options: SmoothingOptions, steps: NDArray[np.float64]) -> tuple[float, Message]:
+    """The width a filter smoothing over time or distance takes when none is given: its
+    default number of typical steps (the median positive step).
+
+    Parameters
+    ----------
+    steps : ndarray, shape (k,)
+        The steps of the coordinate smoothed over (seconds or scene units).
+
+    Returns
+    -------
+    width : float
+    note : Message
+        Says the width chosen, for the user.
+    """
+    positive = steps[steps > 0]
+    typical = float(np.median(positive)) if positive.size else 1.0
+    width = _DEFAULT_WIDTH[options.method] * typical
+    return width, Message.info(
+        f"Width {width:.4g} {_UNIT[options.over]}: {_DEFAULT_WIDTH[options.method]:g} typical steps (set `width` to choose)."
+    )
+
+
 def _check_times(times: ArrayLike, count: int) -> NDArray[np.float64]:
     """Times, one per point, finite and non-decreasing."""
     params = float_array(times, "times", InvalidParameterError)
@@ -342,4 +361,4 @@ def _check_times(times: ArrayLike, count: int) -> NDArray[np.float64]:
     return params
 
 
-__all__ = ["METHODS", "SMOOTHING_METHODS", "Smoothed", "SmoothingOptions", "check_points", "smooth_points"]
+__all__ = ["METHODS", "SMOOTHING_METHODS", "Smoothed", "SmoothingOptions", "check_points", "default_width", "smooth_points"]

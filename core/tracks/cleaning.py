@@ -176,7 +176,10 @@ def clean_track(
     if t is not None:
         if t.shape != (n,):
             raise PathError(f"{source}: one time per point is needed, got {t.shape} for {n} points.", "times")
-        known = np.isfinite(t)
+        known = ~np.isnan(t)
+        if not np.isfinite(t[known]).all():
+            bad = int(np.flatnonzero(known & ~np.isfinite(t))[0])
+            raise PathError(f"The time of point {bad} of {source} is {t[bad]}; give a time in seconds, or none.", "times")
         if not known.any():
             t = None
         elif not known.all():
@@ -200,7 +203,22 @@ def clean_track(
                 "times",
             )
         repeated = same_piece & (np.diff(t) == 0)
-        keep[1:] &= ~repeated
+        if repeated.any():
+            # Points logged at one time (a receiver that writes whole seconds) are one
+            # point: where they are on average.
+            group = np.concatenate([[0], np.cumsum(~repeated)])
+            size = np.bincount(group)
+            mean = np.stack([np.bincount(group, weights=p[:, d]) for d in range(3)], axis=1) / size[:, None]
+            first = np.flatnonzero(np.concatenate([[True], ~repeated]))
+            spread = np.linalg.norm(p - mean[group], axis=1).max()
+            p = p.copy()
+            p[first] = mean
+            keep[1:] &= ~repeated
+            messages.append(Message.info(
+                f"{int(repeated.sum())} point(s) of {source} share a time with the point before"
+                + (f"; each such group is one point where they are on average (up to {spread:.3g} apart)."
+                   if spread > 0 else "; they were one point.")
+            ))
 
     glitches: list[int] = []
     gaps: list[tuple[int, str]] = []

@@ -142,6 +142,8 @@ def _parse_with_lines(data: str | bytes, source: str) -> tuple[ET.Element, dict[
     lines: dict[int, int] = {}
     root: ET.Element | None = None
     chunks: list[Any] = list(data.splitlines(keepends=True))
+    if not any(c.strip() for c in chunks):
+        raise SpecError(f"{source}: the file is empty.", "file")
     # Feed line by line so each element's start line is known.
     for number, line in enumerate(chunks, start=1):
         try:
@@ -160,8 +162,7 @@ def _parse_with_lines(data: str | bytes, source: str) -> tuple[ET.Element, dict[
     except ET.ParseError as exc:
         row, column = exc.position
         raise SpecError(f"{source}: not valid XML at line {row}, column {column + 1}: {exc.msg}.", "file") from None
-    if root is None:
-        raise SpecError(f"{source}: the file is empty.", "file")
+    assert root is not None  # XML with no element does not parse
     return root, lines
 
 

@@ -95,15 +95,15 @@ def _shortening(distance: float) -> float:
 
 
 def track_rows(path: str | Path, origin: tuple[float, float, float] | None = None) -> NDArray[np.float64]:
-    """A track with times as rows (t, x, y, z) -- what a fit takes.
+    """A track with times as rows (t, x, y, z) -- what a fit takes; ``t`` is NaN where a
+    GPX point has no time (the fit interpolates it, and says so).
 
     Raises
     ------
     SpecError
-        The file has no times (a fit needs when each position was recorded).
+        The file has no times at all (a fit needs when each position was recorded).
     """
     track = read_track(path, origin)
     if track.times is None:
         raise SpecError(f"{Path(path).name}: the points have no times, which a fit needs (t,x,y,z or GPX <time>).", "times")
-    keep = np.isfinite(track.times)
-    return np.column_stack([track.times[keep], track.points[keep]])
+    return np.column_stack([track.times, track.points])

@@ -465,10 +465,26 @@ def nan_in_timing_keys(tmp):
     return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 10), timing_keys=[(0, NAN), (1, 1)]))
 
 
-@case(REJECT, r"The timed positions contain a non-finite value")
+@case(REJECT, r"Point 1 of the track is not finite")
 def nan_in_positions_to_fit(tmp):
     rows = [(0, 0, 0, 0), (1, NAN, 0, 0), (2, 1, 1, 0), (3, 2, 0, 0), (4, 3, 1, 1)]
     return Run(later(pathglide.bake, drone(), frames=(1, 10), fit_positions=rows))
+
+
+@case(REJECT, r"The time of point 2 of the track is inf")
+def infinite_time_in_positions_to_fit(tmp):
+    rows = [(0, 0, 0, 0), (1, 1, 0, 0), (float("inf"), 1, 1, 0), (3, 2, 0, 0), (4, 3, 1, 1)]
+    return Run(later(pathglide.bake, drone(), frames=(1, 10), fit_positions=rows))
+
+
+@case(HANDLE, r"1 point\(s\) of the track had no time; interpolated")
+def missing_time_in_positions_to_fit(tmp):
+    rows = [(0, 0, 0, 0), (1, 1, 0, 0), (NAN, 2, 1, 0), (3, 3, 0, 0), (4, 4, 1, 1), (5, 5, 0, 1)]
+
+    def check(report: Any) -> None:
+        assert report.objects[0].status == "baked" and report.objects[0].fit_residual_max < 1.0
+
+    return Run(later(pathglide.bake, drone(), frames=(1, 10), fit_positions=rows, fit_order=2), check)
 
 
 # ============================================================================ scale
@@ -921,7 +937,7 @@ def fit_to_positions_that_never_move(tmp):
     return Run(later(pathglide.bake, drone(), frames=(1, 10), fit_positions=[(i, 1, 1, 1) for i in range(8)]))
 
 
-@case(REJECT, r"Position 1 is at time 0, not after position 0 \(time 0\); times must increase")
+@case(REJECT, r"All 5 positions of the track are at one time \(0 s\)")
 def fit_to_positions_at_one_time(tmp):
     rows = [(0, 0, 0, 0), (0, 1, 0, 0), (0, 1, 1, 0), (0, 2, 0, 0), (0, 3, 1, 1)]
     return Run(later(pathglide.bake, drone(), frames=(1, 10), fit_positions=rows))
@@ -1000,7 +1016,7 @@ def smooth_source_misspelled(tmp):
 
 
 # ============================================================================ smoothing
-@case(REJECT, r"`width` must be positive \(in sample steps\), got 0")
+@case(REJECT, r"`width` must be positive \(sample steps\), got 0")
 def smooth_with_zero_width(tmp):
     scenes.mesh_chain("GPS", np.random.default_rng(1).random((20, 3)))
     return Run(later(pathglide.smooth, "GPS", "gaussian:width=0"))
@@ -1049,10 +1065,81 @@ def smooth_csv_that_is_not_a_file_name(tmp):
     return Run(later(pathglide.smooth, csv=5))
 
 
-@case(REJECT, r"Give either `source` \(an object\) or `csv` \(a file of points\)")
+@case(REJECT, r"Give either `source` \(an object\) or `track` \(a GPX or CSV file\)")
 def smooth_source_and_csv(tmp):
     scenes.mesh_chain("GPS", np.random.default_rng(1).random((20, 3)))
     return Run(later(pathglide.smooth, "GPS", csv=tmp / "pts.csv"))
+
+
+def _gpx(tmp: Path, body: str, name: str = "ride.gpx") -> Path:
+    f = tmp / name
+    f.write_text('<?xml version="1.0"?>\n<gpx version="1.1" creator="t" xmlns="http://www.topografix.com/GPX/1/1">'
+                 f"{body}</gpx>\n", encoding="utf-8")
+    return f
+
+
+def _trkpt(lat: float, lon: float, time: str | None = None) -> str:
+    return f'<trkpt lat="{lat}" lon="{lon}">' + (f"<time>{time}</time>" if time else "") + "</trkpt>"
+
+
+@case(REJECT, r"ride\.gpx: not valid XML at line 1")
+def smooth_gpx_that_is_not_xml(tmp):
+    f = tmp / "ride.gpx"
+    f.write_text("lat,lon\n54.3,18.6\n", encoding="utf-8")
+    return Run(later(pathglide.smooth, track=f))
+
+
+@case(REJECT, r"ride\.gpx: the file has no track points, route points or waypoints")
+def smooth_gpx_without_points(tmp):
+    return Run(later(pathglide.smooth, track=_gpx(tmp, "<trk><name>Empty</name></trk>")))
+
+
+@case(REJECT, r"ride\.gpx, line 2: lat=91\.0 is out of range")
+def smooth_gpx_with_a_latitude_out_of_range(tmp):
+    pts = _trkpt(54.3, 18.6) + _trkpt(91.0, 18.6) + _trkpt(54.4, 18.6)
+    return Run(later(pathglide.smooth, track=_gpx(tmp, f"<trk><trkseg>{pts}</trkseg></trk>")))
+
+
+@case(REJECT, r"The times of ride\.gpx go backwards at point 2")
+def smooth_gpx_with_times_going_back(tmp):
+    pts = "".join(_trkpt(54.3 + 1e-4 * i, 18.6, f"2026-05-01T10:00:{s:02d}Z") for i, s in enumerate((0, 10, 5, 20)))
+    return Run(later(pathglide.smooth, track=_gpx(tmp, f"<trk><trkseg>{pts}</trkseg></trk>")))
+
+
+@case(HANDLE)
+def smooth_gpx_with_an_empty_segment(tmp):
+    pts = "".join(_trkpt(54.3 + 1e-4 * i, 18.6 + 1e-5 * i * i) for i in range(12))
+
+    def check(report: dict[str, Any]) -> None:
+        assert report["points"] == 12 and report["pieces"] == 1
+        assert len(bpy.data.objects[report["curve"]].data.splines) == 1
+
+    return Run(later(pathglide.smooth, track=_gpx(tmp, f"<trk><trkseg></trkseg><trkseg>{pts}</trkseg></trk>")), check)
+
+
+@case(REJECT, r"`origin`.*latitude 120")
+def smooth_gpx_with_an_origin_out_of_range(tmp):
+    pts = "".join(_trkpt(54.3 + 1e-4 * i, 18.6) for i in range(12))
+    return Run(later(pathglide.smooth, track=_gpx(tmp, f"<trk><trkseg>{pts}</trkseg></trk>"), origin=(120, 0)))
+
+
+@case(REJECT, r"`origin` places a GPX track")
+def smooth_csv_with_an_origin(tmp):
+    csv = tmp / "pts.csv"
+    csv.write_text("0,0,0\n1,1,1\n2,2,2\n", encoding="utf-8")
+    return Run(later(pathglide.smooth, track=csv, origin=(54.3, 18.6)))
+
+
+@case(REJECT, r"a track is a \.gpx or a \.csv file, not \.kml")
+def smooth_a_kml_track(tmp):
+    f = tmp / "ride.kml"
+    f.write_text("<kml/>", encoding="utf-8")
+    return Run(later(pathglide.smooth, track=f))
+
+
+@case(REJECT, r"`glitch_speed`")
+def smooth_gpx_with_a_glitch_speed_of_one(tmp):
+    return Run(later(pathglide.smooth, track=tmp / "ride.gpx", glitch_speed=1.0))
 
 
 @case(REJECT, r"'Drone' does not move in frames 1-250; there is no motion to smooth")

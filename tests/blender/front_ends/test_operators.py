@@ -58,7 +58,7 @@ def test_naming_and_options_follow_blender_conventions():
     "situation, message",
     [
         ("nothing", "Select the object to move along a path"),
-        ("no path", "Choose a path (a curve object) for the active object"),
+        ("no path", "Choose a path (a curve object) or a track to fit for the active object"),
     ],
 )
 def test_bake_poll_says_why_it_is_disabled(situation, message):

@@ -338,7 +338,7 @@ def test_cli_csv_and_bad_usage(tmp_path, capsys):
     assert main(["smooth", str(src), "--csv", str(csv), "--method", "gausian", "-o", str(out)]) == 2
     assert "did you mean 'gaussian'" in capsys.readouterr().err
     assert main(["smooth", str(src), "--method", "cubic", "-o", str(out)]) == 2
-    assert "Give either --source (an object) or --csv (a file of points)" in capsys.readouterr().err
+    assert "Give either --source (an object) or --track (a GPX or CSV file)" in capsys.readouterr().err
     csv.write_text("1,2,3\n4,5\n")
     assert main(["smooth", str(src), "--csv", str(csv), "-o", str(tmp_path / "x.blend")]) == 1
     assert "gps.csv: line 2" in capsys.readouterr().err

@@ -181,9 +181,17 @@ def test_fit_to_a_keyframed_empty():
         pathglide.bake(scenes.empty("Other"), fit_object=scenes.empty("Still"))
 
 
-def test_fit_with_too_few_positions_is_refused():
-    with pytest.raises(pathglide.BakeError, match="3 positions cannot fix 4 control points"):
-        pathglide.bake(scenes.empty(), fit_positions=[[0, 0, 0, 0], [1, 1, 0, 0], [2, 2, 1, 0]])
+def test_three_positions_are_fitted_by_a_parabola_and_more_control_points_refused():
+    rows = [[0, 0, 0, 0], [1, 1, 0, 0], [2, 2, 1, 0]]
+    bpy.context.scene.render.fps = 10
+    obj = scenes.empty("Few")
+    entry = pathglide.bake(obj, fit_positions=rows, start=1)["objects"][0]
+    assert any("has 3 positions: fitted by one polynomial of degree 2" in m for m in entry["info"])
+    assert (entry["frame_start"], entry["frame_end"]) == (1, 21) and entry["fit_residual_max"] < 1e-9
+    for t, x, y, z in rows:  # a parabola through three points passes through them
+        np.testing.assert_allclose(scenes.world_matrices(obj, [1 + 10 * t])[0, :3, 3], (x, y, z), atol=1e-5)
+    with pytest.raises(pathglide.BakeError, match="3 positions cannot fix 5 control points"):
+        pathglide.bake(scenes.empty(), fit_positions=rows, fit_control_points=5)
 
 
 def test_a_bake_leaves_timing_pictures_to_be_drawn_when_shown():

@@ -123,7 +123,7 @@ def test_smoothing_options():
     assert o.method == SmoothingOptions("gaussian", width=8.0) and o.curve == "bezier"
     with pytest.raises(InvalidParameterError, match="Give either `source`"):
         SmoothOptions()
-    with pytest.raises(InvalidParameterError, match="`spline`, `frames` need `source`, not `csv`"):
+    with pytest.raises(InvalidParameterError, match="`spline`, `frames` need `source`, not a track file"):
         SmoothOptions(csv="points.csv", spline=1, frames=(1, 5))
 
 

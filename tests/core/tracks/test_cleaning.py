@@ -43,6 +43,12 @@ def test_times_that_go_backwards_are_named_and_repeats_merged():
         clean_track(p, [0.0, 1.0, 3.0, 2.0, 4.0])
     clean = clean_track(p, [0.0, 1.0, 1.0, 2.0, 3.0])
     assert clean.points == 4
+    # Points 1 and 2 (x = 1 and 2) share a time: one point, halfway.
+    np.testing.assert_array_equal(clean.pieces[0].points[:, 0], [0.0, 1.5, 3.0, 4.0])
+    assert "share a time with the point before; each such group is one point where they are on average (up to 0.5" \
+        in clean.messages[0].text
+    with pytest.raises(PathError, match=r"The time of point 2 of the track is inf"):
+        clean_track(p, [0.0, 1.0, np.inf, 2.0, 3.0])
     missing = clean_track(p, [0.0, np.nan, 2.0, 3.0, 4.0])
     assert missing.pieces[0].times[1] == 1.0 and "had no time" in missing.messages[0].text
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.interpolate import make_lsq_spline
 
 from pathglide.core.arclength import ArcLength
@@ -64,15 +66,71 @@ def test_bad_fits(kwargs, match):
         fit_positions(t, p, **kwargs)
 
 
-def test_times_must_increase_and_intervals_need_data():
+def test_times_must_increase():
     t, p = noisy_track(50)
     t2 = t.copy()
     t2[7] = t2[6]
     with pytest.raises(InvalidParameterError, match="Position 7 is at time .* not after position 6"):
         fit_positions(t2, p)
+
+
+def test_a_recording_that_pauses_has_no_knot_in_the_pause():
+    """Uniform knots would leave intervals inside the pause without data (the fit
+    undetermined there); knots placed by the data put every interval where data are."""
     gap = np.concatenate([np.linspace(0, 1, 25), np.linspace(9, 10, 25)])
-    with pytest.raises(InvalidParameterError, match="No recorded position between t = "):
-        fit_positions(gap, np.zeros((50, 3)) + gap[:, None], control_points=20)
+    p = np.column_stack([gap, np.sin(gap), np.zeros_like(gap)])
+    fit = fit_positions(gap, p, control_points=20)
+    spans = np.unique(fit.knots)
+    assert np.histogram(gap, bins=spans)[0].min() >= 1
+    ref = make_lsq_spline(gap, p, fit.knots, k=3)
+    np.testing.assert_allclose(fit.control, ref.c, atol=1e-9)
+    assert fit.max_residual < 1e-3
+
+
+def _paused_track(seed: int, j: int):
+    rng = np.random.default_rng(seed)
+    steps = rng.exponential(1.0, j - 1) * np.where(rng.random(j - 1) < 0.05, 100.0, 1.0)  # some long pauses
+    t = np.concatenate([[0.0], np.cumsum(steps + 1e-3)])
+    return t, np.column_stack([np.cos(t / 10), np.sin(t / 7), t / 50]) + rng.normal(0, 0.01, (j, 3))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(8, 200), st.integers(2, 5), st.floats(0.05, 0.5))
+def test_every_count_up_to_half_the_positions_is_fitted_as_scipy_fits_it(seed, j, order, share):
+    """Any increasing times (clustered, with pauses) and any count up to half the
+    positions: the knots meet Schoenberg-Whitney (scipy checks it) and the control points
+    are scipy's."""
+    t, p = _paused_track(seed, j)
+    n = max(order, int(round(share * j)))
+    fit = fit_positions(t, p, control_points=n, order=order)
+    ref = make_lsq_spline(t, p, fit.knots, k=order - 1)
+    np.testing.assert_allclose(fit.control, ref.c, atol=1e-6 * np.abs(ref.c).max() + 1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(8, 60), st.integers(2, 5), st.floats(0.5, 1.0))
+def test_more_control_points_are_fitted_or_refused_by_name(seed, j, order, share):
+    """Up to one control point per position: a fit scipy agrees with, or (data too
+    clustered for that many) an error that names `control_points` -- never a wrong fit."""
+    t, p = _paused_track(seed, j)
+    n = max(order, min(j, int(round(share * j))))
+    try:
+        fit = fit_positions(t, p, control_points=n, order=order)
+    except InvalidParameterError as exc:
+        assert exc.parameter == "control_points" and "fewer control points" in str(exc)
+        return
+    ref = make_lsq_spline(t, p, fit.knots, k=order - 1)
+    fitted, expected = fit.evaluate_at_times(t), ref(t)
+    np.testing.assert_allclose(fitted, expected, atol=1e-6 * max(1.0, np.abs(expected).max()))
+
+
+def test_the_rate_of_the_parameter_is_its_derivative_in_time():
+    t, p = noisy_track(200)
+    fit = fit_positions(t, p, control_points=12)
+    x = np.linspace(0.3, 19.7, 40)
+    h = 1e-6
+    numeric = (fit.parameter_of_time(x + h) - fit.parameter_of_time(x - h)) / (2 * h)
+    np.testing.assert_allclose(fit.parameter_rate(x), numeric, rtol=1e-6)
 
 
 def test_csv_tables_with_headers_comments_and_errors():

@@ -64,6 +64,8 @@ def test_times_in_iso_8601():
 @pytest.mark.parametrize("text, match", [
     ("<gpx><trk>", r"not valid XML at line 1, column \d+"),
     ("hello", r"not valid XML at line 1, column 1"),
+    ("", r"bad\.gpx: the file is empty"),
+    ("\n  \n", r"bad\.gpx: the file is empty"),
     ('<?xml version="1.0"?>\n<kml></kml>', r"not a GPX file \(its root element is <kml>"),
     ("<gpx><trk><trkseg></trkseg></trk></gpx>", "no track points, route points or waypoints"),
     ('<gpx>\n<wpt lat="91" lon="0"/></gpx>', r"line 2: lat=91 is out of range \(-90 to 90 degrees\)"),
@@ -109,7 +111,8 @@ def test_a_track_file_read_in_metres_with_its_pieces(tmp_path):
     assert track.times is not None and track.times[0] == 0.0 and np.isnan(track.times[5])
     assert "tangent-plane projection" in track.messages[0].text
     rows = track_rows(f)
-    assert rows.shape == (5, 4) and rows[3, 0] == pytest.approx(900.0)
+    # Every point, a missing time as NaN (a fit interpolates it and says so).
+    assert rows.shape == (8, 4) and rows[3, 0] == pytest.approx(900.0) and np.isnan(rows[5, 0])
     (tmp_path / "path.kml").write_text("<kml/>")
     with pytest.raises(SpecError, match=r"path.kml: a track is a .gpx or a .csv file, not .kml"):
         read_track(tmp_path / "path.kml")

@@ -1,0 +1,197 @@
+"""Measured tracks (GPX, CSV) smoothed in real Blender: through the API, the command line,
+the operator and File › Import.  The ride (``tracks.ride``) knows where the rider really
+was, so the curve is judged against the truth, not against the code that made it."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+from tracks import Ride, ride, to_gpx
+
+import pathglide
+from pathglide.addon.cli import main
+from pathglide.core.errors import PathglideError
+
+
+def spline_points(spline: bpy.types.Spline) -> np.ndarray:
+    if spline.type == "BEZIER":
+        co = np.empty(3 * len(spline.bezier_points), np.float32)
+        spline.bezier_points.foreach_get("co", co)
+        return co.reshape(-1, 3).astype(np.float64)
+    co = np.empty(4 * len(spline.points), np.float32)
+    spline.points.foreach_get("co", co)
+    return co.reshape(-1, 4)[:, :3].astype(np.float64)
+
+
+def all_points(obj: bpy.types.Object) -> np.ndarray:
+    return np.concatenate([spline_points(sp) for sp in obj.data.splines])
+
+
+def written(tmp_path: Path, r: Ride | None = None, name: str = "lake.gpx") -> tuple[Ride, Path]:
+    r = r or ride()
+    f = tmp_path / name
+    f.write_text(to_gpx(r), encoding="utf-8")
+    return r, f
+
+
+def distance_to(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
+    """Distance of each point to a dense polyline (its nearest vertex), shape (n,)."""
+    d = np.linalg.norm(points[:, None, :2] - polyline[None, :, :2], axis=2)
+    return d.min(axis=1)
+
+
+def dense_truth(r: Ride) -> np.ndarray:
+    """The lake shore the rider followed, densely: a circle of radius 700 m."""
+    a = np.linspace(0.0, 2 * np.pi, 20_000)
+    return np.column_stack([700 * np.cos(a), 700 * np.sin(a), np.zeros_like(a)])
+
+
+# ---------------------------------------------------------------------------- the API
+def test_a_gpx_ride_becomes_one_spline_per_piece_nearer_the_shore_than_the_receiver(tmp_path):
+    r, f = written(tmp_path)
+    report = pathglide.smooth(track=f, method="gaussian:over=time")
+    curve = bpy.data.objects[report["curve"]]
+    # 7 receiver segments, and 2 pauses inside them: 9 pieces, never smoothed across.
+    assert report["pieces"] == 9 and len(curve.data.splines) == 9
+    assert report["points"] == len(r.times) - 1  # the glitch left out
+    assert any("glitch" in m and "point(s) 150" in m for m in report["messages"])
+    assert any("2 gap(s)" in m for m in report["messages"])
+    # The first point of the file is the origin (x east, y north, z up, metres): back to
+    # the ride's own frame, centred on the lake.
+    points = all_points(curve) + r.logged[0]
+    shore = dense_truth(r)
+    logged_error = distance_to(np.delete(r.logged, r.glitch, axis=0), shore)
+    smoothed_error = distance_to(points, shore)
+    assert smoothed_error.max() < 12.0  # the glitch, 700 m out, is not on the curve
+    assert np.sqrt(np.mean(smoothed_error**2)) < 0.75 * np.sqrt(np.mean(logged_error**2))
+    # No spline bridges a pause: the ends of consecutive splines are as far apart as the
+    # rider went while the receiver was off (about 11 m walked in each 8 s step).
+    ends = [(spline_points(sp)[0], spline_points(sp)[-1]) for sp in curve.data.splines]
+    for (_, end), (start, _) in zip(ends, ends[1:]):
+        assert np.linalg.norm(start - end) > 2.0
+
+
+def test_joined_pieces_are_one_spline_through_every_piece(tmp_path):
+    r, f = written(tmp_path)
+    apart = bpy.data.objects[pathglide.smooth(track=f, method="tent:over=distance")["curve"]]
+    joined = bpy.data.objects[pathglide.smooth(track=f, method="tent:over=distance", join_pieces=True)["curve"]]
+    assert len(apart.data.splines) == 9 and len(joined.data.splines) == 1
+    # Joining adds bridges; it does not move the pieces.
+    np.testing.assert_allclose(spline_points(joined.data.splines[0]), all_points(apart), atol=1e-3)
+    poly = bpy.data.objects[pathglide.smooth(track=f, method="tent:over=distance", join_pieces=True, curve="poly")["curve"]]
+    assert len(poly.data.splines) == 1 and poly.data.splines[0].type == "POLY"
+    assert len(poly.data.splines[0].points) == len(r.times) - 1
+
+
+def test_origin_places_the_track_in_the_world(tmp_path):
+    r, f = written(tmp_path)
+    lat0, lon0 = 54.35, 18.64  # where to_gpx put the ride's (0, 0)
+    report = pathglide.smooth(track=f, origin=(lat0, lon0, 100.0), curve="poly")
+    pts = all_points(bpy.data.objects[report["curve"]])
+    # Around the origin the tangent plane and to_gpx's degrees-to-metres agree to 0.5 %
+    # (to_gpx uses a sphere of 111.32 km per degree).
+    np.testing.assert_allclose(pts[0, :2], r.logged[0, :2], rtol=5e-3, atol=2.0)
+    with pytest.raises(PathglideError, match="`origin`"):
+        pathglide.smooth(track=f, origin="north")
+
+
+def test_a_track_without_times_is_split_at_its_jumps(tmp_path):
+    t = np.linspace(0, 1, 60)
+    pts = np.column_stack([100 * t, 10 * np.sin(6 * t), np.zeros_like(t)])
+    pts[30:] += [500.0, 0.0, 0.0]  # the receiver lost the signal in a tunnel
+    csv = tmp_path / "tunnel.csv"
+    csv.write_text("x,y,z\n" + "".join(f"{x!r},{y!r},{z!r}\n" for x, y, z in pts), encoding="utf-8")
+    report = pathglide.smooth(track=csv)
+    assert report["pieces"] == 2 and len(bpy.data.objects[report["curve"]].data.splines) == 2
+    assert any("gap" in m for m in report["messages"])
+    # The same CSV given as `csv` (the older name) is the same request.
+    assert pathglide.smooth(csv=csv)["pieces"] == 2
+    with pytest.raises(PathglideError, match="`csv` is the same as `track`"):
+        pathglide.smooth(track=csv, csv=csv)
+
+
+def test_bad_cleaning_thresholds_and_a_bad_file_change_nothing(tmp_path):
+    _, f = written(tmp_path)
+    before = set(bpy.data.objects.keys())
+    with pytest.raises(PathglideError, match="`gap_time`"):
+        pathglide.smooth(track=f, gap_time=-1)
+    with pytest.raises(PathglideError, match="`spline`.* need `source`"):
+        pathglide.smooth(track=f, spline=1)
+    f.write_text("<gpx><trk><trkseg><trkpt lat='1' lon='2'></trkseg></trk></gpx>", encoding="utf-8")
+    with pytest.raises(PathglideError, match="lake.gpx: not valid XML at line 1"):
+        pathglide.smooth(track=f)
+    assert set(bpy.data.objects.keys()) == before and len(bpy.data.curves) == 0
+
+
+# ---------------------------------------------------------------------------- the command line
+def test_cli_smooths_a_gpx_into_a_new_file_and_the_input_is_untouched(tmp_path, capsys):
+    r, f = written(tmp_path)
+    src = tmp_path / "in.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    sha = hashlib.sha256(src.read_bytes()).hexdigest()
+    out, rep = tmp_path / "out.blend", tmp_path / "report.json"
+    code = main(["smooth", str(src), "--track", str(f), "--method", "bspline", "--join-pieces",
+                 "--glitch-speed", "0", "-o", str(out), "--report", str(rep)])
+    assert code == 0
+    text = capsys.readouterr()
+    assert f"Smoothed {len(r.times)} points into 'lake.smoothed'" in text.out
+    report = json.loads(rep.read_text())
+    assert report["pieces"] == 9 and report["points"] == len(r.times)  # glitches not looked for: kept
+    assert hashlib.sha256(src.read_bytes()).hexdigest() == sha
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    assert len(bpy.data.objects["lake.smoothed"].data.splines) == 1
+    # With the glitch kept, the B-spline is pulled towards it (700 m out): the default
+    # that leaves it out is what keeps the curve on the shore.
+    pts = all_points(bpy.data.objects["lake.smoothed"]) + r.logged[0]
+    assert distance_to(pts, dense_truth(r)).max() > 20.0
+
+
+def test_cli_names_a_bad_track_and_writes_nothing(tmp_path, capsys):
+    src = tmp_path / "in.blend"
+    f = tmp_path / "ride.gpx"
+    f.write_text('<?xml version="1.0"?>\n<kml/>\n', encoding="utf-8")
+    out = tmp_path / "out.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    assert main(["smooth", str(src), "--track", str(f), "-o", str(out)]) == 1
+    assert "ride.gpx: not a GPX file (its root element is <kml>" in capsys.readouterr().err
+    assert not out.exists()
+    assert main(["smooth", str(src), "--track", str(f), "--origin", "54.3", "-o", str(out)]) == 2
+    assert "--origin" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------- the operator
+def test_operator_reads_a_track_into_the_active_curve(tmp_path):
+    _, f = written(tmp_path)
+    assert bpy.ops.pathglide.smooth_track(filepath=str(f), method="GAUSSIAN", over="TIME", join_pieces=True) == {"FINISHED"}
+    curve = bpy.context.view_layer.objects.active
+    assert curve.name == "lake.smoothed" and len(curve.data.splines) == 1 and curve.select_get()
+    # A bad file: cancelled, nothing added.
+    bad = tmp_path / "bad.gpx"
+    bad.write_text("", encoding="utf-8")
+    count = len(bpy.data.objects)
+    with pytest.raises(RuntimeError, match="bad.gpx: the file is empty"):
+        bpy.ops.pathglide.smooth_track(filepath=str(bad))
+    assert len(bpy.data.objects) == count
+
+
+def test_file_import_menu_offers_the_track(tmp_path):
+    from pathglide.addon.ui.smoothing import draw_import_menu
+
+    assert draw_import_menu in bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize()
+
+
+def test_track_curve_survives_save_and_reopen(tmp_path):
+    _, f = written(tmp_path)
+    report = pathglide.smooth(track=f)
+    before = all_points(bpy.data.objects[report["curve"]])
+    path = tmp_path / "saved.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    np.testing.assert_array_equal(all_points(bpy.data.objects[report["curve"]]), before)
+    assert math.isfinite(float(before.sum()))
