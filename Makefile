@@ -32,16 +32,21 @@ $(STAMP): $(RUN_STAMP) requirements-dev.txt
 	$(PY) -m pip install --quiet -r requirements-dev.txt "bpy==$(BPY_VERSION)"
 	@touch $@
 
+# Public GPS tracks the tests read (gpxpy's sample files, fetched from PyPI; see the tool).
+SAMPLE_TRACKS := .cache/sample-tracks/gpxpy-1.6.2/.complete
+$(SAMPLE_TRACKS): tools/sample_tracks.py
+	$(TIMEOUT) 300 $(PY) tools/sample_tracks.py
+
 demo: $(RUN_STAMP)
 	$(TIMEOUT) 900 $(PY) demo/make_demo.py
 	@$(TIMEOUT) 300 $(PY) tools/build_extension.py --quiet
 
 test: test-core test-blender
 
-test-core: $(STAMP)
+test-core: $(STAMP) $(SAMPLE_TRACKS)
 	$(TIMEOUT) 900 $(PY) -m pytest tests/core -q
 
-test-blender: $(STAMP)
+test-blender: $(STAMP) $(SAMPLE_TRACKS)
 	$(TIMEOUT) 1800 $(PY) -m pytest tests/blender -q
 
 # The whole tree, tests included (settings in pyproject.toml).  Not `ruff format`: the
@@ -71,4 +76,4 @@ build: $(STAMP)
 validate: build
 
 clean:
-	rm -rf dist build *.egg-info .pytest_cache .mypy_cache .ruff_cache demo/*.blend demo/*.blend1 demo/*.png demo/frames
+	rm -rf .cache dist build *.egg-info .pytest_cache .mypy_cache .ruff_cache demo/*.blend demo/*.blend1 demo/*.png demo/frames

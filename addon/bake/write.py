@@ -18,7 +18,7 @@ from ...core.motion.keying import errors_between_keys, key_indices
 from ...core.paths.conversion import to_cubic_bezier
 from ...core.rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from .. import compat
-from ..scene.curves import new_bezier_curve
+from ..scene.curves import new_curve, refill_curve
 from ..settings.options import store_options
 from ..settings.properties import set_record_channels, settings_of
 from . import keyframes
@@ -82,6 +82,10 @@ def _remember_static(obj: bpy.types.Object) -> None:
     rec.previous_rotation_axis_angle = obj.rotation_axis_angle
 
 
+#: The custom property that marks a curve a fit made (and a re-bake may refill).
+FIT_CURVE_TAG = "pathglide_fitted"
+
+
 def _path_object(s: Sampled, collection: bpy.types.Collection) -> bpy.types.Object | None:
     """The curve followed; a fitted path becomes one the first time it is written.
 
@@ -90,10 +94,18 @@ def _path_object(s: Sampled, collection: bpy.types.Collection) -> bpy.types.Obje
     """
     source = s.plan.source
     if source.fit is not None and source.curve is None:
-        # A curve the user can see and edit (exact for cubic fits).
+        # A curve the user can see and edit (exact for cubic fits); a re-bake refills the
+        # one it made before instead of adding another.
         conv = to_cubic_bezier(source.path)
         pts, left, right = conv.path.to_spline()
-        source.curve = new_bezier_curve(f"{s.plan.obj.name}FitPath", pts, left, right, False, collection)
+        name = f"{s.plan.obj.name}FitPath"
+        spline = ("bezier", pts, left, right, False)
+        made = bpy.data.objects.get(name)
+        if made is not None and made.type == "CURVE" and made.get(FIT_CURVE_TAG) and made.library is None:
+            source.curve = refill_curve(made, [spline])
+        else:
+            source.curve = new_curve(name, [spline], collection)
+            source.curve[FIT_CURVE_TAG] = True
     return source.curve if source.curve is not None else s.plan.path_obj
 
 

@@ -34,6 +34,18 @@ def new_curve(name: str, splines: Sequence[Spline], collection: bpy.types.Collec
     return obj
 
 
+def refill_curve(obj: bpy.types.Object, splines: Sequence[Spline]) -> bpy.types.Object:
+    """Replace the splines of a curve object Pathglide made (a re-bake's fitted path)."""
+    cu = cast(bpy.types.Curve, obj.data)
+    cu.splines.clear()
+    for spline in splines:
+        if spline[0] == "bezier":
+            _add_bezier(cu, *spline[1:])
+        else:
+            _add_poly(cu, *spline[1:])
+    return obj
+
+
 def new_bezier_curve(name: str, points: NDArray, left: NDArray, right: NDArray, cyclic: bool, collection: bpy.types.Collection) -> bpy.types.Object:
     """A new curve object with one Bézier spline (free handles), in world space."""
     return new_curve(name, [("bezier", points, left, right, cyclic)], collection)

@@ -173,8 +173,8 @@ def points_path(points: NDArray[np.float64], family: Family | None = None) -> Pa
 
 def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int = 4, gaps: str = "bridge",
                 cleaning: CleaningOptions | None = None, name: str = "the track") -> PathSource:
-    """A path and its timing fitted to timed positions (t, x, y, z) in world space, piece
-    by piece (:func:`~...core.tracks.track_fit.fit_track`; ``cleaning`` as there)."""
+    """A path and its timing fitted to timed positions (t, x, y, z[, piece]) in world
+    space, piece by piece (:func:`~...core.tracks.track_fit.fit_track`; ``cleaning`` as there)."""
     points = rows[:, 1:4]
     if len(points) and np.isfinite(points).all() and np.ptp(points, axis=0).max() <= 1e-12 * max(1.0, float(np.abs(points).max())):
         raise PathError(
@@ -182,7 +182,8 @@ def fitted_path(rows: NDArray[np.float64], control_points: int = 0, order: int =
             "there is no path to follow.",
             "fit_positions",
         )
-    fit = fit_track(rows[:, 0], points, control_points, order, gaps, cleaning, name)
+    pieces = rows[:, 4] if rows.shape[1] > 4 else None
+    fit = fit_track(rows[:, 0], points, control_points, order, gaps, cleaning, name, pieces)
     messages = [*fit.messages, Message.info(fit.summary())]
     return PathSource("fitted positions", 0, fit.path, ArcLength(fit.path), messages, fit)
 

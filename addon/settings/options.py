@@ -95,7 +95,9 @@ def store_options(
     target: bpy.types.Object | None,
 ) -> None:
     """Record the options of a bake on the object, so the panel shows and re-bakes them."""
-    if path is not None:
+    # A fit from the panel's track file stays a fit: a re-bake reads the file again
+    # (the fitted curve beside it is what it made, not a path to follow).
+    if path is not None and not (options.fit_positions is not None and settings.fit_file.strip()):
         settings.path = path
     settings.spline = spline
     # Replace Keys stays as the user set it: the keys in the range are Pathglide's now,

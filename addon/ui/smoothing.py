@@ -200,6 +200,11 @@ class PATHGLIDE_OT_smooth_track(_SmoothingSettings, bpy.types.Operator, ImportHe
         name="Glitch Speed", default=_CLEANING.glitch_speed, min=0.0, soft_max=100.0,
         description="A point reached and left faster than this many times the typical speed is a glitch (0: none)",
     )
+    glitch_offset: bpy.props.FloatProperty(
+        name="Glitch Offset", default=_CLEANING.glitch_offset, min=0.0, soft_max=50.0,
+        description="A point farther off the running median of its neighbours than this many typical such distances "
+        "(and three typical steps) is a glitch (0: none)",
+    )
     keep_glitches: bpy.props.BoolProperty(name="Keep Glitches", default=False, description="Keep glitches (still reported)")
     join_pieces: bpy.props.BoolProperty(
         name="Join Pieces", default=False,
@@ -216,12 +221,14 @@ class PATHGLIDE_OT_smooth_track(_SmoothingSettings, bpy.types.Operator, ImportHe
         col.prop(self, "gap_time")
         col.prop(self, "gap_jump")
         col.prop(self, "glitch_speed")
+        col.prop(self, "glitch_offset")
         col.prop(self, "keep_glitches")
         col.prop(self, "join_pieces")
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         try:
-            cleaning = CleaningOptions(self.gap_time, self.gap_jump, self.glitch_speed, self.keep_glitches)
+            cleaning = CleaningOptions(self.gap_time, self.gap_jump, self.glitch_speed, self.keep_glitches,
+                                       self.glitch_offset)
             src = track_source(self.filepath, cleaning)
             result = smooth(src, self.smoothing_options(), curve=self.curve.lower(), collection=context.collection,
                             join_pieces=self.join_pieces, scene=context.scene)

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from ..errors import InvalidParameterError
 from .bezier import BezierPath
 from .nurbs import BSplinePath
-from .path import Path, PolynomialPath, bernstein_to_power
+from .path import CompositePath, Path, PolynomialPath, bernstein_to_power
 
 _CUBIC_FROM_POWER = np.linalg.inv(bernstein_to_power(3))
 
@@ -59,6 +59,13 @@ def to_cubic_bezier(path: Path, tolerance: float = 1e-5, max_depth: int = 14) ->
     if not (tolerance > 0):
         raise InvalidParameterError(f"`tolerance` must be positive, got {tolerance!r}.", "tolerance")
     widths = path.knot_widths
+    if isinstance(path, CompositePath):
+        # Part by part: exact where each part is (joined splines, a fit's pieces and bridges).
+        parts = [to_cubic_bezier(part, tolerance, max_depth) for part in path.parts]
+        control = np.concatenate([c.path.control for c in parts])
+        exact = all(c.exact for c in parts)
+        return BezierConversion(BezierPath(control, path.cyclic, widths if exact else None), exact,
+                                max(c.max_error for c in parts))
     if isinstance(path, BezierPath):
         return BezierConversion(path, True, 0.0)
     if isinstance(path, PolynomialPath) and path.degree <= 3:

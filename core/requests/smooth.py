@@ -71,6 +71,11 @@ class SmoothOptions:
         "a track: a point reached and left faster than this many times the typical speed is a glitch, left out; "
         "0: none looked for", "smoothing",
     )
+    glitch_offset: float = option(
+        6.0, Number(minimum=0.0, what="0 (off) or a multiple of the typical offset"),
+        "a track: a point farther from the running median of its neighbours than this many times the typical such "
+        "distance (and than three typical steps) is a glitch, left out; 0: none looked for", "smoothing",
+    )
     keep_glitches: bool = option(False, Switch(), "keep a track's glitches (they are still reported)", "smoothing")
     join_pieces: bool = option(
         False, Switch(), "a track in pieces: one spline with straight, unsmoothed bridges over the gaps "
@@ -90,7 +95,7 @@ class SmoothOptions:
             raise InvalidParameterError("`csv` is the same as `track`: give one.", "csv")
         if (self.source is None) == (self.track_file is None):
             raise InvalidParameterError("Give either `source` (an object) or `track` (a GPX or CSV file).", "source")
-        CleaningOptions(self.gap_time, self.gap_jump, self.glitch_speed, self.keep_glitches)  # the thresholds
+        self.cleaning  # the thresholds are checked
         if self.origin is not None and not str(self.track_file or "").lower().endswith(".gpx"):
             raise InvalidParameterError("`origin` places a GPX track (latitude, longitude); give `track` a .gpx file.", "origin")
         if self.name is not None and not self.name.strip():
@@ -109,7 +114,7 @@ class SmoothOptions:
     @property
     def cleaning(self) -> CleaningOptions:
         """How a track is split at its gaps and cleared of its glitches."""
-        return CleaningOptions(self.gap_time, self.gap_jump, self.glitch_speed, self.keep_glitches)
+        return CleaningOptions(self.gap_time, self.gap_jump, self.glitch_speed, self.keep_glitches, self.glitch_offset)
 
 
 #: The schema of smoothing options.

@@ -469,18 +469,30 @@ class Table(Value[Rows]):
 
 
 class Track(Table):
-    """Timed positions (t, x, y, z): given inline, a CSV file, or a GPX file (its times in
-    seconds from the first, its points in metres east, north and up of the first)."""
+    """Timed positions (t, x, y, z[, piece]): given inline, a CSV file, or a GPX file (its
+    times in seconds from the first, its points in metres east, north and up of the
+    first, its segments as pieces).  ``piece`` numbers the pieces that must stay apart
+    (a receiver's track segments); without it, the pieces are found from the gaps."""
 
     metavar = "TRACK.gpx|.csv"
 
     def __init__(self) -> None:
-        super().__init__(("t", "x", "y", "z"), 4, exact=True)
+        super().__init__(("t", "x", "y", "z", "piece"), 4)
+
+    def check(self, value: Any, name: str) -> Rows:
+        rows = _float_rows(value, name)
+        if len({len(r) for r in rows}) > 1 or not all(len(r) in (4, 5) for r in rows):
+            raise InvalidParameterError(f"`{name}` must be rows of (t, x, y, z), or all of (t, x, y, z, piece).", name)
+        if any(len(r) == 5 and not (math.isfinite(r[4]) and r[4] == int(r[4])) for r in rows):
+            raise InvalidParameterError(f"`{name}`: a piece is a whole number (0, 1, ...).", name)
+        return rows
 
     def read(self, path: Path, name: str) -> Rows:
         if path.suffix.lower() == ".gpx":
             return self.check(track_rows(path).tolist(), name)
-        return super().read(path, name)
+        table = read_table(path, self.columns, self.required)
+        # A CSV without a piece column reads as NaN there: four columns, then.
+        return self.check([r[:4] if math.isnan(r[4]) else r for r in table.tolist()], name)
 
 
 class OrientationKeys(Table):

@@ -155,9 +155,10 @@ class PositionFit:
         return seg + (tt - starts[seg]) / (ends[seg] - starts[seg])
 
     def parameter_rate(self, t: ArrayLike) -> NDArray[np.float64]:
-        """``du/dt`` at times ``t``: one segment per knot interval, so its inverse width."""
-        _, seg, starts, ends = self._segment(t)
-        return 1.0 / (ends[seg] - starts[seg])
+        """``du/dt`` at times ``t``: one segment per knot interval, so its inverse width
+        (0 outside the fitted range, where ``u`` is held)."""
+        tt, seg, starts, ends = self._segment(t)
+        return np.where(tt == np.asarray(t, dtype=np.float64), 1.0 / (ends[seg] - starts[seg]), 0.0)
 
 
 def fit_positions(times: ArrayLike, points: ArrayLike, control_points: int = 0, order: int = 4) -> PositionFit:

@@ -44,8 +44,6 @@ class Piece:
         Metres above the ellipsoid or geoid as the receiver wrote it; NaN where absent.
     time : ndarray, shape (n,)
         Seconds since 1970-01-01 UTC; NaN where absent.
-    lines : ndarray of int, shape (n,)
-        The line of each point in the file (0 when unknown), for messages.
     """
 
     kind: str
@@ -54,7 +52,6 @@ class Piece:
     longitude: Array
     elevation: Array
     time: Array
-    lines: NDArray[np.int64]
 
     def __len__(self) -> int:
         return len(self.latitude)
@@ -62,10 +59,12 @@ class Piece:
 
 @dataclasses.dataclass(frozen=True)
 class GpxFile:
-    """The pieces of one GPX file, tracks first, then routes, then waypoints."""
+    """The pieces of one GPX file, tracks first, then routes, then waypoints, and the
+    version it declares (``"1.0"``, ``"1.1"``; from its namespace when it says none)."""
 
     source: str
     pieces: tuple[Piece, ...]
+    version: str = ""
 
     @property
     def points(self) -> int:
@@ -111,14 +110,29 @@ def _number(element: ET.Element, key: str, low: float, high: float, where: str) 
     return value
 
 
-def _piece(kind: str, name: str, points: list[ET.Element], lines: dict[int, int], source: str) -> Piece:
+def _piece(kind: str, name: str, points: list[ET.Element], lines: dict[int, int] | None, source: str) -> Piece:
+    """The numbers of a run of points, converted all at once; ``lines`` (where each
+    element starts) only when a point is known to be wrong, to say where."""
+    if lines is None:
+        raw = [_raw(pt) for pt in points]
+        try:
+            lat, lon = (np.array([r[k] for r in raw], dtype=np.float64) for k in (0, 1))
+            ele = np.array([np.nan if r[2] is None else r[2] for r in raw], dtype=np.float64)
+            ok = (np.abs(lat) <= 90).all() and (np.abs(lon) <= 180).all() and np.isfinite(lat).all() and np.isfinite(lon).all()
+        except (TypeError, ValueError):
+            ok = False
+        if ok:
+            try:
+                t = np.array([np.nan if r[3] is None else parse_time(r[3], source) for r in raw], dtype=np.float64)
+            except SpecError:
+                raise _NeedsLines() from None
+            return Piece(kind, name, lat, lon, ele, t)
+        raise _NeedsLines()
     n = len(points)
     lat, lon, ele, t = (np.full(n, np.nan) for _ in range(4))
-    at = np.zeros(n, dtype=np.int64)
     for i, pt in enumerate(points):
         line = lines.get(id(pt), 0)
         where = f"{source}, line {line}" if line else f"{source}, {name} point {i}"
-        at[i] = line
         lat[i] = _number(pt, "lat", -90.0, 90.0, where)
         lon[i] = _number(pt, "lon", -180.0, 180.0, where)
         text = _child_text(pt, "ele")
@@ -130,7 +144,23 @@ def _piece(kind: str, name: str, points: list[ET.Element], lines: dict[int, int]
         text = _child_text(pt, "time")
         if text:
             t[i] = parse_time(text, where)
-    return Piece(kind, name, lat, lon, ele, t, at)
+    return Piece(kind, name, lat, lon, ele, t)
+
+
+class _NeedsLines(Exception):
+    """A point is wrong: read the file again, noting lines, to say which."""
+
+
+def _raw(pt: ET.Element) -> tuple[str | None, str | None, str | None, str | None]:
+    """A point's lat, lon, ele and time as the file writes them (None where absent)."""
+    ele = time = None
+    for child in pt:
+        tag = _local(child.tag)
+        if tag == "ele":
+            ele = (child.text or "").strip() or None
+        elif tag == "time":
+            time = (child.text or "").strip() or None
+    return pt.get("lat"), pt.get("lon"), ele, time
 
 
 def _parse_with_lines(data: str | bytes, source: str) -> tuple[ET.Element, dict[int, int]]:
@@ -142,6 +172,8 @@ def _parse_with_lines(data: str | bytes, source: str) -> tuple[ET.Element, dict[
     lines: dict[int, int] = {}
     root: ET.Element | None = None
     chunks: list[Any] = list(data.splitlines(keepends=True))
+    if not any(c.strip() for c in chunks):
+        raise SpecError(f"{source}: the file is empty.", "file")
     if not any(c.strip() for c in chunks):
         raise SpecError(f"{source}: the file is empty.", "file")
     # Feed line by line so each element's start line is known.
@@ -175,7 +207,28 @@ def parse_gpx(text: str | bytes, source: str = "track.gpx") -> GpxFile:
         Not XML (with line and column), not GPX, no points, a coordinate out of range
         or a time that is not one (with the line).
     """
-    root, lines = _parse_with_lines(text, source)
+    try:
+        # Fast: the whole text at once, no lines noted.  A wrong point is then read again
+        # noting lines, so that its message says where it is.
+        return _read(_parse_fast(text, source), None, source)
+    except _NeedsLines:
+        root, lines = _parse_with_lines(text, source)
+        return _read(root, lines, source)
+
+
+def _parse_fast(data: str | bytes, source: str) -> ET.Element:
+    if not (data.strip() if isinstance(data, bytes) else data.lstrip("\ufeff").strip()):
+        raise SpecError(f"{source}: the file is empty.", "file")
+    parser = ET.XMLParser()
+    try:
+        parser.feed(data)
+        return parser.close()
+    except ET.ParseError as exc:
+        row, column = exc.position
+        raise SpecError(f"{source}: not valid XML at line {row}, column {column + 1}: {exc.msg}.", "file") from None
+
+
+def _read(root: ET.Element, lines: dict[int, int] | None, source: str) -> GpxFile:
     if _local(root.tag) != "gpx":
         raise SpecError(f"{source}: not a GPX file (its root element is <{_local(root.tag)}>, not <gpx>).", "file")
     pieces: list[Piece] = []
@@ -203,7 +256,8 @@ def parse_gpx(text: str | bytes, source: str = "track.gpx") -> GpxFile:
         pieces.append(_piece("waypoints", "waypoints", waypoints, lines, source))
     if not pieces:
         raise SpecError(f"{source}: the file has no track points, route points or waypoints.", "file")
-    return GpxFile(source, tuple(pieces))
+    version = root.get("version") or ("1.0" if "GPX/1/0" in root.tag else "1.1" if "GPX/1/1" in root.tag else "")
+    return GpxFile(source, tuple(pieces), version)
 
 
 def read_gpx(path: str | Path) -> GpxFile:

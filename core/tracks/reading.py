@@ -13,7 +13,7 @@ from ..errors import SpecError
 from ..messages import Message
 from ..tables import read_points
 from .geodesy import local_metres
-from .gpx import read_gpx
+from .gpx import GpxFile, Piece, read_gpx
 
 TRACK_SUFFIXES = (".gpx", ".csv", ".txt")
 
@@ -67,6 +67,8 @@ def read_track(path: str | Path, origin: tuple[float, float, float] | None = Non
         return RawTrack(p.stem, points, times, np.zeros(len(points), dtype=np.intp),
                         f"the {len(points)} points of {p.name}", [])
     gpx = read_gpx(p)
+    pieces, left_out = _path_pieces(gpx)
+    gpx = dataclasses.replace(gpx, pieces=pieces)
     lat = np.concatenate([piece.latitude for piece in gpx.pieces])
     lon = np.concatenate([piece.longitude for piece in gpx.pieces])
     ele = np.concatenate([piece.elevation for piece in gpx.pieces])
@@ -81,6 +83,9 @@ def read_track(path: str | Path, origin: tuple[float, float, float] | None = Non
         f"up of {'the first point' if origin is None else 'the origin given'} ({lat[0]:.6f}°, {lon[0]:.6f}°); over "
         f"its {extent / 1000:.3g} km the tangent-plane projection shortens distances by {_shortening(extent):.1g}."
     )]
+    if left_out:
+        messages.append(Message.info(f"{p.name}: the path is its {pieces[0].kind.rstrip('s')}s; {left_out} are not "
+                                     "part of it."))
     if not np.isfinite(ele).all():
         messages.append(Message.info(f"{p.name}: {int((~np.isfinite(ele)).sum())} point(s) have no elevation; "
                                      "they are at the origin's."))
@@ -89,14 +94,32 @@ def read_track(path: str | Path, origin: tuple[float, float, float] | None = Non
     return RawTrack(p.stem, points, times, ids, f"the {gpx.points} points of {p.name}", messages)
 
 
+def _path_pieces(gpx: GpxFile) -> tuple[tuple[Piece, ...], str]:
+    """The pieces that are the path: the tracks (what was recorded); without tracks the
+    routes (what was planned); without either the waypoints (surveyed points).  And what
+    was left out, for the message ("its 2 waypoints").  A kind with a single point is no
+    path: the next is taken."""
+    kinds = [k for k in ("track", "route", "waypoints") if any(piece.kind == k for piece in gpx.pieces)]
+    kind = next((k for k in kinds if sum(len(piece) for piece in gpx.pieces if piece.kind == k) >= 2), kinds[0])
+    chosen = tuple(piece for piece in gpx.pieces if piece.kind == kind)
+    others = [piece for piece in gpx.pieces if piece.kind != kind]
+    tracks = sum(len(piece) for piece in others if piece.kind == "track")
+    routes = sum(1 for piece in others if piece.kind == "route")
+    waypoints = sum(len(piece) for piece in others if piece.kind == "waypoints")
+    words = ([f"{tracks} track point(s)"] * bool(tracks) + [f"{routes} route(s)"] * bool(routes)
+             + [f"{waypoints} waypoint(s)"] * bool(waypoints))
+    return chosen, ("its " + " and ".join(words)) if words else ""
+
+
 def _shortening(distance: float) -> float:
     """Relative shortening of the orthographic tangent-plane projection at ``distance`` m."""
     return float(1.0 - np.cos(distance / 6371000.0))
 
 
 def track_rows(path: str | Path, origin: tuple[float, float, float] | None = None) -> NDArray[np.float64]:
-    """A track with times as rows (t, x, y, z) -- what a fit takes; ``t`` is NaN where a
-    GPX point has no time (the fit interpolates it, and says so).
+    """A track as rows (t, x, y, z, piece) -- what a fit takes; ``t`` is NaN where a GPX
+    point has no time (the fit interpolates a few, and says so), ``piece`` the file's
+    segment.
 
     Raises
     ------
@@ -106,4 +129,4 @@ def track_rows(path: str | Path, origin: tuple[float, float, float] | None = Non
     track = read_track(path, origin)
     if track.times is None:
         raise SpecError(f"{Path(path).name}: the points have no times, which a fit needs (t,x,y,z or GPX <time>).", "times")
-    return np.column_stack([track.times, track.points])
+    return np.column_stack([track.times, track.points, track.pieces])

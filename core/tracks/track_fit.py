@@ -33,7 +33,7 @@ from .fitting import PositionFit, fit_positions
 GAP_MODES = ("bridge", "hold")
 
 #: No cleaning: one piece, every point kept (an animation's keys are not a measurement).
-NO_CLEANING = CleaningOptions(gap_time=0.0, gap_jump=0.0, glitch_speed=0.0)
+NO_CLEANING = CleaningOptions(gap_time=0.0, gap_jump=0.0, glitch_speed=0.0, glitch_offset=0.0)
 
 # A bridge shorter than this fraction of the track's size is no bridge: the object
 # stands still over the gap instead of crossing a segment of zero length.
@@ -72,6 +72,8 @@ class TrackFit:
         Distance of each kept position from the fit at its time (metres, or scene units).
     gaps : str
         How the gaps were crossed, one of :data:`GAP_MODES`.
+    order : int
+        The B-spline order asked for (a short piece may have a lower one).
     messages : list of Message
         What cleaning found (gaps, glitches, missing times) and what the fit chose.
     """
@@ -80,6 +82,7 @@ class TrackFit:
     fits: list[PositionFit]
     residuals: NDArray[np.float64]
     gaps: str
+    order: int
     messages: list[Message]
     _spans: list[_Span]
 
@@ -120,9 +123,10 @@ class TrackFit:
         return u
 
     def parameter_rate(self, t: ArrayLike) -> NDArray[np.float64]:
-        """``du/dt`` at recorded times ``t``."""
+        """``du/dt`` at recorded times ``t`` (0 outside the recording, where ``u`` is held)."""
         tt, span = self._locate(t)
         rate = np.zeros_like(tt)
+        inside = tt == np.asarray(t, dtype=np.float64)
         for k in np.unique(span):
             s, mask = self._spans[k], span == k
             if s.kind == "fit":
@@ -130,7 +134,7 @@ class TrackFit:
                 rate[mask] = s.fit.parameter_rate(tt[mask])
             elif s.kind == "line":
                 rate[mask] = (s.u1 - s.u0) / (s.t1 - s.t0)
-        return rate
+        return np.where(inside, rate, 0.0)
 
     def evaluate_at_times(self, t: ArrayLike) -> NDArray[np.float64]:
         """Positions at recorded times ``t``, shape (..., 3)."""
@@ -140,7 +144,7 @@ class TrackFit:
         """One line for reports: size, pieces, residuals."""
         pieces = f" in {len(self.fits)} pieces ({self.gaps} over the gaps)" if len(self.fits) > 1 else ""
         return (
-            f"Fitted {self.control_points} control points (order {self.fits[0].order}) to {len(self.residuals)} "
+            f"Fitted {self.control_points} control points (order {self.order}) to {len(self.residuals)} "
             f"positions{pieces}: residual RMS {self.rms:.4g}{unit}, max {self.max_residual:.4g}{unit}."
         )
 
@@ -153,6 +157,7 @@ def fit_track(
     gaps: str = "bridge",
     cleaning: CleaningOptions | None = None,
     source: str = "the track",
+    pieces: ArrayLike | None = None,
 ) -> TrackFit:
     """Fit a path and its timing to a timed track, piece by piece.
 
@@ -174,6 +179,8 @@ def fit_track(
         Default: split at gaps, leave glitches out; :data:`NO_CLEANING` keeps one piece.
     source : str
         What the positions are, for messages.
+    pieces : array_like of int, shape (j,), optional
+        The piece of each position in the file (GPX segments): never fitted as one.
 
     Raises
     ------
@@ -193,32 +200,42 @@ def fit_track(
     if len(t) > 1 and np.ptp(known) == 0:
         raise PathError(f"All {len(t)} positions of {source} are at one time ({known[0]:g} s); a fit needs them "
                         "at the times they were recorded.", "times")
-    clean = clean_track(points, t, None, cleaning or CleaningOptions(), source)
+    clean = clean_track(points, t, pieces, cleaning or CleaningOptions(), source)
     messages = list(clean.messages)
-    pieces = [p for p in clean.pieces if len(p.points) >= 2]
-    single = len(clean.pieces) - len(pieces)
+    untimed = [p for p in clean.pieces if p.times is None]
+    if untimed:
+        count = sum(len(p.points) for p in untimed)
+        messages.append(Message.warning(
+            f"{len(untimed)} piece(s) of {source} ({count} positions) have no usable times; a fit cannot place them "
+            "in time, so they were left out."
+        ))
+    kept = [p for p in clean.pieces if len(p.points) >= 2 and p.times is not None]
+    single = sum(1 for p in clean.pieces if len(p.points) < 2 and p.times is not None)
     if single:
         messages.append(Message.warning(f"{single} piece(s) of {source} have a single position; they were left out."))
-    if not pieces:
+    if not kept:
+        if untimed:
+            ignored = " ".join(m.text for m in clean.messages if "ignored" in m.text)
+            raise PathError(f"{source} has no usable times, which a fit needs. {ignored}".strip(), "times")
         raise PathError(f"{source} has no piece of two positions or more to fit.", "fit_positions")
-    counts = _shares(pieces, control_points, order, messages)
+    counts = _shares(kept, control_points, order, messages)
     fits: list[PositionFit] = []
-    for k, (piece, n) in enumerate(zip(pieces, counts)):
-        assert piece.times is not None  # clean_track keeps the times it was given
+    for k, (piece, n) in enumerate(zip(kept, counts)):
+        assert piece.times is not None  # untimed pieces were left out above
         k_order = min(order, len(piece.points), n) if n else min(order, len(piece.points))
         try:
             fits.append(fit_positions(piece.times, piece.points, n or 0, k_order))
         except InvalidParameterError as exc:
             where = f"Piece {k} of {source} (positions {int(piece.index[0])}-{int(piece.index[-1])})"
-            raise InvalidParameterError(f"{where}: {exc}" if len(pieces) > 1 else str(exc), exc.parameter) from None
+            raise InvalidParameterError(f"{where}: {exc}" if len(kept) > 1 else str(exc), exc.parameter) from None
         if k_order < order:
             messages.append(Message.info(
                 f"Piece {k} of {source} has {len(piece.points)} positions: fitted by one polynomial of degree "
                 f"{k_order - 1}."
             ))
-    path, spans = _join(pieces, fits, gaps, _typical_speed(pieces))
+    path, spans = _join(kept, fits, gaps, _typical_speed(kept))
     residuals = np.concatenate([f.residuals for f in fits])
-    return TrackFit(path, fits, residuals, gaps, messages, spans)
+    return TrackFit(path, fits, residuals, gaps, int(order), messages, spans)
 
 
 def _shares(pieces: list[TrackPiece], total: int, order: int, messages: list[Message]) -> list[int]:

@@ -12,6 +12,8 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
+import scenes
+from sample_tracks import sample_track
 from tracks import Ride, ride, to_gpx
 
 import pathglide
@@ -137,7 +139,7 @@ def test_cli_smooths_a_gpx_into_a_new_file_and_the_input_is_untouched(tmp_path, 
     sha = hashlib.sha256(src.read_bytes()).hexdigest()
     out, rep = tmp_path / "out.blend", tmp_path / "report.json"
     code = main(["smooth", str(src), "--track", str(f), "--method", "bspline", "--join-pieces",
-                 "--glitch-speed", "0", "-o", str(out), "--report", str(rep)])
+                 "--glitch-speed", "0", "--glitch-offset", "0", "-o", str(out), "--report", str(rep)])
     assert code == 0
     text = capsys.readouterr()
     assert f"Smoothed {len(r.times)} points into 'lake.smoothed'" in text.out
@@ -195,3 +197,83 @@ def test_track_curve_survives_save_and_reopen(tmp_path):
     bpy.ops.wm.open_mainfile(filepath=str(path))
     np.testing.assert_array_equal(all_points(bpy.data.objects[report["curve"]]), before)
     assert math.isfinite(float(before.sum()))
+
+
+# ---------------------------------------------------------------------------- fitting a track
+def test_a_gpx_ride_fitted_and_baked_in_real_time_and_as_a_time_lapse(tmp_path):
+    r, f = written(tmp_path)
+    bpy.context.scene.render.fps = 25
+    rider = scenes.empty("Rider")
+    entry = pathglide.bake(rider, fit_positions=str(f), frames=(1, 251), step=10)["objects"][0]
+    span = r.times[-1] - r.times[0]
+    assert entry["time_lapse"] == pytest.approx(span / 10.0)  # 250 frames at 25 fps: 10 s
+    assert any(f"a time-lapse, {span / 10:.4g}x" in m for m in entry["info"])
+    assert 3.0 < entry["fit_residual_rms"] < 6.0 and entry["fit_residual_max"] < 20.0
+    assert any("glitch" in m for m in entry["warnings"])
+    # In real time (no frames given): the recording's seconds at the scene's rate.
+    entry = pathglide.bake(scenes.empty("Live"), fit_positions=str(f), start=1, step=250)["objects"][0]
+    assert entry["frame_end"] == 1 + round(span * 25) and entry["time_lapse"] == pytest.approx(1.0, abs=1e-4)
+
+
+def test_hold_waits_at_a_pause_and_bridge_keeps_moving(tmp_path):
+    r, f = written(tmp_path)
+    bpy.context.scene.render.fps = 1  # a frame per recorded second
+    pause_end = r.pauses[0]  # the first point after a 10-minute pause
+    mid = int(round((r.times[pause_end - 1] + r.times[pause_end]) / 2 - r.times[0])) + 1
+    held, moving = scenes.empty("Held"), scenes.empty("Moving")
+    pathglide.bake(held, fit_positions=str(f), fit_gaps="hold", start=1, frames=None)
+    pathglide.bake(moving, fit_positions=str(f), start=1)
+    before = int(r.times[pause_end - 1] - r.times[0]) + 2
+    at = lambda obj, frame: scenes.world_matrices(obj, [frame])[0, :3, 3]  # noqa: E731
+    # Half way through the pause the held rider is still where the recording stopped;
+    # the bridging one is half way across.
+    assert np.linalg.norm(at(held, mid) - at(held, before)) < 0.5
+    assert np.linalg.norm(at(moving, mid) - at(moving, before)) > 2.0
+
+
+def test_the_cli_fits_a_gpx_and_reports_the_residual(tmp_path, capsys):
+    _, f = written(tmp_path)
+    scenes.empty("Rider")
+    src, out, rep = tmp_path / "in.blend", tmp_path / "out.blend", tmp_path / "report.json"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    assert main(["bake", str(src), "-o", str(out), "--object", "Rider", "--fit-positions", str(f), "--frames", "1", "120",
+                 "--step", "10", "--report", str(rep)]) == 0
+    entry = json.loads(rep.read_text())["objects"][0]
+    assert entry["fit_residual_max"] > 0 and entry["time_lapse"] > 1
+    # The receiver's 7 segments, two of them split at a pause: 9 pieces.
+    assert any("in 9 pieces (bridge over the gaps)" in m for m in entry["info"])
+
+
+def test_the_panel_fits_a_track_file(tmp_path):
+    _, f = written(tmp_path)
+    rider = scenes.empty("Rider")
+    bpy.context.view_layer.objects.active = rider
+    assert not bpy.ops.pathglide.bake.poll()
+    rider.pathglide.fit_file = str(f)
+    rider.pathglide.fit_gaps = "HOLD"
+    rider.pathglide.step = 50
+    assert bpy.ops.pathglide.bake.poll()
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    assert rider.pathglide.record.is_baked and "RiderFitPath" in bpy.data.objects
+    # The panel still says what was baked: the track, not the curve it made; a re-bake
+    # fits it again and refills that curve instead of adding another.
+    assert rider.pathglide.path is None and rider.pathglide.fit_file == str(f)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    assert [o.name for o in bpy.data.objects if o.name.startswith("RiderFitPath")] == ["RiderFitPath"]
+    rider.pathglide.fit_file = str(tmp_path / "missing.gpx")
+    with pytest.raises(RuntimeError, match="missing.gpx"):
+        bpy.ops.pathglide.bake()
+
+
+# ---------------------------------------------------------------------------- public tracks
+def test_a_public_ride_smoothed_stays_near_its_kept_points():
+    """cerknicko-jezero.gpx: a ride round a Slovenian lake in 8 segments with pauses.
+    Each piece's smoothed curve stays within 35 m of the points it smooths, 8 m RMS (a
+    Gaussian over 2 typical steps, 18 s, moves them by about the receiver's noise and the
+    corners it cuts; measured 2026-12-17: 28 m, the start of a segment driven at 2 s steps)."""
+    report = pathglide.smooth(track=sample_track("cerknicko-jezero.gpx"), method="gaussian:over=time")
+    curve = bpy.data.objects[report["curve"]]
+    assert report["pieces"] == len(curve.data.splines) >= 8
+    assert report["max_moved"] < 35.0 and report["rms_moved"] < 8.0
+    assert any("glitch(es) in cerknicko-jezero.gpx at point(s) 236" in m for m in report["messages"])
+    assert any("the path is its tracks; its 7 waypoint(s) are not part of it" in m for m in report["messages"])

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from tracks import ride
 
 from pathglide.core.errors import InvalidParameterError, PathError
-from pathglide.core.tracks.cleaning import CleaningOptions, clean_track, find_glitches
+from pathglide.core.tracks.cleaning import CleaningOptions, clean_track, find_glitches, find_offsets
 
 
 def test_the_ride_s_segments_pauses_and_glitch():
@@ -69,3 +69,38 @@ def test_an_even_clean_line_has_no_gaps_and_no_glitches(n, step, seed):
     clean = clean_track(p, t)
     assert clean.gaps == () and clean.glitches == () and clean.points == n
     assert len(find_glitches(p, t, 8.0)) == 0
+
+
+def test_a_point_off_the_line_of_its_neighbours_is_a_glitch_but_a_hairpin_is_not():
+    """A 60 m spike on a walk of 11 m steps every 8 s is 7.5 m/s, within the speed rule's
+    reach (8 x 1.4 m/s): the offset from the running median finds it.  The tip of a
+    hairpin turn, as far from that median as the path allows, is left alone."""
+    rng = np.random.default_rng(3)
+    n = 120
+    x = 11.0 * np.arange(n)
+    p = np.column_stack([x, np.zeros(n), np.zeros(n)]) + rng.normal(0, 1.5, (n, 3))
+    p[40] += [0.0, 60.0, 0.0]
+    t = 8.0 * np.arange(n)
+    assert len(find_glitches(p, t, 8.0)) == 0
+    assert 40 in find_offsets(p, 6.0)
+    clean = clean_track(p, t)
+    assert clean.glitches == (40,) and clean.points == n - 1
+    # Out 6 steps and back along a parallel line 8 m away: a hairpin, no glitch.
+    out = np.column_stack([11.0 * np.arange(7), np.zeros(7), np.zeros(7)])
+    back = np.column_stack([11.0 * np.arange(6, -1, -1), np.full(7, 8.0), np.zeros(7)])
+    hairpin = np.concatenate([out, back]) + rng.normal(0, 0.5, (14, 3))
+    assert len(find_offsets(hairpin, 6.0)) == 0 and clean_track(hairpin).glitches == ()
+
+
+@given(st.integers(20, 300), st.floats(0.5, 20.0), st.floats(0.0, 0.3), st.integers(0, 2**31))
+def test_no_point_of_a_smooth_noisy_loop_or_a_square_is_a_glitch(n, radius_steps, noise, seed):
+    rng = np.random.default_rng(seed)
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    step = 2 * np.pi / n
+    loop = np.column_stack([np.cos(a), np.sin(a), np.zeros(n)]) * radius_steps + rng.normal(0, noise * step * radius_steps,
+                                                                                               (n, 3))
+    assert len(find_offsets(loop, 6.0)) == 0
+    side = np.linspace(0, 1, 8)[:-1]
+    square = np.concatenate([np.column_stack([side, 0 * side, 0 * side]), np.column_stack([1 + 0 * side, side, 0 * side]),
+                             np.column_stack([1 - side, 1 + 0 * side, 0 * side]), np.column_stack([0 * side, 1 - side, 0 * side])])
+    assert len(find_offsets(square, 6.0)) == 0

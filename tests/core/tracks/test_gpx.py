@@ -49,9 +49,12 @@ def test_pieces_of_both_dialects():
                      ("waypoints", "waypoints", 1)]
     first = gpx.pieces[0]
     assert np.isnan(first.elevation[2]) and first.time[2] - first.time[0] == pytest.approx(16.5)
-    assert list(first.lines) == [6, 7, 8]
+    assert gpx.version == "1.1"
+    # A bad point is named by its line, found by reading again only then.
+    with pytest.raises(SpecError, match=r"ride.gpx, line 8: <time> 'noon' is not an ISO 8601 time"):
+        parse_gpx(GPX11.replace("2026-05-01T10:00:16.5Z", "noon"), "ride.gpx")
     old = parse_gpx(GPX10, "old.gpx")
-    assert len(old.pieces) == 1 and old.pieces[0].latitude[0] == pytest.approx(-33.8568)
+    assert len(old.pieces) == 1 and old.pieces[0].latitude[0] == pytest.approx(-33.8568) and old.version == "1.0"
 
 
 def test_times_in_iso_8601():
@@ -107,12 +110,17 @@ def test_a_track_file_read_in_metres_with_its_pieces(tmp_path):
     f = tmp_path / "ride.gpx"
     f.write_text(GPX11)
     track = read_track(f)
-    assert track.name == "ride" and len(track.points) == 8 and list(track.pieces) == [0, 0, 0, 1, 1, 2, 2, 3]
-    assert track.times is not None and track.times[0] == 0.0 and np.isnan(track.times[5])
+    # The path is the track (two segments); the route and the waypoint are not part of it.
+    assert track.name == "ride" and len(track.points) == 5 and list(track.pieces) == [0, 0, 0, 1, 1]
+    assert track.times is not None and track.times[0] == 0.0 and track.times[3] == pytest.approx(900.0)
     assert "tangent-plane projection" in track.messages[0].text
+    assert any("the path is its tracks; its 1 route(s) and 1 waypoint(s) are not part of it" in m.text
+               for m in track.messages)
     rows = track_rows(f)
-    # Every point, a missing time as NaN (a fit interpolates it and says so).
-    assert rows.shape == (8, 4) and rows[3, 0] == pytest.approx(900.0) and np.isnan(rows[5, 0])
+    assert rows.shape == (5, 5) and rows[2, 0] == pytest.approx(16.5) and list(rows[:, 4]) == [0, 0, 0, 1, 1]
+    # A missing time stays NaN in the rows (a fit interpolates it and says so).
+    f.write_text(GPX11.replace("<time>2026-05-01T10:00:08Z</time>", ""))
+    assert np.isnan(track_rows(f)[1, 0])
     (tmp_path / "path.kml").write_text("<kml/>")
     with pytest.raises(SpecError, match=r"path.kml: a track is a .gpx or a .csv file, not .kml"):
         read_track(tmp_path / "path.kml")
