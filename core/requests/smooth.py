@@ -95,7 +95,7 @@ class SmoothOptions:
             raise InvalidParameterError("`csv` is the same as `track`: give one.", "csv")
         if (self.source is None) == (self.track_file is None):
             raise InvalidParameterError("Give either `source` (an object) or `track` (a GPX or CSV file).", "source")
-        self.cleaning  # the thresholds are checked
+        _ = self.cleaning  # its thresholds are checked as it is made
         if self.origin is not None and not str(self.track_file or "").lower().endswith(".gpx"):
             raise InvalidParameterError("`origin` places a GPX track (latitude, longitude); give `track` a .gpx file.", "origin")
         if self.name is not None and not self.name.strip():

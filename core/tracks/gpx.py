@@ -118,7 +118,8 @@ def _piece(kind: str, name: str, points: list[ET.Element], lines: dict[int, int]
         try:
             lat, lon = (np.array([r[k] for r in raw], dtype=np.float64) for k in (0, 1))
             ele = np.array([np.nan if r[2] is None else r[2] for r in raw], dtype=np.float64)
-            ok = (np.abs(lat) <= 90).all() and (np.abs(lon) <= 180).all() and np.isfinite(lat).all() and np.isfinite(lon).all()
+            ok = bool((np.abs(lat) <= 90).all() and (np.abs(lon) <= 180).all() and np.isfinite(lat).all()
+                      and np.isfinite(lon).all())
         except (TypeError, ValueError):
             ok = False
         if ok:

@@ -12,13 +12,14 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-import scenes
 from sample_tracks import sample_track
 from tracks import Ride, ride, to_gpx
 
 import pathglide
 from pathglide.addon.cli import main
 from pathglide.core.errors import PathglideError
+
+import scenes
 
 
 def spline_points(spline: bpy.types.Spline) -> np.ndarray:

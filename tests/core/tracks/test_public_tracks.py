@@ -7,13 +7,12 @@ from __future__ import annotations
 import gpxpy
 import numpy as np
 import pytest
+from sample_tracks import sample_track, sample_tracks
 
 from pathglide.core.errors import PathglideError, SpecError
 from pathglide.core.tracks.cleaning import clean_track
 from pathglide.core.tracks.gpx import read_gpx
 from pathglide.core.tracks.reading import read_track
-
-from sample_tracks import sample_track, sample_tracks
 
 FILES = [p.name for p in sample_tracks()]
 

@@ -5,16 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from sample_tracks import sample_track
 from scipy.interpolate import make_lsq_spline
+from tracks import ride
 
 from pathglide.core.arclength import ArcLength
 from pathglide.core.errors import InvalidParameterError, PathError
 from pathglide.core.tracks.fitting import FittedTiming
 from pathglide.core.tracks.reading import track_rows
 from pathglide.core.tracks.track_fit import NO_CLEANING, fit_track
-
-from sample_tracks import sample_track
-from tracks import ride
 
 
 def two_pieces(pause: float = 100.0):
