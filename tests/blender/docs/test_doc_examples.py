@@ -1,5 +1,5 @@
 """Every example in README.md and docs/ runs, as written, against a scene that has what
-the examples name (FlightPath, Drone.001, Cam, Rail, GPS, ...).
+the examples name (FlightPath, Drone.001, Cam, Rail, GPS, ride.gpx, ...).
 
 Fenced blocks marked ``python``, ``sh`` and ``toml`` are run; ``json`` is parsed; blocks
 meant to be read only are marked ``py``, ``text`` or nothing (CONTRIBUTING.md says so).
@@ -25,6 +25,7 @@ from pathglide.addon.cli import main
 
 import reference as ref
 import scenes
+from tracks import ride, to_gpx
 
 ROOT = Path(__file__).resolve().parents[3]
 PAGES = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -47,7 +48,7 @@ def build_scene(folder: Path) -> None:
     """Every object the examples name, saved as the files they open."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scenes.bezier_curve("FlightPath")
-    for name in ("Drone", "Drone.000", "Drone.001", "Drone.002", "Plane", "Probe", "Horizon"):
+    for name in ("Drone", "Drone.000", "Drone.001", "Drone.002", "Plane", "Probe", "Horizon", "Bike"):
         scenes.empty(name)
     bpy.data.objects["Horizon"].location = (0, 0, 30)
     for name in ("Cam", "ChaseCam"):
@@ -68,6 +69,7 @@ def build_scene(folder: Path) -> None:
     (folder / "drone.csv").write_text("t,x,y,z\n" + "".join(
         f"{i / 4:g},{x:.6g},{y:.6g},{z:.6g}\n" for i, (x, y, z) in enumerate(np.column_stack(
             [3 * np.cos(t[::2]), 3 * np.sin(t[::2]), 0.1 * t[::2]]) + noise[::2])))
+    (folder / "ride.gpx").write_text(to_gpx(ride()), encoding="utf-8")
     (folder / "shot.toml").write_text(
         '[defaults]\npath = "FlightPath"\nframes = [1, 240]\n\n[[bake]]\nobjects = ["Drone*"]\ntiming = "sine"\n'
     )
