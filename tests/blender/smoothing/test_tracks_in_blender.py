@@ -278,3 +278,19 @@ def test_a_public_ride_smoothed_stays_near_its_kept_points():
     assert report["max_moved"] < 35.0 and report["rms_moved"] < 8.0
     assert any("glitch(es) in cerknicko-jezero.gpx at point(s) 236" in m for m in report["messages"])
     assert any("the path is its tracks; its 7 waypoint(s) are not part of it" in m for m in report["messages"])
+
+
+def test_the_same_ride_as_csv(tmp_path):
+    """The ride as a CSV (its own metres, t,x,y,z): split at its two pauses (a CSV has no
+    segments), the glitch found; with a piece column, a fit keeps the segments apart."""
+    r = ride()
+    csv = tmp_path / "lake.csv"
+    csv.write_text("t,x,y,z\n" + "".join(f"{t!r},{x!r},{y!r},{z!r}\n" for t, (x, y, z) in zip(r.times, r.logged)))
+    report = pathglide.smooth(track=csv, method="gaussian:over=time")
+    assert report["pieces"] == 3 and report["points"] == len(r.times) - 1
+    assert any("point(s) 150" in m for m in report["messages"])
+    pieces = tmp_path / "lake-pieces.csv"
+    pieces.write_text("t,x,y,z,piece\n" + "".join(
+        f"{t!r},{x!r},{y!r},{z!r},{k}\n" for t, (x, y, z), k in zip(r.times, r.logged, r.segments)))
+    entry = pathglide.bake(scenes.empty("Rider"), fit_positions=str(pieces), frames=(1, 100), step=10)["objects"][0]
+    assert any("in 9 pieces" in m for m in entry["info"]) and entry["fit_residual_max"] < 20.0
