@@ -310,12 +310,44 @@ def natural_cubic(points: ArrayLike, parameterisation: str = "chordal", cyclic: 
 
 
 def uniform_knots(n_control: int, degree: int, clamped: bool = True) -> NDArray[np.float64]:
-    """Uniform knots for a B-spline; clamped (open uniform) ones end at the end points."""
-    d = int(degree)
+    """Uniform knots for a B-spline; clamped (open uniform) ones end at the end points.
+
+    Parameters
+    ----------
+    n_control : int
+        Number of control points, at least ``degree + 1`` (a B-spline of degree ``d``
+        needs ``d + 1`` control points).
+    degree : int
+        At least 1.
+    clamped : bool
+        Open uniform (``degree + 1`` equal knots at each end) or uniform.
+
+    Returns
+    -------
+    ndarray, shape (n_control + degree + 1,)
+        Non-decreasing.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``degree`` not a whole number >= 1, ``n_control`` not one >= ``degree + 1``,
+        ``clamped`` not a bool.
+    """
+    d = whole_number(degree, "degree", 1)
+    try:
+        n = whole_number(n_control, "n_control", d + 1)
+    except InvalidParameterError:
+        raise InvalidParameterError(
+            f"`n_control` must be a whole number at least degree + 1 = {d + 1} (a B-spline of degree {d} needs "
+            f"{d + 1} control points), got {n_control!r}.",
+            "n_control",
+        ) from None
+    if not isinstance(clamped, (bool, np.bool_)):
+        raise InvalidParameterError(f"`clamped` must be True or False, got {clamped!r}.", "clamped")
     if clamped:
-        inner = np.arange(1, n_control - d, dtype=np.float64)
-        return np.concatenate([np.zeros(d + 1), inner, np.full(d + 1, float(n_control - d))])
-    return np.arange(n_control + d + 1, dtype=np.float64)
+        inner = np.arange(1, n - d, dtype=np.float64)
+        return np.concatenate([np.zeros(d + 1), inner, np.full(d + 1, float(n - d))])
+    return np.arange(n + d + 1, dtype=np.float64)
 
 
 def bspline(

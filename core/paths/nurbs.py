@@ -43,8 +43,19 @@ def blender_knots(n_points: int, order: int, cyclic: bool = False, endpoint: boo
     Returns
     -------
     ndarray, shape (n + k + (k - 1 if cyclic else 0),)
+        Non-decreasing.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``n_points`` not a whole number >= 2 or ``order`` not one >= 2 (Blender's
+        smallest NURBS order: degree 1), or a flag that is not a bool.
     """
-    n, k = int(n_points), int(order)
+    n = whole_number(n_points, "n_points", 2)
+    k = whole_number(order, "order", 2)
+    for flag, value in (("cyclic", cyclic), ("endpoint", endpoint), ("bezier", bezier)):
+        if not isinstance(value, (bool, np.bool_)):
+            raise InvalidParameterError(f"`{flag}` must be True or False, got {value!r}.", flag)
     repeat_inner = k - 1 if bezier else 1
     head = (k - (1 if cyclic else 0)) if endpoint else (min(2, k - 1) if bezier else 1)
     tail = 2 * k - 1 if cyclic else (k if endpoint else 0)

@@ -412,16 +412,111 @@ def test_bezier_keys_have_continuous_angular_velocity_with_uneven_times():
         assert np.abs(left - right).max() < 100 * h
 
 
-def test_squad_keys_have_continuous_direction_but_speed_scaled_by_the_spacing():
+def test_squad_keys_have_continuous_angular_velocity_with_uneven_times():
+    # Until issue #19 squad used Shoemake's inner points for any spacing: the direction
+    # was continuous at the keys but the speed was scaled by the spacing,
+    # |ω_left| Δt_left = |ω_right| Δt_right.  The inner points now carry the time ratios.
     keys = random_walk_keys(np.random.default_rng(5), 5)
     w = _one_sided_velocities(keys, KEY_TIMES, "squad", 1e-6)
     left, right = w[:, 0], w[:, 1]
     cos = np.einsum("ij,ij->i", left, right) / np.linalg.norm(left, axis=1) / np.linalg.norm(right, axis=1)
     np.testing.assert_allclose(cos, 1.0, atol=1e-8)
-    # squad is C1 in each segment's own parameter: |ω_left| Δt_left = |ω_right| Δt_right
-    dt = np.diff(KEY_TIMES)
     speed_left, speed_right = np.linalg.norm(left, axis=1), np.linalg.norm(right, axis=1)
-    np.testing.assert_allclose(speed_left * dt[:-1], speed_right * dt[1:], rtol=1e-4)
+    np.testing.assert_allclose(speed_left, speed_right, rtol=1e-4)
+
+
+def _central_velocity(keys, times, t, method=None, h=1e-8, segment=None):
+    """Body-frame angular velocity (rad per time unit) at times ``t``, by central
+    differences of scipy rotations: rotvec(R(t - h)⁻¹ R(t + h)) / 2h."""
+    t = np.asarray(t, float)
+    if segment is None:
+        a = Q.interpolate_keys(keys, times, t - h, method)
+        b = Q.interpolate_keys(keys, times, t + h, method)
+    else:
+        a, b = segment(t - h), segment(t + h)
+    return (rot(a).inv() * rot(b)).as_rotvec() / (2 * h)
+
+
+def _uneven_times(rng, n, ratio):
+    """Increasing times whose neighbouring intervals differ by factors up to ``ratio``."""
+    return np.concatenate([[0.0], np.cumsum(np.exp(rng.uniform(0.0, np.log(ratio), n - 1)))])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=seeds, n=st.integers(3, 7), ratio=st.floats(1.5, 8.0))
+def test_squad_angular_velocity_is_continuous_at_uneven_keys(seed, n, ratio):
+    """Central differences (scipy's Rotation) just before and just after every interior key
+    agree to 1e-4 relative, and equal the Catmull-Rom velocity at the key (the mean of the
+    neighbouring arcs per unit time, from scipy's rotation vectors) -- bezier's too."""
+    rng = np.random.default_rng(seed)
+    keys = random_walk_keys(rng, n, step=0.4)
+    times = _uneven_times(rng, n, ratio)
+    delta = 1e-6
+    inner = times[1:-1]
+    before = _central_velocity(keys, times, inner - delta, "squad")
+    after = _central_velocity(keys, times, inner + delta, "squad")
+    scale = np.maximum(np.linalg.norm(before, axis=1), np.linalg.norm(after, axis=1))
+    assert np.all(np.linalg.norm(after - before, axis=1) <= 1e-4 * scale)
+    # The velocity at the keys, from scipy alone: mean of rotvec(q_{i-1}⁻¹ q_i) / Δt_{i-1}
+    # and rotvec(q_i⁻¹ q_{i+1}) / Δt_i (keys one hemisphere apart: rotvecs are the arcs).
+    arcs = relative_rotvec(keys[:-1], keys[1:]) / np.diff(times)[:, None]
+    want = 0.5 * (arcs[:-1] + arcs[1:])
+    np.testing.assert_allclose(0.5 * (before + after), want, rtol=0, atol=1e-4 * np.abs(want).max())
+    bez = _central_velocity(keys, times, inner, "bezier")
+    np.testing.assert_allclose(bez, want, rtol=0, atol=1e-4 * np.abs(want).max())
+
+
+def test_shoemakes_points_jump_at_uneven_keys_and_the_adjusted_ones_do_not():
+    """The measurement above sees the old behaviour: Shoemake's points (even spacing assumed)
+    through keys at uneven times change speed at the keys by the ratio of the intervals."""
+    keys = random_walk_keys(np.random.default_rng(7), 4, step=0.5)
+    times = np.array([0.0, 0.3, 2.0, 2.4])
+    s = Q.squad_points(keys)
+    a, b = Q.squad_controls(keys, times)
+
+    def piecewise(points):
+        def at(t):
+            i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+            u = (t - times[i]) / (times[i + 1] - times[i])
+            lead, trail = points(i)
+            return Q.squad(keys[i], lead, trail, keys[i + 1], u)
+        return at
+
+    for points, continuous in ((lambda i: (s[i], s[i + 1]), False), (lambda i: (a[i], b[i]), True)):
+        for key in times[1:-1]:
+            lo = _central_velocity(keys, times, [key - 1e-6], segment=piecewise(points))[0]
+            hi = _central_velocity(keys, times, [key + 1e-6], segment=piecewise(points))[0]
+            jump = np.linalg.norm(hi - lo) / max(np.linalg.norm(lo), np.linalg.norm(hi))
+            assert (jump < 1e-4) if continuous else (jump > 0.3), jump
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=seeds, n=st.integers(2, 7), ratio=st.floats(1.0, 10.0))
+def test_squad_controls_are_the_time_scaled_quadrangle_points(seed, n, ratio):
+    """a_i = q_i exp((Δt_i/Δt_{i-1} L_{i-1} - L_i)/4), b_i = q_{i+1} exp(-(Δt_i/Δt_{i+1} L_{i+1} - L_i)/4),
+    L_i = log(q_i⁻¹ q_{i+1}) -- built here from scipy rotation vectors (log = rotvec / 2);
+    with equal intervals they are Shoemake's points."""
+    rng = np.random.default_rng(seed)
+    keys = random_walk_keys(rng, n, step=0.5)
+    for i in range(1, n):  # one hemisphere, so the logs are the shorter arcs scipy gives
+        keys[i] *= np.sign(keys[i] @ keys[i - 1]) or 1.0
+    times = _uneven_times(rng, n, ratio)
+    dt = np.diff(times)
+    arcs = relative_rotvec(keys[:-1], keys[1:]) / 2
+    lead, trail = np.zeros((n - 1, 3)), np.zeros((n - 1, 3))
+    for i in range(1, n - 1):
+        lead[i] = 0.25 * (dt[i] / dt[i - 1] * arcs[i - 1] - arcs[i])
+    for i in range(n - 2):
+        trail[i] = -0.25 * (dt[i] / dt[i + 1] * arcs[i + 1] - arcs[i])
+    want_a = wxyz(rot(keys[:-1]) * Rotation.from_rotvec(2 * lead))
+    want_b = wxyz(rot(keys[1:]) * Rotation.from_rotvec(2 * trail))
+    a, b = Q.squad_controls(keys, times)
+    same_rotation(a, want_a, 1e-12)
+    same_rotation(b, want_b, 1e-12)
+    s = Q.squad_points(keys)
+    a, b = Q.squad_controls(keys)
+    same_rotation(a, s[:-1], 1e-14)
+    same_rotation(b, s[1:], 1e-14)
 
 
 def test_slerp_keys_turn_a_corner_at_each_key():
