@@ -19,13 +19,13 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
+from tracks import ride, to_gpx
 
 import pathglide
 from pathglide.addon.cli import main
 
 import reference as ref
 import scenes
-from tracks import ride, to_gpx
 
 ROOT = Path(__file__).resolve().parents[3]
 PAGES = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").glob("*.md"))]
