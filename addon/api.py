@@ -200,7 +200,9 @@ Returns
 dict
     ``{{"curve": name, "max_moved": ..., "rms_moved": ..., "points": n,
     "method": "gaussian:passes=1,width=8,ends=extrapolate", "rebaked": name or
-    None, "messages": [...]}}``.
+    None, "pieces": k, "gaps": [{{"point": i, "why": "607.5 s without a point ..."}}],
+    "glitches": [i, ...], "messages": [...]}}`` -- ``pieces``, ``gaps`` and
+    ``glitches`` for a track file (one piece, none otherwise).
 
 Raises
 ------

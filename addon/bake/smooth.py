@@ -76,6 +76,8 @@ class SmoothResult:
             "max_moved": s.max_moved,
             "rms_moved": s.rms_moved,
             "pieces": len(self.track.pieces) if self.track is not None else 1,
+            "gaps": [{"point": i, "why": why} for i, why in self.source.gaps],
+            "glitches": list(self.source.glitches),
             "rebaked": self.rebaked.name if self.rebaked is not None else None,
             "messages": [str(m) for m in self.messages],
         }

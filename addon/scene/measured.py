@@ -64,6 +64,10 @@ class SmoothSource:
         (:mod:`...core.tracks.cleaning`); each is smoothed on its own.
     messages : list of Message
         What reading the source found (a track's gaps, glitches, projection).
+    gaps : tuple of (int, str)
+        A track: where a new piece starts (the input point) and why.
+    glitches : tuple of int
+        A track: the input points found to be glitches.
     """
 
     name: str
@@ -75,6 +79,8 @@ class SmoothSource:
     times: NDArray[np.float64] | None = None
     pieces: tuple[TrackPiece, ...] = ()
     messages: list[Message] = dataclasses.field(default_factory=list)
+    gaps: tuple[tuple[int, str], ...] = ()
+    glitches: tuple[int, ...] = ()
 
 
 def _pick(count: int, index: int | None, what: str, name: str) -> int:
@@ -223,13 +229,8 @@ def track_source(path: str | Path, cleaning: CleaningOptions | None = None,
     clean = clean_track(raw.points, raw.times, raw.pieces, cleaning, Path(path).name)
     return SmoothSource(
         raw.name, raw.points, False, raw.description, times=raw.times, pieces=clean.pieces,
-        messages=[*raw.messages, *clean.messages],
+        messages=[*raw.messages, *clean.messages], gaps=clean.gaps, glitches=clean.glitches,
     )
-
-
-def csv_source(path: str | Path) -> SmoothSource:
-    """Points from a CSV file: columns ``x,y,z`` or ``t,x,y,z`` (a track, with the defaults)."""
-    return track_source(path)
 
 
 def source_of(options: SmoothOptions, scene: bpy.types.Scene | None = None) -> SmoothSource:

@@ -18,7 +18,7 @@ from ..errors import PathError, PathglideError
 from ..messages import Message
 from ..tracks.cleaning import TrackPiece
 from . import Smoothed, SmoothingOptions, default_width, smooth_points
-from .irregular import chord_coordinate
+from .irregular import chord_coordinate, spacing_varies
 from .kernels import FILTERS
 
 _MAX_NOTES = 4
@@ -81,7 +81,8 @@ def smooth_track(pieces: tuple[TrackPiece, ...] | list[TrackPiece], options: Smo
         From :func:`.cleaning.clean_track`.
     options : SmoothingOptions
         Applied to each piece (``bspline``'s ``points`` is per piece; 0 chooses from
-        each piece's size).  The filters and ``bspline`` get the piece's times.
+        each piece's size).  ``bspline`` and the filters over time get the piece's
+        times; for a rule by index the report says when the times are uneven.
     source : str
         What the track is, for messages.
 
@@ -110,7 +111,20 @@ def smooth_track(pieces: tuple[TrackPiece, ...] | list[TrackPiece], options: Smo
         options = dataclasses.replace(options, width=width)
         messages.append(note)
     longest = max(range(len(usable)), key=lambda k: len(usable[k].points))
-    use_times = options.method in FILTERS or options.method == "bspline"
+    # Times go where they are used: bspline's parameters and smoothing over time.  A
+    # rule by index is told once, for the whole track, when the sampling is uneven.
+    use_times = options.method == "bspline" or (options.method in FILTERS and options.over == "time")
+    by_index = options.method != "bspline" and (options.method not in FILTERS or options.over == "index")
+    timed = [np.diff(p.times) for p in usable if p.times is not None]
+    if by_index and timed:
+        uneven = spacing_varies(np.concatenate([[0.0], np.cumsum(np.concatenate(timed))]))
+        if uneven is not None:
+            hint = "`over=time` (a filter: box, tent, gaussian) smooths by time instead" if options.method in FILTERS \
+                else "a filter over time (gaussian:over=time) smooths by time instead"
+            messages.append(Message.info(
+                f"The points of {source} are unevenly spaced in time (steps from {uneven[0]:.3g} s to {uneven[1]:.3g} s); "
+                f"{options.method!r} weighs neighbours by how many samples away they are, not how far in time -- {hint}."
+            ))
     out: list[SmoothedPiece] = []
     said: dict[Message, list[int]] = {}  # what the core said, and of which pieces: 40 pieces say it once
     for k, piece in enumerate(usable):

@@ -1137,6 +1137,12 @@ def smooth_a_kml_track(tmp):
     return Run(later(pathglide.smooth, track=f))
 
 
+@case(REJECT, r"ride\.gpx: the points have no times, which a fit needs")
+def fit_to_a_gpx_without_times(tmp):
+    pts = "".join(_trkpt(54.3 + 1e-4 * i, 18.6) for i in range(12))
+    return Run(later(pathglide.bake, drone(), frames=(1, 10), fit_positions=str(_gpx(tmp, f"<trk><trkseg>{pts}</trkseg></trk>"))))
+
+
 @case(REJECT, r"`glitch_speed`")
 def smooth_gpx_with_a_glitch_speed_of_one(tmp):
     return Run(later(pathglide.smooth, track=tmp / "ride.gpx", glitch_speed=1.0))

@@ -65,6 +65,10 @@ def test_a_gpx_ride_becomes_one_spline_per_piece_nearer_the_shore_than_the_recei
     assert report["points"] == len(r.times) - 1  # the glitch left out
     assert any("glitch" in m and "point(s) 150" in m for m in report["messages"])
     assert any("2 gap(s)" in m for m in report["messages"])
+    # The report lists them too: the six new segments and the two pauses, and the glitch.
+    assert report["glitches"] == [r.glitch]
+    assert sorted(g["point"] for g in report["gaps"] if "without a point" in g["why"]) == r.pauses
+    assert len(report["gaps"]) == 8
     # The first point of the file is the origin (x east, y north, z up, metres): back to
     # the ride's own frame, centred on the lake.
     points = all_points(curve) + r.logged[0]
@@ -78,6 +82,18 @@ def test_a_gpx_ride_becomes_one_spline_per_piece_nearer_the_shore_than_the_recei
     ends = [(spline_points(sp)[0], spline_points(sp)[-1]) for sp in curve.data.splines]
     for (_, end), (start, _) in zip(ends, ends[1:]):
         assert np.linalg.norm(start - end) > 2.0
+
+
+def test_a_rule_by_index_on_an_uneven_track_says_so(tmp_path):
+    r = ride()
+    r.times[1::2] += 5.0  # steps of about 13 s and 3 s in turn
+    f = tmp_path / "uneven.gpx"
+    f.write_text(to_gpx(r), encoding="utf-8")
+    report = pathglide.smooth(track=f)  # average, by index
+    notes = [m for m in report["messages"] if "unevenly spaced in time" in m]
+    assert len(notes) == 1 and "gaussian:over=time" in notes[0]
+    report = pathglide.smooth(track=f, method="gaussian:over=time")
+    assert not any("unevenly spaced" in m for m in report["messages"])
 
 
 def test_joined_pieces_are_one_spline_through_every_piece(tmp_path):
