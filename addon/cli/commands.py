@@ -1,4 +1,4 @@
-"""The commands: ``bake``, ``clear``, ``smooth`` and ``presets``.
+"""The commands: ``bake``, ``clear``, ``smooth``, ``batch`` (:mod:`.batch`) and ``presets``.
 
 Each reads its flags into typed options (the schema, :mod:`...core.requests`), checks the
 files before Blender opens anything, calls the same function the panel and the Python
@@ -26,6 +26,7 @@ from ..scene.context import current_scene
 from ..scene.measured import source_of
 from ..settings.presets import all_presets, user_preset_dir
 from ..settings.properties import settings_of
+from .batch import cmd_batch
 from .files import check_files, open_input, save_output, say_if_large
 from .output import Output
 from .parser import UsageError
@@ -211,4 +212,4 @@ def cmd_presets(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "presets": cmd_presets}
+COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "batch": cmd_batch, "presets": cmd_presets}

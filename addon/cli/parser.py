@@ -4,6 +4,7 @@ flags made from the schema."""
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import Any, NoReturn
 
@@ -101,13 +102,37 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     smooth = sub.add_parser(
         "smooth",
         help="smooth a measured path into a new curve, saved in a new .blend file",
-        description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a CSV "
-        "of points into a new curve object. The input file is never modified.",
+        description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a "
+        "measured track (GPX or CSV) into a new curve object. The input file is never modified.",
         epilog="Example: --method gaussian:width=8",
     )
     _files(smooth, "write what was done as JSON")
     SMOOTH_OPTIONS.add_arguments(smooth)
     smooth.set_defaults(func=commands["smooth"])
+
+    batch = sub.add_parser(
+        "batch",
+        help="bake every shot of a shot list, each in its own process, several at once",
+        description="Bake the shots of a TOML shot list ([[shot]] input, output, spec), each in its own Blender "
+        "process: a shot that fails, crashes or hangs costs that shot only. Inputs are never modified; outputs "
+        "are written atomically. Exit 0 when every shot baked, 1 when any failed, 2 for a bad shot list.",
+        epilog="See docs/farm.md for the shot list and the Open Job Description farm template.",
+    )
+    batch.add_argument("shot_list", metavar="SHOTS.toml", help="the shot list")
+    batch.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, metavar="N",
+                       help="shots baked at once (default: the number of cores, %(default)s here)")
+    batch.add_argument("--skip-done", action="store_true",
+                       help="skip shots whose output is newer than their input and spec (resume after a failure)")
+    batch.add_argument("--timeout", type=float, metavar="S", help="stop a shot that runs longer than S seconds")
+    batch.add_argument("--shot", type=int, default=-1, metavar="I",
+                       help="bake only shot I of the list (from 0; a farm task per shot); -1 (default): all")
+    batch.add_argument("--report", metavar="REPORT.json", help="write every shot's outcome as JSON ('-': to standard output)")
+    batch.add_argument("--range", action="store_true",
+                       help="print the list's shots as a range (0-23) for a farm's task per shot, and exit")
+    talk = batch.add_mutually_exclusive_group()
+    talk.add_argument("-q", "--quiet", action="store_true", help="print errors only")
+    talk.add_argument("-v", "--verbose", action="store_true", help="say more")
+    batch.set_defaults(func=commands["batch"])
 
     presets = sub.add_parser(
         "presets", help="list the motion and timing presets", description="List the motion and timing presets."
