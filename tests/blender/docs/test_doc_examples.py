@@ -70,6 +70,16 @@ def build_scene(folder: Path) -> None:
         f"{i / 4:g},{x:.6g},{y:.6g},{z:.6g}\n" for i, (x, y, z) in enumerate(np.column_stack(
             [3 * np.cos(t[::2]), 3 * np.sin(t[::2]), 0.1 * t[::2]]) + noise[::2])))
     (folder / "ride.gpx").write_text(to_gpx(ride()), encoding="utf-8")
+    # docs/farm.md's show: two shots of shot.blend, baked by bake.toml.
+    (folder / "shots").mkdir()
+    (folder / "baked").mkdir()
+    for name in ("sh010", "sh020"):
+        (folder / "shots" / f"{name}.blend").write_bytes((folder / "shot.blend").read_bytes())
+    (folder / "bake.toml").write_text('[[bake]]\nobjects = ["Drone*"]\npath = "FlightPath"\nframes = [1, 40]\n')
+    (folder / "sh020.toml").write_text('[[bake]]\nobjects = ["Drone"]\npath = "FlightPath"\nframes = [1, 40]\n')
+    (folder / "show.toml").write_text('[defaults]\nspec = "bake.toml"\n\n[[shot]]\ninput = "shots/sh010.blend"\n'
+                                      'output = "baked/sh010.blend"\n\n[[shot]]\ninput = "shots/sh020.blend"\n'
+                                      'output = "baked/sh020.blend"\nspec = "sh020.toml"\n')
     (folder / "shot.toml").write_text(
         '[defaults]\npath = "FlightPath"\nframes = [1, 240]\n\n[[bake]]\nobjects = ["Drone*"]\ntiming = "sine"\n'
     )
