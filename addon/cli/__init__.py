@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -81,5 +82,15 @@ def _run(args_list: list[str]) -> int:
 
 
 def console_main() -> None:
-    """Entry point of the ``pathglide`` console command."""
+    """Entry point of the ``pathglide`` console command.
+
+    SIGTERM (how a farm or ``pathglide batch`` stops a process) is taken as Ctrl-C, so an
+    interrupted save still removes its temporary file; SIGINT itself may arrive ignored
+    (a background job of a non-interactive shell inherits that).
+    """
+    signal.signal(signal.SIGTERM, _interrupt)
     sys.exit(main())
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt

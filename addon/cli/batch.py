@@ -172,9 +172,10 @@ def _is_fifo(path: Path) -> bool:
 
 
 def _stop(proc: subprocess.Popen[bytes]) -> None:
-    """Interrupt the process's session as Ctrl-C would (the bake removes its temporary
-    file), then kill it if it has not stopped within :data:`GRACE_SECONDS`."""
-    for sig, wait in ((signal.SIGINT, GRACE_SECONDS), (signal.SIGKILL, None)):
+    """Ask the process's session to stop (SIGTERM, which the command line takes as
+    Ctrl-C: the bake removes its temporary file), then kill it if it has not stopped
+    within :data:`GRACE_SECONDS`."""
+    for sig, wait in ((signal.SIGTERM, GRACE_SECONDS), (signal.SIGKILL, None)):
         try:
             os.killpg(proc.pid, sig)
         except (ProcessLookupError, PermissionError):
