@@ -193,7 +193,7 @@ class Registry(Generic[T]):
 
     def entry(self, name: str) -> Entry[T]:
         """The entry called ``name``; an unknown name is an error suggesting the closest."""
-        if name not in self._entries:
+        if not isinstance(name, str) or name not in self._entries:
             raise InvalidParameterError(
                 f"Unknown {self.label} {name!r}{did_you_mean(str(name), self._entries, self.label + 's')}.", self.option
             )

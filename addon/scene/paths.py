@@ -142,8 +142,15 @@ def read_path(
     else:
         path = parts[0]
     tilt = _joined_tilt(parts, tilts, {k for k, _ in gaps}) if tilts else None
+    world = as_array(obj.matrix_world)
+    if not np.isfinite(world).all():
+        raise PathError(
+            f"The path {name!r} has a non-finite location, rotation or scale (NaN or inf in its world "
+            "matrix, or in a parent's); give it a finite transform.",
+            "path",
+        )
     try:
-        path = path.transformed(as_array(obj.matrix_world))
+        path = path.transformed(world)
         table = ArcLength(path)
     except PathError as exc:
         where = f"Spline {index} of the curve {name!r}" if obj.type != "MESH" else f"The mesh {name!r}"

@@ -20,6 +20,43 @@ answered by a certified interpolant (:class:`~.inverse.InverseInterpolant`) once
 queries outnumber the table's intervals a few times over (before that, by the hybrid
 root finder directly), and the root finder takes over where it cannot be certified.  The chord tables
 invert their own table by linear interpolation, as the lecture does.
+
+Precision: right, or saying why, in bounded time
+--------------------------------------------------
+- **Anywhere in space.**  Every method measures each piece in its own frame
+  (:mod:`.frames`): speeds from coefficients formed from the differences of a
+  piece's control points, chords as divided differences (never as the difference of
+  two absolute positions).  A curve a millimetre long a thousand kilometres from the
+  origin is measured as well as the same curve at the origin; what is left is the
+  rounding of its coordinates themselves (``eps * |offset|`` per coordinate, moving
+  the length by at most ``6 sqrt(3)`` times that per cubic piece).  Paths that are
+  not polynomial pieces (B-splines, NURBS, Lagrange) are translated as a whole to
+  start at the origin, which removes their position but not their extent.
+- **A tolerance the arithmetic cannot reach is refused.**  Below
+  :data:`~.measure.MIN_TOLERANCE` (1e-15 of the length, about 4.5 float64
+  epsilons) ``ArcLength`` raises :class:`InvalidParameterError` naming
+  ``tolerance``: a length summed in float64 from rounded speeds or chords cannot be
+  promised, or checked, to less.
+- **Refinement stops when halving stops helping.**  Above the floor a method may
+  still meet the rounding of a particular path before its tolerance (its speeds are
+  a few epsilons of ``sum_k k |c_k|``, which a sharply turning piece makes large
+  against its length; a chord table of a million chords of a B-spline).  Every
+  ``error_estimate`` includes that rounding; an interval whose check differs by no
+  more than rounding is not halved again; no adaptive table grows past
+  :data:`~.measure.MAX_INTERVALS` intervals.  The result is then the best float64
+  gives, ``converged`` is False and ``error_estimate`` says how good it is.  Every
+  build is bounded in time and memory (about a second at most, for any tolerance);
+  queries cost in proportion to their number.
+- **Estimates that bound the error.**  On pieces of degree 3 or less the chord
+  tables and subdivision bound each interval's arc between its chord and the control
+  polygon of its stretch (:meth:`.frames.PolynomialFrames.bracket`), instead of
+  Richardson's extrapolation, which a reversal near a knot fools (on a curve that
+  runs back along a line, the cubic table's estimate was half its error).  The adaptive quadrature makes every
+  near-cusp of a polynomial piece a knot (:meth:`.frames.PolynomialFrames.sharp_minima`),
+  where the speed's kink could otherwise make an interval agree with its halves by
+  accident; the fixed rule's error is measured against the adaptive rule.
+- **u(s)** is found to ``tolerance * length``, or to the rounding of ``s(u)`` (four
+  epsilons of the length) where that is larger.
 """
 
 from __future__ import annotations
@@ -33,8 +70,9 @@ from ..checks import parameters
 from ..errors import InvalidParameterError
 from ..paths.path import Path
 from .closed_form import ClosedForm, quadratic_coefficients
+from .frames import piece_frames
 from .inverse import INVERSE_METHODS, InverseInterpolant, solve
-from .measure import Measure, check_tolerance
+from .measure import MAX_INTERVALS, MIN_TOLERANCE, Measure, check_tolerance
 from .quadrature import GaussLegendre
 from .tables import AdaptiveSubdivision, ChordTable, Tabulated
 
@@ -49,7 +87,7 @@ METHODS = (
     "closed-form",
 )
 
-__all__ = ["ArcLength", "DEFAULT_TOLERANCE", "INVERSE_METHODS", "METHODS", "Tabulated"]
+__all__ = ["ArcLength", "DEFAULT_TOLERANCE", "INVERSE_METHODS", "MAX_INTERVALS", "METHODS", "MIN_TOLERANCE", "Tabulated"]
 
 
 #: The options each method takes (``ArcLength(path, method=..., **options)``).
@@ -73,22 +111,23 @@ def _build(path: Path, tolerance: float, method: str, options: dict[str, Any]) -
         raise InvalidParameterError(
             f"Arc-length method {method!r} has no option {unknown[0]!r}; it takes {takes}.", unknown[0]
         )
+    frames = piece_frames(path)
     if method == "auto":
-        if quadratic_coefficients(path) is not None:
-            return ClosedForm(path)
-        return GaussLegendre(path, tolerance, **options)
+        if quadratic_coefficients(path, frames) is not None:
+            return ClosedForm(path, frames=frames)
+        return GaussLegendre(path, tolerance, **options, frames=frames)
     if method == "table-linear":
-        return ChordTable(path, tolerance, "linear", **options)
+        return ChordTable(path, tolerance, "linear", **options, frames=frames)
     if method == "table-cubic":
-        return ChordTable(path, tolerance, "cubic", **options)
+        return ChordTable(path, tolerance, "cubic", **options, frames=frames)
     if method == "adaptive-subdivision":
-        return AdaptiveSubdivision(path, tolerance, **options)
+        return AdaptiveSubdivision(path, tolerance, **options, frames=frames)
     if method == "gauss-legendre":
-        return GaussLegendre(path, tolerance, adaptive=False, **options)
+        return GaussLegendre(path, tolerance, adaptive=False, **options, frames=frames)
     if method == "gauss-legendre-adaptive":
-        return GaussLegendre(path, tolerance, **options)
+        return GaussLegendre(path, tolerance, **options, frames=frames)
     if method == "closed-form":
-        return ClosedForm(path)
+        return ClosedForm(path, frames=frames)
     raise InvalidParameterError(f"Unknown arc-length method {method!r}; choose one of: {', '.join(METHODS)}.", "method")
 
 
@@ -101,7 +140,9 @@ class ArcLength:
         The path to measure (any path type).
     tolerance : float
         Relative tolerance: lengths and inverses are correct to ``tolerance * length``
-        (for the table methods, as estimated by the method itself).
+        (for the table methods, as estimated by the method itself), at least
+        :data:`MIN_TOLERANCE` (1e-15).  Where rounding stops a method first,
+        ``converged`` is False and ``error_estimate`` says what was reached.
     method : str
         One of :data:`METHODS`.
     inverse : str
@@ -113,8 +154,8 @@ class ArcLength:
     Raises
     ------
     InvalidParameterError
-        A tolerance that is not positive, an unknown method or inverse, or a method
-        that does not apply (closed form on a cubic).
+        A tolerance that is not positive or is below :data:`MIN_TOLERANCE`, an unknown
+        method or inverse, or a method that does not apply (closed form on a cubic).
     PathError
         A path of zero length.
 
@@ -126,10 +167,12 @@ class ArcLength:
     knots, cumulative : ndarray, shape (J + 1,)
         The table: parameters (every joint among them) and arc lengths.
     error_estimate : float
-        The method's estimate of the absolute error of ``length``.
+        The method's estimate of the absolute error of ``length``, the rounding of
+        its arithmetic included.
     converged : bool
-        False when an adaptive method stopped at its refinement limit before its
-        estimate met the tolerance (the motion reports it).
+        False when an adaptive method stopped -- at its refinement limit, at
+        :data:`MAX_INTERVALS`, or where halving no longer helped against rounding --
+        before its estimate met the tolerance (the motion reports it).
     """
 
     def __init__(

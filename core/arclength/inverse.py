@@ -15,6 +15,11 @@ segment joints, where ``u(s)`` has kinks) with quintic Hermite pieces built from
 cell by checking its midpoints against the accurate ``s(u)``.  A query in a certified
 cell costs a dozen array operations and no search; a query in an uncertified cell
 (near a zero speed) goes to the hybrid root finder.
+
+Derivatives come from the pieces in their own frames (:mod:`.frames`).  Neither the
+root finders nor the certificate ask for less than the rounding of ``s(u)`` itself
+(:data:`S_ROUNDING` of the length): a residual that small is noise, and asking for
+less would only spend iterations (or halve cells) on it.
 """
 
 from __future__ import annotations
@@ -23,9 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InvalidParameterError
+from .frames import EPS
 from .measure import Measure
 
 INVERSE_METHODS = ("hybrid", "newton", "secant", "bisection")
+#: Rounding of a computed ``s(u) - s`` relative to the length: the table entry, the
+#: integral from its knot and the query ``s`` are each rounded to about an epsilon.
+S_ROUNDING = 4 * EPS
 
 
 def solve(measure: Measure, s: NDArray[np.float64], method: str, abs_tol: float, max_iterations: int = 100) -> NDArray[np.float64]:
@@ -35,9 +44,13 @@ def solve(measure: Measure, s: NDArray[np.float64], method: str, abs_tol: float,
     ----------
     s : ndarray, shape (N,)
         Arc lengths, already clamped to ``[0, length]``.
+    abs_tol : float
+        Residual ``|s(u) - s|`` accepted; never less than :data:`S_ROUNDING` of the
+        length (the residual's own rounding).
     """
     if method not in INVERSE_METHODS:
         raise InvalidParameterError(f"`inverse` must be one of {', '.join(INVERSE_METHODS)}, got {method!r}.", "inverse")
+    abs_tol = max(abs_tol, S_ROUNDING * measure.length)
     S, K = measure.cumulative, measure.knots
     j = measure.interval_of_s(s)
     lo, hi = K[j].copy(), K[j + 1].copy()
@@ -96,7 +109,9 @@ class InverseInterpolant:
     measure : Measure
         An accurate measure (its ``s_of_u`` is the reference cells are checked against).
     tolerance : float
-        Relative: every certified cell reproduces ``s`` to ``tolerance * length``.
+        Relative: every certified cell reproduces ``s`` to ``tolerance * length`` (or
+        to the rounding of ``s(u)``, :data:`S_ROUNDING` of the length, if that is
+        larger).
     max_depth : int
         A starting cell is halved at most this many times.
     """
@@ -106,6 +121,8 @@ class InverseInterpolant:
         path = measure.path
         length = measure.length
         self.abs_tol = abs_tol = tolerance * length
+        # What a check may miss by: half the tolerance, or the check's own rounding.
+        self._accept = max(0.5 * abs_tol, S_ROUNDING * length)
         m = path.n_segments
         joint_s = measure.s_of_u(np.arange(m + 1, dtype=np.float64))
         # Two cells per segment to start with (and every joint a break); cells that
@@ -119,7 +136,7 @@ class InverseInterpolant:
         keep = s1 > s0
         s0, s1, u0, u1 = s0[keep], s1[keep], u0[keep], u1[keep]
         coeffs, smooth = self._fit(s0, s1, u0, u1)
-        ok = smooth & (self._check(coeffs, s0, s1) <= 0.5 * abs_tol)
+        ok = smooth & (self._check(coeffs, s0, s1) <= self._accept)
         for _ in range(max_depth):
             split = np.flatnonzero(~ok & smooth)
             if not split.size:
@@ -129,7 +146,7 @@ class InverseInterpolant:
             n0, n1 = np.concatenate([s0[split], mid]), np.concatenate([mid, s1[split]])
             v0, v1 = np.concatenate([u0[split], um]), np.concatenate([um, u1[split]])
             c_new, sm_new = self._fit(n0, n1, v0, v1)
-            ok_new = sm_new & (self._check(c_new, n0, n1) <= 0.5 * abs_tol)
+            ok_new = sm_new & (self._check(c_new, n0, n1) <= self._accept)
             stay = np.ones(len(s0), dtype=bool)
             stay[split] = False
             s0, s1 = np.concatenate([s0[stay], n0]), np.concatenate([s1[stay], n1])
@@ -165,15 +182,15 @@ class InverseInterpolant:
         self, s0: NDArray[np.float64], s1: NDArray[np.float64], u0: NDArray[np.float64], u1: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
         """Quintic Hermite coefficients of u(s) on cells [s0, s1], and which are smooth."""
-        path = self.measure.path
-        m = path.n_segments
+        frame = self.measure.frame
+        m = frame.n_segments
         # Right-hand derivatives at cell starts, left-hand ones at cell ends.
         seg0 = np.minimum(np.floor(u0).astype(np.intp), m - 1)
         seg1 = np.clip(np.ceil(u1).astype(np.intp) - 1, 0, m - 1)
 
         def derivatives(seg: NDArray[np.intp], t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-            d1 = path.evaluate_piece(seg, t, 1)
-            d2 = path.evaluate_piece(seg, t, 2)
+            d1 = frame.derivative(seg, t, 1)
+            d2 = frame.derivative(seg, t, 2)
             speed = np.linalg.norm(d1, axis=1)
             with np.errstate(divide="ignore", invalid="ignore"):
                 return 1.0 / speed, -np.einsum("ij,ij->i", d1, d2) / speed**4, speed

@@ -13,6 +13,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..arclength import ArcLength
+from ..checks import real_array
+from ..errors import InvalidParameterError
 from ..messages import Message, frame_ranges_text
 from ..paths.path import Path
 from ..rotations.frames import runs
@@ -74,9 +76,27 @@ class OrientationContext:
 
     def frames_text(self, mask: NDArray[np.bool_]) -> str:
         """The frames where ``mask`` (F,) is true, as ranges (:func:`frames_text`)."""
-        return frames_text(self.frames, mask)
+        return frame_ranges_text([(int(self.frames[a]), int(self.frames[b])) for a, b in runs(mask)])
 
 
 def frames_text(frames: Array, mask: NDArray[np.bool_]) -> str:
-    """The frame numbers (F,) where ``mask`` (F,) is true, as ranges: ``"3-7, 12"`` (five at most)."""
-    return frame_ranges_text([(int(frames[a]), int(frames[b])) for a, b in runs(mask)])
+    """The frame numbers (F,) where ``mask`` (F,) is true, as ranges: ``"3-7, 12"`` (five at most).
+
+    Raises
+    ------
+    InvalidParameterError
+        ``frames`` not finite numbers of shape (F,), ``mask`` not booleans of that shape.
+    """
+    f = real_array(frames, "frames", ndim=1, expected="(F,)")
+    spans = runs(mask)
+    if spans and spans[-1][1] >= len(f):
+        raise InvalidParameterError(f"`mask` must have one entry per frame ({len(f)}).", "mask")
+    return frame_ranges_text([(int(f[a]), int(f[b])) for a, b in spans])
+
+
+def check_context(context: object) -> OrientationContext:
+    """``context`` if it is an :class:`OrientationContext` (what every method takes), else
+    an error naming it."""
+    if not isinstance(context, OrientationContext):
+        raise InvalidParameterError(f"`context` must be an OrientationContext, got {type(context).__name__}.", "context")
+    return context

@@ -25,11 +25,13 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
+from ..checks import real_array, real_number
+from ..errors import InvalidParameterError
 from ..messages import Message
 from ..rotations.frames import perpendicular_to, runs
 from ..rotations.matrices import matrix_from_quaternion, quaternion_from_matrix
 from ..rotations.quaternion import slerp
-from .context import OrientationContext
+from .context import OrientationContext, check_context
 from .method import Directions, register
 from .parameters import ROLL
 
@@ -84,7 +86,30 @@ def frenet_frames(tangent: Array, d1: Array, d2: Array, s: Array, scale: float) 
     -------
     FrenetFrames, or None when the normal is undefined at every sample (the path is
     straight).
+
+    Raises
+    ------
+    InvalidParameterError
+        Arrays of other shapes or with non-finite values, ``tangent`` not of unit
+        length, ``scale`` not a positive number; the message names the argument.
     """
+    t = real_array(tangent, "tangent", (3,), "(F, 3)", ndim=2)
+    f = len(t)
+    a, b = (real_array(v, name, (3,), f"({f}, 3)", ndim=2) for v, name in ((d1, "d1"), (d2, "d2")))
+    arc = real_array(s, "s", ndim=1, expected=f"({f},)")
+    for name, v in (("d1", a), ("d2", b), ("s", arc)):
+        if len(v) != f:
+            raise InvalidParameterError(f"`{name}` must have {f} rows (one per tangent), got {len(v)}.", name)
+    if f and not np.allclose(np.einsum("ij,ij->i", t, t), 1.0, rtol=0.0, atol=1e-9):
+        raise InvalidParameterError("`tangent` must be unit vectors (P'/|P'|).", "tangent")
+    size = real_number(scale, "scale")
+    if not size > 0:
+        raise InvalidParameterError(f"`scale` must be positive, got {size:g}.", "scale")
+    return _frenet_frames(t, a, b, arc, size)
+
+
+def _frenet_frames(tangent: Array, d1: Array, d2: Array, s: Array, scale: float) -> FrenetFrames | None:
+    """:func:`frenet_frames` of checked arguments."""
     cross = np.cross(d1, d2)
     speed = np.linalg.norm(d1, axis=1)
     cnorm = np.linalg.norm(cross, axis=1)
@@ -138,8 +163,9 @@ def frenet_directions(context: OrientationContext) -> Directions:
 
     On a straight path (no normal anywhere) up is the up reference instead.
     """
+    context = check_context(context)
     path, u = context.path, context.u
-    ff = frenet_frames(context.tangent, path.evaluate(u, 1), path.evaluate(u, 2), context.s, context.length)
+    ff = _frenet_frames(context.tangent, path.evaluate(u, 1), path.evaluate(u, 2), context.s, context.length)
     if ff is None:
         context.messages.append(Message.warning(
             "The path is straight, so the Frenet frame has no normal; the up reference is used instead."

@@ -16,12 +16,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..checks import real_array
 from ..errors import InvalidParameterError
 from ..messages import Message
 from ..registry import Parameter
 from ..rotations.matrices import matrix_from_quaternion, quaternion_from_matrix
 from ..rotations.quaternion import interpolate_keys, slerp
-from .context import OrientationContext
+from .context import OrientationContext, check_context
 from .method import Directions, method_named, register
 from .parameters import COMMON, Number
 
@@ -38,7 +39,8 @@ PARAMETERS: tuple[Parameter, ...] = COMMON + (
 
 def rides_on_base(context: OrientationContext) -> bool:
     """Whether the base frame is used (``relative``, or ``blend`` above 0)."""
-    return context.spec.relative or context.spec.blend > 0
+    spec = check_context(context).spec
+    return spec.relative or spec.blend > 0
 
 
 def keys_directions(context: OrientationContext) -> Directions:
@@ -49,7 +51,7 @@ def keys_directions(context: OrientationContext) -> Directions:
     InvalidParameterError
         The orientation still has no keys.
     """
-    if not context.spec.keys:
+    if not check_context(context).spec.keys:
         raise InvalidParameterError(
             "Orientation 'keys' needs orientation keys (`orientation_keys`, or an object whose rotation is keyed).",
             "orientation_keys",
@@ -66,16 +68,21 @@ def keyed_rotations(context: OrientationContext) -> Array:
     Raises
     ------
     InvalidParameterError
-        A zero quaternion, or keys not in increasing order.
+        A zero quaternion, or keys not in increasing order; no keys.
     """
-    spec = context.spec
-    rows = np.asarray(spec.keys, dtype=np.float64)
+    spec = check_context(context).spec
+    if not spec.keys:
+        raise InvalidParameterError("Orientation 'keys' has no keys (`orientation_keys`).", "orientation_keys")
+    rows = np.asarray(spec.keys, dtype=np.float64)  # checked by Orientation: finite rows of five
     q = rows[:, 1:]
-    norm = np.linalg.norm(q, axis=1)
+    # Lengths scaled by the largest component: 1e200 keys neither overflow nor vanish.
+    size = np.abs(q).max(axis=1)
+    norm = size * np.linalg.norm(q / np.where(size > 0, size, 1.0)[:, None], axis=1)
     zero = np.flatnonzero(norm < 1e-9)
     if zero.size:
         raise InvalidParameterError(
-            f"Orientation key {int(zero[0])} is the zero quaternion, which is no rotation.", "orientation_keys"
+            f"Orientation key {int(zero[0])} is the zero quaternion, which is no rotation (`orientation_keys`).",
+            "orientation_keys",
         )
     off = np.flatnonzero(np.abs(norm - 1.0) > 1e-6)
     if off.size:
@@ -90,7 +97,7 @@ def keyed_rotations(context: OrientationContext) -> Array:
         i = int(bad[0]) + 1
         raise InvalidParameterError(
             f"Orientation keys must be in increasing {spec.by} order; key {i} ({at[i]:g}) is not after key {i - 1} "
-            f"({at[i - 1]:g}).",
+            f"({at[i - 1]:g}) in `orientation_keys`.",
             "orientation_keys",
         )
     where = context.frames if spec.by == "frame" else context.s
@@ -98,7 +105,17 @@ def keyed_rotations(context: OrientationContext) -> Array:
 
 
 def keys_finish(context: OrientationContext, rotations: Array) -> Array:
-    """The keyed rotations (F, 3, 3), relative to or blended with the base ``rotations``."""
+    """The keyed rotations (F, 3, 3), relative to or blended with the base ``rotations`` (F, 3, 3).
+
+    Raises
+    ------
+    InvalidParameterError
+        ``rotations`` not finite (F, 3, 3); the keys as :func:`keyed_rotations`.
+    """
+    context = check_context(context)
+    rotations = real_array(rotations, "rotations", (3, 3), f"({len(context.s)}, 3, 3)", ndim=3)
+    if len(rotations) != len(context.s):
+        raise InvalidParameterError(f"`rotations` must have {len(context.s)} rows, got {len(rotations)}.", "rotations")
     keyed = keyed_rotations(context)
     if context.spec.relative:
         keyed = rotations @ keyed

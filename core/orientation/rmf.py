@@ -31,20 +31,45 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..arclength import ArcLength
+from ..checks import MAX_COORDINATE, real_array, whole_number
+from ..errors import InvalidParameterError
 from ..messages import Message
 from ..rotations.frames import perpendicular_to
 from ..rotations.quaternion import multiply, rotate
-from .context import OrientationContext
+from .context import OrientationContext, check_context
 from .method import Directions, register
 from .parameters import COMMON
-from .tangents import path_tangents
+from .tangents import _path_tangents
+
+#: Most grid nodes :func:`rmf_normals` takes.
+MAX_NODES = 2**20
+
+
+def _rows(value: object, name: str, width: int = 3, count: int | None = None) -> Array:
+    """Finite rows (n, width), ``n == count`` when given, at most MAX_COORDINATE in size."""
+    a = real_array(value, name, (width,), f"({'n' if count is None else count}, {width})", ndim=2)
+    if count is not None and len(a) != count:
+        raise InvalidParameterError(f"`{name}` must have {count} rows, got {len(a)}.", name)
+    if a.size and max(a.max(), -a.min()) > MAX_COORDINATE:
+        raise InvalidParameterError(f"`{name}` must be at most {MAX_COORDINATE:g} in size.", name)
+    return a
+
+
+def _unit_rows(value: object, name: str, count: int | None = None) -> Array:
+    """Unit vectors (n, 3) (within 1e-9 of unit length)."""
+    a = _rows(value, name, 3, count)
+    if len(a) and not np.allclose(np.einsum("ij,ij->i", a, a), 1.0, rtol=0.0, atol=1e-9):
+        raise InvalidParameterError(f"`{name}` must be unit vectors.", name)
+    return a
 
 Array = NDArray[np.float64]
 
 
 def grid_size(n_segments: int) -> int:
-    """Grid nodes for a path of ``n_segments`` pieces: 32 per piece, 1025 to 65537."""
-    return int(min(65537, max(1025, 32 * n_segments + 1)))
+    """Grid nodes for a path of ``n_segments`` pieces (a whole number >= 1): 32 per
+    piece, 1025 to 65537."""
+    m = whole_number(n_segments, "n_segments", 1)
+    return int(min(65537, max(1025, 32 * m + 1)))
 
 
 def _unit(v: Array) -> tuple[Array, Array]:
@@ -79,8 +104,21 @@ def step_quaternions(x: Array, t: Array, up: Array | None = None) -> Array:
         Unit tangents at the nodes.
     up : ndarray, shape (3,), optional
         Axis of the half-turn where the path doubles back (default world +Z).
+
+    Raises
+    ------
+    InvalidParameterError
+        Arguments of other shapes, not finite, ``t`` not unit vectors; the message
+        names the argument.
     """
-    up_hint = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, dtype=np.float64)
+    xs = _rows(x, "x")
+    ts = _unit_rows(t, "t", len(xs))
+    hint = np.array([0.0, 0.0, 1.0]) if up is None else real_array(up, "up", (3,), "(3,)", ndim=1)
+    return _step_quaternions(xs, ts, hint)
+
+
+def _step_quaternions(x: Array, t: Array, up_hint: Array) -> Array:
+    """:func:`step_quaternions` of checked arguments."""
     v1 = np.diff(x, axis=0)
     a, c1 = _unit(v1)
     t0, t1 = t[:-1], t[1:]
@@ -100,7 +138,20 @@ def prefix_products(q: Array) -> Array:
     """``P_k = q_{k-1} ⋯ q_1 q_0`` for k = 0 .. n, shape (n + 1, 4); ``P_0`` is identity.
 
     Hillis–Steele scan: ``⌈log₂ n⌉`` rounds, each one vectorised product.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``q`` not finite unit quaternions of shape (n, 4).
     """
+    a = _rows(q, "q", 4)
+    if len(a) and not np.allclose(np.einsum("ij,ij->i", a, a), 1.0, rtol=0.0, atol=1e-9):
+        raise InvalidParameterError("`q` must be unit quaternions (w, x, y, z).", "q")
+    return _prefix_products(a)
+
+
+def _prefix_products(q: Array) -> Array:
+    """:func:`prefix_products` of checked quaternions."""
     acc = q.copy()
     shift = 1
     while shift < len(acc):
@@ -111,7 +162,23 @@ def prefix_products(q: Array) -> Array:
 
 
 def reflect_step(x0: Array, t0: Array, r0: Array, x1: Array, t1: Array) -> Array:
-    """One double-reflection step for each row: ``r1`` at ``(x1, t1)``, shape (F, 3)."""
+    """One double-reflection step for each row: ``r1`` at ``(x1, t1)``, shape (F, 3).
+
+    All arguments have shape (F, 3): positions ``x0``, ``x1``, unit tangents ``t0``,
+    ``t1`` and the reference vector ``r0`` at ``x0``.
+
+    Raises
+    ------
+    InvalidParameterError
+        Arguments of other shapes, not finite, tangents not of unit length.
+    """
+    a = _rows(x0, "x0")
+    f = len(a)
+    return _reflect_step(a, _unit_rows(t0, "t0", f), _rows(r0, "r0", 3, f), _rows(x1, "x1", 3, f), _unit_rows(t1, "t1", f))
+
+
+def _reflect_step(x0: Array, t0: Array, r0: Array, x1: Array, t1: Array) -> Array:
+    """:func:`reflect_step` of checked arguments."""
     v1 = x1 - x0
     c1 = np.einsum("ij,ij->i", v1, v1)
     ok1 = c1 > 1e-300
@@ -147,7 +214,7 @@ def rmf_normals(
     up_hint : ndarray, shape (3,)
         ``r`` at ``s = 0`` is this made orthogonal to the tangent there.
     nodes : int, optional
-        Grid nodes (default :func:`grid_size`).
+        Grid nodes, 2 to :data:`MAX_NODES` (default :func:`grid_size`).
 
     Returns
     -------
@@ -157,17 +224,38 @@ def rmf_normals(
         For a closed path, the twist (radians) spread over the loop; else 0.
         Where the path doubles back on itself the frame makes a half-turn about the
         up hint (a U-turn that stays upright).
+
+    Raises
+    ------
+    InvalidParameterError
+        ``table`` not an :class:`~..arclength.ArcLength`, arrays of other shapes or not
+        finite, tangents not of unit length, a zero ``up_hint``, ``nodes`` out of range.
     """
+    if not isinstance(table, ArcLength):
+        raise InvalidParameterError(f"`table` must be an ArcLength, got {type(table).__name__}.", "table")
+    arc = real_array(s, "s", ndim=1, expected="(F,)")
+    f = len(arc)
+    hint = real_array(up_hint, "up_hint", (3,), "(3,)", ndim=1)
+    if not np.any(hint):
+        raise InvalidParameterError("`up_hint` must be a non-zero direction.", "up_hint")
+    count = None if nodes is None else whole_number(nodes, "nodes", 2, MAX_NODES)
+    return _rmf_normals(table, arc, _rows(positions, "positions", 3, f), _unit_rows(tangents, "tangents", f), hint, count)
+
+
+def _rmf_normals(
+    table: ArcLength, s: Array, positions: Array, tangents: Array, up_hint: Array, nodes: int | None
+) -> tuple[Array, float]:
+    """:func:`rmf_normals` of checked arguments."""
     path = table.path
     length = table.length
     n = nodes or grid_size(path.n_segments)
     s_grid = np.linspace(0.0, length, n)
     u_grid = table.u_of_s(s_grid)
     x_grid = path.evaluate(u_grid)
-    t_grid, _ = path_tangents(path, u_grid, length)
-    hint = np.asarray(up_hint, dtype=np.float64)
+    t_grid, _ = _path_tangents(path, u_grid, length)
+    hint = up_hint
     r_start = perpendicular_to(t_grid[:1], hint[None, :])[0]
-    rotations = prefix_products(step_quaternions(x_grid, t_grid, hint))
+    rotations = _prefix_products(_step_quaternions(x_grid, t_grid, hint))
     r_grid = perpendicular_to(t_grid, rotate(rotations, r_start))
 
     twist = 0.0
@@ -183,7 +271,7 @@ def rmf_normals(
 
     h = length / (n - 1)
     k = np.clip(np.floor(s / h).astype(np.intp), 0, n - 2)
-    r = reflect_step(x_grid[k], t_grid[k], r_grid[k], positions, tangents)
+    r = _reflect_step(x_grid[k], t_grid[k], r_grid[k], positions, tangents)
     if twist:
         # Undo the fraction of the closing twist accumulated so far, about the tangent.
         angle = -twist * (s / length)
@@ -199,9 +287,10 @@ def rmf_directions(context: OrientationContext) -> Directions:
     ``r`` starts from the up reference at the sample nearest the start (a moving up
     reference is read there only); a closed path's closing twist is reported.
     """
+    context = check_context(context)
     up_ref, s = context.up, context.s
     hint = up_ref if up_ref.ndim == 1 else up_ref[int(np.argmin(s))]
-    up, twist = rmf_normals(context.table, s, context.positions, context.tangent, hint)
+    up, twist = _rmf_normals(context.table, s, context.positions, context.tangent, hint, None)
     if twist:
         context.messages.append(Message.info(
             f"The closed path twists the rotation-minimising frame by {np.degrees(twist):.3g}° per loop; the "

@@ -38,8 +38,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Iterable
 from typing import Any
 
+import numpy as np
+
+from ..checks import real_number
 from ..errors import InvalidParameterError
 from ..registry import Registry, did_you_mean, format_parameters
 from ..rotations.quaternion import METHODS as QUATERNION_METHODS
@@ -52,6 +56,12 @@ ORIENTATIONS: Registry[Orientation] = Registry("orientation")
 BASES = ("tangent", "fixed-up", "frenet", "rmf")
 KEYS_BY = ("frame", "distance")
 ROLL_BY = ("time", "distance")
+#: Widest Gaussian smoothing of the bank angle, frames (its kernel has 8 million taps).
+MAX_BANK_SMOOTH = 1e6
+#: Largest roll of a roll key, degrees (a million turns).
+MAX_ROLL_DEGREES = 3.6e8
+#: Closest two roll keys may be, in their normalised position.
+MIN_ROLL_KEY_STEP = 1e-9
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,6 +164,10 @@ class Orientation:
             raise InvalidParameterError(f"`bank_limit` must be in (0, 90] degrees, got {self.bank_limit:g}.", "bank_limit")
         if self.bank_smooth < 0:
             raise InvalidParameterError(f"`bank_smooth` must be 0 or more frames, got {self.bank_smooth:g}.", "bank_smooth")
+        if self.bank_smooth > MAX_BANK_SMOOTH:
+            raise InvalidParameterError(
+                f"`bank_smooth` must be at most {MAX_BANK_SMOOTH:g} frames, got {self.bank_smooth:g}.", "bank_smooth"
+            )
         if self.bank_rate < 0:
             raise InvalidParameterError(
                 f"`bank_rate` must be 0 (no limit) or more degrees per second, got {self.bank_rate:g}.", "bank_rate"
@@ -184,41 +198,56 @@ class Orientation:
                 "instead.",
                 "bank",
             )
-        if isinstance(self.points, bool) or not isinstance(self.points, int) or not 1 <= self.points <= 1000:
+        if isinstance(self.points, (bool, np.bool_)) or not isinstance(self.points, (int, np.integer)) \
+                or not 1 <= self.points <= 1000:
             raise InvalidParameterError(f"`points` must be a whole number from 1 to 1000, got {self.points!r}.", "points")
+        object.__setattr__(self, "points", int(self.points))
         for name in ("tilt", "along", "relative"):
             value = getattr(self, name)
-            if not (isinstance(value, bool) or (name == "tilt" and value is None)):
+            if not (isinstance(value, (bool, np.bool_)) or (name == "tilt" and value is None)):
                 raise InvalidParameterError(f"`{name}` must be true or false, got {value!r}.", name)
+            object.__setattr__(self, name, None if value is None else bool(value))
         for name, allowed in (("interp", QUATERNION_METHODS), ("by", KEYS_BY), ("base", BASES), ("roll_by", ROLL_BY)):
-            if getattr(self, name) not in allowed:
-                raise InvalidParameterError(
-                    f"`{name}` must be one of {', '.join(allowed)}, got {getattr(self, name)!r}.", name
-                )
+            value = getattr(self, name)
+            if not isinstance(value, str) or value not in allowed:
+                raise InvalidParameterError(f"`{name}` must be one of {', '.join(allowed)}, got {value!r}.", name)
         if self.method != "keys" and self.keys:
             raise InvalidParameterError(
                 f"Orientation keys are used by the 'keys' orientation, not {self.method!r}.", "orientation_keys"
             )
         if self.keys is not None:
-            for i, row in enumerate(self.keys):
-                if len(row) != 5 or not all(isinstance(c, float) and math.isfinite(c) for c in row):
-                    raise InvalidParameterError(
-                        f"Orientation key {i} must be five finite numbers (at, w, x, y, z), got {row!r}.",
-                        "orientation_keys",
-                    )
+            object.__setattr__(self, "keys", _rows(
+                self.keys, 5, "orientation_keys",
+                lambda i, row: f"Orientation key {i} must be five finite numbers (at, w, x, y, z), got {row!r} "
+                "(`orientation_keys`).",
+            ))
         if self.roll_keys is not None:
-            if len(self.roll_keys) < 1:
+            rows = _rows(
+                self.roll_keys, 2, "roll_keys",
+                lambda i, row: f"Roll key {i} must be two finite numbers (x, degrees), got {row!r} (`roll_keys`).",
+            )
+            if len(rows) < 1:
                 raise InvalidParameterError("`roll_keys` is empty.", "roll_keys")
-            for i, row in enumerate(self.roll_keys):
-                if len(row) != 2 or not all(isinstance(c, float) and math.isfinite(c) for c in row):
-                    raise InvalidParameterError(f"Roll key {i} must be two finite numbers (x, degrees), got {row!r}.", "roll_keys")
-            xs = [r[0] for r in self.roll_keys]
+            for i, (_x, degrees) in enumerate(rows):
+                if abs(degrees) > MAX_ROLL_DEGREES:
+                    raise InvalidParameterError(
+                        f"Roll key {i} rolls {degrees:g} degrees; at most {MAX_ROLL_DEGREES:g} (`roll_keys`).", "roll_keys"
+                    )
+            xs = [r[0] for r in rows]
             for i in range(1, len(xs)):
                 if not xs[i] > xs[i - 1]:
                     raise InvalidParameterError(
-                        f"Roll keys must be in increasing order; key {i} ({xs[i]:g}) is not after key {i - 1} ({xs[i - 1]:g}).",
+                        f"Roll keys must be in increasing order; key {i} ({xs[i]:g}) is not after key {i - 1} ({xs[i - 1]:g}) "
+                        "(`roll_keys`).",
                         "roll_keys",
                     )
+                if xs[i] - xs[i - 1] < MIN_ROLL_KEY_STEP * max(1.0, abs(xs[i])):
+                    raise InvalidParameterError(
+                        f"Roll keys {i - 1} and {i} are {xs[i] - xs[i - 1]:.3g} apart; at least {MIN_ROLL_KEY_STEP:g} "
+                        "(`roll_keys`).",
+                        "roll_keys",
+                    )
+            object.__setattr__(self, "roll_keys", rows)
 
     # ------------------------------------------------------------------ derived
     @property
@@ -258,6 +287,25 @@ class Orientation:
 
 
 def _finite(value: object, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InvalidParameterError(f"`{name}` must be a finite number, got {value!r}.", name)
-    return float(value)
+    """A finite number (ints and floats of any width; not booleans), as a float."""
+    return real_number(value, name)
+
+
+def _rows(
+    value: object, width: int, name: str, message: Callable[[int, object], str]
+) -> tuple[tuple[float, ...], ...]:
+    """Rows of ``width`` finite numbers (ints or floats, not booleans) as a tuple of float
+    tuples (hashable, as a frozen orientation must be); ``message(i, row)`` for a bad row."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise InvalidParameterError(f"`{name}` must be rows of {width} numbers, got {value!r:.60}.", name)
+    out = []
+    for i, row in enumerate(value):
+        cells = tuple(row) if isinstance(row, Iterable) and not isinstance(row, (str, bytes)) else (row,)
+        ok = len(cells) == width and all(
+            isinstance(c, (int, float, np.integer, np.floating)) and not isinstance(c, (bool, np.bool_))
+            and math.isfinite(c) for c in cells
+        )
+        if not ok:
+            raise InvalidParameterError(message(i, row if isinstance(row, tuple) else cells), name)
+        out.append(tuple(float(c) for c in cells))
+    return tuple(out)

@@ -11,8 +11,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import all_finite, flag, real_array
 from ..errors import PathError
-from .path import PolynomialPath, _affine, bernstein_to_power
+from .path import PolynomialPath, _affine, _check_finite, bernstein_to_power
 
 _CUBIC = bernstein_to_power(3)
 
@@ -37,23 +38,20 @@ class BezierPath(PolynomialPath):
     Raises
     ------
     PathError
-        If ``control`` has the wrong shape, no segments, or non-finite coordinates.
+        If ``control`` is not numbers, has the wrong shape, no segments, or
+        coordinates that are not finite or beyond :data:`~..checks.MAX_COORDINATE`;
+        ``knot_widths`` not positive widths, ``cyclic`` not a bool.
     """
 
     def __init__(self, control: ArrayLike, cyclic: bool = False, knot_widths: ArrayLike | None = None) -> None:
-        ctrl = np.array(control, dtype=np.float64)
+        ctrl = np.array(real_array(control, "control", finite=False, error=PathError))  # a copy, made read-only
         if ctrl.ndim != 3 or ctrl.shape[1:] != (4, 3):
             raise PathError(
                 f"`control` must have shape (m, 4, 3), got {ctrl.shape}.", "control"
             )
         if ctrl.shape[0] == 0:
             raise PathError("The path has no segments (it needs at least two points).", "control")
-        bad = ~np.isfinite(ctrl).all(axis=(1, 2))
-        if bad.any():
-            raise PathError(
-                f"Segment {int(np.flatnonzero(bad)[0])} has a non-finite coordinate (NaN or inf).",
-                "control",
-            )
+        _check_finite(ctrl, "control")
         ctrl.setflags(write=False)
         self._control = ctrl
         super().__init__(np.einsum("kj,mjd->mkd", _CUBIC, ctrl), cyclic, knot_widths)
@@ -79,19 +77,27 @@ class BezierPath(PolynomialPath):
         -------
         BezierPath
             ``n - 1`` segments, or ``n`` when ``cyclic``.
+
+        Raises
+        ------
+        PathError
+            Arrays that are not numbers, not all of shape (n, 3), fewer than two
+            points, coordinates not finite or too large (the segment named).
         """
-        p = np.asarray(points, dtype=np.float64)
-        hl = np.asarray(handles_left, dtype=np.float64)
-        hr = np.asarray(handles_right, dtype=np.float64)
-        if p.ndim != 2 or p.shape[1] != 3 or hl.shape != p.shape or hr.shape != p.shape:
+        cyclic = flag(cyclic, "cyclic")
+        arrays = [real_array(a, name, finite=False, error=PathError) for a, name in
+                  ((points, "points"), (handles_left, "handles_left"), (handles_right, "handles_right"))]
+        if arrays[0].ndim != 2 or arrays[0].shape[1:] != (3,) or any(a.shape != arrays[0].shape for a in arrays):
             raise PathError(
-                "`points`, `handles_left` and `handles_right` must all have shape (n, 3).",
+                "`points`, `handles_left` and `handles_right` must all have shape (n, 3), got "
+                f"{', '.join(str(a.shape) for a in arrays)}.",
                 "points",
             )
-        if len(p) < 2:
+        if len(arrays[0]) < 2:
             raise PathError(
-                f"A path needs at least two points, got {len(p)}.", "points"
+                f"A path needs at least two points, got {len(arrays[0])}.", "points"
             )
+        p, hl, hr = arrays  # their coordinates are checked as the segments' (non-finite ones named)
         nxt = np.roll(np.arange(len(p)), -1)
         count = len(p) if cyclic else len(p) - 1
         idx, idx_next = np.arange(count), nxt[:count]
@@ -107,12 +113,22 @@ class BezierPath(PolynomialPath):
         points : array_like, shape (n, 3)
         cyclic : bool
             Close the polyline with an edge from the last point to the first.
+
+        Raises
+        ------
+        PathError
+            ``points`` not numbers of shape (n, 3), fewer than two, not finite (the
+            point named) or too large.
         """
-        p = np.asarray(points, dtype=np.float64)
-        if p.ndim != 2 or p.shape[1] != 3:
+        cyclic = flag(cyclic, "cyclic")
+        p = real_array(points, "points", finite=False, error=PathError)
+        if p.ndim != 2 or p.shape[1:] != (3,):
             raise PathError(f"`points` must have shape (n, 3), got {p.shape}.", "points")
         if len(p) < 2:
             raise PathError(f"A path needs at least two points, got {len(p)}.", "points")
+        if not all_finite(p):
+            i = int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])
+            raise PathError(f"Point {i} of `points` has a non-finite coordinate (NaN or inf).", "points")
         q = np.concatenate([p, p[:1]]) if cyclic else p
         a, b = q[:-1], q[1:]
         control = np.stack([a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b], axis=1)

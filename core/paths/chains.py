@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import PathError
+from ..checks import real_array, whole_number
+from ..errors import InvalidParameterError, PathError
 
 
 def walk_chain(n_vertices: int, edges: ArrayLike, start: int | None = None) -> tuple[NDArray[np.intp], bool]:
@@ -18,8 +19,10 @@ def walk_chain(n_vertices: int, edges: ArrayLike, start: int | None = None) -> t
     Parameters
     ----------
     n_vertices : int
+        At least 0.
     edges : array_like of int, shape (E, 2)
-        Vertex index pairs; repeated edges count once.
+        Vertex index pairs, each in ``0 .. n_vertices - 1`` (a flat array of
+        ``2 E`` indices is read as pairs); repeated edges count once.
     start : int, optional
         Vertex to start from: an end of an open chain, any vertex of a loop.  By
         default the end with the lower index, or vertex 0 of a loop.
@@ -37,11 +40,14 @@ def walk_chain(n_vertices: int, edges: ArrayLike, start: int | None = None) -> t
         An empty mesh, no edges, a vertex with three or more edges (a branch), more
         than one connected part, or a start that is not an end; the message names the
         vertex.
+    InvalidParameterError
+        ``n_vertices`` not a whole number >= 0, ``edges`` not pairs of vertex indices
+        in range, ``start`` not a whole number.
     """
-    n = int(n_vertices)
+    n = whole_number(n_vertices, "n_vertices", 0)
     if n == 0:
         raise PathError("The mesh has no vertices.", "path")
-    e = np.asarray(edges, dtype=np.intp).reshape(-1, 2)
+    e = _edges(edges, n)
     e = e[e[:, 0] != e[:, 1]]
     if len(e) == 0:
         raise PathError(f"The mesh has {n} vertices but no edges, so they do not form a chain.", "path")
@@ -64,15 +70,16 @@ def walk_chain(n_vertices: int, edges: ArrayLike, start: int | None = None) -> t
     if start is None:
         first = int(ends.min()) if not closed else int(np.flatnonzero(degree == 2).min())
     else:
-        first = int(start)
+        first = whole_number(start, "start", -(2**62))
         if not 0 <= first < n:
-            raise PathError(f"The start vertex {first} does not exist (the mesh has {n} vertices).", "start")
+            raise PathError(f"The start vertex {first} does not exist (the mesh has {n} vertices; `start`).", "start")
         if not closed and degree[first] != 1:
             raise PathError(
-                f"Vertex {first} is not an end of the chain; start at vertex {int(ends[0])} or {int(ends[1])}.", "start"
+                f"Vertex {first} is not an end of the chain; start at vertex {int(ends[0])} or {int(ends[1])} (`start`).",
+                "start",
             )
         if degree[first] == 0:
-            raise PathError(f"Vertex {first} has no edges.", "start")
+            raise PathError(f"Vertex {first} has no edges (`start`).", "start")
     order = [first]
     seen = np.zeros(n, dtype=bool)
     seen[first] = True
@@ -94,3 +101,19 @@ def walk_chain(n_vertices: int, edges: ArrayLike, start: int | None = None) -> t
         what = "has no edges" if degree[v] == 0 else f"is not connected to vertex {first}"
         raise PathError(f"Vertex {v} {what}: the mesh has more than one part; a path needs one chain.", "path")
     return np.array(order, dtype=np.intp), bool(closed)
+
+
+def _edges(edges: ArrayLike, n: int) -> NDArray[np.intp]:
+    """Edge index pairs, shape (E, 2): whole numbers in ``0 .. n - 1``."""
+    e = real_array(edges, "edges")
+    if e.ndim == 1 and e.size % 2 == 0:
+        e = e.reshape(-1, 2)
+    if e.ndim != 2 or e.shape[1] != 2:
+        raise InvalidParameterError(f"`edges` must be vertex index pairs, shape (E, 2), got {e.shape}.", "edges")
+    bad = (e < 0) | (e > n - 1) | (e != np.floor(e))
+    if bad.any():
+        i = int(np.flatnonzero(bad.any(axis=1))[0])
+        raise InvalidParameterError(
+            f"`edges` must be vertex indices from 0 to {n - 1}; edge {i} is {e[i].tolist()}.", "edges"
+        )
+    return e.astype(np.intp)

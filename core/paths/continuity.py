@@ -17,6 +17,8 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
+from ..checks import real_number
+from ..errors import InvalidParameterError
 from .path import Path
 
 LEVELS = ("gap", "C0", "G1", "C1", "C2")
@@ -49,14 +51,24 @@ def joint_continuity(path: Path, rtol: float = 1e-6) -> list[Joint]:
     ----------
     path : Path
     rtol : float
-        Relative tolerance: positions against the path's size, derivatives against
-        their own magnitude.
+        Relative tolerance, in (0, 1): positions against the path's size,
+        derivatives against their own magnitude.
 
     Returns
     -------
     list of Joint
         Interior joints in order, then the closing joint of a cyclic path.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``path`` not a :class:`~.path.Path`, ``rtol`` not a number in (0, 1).
     """
+    if not isinstance(path, Path):
+        raise InvalidParameterError(f"`path` must be a Path, got {type(path).__name__}.", "path")
+    rtol = real_number(rtol, "rtol")
+    if not 0 < rtol < 1:
+        raise InvalidParameterError(f"`rtol` must be between 0 and 1 (exclusive), got {rtol:g}.", "rtol")
     m = path.n_segments
     pairs = [(i - 1, i) for i in range(1, m)]
     if path.cyclic and m > 1:
@@ -130,7 +142,14 @@ def summary(joints: list[Joint]) -> str:
 
     Smooth levels are counted; corners and gaps are listed, since those are the
     joints a user will want to find.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``joints`` not a list of :class:`Joint`.
     """
+    if not isinstance(joints, (list, tuple)) or not all(isinstance(j, Joint) for j in joints):
+        raise InvalidParameterError("`joints` must be a list of Joint (from joint_continuity).", "joints")
     if not joints:
         return "no joints (a single piece)"
     parts = []

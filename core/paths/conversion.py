@@ -14,12 +14,20 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
+from ..checks import real_number, whole_number
 from ..errors import InvalidParameterError
 from .bezier import BezierPath
 from .nurbs import BSplinePath
 from .path import CompositePath, Path, PolynomialPath, bernstein_to_power
 
 _CUBIC_FROM_POWER = np.linalg.inv(bernstein_to_power(3))
+
+#: Smallest relative tolerance of an approximation: past this, halving a piece no
+#: longer helps against the rounding of the coordinates.
+MIN_TOLERANCE = 1e-12
+#: Most pieces an approximation is split into (the pieces that still miss the
+#: tolerance then stay as they are, and ``max_error`` says how far they are).
+MAX_PIECES = 2**16
 
 
 @dataclasses.dataclass
@@ -52,12 +60,34 @@ def to_cubic_bezier(path: Path, tolerance: float = 1e-5, max_depth: int = 14) ->
     ----------
     path : Path
     tolerance : float
-        Largest distance allowed for an approximation, relative to the path's size.
+        Largest distance allowed for an approximation, relative to the path's size;
+        at least :data:`MIN_TOLERANCE`.
     max_depth : int
-        Each piece is halved at most this many times.
+        Each piece is halved at most this many times (0 to 30); the approximation has
+        at most :data:`MAX_PIECES` pieces.
+
+    Returns
+    -------
+    BezierConversion
+
+    Raises
+    ------
+    InvalidParameterError
+        ``path`` not a :class:`~.path.Path`, ``tolerance`` not a number of at least
+        :data:`MIN_TOLERANCE`, ``max_depth`` not a whole number from 0 to 30.
     """
-    if not (tolerance > 0):
+    if not isinstance(path, Path):
+        raise InvalidParameterError(f"`path` must be a Path, got {type(path).__name__}.", "path")
+    if isinstance(tolerance, (int, float, np.integer, np.floating)) and not isinstance(tolerance, bool) and not (tolerance > 0):
         raise InvalidParameterError(f"`tolerance` must be positive, got {tolerance!r}.", "tolerance")
+    tolerance = real_number(tolerance, "tolerance")
+    if tolerance < MIN_TOLERANCE:
+        raise InvalidParameterError(
+            f"`tolerance` must be at least {MIN_TOLERANCE:g} (relative to the path's size; smaller is below the "
+            f"rounding of its coordinates), got {tolerance:g}.",
+            "tolerance",
+        )
+    max_depth = whole_number(max_depth, "max_depth", 0, 30)
     widths = path.knot_widths
     if isinstance(path, CompositePath):
         # Part by part: exact where each part is (joined splines, a fit's pieces and bridges).
@@ -104,6 +134,8 @@ def _approximate(path: Path, tol: float, max_depth: int) -> BezierConversion:
         true = path.evaluate_piece(np.repeat(seg, len(probe)).reshape(k, -1), lo[:, None] + t * (hi - lo)[:, None])
         err = np.linalg.norm(ours - true, axis=-1).max(axis=1)
         ok = (err <= tol) | (depth == max_depth)
+        if len(done) + int(ok.sum()) + 2 * int((~ok).sum()) > MAX_PIECES:
+            ok[:] = True  # as many pieces as allowed: the rest stay, their error reported
         done.extend((int(s), float(a), float(b), c, float(e)) for s, a, b, c, e in zip(seg[ok], lo[ok], hi[ok], ctrl[ok], err[ok]))
         if ok.all():
             break

@@ -22,6 +22,7 @@ lagrange           yes       global     C-infinity (one polynomial; oscillates)
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from collections.abc import Callable
 from math import comb
 from typing import Any
@@ -29,13 +30,23 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import float_array, whole_number
+from ..checks import (
+    MAX_COORDINATE,
+    all_finite,
+    flag,
+    float_array,
+    index_text,
+    one_of,
+    real_array,
+    whole_number,
+)
+from ..checks import points as checked_points
 from ..errors import InvalidParameterError, PathError
 from ..messages import Message
 from ..registry import Parameter, Registry, format_parameters
 from .bezier import BezierPath
 from .nurbs import BSplinePath
-from .path import Path, PolynomialPath, _affine
+from .path import Path, PolynomialPath, _affine, derivative_order
 
 #: Family names accepted by :func:`through_points` (:data:`FAMILIES` reads them from text).
 FAMILY_NAMES = (
@@ -47,28 +58,37 @@ PARAMETERISATIONS = {"uniform": 0.0, "centripetal": 0.5, "chordal": 1.0}
 LAGRANGE_WARN_POINTS = 6
 #: ... and through more than this is refused (the polynomial is numerically useless).
 LAGRANGE_MAX_POINTS = 30
+#: Points closer than this (scene units) coincide, whatever their extent: chords this
+#: short have no meaning, and their squares and products would underflow.
+TINY_CHORD = 1e-100
+#: Largest size of a Kochanek-Bartels tension, continuity or bias (the usual range is
+#: -1 to 1; far beyond, the tangents are so long that the curve is all loops).
+TCB_LIMIT = 1000.0
 
 
 def _points(points: ArrayLike, minimum: int = 2) -> NDArray[np.float64]:
-    p = float_array(points, "points")
-    if p.ndim != 2 or p.shape[1] != 3:
-        raise PathError(f"`points` must have shape (n, 3), got {p.shape}.", "points")
+    """The points of a family: numbers of shape (n, 3), at least ``minimum`` of them,
+    finite and within :data:`~..checks.MAX_COORDINATE` (the first at fault named)."""
+    p = checked_points(points, "points")
     if len(p) < minimum:
-        raise PathError(f"This curve needs at least {minimum} points, got {len(p)}.", "points")
-    bad = np.flatnonzero(~np.isfinite(p).all(axis=1))
-    if bad.size:
-        raise PathError(f"Point {int(bad[0])} is not finite (NaN or inf).", "points")
+        raise PathError(f"This curve needs at least {minimum} points, got {len(p)} in `points`.", "points")
     return p
+
+
+def _parameterisation(value: object) -> float:
+    """The exponent of the chord length of a parameterisation name."""
+    return PARAMETERISATIONS[one_of(value, "parameterisation", PARAMETERISATIONS)]
 
 
 def _distinct(p: NDArray[np.float64], cyclic: bool) -> tuple[NDArray[np.float64], list[Message]]:
     """Drop points equal to their predecessor (zero chords break the knot spacing);
     on a closed path, also points at the end equal to the first (the closing chord).
 
-    "Equal" is within 1e-12 of the points' extent: a chord that short is below the
-    resolution of the coordinates (and its length may even underflow to zero).
+    "Equal" is within 1e-12 of the points' extent, or :data:`TINY_CHORD`: a chord that
+    short is below the resolution of the coordinates (and its length may even
+    underflow to zero).
     """
-    tol = 1e-12 * float(np.ptp(p, axis=0).max()) if len(p) else 0.0
+    tol = max(1e-12 * float(np.ptp(p, axis=0).max()), TINY_CHORD) if len(p) else 0.0
 
     def coincide(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.bool_]:
         return np.all(a == b, axis=-1) | (np.linalg.norm(a - b, axis=-1) <= tol)
@@ -111,21 +131,29 @@ def _neighbours(p: NDArray[np.float64], cyclic: bool, ends: str) -> NDArray[np.f
         return np.concatenate([p[-1:], p, p[:2]])
     if ends == "repeat":
         first, last = p[:1], p[-1:]
-    elif ends == "extrapolate":
+    else:  # "extrapolate" (checked by the caller)
         first, last = 2 * p[:1] - p[1:2], 2 * p[-1:] - p[-2:-1]
-    else:
-        raise InvalidParameterError(f"`ends` must be 'extrapolate' or 'repeat', got {ends!r}.", "ends")
     return np.concatenate([first, p, last])
 
 
 def _knot_steps(q: NDArray[np.float64], alpha: float) -> NDArray[np.float64]:
-    return np.linalg.norm(np.diff(q, axis=0), axis=1) ** alpha
+    """Chord lengths between neighbouring points to the power ``alpha``, shape (n - 1,)."""
+    d = np.diff(q, axis=0)
+    return np.sqrt(np.einsum("ij,ij->i", d, d)) ** alpha
 
 
 # ---------------------------------------------------------------------------- families
 def linear(points: ArrayLike, cyclic: bool = False) -> BezierPath:
-    """The polygon through the points (exact Bézier form, uniform speed per edge)."""
-    return BezierPath.from_polyline(_points(points), cyclic=cyclic)
+    """The polygon through the points (exact Bézier form, uniform speed per edge).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        At least 2.
+    cyclic : bool
+        Close the polygon with an edge back to the first point.
+    """
+    return BezierPath.from_polyline(_points(points), cyclic=flag(cyclic, "cyclic"))
 
 
 def catmull_rom(points: ArrayLike, parameterisation: str = "centripetal", cyclic: bool = False, ends: str = "extrapolate") -> BezierPath:
@@ -146,17 +174,23 @@ def catmull_rom(points: ArrayLike, parameterisation: str = "centripetal", cyclic
     -------
     BezierPath
         ``n - 1`` segments (``n`` when cyclic).
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), fewer than 2 (distinct, for
+        the chord-length parameterisations; 3 when cyclic).
+    InvalidParameterError
+        An unknown ``parameterisation`` or ``ends``, ``cyclic`` not a bool.
     """
-    if parameterisation not in PARAMETERISATIONS:
-        raise InvalidParameterError(
-            f"`parameterisation` must be one of {', '.join(PARAMETERISATIONS)}, got {parameterisation!r}.",
-            "parameterisation",
-        )
+    alpha = _parameterisation(parameterisation)
+    ends = one_of(ends, "ends", ("extrapolate", "repeat"))
+    cyclic = flag(cyclic, "cyclic")
     p = _points(points)
-    if parameterisation != "uniform":
+    if alpha:
         p, _ = _distinct(p, cyclic)
     q = _neighbours(p, cyclic, ends)
-    dt = _knot_steps(q, PARAMETERISATIONS[parameterisation])
+    dt = _knot_steps(q, alpha)
     count = len(p) if cyclic else len(p) - 1
     i = np.arange(count)
     p0, p1, p2, p3 = q[i], q[i + 1], q[i + 2], q[i + 3]
@@ -183,9 +217,12 @@ def kochanek_bartels(
     ----------
     points : array_like, shape (n, 3)
     tension, continuity, bias : float or array_like, shape (n,)
-        Per point or for all: tension 1 stops at the point, -1 loosens; continuity
+        Per point or for all, each in [-:data:`TCB_LIMIT`, :data:`TCB_LIMIT`]
+        (usually [-1, 1]): tension 1 stops at the point, -1 loosens; continuity
         breaks the tangent (a corner at -1/1); bias leans the curve to one side.
+    cyclic : bool
     """
+    cyclic = flag(cyclic, "cyclic")
     p = _points(points)
     n = len(p)
     params = []
@@ -193,8 +230,14 @@ def kochanek_bartels(
         v = float_array(value, name, InvalidParameterError)
         if v.ndim == 0:
             v = np.full(n, float(v))
-        if v.shape != (n,) or not np.isfinite(v).all():
+        if v.shape != (n,) or not all_finite(v):
             raise InvalidParameterError(f"`{name}` must be a number or one number per point ({n}).", name)
+        if np.abs(v).max() > TCB_LIMIT:
+            raise InvalidParameterError(
+                f"`{name}` must be between -{TCB_LIMIT:g} and {TCB_LIMIT:g} (usually -1 to 1), got "
+                f"{float(v[np.argmax(np.abs(v))]):g}.",
+                name,
+            )
         params.append(v)
     t, c, b = params
     q = np.concatenate([p[-1:], p, p[:1]]) if cyclic else _neighbours(p, False, "extrapolate")
@@ -214,11 +257,18 @@ def hermite(points: ArrayLike, tangents: ArrayLike, cyclic: bool = False) -> Bez
     Parameters
     ----------
     points, tangents : array_like, shape (n, 3)
+        Tangents no larger than :data:`~..checks.MAX_COORDINATE`.
+    cyclic : bool
     """
+    cyclic = flag(cyclic, "cyclic")
     p = _points(points)
-    m = np.array(tangents, dtype=np.float64)
-    if m.shape != p.shape or not np.isfinite(m).all():
-        raise InvalidParameterError(f"`tangents` must be finite with the shape of `points` {p.shape}.", "tangents")
+    m = float_array(tangents, "tangents", InvalidParameterError)
+    if m.shape != p.shape or not all_finite(m) or np.abs(m).max() > MAX_COORDINATE:
+        raise InvalidParameterError(
+            f"`tangents` must be finite, at most {MAX_COORDINATE:g} in size, with the shape of `points` {p.shape}; "
+            f"got shape {m.shape}.",
+            "tangents",
+        )
     count = len(p) if cyclic else len(p) - 1
     i = np.arange(count)
     j = (i + 1) % len(p)
@@ -260,14 +310,11 @@ def natural_cubic(points: ArrayLike, parameterisation: str = "chordal", cyclic: 
     ``h[i] D[i-1] + 2 (h[i-1] + h[i]) D[i] + h[i-1] D[i+1] = 3 (h[i] dP[i-1] / h[i-1] + h[i-1] dP[i] / h[i])``,
     a tridiagonal (cyclic: periodic tridiagonal) system solved in O(n).
     """
-    if parameterisation not in PARAMETERISATIONS:
-        raise InvalidParameterError(
-            f"`parameterisation` must be one of {', '.join(PARAMETERISATIONS)}, got {parameterisation!r}.",
-            "parameterisation",
-        )
+    alpha = _parameterisation(parameterisation)
+    cyclic = flag(cyclic, "cyclic")
     p, _ = _distinct(_points(points), cyclic)
     q = np.concatenate([p, p[:1]]) if cyclic else p
-    h = _knot_steps(q, PARAMETERISATIONS[parameterisation])
+    h = _knot_steps(q, alpha)
     dp = np.diff(q, axis=0)
     n = len(p)
     if cyclic:
@@ -368,8 +415,9 @@ def bspline(
         an explicit non-decreasing knot vector (a non-uniform B-spline) of length
         ``n + degree + 1`` (cyclic: ``n + 2 degree + 1``).
     """
-    p = _points(points)
     d = whole_number(degree, "degree", 1)
+    cyclic = flag(cyclic, "cyclic")
+    p = _points(points, 2 if cyclic else d + 1)
     if isinstance(knots, str):
         if knots not in ("clamped", "uniform"):
             raise InvalidParameterError(f"`knots` must be 'clamped', 'uniform' or a knot vector, got {knots!r}.", "knots")
@@ -388,7 +436,14 @@ def parabolic(points: ArrayLike, cyclic: bool = False) -> BezierPath:
     parabola is parameterised by the chord lengths of its three points.  The end
     segments of an open curve use their single parabola.  The result is a C1 cubic
     through every point; with equal chords it is the uniform Catmull-Rom spline.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        At least 2 distinct (3 when cyclic).
+    cyclic : bool
     """
+    cyclic = flag(cyclic, "cyclic")
     p, _ = _distinct(_points(points), cyclic)
     n = len(p)
     if n == 2:
@@ -447,21 +502,46 @@ class LagrangePath(Path):
     Parameters
     ----------
     points : array_like, shape (n, 3)
+        2 to :data:`LAGRANGE_MAX_POINTS` points.
     tau : array_like, shape (n,)
-        Increasing knots (the parameter at each point).
+        Increasing finite knots (the parameter at each point).
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), too few or too many.
+    InvalidParameterError
+        ``tau`` not increasing finite numbers, one per point, or so unevenly spaced
+        that the interpolation weights overflow.
     """
 
     def __init__(self, points: ArrayLike, tau: ArrayLike) -> None:
-        p = np.array(points, dtype=np.float64)
-        t = np.array(tau, dtype=np.float64)
+        p = _points(points)
+        if len(p) > LAGRANGE_MAX_POINTS:
+            raise PathError(
+                f"`points` has {len(p)} points; Lagrange interpolation takes at most {LAGRANGE_MAX_POINTS}.", "points"
+            )
+        t = real_array(tau, "tau")
+        if t.shape != (len(p),) or not (np.diff(t) > 0).all():
+            raise InvalidParameterError(
+                f"`tau` must be {len(p)} increasing numbers, one per point, got "
+                + (f"shape {t.shape}." if t.shape != (len(p),) else
+                   f"{t[1:][~(np.diff(t) > 0)][0]:g}{index_text(~(np.diff(t) > 0))} after a larger or equal value."),
+                "tau",
+            )
         span = t[-1] - t[0]
         x = (t - t[0]) / span  # nodes in [0, 1]: weights neither overflow nor underflow
         diff = x[:, None] - x[None, :]
         np.fill_diagonal(diff, 1.0)
-        w = 1.0 / diff.prod(axis=1)
-        w /= np.abs(w).max()
-        d = (w[None, :] / w[:, None]) / diff
+        with np.errstate(all="ignore"):  # judged below
+            w = 1.0 / diff.prod(axis=1)
+            w /= np.abs(w).max()
+            d = (w[None, :] / w[:, None]) / diff
         np.fill_diagonal(d, 0.0)
+        if not (all_finite(w) and all_finite(d) and np.isfinite(span)):
+            raise InvalidParameterError(
+                "`tau` is too unevenly spaced: the barycentric weights of its knots overflow.", "tau"
+            )
         np.fill_diagonal(d, -d.sum(axis=1))
         self._x, self._w, self._d = x, w, d
         self._tau, self._span = t, span
@@ -482,7 +562,15 @@ class LagrangePath(Path):
 
     def _node_values(self, n: int) -> NDArray[np.float64]:
         while len(self._values) <= n:
-            self._values.append((self._d @ self._values[-1]) / self._span)
+            with np.errstate(all="ignore"):  # judged below
+                values = (self._d @ self._values[-1]) / self._span
+            if not all_finite(values):
+                raise InvalidParameterError(
+                    f"The derivative of order {len(self._values)} of this Lagrange polynomial overflows; ask for a "
+                    "lower `n`.",
+                    "n",
+                )
+            self._values.append(values)
         return self._values[n]
 
     def _barycentric(self, xq: NDArray[np.float64], f: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -499,8 +587,7 @@ class LagrangePath(Path):
         return out
 
     def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
-        if not isinstance(n, (int, np.integer)) or n < 0:
-            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
+        n = derivative_order(n)
         seg, t = self.locate(u)
         shape = np.shape(seg)
         seg, t = seg.ravel(), t.ravel()
@@ -529,11 +616,7 @@ def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[Lagr
         :class:`PolynomialPath`.
     messages : list of Message
     """
-    if parameterisation not in PARAMETERISATIONS:
-        raise InvalidParameterError(
-            f"`parameterisation` must be one of {', '.join(PARAMETERISATIONS)}, got {parameterisation!r}.",
-            "parameterisation",
-        )
+    alpha = _parameterisation(parameterisation)
     p, messages = _distinct(_points(points), False)
     n = len(p)
     if n > LAGRANGE_MAX_POINTS:
@@ -547,7 +630,7 @@ def lagrange(points: ArrayLike, parameterisation: str = "uniform") -> tuple[Lagr
             f"Lagrange interpolation through {n} points oscillates between them; natural-cubic or catmull-rom "
             "follow the points more faithfully."
         ))
-    tau = np.concatenate([[0.0], np.cumsum(_knot_steps(p, PARAMETERISATIONS[parameterisation]))])
+    tau = np.concatenate([[0.0], np.cumsum(_knot_steps(p, alpha))])
     exact = LagrangePath(p, tau)
     if n <= 4:
         # Cubic or lower: the pieces as polynomials (well conditioned at this degree),
@@ -585,29 +668,28 @@ def through_points(points: ArrayLike, family: str = "catmull-rom", cyclic: bool 
     path : Path
     messages : list of Message
     """
-    # Called with the family's own parameters by name: a name it does not take is a
-    # TypeError, reported as an InvalidParameterError below.
-    makers: dict[str, Callable[..., Path]] = {
+    makers: dict[str, Callable[..., Path | tuple[Path, list[Message]]]] = {
         "linear": linear, "catmull-rom": catmull_rom, "kochanek-bartels": kochanek_bartels, "hermite": hermite,
-        "natural-cubic": natural_cubic, "bspline": bspline, "parabolic": parabolic,
+        "natural-cubic": natural_cubic, "bspline": bspline, "parabolic": parabolic, "lagrange": lagrange,
     }
+    if not isinstance(family, str) or family not in makers:
+        raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILY_NAMES)}.", "family")
+    cyclic = flag(cyclic, "cyclic")
+    maker = makers[family]
+    try:  # the family's own parameters, by name (a name it does not take is refused here)
+        inspect.signature(maker).bind(points, **params, **({"cyclic": cyclic} if family != "lagrange" else {}))
+    except TypeError as exc:
+        raise InvalidParameterError(f"Family {family!r}: {exc} (`family`).", "family") from None
     if family == "lagrange":
         if cyclic:
-            raise InvalidParameterError("Lagrange interpolation cannot make a closed path.", "cyclic")
-        through_all: Callable[..., tuple[Path, list[Message]]] = lagrange
-        try:
-            return through_all(points, **params)
-        except TypeError as exc:
-            raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
-    if family not in makers:
-        raise InvalidParameterError(f"Unknown family {family!r}; choose one of: {', '.join(FAMILY_NAMES)}.", "family")
+            raise InvalidParameterError("Lagrange interpolation cannot make a closed path (`cyclic`).", "cyclic")
+        return lagrange(points, **params)  # type: ignore[arg-type]
     messages: list[Message] = []
     if cyclic and not (family == "bspline" and not isinstance(params.get("knots", "clamped"), str)):
         points, params, messages = _without_closing_repeats(_points(points), params)
-    try:
-        return makers[family](points, cyclic=cyclic, **params), messages
-    except TypeError as exc:
-        raise InvalidParameterError(f"Family {family!r}: {exc}.", "family") from None
+    path = maker(points, cyclic=cyclic, **params)
+    assert isinstance(path, Path)
+    return path, messages
 
 
 #: Family parameters given per point, trimmed with the points they belong to.

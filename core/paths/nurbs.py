@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import float_array, whole_number
 from ..errors import InvalidParameterError, PathError
-from .path import Path, _affine
+from .path import Path, _affine, derivative_order
 
 
 def blender_knots(n_points: int, order: int, cyclic: bool = False, endpoint: bool = False, bezier: bool = False) -> NDArray[np.float64]:
@@ -233,13 +233,14 @@ class BSplinePath(Path):
         return pts[..., d, :]
 
     def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
-        if not isinstance(n, (int, np.integer)) or n < 0:
-            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
+        n = derivative_order(n)
         seg, t = self.locate(u)
         return self._evaluate(seg, t, n)
 
     def evaluate_piece(self, segment: ArrayLike, t: ArrayLike, n: int = 0) -> NDArray[np.float64]:
-        return self._evaluate(np.asarray(segment, dtype=np.intp), np.clip(np.asarray(t, dtype=np.float64), 0, 1), n)
+        n = derivative_order(n)
+        seg, tt = self.pieces(segment, t)
+        return self._evaluate(seg, tt, n)
 
     def _evaluate(self, seg: NDArray[np.intp], t: NDArray[np.float64], n: int) -> NDArray[np.float64]:
         span = self._spans[seg]

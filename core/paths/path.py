@@ -15,7 +15,16 @@ from math import comb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import parameters
+from ..checks import (
+    MAX_COORDINATE,
+    all_finite,
+    broadcast_shape,
+    flag,
+    index_text,
+    parameters,
+    real_array,
+    whole_number,
+)
 from ..errors import InvalidParameterError, PathError
 
 
@@ -39,14 +48,21 @@ class Path(ABC):
         Parameters
         ----------
         u : array_like, shape (...)
-            Global parameters; values outside ``[0, m]`` are clamped.  At a joint
-            ``u = i`` the piece starting there is used (the last piece at ``u = m``).
+            Global parameters; values outside ``[0, m]`` (infinities too) are clamped.
+            At a joint ``u = i`` the piece starting there is used (the last piece at
+            ``u = m``).
         n : int
-            Derivative order.
+            Derivative order, a whole number from 0 to :data:`MAX_ORDER`.
 
         Returns
         -------
         ndarray, shape (..., 3)
+
+        Raises
+        ------
+        InvalidParameterError
+            ``u`` not numbers (strings, booleans, ragged rows) or NaN (its index
+            named); ``n`` not a whole number >= 0.
         """
 
     @abstractmethod
@@ -70,14 +86,48 @@ class Path(ABC):
         return np.ones(self.n_segments)
 
     def locate(self, u: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
-        """Split global parameters into piece index and local parameter in [0, 1]."""
+        """Split global parameters ``u`` (shape (...), clamped to ``[0, m]``) into piece
+        indices and local parameters in [0, 1], both of shape (...).
+
+        Raises
+        ------
+        InvalidParameterError
+            ``u`` not numbers, or NaN.
+        """
         uu = np.clip(parameters(u, "u"), 0.0, float(self.n_segments))
-        seg = np.minimum(np.floor(uu).astype(np.intp), self.n_segments - 1)
+        seg = np.minimum(uu.astype(np.intp), self.n_segments - 1)  # uu >= 0: truncation is floor
         return seg, uu - seg
+
+    def pieces(self, segment: ArrayLike, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        """The arguments of :meth:`evaluate_piece`, checked: piece indices (whole numbers
+        in ``0 .. m - 1``) and local parameters (finite, clamped to [0, 1]), broadcast
+        together to one shape.
+
+        Raises
+        ------
+        InvalidParameterError
+            ``segment`` not whole numbers or out of range, ``t`` not finite numbers,
+            shapes that do not broadcast; the message names the argument.
+        """
+        m = self.n_segments
+        s = real_array(segment, "segment")
+        if s.size and not (s.min() >= 0 and s.max() <= m - 1 and np.array_equal(s, np.floor(s))):
+            bad = (s < 0) | (s > m - 1) | (s != np.floor(s))
+            raise InvalidParameterError(
+                f"`segment` must be whole numbers from 0 to {m - 1} (the path has {m} pieces), got "
+                f"{float(s[bad].flat[0]):g}{index_text(bad)}.",
+                "segment",
+            )
+        tt = np.clip(real_array(t, "t"), 0.0, 1.0)
+        if s.shape != tt.shape:
+            shape = broadcast_shape([("segment", s.shape), ("t", tt.shape)])
+            s, tt = np.broadcast_to(s, shape), np.broadcast_to(tt, shape)
+        return s.astype(np.intp), tt
 
     def speed(self, u: ArrayLike) -> NDArray[np.float64]:
         """Parametric speed ``|dP/du|``, shape (...) for ``u`` of shape (...)."""
-        return np.linalg.norm(self.evaluate(u, 1), axis=-1)
+        d = self.evaluate(u, 1)
+        return np.sqrt(np.einsum("...i,...i->...", d, d))
 
     def evaluate_piece(self, segment: ArrayLike, t: ArrayLike, n: int = 0) -> NDArray[np.float64]:
         """Evaluate chosen pieces at local parameters (so a joint can be approached
@@ -86,20 +136,54 @@ class Path(ABC):
         Parameters
         ----------
         segment : array_like of int, shape (...)
+            Piece indices, ``0 .. m - 1``.
         t : array_like, shape (...)
-            Local parameters in [0, 1].
+            Local parameters in [0, 1] (clamped), broadcast against ``segment``.
+        n : int
+            Derivative order with respect to ``u`` (= ``t``), a whole number >= 0.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+
+        Raises
+        ------
+        InvalidParameterError
+            See :meth:`pieces`; ``n`` not a whole number >= 0.
         """
-        seg = np.asarray(segment, dtype=np.intp)
-        tt = np.asarray(t, dtype=np.float64)
+        seg, tt = self.pieces(segment, t)
         # Nudging into the piece keeps the generic implementation correct at t = 1.
-        u = seg + np.clip(tt, 0.0, 1.0) * (1.0 - 1e-15)
-        return self.evaluate(u, n)
+        return self.evaluate(seg + tt * (1.0 - 1e-15), n)
+
+
+#: Highest derivative order :meth:`Path.evaluate` takes (a rational curve's cost grows
+#: with the square of the order; no use of a path needs more than its third).
+MAX_ORDER = 32
+
+
+def derivative_order(n: object) -> int:
+    """A derivative order: a whole number from 0 to :data:`MAX_ORDER` (``True`` and 1.5
+    are not), as an ``int``."""
+    if isinstance(n, (int, np.integer)) and not isinstance(n, (bool, np.bool_)) and 0 <= n <= MAX_ORDER:
+        return int(n)
+    raise InvalidParameterError(f"`n` must be a non-negative integer (at most {MAX_ORDER}), got {n!r}.", "n")
 
 
 def _check_finite(coeffs: NDArray[np.float64], what: str) -> None:
-    bad = ~np.isfinite(coeffs).all(axis=tuple(range(1, coeffs.ndim)))
+    """Every coordinate finite and at most :data:`~..checks.MAX_COORDINATE` in size;
+    else the first segment at fault is named."""
+    if all_finite(coeffs) and (coeffs.size == 0 or max(coeffs.max(), -coeffs.min()) <= MAX_COORDINATE):
+        return
+    axes = tuple(range(1, coeffs.ndim))
+    bad = ~np.isfinite(coeffs).all(axis=axes)
     if bad.any():
         raise PathError(f"Segment {int(np.flatnonzero(bad)[0])} has a non-finite coordinate (NaN or inf).", what)
+    big = int(np.flatnonzero((np.abs(coeffs) > MAX_COORDINATE).any(axis=axes))[0])
+    raise PathError(
+        f"Segment {big} has a coordinate of {float(np.abs(coeffs[big]).max()):.3g}; `{what}` must be at most "
+        f"{MAX_COORDINATE:g} in size.",
+        what,
+    )
 
 
 class PolynomialPath(Path):
@@ -116,30 +200,30 @@ class PolynomialPath(Path):
     """
 
     def __init__(self, coefficients: ArrayLike, cyclic: bool = False, knot_widths: ArrayLike | None = None) -> None:
-        c = np.array(coefficients, dtype=np.float64)
+        c = np.array(real_array(coefficients, "coefficients", finite=False, error=PathError))  # a copy, made read-only
         if c.ndim != 3 or c.shape[1] < 1 or c.shape[2] != 3:
             raise PathError(f"`coefficients` must have shape (m, d + 1, 3), got {c.shape}.", "coefficients")
         if c.shape[0] == 0:
             raise PathError("The path has no segments (it needs at least two points).", "coefficients")
+        if c.shape[1] > MAX_DEGREE + 1:
+            raise PathError(f"`coefficients` are of degree {c.shape[1] - 1}; at most {MAX_DEGREE} is supported.", "coefficients")
         _check_finite(c, "coefficients")
         c.setflags(write=False)
         self._coeffs = c
-        self._cyclic = bool(cyclic)
+        self._cyclic = flag(cyclic, "cyclic")
         self._derivatives: dict[int, NDArray[np.float64]] = {0: c}
-        if knot_widths is None:
-            self._widths = np.ones(len(c))
-        else:
-            w = np.array(knot_widths, dtype=np.float64)
-            if w.shape != (len(c),) or not (np.isfinite(w).all() and (w > 0).all()):
-                raise PathError(f"`knot_widths` must be {len(c)} positive widths.", "knot_widths")
-            self._widths = w
+        self._widths = _knot_widths(knot_widths, len(c))
 
     @classmethod
     def from_bezier(cls, control: ArrayLike, cyclic: bool = False, knot_widths: ArrayLike | None = None) -> PolynomialPath:
-        """Pieces given as Bézier control points of any degree, shape (m, d + 1, 3)."""
-        ctrl = np.asarray(control, dtype=np.float64)
-        if ctrl.ndim != 3 or ctrl.shape[2] != 3 or ctrl.shape[1] < 2:
-            raise PathError(f"`control` must have shape (m, d + 1, 3) with d >= 1, got {ctrl.shape}.", "control")
+        """Pieces given as Bézier control points of any degree (1 to
+        :data:`MAX_DEGREE`), shape (m, d + 1, 3)."""
+        ctrl = real_array(control, "control", finite=False, error=PathError)
+        if ctrl.ndim != 3 or ctrl.shape[2] != 3 or not 2 <= ctrl.shape[1] <= MAX_DEGREE + 1:
+            raise PathError(
+                f"`control` must have shape (m, d + 1, 3) with 1 <= d <= {MAX_DEGREE}, got {ctrl.shape}.", "control"
+            )
+        _check_finite(ctrl, "control")
         return PolynomialPath(np.einsum("kj,mjd->mkd", bernstein_to_power(ctrl.shape[1] - 1), ctrl), cyclic, knot_widths)
 
     @property
@@ -171,16 +255,16 @@ class PolynomialPath(Path):
         return self._derivatives[n]
 
     def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        n = derivative_order(n)
         seg, t = self.locate(u)
         return self._horner(seg, t, n)
 
     def evaluate_piece(self, segment: ArrayLike, t: ArrayLike, n: int = 0) -> NDArray[np.float64]:
-        seg = np.asarray(segment, dtype=np.intp)
-        return self._horner(seg, np.clip(np.asarray(t, dtype=np.float64), 0.0, 1.0), n)
+        n = derivative_order(n)
+        seg, tt = self.pieces(segment, t)
+        return self._horner(seg, tt, n)
 
     def _horner(self, seg: NDArray[np.intp], t: NDArray[np.float64], n: int) -> NDArray[np.float64]:
-        if not isinstance(n, (int, np.integer)) or n < 0:
-            raise InvalidParameterError(f"`n` must be a non-negative integer, got {n!r}.", "n")
         if n > self.degree:
             return np.zeros(np.shape(t) + (3,))
         c = self._derivative_coefficients(n)
@@ -201,22 +285,50 @@ class PolynomialPath(Path):
         return f"PolynomialPath(n_segments={self.n_segments}, degree={self.degree}, cyclic={self._cyclic})"
 
 
+#: Highest polynomial degree of a path's pieces (and of :func:`bernstein_to_power`):
+#: the power basis of a Bézier piece of degree d has coefficients up to ~2**(2d), so
+#: past this its rounding swamps the curve (and the binomials overflow floats past 1029).
+MAX_DEGREE = 30
+
+
+def _knot_widths(knot_widths: ArrayLike | None, count: int) -> NDArray[np.float64]:
+    """Piece widths, shape (count,): positive and finite (ones when not given)."""
+    if knot_widths is None:
+        return np.ones(count)
+    w = real_array(knot_widths, "knot_widths", finite=False, error=PathError)
+    if w.shape != (count,) or not (all_finite(w) and (w > 0).all()):
+        raise PathError(f"`knot_widths` must be {count} positive widths.", "knot_widths")
+    return w
+
+
 def _affine(matrix: ArrayLike) -> NDArray[np.float64]:
-    m = np.asarray(matrix, dtype=np.float64)
-    if m.shape != (4, 4):
-        raise InvalidParameterError(f"`matrix` must have shape (4, 4), got {m.shape}.", "matrix")
+    """A (4, 4) affine transform ``M @ [x, y, z, 1]``: finite numbers, bottom row
+    ``0, 0, 0, 1`` (a projective matrix would not map a curve to a curve of the same
+    kind), entries no larger than :data:`~..checks.MAX_COORDINATE`."""
+    m = real_array(matrix, "matrix", (4, 4), "(4, 4)", ndim=2)
+    if not np.allclose(m[3], [0.0, 0.0, 0.0, 1.0], rtol=0.0, atol=1e-6):
+        raise InvalidParameterError(
+            f"`matrix` must be affine (its last row 0, 0, 0, 1), got last row {m[3].tolist()}.", "matrix"
+        )
+    if np.abs(m).max() > MAX_COORDINATE:
+        raise InvalidParameterError(f"`matrix` has an entry beyond {MAX_COORDINATE:g}.", "matrix")
     return m
 
 
 def bernstein_to_power(degree: int) -> NDArray[np.float64]:
     """Matrix ``B`` with power coefficients ``a = B @ control`` for a Bézier curve.
 
+    Parameters
+    ----------
+    degree : int
+        0 to :data:`MAX_DEGREE`.
+
     Returns
     -------
     ndarray, shape (degree + 1, degree + 1)
         ``B[k, j] = C(d, k) C(k, j) (-1)**(k - j)`` for ``j <= k``.
     """
-    d = int(degree)
+    d = whole_number(degree, "degree", 0, MAX_DEGREE)
     b = np.zeros((d + 1, d + 1))
     for k in range(d + 1):
         for j in range(k + 1):
@@ -236,12 +348,10 @@ class CompositePath(Path):
     """
 
     def __init__(self, parts: list[Path], cyclic: bool = False) -> None:
-        if not parts:
-            raise PathError("A joined path needs at least one part.", "parts")
-        self._parts = list(parts)
+        self._parts = path_list(parts, "parts")
         counts = np.array([p.n_segments for p in self._parts])
         self._offsets = np.concatenate([[0], np.cumsum(counts)])
-        self._cyclic = bool(cyclic)
+        self._cyclic = flag(cyclic, "cyclic")
 
     @property
     def parts(self) -> list[Path]:
@@ -268,12 +378,13 @@ class CompositePath(Path):
         return out
 
     def evaluate(self, u: ArrayLike, n: int = 0) -> NDArray[np.float64]:
+        n = derivative_order(n)
         seg, t = self.locate(u)
         return self._dispatch(np.atleast_1d(seg), np.atleast_1d(t), n).reshape(np.shape(seg) + (3,))
 
     def evaluate_piece(self, segment: ArrayLike, t: ArrayLike, n: int = 0) -> NDArray[np.float64]:
-        seg = np.asarray(segment, dtype=np.intp)
-        tt = np.broadcast_to(np.asarray(t, dtype=np.float64), seg.shape)
+        n = derivative_order(n)
+        seg, tt = self.pieces(segment, t)
         return self._dispatch(np.atleast_1d(seg), np.atleast_1d(tt), n).reshape(seg.shape + (3,))
 
     def transformed(self, matrix: ArrayLike) -> CompositePath:
@@ -281,3 +392,17 @@ class CompositePath(Path):
 
     def __repr__(self) -> str:
         return f"CompositePath(parts={len(self._parts)}, n_segments={self.n_segments})"
+
+
+def path_list(parts: object, name: str) -> list[Path]:
+    """``parts`` as a non-empty list of :class:`Path` (a list or tuple of them); anything
+    else -- an empty list, a string, a list holding something that is not a path --
+    is an error naming ``name`` and the first item at fault."""
+    if isinstance(parts, (list, tuple)) and not parts:
+        raise PathError(f"A joined path needs at least one part (`{name}` is empty).", name)
+    if not isinstance(parts, (list, tuple)):
+        raise PathError(f"`{name}` must be a list of paths, got {type(parts).__name__}.", name)
+    for i, p in enumerate(parts):
+        if not isinstance(p, Path):
+            raise PathError(f"`{name}` must hold paths; item {i} is {type(p).__name__}.", name)
+    return list(parts)

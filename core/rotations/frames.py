@@ -21,8 +21,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import index_text, real_array
 from ..errors import InvalidParameterError
-from .checks import index_text, real_array
 
 #: Axis names accepted everywhere (panel, command line, specs), as (index, sign).
 AXES: dict[str, tuple[int, float]] = {

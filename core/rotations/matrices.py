@@ -26,8 +26,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import index_text, real_array
 from ..errors import InvalidParameterError
-from .checks import index_text, real_array
 from .quaternion import _hemisphere_keys, normalised
 
 EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")

@@ -46,8 +46,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import broadcast_shape, index_text, real_array
 from ..errors import InvalidParameterError
-from .checks import broadcast_shape, index_text, real_array
 
 #: Quaternion interpolation methods of :func:`interpolate_keys`.
 METHODS = ("nlerp", "slerp", "bezier", "squad")

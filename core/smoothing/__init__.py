@@ -31,15 +31,16 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import float_array, whole_number
+from ..checks import flag, real_array, whole_number
+from ..checks import points as checked_points
 from ..errors import InvalidParameterError, PathError
 from ..messages import Message
 from ..paths.nurbs import BSplinePath
 from ..registry import Parameter, Registry
 from .approximation import approximate
 from .irregular import OVER, chord_coordinate, local_linear, spacing_varies
-from .kernels import FILTER_ENDS, FILTERS, convolve, kernel_weights
-from .neighbours import CUBIC_ENDS, average_pass, cubic_pass
+from .kernels import FILTER_ENDS, FILTERS, _convolve, kernel_weights
+from .neighbours import CUBIC_ENDS, _average_pass, _cubic_pass
 
 _MIN_POINTS = {"average": 3, "cubic": 5, "box": 2, "tent": 2, "gaussian": 2, "bspline": 2}
 _DEFAULT_WIDTH = {"box": 3.0, "tent": 2.0, "gaussian": 2.0}
@@ -85,6 +86,10 @@ class SmoothingOptions:
 
     def __post_init__(self) -> None:
         SMOOTHING_METHODS.entry(self.method)  # an unknown method names the closest
+        for name in ("ends", "over"):
+            value = getattr(self, name)
+            if not (isinstance(value, str) or (name == "ends" and value is None)):
+                raise InvalidParameterError(f"`{name}` must be text, got {value!r}.", name)
         object.__setattr__(self, "passes", whole_number(self.passes, "passes", 1, 10_000))
         object.__setattr__(self, "points", whole_number(self.points, "points", 0))
         object.__setattr__(self, "degree", whole_number(self.degree, "degree", 1, 9))
@@ -102,11 +107,12 @@ class SmoothingOptions:
             pass  # chosen from the data's typical step (smooth_points)
         elif self.method in FILTERS:
             width = _DEFAULT_WIDTH[self.method] if self.width is None else self.width
-            if isinstance(width, bool) or not isinstance(width, (int, float, np.integer, np.floating)):
+            if isinstance(width, (bool, np.bool_)) or not isinstance(width, (int, float, np.integer, np.floating)):
                 raise InvalidParameterError(f"`width` must be a number ({_UNIT[self.over]}), got {width!r}.", "width")
-            if not (np.isfinite(width) and width > 0):
+            number = float(width) if abs(width) < 1e308 else float("inf")
+            if not (np.isfinite(number) and number > 0):
                 raise InvalidParameterError(f"`width` must be positive ({_UNIT[self.over]}), got {width!r}.", "width")
-            object.__setattr__(self, "width", float(width))
+            object.__setattr__(self, "width", number)
         elif self.width is not None:
             raise InvalidParameterError(f"`width` is for the filters ({', '.join(FILTERS)}), not {self.method!r}.", "width")
         allowed = CUBIC_ENDS if self.method == "cubic" else FILTER_ENDS if self.method in FILTERS else ()
@@ -204,16 +210,13 @@ class Smoothed:
 
 
 def check_points(points: ArrayLike, name: str = "points") -> NDArray[np.float64]:
-    """Points as an (n, 3) float array; a NaN or infinite row is refused by its index."""
-    # No copy for a float64 array (the input is never written to): 10^6 points cost
-    # a finiteness check, not a duplicate.
-    p = points if isinstance(points, np.ndarray) and points.dtype == np.float64 else float_array(points, name)
-    if p.ndim != 2 or p.shape[1] != 3:
-        raise PathError(f"`{name}` must have shape (n, 3), got {p.shape}.", name)
-    if not np.isfinite(p).all():
-        bad = int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])
-        raise PathError(f"Point {bad} of `{name}` is not finite: {p[bad].tolist()}.", name)
-    return p
+    """Points as an (n, 3) float array: numbers, finite, at most
+    :data:`~..checks.MAX_COORDINATE` in size; a row at fault is refused by its index.
+
+    No copy for a float64 array (the input is never written to): 10^6 points cost a
+    finiteness check, not a duplicate.
+    """
+    return checked_points(points, name)
 
 
 def smooth_points(
@@ -254,6 +257,11 @@ def smooth_points(
         decrease.
     """
     opts = SmoothingOptions.from_text(options) if isinstance(options, str) else options
+    if not isinstance(opts, SmoothingOptions):
+        raise InvalidParameterError(
+            f"`options` must be SmoothingOptions or their text, got {type(options).__name__}.", "options"
+        )
+    closed = flag(closed, "closed")
     p = check_points(points)
     messages: list[Message] = []
     if closed and len(p) > 1 and np.array_equal(p[0], p[-1]):
@@ -262,7 +270,7 @@ def smooth_points(
     method = opts.method
     need = max(_MIN_POINTS[method], opts.degree + 1 if method == "bspline" else 0)
     if len(p) < need:
-        raise PathError(f"{method!r} smoothing needs at least {need} points, got {len(p)}.", "points")
+        raise PathError(f"{method!r} smoothing needs at least {need} points, got {len(p)} in `points`.", "points")
     if method in FILTERS and opts.over == "index":
         span = len(p) if closed else len(p) - 1
         if opts.width > span:  # type: ignore[operator]  # not None over the index (__post_init__)
@@ -278,10 +286,10 @@ def smooth_points(
     curve = None
     if method == "average":
         for _ in range(opts.passes):
-            out = average_pass(out, closed)
+            out = _average_pass(out, closed)
     elif method == "cubic":
         for _ in range(opts.passes):
-            out = cubic_pass(out, closed, opts.ends or "keep")
+            out = _cubic_pass(out, closed, opts.ends or "keep")
     elif method in FILTERS and opts.over != "index":
         if closed:
             raise InvalidParameterError(f"`over={opts.over}` smooths an open track; a closed loop is smoothed by index.", "over")
@@ -304,14 +312,16 @@ def smooth_points(
             ))
         weights = kernel_weights(method, opts.width)  # type: ignore[arg-type]  # as above
         for _ in range(opts.passes):
-            out = convolve(out, weights, opts.ends or "extrapolate", closed)
+            out = _convolve(out, weights, opts.ends or "extrapolate", closed)
     else:
         params = stamps
         if params is not None and closed:
             raise InvalidParameterError("`times` cannot parameterise a closed loop.", "times")
         distinct = len(p) if params is not None else int(1 + np.count_nonzero(np.any(np.diff(p, axis=0) != 0, axis=1)))
         if distinct == 1:
-            raise InvalidParameterError("All the points are at the same place: there is no path to approximate.", "points")
+            raise InvalidParameterError(
+                "All the points are at the same place: there is no path to approximate (`points`).", "points"
+            )
         m = opts.points or min(200, max(opts.degree + 1, len(p) // 10))
         if m < opts.degree + 1:
             raise InvalidParameterError(
@@ -333,15 +343,25 @@ def default_width(options: SmoothingOptions, steps: NDArray[np.float64]) -> tupl
 
     Parameters
     ----------
-    steps : ndarray, shape (k,)
-        The steps of the coordinate smoothed over (seconds or scene units).
+    options : SmoothingOptions
+        Of a filter (``box``, ``tent``, ``gaussian``).
+    steps : array_like, shape (k,)
+        The steps of the coordinate smoothed over (seconds or scene units), finite.
 
     Returns
     -------
     width : float
     note : Message
         Says the width chosen, for the user.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``options`` not a filter's, ``steps`` not finite numbers of shape (k,).
     """
+    if not isinstance(options, SmoothingOptions) or options.method not in FILTERS:
+        raise InvalidParameterError(f"`options` must be a filter's ({', '.join(FILTERS)}).", "options")
+    steps = real_array(steps, "steps", ndim=1, expected="(k,)")
     positive = steps[steps > 0]
     typical = float(np.median(positive)) if positive.size else 1.0
     width = _DEFAULT_WIDTH[options.method] * typical
@@ -352,7 +372,7 @@ def default_width(options: SmoothingOptions, steps: NDArray[np.float64]) -> tupl
 
 def _check_times(times: ArrayLike, count: int) -> NDArray[np.float64]:
     """Times, one per point, finite and non-decreasing."""
-    params = float_array(times, "times", InvalidParameterError)
+    params = real_array(times, "times", finite=False)
     if params.shape != (count,) or not np.isfinite(params).all():
         raise InvalidParameterError(f"`times` must be {count} finite numbers, one per point.", "times")
     back = np.flatnonzero(np.diff(params) < 0)

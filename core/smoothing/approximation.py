@@ -12,18 +12,33 @@ wrapped around), so the curve closes smoothly.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from ..checks import flag, real_array, whole_number
+from ..checks import points as checked_points
 from ..errors import InvalidParameterError
 from ..paths.nurbs import BSplinePath
 from ..tracks.fitting import basis_matrix_rows, clamped_knots
 
 
-def chord_parameters(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
-    """Cumulative chord length at each point, shape (n,) (``n + 1`` when closed: the
-    last entry is the whole loop, back at the first point)."""
+def chord_parameters(points: ArrayLike, closed: bool) -> NDArray[np.float64]:
+    """Cumulative chord length at each point of ``points`` (n, 3), shape (n,) (``n + 1``
+    when closed: the last entry is the whole loop, back at the first point).
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), or none.
+    InvalidParameterError
+        ``closed`` not a bool.
+    """
+    return _chords(checked_points(points, "points", 1), flag(closed, "closed"))
+
+
+def _chords(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
     q = np.concatenate([points, points[:1]]) if closed else points
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(q, axis=0), axis=1))])
+    d = np.diff(q, axis=0)
+    return np.concatenate([[0.0], np.cumsum(np.sqrt(np.einsum("ij,ij->i", d, d)))])
 
 
 def _solve(n: int, rows: NDArray[np.intp], values: NDArray[np.float64], points: NDArray[np.float64], where: str) -> NDArray[np.float64]:
@@ -46,20 +61,21 @@ def _solve(n: int, rows: NDArray[np.intp], values: NDArray[np.float64], points: 
 
 
 def approximate(
-    points: NDArray[np.float64], control_points: int, degree: int, closed: bool, params: NDArray[np.float64] | None = None
+    points: ArrayLike, control_points: int, degree: int, closed: bool, params: ArrayLike | None = None
 ) -> tuple[BSplinePath, NDArray[np.float64]]:
     """The least-squares B-spline of a degree and size near the points.
 
     Parameters
     ----------
-    points : ndarray, shape (n, 3)
+    points : array_like, shape (n, 3)
     control_points : int
-        ``m``; ``degree + 1 <= m`` (open) or ``degree + 1 <= m`` (closed), ``m <= n``.
+        ``m``; ``degree + 1 <= m <= n``.
     degree : int
         At least 1.
     closed : bool
-    params : ndarray, shape (n,), optional
-        Non-decreasing parameters (times); by default the chord lengths.
+    params : array_like, shape (n,), optional
+        Finite, non-decreasing parameters (times), for an open path; by default the
+        chord lengths.
 
     Returns
     -------
@@ -67,11 +83,34 @@ def approximate(
         Open: clamped, drawn over the parameter range.  Closed: periodic.
     fitted : ndarray, shape (n, 3)
         ``P(x_i)``, the smoothed position of each point.
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3).
+    InvalidParameterError
+        ``control_points`` or ``degree`` out of range, ``params`` not as above, the
+        points all at one place (or times all equal), too few points in part of the
+        path to fix its control points.
     """
+    points = checked_points(points, "points", 1)
+    closed = flag(closed, "closed")
+    degree = whole_number(degree, "degree", 1)
+    control_points = whole_number(control_points, "control_points", degree + 1)
+    if control_points > len(points):
+        raise InvalidParameterError(
+            f"`control_points` ({control_points}) must be at most the number of points ({len(points)}).", "control_points"
+        )
+    if params is not None:
+        params = real_array(params, "params")
+        if params.shape != (len(points),) or (np.diff(params) < 0).any() or closed:
+            raise InvalidParameterError(
+                f"`params` must be {len(points)} non-decreasing numbers, one per point, for an open path.", "params"
+            )
     k = degree + 1
     m = control_points
     if params is None:
-        x = chord_parameters(points, closed)
+        x = _chords(points, closed)
         span = float(x[-1])
         x = x[:-1] if closed else x
     else:
@@ -79,8 +118,10 @@ def approximate(
         span = float(x[-1] - x[0])
     if not span > 0.0:
         if params is not None:
-            raise InvalidParameterError("The times do not advance: every point has the same time.", "times")
-        raise InvalidParameterError("All the points are at the same place: there is no path to approximate.", "points")
+            raise InvalidParameterError("The times do not advance: every point has the same time (`times`).", "times")
+        raise InvalidParameterError(
+            "All the points are at the same place: there is no path to approximate (`points`).", "points"
+        )
     if closed:
         # Uniform knots 0 .. m + 2 degree; the loop's parameter maps onto [degree, degree + m).
         knots = np.arange(m + 2 * degree + 1, dtype=np.float64)

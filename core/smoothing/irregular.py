@@ -17,13 +17,18 @@ neighbours at most within the width.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from ..checks import all_finite, one_of, real_array, real_number, whole_number
+from ..checks import points as checked_points
 from ..errors import InvalidParameterError
-from .kernels import GAUSSIAN_CUT
+from .kernels import FILTERS, GAUSSIAN_CUT
 
 Array = NDArray[np.float64]
 OVER = ("index", "time", "distance")
+#: Most neighbour visits (points times neighbours within the width, times passes) one
+#: smoothing may take: about a minute of work; a wider filter is refused by name.
+MAX_WORK = 2**30
 
 
 def _support(kind: str, width: float) -> float:
@@ -31,8 +36,9 @@ def _support(kind: str, width: float) -> float:
     return {"box": width / 2.0, "tent": width, "gaussian": GAUSSIAN_CUT * width}[kind]
 
 
-def _weights(kind: str, width: float, offset: Array) -> Array:
-    u = np.abs(offset) / width
+def _weights(kind: str, u: Array) -> Array:
+    """The kernel's weight at offsets ``u`` measured in widths."""
+    u = np.abs(u)
     if kind == "box":
         return (u <= 0.5).astype(np.float64)
     if kind == "tent":
@@ -54,18 +60,57 @@ def local_linear(points: Array, coordinate: Array, kind: str, width: float, pass
     width : float
         In the coordinate's units, positive.
     passes : int
-        Times the smoothing is applied.
+        Times the smoothing is applied, at least 1.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), or none.
+    InvalidParameterError
+        A ``coordinate`` not finite, non-decreasing, one per point; an unknown
+        ``kind``; a ``width`` not positive, or so wide that the work (points times
+        neighbours times passes) passes :data:`MAX_WORK`; ``passes`` not a whole
+        number >= 1.
     """
-    c = np.asarray(coordinate, dtype=np.float64)
-    if c.shape != (len(points),) or not np.isfinite(c).all() or (np.diff(c) < 0).any():
-        raise InvalidParameterError("The coordinate to smooth over must be finite and non-decreasing, one per point.", "over")
-    if not (np.isfinite(width) and width > 0):
+    p = checked_points(points, "points", 1)
+    kind = one_of(kind, "kind", FILTERS)
+    passes = whole_number(passes, "passes", 1)
+    c = real_array(coordinate, "coordinate", finite=False)
+    if c.shape != (len(p),) or not all_finite(c) or (np.diff(c) < 0).any():
+        raise InvalidParameterError(
+            "The coordinate to smooth over (`coordinate`, times or distances) must be finite and non-decreasing, one "
+            "per point.",
+            "coordinate",
+        )
+    if isinstance(width, (int, float, np.integer, np.floating)) and not isinstance(width, bool) and not width > 0:
         raise InvalidParameterError(f"`width` must be positive, got {width!r}.", "width")
+    width = real_number(width, "width")
     reach = _support(kind, width)
     lo = np.searchsorted(c, c - reach, side="left")
     hi = np.searchsorted(c, c + reach, side="right")
     most = int((hi - lo).max())
-    out = np.asarray(points, dtype=np.float64)
+    if most * len(c) * passes > MAX_WORK:
+        raise InvalidParameterError(
+            f"`width` {width:g} takes in up to {most} neighbours of each of {len(c)} points ({passes} pass(es)): more "
+            f"than {MAX_WORK:g} visits; give a narrower width or smooth fewer points at a time.",
+            "width",
+        )
+    return _local_linear(p, c, kind, width, passes, lo, hi, most)
+
+
+def _local_linear(
+    points: Array, c: Array, kind: str, width: float, passes: int, lo: NDArray[np.intp], hi: NDArray[np.intp], most: int
+) -> Array:
+    """:func:`local_linear` of checked arguments, with the neighbour ranges ``lo:hi``.
+
+    Offsets are measured in widths (``d / width``): the fit is the same, and nothing
+    overflows or underflows whatever the coordinate's units.
+    """
+    out = points
     for _ in range(passes):
         s0 = np.zeros(len(c))
         s1 = np.zeros(len(c))
@@ -76,8 +121,8 @@ def local_linear(points: Array, coordinate: Array, kind: str, width: float, pass
             idx = lo + j
             valid = idx < hi
             k = np.where(valid, idx, 0)
-            d = np.where(valid, c[k] - c, 0.0)
-            w = np.where(valid, _weights(kind, width, d), 0.0)
+            d = np.where(valid, (c[k] - c) / width, 0.0)
+            w = np.where(valid, _weights(kind, d), 0.0)
             s0 += w
             s1 += w * d
             s2 += w * d * d
@@ -93,16 +138,30 @@ def local_linear(points: Array, coordinate: Array, kind: str, width: float, pass
     return out
 
 
-def chord_coordinate(points: Array) -> Array:
-    """Distance along the polyline through the points, from the first: shape (n,)."""
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+def chord_coordinate(points: ArrayLike) -> Array:
+    """Distance along the polyline through the points (n, 3), from the first: shape (n,).
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), or none.
+    """
+    p = checked_points(points, "points", 1)
+    d = np.diff(p, axis=0)
+    return np.concatenate([[0.0], np.cumsum(np.sqrt(np.einsum("ij,ij->i", d, d)))])
 
 
-def spacing_varies(coordinate: Array) -> tuple[float, float] | None:
-    """(smallest, largest) typical step when the steps of ``coordinate`` vary enough that
-    smoothing by index would weigh neighbours unevenly (the middle 90 % of steps differing
-    by more than 3 times), else None."""
-    steps = np.diff(np.asarray(coordinate, dtype=np.float64))
+def spacing_varies(coordinate: ArrayLike) -> tuple[float, float] | None:
+    """(smallest, largest) typical step when the steps of ``coordinate`` (n,) vary enough
+    that smoothing by index would weigh neighbours unevenly (the middle 90 % of steps
+    differing by more than 3 times), else None.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``coordinate`` not finite numbers of shape (n,).
+    """
+    steps = np.diff(real_array(coordinate, "coordinate", ndim=1, expected="(n,)"))
     steps = steps[steps > 0]
     if steps.size < 3:
         return None

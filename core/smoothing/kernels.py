@@ -27,7 +27,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+
+from ..checks import MAX_COORDINATE, flag, one_of, real_array, real_number, whole_number
+from ..errors import InvalidParameterError
 
 FILTERS = ("box", "tent", "gaussian")
 FILTER_ENDS = ("clamp", "reflect", "extrapolate")
@@ -35,16 +38,20 @@ GAUSSIAN_CUT = 4.0
 """The Gaussian filter is cut at this many standard deviations (as scipy.ndimage does)."""
 _DIRECT_TAPS = 255
 """Up to this many weights, direct convolution beats the FFT here (measured, 10^6 points)."""
+MAX_WIDTH = 1e6
+"""Widest filter :func:`kernel_weights` makes, in sample steps (a Gaussian of this width
+has 8 million weights)."""
 
 
 def _ramp_moment(kind: str, width: float, c: NDArray[np.float64]) -> NDArray[np.float64]:
     """``F(c) = ∫ (u - c)₊ g(u) du`` for ``c >= 0`` and the filter ``kind`` of ``width``."""
+    # In units of the filter's own size, so that no width underflows or overflows.
     if kind == "box":
         a = width / 2.0
-        return np.where(c >= a, 0.0, (a - c) ** 2 / (4.0 * a))
+        return a * np.clip(1.0 - c / a, 0.0, None) ** 2 / 4.0
     if kind == "tent":
-        return np.where(c >= width, 0.0, (width - np.minimum(c, width)) ** 3 / (6.0 * width * width))
-    z = c / width
+        return width * np.clip(1.0 - c / width, 0.0, None) ** 3 / 6.0
+    z = np.minimum(c / width, 40.0)  # exp(-800) is 0: beyond, z * z would only overflow
     pdf = np.exp(-0.5 * z * z) / math.sqrt(2.0 * math.pi)
     tail = 0.5 * np.array([math.erfc(v / math.sqrt(2.0)) for v in z])
     return width * pdf - c * tail
@@ -57,13 +64,23 @@ def kernel_weights(kind: str, width: float) -> NDArray[np.float64]:
     ----------
     kind : {"box", "tent", "gaussian"}
     width : float
-        In sample steps (see the module), positive.
+        In sample steps (see the module), positive, at most :data:`MAX_WIDTH`.
 
     Returns
     -------
     ndarray, shape (2R + 1,)
         Symmetric, summing to 1.
+
+    Raises
+    ------
+    InvalidParameterError
+        An unknown ``kind``, a ``width`` that is not a positive number up to
+        :data:`MAX_WIDTH`.
     """
+    kind = one_of(kind, "kind", FILTERS)
+    width = real_number(width, "width")
+    if not 0 < width <= MAX_WIDTH:
+        raise InvalidParameterError(f"`width` must be positive and at most {MAX_WIDTH:g} sample steps, got {width:g}.", "width")
     support = {"box": width / 2.0, "tent": width, "gaussian": GAUSSIAN_CUT * width}[kind]
     radius = int(math.ceil(support)) + 1
     # Weights for k = 0 .. radius from F at c = 0 .. radius + 1, and F(-1) = F(1) + 1 by
@@ -81,8 +98,31 @@ def kernel_weights(kind: str, width: float) -> NDArray[np.float64]:
     return w / w.sum()
 
 
-def extend(points: NDArray[np.float64], pad: int, ends: str, closed: bool) -> NDArray[np.float64]:
-    """Points with ``pad`` extra samples before and after, shape (n + 2 pad, 3)."""
+def extend(points: ArrayLike, pad: int, ends: str, closed: bool) -> NDArray[np.float64]:
+    """Points (n, k), n >= 1, with ``pad`` extra samples before and after, shape (n + 2 pad, k).
+
+    Raises
+    ------
+    InvalidParameterError
+        ``points`` not finite numbers of shape (n, k), ``pad`` not a whole number
+        >= 0, ``ends`` not one of :data:`FILTER_ENDS`, ``closed`` not a bool.
+    """
+    p = _rows(points)
+    return _extend(p, whole_number(pad, "pad", 0), one_of(ends, "ends", FILTER_ENDS), flag(closed, "closed"))
+
+
+def _rows(points: ArrayLike) -> NDArray[np.float64]:
+    """Samples (n, k), n >= 1: finite, at most :data:`~..checks.MAX_COORDINATE` in size."""
+    p = real_array(points, "points", ndim=2, expected="(n, k)")
+    if len(p) == 0:
+        raise InvalidParameterError("`points` is empty.", "points")
+    if p.size and max(p.max(), -p.min()) > MAX_COORDINATE:
+        raise InvalidParameterError(f"`points` must be at most {MAX_COORDINATE:g} in size.", "points")
+    return p
+
+
+def _extend(points: NDArray[np.float64], pad: int, ends: str, closed: bool) -> NDArray[np.float64]:
+    """:func:`extend` of checked arguments."""
     if closed:
         return np.pad(points, ((pad, pad), (0, 0)), mode="wrap")
     if ends == "clamp":
@@ -92,22 +132,40 @@ def extend(points: NDArray[np.float64], pad: int, ends: str, closed: bool) -> ND
     return np.pad(points, ((pad, pad), (0, 0)), mode="reflect", reflect_type="odd")
 
 
-def convolve(points: NDArray[np.float64], weights: NDArray[np.float64], ends: str, closed: bool) -> NDArray[np.float64]:
+def convolve(points: ArrayLike, weights: ArrayLike, ends: str, closed: bool) -> NDArray[np.float64]:
     """Filter points with symmetric weights, one pass.
 
     Parameters
     ----------
-    points : ndarray, shape (n, 3)
-    weights : ndarray, shape (2R + 1,)
+    points : array_like, shape (n, k)
+        Finite, ``n >= 1`` (any number of coordinates per sample).
+    weights : array_like, shape (2R + 1,)
+        Finite.
     ends : {"clamp", "reflect", "extrapolate"}
     closed : bool
 
     Returns
     -------
-    ndarray, shape (n, 3)
+    ndarray, shape (n, k)
+
+    Raises
+    ------
+    InvalidParameterError
+        Arguments not as above; the message names the argument.
     """
+    p = _rows(points)
+    w = real_array(weights, "weights", ndim=1, expected="(2R + 1,)")
+    if len(w) % 2 == 0:
+        raise InvalidParameterError(f"`weights` must have an odd length (2R + 1), got {len(w)}.", "weights")
+    if np.abs(w).max() > 1e6:
+        raise InvalidParameterError("`weights` must be at most 1e6 in size (they usually sum to 1).", "weights")
+    return _convolve(p, w, one_of(ends, "ends", FILTER_ENDS), flag(closed, "closed"))
+
+
+def _convolve(points: NDArray[np.float64], weights: NDArray[np.float64], ends: str, closed: bool) -> NDArray[np.float64]:
+    """:func:`convolve` of checked arguments."""
     pad = len(weights) // 2
-    ext = extend(points, pad, ends, closed)
+    ext = _extend(points, pad, ends, closed)
     if len(weights) <= _DIRECT_TAPS:
         cols = np.ascontiguousarray(ext.T)
         return np.stack([np.convolve(cols[d], weights, mode="valid") for d in range(cols.shape[0])], axis=1)

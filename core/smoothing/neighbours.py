@@ -28,7 +28,11 @@ A closed path has no ends: every point uses its wrapped neighbours.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+
+from ..checks import flag, one_of
+from ..checks import points as checked_points
+from ..errors import PathError
 
 AVERAGE_WEIGHTS = np.array([1.0, 2.0, 1.0]) / 4.0
 """Weights of ``p_{i-1}, p_i, p_{i+1}`` in the linear rule."""
@@ -42,20 +46,39 @@ END_WEIGHTS = np.array([1.0 / 6.0, 0.5, 0.5, -1.0 / 6.0])
 CUBIC_ENDS = ("keep", "extrapolate", "follow")
 
 
-def average_pass(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+def _enough(points: ArrayLike, minimum: int, rule: str) -> NDArray[np.float64]:
+    p = checked_points(points, "points")
+    if len(p) < minimum:
+        raise PathError(f"The {rule} rule needs at least {minimum} points, got {len(p)} in `points`.", "points")
+    return p
+
+
+def average_pass(points: ArrayLike, closed: bool) -> NDArray[np.float64]:
     """One pass of the ¼·½·¼ rule.
 
     Parameters
     ----------
-    points : ndarray, shape (n, 3)
-        ``n >= 3``.
+    points : array_like, shape (n, 3)
+        ``n >= 3``, finite.
     closed : bool
         Wrap around (a loop); otherwise the two end points stay.
 
     Returns
     -------
     ndarray, shape (n, 3)
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), or fewer than 3.
+    InvalidParameterError
+        ``closed`` not a bool.
     """
+    return _average_pass(_enough(points, 3, "averaging"), flag(closed, "closed"))
+
+
+def _average_pass(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """:func:`average_pass` of checked points."""
     if closed:
         return 0.5 * points + 0.25 * (np.roll(points, 1, axis=0) + np.roll(points, -1, axis=0))
     out = np.empty_like(points)
@@ -69,13 +92,13 @@ def average_pass(points: NDArray[np.float64], closed: bool) -> NDArray[np.float6
     return out
 
 
-def cubic_pass(points: NDArray[np.float64], closed: bool, ends: str = "keep") -> NDArray[np.float64]:
+def cubic_pass(points: ArrayLike, closed: bool, ends: str = "keep") -> NDArray[np.float64]:
     """One pass of the cubic neighbour rule with the lecture's end rules.
 
     Parameters
     ----------
-    points : ndarray, shape (n, 3)
-        ``n >= 5``.
+    points : array_like, shape (n, 3)
+        ``n >= 5``, finite.
     closed : bool
         Wrap around; ``ends`` is then unused.
     ends : {"keep", "extrapolate", "follow"}
@@ -85,7 +108,20 @@ def cubic_pass(points: NDArray[np.float64], closed: bool, ends: str = "keep") ->
     Returns
     -------
     ndarray, shape (n, 3)
+
+    Raises
+    ------
+    PathError
+        ``points`` not finite numbers of shape (n, 3), or fewer than 5.
+    InvalidParameterError
+        ``closed`` not a bool, ``ends`` not one of the three.
     """
+    ends = one_of(ends, "ends", CUBIC_ENDS)
+    return _cubic_pass(_enough(points, 5, "cubic"), flag(closed, "closed"), ends)
+
+
+def _cubic_pass(points: NDArray[np.float64], closed: bool, ends: str) -> NDArray[np.float64]:
+    """:func:`cubic_pass` of checked arguments."""
     w = CUBIC_WEIGHTS
     if closed:
         return sum(w[k] * np.roll(points, 2 - k, axis=0) for k in range(5))

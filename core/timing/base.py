@@ -17,6 +17,9 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import index_text, real_array
+from ..errors import InvalidParameterError
+
 
 class DistanceFunction(ABC):
     """Base class of distance-time functions ``s(t)``."""
@@ -57,5 +60,16 @@ class DistanceFunction(ABC):
 
 
 def as_time(t: ArrayLike) -> NDArray[np.float64]:
-    """Normalised time clamped to [0, 1] (a function holds its ends outside)."""
-    return np.clip(np.asarray(t, dtype=np.float64), 0.0, 1.0)
+    """Normalised time ``t`` (shape (...)) clamped to [0, 1] (a function holds its ends
+    outside; infinities too).
+
+    Raises
+    ------
+    InvalidParameterError
+        ``t`` not numbers (strings, booleans, ragged rows), or NaN (its index named).
+    """
+    tt = np.clip(real_array(t, "t", finite=False), 0.0, 1.0)
+    # Clamped values sum without overflow: only a NaN makes the sum NaN.
+    if tt.size and np.isnan(np.add.reduce(tt, axis=None)):
+        raise InvalidParameterError(f"`t` is NaN{index_text(np.isnan(tt))}; a time must be a number.", "t")
+    return tt

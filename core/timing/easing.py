@@ -16,6 +16,10 @@ duration):
   behaviour) and ``period`` (fraction of the duration; 0 gives 0.3, or 0.45 for
   in-out).
 
+The speed of ``circ`` is infinite where its curve is vertical (the end of ``in``, the
+start of ``out``, the middle of ``in-out``): :meth:`Easing.derivative` returns ``inf``
+there, the exact one-sided value, and finite values everywhere else.
+
 ``back`` and ``elastic`` go beyond their end points and ``bounce`` bounces back, by
 design; their :attr:`may_reverse` is true.
 """
@@ -28,6 +32,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import real_number
 from ..errors import InvalidParameterError
 from .base import DistanceFunction, as_time
 
@@ -79,15 +84,19 @@ class Easing(DistanceFunction):
     description: ClassVar[str] = "Blender's easing (Graph Editor interpolation modes)"
 
     def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise InvalidParameterError(f"Unknown easing {self.kind!r}; choose one of {', '.join(KINDS)}.", "kind")
-        if self.mode not in MODES:
+        if not isinstance(self.kind, str) or self.kind not in KINDS:
+            raise InvalidParameterError(f"Unknown easing {self.kind!r} (`kind`); choose one of {', '.join(KINDS)}.", "kind")
+        if not isinstance(self.mode, str) or self.mode not in MODES:
             raise InvalidParameterError(f"`mode` must be one of {', '.join(MODES)}, got {self.mode!r}.", "mode")
         for name in ("overshoot", "amplitude", "period"):
-            if not np.isfinite(getattr(self, name)):
+            value = getattr(self, name)
+            if isinstance(value, (float, np.floating)) and not np.isfinite(value):
                 raise InvalidParameterError(f"`{name}` must be finite.", name)
+            object.__setattr__(self, name, real_number(value, name))
         if self.amplitude < 0 or self.period < 0:
-            raise InvalidParameterError("`amplitude` and `period` must not be negative.", "period")
+            raise InvalidParameterError(
+                "`amplitude` and `period` must not be negative.", "amplitude" if self.amplitude < 0 else "period"
+            )
         # Past these the curves are numerically meaningless (2^(10x) sin(x/period)
         # overflows; a huge overshoot cancels every digit of the distance).
         if 0 < self.period < 1e-4:

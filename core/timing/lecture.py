@@ -14,6 +14,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import real_number
 from ..errors import InvalidParameterError
 from .base import DistanceFunction, as_time
 
@@ -50,9 +51,12 @@ class SineEase(DistanceFunction):
         return 0.5 * np.pi * np.sin(np.pi * as_time(t))
 
 
-def _in_open_unit(name: str, value: float) -> None:
-    if not 0.0 < value < 1.0:
-        raise InvalidParameterError(f"`{name}` must be between 0 and 1 (exclusive), got {value:g}.", name)
+def _in_open_unit(name: str, value: object) -> float:
+    """A fraction of the time strictly between 0 and 1, as a float."""
+    number = real_number(value, name)
+    if not 0.0 < number < 1.0:
+        raise InvalidParameterError(f"`{name}` must be between 0 and 1 (exclusive), got {number:g}.", name)
+    return number
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,8 +75,8 @@ class SineCruise(DistanceFunction):
     description: ClassVar[str] = "Sine ease in, cruise at constant speed, sine ease out"
 
     def __post_init__(self) -> None:
-        _in_open_unit("k1", self.k1)
-        _in_open_unit("k2", self.k2)
+        object.__setattr__(self, "k1", _in_open_unit("k1", self.k1))
+        object.__setattr__(self, "k2", _in_open_unit("k2", self.k2))
         if self.k1 > self.k2:
             raise InvalidParameterError(
                 f"`k1` ({self.k1:g}) must not be after `k2` ({self.k2:g}): the cruise runs from k1 to k2.", "k1"
@@ -133,8 +137,8 @@ class Parabolic(DistanceFunction):
     description: ClassVar[str] = "Constant acceleration, cruise, constant deceleration"
 
     def __post_init__(self) -> None:
-        _in_open_unit("t1", self.t1)
-        _in_open_unit("t2", self.t2)
+        object.__setattr__(self, "t1", _in_open_unit("t1", self.t1))
+        object.__setattr__(self, "t2", _in_open_unit("t2", self.t2))
         if self.t1 > self.t2:
             raise InvalidParameterError(
                 f"`t1` ({self.t1:g}) must not be after `t2` ({self.t2:g}): the cruise runs from t1 to t2.", "t1"
@@ -144,13 +148,17 @@ class Parabolic(DistanceFunction):
         tt = as_time(t)
         t1, t2 = self.t1, self.t2
         v0 = 2.0 / (1.0 - t1 + t2)
-        accel = v0 * tt * tt / (2 * t1)
-        cruise = v0 * t1 / 2 + v0 * (tt - t1)
-        decel = v0 * t1 / 2 + v0 * (t2 - t1) + (v0 - 0.5 * v0 * (tt - t2) / (1 - t2)) * (tt - t2)
-        return np.select([tt < t1, tt < t2], [accel, cruise], decel)
+        # Pieces are evaluated everywhere and selected: outside its own range a piece
+        # may overflow for a t1 near 0 (tt**2 / t1), which is discarded.
+        with np.errstate(over="ignore", invalid="ignore"):
+            accel = v0 * tt * (tt / (2 * t1))
+            cruise = v0 * t1 / 2 + v0 * (tt - t1)
+            decel = v0 * t1 / 2 + v0 * (t2 - t1) + (v0 - 0.5 * v0 * (tt - t2) / (1 - t2)) * (tt - t2)
+            return np.select([tt < t1, tt < t2], [accel, cruise], decel)
 
     def derivative(self, t: ArrayLike) -> NDArray[np.float64]:
         tt = as_time(t)
         t1, t2 = self.t1, self.t2
         v0 = 2.0 / (1.0 - t1 + t2)
-        return np.select([tt < t1, tt < t2], [v0 * tt / t1, np.full_like(tt, v0)], v0 - v0 * (tt - t2) / (1 - t2))
+        with np.errstate(over="ignore", invalid="ignore"):  # as in value
+            return np.select([tt < t1, tt < t2], [v0 * (tt / t1), np.full_like(tt, v0)], v0 - v0 * (tt - t2) / (1 - t2))

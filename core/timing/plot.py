@@ -9,7 +9,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..checks import whole_number
+from ..errors import InvalidParameterError
 from .base import DistanceFunction
+
+#: Largest side of the picture, pixels.
+MAX_SIDE = 4096
 
 BACKGROUND = (0.09, 0.09, 0.10, 1.0)
 GRID = (0.22, 0.22, 0.24, 1.0)
@@ -36,12 +41,23 @@ def plot_pixels(timing: DistanceFunction, width: int = 160, height: int = 80) ->
     ----------
     timing : DistanceFunction
     width, height : int
+        1 to :data:`MAX_SIDE` pixels.
 
     Returns
     -------
     ndarray, shape (height, width, 4)
         Row 0 is the top; values in [0, 1].
+
+    Raises
+    ------
+    InvalidParameterError
+        ``timing`` not a :class:`~.base.DistanceFunction`, a side not a whole number
+        in range.
     """
+    if not isinstance(timing, DistanceFunction):
+        raise InvalidParameterError(f"`timing` must be a DistanceFunction, got {type(timing).__name__}.", "timing")
+    width = whole_number(width, "width", 1, MAX_SIDE)
+    height = whole_number(height, "height", 1, MAX_SIDE)
     img = np.empty((height, width, 4))
     img[:] = BACKGROUND
     for frac in (0.0, 0.25, 0.5, 0.75, 1.0):

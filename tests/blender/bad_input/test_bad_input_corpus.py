@@ -421,7 +421,7 @@ def nan_nurbs_weight(tmp):
     return Run(later(pathglide.bake, drone(), path, frames=(1, 10)))
 
 
-@case(REJECT, r"Spline 0 of the curve 'Path': .*non-finite coordinate")
+@case(REJECT, r"The path 'Path' has a non-finite location, rotation or scale")
 def nan_in_the_curve_objects_location(tmp):
     path = s_curve()
     path.location = (NAN, 0, 0)

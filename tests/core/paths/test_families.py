@@ -261,7 +261,7 @@ def test_repeated_points_are_dropped_and_reported():
     [
         (lambda: through_points(np.zeros((3, 3)), "spline"), "Unknown family 'spline'"),
         (lambda: through_points(np.zeros((1, 3)), "linear"), "at least 2 points"),
-        (lambda: through_points([[0, 0, 0], [np.nan, 0, 0]], "linear"), "Point 1 is not finite"),
+        (lambda: through_points([[0, 0, 0], [np.nan, 0, 0]], "linear"), "Point 1 of `points` is not finite"),
         (lambda: through_points(random_points(1), "catmull-rom", parameterisation="funky"), "`parameterisation` must be"),
         (lambda: through_points(random_points(1), "lagrange", cyclic=True), "cannot make a closed path"),
         (lambda: through_points(random_points(1), "bspline", degree=0), "`degree` must be a whole number at least 1"),

@@ -29,8 +29,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 from strategies import examples, seeds
 
+from pathglide.core import checks as C
 from pathglide.core.errors import PathglideError
-from pathglide.core.rotations import checks as C
 from pathglide.core.rotations import frames as F
 from pathglide.core.rotations import matrices as M
 from pathglide.core.rotations import quaternion as Q
