@@ -27,6 +27,7 @@ CORE_LAYERS: list[set[str]] = [
     {"core.arclength"},
     {"core.tracks"},
     {"core.smoothing"},
+    {"core.surfaces"},
     {"core.orientation"},
     {"core.motion"},
     {"core.requests"},
