@@ -9,6 +9,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Literal
 
+from .errors import InvalidParameterError
+
 Level = Literal["INFO", "WARNING"]
 
 
@@ -27,6 +29,12 @@ class Message:
 
     level: Level
     text: str
+
+    def __post_init__(self) -> None:
+        if self.level not in ("INFO", "WARNING"):
+            raise InvalidParameterError(f"`level` must be INFO or WARNING, got {self.level!r}.", "level")
+        if not isinstance(self.text, str):
+            raise InvalidParameterError(f"`text` must be text (a str), got {type(self.text).__name__}.", "text")
 
     @classmethod
     def info(cls, text: str) -> Message:

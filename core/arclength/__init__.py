@@ -66,13 +66,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import parameters
+from ..checks import parameters, whole_number
 from ..errors import InvalidParameterError
 from ..paths.path import Path
 from .closed_form import ClosedForm, quadratic_coefficients
 from .frames import piece_frames
 from .inverse import INVERSE_METHODS, InverseInterpolant, solve
-from .measure import MAX_INTERVALS, MIN_TOLERANCE, Measure, check_tolerance
+from .measure import MAX_INTERVALS, MAX_TABLE_SIZE, MIN_TOLERANCE, Measure, check_tolerance
 from .quadrature import GaussLegendre
 from .tables import AdaptiveSubdivision, ChordTable, Tabulated
 
@@ -102,18 +102,28 @@ METHOD_OPTIONS = {
 }
 
 
+def _check_quadrature_options(order: object = 8, intervals: object = 4, max_level: object = 30) -> None:
+    """The options ``auto`` passes to the adaptive quadrature, checked as it checks them."""
+    whole_number(order, "order", 2, 100)
+    whole_number(intervals, "intervals", 1, MAX_TABLE_SIZE)
+    whole_number(max_level, "max_level", 0, 60)
+
+
 def _build(path: Path, tolerance: float, method: str, options: dict[str, Any]) -> Measure:
-    if method not in METHOD_OPTIONS:
-        raise InvalidParameterError(f"Unknown arc-length method {method!r}; choose one of: {', '.join(METHODS)}.", "method")
+    if not isinstance(method, str) or method not in METHOD_OPTIONS:
+        raise InvalidParameterError(
+            f"Unknown arc-length `method` {method!r}; choose one of: {', '.join(METHODS)}.", "method"
+        )
     unknown = sorted(set(options) - set(METHOD_OPTIONS[method]))
     if unknown:
         takes = ", ".join(METHOD_OPTIONS[method]) or "no options"
         raise InvalidParameterError(
-            f"Arc-length method {method!r} has no option {unknown[0]!r}; it takes {takes}.", unknown[0]
+            f"Arc-length method {method!r} has no option `{unknown[0]}`; it takes {takes}.", unknown[0]
         )
     frames = piece_frames(path)
     if method == "auto":
         if quadratic_coefficients(path, frames) is not None:
+            _check_quadrature_options(**options)  # checked even where the closed form answers
             return ClosedForm(path, frames=frames)
         return GaussLegendre(path, tolerance, **options, frames=frames)
     if method == "table-linear":
@@ -183,8 +193,12 @@ class ArcLength:
         inverse: str = "hybrid",
         **options: object,
     ) -> None:
+        if not isinstance(path, Path):
+            raise InvalidParameterError(
+                f"`path` must be a path (a Path such as BezierPath), got {type(path).__name__}.", "path"
+            )
         self.tolerance = check_tolerance(tolerance)
-        if inverse not in INVERSE_METHODS:
+        if not isinstance(inverse, str) or inverse not in INVERSE_METHODS:
             raise InvalidParameterError(
                 f"`inverse` must be one of {', '.join(INVERSE_METHODS)}, got {inverse!r}.", "inverse"
             )

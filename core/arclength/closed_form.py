@@ -70,7 +70,7 @@ class ClosedForm(Measure):
         coeffs = quadratic_coefficients(path, self.frame)
         if coeffs is None:
             raise InvalidParameterError(
-                "The closed-form arc length needs a path of quadratic (or straight) pieces; "
+                "`method` 'closed-form' needs a path of quadratic (or straight) pieces; "
                 "use 'auto' or a numerical method for cubics.",
                 "method",
             )

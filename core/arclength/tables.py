@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import whole_number
+from ..checks import parameters, real_array, whole_number
 from ..errors import InvalidParameterError, PathError
 from ..paths.path import Path
 from .frames import EPS, Frames, PolynomialFrames
@@ -534,23 +534,27 @@ class Tabulated(_InterpolatedTable):
     name = "table"
 
     def __init__(self, u: ArrayLike, s: ArrayLike) -> None:
-        uu = np.array(u, dtype=np.float64)
-        ss = np.array(s, dtype=np.float64)
-        if uu.ndim != 1 or uu.shape != ss.shape or len(uu) < 2:
-            raise PathError("An arc-length table needs two equal-length columns with at least two rows.", "table")
+        uu = np.array(real_array(u, "u", ndim=1, expected="(n,)", finite=False, error=PathError))
+        ss = np.array(real_array(s, "s", ndim=1, expected="(n,)", finite=False, error=PathError))
+        if uu.shape != ss.shape or len(uu) < 2:
+            raise PathError(
+                "An arc-length table needs two equal-length columns with at least two rows: "
+                f"`u` has {len(uu)}, `s` {len(ss)}.",
+                "s" if len(uu) >= 2 else "u",
+            )
         for name, col in (("u", uu), ("s", ss)):
             bad = np.flatnonzero(~np.isfinite(col))
             if bad.size:
-                raise PathError(f"Row {int(bad[0])} of the arc-length table has a non-finite {name}.", "table")
+                raise PathError(f"Row {int(bad[0])} of the arc-length table has a non-finite `{name}`.", name)
         for name, col, strict in (("u", uu, True), ("s", ss, False)):
             step = np.diff(col)
             bad = np.flatnonzero(step <= 0 if strict else step < 0)
             if bad.size:
                 i = int(bad[0]) + 1
                 raise PathError(
-                    f"The arc-length table is not monotone at row {i}: {name} = {col[i]:g} after {col[i - 1]:g} "
+                    f"The arc-length table is not monotone at row {i}: `{name}` = {col[i]:g} after {col[i - 1]:g} "
                     f"(u = {uu[i]:g}). Check that row for a misprint.",
-                    "table",
+                    name,
                 )
         self.path = None  # type: ignore[assignment]  # a table read from numbers has no path
         self.knots, self.cumulative = uu, ss
@@ -560,9 +564,9 @@ class Tabulated(_InterpolatedTable):
         self._slope = np.diff(ss) / np.diff(uu)
 
     def s_of_u(self, u: ArrayLike) -> NDArray[np.float64]:
-        uu = np.clip(np.asarray(u, dtype=np.float64), self.knots[0], self.knots[-1])
+        uu = np.clip(parameters(u, "u"), self.knots[0], self.knots[-1])
         return self.s_in_interval(self.interval_of_u(uu), uu)
 
     def u_of_s(self, s: ArrayLike) -> NDArray[np.float64]:
-        ss = np.clip(np.asarray(s, dtype=np.float64), self.cumulative[0], self.cumulative[-1])
+        ss = np.clip(parameters(s, "s"), self.cumulative[0], self.cumulative[-1])
         return self.linear_inverse(ss)

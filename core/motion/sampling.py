@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..arclength import ArcLength
+from ..checks import real_array
 from ..errors import InvalidParameterError
 from ..messages import Message, frame_ranges_text
 from ..orientation import Orientation, OrientationInputs, orient
@@ -77,7 +78,8 @@ class MotionSpec:
                 )
         if self.frame_end <= self.frame_start:
             raise InvalidParameterError(
-                f"The end frame ({self.frame_end}) must be after the start frame ({self.frame_start}).",
+                f"The end frame ({self.frame_end}) must be after the start frame ({self.frame_start}): "
+                "`frame_end` must be greater than `frame_start`.",
                 "frame_end",
             )
         if not isinstance(self.timing, DistanceFunction):
@@ -103,11 +105,11 @@ class MotionSpec:
         ui, _ = parse_axis(self.up_axis, "up_axis")
         if fi == ui:
             raise InvalidParameterError(
-                f"The forward axis ({self.forward_axis}) and the up axis ({self.up_axis}) must differ.",
+                f"The forward axis ({self.forward_axis}) and the up axis ({self.up_axis}) must differ (`up_axis`).",
                 "up_axis",
             )
-        up = np.asarray(self.world_up, dtype=np.float64)
-        if up.shape != (3,) or not np.isfinite(up).all() or not np.linalg.norm(up) > 0:
+        up = real_array(self.world_up, "world_up", (3,), "(3,)", ndim=1)
+        if not np.abs(up).max() > 0:
             raise InvalidParameterError(f"`world_up` must be a non-zero 3D vector, got {self.world_up!r}.", "world_up")
 
     @property
@@ -242,6 +244,16 @@ def sample(
         ``look_at`` missing or of the wrong shape; the target coincides with the
         object on every frame.
     """
+    if not isinstance(path, Path):
+        raise InvalidParameterError(f"`path` must be a Path (such as BezierPath), got {type(path).__name__}.", "path")
+    if not isinstance(spec, MotionSpec):
+        raise InvalidParameterError(f"`spec` must be a MotionSpec, got {type(spec).__name__}.", "spec")
+    if arclength is not None and not isinstance(arclength, ArcLength):
+        raise InvalidParameterError(
+            f"`arclength` must be an ArcLength of `path`, got {type(arclength).__name__}.", "arclength"
+        )
+    if inputs is not None and not isinstance(inputs, OrientationInputs):
+        raise InvalidParameterError(f"`inputs` must be OrientationInputs, got {type(inputs).__name__}.", "inputs")
     table = arclength if arclength is not None else ArcLength(path)
     if table.path is not path:
         raise InvalidParameterError("`arclength` was prepared for a different path.", "arclength")
@@ -280,7 +292,7 @@ def sample(
     u = table.u_of_s(distances)
     positions = path.evaluate(u)
     if look_at is not None:
-        inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=np.asarray(look_at, dtype=np.float64))
+        inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=real_array(look_at, "look_at", finite=False))
     oriented = orient(
         table, u, distances, positions, frames, times, spec.orientation,
         fps=spec.fps, forward_axis=spec.forward_axis, up_axis=spec.up_axis, world_up=spec.world_up, inputs=inputs,

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..arclength import ArcLength
+from ..checks import real_array
 from ..errors import InvalidParameterError
 from .targets import points_at_fraction
 
@@ -51,6 +52,28 @@ class OrientationInputs:
     up_path: ArcLength | None = None
     tilt: Array | None = None
 
+    def __post_init__(self) -> None:
+        for name in ("look_at", "up", "up_points"):
+            value = getattr(self, name)
+            if value is not None:
+                a = real_array(value, name, finite=False)
+                finite = bool(np.isfinite(a).all())
+                if a.ndim not in (1, 2) or a.shape[-1] != 3 or not finite:
+                    raise InvalidParameterError(
+                        f"`{name}` must be a finite point or direction, shape (3,) or (F, 3), got shape {a.shape}"
+                        + ("" if finite else " with non-finite values") + ".",
+                        name,
+                    )
+                setattr(self, name, a)
+        if self.tilt is not None:
+            self.tilt = real_array(self.tilt, "tilt", (), "(m + 1,)", ndim=1)
+        for name in ("look_at_path", "up_path"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, ArcLength):
+                raise InvalidParameterError(
+                    f"`{name}` must be an ArcLength (the curve's table), got {type(value).__name__}.", name
+                )
+
 
 def checked_vectors(value: ArrayLike, count: int, name: str) -> Array:
     """``value`` as one point or direction, shape (3,), or one per sample, (count, 3).
@@ -60,7 +83,7 @@ def checked_vectors(value: ArrayLike, count: int, name: str) -> Array:
     InvalidParameterError
         Another shape, or non-finite values; the message names ``name``.
     """
-    a = np.asarray(value, dtype=np.float64)
+    a = real_array(value, name, finite=False)
     if a.shape not in ((3,), (count, 3)) or not np.isfinite(a).all():
         raise InvalidParameterError(
             f"`{name}` must be a finite point or direction, shape (3,) or ({count}, 3), got shape {a.shape}"

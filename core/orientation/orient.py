@@ -18,9 +18,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..arclength import ArcLength
+from ..checks import parameters, points, real_array, real_number
 from ..errors import InvalidParameterError
 from ..messages import Message
-from ..rotations.frames import fill_from_neighbours, rotation_from_forward_up
+from ..rotations.frames import fill_from_neighbours, parse_axis, rotation_from_forward_up
 from .context import OrientationContext, frames_text
 from .inputs import OrientationInputs, up_reference
 from .method import method_named
@@ -112,6 +113,29 @@ def orient(
         A look-at target missing or at the object on every frame; ``keys`` without
         keys, or bad keys.
     """
+    if not isinstance(table, ArcLength):
+        raise InvalidParameterError(f"`table` must be an ArcLength, got {type(table).__name__}.", "table")
+    if not isinstance(spec, Orientation):
+        raise InvalidParameterError(f"`spec` must be an Orientation, got {type(spec).__name__}.", "spec")
+    if inputs is not None and not isinstance(inputs, OrientationInputs):
+        raise InvalidParameterError(f"`inputs` must be OrientationInputs, got {type(inputs).__name__}.", "inputs")
+    u = parameters(u, "u")
+    if u.ndim != 1 or len(u) == 0:
+        raise InvalidParameterError(f"`u` must have shape (F,) with F >= 1, got {u.shape}.", "u")
+    count = len(u)
+    s, frames, times = (real_array(a, name, (), f"({count},)", ndim=1) for a, name in ((s, "s"), (frames, "frames"), (times, "times")))
+    positions = points(positions, "positions", error=InvalidParameterError)
+    for a, name in ((s, "s"), (frames, "frames"), (times, "times"), (positions, "positions")):
+        if len(a) != count:
+            raise InvalidParameterError(f"`{name}` has {len(a)} samples; `u` has {count}, one per sample.", name)
+    if not np.isfinite(u).all():
+        raise InvalidParameterError("`u` must be finite parameters of the samples.", "u")
+    fps = real_number(fps, "fps")
+    if fps <= 0:
+        raise InvalidParameterError(f"`fps` must be a positive number of frames per second, got {fps!r}.", "fps")
+    parse_axis(forward_axis, "forward_axis")
+    parse_axis(up_axis, "up_axis")
+    world_up = real_array(world_up, "world_up", (3,), "(3,)", ndim=1)
     inputs = inputs or OrientationInputs()
     messages: list[Message] = []
     up = up_reference(inputs, positions, s / table.length, np.asarray(world_up, dtype=np.float64))

@@ -213,7 +213,8 @@ class Orientation:
                 raise InvalidParameterError(f"`{name}` must be one of {', '.join(allowed)}, got {value!r}.", name)
         if self.method != "keys" and self.keys:
             raise InvalidParameterError(
-                f"Orientation keys are used by the 'keys' orientation, not {self.method!r}.", "orientation_keys"
+                f"Orientation keys are used by the 'keys' orientation, not {self.method!r} (`orientation_keys`).",
+                "orientation_keys"
             )
         if self.keys is not None:
             object.__setattr__(self, "keys", _rows(

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import checks
 from ..checks import all_finite, flag, real_array
 from ..errors import PathError
 from .path import PolynomialPath, _affine, _check_finite, bernstein_to_power
@@ -95,9 +96,14 @@ class BezierPath(PolynomialPath):
             )
         if len(arrays[0]) < 2:
             raise PathError(
-                f"A path needs at least two points, got {len(arrays[0])}.", "points"
+                f"A path needs at least two points, got {len(arrays[0])} in `points`.", "points"
             )
-        p, hl, hr = arrays  # their coordinates are checked as the segments' (non-finite ones named)
+        for a, name in zip(arrays, ("points", "handles_left", "handles_right")):  # the first bad point named
+            if not all_finite(a):
+                i = int(np.flatnonzero(~np.isfinite(a).all(axis=1))[0])
+                raise PathError(f"Point {i} of `{name}` has a non-finite coordinate (NaN or inf).", name)
+            checks.points(a, name)  # and none beyond MAX_COORDINATE
+        p, hl, hr = arrays
         nxt = np.roll(np.arange(len(p)), -1)
         count = len(p) if cyclic else len(p) - 1
         idx, idx_next = np.arange(count), nxt[:count]
@@ -125,10 +131,11 @@ class BezierPath(PolynomialPath):
         if p.ndim != 2 or p.shape[1:] != (3,):
             raise PathError(f"`points` must have shape (n, 3), got {p.shape}.", "points")
         if len(p) < 2:
-            raise PathError(f"A path needs at least two points, got {len(p)}.", "points")
+            raise PathError(f"A path needs at least two points, got {len(p)} in `points`.", "points")
         if not all_finite(p):
             i = int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])
             raise PathError(f"Point {i} of `points` has a non-finite coordinate (NaN or inf).", "points")
+        checks.points(p, "points")  # and none beyond MAX_COORDINATE (the point named)
         q = np.concatenate([p, p[:1]]) if cyclic else p
         a, b = q[:-1], q[1:]
         control = np.stack([a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b], axis=1)

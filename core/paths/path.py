@@ -177,7 +177,9 @@ def _check_finite(coeffs: NDArray[np.float64], what: str) -> None:
     axes = tuple(range(1, coeffs.ndim))
     bad = ~np.isfinite(coeffs).all(axis=axes)
     if bad.any():
-        raise PathError(f"Segment {int(np.flatnonzero(bad)[0])} has a non-finite coordinate (NaN or inf).", what)
+        raise PathError(
+            f"Segment {int(np.flatnonzero(bad)[0])} has a non-finite coordinate (NaN or inf) in `{what}`.", what
+        )
     big = int(np.flatnonzero((np.abs(coeffs) > MAX_COORDINATE).any(axis=axes))[0])
     raise PathError(
         f"Segment {big} has a coordinate of {float(np.abs(coeffs[big]).max()):.3g}; `{what}` must be at most "

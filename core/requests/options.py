@@ -24,6 +24,7 @@ from ..motion.sampling import MotionSpec
 from ..orientation import Orientation
 from ..orientation.up import UpReference
 from ..paths.families import Family
+from ..registry import did_you_mean
 from ..rotations.frames import parse_axis
 from ..timing import DistanceFunction, SineEase
 from ..tracks.track_fit import GAP_MODES
@@ -255,7 +256,8 @@ class BakeOptions:
         keyed = self.orientation_keys is not None or self.orientation_keys_object is not None
         if keyed and method != "keys":
             raise InvalidParameterError(
-                f"Orientation keys are used by the 'keys' orientation, but orientation is {method!r}.", "orientation_keys"
+                f"Orientation keys are used by the 'keys' orientation, but orientation is {method!r} (`orientation_keys`).",
+                "orientation_keys"
             )
         if method == "keys" and not keyed:
             raise InvalidParameterError(
@@ -362,7 +364,14 @@ class BakeOptions:
         )
 
     def replaced(self, **changes: Any) -> BakeOptions:
-        """A copy with some fields changed (checked again)."""
+        """A copy with some fields changed (checked again); an unknown field is an error
+        naming it (and the closest field)."""
+        fields = {f.name for f in dataclasses.fields(self)}
+        for name in changes:
+            if name not in fields:
+                raise InvalidParameterError(
+                    f"BakeOptions has no option `{name}`{did_you_mean(name, sorted(fields), 'options')}.", name
+                )
         return dataclasses.replace(self, **changes)
 
     # ------------------------------------------------------------------ mappings

@@ -26,7 +26,7 @@ from typing import Any, Generic, TypeVar
 
 import numpy as np
 
-from ..errors import InvalidParameterError
+from ..errors import InvalidParameterError, SpecError
 from ..motion.sampling import MAX_FRAME
 from ..orientation import Orientation
 from ..orientation.up import UpReference, parse_up, up_text
@@ -457,7 +457,12 @@ class Table(Value[Rows]):
 
     def from_data(self, value: Any, name: str, base_dir: Path | None = None) -> Rows:
         if isinstance(value, (str, Path)):
-            return self.read((base_dir or Path(".")) / value, name)
+            try:
+                return self.read((base_dir or Path(".")) / value, name)
+            except SpecError as error:
+                if f"`{name}`" in str(error):
+                    raise
+                raise SpecError(f"`{name}`: {error}", name) from None
         if isinstance(value, np.ndarray):
             value = value.tolist()
         if isinstance(value, (list, tuple)) and not all(isinstance(r, (list, tuple, np.ndarray)) for r in value):

@@ -16,6 +16,7 @@ distance holds its first or last value.
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
@@ -347,10 +348,17 @@ class VelocitySketch(DistanceFunction):
                 f"to the path (`{name}`).",
                 name,
             )
+        scale = 1.0 / net / peak
+        if not math.isfinite(scale):  # velocities so small (subnormal) that the scale overflows
+            raise InvalidParameterError(
+                f"The velocity sketch's velocities are too small to be scaled to the path (the largest is {peak:g}); "
+                f"give them in larger units (`{name}`).",
+                name,
+            )
         object.__setattr__(self, "_t", t)
         object.__setattr__(self, "_v", shape / net)  # the scaled sketch: the speed ds/dt itself
         object.__setattr__(self, "_area", area / net)
-        object.__setattr__(self, "_scale", 1.0 / net / peak)
+        object.__setattr__(self, "_scale", scale)
         object.__setattr__(self, "_reverse", bool((v < 0).any()))
 
     @property

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import warnings
 
 import numpy as np
@@ -50,12 +51,19 @@ def outcome(fn, *args, **kwargs):
             return None, error
 
 
+def names_parameter(error) -> bool:
+    """The message names the error's parameter: in backticks, or as the word a
+    registry's messages use (``Unknown timing 'warp'``)."""
+    text, name = str(error), error.parameter
+    return name is not None and (f"`{name}`" in text or re.search(rf"\b{re.escape(name)}\b", text) is not None)
+
+
 def refused(error, names):
     """The error exists, and names one of ``names`` as its parameter and in its message."""
     names = {names} if isinstance(names, str) else set(names)
     assert error is not None, f"a corrupted {sorted(names)} was accepted"
     assert error.parameter in names, (error.parameter, sorted(names), str(error))
-    assert f"`{error.parameter}`" in str(error), str(error)
+    assert names_parameter(error), str(error)
     return error
 
 
@@ -107,7 +115,7 @@ def judged(result, error, where="result"):
     if error is None:
         finite_everywhere(result, where)
     else:
-        assert error.parameter is None or f"`{error.parameter}`" in str(error) or error.parameter in str(error), str(error)
+        assert error.parameter is None or names_parameter(error), str(error)
     return result
 
 
@@ -123,11 +131,13 @@ def dress(draw, a, allow_int=True):
     """The float64 array ``a`` as float64, float32, ints or nested lists (when exact enough:
     float32 and ints only where they keep the value to 1e-6 of its size)."""
     a = np.asarray(a, dtype=np.float64)
-    kinds = ["float64", "list"]
-    if a.size and np.allclose(a.astype(np.float32), a, rtol=0, atol=1e-7 * (np.abs(a).max() or 1.0)) and np.abs(
-        a
-    ).max() < 1e30:
-        kinds.append("float32")
+    kinds = ["float64"] if a.size == 0 and a.ndim > 1 else ["float64", "list"]  # [[]] would lose the shape
+    if a.size and np.abs(a).max() < 1e30:
+        columns = a.reshape(-1, a.shape[-1]) if a.ndim else a.reshape(1, 1)
+        spreads = np.ptp(columns, axis=0)
+        spread = float(spreads[spreads > 0].min()) if (spreads > 0).any() else float(np.abs(a).max()) or 1.0
+        if np.abs(a.astype(np.float32) - a).max() <= 1e-6 * spread:  # float32 keeps the points apart
+            kinds.append("float32")
     if allow_int and a.size and np.abs(a).max() < 1e15 and np.array_equal(np.rint(a), a):
         kinds.append("int")
     kind = draw(st.sampled_from(kinds))

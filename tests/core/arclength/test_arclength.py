@@ -131,9 +131,9 @@ def test_bad_order_is_rejected():
 
 
 def test_options_a_method_does_not_take_are_named():
-    with pytest.raises(InvalidParameterError, match="'auto' has no option 'foo'"):
+    with pytest.raises(InvalidParameterError, match="'auto' has no option `foo`"):
         ArcLength(s_curve(), foo=1)
-    with pytest.raises(InvalidParameterError, match="'closed-form' has no option 'samples'; it takes no options"):
+    with pytest.raises(InvalidParameterError, match="'closed-form' has no option `samples`; it takes no options"):
         ArcLength(s_curve(), method="closed-form", samples=4)
 
 
@@ -250,9 +250,9 @@ def test_auto_takes_the_closed_form_or_adaptive_quadrature():
     assert table.method == "closed-form"
     want = np.linalg.norm(np.diff(poly.control[:, [0, 3]], axis=1)[:, 0], axis=1).sum()
     assert table.length == pytest.approx(want, rel=1e-15)
-    with pytest.raises(InvalidParameterError, match="closed-form arc length needs a path of quadratic"):
+    with pytest.raises(InvalidParameterError, match="`method` .closed-form. needs a path of quadratic"):
         ArcLength(s_curve(), method="closed-form")
-    with pytest.raises(InvalidParameterError, match="Unknown arc-length method 'simpson'"):
+    with pytest.raises(InvalidParameterError, match="Unknown arc-length `method` 'simpson'"):
         ArcLength(s_curve(), method="simpson")
     with pytest.raises(InvalidParameterError, match="`inverse` must be one of"):
         ArcLength(s_curve(), inverse="regula-falsi")
@@ -275,7 +275,7 @@ def test_the_lecture_table_with_row_12_corrected():
 
 
 def test_the_lecture_table_as_printed_is_refused():
-    with pytest.raises(PathError, match=r"not monotone at row 12: s = 0.15 after 0.9 \(u = 0.6\)"):
+    with pytest.raises(PathError, match=r"not monotone at row 12: `s` = 0.15 after 0.9 \(u = 0.6\)"):
         Tabulated(LECTURE_U, LECTURE_G)
 
 
