@@ -25,6 +25,7 @@ _LAZY = {
     "bake": ".addon.api",
     "clear_bake": ".addon.api",
     "smooth": ".addon.api",
+    "surface_path": ".addon.api",
     "BakeError": ".addon.bake",
     "main": ".addon.cli",
 }

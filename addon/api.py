@@ -1,7 +1,9 @@
-"""The Python API for scripted scene setup: ``pathglide.bake``, ``pathglide.clear_bake``, ``pathglide.smooth``.
+"""The Python API for scripted scene setup: ``pathglide.bake``, ``pathglide.clear_bake``,
+``pathglide.smooth``, ``pathglide.surface_path``.
 
 The keywords are the options of the schema (:mod:`...core.requests.options` for a
-bake, :mod:`...core.requests.smooth` for smoothing), the same names as the shot files'
+bake, :mod:`...core.requests.smooth` for smoothing, :mod:`...core.requests.surface_path`
+for surface paths), the same names as the shot files'
 keys and the command line's flags; the signatures and the parameter lists of the
 docstrings below are made from it.  A keyword takes its typed value
 (``orientation=Orientation("rmf", bank=1)``) or its text (``orientation="rmf:bank=1"``);
@@ -23,7 +25,7 @@ from __future__ import annotations
 import inspect
 import os
 from collections.abc import Iterable, Mapping
-from typing import Any
+from typing import Any, NamedTuple
 
 import bpy
 import numpy as np
@@ -33,10 +35,12 @@ from ..core.requests.options import OPTIONS, read_options
 from ..core.requests.presets import find_preset
 from ..core.requests.report import BakeReport
 from ..core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
+from ..core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOptions
 from .bake import BakeRequest, resolve_objects
 from .bake import bake as _bake
 from .bake import clear_bake as _clear_bake
 from .bake.smooth import smooth_as_asked
+from .bake.surface import surface_path as _surface_path
 from .registration import ensure_registered
 from .scene.context import current_scene
 from .scene.measured import source_of
@@ -203,6 +207,68 @@ dict
     None, "pieces": k, "gaps": [{{"point": i, "why": "607.5 s without a point ..."}}],
     "glitches": [i, ...], "messages": [...]}}`` -- ``pieces``, ``gaps`` and
     ``glitches`` for a track file (one piece, none otherwise).
+
+Raises
+------
+pathglide.core.PathglideError
+    Bad input (the message names it); nothing is changed.
+"""
+
+
+class SurfacePathMade(NamedTuple):
+    """What :func:`surface_path` returns: the curve object and the report (a dict)."""
+
+    curve: bpy.types.Object
+    report: dict[str, Any]
+
+
+def surface_path(surface: Any = None, from_: Any = None, to: Any = None, *, scene: bpy.types.Scene | None = None,
+                 **options: Any) -> SurfacePathMade:
+    """Make a path on a surface into a new curve object; the surface is not changed."""
+    ensure_registered(at_exit=True)
+    scene = _scene(scene)
+    values = _keywords({"surface": surface, "from_": from_, "to": to, **options})
+    for key in ("from_", "to"):
+        # A point as an array: numbers, which the schema reads as a point.
+        if isinstance(values.get(key), (np.ndarray, list)):
+            values[key] = tuple(_plain(c) for c in values[key])
+    opts = SurfacePathOptions(**SURFACE_PATH_OPTIONS.read(values, "", unknown="keyword", error=InvalidParameterError))
+    result = _surface_path(opts, scene=scene)
+    return SurfacePathMade(result.curve, result.to_dict())
+
+
+# As for bake.
+surface_path.__signature__ = SURFACE_PATH_OPTIONS.signature(  # type: ignore[attr-defined]
+    leading=[
+        inspect.Parameter("surface", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("from_", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("to", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+    ],
+    trailing=[inspect.Parameter("scene", inspect.Parameter.KEYWORD_ONLY, default=None)],
+)
+surface_path.__doc__ = f"""Make a path on a surface into a new curve object; the surface is not changed.
+
+The curve holds one Poly spline through the path's points in world space (the object
+at the identity transform), lifted by ``offset`` along the surface normal.  A curve of
+the same name made by this function before is refilled; any other object of that name
+is left alone and the call refused.
+
+Parameters
+----------
+{SURFACE_PATH_OPTIONS.docstring()}
+scene : bpy.types.Scene, optional
+    The context scene by default.
+
+Returns
+-------
+SurfacePathMade
+    ``(curve, report)``: the curve object, and ``{{"surface": ..., "curve": ..., "method":
+    "geodesic", "length": ..., "curve_length": ..., "points": k, "offset": ...,
+    "snap_distances": {{"from": ..., "to": ...}}, "stop": None, "triangles": m,
+    "prepared": True, "read_seconds": ..., "prepare_seconds": ..., "path_seconds": ...,
+    "replaced": False, "messages": [...]}}`` -- the JSON ``pathglide surface-path
+    --report`` writes.  ``prepared`` is False when the surface was prepared by an
+    earlier call (its ``prepare_seconds`` is then 0).
 
 Raises
 ------

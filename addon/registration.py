@@ -1,4 +1,5 @@
-"""Registering Pathglide's classes and the ``Object.pathglide`` settings with Blender.
+"""Registering Pathglide's classes, the ``Object.pathglide`` and ``Scene.pathglide_surface``
+settings with Blender.
 
 Blender calls :func:`..register` when the extension is enabled; scripts and the
 command line in a Python with the ``bpy`` wheel call :func:`ensure_registered`, which
@@ -16,10 +17,11 @@ from types import ModuleType
 import bpy
 
 from .settings import properties
+from .settings import surface as surface_settings
 from .ui import CLASSES, MENUS
 from .ui import timing as timing_ui
 
-_CLASSES: tuple[type, ...] = properties.CLASSES + CLASSES
+_CLASSES: tuple[type, ...] = properties.CLASSES + surface_settings.CLASSES + CLASSES
 _state: dict[str, bool] = {"registered": False, "atexit": False}
 
 
@@ -50,6 +52,7 @@ def register_classes() -> None:
         other.unregister_classes()
     _register_classes()
     properties.register_properties()
+    surface_settings.register_properties()
     timing_ui.register_previews()
     for menu, draw in MENUS:
         getattr(bpy.types, menu).append(draw)
@@ -61,6 +64,7 @@ def unregister_classes() -> None:
     for menu, draw in reversed(MENUS):
         getattr(bpy.types, menu).remove(draw)
     timing_ui.unregister_previews()
+    surface_settings.unregister_properties()
     properties.unregister_properties()
     _unregister_classes()
     _state["registered"] = False

@@ -1,8 +1,13 @@
 """Build the Pathglide demo from nothing, bake it with the CLI, render it, plot it.
 
-``make demo`` runs this.  It writes, in this folder:
+``make demo`` runs this.  A paper dart flies a Bézier path, banking into its turns, a
+camera rides a rail looking at it, and a car drives over a hilly terrain on the
+shortest path across it (``pathglide surface-path``), upright on the slopes.  It writes,
+in this folder:
 
 - ``pathglide-demo-scene.blend``  the scene before baking (built here with bpy);
+- ``pathglide-demo-route.blend``  the scene with the car's route on the terrain
+                                  (written by ``pathglide surface-path``);
 - ``pathglide-demo.blend``        the baked scene (written by ``pathglide bake --spec shot.toml``);
 - ``report.json``                 the bake report;
 - ``contact-sheet.png``           frames rendered with Cycles on the CPU;
@@ -29,6 +34,8 @@ import numpy as np  # noqa: E402
 from pathglide.addon.cli.output import Output  # noqa: E402
 
 SCENE = HERE / "pathglide-demo-scene.blend"
+ROUTED = HERE / "pathglide-demo-route.blend"
+ROUTE_REPORT = HERE / "route-report.json"
 BAKED = HERE / "pathglide-demo.blend"
 REPORT = HERE / "report.json"
 SHEET = HERE / "contact-sheet.png"
@@ -74,6 +81,42 @@ def dart() -> bpy.types.Object:
     return obj
 
 
+def terrain(size: float = 40.0, n: int = 120) -> bpy.types.Object:
+    """Rolling hills, one of them between the car's start and its goal."""
+    x, y = np.meshgrid(np.linspace(-size / 2, size / 2, n), np.linspace(-size / 2, size / 2, n))
+    z = (2.2 * np.exp(-((x - 1.0) ** 2 + (y + 1.5) ** 2) / 14.0) + 0.35 * np.sin(0.45 * x) * np.cos(0.38 * y)
+         - 1.0)
+    verts = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    i, j = np.meshgrid(np.arange(n - 1), np.arange(n - 1))
+    a = (j * n + i).ravel()
+    quads = np.column_stack([a, a + 1, a + n + 1, a + n])
+    mesh = bpy.data.meshes.new("Terrain")
+    mesh.vertices.add(len(verts))
+    mesh.vertices.foreach_set("co", verts.astype(np.float32).ravel())
+    mesh.loops.add(quads.size)
+    mesh.loops.foreach_set("vertex_index", quads.astype(np.int32).ravel())
+    mesh.polygons.add(len(quads))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, quads.size, 4, dtype=np.int32))
+    mesh.update()
+    mesh.shade_smooth()
+    mesh.materials.append(material("Ground", (0.12, 0.16, 0.1)))
+    obj = bpy.data.objects.new("Terrain", mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def car() -> bpy.types.Object:
+    """A small car: a body 1.6 long along +Y, its roof up +Z (Pathglide's default axes)."""
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0, 0, 0))
+    body = bpy.context.active_object
+    body.name = "Car"
+    body.data.name = "Car"
+    body.scale = (0.8, 1.6, 0.5)
+    bpy.ops.object.transform_apply(scale=True)
+    body.data.materials.append(material("CarRed", (0.9, 0.08, 0.05), emission=1.0))
+    return body
+
+
 def build_scene() -> None:
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
@@ -92,8 +135,12 @@ def build_scene() -> None:
     cam.data.lens = 28
     scene.collection.objects.link(cam)
     scene.camera = cam
-    bpy.ops.mesh.primitive_plane_add(size=60, location=(0, 0, -1))
-    bpy.context.active_object.data.materials.append(material("Ground", (0.06, 0.07, 0.09)))
+    terrain()
+    car()
+    for name, where in (("CarStart", (-9.0, -9.0, 0.0)), ("CarGoal", (9.0, 6.0, 0.0))):
+        marker = bpy.data.objects.new(name, None)
+        marker.location = where
+        scene.collection.objects.link(marker)
     sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
     sun.data.energy = 3.0
     sun.rotation_euler = (math.radians(40), math.radians(15), math.radians(30))
@@ -114,9 +161,18 @@ def build_scene() -> None:
     bpy.ops.wm.save_as_mainfile(filepath=str(SCENE))
 
 
+def route_with_the_cli() -> None:
+    """The car's route: the shortest path over the terrain, lifted by half the car's height."""
+    cli = Path(sys.executable).with_name("pathglide")
+    cmd = [str(cli), "surface-path", str(SCENE), "-o", str(ROUTED), "--surface", "Terrain", "--from", "CarStart",
+           "--to", "CarGoal", "--offset", "0.25", "--name", "CarRoute", "--report", str(ROUTE_REPORT)]
+    print("$", " ".join(os.path.relpath(c) if os.path.isabs(c) else c for c in cmd))
+    subprocess.run(cmd, check=True, timeout=600)
+
+
 def bake_with_the_cli() -> None:
     cli = Path(sys.executable).with_name("pathglide")
-    cmd = [str(cli), "bake", str(SCENE), "-o", str(BAKED), "--spec", str(HERE / "shot.toml"), "--report", str(REPORT)]
+    cmd = [str(cli), "bake", str(ROUTED), "-o", str(BAKED), "--spec", str(HERE / "shot.toml"), "--report", str(REPORT)]
     print("$", " ".join(os.path.relpath(c) if os.path.isabs(c) else c for c in cmd))
     subprocess.run(cmd, check=True, timeout=600)
 
@@ -159,7 +215,8 @@ def plots(images: list[Path]) -> None:
         ax.imshow(plt.imread(img))
         ax.set_title(f"frame {f}", fontsize=9)
         ax.axis("off")
-    fig.suptitle("Pathglide demo: the dart eases along its path, banking into the turns; the camera rides a rail looking at it", fontsize=10)
+    fig.suptitle("Pathglide demo: the dart eases along its path, banking into the turns; the camera rides a rail "
+                 "looking at it; the car takes the shortest way over the hills, upright on the slopes", fontsize=9)
     fig.tight_layout()
     fig.savefig(SHEET)
     plt.close(fig)
@@ -183,17 +240,21 @@ def plots(images: list[Path]) -> None:
 def main() -> int:
     t0 = time.perf_counter()
     build_scene()
+    route_with_the_cli()
     bake_with_the_cli()
     with tempfile.TemporaryDirectory() as tmp:
         images = render_contact_sheet(Path(tmp))
         plots(images)
     report = json.loads(REPORT.read_text())
+    route = json.loads(ROUTE_REPORT.read_text())
     print()
+    print(f"  CarRoute: {route['method']} over 'Terrain' ({route['triangles']} triangles), length "
+          f"{route['length']:.3f}, {route['points']} points, made in {route['path_seconds'] * 1e3:.0f} ms")
     for entry in report["objects"]:
         print(f"  {entry['object']}: {entry['frames_written']} frames along {entry['path']!r} "
               f"({entry['path_length']:.3f} units), speed deviation {entry['max_speed_deviation']:.1e}")
     print(f"\nDemo ready in {time.perf_counter() - t0:.0f} s:")
-    for p in (BAKED, SHEET, SPEED, REPORT):
+    for p in (ROUTED, BAKED, SHEET, SPEED, REPORT, ROUTE_REPORT):
         print(f"  {os.path.relpath(p)}")
     print("Open the .blend in Blender 4.2 or later and press Play; the Pathglide tab is in the N panel.")
     return 0

@@ -28,6 +28,7 @@ from ...core.tracks.track_fit import NO_CLEANING
 from ..scene.keys import keyed_positions, keyed_rotations
 from ..scene.objects import find_object
 from ..scene.paths import PathSource, fitted_path, points_path, read_path
+from ..scene.surfaces import Surface, read_surface, surface_object, surface_of_up
 from .checks import check_object
 from .resolve import Target
 
@@ -63,8 +64,24 @@ class AlongCurve:
     source: PathSource
 
 
+@dataclasses.dataclass(frozen=True)
+class OnSurface:
+    """Up is the normal of a surface under the object at each frame (``--up surface:NAME``).
+
+    Attributes
+    ----------
+    obj : bpy.types.Object
+        The mesh or NURBS surface object.
+    surface : Surface
+        It, read as evaluated and prepared (:mod:`..scene.surfaces`).
+    """
+
+    obj: bpy.types.Object
+    surface: Surface
+
+
 #: What an orientation input (look-at target, up reference) is made of.
-Input = Fixed | FromObject | AlongCurve
+Input = Fixed | FromObject | AlongCurve | OnSurface
 
 
 @dataclasses.dataclass(frozen=True)
@@ -355,11 +372,21 @@ def _look_at(obj: bpy.types.Object, look_at: str | Point | None, along: bool) ->
 
 
 def _up(obj: bpy.types.Object, ref: UpReference | None) -> Input | None:
-    """The up reference: a direction, a curve ``U(s)``, an object's position or axis."""
+    """The up reference: a direction, a curve ``U(s)``, an object's position or axis, a surface's normal."""
     if ref is None:
         return None
     if ref.vector is not None:
         return Fixed(ref.vector)
+    surface = surface_of_up(ref)
+    if surface is not None:
+        surface_obj = surface_object(surface, "up")
+        if surface_obj == obj:
+            raise InvalidParameterError(f"{obj.name!r} cannot ride on itself; choose another surface for `up`.", "up")
+        try:
+            return OnSurface(surface_obj, read_surface(surface_obj))
+        except PathglideError as exc:
+            raise InvalidParameterError(f"`up`: {surface_obj.name!r} is the surface up comes from, but {exc}",
+                                        "up") from None
     up_obj = find_object(str(ref.object), "up")
     if up_obj == obj:
         raise InvalidParameterError(f"{obj.name!r} cannot be its own up reference; choose another object.", "up")

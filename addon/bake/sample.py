@@ -16,15 +16,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...core.errors import InvalidParameterError, PathglideError
+from ...core.messages import Message
 from ...core.motion.sampling import Motion, sample
 from ...core.orientation import OrientationInputs
 from ...core.rotations.frames import parse_axis
 from ..scene.arrays import as_array
+from ..scene.surfaces import normals_under
 from .animated import Placement, place
 from .channels import RotationMode, check_storable, rotation_mode, to_channels
 from .checks import check_channels, check_keys_in_the_way, rotation_keys_left
 from .keyframes import Channel
-from .plan import AlongCurve, Fixed, FromObject, Input, ObjectPlan
+from .plan import AlongCurve, Fixed, FromObject, Input, ObjectPlan, OnSurface
 
 
 @dataclasses.dataclass(frozen=True)
@@ -122,11 +124,11 @@ class _Baked:
 def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _MotionCache) -> Sampled:
     """Sample one plan, convert it to channels and check the keys it would write."""
     inputs = _inputs(p, placement, baked)
-    # Sources are shared between plans exactly when they are the same path (see PathCache).
-    key = (id(p.source), p.spec, _inputs_key(inputs))
-    if key not in motions:
-        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs)
-    motion = motions[key]
+    if isinstance(p.up, OnSurface):
+        # Up is the surface normal where the object is: its positions come first (they do
+        # not depend on the orientation), then the normals under them are its up.
+        inputs.up = _normals_under(p, p.up, _motion(p, inputs, motions).positions)
+    motion = _motion(p, inputs, motions)
     obj, mode = p.obj, rotation_mode(p.obj, p.quaternion)
     channels, messages = to_channels(obj, motion, placement.parent_space, mode)
     p.report.add_messages(messages)
@@ -137,6 +139,33 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
     # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
     p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
     return s
+
+
+def _motion(p: ObjectPlan, inputs: OrientationInputs, motions: _MotionCache) -> Motion:
+    """The sampled motion of a plan with these inputs (shared with plans that have the same)."""
+    # Sources are shared between plans exactly when they are the same path (see PathCache).
+    key = (id(p.source), p.spec, _inputs_key(inputs))
+    if key not in motions:
+        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs)
+    return motions[key]
+
+
+#: An object farther from the surface it rides than this fraction of the surface's size is warned of.
+FAR_FROM_SURFACE = 0.1
+
+
+def _normals_under(p: ObjectPlan, up: OnSurface, positions: NDArray[np.float64]) -> NDArray[np.float64]:
+    normals, distance = normals_under(up.surface.mesh, positions)
+    size = up.surface.mesh.size
+    far = distance > FAR_FROM_SURFACE * size
+    if far.any():
+        i = int(np.argmax(distance))
+        p.report.add_messages([Message.warning(
+            f"The path leaves the surface {up.obj.name!r} that gives up: {int(far.sum())} frame(s) farther than "
+            f"{FAR_FROM_SURFACE * size:.3g} from it (at most {distance[i]:.3g}, frame {int(p.spec.frames[i])}); "
+            "up there is the normal of the nearest surface point."
+        )])
+    return normals
 
 
 def _inputs(p: ObjectPlan, placement: Placement, baked: _Baked) -> OrientationInputs:

@@ -1,4 +1,4 @@
-"""The commands: ``bake``, ``clear``, ``smooth``, ``batch`` (:mod:`.batch`) and ``presets``.
+"""The commands: ``bake``, ``clear``, ``smooth``, ``surface-path``, ``batch`` (:mod:`.batch`) and ``presets``.
 
 Each reads its flags into typed options (the schema, :mod:`...core.requests`), checks the
 files before Blender opens anything, calls the same function the panel and the Python
@@ -19,8 +19,10 @@ from ...core.requests.report import BakeReport
 from ...core.requests.schema import Schema
 from ...core.requests.shot import load_shot
 from ...core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
+from ...core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOptions
 from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
 from ..bake.smooth import smooth_as_asked
+from ..bake.surface import surface_path
 from ..registration import ensure_registered, unregister_classes
 from ..scene.context import current_scene
 from ..scene.measured import source_of
@@ -191,6 +193,37 @@ def cmd_smooth(args: argparse.Namespace) -> int:
         return EXIT_OK
 
 
+# ---------------------------------------------------------------------------- surface-path
+def cmd_surface_path(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    try:
+        options = SurfacePathOptions(**SURFACE_PATH_OPTIONS.from_cli(args))
+    except PathglideError as exc:
+        raise usage(exc, SURFACE_PATH_OPTIONS) from None
+    with _Registered():
+        if not open_input(src, out):
+            return EXIT_FAILED
+        try:
+            result = surface_path(options, scene=current_scene())
+        except PathglideError as exc:
+            out.error(str(exc), SURFACE_PATH_OPTIONS)
+            return EXIT_FAILED
+        for m in result.messages:
+            (out.warning if m.level == "WARNING" else out.note)(m.text, SURFACE_PATH_OPTIONS)
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        report = result.to_dict()
+        if not out.write_report(args.report, {**report, "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
+        prepared = (f"prepared in {report['prepare_seconds']:.3g} s" if report["prepared"]
+                    else "already prepared")
+        out.summary(f"Made {result.curve.name!r} on {report['surface']!r} by {report['method']} in {dst}: length "
+                    f"{report['length']:.6g}, {report['points']} points (the surface {prepared}, read in "
+                    f"{report['read_seconds']:.3g} s; the path {report['path_seconds']:.3g} s)")
+        return EXIT_OK
+
+
 # ---------------------------------------------------------------------------- presets
 def cmd_presets(args: argparse.Namespace) -> int:
     out = Output()
@@ -212,4 +245,5 @@ def cmd_presets(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "batch": cmd_batch, "presets": cmd_presets}
+COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "surface-path": cmd_surface_path,
+            "batch": cmd_batch, "presets": cmd_presets}

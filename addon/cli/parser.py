@@ -10,6 +10,7 @@ from typing import Any, NoReturn
 
 from ...core.requests.options import OPTIONS
 from ...core.requests.smooth import SMOOTH_OPTIONS
+from ...core.requests.surface_path import SURFACE_PATH_OPTIONS
 from ...core.requests.values import Axis, NameOrPoint, Up
 from ...core.version import __version__
 
@@ -110,6 +111,18 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     SMOOTH_OPTIONS.add_arguments(smooth)
     smooth.set_defaults(func=commands["smooth"])
 
+    surface = sub.add_parser(
+        "surface-path",
+        help="make a path on a mesh or NURBS surface into a new curve, saved in a new .blend file",
+        description="Make a path on a surface -- the shortest (geodesic), a plane cut, a greedy walk, a segment in "
+        "(u, v), or steepest descent -- into a new curve object (one Poly spline in world space) that every bake "
+        "can follow. The input file is never modified.",
+        epilog="Example: --surface Terrain --from Car --to 40,12,0 --offset 0.3",
+    )
+    _files(surface, "write what was made as JSON (method, length, points, snap distances, times)")
+    SURFACE_PATH_OPTIONS.add_arguments(surface)
+    surface.set_defaults(func=commands["surface-path"])
+
     batch = sub.add_parser(
         "batch",
         help="bake every shot of a shot list, each in its own process, several at once",
@@ -142,9 +155,10 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
 
 
 #: Flags whose values may start with "-" (axes such as -Z, points such as -1,2,3).
-SIGNED_VALUE_FLAGS = tuple(
-    str(o.cli_flag) for o in OPTIONS if o.cli_flag and isinstance(o.value, (Axis, NameOrPoint, Up))
-)
+SIGNED_VALUE_FLAGS = tuple(dict.fromkeys(
+    str(o.cli_flag) for schema in (OPTIONS, SURFACE_PATH_OPTIONS) for o in schema
+    if o.cli_flag and isinstance(o.value, (Axis, NameOrPoint, Up))
+))
 
 
 def join_signed_values(args: list[str]) -> list[str]:

@@ -12,6 +12,7 @@ import bpy
 from ...core.orientation import ORIENTATIONS, Orientation
 from ...core.orientation.up import UpReference, parse_up
 from ...core.requests.options import BakeOptions
+from ..scene.surfaces import surface_of_up, surface_up
 
 ORIENTATION_ITEMS = [
     ("TANGENT", "Tangent", "Face along the path with world up and the curve's tilt (Follow Path with Z-Up twist)"),
@@ -29,6 +30,8 @@ UP_KIND_ITEMS = [
     ("VECTOR", "Direction", "Up is a fixed world direction"),
     ("OBJECT", "Towards Object", "Up points towards an object (or, for a curve, towards its point at the same fraction)"),
     ("OBJECT_AXIS", "Object Axis", "Up is an axis of an object, followed as it turns"),
+    ("SURFACE", "Surface Normal", "Up is the normal of a mesh or NURBS surface under the object (smooth across "
+     "faces): it rides the surface upright"),
 ]
 
 
@@ -139,6 +142,8 @@ def orientation_values(settings: Any) -> dict[str, Any]:
     elif settings.up_kind in ("OBJECT", "OBJECT_AXIS") and settings.up_object is not None:
         axis = next(n for i, n, _ in OBJECT_AXIS_ITEMS if i == settings.up_object_axis)
         up = UpReference(object=settings.up_object.name, axis=axis if settings.up_kind == "OBJECT_AXIS" else None)
+    elif settings.up_kind == "SURFACE" and settings.up_object is not None:
+        up = surface_up(settings.up_object.name)
     roll_keys = None
     if settings.roll_keys_json:
         roll_keys = tuple(tuple(float(x) for x in row) for row in json.loads(settings.roll_keys_json))
@@ -169,6 +174,9 @@ def apply_orientation(settings: Any, options: BakeOptions, target: bpy.types.Obj
         settings.up_kind = "WORLD"
     elif ref.vector is not None:
         settings.up_kind, settings.up_vector = "VECTOR", ref.vector
+    elif (surface := surface_of_up(ref)) is not None and surface in bpy.data.objects:
+        settings.up_kind = "SURFACE"
+        settings.up_object = bpy.data.objects[surface]
     elif ref.object is not None and ref.object in bpy.data.objects:
         settings.up_kind = "OBJECT_AXIS" if ref.axis else "OBJECT"
         settings.up_object = bpy.data.objects[ref.object]

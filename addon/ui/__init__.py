@@ -1,12 +1,12 @@
 """The user interface: panels, operators, menus, timing pictures."""
 
-from . import operators, orientation, panels, path_tools, presets, smoothing, timing
+from . import operators, orientation, panels, path_tools, presets, smoothing, surface, timing
 
 #: Every class the user interface registers, in registration order (menus and
 #: operators before the panels that draw them).
 CLASSES = (
     presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing.CLASSES
-    + orientation.CLASSES + panels.CLASSES
+    + orientation.CLASSES + panels.CLASSES + surface.CLASSES
 )
 
 #: The entries Pathglide adds to Blender's menus: (menu class name, draw function).

@@ -49,6 +49,10 @@ def draw_orientation(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
                 col.prop(settings, "up_object_axis", text="Axis")
             if settings.up_object == obj:
                 col.label(text="An object cannot be its own up", icon="ERROR")
+        elif settings.up_kind == "SURFACE":
+            col.prop(settings, "up_object", text="Surface")
+            if settings.up_object is not None and settings.up_object.type not in ("MESH", "SURFACE"):
+                col.label(text="Choose a mesh or NURBS surface", icon="ERROR")
     col = layout.column(align=True)
     col.prop(settings, "forward_axis")
     col.prop(settings, "up_axis")

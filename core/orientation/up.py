@@ -6,7 +6,9 @@
   (followed as it moves), so up is ``U(s) - P(s)``; for a curve object ``U(s)`` is
   the point at the object's fraction of that curve's length;
 - an object's axis, ``"Empty:+Z"``: up is that local axis of the object in world
-  space, followed as the object turns.
+  space, followed as the object turns;
+- a surface, ``"surface:Terrain"``: up is the surface's normal under the object
+  (interpolated across faces), so that it rides the surface upright.
 
 Axis names take precedence: an object called ``Z`` is written ``"Z:+Z"`` for its
 axis.
@@ -22,6 +24,9 @@ from ..rotations.frames import AXES, parse_axis
 
 Point = tuple[float, float, float]
 
+#: The prefix of a surface up reference, ``"surface:Terrain"``.
+SURFACE_PREFIX = "surface:"
+
 
 @dataclasses.dataclass(frozen=True)
 class UpReference:
@@ -35,11 +40,14 @@ class UpReference:
         An object whose position (or axis) gives up.
     axis : str or None
         With ``object``: the object's local axis to use (``"+Z"``).
+    surface : str or None
+        A surface object (mesh or NURBS surface) whose normal under the object is up.
     """
 
     vector: Point | None = None
     object: str | None = None
     axis: str | None = None
+    surface: str | None = None
 
 
 def _axis_vector(name: str) -> Point:
@@ -77,6 +85,11 @@ def parse_up(value: object) -> UpReference:
             return parse_up(tuple(float(p) for p in parts))
         except ValueError:
             pass
+    if text.lower().startswith(SURFACE_PREFIX):
+        surface = text[len(SURFACE_PREFIX):].strip()
+        if not surface:
+            raise InvalidParameterError(f"`up` {text!r} names no surface after 'surface:'.", "up")
+        return UpReference(surface=surface)
     name, sep, axis = text.rpartition(":")
     if sep and axis.strip().upper() in tuple(AXES) + ("X", "Y", "Z"):
         if not name:
@@ -89,4 +102,6 @@ def up_text(ref: UpReference) -> str:
     """The text form of a parsed up reference (round-trips :func:`parse_up`)."""
     if ref.vector is not None:
         return ",".join(f"{c:.17g}" for c in ref.vector)
+    if ref.surface is not None:
+        return SURFACE_PREFIX + ref.surface
     return f"{ref.object}:{ref.axis}" if ref.axis else str(ref.object)

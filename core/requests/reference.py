@@ -9,17 +9,18 @@ from __future__ import annotations
 from .options import OPTIONS
 from .schema import SECTIONS, Schema
 from .smooth import SMOOTH_OPTIONS
+from .surface_path import SURFACE_PATH_OPTIONS
 
 _INTRO = """# Options
 
-Every option of a bake and of smoothing, as each front end spells it: the Python
+Every option of a bake, of smoothing and of a path on a surface, as each front end spells it: the Python
 keyword and the TOML key of shot files and presets (the same name), the command-line
 flag, and the panel's control.  Text values (`sine-cruise:k1=0.2`) are read where text
 arrives; Python also takes the typed values (`Orientation("rmf", bank=1)`).  Rows can be
 given inline or as a CSV file (relative to the shot file in TOML).
 
 This page is made from the option schema (`core/requests/options.py`,
-`core/requests/smooth.py`) by `make docs`; do not edit it by hand.
+`core/requests/smooth.py`, `core/requests/surface_path.py`) by `make docs`; do not edit it by hand.
 """
 
 
@@ -52,4 +53,5 @@ def reference() -> str:
     lines = [_INTRO]
     lines += _table(OPTIONS, "Bake (`pathglide bake`, `pathglide.bake`, `[[bake]]` tables, the panel)")
     lines += _table(SMOOTH_OPTIONS, "Smoothing (`pathglide smooth`, `pathglide.smooth`)")
+    lines += _table(SURFACE_PATH_OPTIONS, "Paths on surfaces (`pathglide surface-path`, `pathglide.surface_path`, the panel's Path on Surface)")
     return "\n".join(lines).rstrip("\n") + "\n"

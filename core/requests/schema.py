@@ -43,6 +43,8 @@ SECTIONS = {
     "keys": "The keys written",
     "source": "What to smooth",
     "smoothing": "How to smooth",
+    "surface": "Where the path runs",
+    "surface_result": "What is made",
 }
 
 

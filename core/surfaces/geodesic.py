@@ -41,6 +41,7 @@ from .mesh import TriangleMesh
 from .walk import SurfaceWalk, walk_from_support
 
 Array = NDArray[np.float64]
+Index = NDArray[np.intp]
 
 #: A flip needs the other side's angle this much below π (radians): rounding never flips.
 FLIP_MARGIN = 1e-9
@@ -64,20 +65,66 @@ def _angle_sums(mesh: TriangleMesh) -> Array:
 
 
 @functools.lru_cache(maxsize=8)
-def _graph(mesh: TriangleMesh) -> tuple[list[int], list[int], list[float]]:
-    """The edge graph in compressed rows, as Python lists (the search loops over them)."""
+def _graph(mesh: TriangleMesh) -> tuple[list[int], list[int], list[float], list[int]]:
+    """The search graph in compressed rows, as Python lists (the search loops over them):
+    the mesh's edges, and across each inner edge the straight way between the two
+    opposite corners where the two faces unfold into a convex quad (its true length on
+    the surface).  The second kind makes the edge path a few times closer to the
+    geodesic, so that the path straightened from it is the shortest one, not a longer
+    geodesic round the other side of a hill.  The fourth list is the edge's corner to
+    pass (the shorter way round the quad), -1 for a mesh edge.
+    """
     e, length = mesh.edges, mesh.edge_lengths
-    src = np.concatenate([e[:, 0], e[:, 1]])
-    dst = np.concatenate([e[:, 1], e[:, 0]])
-    w = np.concatenate([length, length])
+    inner = np.flatnonzero((mesh.edge_faces >= 0).all(axis=1))
+    f0, f1 = mesh.edge_faces[inner, 0], mesh.edge_faces[inner, 1]
+    a, b = e[inner, 0], e[inner, 1]
+
+    def opposite(faces: Index) -> Index:
+        tri = mesh.faces[faces]
+        return tri[np.arange(len(faces)), np.argmax((tri != a[:, None]) & (tri != b[:, None]), axis=1)]
+
+    c, d = opposite(f0), opposite(f1)
+    v = mesh.vertices
+    lab = length[inner]
+    lac, lbc = np.linalg.norm(v[c] - v[a], axis=1), np.linalg.norm(v[c] - v[b], axis=1)
+    lad, lbd = np.linalg.norm(v[d] - v[a], axis=1), np.linalg.norm(v[d] - v[b], axis=1)
+    xc = (lac**2 - lbc**2 + lab**2) / (2.0 * lab)
+    xd = (lad**2 - lbd**2 + lab**2) / (2.0 * lab)
+    yc = np.sqrt(np.maximum(lac**2 - xc**2, 0.0))
+    yd = np.sqrt(np.maximum(lad**2 - xd**2, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross_at = xc + (xd - xc) * yc / (yc + yd)
+    convex = (yc + yd > 0) & (cross_at > 1e-9 * lab) & (cross_at < (1 - 1e-9) * lab)
+    diag = np.hypot(xd - xc, yc + yd)[convex]
+    via = np.where((lac + lad) <= (lbc + lbd), a, b)[convex]
+    c, d = c[convex], d[convex]
+    src = np.concatenate([e[:, 0], e[:, 1], c, d])
+    dst = np.concatenate([e[:, 1], e[:, 0], d, c])
+    w = np.concatenate([length, length, diag, diag])
+    through = np.concatenate([np.full(2 * len(e), -1), via, via])
     order = np.argsort(src, kind="stable")
     indptr = np.searchsorted(src[order], np.arange(len(mesh.vertices) + 1))
-    return indptr.tolist(), dst[order].tolist(), w[order].tolist()
+    return indptr.tolist(), dst[order].tolist(), w[order].tolist(), through[order].tolist()
 
 
 @functools.lru_cache(maxsize=8)
 def _positions(mesh: TriangleMesh) -> list[list[float]]:
     return mesh.vertices.tolist()
+
+
+@functools.lru_cache(maxsize=8)
+def _face_list(mesh: TriangleMesh) -> list[tuple[int, int, int]]:
+    return [tuple(t) for t in mesh.faces.tolist()]
+
+
+def prepare(mesh: TriangleMesh) -> None:
+    """Build, once per mesh, what every geodesic on it uses: the search graph, the angle
+    sums round the vertices, the positions and faces as Python lists (they are cached
+    with the mesh, so a second path on it costs only the path)."""
+    _graph(mesh)
+    _angle_sums(mesh)
+    _positions(mesh)
+    _face_list(mesh)
 
 
 class _Topology:
@@ -95,17 +142,25 @@ class _Topology:
         self.extra_adj: dict[int, list[tuple[int, float]]] = {}
         self.support: dict[int, tuple[tuple[int, ...], tuple[float, ...]]] = {}
         self.next_tri = len(mesh.faces)
-        self._faces = mesh.faces
+        self._faces = _face_list(mesh)
+        self._round: dict[int, set[int]] = {}  # faces round a vertex, asked after the inserts
 
     def pos(self, vid: int) -> list[float]:
         return self.P[vid] if vid < self.n else self.extra[vid - self.n]
 
     def tri(self, t: int) -> tuple[int, int, int]:
         got = self.tris.get(t)
-        if got is not None:
-            return got
-        a, b, c = self._faces[t]
-        return int(a), int(b), int(c)
+        return got if got is not None else self._faces[t]
+
+    def faces_round(self, v: int) -> set[int]:
+        """The faces of this topology that have ``v`` as a corner."""
+        found = self._round.get(v)
+        if found is None:
+            found = {t for t, tri in self.tris.items() if v in tri}
+            if v < self.n:
+                found |= {int(t) for t in self.mesh.vertex_faces(v)} - self.removed
+            self._round[v] = found
+        return found
 
     def faces_of_edge(self, a: int, b: int) -> list[int]:
         key = (a, b) if a < b else (b, a)
@@ -128,11 +183,18 @@ class _Topology:
 
     def insert(self, at: SurfacePoint, face: int) -> int:
         """A new vertex at ``at`` inside ``face`` (a face of this topology); returns its id."""
-        vid = self.n + len(self.extra)
-        self.extra.append([float(c) for c in at.position])
+        self._round.clear()
         a, b, c = self.tri(face)
         w = _barycentric(at.position, np.array(self.pos(a)), np.array(self.pos(b)), np.array(self.pos(c)))
+        if w.max() >= 1.0 - 1e-12:
+            return (a, b, c)[int(np.argmax(w))]  # at a corner: that vertex is the end
+        vid = self.n + len(self.extra)
+        self.extra.append([float(c) for c in at.position])
         self.support[vid] = self._support_of((a, b, c), w)
+        if w.min() <= 1e-12:
+            k = int(np.argmin(w))
+            self._split_edge(face, (a, b, c)[(k + 1) % 3], (a, b, c)[(k + 2) % 3], vid)
+            return vid
         self.removed.add(face)
         self.tris.pop(face, None)
         new = []
@@ -150,6 +212,34 @@ class _Topology:
             self.extra_adj.setdefault(vid, []).append((corner, d))
             self.extra_adj.setdefault(corner, []).append((vid, d))
         return vid
+
+    def _split_edge(self, face: int, p: int, q: int, vid: int) -> None:
+        """Split edge (p, q), on which the new vertex ``vid`` lies, and its faces in two."""
+        for t in [face] + [x for x in self.faces_of_edge(p, q) if x != face]:
+            tri = self.tri(t)
+            z = next(x for x in tri if x != p and x != q)
+            i = tri.index(z)
+            u, w = tri[(i + 1) % 3], tri[(i + 2) % 3]  # (z, u, w) in the face's order
+            self.removed.add(t)
+            self.tris.pop(t, None)
+            halves = []
+            for tri_new in ((z, u, vid), (z, vid, w)):
+                self.tris[self.next_tri] = tri_new
+                halves.append(self.next_tri)
+                self.next_tri += 1
+            for (x, y), half in (((z, u), halves[0]), ((w, z), halves[1])):
+                key = (x, y) if x < y else (y, x)
+                self.edge_over[key] = [f for f in self.faces_of_edge(x, y) if f != t] + [half]
+            for (x, half) in ((u, halves[0]), (w, halves[1])):
+                key = (x, vid) if x < vid else (vid, x)
+                self.edge_over.setdefault(key, []).append(half)
+            self.edge_over[(z, vid) if z < vid else (vid, z)] = halves
+            for x in (u, w, z):
+                if all(y != x for y, _ in self.extra_adj.get(vid, [])):
+                    d = math.dist(self.pos(x), self.pos(vid))
+                    self.extra_adj.setdefault(vid, []).append((x, d))
+                    self.extra_adj.setdefault(x, []).append((vid, d))
+        self.edge_over[(p, q) if p < q else (q, p)] = []
 
     def _support_of(self, corners: tuple[int, int, int], w: Array) -> tuple[tuple[int, ...], tuple[float, ...]]:
         """Mesh vertices and weights a point is made of (an inserted corner unfolds into its own)."""
@@ -185,13 +275,14 @@ def _barycentric(p: Array, a: Array, b: Array, c: Array) -> Array:
 # ---------------------------------------------------------------------------- the seed
 def _seed(top: _Topology, s: int, e: int) -> list[int]:
     """The shortest vertex path from ``s`` to ``e`` over edges (A*), as vertex ids."""
-    indptr, nbr, wt = _graph(top.mesh)
+    indptr, nbr, wt, through = _graph(top.mesh)
     n = top.n
     goal = top.pos(e)
     # Straight distances to the goal for every mesh vertex, at once (A*'s estimate).
     est = np.linalg.norm(top.mesh.vertices - np.array(goal), axis=1).tolist()
     dist: dict[int, float] = {s: 0.0}
     prev: dict[int, int] = {}
+    passing: dict[int, int] = {}
     heap = [(math.dist(top.pos(s), goal), 0.0, s)]
     done: set[int] = set()
     extra = top.extra_adj
@@ -204,26 +295,40 @@ def _seed(top: _Topology, s: int, e: int) -> list[int]:
         done.add(u)
         if u < n:
             lo, hi = indptr[u], indptr[u + 1]
-            edges = list(zip(nbr[lo:hi], wt[lo:hi]))
+            edges = list(zip(nbr[lo:hi], wt[lo:hi], through[lo:hi]))
             if u in extra:
-                edges += extra[u]
+                edges += [(x, length, -1) for x, length in extra[u]]
         else:
-            edges = extra.get(u, [])
-        for w, length in edges:
+            edges = [(x, length, -1) for x, length in extra.get(u, [])]
+        for w, length, via in edges:
             nd = d + length
             if nd < dist.get(w, math.inf):
                 dist[w] = nd
                 prev[w] = u
+                passing[w] = via
                 heapq.heappush(heap, (nd + (est[w] if w < n else math.dist(top.pos(w), goal)), nd, w))
     if e not in dist:
         raise PathError("The two ends are on separate pieces of the mesh: no path on the surface joins them.", "to")
     path = [e]
     while path[-1] != s:
-        path.append(prev[path[-1]])
+        via = passing[path[-1]]
+        if via >= 0:
+            path.append(via)  # a diagonal: round the quad's corner, by its edges
+        path.append(prev[path[-1] if via < 0 else path[-2]])
     return path[::-1]
 
 
 # ---------------------------------------------------------------------------- the strip
+class _Pinched(Exception):
+    """The seed passes a vertex whose faces do not join round it on either side (a
+    pinch: two pieces touching at a point, or the end of a non-manifold edge)."""
+
+    def __init__(self, vertex: int) -> None:
+        super().__init__(vertex)
+        self.vertex = vertex
+
+
+
 def _corner_angle(top: _Topology, t: int, v: int) -> float:
     p = top.pos(v)
     u, w = (top.pos(x) for x in top.tri(t) if x != v)
@@ -268,7 +373,7 @@ def _strip_from_vertices(top: _Topology, path: list[int]) -> list[int]:
             if fan is not None:
                 options.append((sum(_corner_angle(top, x, v) for x in fan), begin, fan))
         if not options:
-            raise PathError(f"The path cannot pass vertex {v} on either side (a boundary there).", "mesh")
+            raise _Pinched(v)
         _, begin, fan = min(options, key=lambda o: o[0])
         strip.extend(fan if begin != t else fan[1:])
     return strip
@@ -290,19 +395,44 @@ def _third(p: Point2, q: Point2, dp: float, dq: float, away: Point2 | None) -> P
     return (p[0] + u * ex + h * nx, p[1] + u * ey + h * ny)
 
 
-def _unfold(top: _Topology, strip: list[int], s: int, e: int) -> tuple[list[tuple[int, int]], list[tuple[Point2, Point2]], Point2, Point2]:
+_Unfolded = tuple[list[int], list[tuple[int, int]], list[tuple["Point2", "Point2"]], list["Point2"]]
+
+
+def _unfold(top: _Topology, strip: list[int], s: int, e: int, before: _Unfolded | None = None
+            ) -> tuple[list[tuple[int, int]], list[tuple[Point2, Point2]], Point2, Point2, _Unfolded]:
     """The strip laid flat: for each shared edge (portal) its vertices (left, right) as
-    seen going along the strip and their 2D places; and the 2D places of the ends."""
-    a, b, c = top.tri(strip[0])
+    seen going along the strip and their 2D places; the 2D places of the ends; and what
+    a later call needs to lay out a strip that begins the same way from where it
+    differs (``before``: only its new part is laid out)."""
+    tri = top.tri
+    pos = top.pos
     dist = math.dist
-    here: dict[int, Point2] = {a: (0.0, 0.0), b: (dist(top.pos(a), top.pos(b)), 0.0)}
-    here[c] = _third(here[a], here[b], dist(top.pos(c), top.pos(a)), dist(top.pos(c), top.pos(b)), None)
-    start = here[s]
+    a, b, c = tri(strip[0])
+    first: dict[int, Point2] = {a: (0.0, 0.0), b: (dist(pos(a), pos(b)), 0.0)}
+    first[c] = _third(first[a], first[b], dist(pos(c), pos(a)), dist(pos(c), pos(b)), None)
+    start = first[s]
     pv: list[tuple[int, int]] = []
     pp: list[tuple[Point2, Point2]] = []
-    tri_t = top.tri(strip[0])
-    for i in range(len(strip) - 1):
-        tri_u = top.tri(strip[i + 1])
+    ahead_at: list[Point2] = []
+    here = first
+    begin = 0
+    if before is not None:
+        old, opv, opp, oahead = before
+        same = 0
+        limit = min(len(old), len(strip)) - 1
+        while same < limit and old[same] == strip[same]:
+            same += 1
+        # Faces 0 .. same - 1 are as before; portals 0 .. same - 2 join them.
+        k = same - 1
+        if k >= 1:
+            pv, pp, ahead_at = opv[:k], opp[:k], oahead[:k]
+            (left, right), (h_left, h_right) = pv[-1], pp[-1]
+            third = next(x for x in tri(strip[k]) if x != left and x != right)
+            here = {left: h_left, right: h_right, third: ahead_at[-1]}
+            begin = k
+    tri_t = tri(strip[begin])
+    for i in range(begin, len(strip) - 1):
+        tri_u = tri(strip[i + 1])
         shared = [x for x in tri_t if x in tri_u]
         if len(shared) != 2:
             raise PathError("The strip of faces is not connected (a mesh error).", "mesh")
@@ -318,10 +448,12 @@ def _unfold(top: _Topology, strip: list[int], s: int, e: int) -> tuple[list[tupl
         else:
             pv.append((p, q))
             pp.append((hp, hq))
-        x = _third(hp, hq, dist(top.pos(ahead), top.pos(p)), dist(top.pos(ahead), top.pos(q)), hr)
+        pa, pb, pc = pos(ahead), pos(p), pos(q)
+        x = _third(hp, hq, dist(pa, pb), dist(pa, pc), hr)
+        ahead_at.append(x)
         here = {p: hp, q: hq, ahead: x}
         tri_t = tri_u
-    return pv, pp, start, here[e]
+    return pv, pp, start, here[e], (list(strip), pv, pp, ahead_at)
 
 
 def _cross(a: Point2, b: Point2, c: Point2) -> float:
@@ -405,7 +537,7 @@ def _reroute(top: _Topology, strip: list[int], b: int, j0: int, j1: int) -> list
     return None
 
 
-def geodesic(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint) -> SurfaceWalk:
+def geodesic(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint, depth: int = 0) -> SurfaceWalk:
     """The shortest path on the mesh between two of its points (see the module).
 
     Raises
@@ -415,6 +547,18 @@ def geodesic(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint) -> Surf
     """
     if float(np.linalg.norm(start.position - end.position)) <= 1e-12 * mesh.size:
         raise PathError("The start and the end are the same point: there is no path between them.", "to")
+    if start.face == end.face:
+        # Straight across the face: no curve between the two points is shorter.
+        ids = tuple(int(c) for c in mesh.faces[start.face])
+        return walk_from_support(mesh, [(ids, tuple(float(x) for x in start.barycentric)),
+                                        (ids, tuple(float(x) for x in end.barycentric))], [])
+    # Where two geodesics are nearly as short (ends nearly opposite on a sphere), the
+    # seed decides which is found; solving always from the same end makes the path
+    # between two points one path, whichever way it is asked for.
+    if (end.face, tuple(end.position)) < (start.face, tuple(start.position)):
+        back = geodesic(mesh, end, start, depth)
+        return SurfaceWalk(back.points[::-1].copy(), back.normals[::-1].copy(), back.length, back.messages,
+                           back.support[::-1], back.stop)
     comp = mesh.components
     if comp[mesh.faces[start.face, 0]] != comp[mesh.faces[end.face, 0]]:
         raise PathError("The two ends are on separate pieces of the mesh: no path on the surface joins them.", "to")
@@ -423,7 +567,11 @@ def geodesic(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint) -> Surf
     e = top.insert(end, top.face_containing(end))
     theta = _angle_sums(mesh)
     messages: list[Message] = []
-    best = _settle(top, _strip_from_vertices(top, _seed(top, s, e)), s, e, theta, messages)
+    try:
+        strip = _strip_from_vertices(top, _seed(top, s, e))
+    except _Pinched as pinch:
+        return _through(mesh, start, end, pinch.vertex, depth)
+    best = _settle(top, strip, s, e, theta, messages)
     # A path that settles bending round saddle vertices (more than 2 pi round them) is
     # locally shortest, yet may not be the shortest: try passing each of them on its other
     # side, settle again, keep what is shorter.  Each try is a settle; a few suffice.
@@ -434,7 +582,7 @@ def geodesic(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint) -> Surf
         strip, bends = best[0], best[1]
         for k in range(1, len(bends) - 1):
             v, j, _ = bends[k]
-            if v >= top.n or not math.isfinite(theta[v]):
+            if v >= top.n or v in (s, e) or not math.isfinite(theta[v]):
                 continue
             tries += 1
             other = _reroute(top, strip, v, *_run(top, strip, v, j))
@@ -449,6 +597,28 @@ def geodesic(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint) -> Surf
     return _walk(top, pv, pp, bends, messages)
 
 
+def _through(mesh: TriangleMesh, start: SurfacePoint, end: SurfacePoint, v: int, depth: int) -> SurfaceWalk:
+    """The geodesic that must pass the pinched vertex ``v``: from the start to it, and
+    from it to the end (each of which may pass further pinches)."""
+    if depth >= MAX_PINCHES:
+        raise PathError(f"The path on {mesh.name} passes more than {MAX_PINCHES} pinched vertices.", "mesh")
+    face = int(mesh.vertex_faces(v)[0])
+    w = (mesh.faces[face] == v).astype(np.float64)
+    at = SurfacePoint(face, w, mesh.vertices[v].copy(), 0.0)
+    first = geodesic(mesh, start, at, depth + 1)
+    second = geodesic(mesh, at, end, depth + 1)
+    support = first.support + second.support[1:]
+    messages = first.messages + second.messages
+    if depth == 0:
+        messages.append(Message.info(
+            f"The path on {mesh.name} passes vertex {v}, where the surface is pinched (its faces meet only there)."
+        ))
+    return walk_from_support(mesh, support, messages)
+
+
+#: Pinched vertices one path may pass (a guard on the recursion).
+MAX_PINCHES = 64
+
 #: Saddle vertices tried on their other side after a path settles (a guard on the cost).
 MAX_TRIES = 64
 
@@ -458,13 +628,15 @@ _Settled = tuple[list[int], list[tuple[int, int, "Point2"]], list[tuple[int, int
 def _settle(top: _Topology, strip: list[int], s: int, e: int, theta: Array, messages: list[Message]) -> _Settled:
     """Straighten in the strip and flip until no bend wants a flip: the strip, the bends,
     the portals and the length of the path."""
+    laid: _Unfolded | None = None
     for _round in range(MAX_ROUNDS):
-        pv, pp, p_start, p_end = _unfold(top, strip, s, e)
+        strip = _trimmed(top, strip, s, e)
+        pv, pp, p_start, p_end, laid = _unfold(top, strip, s, e, laid)
         bends = _funnel(p_start, p_end, pv, pp, s, e)
         wants = []
         for k in range(1, len(bends) - 1):
             v, j, here = bends[k]
-            if v >= top.n:
+            if v >= top.n or v in (s, e):
                 continue
             tau = _turn(bends[k - 1][2], here, bends[k + 1][2])
             # The strip keeps pi + |tau| at the bend; the other side has what is left.
@@ -484,9 +656,19 @@ def _settle(top: _Topology, strip: list[int], s: int, e: int, theta: Array, mess
             length = sum(math.dist(bends[k][2], bends[k + 1][2]) for k in range(len(bends) - 1))
             return strip, bends, pv, pp, length
     messages.append(Message.warning(f"The geodesic did not settle in {MAX_ROUNDS} rounds; it is the best found."))
-    pv, pp, p_start, p_end = _unfold(top, strip, s, e)
+    pv, pp, p_start, p_end, _ = _unfold(top, strip, s, e)
     bends = _funnel(p_start, p_end, pv, pp, s, e)
     return strip, bends, pv, pp, sum(math.dist(bends[k][2], bends[k + 1][2]) for k in range(len(bends) - 1))
+
+
+def _trimmed(top: _Topology, strip: list[int], s: int, e: int) -> list[int]:
+    """The strip from its last face round the start to its first face round the end: a
+    strip that passes an end and comes back to it (a seed or a reroute can make one)
+    would lead the path past the end and back."""
+    round_s, round_e = top.faces_round(s), top.faces_round(e)
+    first = next(i for i, t in enumerate(strip) if t in round_e)
+    last = max(i for i, t in enumerate(strip[: first + 1]) if t in round_s)
+    return strip if (last == 0 and first == len(strip) - 1) else strip[last: first + 1]
 
 
 def _walk(top: _Topology, pv: list[tuple[int, int]], pp: list[tuple[Point2, Point2]],
@@ -527,4 +709,4 @@ def _segment_parameter(a: Point2, b: Point2, p: Point2, q: Point2) -> float:
     return min(1.0, max(0.0, t))
 
 
-__all__ = ["FLIP_MARGIN", "MAX_ROUNDS", "geodesic"]
+__all__ = ["FLIP_MARGIN", "MAX_ROUNDS", "geodesic", "prepare"]

@@ -91,11 +91,39 @@ def locate(mesh: TriangleMesh, point: ArrayLike, name: str = "point") -> Surface
     if p.shape != (3,) or not np.isfinite(p).all():
         raise PathError(f"`{name}` must be three finite numbers (x, y, z), got {np.asarray(point).tolist()}.", name)
     v, f = mesh.vertices, mesh.faces
-    near, bary = closest_on_triangles(p, v[f[:, 0]], v[f[:, 1]], v[f[:, 2]])
+    # The nearest corner bounds the distance to the surface; only faces whose boxes come
+    # that close can hold a nearer point (a few, where the full test over every face would
+    # cost tens of milliseconds on a large mesh).
+    used = mesh.used_vertices
+    bound = float(np.sqrt(((v[used] - p) ** 2).sum(axis=1).min())) * (1.0 + 1e-9) + 1e-300
+    lo, hi = mesh.face_boxes
+    candidates = np.flatnonzero(((lo - bound) <= p).all(axis=1) & (p <= (hi + bound)).all(axis=1))
+    if candidates.size == 0:
+        candidates = np.arange(len(f))
+    fc = f[candidates]
+    near, bary = closest_on_triangles(p, v[fc[:, 0]], v[fc[:, 1]], v[fc[:, 2]])
     d = np.linalg.norm(near - p, axis=1)
-    i = int(np.argmin(d))
-    w = np.clip(bary[i], 0.0, 1.0)
-    return SurfacePoint(i, w / w.sum(), near[i], float(d[i]))
+    k = int(np.argmin(d))
+    w = np.clip(bary[k], 0.0, 1.0)
+    return SurfacePoint(int(candidates[k]), w / w.sum(), near[k], float(d[k]))
 
 
-__all__ = ["SurfacePoint", "closest_on_triangles", "locate"]
+#: How far an end on an edge or a vertex is moved into its face, as a fraction of the
+#: face's size: the methods then start strictly inside a face (no zero-length edges when
+#: the geodesic inserts the end as a vertex; the plane cut crosses the face for sure).
+INSIDE = 1e-9
+
+
+def inside(mesh: TriangleMesh, at: SurfacePoint) -> SurfacePoint:
+    """``at`` moved into the interior of its face by :data:`INSIDE` if it lies on an edge
+    or a corner (a point already inside is returned as it is)."""
+    w = at.barycentric
+    if w.min() > INSIDE:
+        return at
+    w = (1.0 - 3.0 * INSIDE) * w + INSIDE
+    w = w / w.sum()
+    position = w @ mesh.vertices[mesh.faces[at.face]]
+    return SurfacePoint(at.face, w, position, at.distance)
+
+
+__all__ = ["INSIDE", "SurfacePoint", "closest_on_triangles", "inside", "locate"]

@@ -178,6 +178,17 @@ class TriangleMesh:
         return i if i < len(keys) and keys[i] == key else -1
 
     @functools.cached_property
+    def face_boxes(self) -> tuple[Array, Array]:
+        """Each face's bounding box: lower and upper corners, shapes (m, 3) and (m, 3)."""
+        corners = self.vertices[self.faces]
+        return corners.min(axis=1), corners.max(axis=1)
+
+    @functools.cached_property
+    def used_vertices(self) -> Index:
+        """The vertices that are a corner of some face, shape (k,)."""
+        return np.unique(self.faces)
+
+    @functools.cached_property
     def _vertex_face_table(self) -> tuple[Index, Index]:
         corner_vertex = self.faces.ravel()
         order = np.argsort(corner_vertex, kind="stable")

@@ -32,11 +32,13 @@ from ..errors import InvalidParameterError, PathError
 from ..messages import Message
 from .descent import steepest_descent
 from .geodesic import geodesic
+from .geodesic import prepare as prepare_geodesic
 from .greedy import greedy_walk
 from .locate import SurfacePoint, locate
 from .mesh import TriangleMesh
+from .nurbs_surface import NurbsSurface
 from .plane import plane_cut
-from .uv import uv_segment
+from .uv import nurbs_segment, uv_segment
 from .walk import SurfaceWalk
 
 Array = NDArray[np.float64]
@@ -78,6 +80,15 @@ class SurfacePath:
     def points(self, offset: float = 0.0) -> Array:
         """The path's points (k, 3), lifted ``offset`` along the surface normal."""
         return self.walk.lifted(offset)
+
+
+def prepare(mesh: TriangleMesh) -> None:
+    """Work out, now, what paths on ``mesh`` need -- its edges, pieces, normals, face
+    boxes and the geodesic's search graph -- so that each path then costs only itself.
+    Everything is kept with the mesh (keep the mesh to keep it)."""
+    _ = (mesh.edges, mesh.edge_faces, mesh.edge_lengths, mesh.components, mesh.vertex_normals, mesh.size,
+         mesh.face_boxes, mesh.used_vertices)
+    prepare_geodesic(mesh)
 
 
 def snap(mesh: TriangleMesh, point: ArrayLike, name: str, messages: list[Message]) -> SurfacePoint:
@@ -144,6 +155,18 @@ def surface_path(
     b = snap(mesh, end, "to", messages)
     if float(np.linalg.norm(a.position - b.position)) <= 1e-9 * mesh.size:
         raise PathError("`from` and `to` snap to the same point of the surface: there is no path between them.", "to")
+    if name == "uv" and parametric is not None:
+        # On the exact surface: the ends are mapped to (u, v) from where they were given,
+        # not from their snap to the tessellation.
+        if not isinstance(parametric, NurbsSurface):
+            raise InvalidParameterError(
+                f"`parametric` must be a NurbsSurface, got {type(parametric).__name__}.", "parametric"
+            )
+        pa, pb = real_array(start, "from", (3,), ndim=1), real_array(end, "to", (3,), ndim=1)
+        walk = nurbs_segment(parametric, pa, pb, mesh.size)
+        walk.messages[:0] = messages
+        da, db = (float(np.linalg.norm(q - p)) for q, p in ((walk.points[0], pa), (walk.points[-1], pb)))
+        return SurfacePath(walk, name, da, db)
     walk = _METHODS[name](mesh, a, b, parametric)
     walk.messages[:0] = messages
     return SurfacePath(walk, name, a.distance, b.distance)
@@ -158,4 +181,4 @@ _METHODS: dict[str, Callable[[TriangleMesh, SurfacePoint, SurfacePoint, object],
     "geodesic": _ends(geodesic), "plane": _ends(plane_cut), "greedy": _ends(greedy_walk), "uv": uv_segment,
 }
 
-__all__ = ["FAR_SNAP", "NEEDS_NO_END", "SURFACE_METHODS", "SurfacePath", "snap", "surface_path"]
+__all__ = ["FAR_SNAP", "NEEDS_NO_END", "SURFACE_METHODS", "SurfacePath", "prepare", "snap", "surface_path"]

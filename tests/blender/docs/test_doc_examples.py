@@ -61,8 +61,14 @@ def build_scene(folder: Path) -> None:
     scenes.mesh_chain("GPS", np.column_stack([10 * np.cos(t), 10 * np.sin(t), 0 * t]) + noise)
     hand = scenes.camera("HandHeldCam")
     scenes.keyframe_location(hand, range(1, 61), [tuple(p) for p in np.column_stack([t[:60], 0 * t[:60], 2 + noise[:60, 2]])])
+    _terrain("Terrain")
+    scenes.empty("Car").location = (-4.0, -3.0, 0.0)
+    # README.md's and docs/surfaces.md's ends of a path over the terrain.
+    for name, where in (("Start", (-4.0, -4.0, 0.0)), ("Goal", (4.0, 3.0, 0.0)),
+                        ("CarStart", (-4.0, 3.5, 0.0)), ("CarGoal", (4.0, -2.5, 0.0))):
+        scenes.empty(name).location = where
     bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, 240
-    for name in ("shot.blend", "track.blend"):
+    for name in ("shot.blend", "track.blend", "terrain.blend", "scene.blend"):
         bpy.ops.wm.save_as_mainfile(filepath=str(folder / name), copy=True)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     bpy.ops.wm.save_as_mainfile(filepath=str(folder / "empty.blend"), copy=True)
@@ -84,6 +90,17 @@ def build_scene(folder: Path) -> None:
         '[defaults]\npath = "FlightPath"\nframes = [1, 240]\n\n[[bake]]\nobjects = ["Drone*"]\ntiming = "sine"\n'
     )
     bpy.ops.wm.open_mainfile(filepath=str(folder / "shot.blend"))
+
+
+def _terrain(name: str) -> None:
+    """docs/cli.md's surface: a 20 x 20 grid with a hill."""
+    me = bpy.data.meshes.new(name)
+    n = 21
+    x, y = np.meshgrid(np.linspace(-5, 5, n), np.linspace(-5, 5, n))
+    co = np.column_stack([x.ravel(), y.ravel(), 2 * np.exp(-(x.ravel() ** 2 + y.ravel() ** 2) / 4)])
+    quads = [(j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i) for j in range(n - 1) for i in range(n - 1)]
+    me.from_pydata(co.tolist(), [], quads)
+    scenes.link(bpy.data.objects.new(name, me))
 
 
 def run_shell(code: str) -> None:

@@ -12,6 +12,7 @@ from pathglide.addon.cli import build_parser
 from pathglide.addon.settings.properties import PATHGLIDE_PG_settings, tooltip
 from pathglide.core.requests.options import OPTIONS
 from pathglide.core.requests.smooth import SMOOTH_OPTIONS
+from pathglide.core.requests.surface_path import SURFACE_PATH_OPTIONS
 
 import scenes
 
@@ -22,7 +23,8 @@ def _actions(command: str) -> dict[str, object]:
     return {a.dest: a for a in sub.choices[command]._actions}  # noqa: SLF001
 
 
-@pytest.mark.parametrize("command, schema", [("bake", OPTIONS), ("smooth", SMOOTH_OPTIONS)])
+@pytest.mark.parametrize("command, schema", [("bake", OPTIONS), ("smooth", SMOOTH_OPTIONS),
+                                             ("surface-path", SURFACE_PATH_OPTIONS)])
 def test_the_command_line_has_one_flag_per_option_from_the_schema(command, schema):
     actions = _actions(command)
     for opt in schema:
@@ -42,6 +44,7 @@ def test_the_command_line_has_one_flag_per_option_from_the_schema(command, schem
 @pytest.mark.parametrize("function, schema, leading", [
     (pathglide.bake, OPTIONS, ["objects", "path", "preset"]),
     (pathglide.smooth, SMOOTH_OPTIONS, ["source", "method"]),
+    (pathglide.surface_path, SURFACE_PATH_OPTIONS, ["surface", "from_", "to"]),
 ])
 def test_the_python_api_takes_every_option_as_a_keyword(function, schema, leading):
     params = inspect.signature(function).parameters
