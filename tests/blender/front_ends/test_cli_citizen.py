@@ -102,7 +102,7 @@ def test_a_huge_output_is_announced_with_its_size(tmp_path, capsys):
     keys = sum(o["keys_written"] for o in json.loads(rep.read_text())["objects"]) * 7
     grown = out.stat().st_size - before
     assert estimated_size(keys) == pytest.approx(grown, rel=0.25)  # the estimate, against a real save
-    say_if_large(10**7, out, Output())
+    say_if_large(3 * 10**7, out, Output())  # large compressed (5.0 compresses by default) or not
     assert "o.blend will be about" in capsys.readouterr().err
     say_if_large(10**3, out, Output())
     assert capsys.readouterr().err == ""
