@@ -26,6 +26,8 @@ _LAZY = {
     "clear_bake": ".addon.api",
     "smooth": ".addon.api",
     "surface_path": ".addon.api",
+    "interpolate_keys": ".addon.api",
+    "restore_keys": ".addon.api",
     "BakeError": ".addon.bake",
     "main": ".addon.cli",
 }

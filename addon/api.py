@@ -1,5 +1,6 @@
 """The Python API for scripted scene setup: ``pathglide.bake``, ``pathglide.clear_bake``,
-``pathglide.smooth``, ``pathglide.surface_path``.
+``pathglide.smooth``, ``pathglide.surface_path``, ``pathglide.interpolate_keys``,
+``pathglide.restore_keys``.
 
 The keywords are the options of the schema (:mod:`...core.requests.options` for a
 bake, :mod:`...core.requests.smooth` for smoothing, :mod:`...core.requests.surface_path`
@@ -31,6 +32,7 @@ import bpy
 import numpy as np
 
 from ..core.errors import InvalidParameterError
+from ..core.requests.interpolate import INTERPOLATE_OPTIONS, InterpolateOptions, parse_channel
 from ..core.requests.options import OPTIONS, read_options
 from ..core.requests.presets import find_preset
 from ..core.requests.report import BakeReport
@@ -39,11 +41,14 @@ from ..core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOption
 from .bake import BakeRequest, resolve_objects
 from .bake import bake as _bake
 from .bake import clear_bake as _clear_bake
+from .bake.interpolate import interpolate_as_asked
+from .bake.interpolate import restore as _restore
 from .bake.smooth import smooth_as_asked
 from .bake.surface import surface_path as _surface_path
 from .registration import ensure_registered
 from .scene.context import current_scene
 from .scene.measured import source_of
+from .scene.objects import find_object
 from .settings.presets import all_presets
 
 
@@ -275,3 +280,87 @@ Raises
 pathglide.core.PathglideError
     Bad input (the message names it); nothing is changed.
 """
+
+
+def interpolate_keys(object: Any = None, channels: Any = None, family: Any = "catmull-rom", *,  # noqa: A002
+                     scene: bpy.types.Scene | None = None, **options: Any) -> dict[str, Any]:
+    """Re-interpolate an object's keys by a family; Restore Keys gives the originals back."""
+    ensure_registered(at_exit=True)
+    _scene(scene)
+    values = _keywords({"object": object, "channels": channels, "family": family, **options})
+    if values.get("channels") is None:
+        values.pop("channels")
+    rows = values.get("key_params")
+    if isinstance(rows, os.PathLike):
+        values["key_params"] = os.fspath(rows)
+    opts = InterpolateOptions(**INTERPOLATE_OPTIONS.read(values, "", unknown="keyword", error=InvalidParameterError))
+    return {"object": opts.object, **interpolate_as_asked(opts).to_dict()}
+
+
+# As for bake.
+interpolate_keys.__signature__ = INTERPOLATE_OPTIONS.signature(  # type: ignore[attr-defined]
+    leading=[
+        inspect.Parameter("object", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("channels", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("family", inspect.Parameter.POSITIONAL_OR_KEYWORD, default="catmull-rom"),
+    ],
+    trailing=[inspect.Parameter("scene", inspect.Parameter.KEYWORD_ONLY, default=None)],
+)
+interpolate_keys.__doc__ = f"""Re-interpolate an object's keys by a family; Restore Keys gives the originals back.
+
+Scalar channels keep their keys, with Bézier handles that make every segment the
+family's cubic exactly (a family that is not cubic gets the fewest extra keys within
+``tolerance``); rotation channels are interpolated as rotations, one key per frame;
+with ``timing`` and ``frames`` the channels move through their key poses at that timing,
+one key per frame.  The original keys are kept in the action (interpolating again keeps
+the first original): :func:`restore_keys` gives them back exactly.
+
+Parameters
+----------
+{INTERPOLATE_OPTIONS.docstring()}
+scene : bpy.types.Scene, optional
+    Unused (the object is found by name in the file); accepted as the other functions do.
+
+Returns
+-------
+dict
+    ``{{"object": name, "family": "kochanek-bartels:tension=0.5", "channels": [{{"channel":
+    "location[2]", "owner": name, "keys_before": n, "keys_after": k, "written": "bezier" or
+    "per-frame", "exact": True, "max_error": 0.0}}, ...], "keys_written": ..., "messages":
+    [...]}}`` -- the JSON ``pathglide interpolate --report`` writes.
+
+Raises
+------
+pathglide.core.PathglideError
+    Bad input (one key, keys on one frame, a channel that does not exist, a locked or
+    driven channel, NLA tweak mode, a linked action, tension, continuity or bias outside
+    [-1, 1]); the message names it, and nothing is changed.
+"""
+
+
+def restore_keys(object: Any, channels: Any = None, *, bone: str | None = None) -> list[str]:  # noqa: A002
+    """Give back the keys :func:`interpolate_keys` (or the Graph Editor's Interpolate Keys) replaced.
+
+    Parameters
+    ----------
+    object : Object or str
+    channels : str or sequence of str, optional
+        Only these channels (``"location[2]"``, ``"rotation_quaternion"``); default every
+        re-interpolated channel of the object (its data's and shape keys' too).
+    bone : str, optional
+        Only the channels of this pose bone.
+
+    Returns
+    -------
+    list of str
+        The channels restored; empty when the object had none to restore.
+
+    Raises
+    ------
+    pathglide.core.PathglideError
+        A linked data-block or action, NLA tweak mode, a locked channel; nothing is changed.
+    """
+    ensure_registered(at_exit=True)
+    obj = object if isinstance(object, bpy.types.Object) else find_object(str(_plain(object)), "object")
+    given = [channels] if isinstance(channels, str) else list(channels or ())
+    return _restore(obj, [parse_channel(c) for c in given], bone)

@@ -347,3 +347,11 @@ def _put_back(fcurve: bpy.types.FCurve, entry: dict) -> None:
         kp.foreach_get(name, buf)
         buf[old:] = np.asarray(entry[name], dtype=dtype)
         kp.foreach_set(name, buf)
+
+
+def put_back_exactly(fcurve: bpy.types.FCurve, entry: dict) -> None:
+    """Add held keys (an entry of :func:`hold_keys`) to ``fcurve`` exactly as they were:
+    values, handles and their types, interpolation, easing, key type; the curve is
+    refreshed and every key keeps its handles (Restore Keys)."""
+    _put_back(fcurve, entry)
+    _update_keeping_all_handles(fcurve)

@@ -1,4 +1,5 @@
-"""The commands: ``bake``, ``clear``, ``smooth``, ``surface-path``, ``batch`` (:mod:`.batch`) and ``presets``.
+"""The commands: ``bake``, ``clear``, ``smooth``, ``surface-path``, ``interpolate``, ``restore-keys``,
+``batch`` (:mod:`.batch`) and ``presets``.
 
 Each reads its flags into typed options (the schema, :mod:`...core.requests`), checks the
 files before Blender opens anything, calls the same function the panel and the Python
@@ -13,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ...core.errors import PathglideError
+from ...core.requests.interpolate import INTERPOLATE_OPTIONS, InterpolateOptions, parse_channel
 from ...core.requests.options import OPTIONS, BakeOptions, check_partial
 from ...core.requests.presets import find_preset
 from ...core.requests.report import BakeReport
@@ -21,11 +23,13 @@ from ...core.requests.shot import load_shot
 from ...core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
 from ...core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOptions
 from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
+from ..bake.interpolate import interpolate_as_asked, restore
 from ..bake.smooth import smooth_as_asked
 from ..bake.surface import surface_path
 from ..registration import ensure_registered, unregister_classes
 from ..scene.context import current_scene
 from ..scene.measured import source_of
+from ..scene.objects import find_object
 from ..settings.presets import all_presets, user_preset_dir
 from ..settings.properties import settings_of
 from .batch import cmd_batch
@@ -224,6 +228,63 @@ def cmd_surface_path(args: argparse.Namespace) -> int:
         return EXIT_OK
 
 
+# ---------------------------------------------------------------------------- interpolate
+def cmd_interpolate(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    try:
+        options = InterpolateOptions(**INTERPOLATE_OPTIONS.from_cli(args))
+    except PathglideError as exc:
+        raise usage(exc, INTERPOLATE_OPTIONS) from None
+    with _Registered():
+        if not open_input(src, out):
+            return EXIT_FAILED
+        try:
+            result = interpolate_as_asked(options)
+        except PathglideError as exc:
+            out.error(str(exc), INTERPOLATE_OPTIONS)
+            return EXIT_FAILED
+        for m in result.messages:
+            (out.warning if m.level == "WARNING" else out.note)(m.text, INTERPOLATE_OPTIONS)
+        report = result.to_dict()
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        if not out.write_report(args.report, {"object": options.object, **report, "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
+        out.summary(f"Interpolated {len(result.channels)} channel(s) of {options.object!r} by {result.family} into "
+                    f"{dst} ({report['keys_written']} keys)")
+        return EXIT_OK
+
+
+def cmd_restore_keys(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    try:
+        channels = [parse_channel(c) for c in args.channels or ()]
+    except PathglideError as exc:
+        raise usage(exc, INTERPOLATE_OPTIONS) from None
+    with _Registered():
+        if not open_input(src, out):
+            return EXIT_FAILED
+        try:
+            obj = find_object(args.object, "object")
+            restored = restore(obj, channels, args.bone)
+        except PathglideError as exc:
+            out.error(str(exc), INTERPOLATE_OPTIONS)
+            return EXIT_FAILED
+        if not restored:
+            out.warning(f"{args.object!r} has no re-interpolated keys to restore; nothing was written")
+            data = {"object": args.object, "restored": [], "input": str(src), "output": None}
+            return EXIT_OK if out.write_report(args.report, data) else EXIT_FAILED
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        if not out.write_report(args.report, {"object": args.object, "restored": restored, "input": str(src),
+                                              "output": str(dst)}):
+            return EXIT_FAILED
+        out.summary(f"Restored the original keys of {len(restored)} channel(s) of {args.object!r} into {dst}")
+        return EXIT_OK
+
+
 # ---------------------------------------------------------------------------- presets
 def cmd_presets(args: argparse.Namespace) -> int:
     out = Output()
@@ -246,4 +307,4 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "surface-path": cmd_surface_path,
-            "batch": cmd_batch, "presets": cmd_presets}
+            "interpolate": cmd_interpolate, "restore-keys": cmd_restore_keys, "batch": cmd_batch, "presets": cmd_presets}

@@ -8,6 +8,7 @@ import os
 import sys
 from typing import Any, NoReturn
 
+from ...core.requests.interpolate import INTERPOLATE_OPTIONS
 from ...core.requests.options import OPTIONS
 from ...core.requests.smooth import SMOOTH_OPTIONS
 from ...core.requests.surface_path import SURFACE_PATH_OPTIONS
@@ -122,6 +123,35 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     _files(surface, "write what was made as JSON (method, length, points, snap distances, times)")
     SURFACE_PATH_OPTIONS.add_arguments(surface)
     surface.set_defaults(func=commands["surface-path"])
+
+    interpolate = sub.add_parser(
+        "interpolate",
+        help="re-interpolate an object's keys by a family of the lecture, into a new .blend file",
+        description="Re-interpolate the keys of an object's F-Curves (any property: transforms, bones, custom "
+        "properties, its data's and shape keys' values) by an interpolation family: the keys stay where they are "
+        "and their Bézier handles make each segment the family's cubic. Rotation channels are interpolated as "
+        "rotations, one key per frame; with --timing and --frames the channels move through their key poses at "
+        "that timing. The original keys are kept ('pathglide restore-keys' gives them back). The input file is "
+        "never modified.",
+        epilog='Example: --object Arm --bone Forearm --channel rotation_euler --family '
+        'kochanek-bartels:tension=0.5,continuity=0,bias=0',
+    )
+    _files(interpolate, "write what was done per channel as JSON")
+    INTERPOLATE_OPTIONS.add_arguments(interpolate)
+    interpolate.set_defaults(func=commands["interpolate"])
+
+    restore = sub.add_parser(
+        "restore-keys",
+        help="give back the keys 'pathglide interpolate' replaced, into a new .blend file",
+        description="Restore the original keys of an object's re-interpolated F-Curves exactly (values, handles "
+        "and their types, interpolation). The input file is never modified.",
+    )
+    _files(restore, "write the channels restored as JSON")
+    restore.add_argument("--object", metavar="NAME", required=True, help="the object whose keys to restore")
+    restore.add_argument("--bone", metavar="NAME", help="only the channels of this pose bone")
+    restore.add_argument("--channel", metavar="DATA_PATH[INDEX]", action="append", dest="channels",
+                         help="only these channels (repeatable; default: every re-interpolated channel)")
+    restore.set_defaults(func=commands["restore-keys"])
 
     batch = sub.add_parser(
         "batch",

@@ -1,13 +1,13 @@
 """The user interface: panels, operators, menus, timing pictures."""
 
-from . import operators, orientation, panels, path_tools, presets, smoothing, surface, timing
+from . import keys, operators, orientation, panels, path_tools, presets, smoothing, surface, timing
 
 #: Every class the user interface registers, in registration order (menus and
 #: operators before the panels that draw them).
 CLASSES = (
     presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing.CLASSES
-    + orientation.CLASSES + panels.CLASSES + surface.CLASSES
+    + orientation.CLASSES + panels.CLASSES + surface.CLASSES + keys.CLASSES
 )
 
 #: The entries Pathglide adds to Blender's menus: (menu class name, draw function).
-MENUS = (("TOPBAR_MT_file_import", smoothing.draw_import_menu),)
+MENUS = (("TOPBAR_MT_file_import", smoothing.draw_import_menu), ("GRAPH_MT_key", keys.draw_key_menu))

@@ -6,6 +6,7 @@ says, so the page cannot fall behind an option.
 
 from __future__ import annotations
 
+from .interpolate import INTERPOLATE_OPTIONS
 from .options import OPTIONS
 from .schema import SECTIONS, Schema
 from .smooth import SMOOTH_OPTIONS
@@ -13,14 +14,14 @@ from .surface_path import SURFACE_PATH_OPTIONS
 
 _INTRO = """# Options
 
-Every option of a bake, of smoothing and of a path on a surface, as each front end spells it: the Python
+Every option of a bake, of smoothing, of a path on a surface and of key interpolation, as each front end spells it: the Python
 keyword and the TOML key of shot files and presets (the same name), the command-line
 flag, and the panel's control.  Text values (`sine-cruise:k1=0.2`) are read where text
 arrives; Python also takes the typed values (`Orientation("rmf", bank=1)`).  Rows can be
 given inline or as a CSV file (relative to the shot file in TOML).
 
 This page is made from the option schema (`core/requests/options.py`,
-`core/requests/smooth.py`, `core/requests/surface_path.py`) by `make docs`; do not edit it by hand.
+`core/requests/smooth.py`, `core/requests/surface_path.py`, `core/requests/interpolate.py`) by `make docs`; do not edit it by hand.
 """
 
 
@@ -54,4 +55,5 @@ def reference() -> str:
     lines += _table(OPTIONS, "Bake (`pathglide bake`, `pathglide.bake`, `[[bake]]` tables, the panel)")
     lines += _table(SMOOTH_OPTIONS, "Smoothing (`pathglide smooth`, `pathglide.smooth`)")
     lines += _table(SURFACE_PATH_OPTIONS, "Paths on surfaces (`pathglide surface-path`, `pathglide.surface_path`, the panel's Path on Surface)")
+    lines += _table(INTERPOLATE_OPTIONS, "Key interpolation (`pathglide interpolate`, `pathglide.interpolate_keys`)")
     return "\n".join(lines).rstrip("\n") + "\n"

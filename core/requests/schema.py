@@ -45,6 +45,9 @@ SECTIONS = {
     "smoothing": "How to smooth",
     "surface": "Where the path runs",
     "surface_result": "What is made",
+    "channels": "Which keys",
+    "interpolation": "How they are interpolated",
+    "key_timing": "Speed over the key poses",
 }
 
 

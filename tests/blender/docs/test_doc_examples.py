@@ -63,6 +63,9 @@ def build_scene(folder: Path) -> None:
     scenes.keyframe_location(hand, range(1, 61), [tuple(p) for p in np.column_stack([t[:60], 0 * t[:60], 2 + noise[:60, 2]])])
     _terrain("Terrain")
     scenes.empty("Car").location = (-4.0, -3.0, 0.0)
+    # docs/python-api.md's keyed values: an arm and a crane camera.
+    _keyed_arm()
+    _keyed_camera("Crane")
     # README.md's and docs/surfaces.md's ends of a path over the terrain.
     for name, where in (("Start", (-4.0, -4.0, 0.0)), ("Goal", (4.0, 3.0, 0.0)),
                         ("CarStart", (-4.0, 3.5, 0.0)), ("CarGoal", (4.0, -2.5, 0.0))):
@@ -70,6 +73,7 @@ def build_scene(folder: Path) -> None:
     bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, 240
     for name in ("shot.blend", "track.blend", "terrain.blend", "scene.blend"):
         bpy.ops.wm.save_as_mainfile(filepath=str(folder / name), copy=True)
+    _keyed_files(folder)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     bpy.ops.wm.save_as_mainfile(filepath=str(folder / "empty.blend"), copy=True)
     (folder / "drone.csv").write_text("t,x,y,z\n" + "".join(
@@ -90,6 +94,46 @@ def build_scene(folder: Path) -> None:
         '[defaults]\npath = "FlightPath"\nframes = [1, 240]\n\n[[bake]]\nobjects = ["Drone*"]\ntiming = "sine"\n'
     )
     bpy.ops.wm.open_mainfile(filepath=str(folder / "shot.blend"))
+
+
+def _keyed_files(folder: Path) -> None:
+    """docs/cli.md's keyed scenes: an arm whose forearm is keyed in Euler angles
+    (arm.blend) and a camera keyed in location and focal length (cam.blend)."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    _keyed_arm()
+    bpy.ops.wm.save_as_mainfile(filepath=str(folder / "arm.blend"), copy=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    _keyed_camera("Cam")
+    bpy.ops.wm.save_as_mainfile(filepath=str(folder / "cam.blend"), copy=True)
+
+
+def _keyed_arm() -> None:
+    """An armature "Arm" whose bone "Forearm" is keyed in Euler angles, and a keyed custom
+    property "joint" on the object, at frames 1, 10, 20, 40, 60."""
+    arm = bpy.data.objects.new("Arm", bpy.data.armatures.new("Arm"))
+    scenes.link(arm)
+    bpy.context.view_layer.objects.active = arm
+    bpy.ops.object.mode_set(mode="EDIT")
+    bone = arm.data.edit_bones.new("Forearm")
+    bone.head, bone.tail = (0, 0, 0), (0, 0, 1)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    pose = arm.pose.bones["Forearm"]
+    pose.rotation_mode = "XYZ"
+    for frame, angles in ((1, (0, 0, 0)), (10, (0.3, 0.0, 0.1)), (20, (0.6, 0.1, 0)), (40, (0.2, 0.5, 0.3)),
+                          (60, (0.9, 0.2, -0.4))):
+        pose.rotation_euler = angles
+        pose.keyframe_insert("rotation_euler", frame=frame)
+        arm["joint"] = angles[0] * 2.0
+        arm.keyframe_insert('["joint"]', frame=frame)
+
+
+def _keyed_camera(name: str) -> None:
+    """A camera keyed in location and focal length at frames 1, 40, 80, 120."""
+    cam = scenes.camera(name)
+    for frame, where, lens in ((1, (0, -10, 2), 35), (40, (4, -6, 3), 50), (80, (6, 0, 2), 28), (120, (2, 6, 4), 40)):
+        cam.location, cam.data.lens = where, lens
+        cam.keyframe_insert("location", frame=frame)
+        cam.data.keyframe_insert("lens", frame=frame)
 
 
 def _terrain(name: str) -> None:

@@ -24,6 +24,7 @@ CORE_LAYERS: list[set[str]] = [
     {"core.messages", "core.checks", "core.registry", "core.tables"},
     {"core.rotations", "core.timing"},
     {"core.paths"},
+    {"core.keys"},
     {"core.arclength"},
     {"core.tracks"},
     {"core.smoothing"},

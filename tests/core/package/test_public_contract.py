@@ -67,7 +67,7 @@ EPS = np.finfo(float).eps
 
 # ------------------------------------------------------------------ what is public, what covers it
 #: Packages whose ``__all__`` is public (with ``pathglide.core`` itself).
-PACKAGES = ("arclength", "motion", "orientation", "smoothing", "timing")
+PACKAGES = ("arclength", "keys", "motion", "orientation", "smoothing", "timing")
 
 
 def public_callables() -> set[str]:
@@ -138,6 +138,10 @@ _cover("rotations/test_rotations_contract.py", *(
         "angle_between", "bezier", "conjugate", "exp", "from_xyzw", "hemisphere_keys", "interpolate_keys",
         "key_angular_velocities", "log", "multiply", "nlerp", "normalised", "rotate", "slerp", "squad",
         "squad_controls", "squad_points", "to_xyzw")))
+_cover("keys/test_keys_contract.py",
+       "BezierKeys", "BezierKeys.slopes", "KeyFamily", "KeyFamily.value", "KeyFamily.to_text",
+       "PoseCurve", "PoseCurve.u_of_s", "PoseCurve.s_of_u", "PoseCurve.evaluate", "PoseCurve.at_fraction",
+       "bezier_keys", "evaluate", "retime_poses")
 _cover("package/test_public_contract.py",
        "SmoothingOptions", "SmoothingOptions.from_text", "SmoothingOptions.to_text", "Smoothed", "Smoothed.summary",
        "smooth_points", "check_points", "default_width",
