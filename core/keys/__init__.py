@@ -43,9 +43,10 @@ The contract the Blender side builds on (numpy only; no bpy):
 
 from __future__ import annotations
 
+from .evaluation import evaluate
 from .families import KEY_FAMILIES, KEY_FAMILY_NAMES, TCB_NAMES, KeyFamily
 from .poses import PoseCurve, retime_poses
-from .slopes import ENDS, KEY_PARAMS, BezierKeys, bezier_keys, evaluate
+from .slopes import ENDS, KEY_PARAMS, BezierKeys, bezier_keys
 
 __all__ = [
     "ENDS", "KEY_FAMILIES", "KEY_FAMILY_NAMES", "KEY_PARAMS", "TCB_NAMES", "BezierKeys", "KeyFamily", "PoseCurve",

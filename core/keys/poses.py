@@ -39,10 +39,10 @@ from ..checks import parameters, real_number
 from ..errors import InvalidParameterError
 from ..timing import DistanceFunction, timing_from_text
 from .families import KeyFamily, key_family
+from .lagrange import LagrangeKeys
 from .slopes import (
     ENDS,
     KEY_PARAMS,
-    LagrangeKeys,
     check_key_params,
     check_keys,
     local_slopes,

@@ -3,7 +3,7 @@
 :func:`bezier_keys` takes keys ``(frames, values)`` -- ``values`` one column per channel,
 all keyed at the same frames -- and a :class:`~.families.KeyFamily`, and returns the
 :class:`BezierKeys` to write: every key's point and its two handles, as (frame, value).
-:func:`evaluate` evaluates such keys as Blender evaluates a Bézier F-Curve.
+:func:`.evaluation.evaluate` evaluates such keys as Blender evaluates a Bézier F-Curve.
 
 Why handles at thirds make a segment exactly the family's cubic
 ---------------------------------------------------------------
@@ -73,19 +73,8 @@ then a monotone cubic, which Blender solves).  A warning says how far the keys m
 Lagrange
 --------
 One polynomial through all keys (global control; it oscillates past a few keys, and a
-warning says so past :data:`~..paths.families.LAGRANGE_WARN_POINTS`).  It is written as
-Hermite segments with the polynomial's exact values and slopes at their ends, with
-extra keys where needed.  The error of a segment is its largest difference from the
-polynomial on a dense sample (:data:`SAMPLES_PER_SEGMENT` points, every channel; the
-largest sample refined by a parabola through it and its neighbours).  Each interval
-between given keys is covered greedily, every segment as long as the tolerance allows
-(the Hermite error's ``h**4`` law, safeguarded by bisection) -- the fewest segments when
-a longer segment is never more accurate than a shorter one -- and evenly spaced
-instead when as many equal parts do as well; an interval needing more than
-:data:`GREEDY_PIECES` segments is split in rounds of equal parts instead (faster where
-the polynomial runs wild).  The keys are shared by the channels: a segment must be
-within tolerance on every channel.  More than :data:`MAX_KEYS` keys are refused
-(naming ``tolerance``).
+warning says so past :data:`~..paths.families.LAGRANGE_WARN_POINTS`), written as the
+fewest extra Hermite keys within the tolerance (:mod:`.lagrange`).
 Through at most 4 keys the polynomial is a cubic and is written exactly.
 """
 
@@ -97,12 +86,13 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import one_of, parameters, real_array, real_number
+from ..checks import one_of, real_array, real_number
 from ..errors import InvalidParameterError
 from ..messages import Message
 from ..paths.families import LAGRANGE_MAX_POINTS, LAGRANGE_WARN_POINTS
 from ..registry import did_you_mean
 from .families import KeyFamily, key_family
+from .lagrange import LagrangeKeys, lagrange_breaks, segment_errors
 
 Array = NDArray[np.float64]
 
@@ -114,18 +104,6 @@ FRAME_LIMIT = 1e9
 MIN_FRAME_STEP = 1e-6
 #: Values are at most this large (slopes and squares stay far from overflow).
 VALUE_LIMIT = 1e30
-#: Points per segment at which a Lagrange approximation's error is measured.
-SAMPLES_PER_SEGMENT = 32
-#: Lagrange segments are accepted this fraction inside the tolerance (the sampled error
-#: is refined to about 1e-5 of itself; this keeps the error between samples within).
-TOLERANCE_MARGIN = 1e-3
-#: Steps of the search for the longest segment within tolerance (it stops at 1 %)...
-SEARCH_STEPS = 48
-#: ... and at most this many keys written for Lagrange (else a warning says what was reached).
-MAX_KEYS = 2_000
-#: Intervals needing more Lagrange segments than this (by the ``h**4`` law) are split
-#: in rounds of equal parts rather than greedily (fast where the polynomial runs wild).
-GREEDY_PIECES = 32
 
 #: The ``key_params`` each family takes.
 KEY_PARAMS: dict[str, tuple[str, ...]] = {
@@ -452,230 +430,6 @@ def local_slopes(
     return m_in, m_out
 
 
-# ---------------------------------------------------------------------------- Lagrange
-class LagrangeKeys:
-    """The polynomial through keys ``(t, y)`` (n <= :data:`LAGRANGE_MAX_POINTS`), every
-    channel, in barycentric form on the frames mapped to [0, 1]; exact values and
-    slopes (per frame) anywhere."""
-
-    def __init__(self, t: Array, y: Array) -> None:
-        self.t0, self.span = float(t[0]), float(t[-1] - t[0])
-        x = (t - self.t0) / self.span
-        diff = x[:, None] - x[None, :]
-        np.fill_diagonal(diff, 1.0)
-        with np.errstate(all="ignore"):  # judged below
-            w = 1.0 / diff.prod(axis=1)
-            w = w / np.abs(w).max()
-            dmat = (w[None, :] / w[:, None]) / diff
-        np.fill_diagonal(dmat, 0.0)
-        np.fill_diagonal(dmat, -dmat.sum(axis=1))
-        slopes = dmat @ y / self.span
-        if not (np.isfinite(w).all() and np.isfinite(slopes).all()):
-            raise InvalidParameterError(
-                "`frames` are too unevenly spaced for one polynomial: its barycentric weights overflow.", "frames"
-            )
-        self.x, self.w, self.values, self.node_slopes = x, w, y, slopes
-
-    def _barycentric(self, tq: Array, f: Array) -> Array:
-        xq = (tq.ravel() - self.t0) / self.span
-        dx = xq[:, None] - self.x[None, :]
-        exact = np.abs(dx) < 1e-14
-        dx[exact] = 1.0
-        k = self.w[None, :] / dx
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # rows at a node are replaced below
-            out = (k @ f) / k.sum(axis=1)[:, None]
-        hit = exact.any(axis=1)
-        out[hit] = f[np.argmax(exact[hit], axis=1)]
-        return out.reshape(tq.shape + (f.shape[1],))
-
-    def value(self, tq: Array) -> Array:
-        """Values at frames ``tq`` (...), shape (..., c)."""
-        return self._barycentric(tq, self.values)
-
-    def slope(self, tq: Array) -> Array:
-        """Slopes (value per frame) at frames ``tq`` (...), shape (..., c)."""
-        return self._barycentric(tq, self.node_slopes)
-
-
-def _hermite_basis(u: Array) -> Array:
-    """The cubic Hermite basis at ``u`` (s,), shape (s, 4): value and step-scaled
-    slope at the start, value and step-scaled slope at the end."""
-    u2, u3 = u * u, u * u * u
-    return np.stack([2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u, -2 * u3 + 3 * u2, u3 - u2], axis=1)
-
-
-def _segment_errors(poly: LagrangeKeys, a: Array, b: Array) -> Array:
-    """The largest difference (every channel) between the polynomial and the Hermite
-    segment with its exact end values and slopes, on each interval [a, b] (p,).
-
-    Measured at :data:`SAMPLES_PER_SEGMENT` points inside each interval; the largest
-    sample is refined by the vertex of the parabola through it and its neighbours,
-    so a peak between samples is not missed.
-    """
-    u = np.linspace(0.0, 1.0, SAMPLES_PER_SEGMENT + 2)
-    h = b - a
-    ends = np.concatenate([a, b])
-    yv, mv = poly.value(ends), poly.slope(ends)
-    p = len(a)
-    coeffs = np.stack([yv[:p], h[:, None] * mv[:p], yv[p:], h[:, None] * mv[p:]], axis=1)  # (p, 4, c)
-    approx = np.matmul(_hermite_basis(u)[None], coeffs)  # (p, s, c)
-    tq = a[:, None] + u[None, :] * h[:, None]
-    diff = poly.value(tq) - approx
-    flat = np.abs(diff).reshape(p, -1)
-    at = np.argmax(flat, axis=1)
-    j, ch = np.divmod(at, diff.shape[2])
-    j = np.clip(j, 1, len(u) - 2)
-    rows = np.arange(p)
-    fm, f0, fp = diff[rows, j - 1, ch], diff[rows, j, ch], diff[rows, j + 1, ch]
-    curve = fp - 2 * f0 + fm
-    with np.errstate(divide="ignore", invalid="ignore"):
-        peak = np.where(curve * f0 < 0, f0 - (fp - fm) ** 2 / (8 * curve), f0)
-    err: Array = np.maximum(flat[rows, at], np.minimum(np.abs(np.nan_to_num(peak)), 2 * np.abs(f0)))
-    return err
-
-
-def _longest_pieces(
-    poly: LagrangeKeys, a: Array, rest: Array, err: Array, tolerance: float
-) -> tuple[Array, Array, NDArray[np.bool_]]:
-    """For segments starting at ``a`` whose remaining length ``rest`` is out of
-    tolerance (error ``err``), the longest length within tolerance (to 1 %): the
-    Hermite error's ``h**4`` law, safeguarded by bisection in the bracket [longest
-    within, shortest beyond].  Returns the lengths, their errors, and which reached
-    the tolerance at all (not when it is below the values' rounding)."""
-    good = np.zeros_like(a)
-    good_err = np.zeros_like(a)
-    bad = rest.copy()
-    h = rest * np.clip((0.98 * tolerance / err) ** 0.25, 0.02, 0.98)
-    for _ in range(SEARCH_STEPS):
-        e = _segment_errors(poly, a, a + h)
-        within = e <= tolerance
-        good_err = np.where(within & (h > good), e, good_err)
-        good = np.where(within, np.maximum(good, h), good)
-        bad = np.where(within, bad, np.minimum(bad, h))
-        if np.all((good > 0) & (bad - good <= 0.01 * bad)):
-            break
-        with np.errstate(divide="ignore", over="ignore"):
-            guess = h * (0.99 * tolerance / np.maximum(e, 1e-300)) ** 0.25
-        inside = (guess > good) & (guess < bad)
-        h = np.where(inside, guess, np.where(good > 0, 0.5 * (good + bad), 0.5 * bad))
-    reached = good > 0
-    return np.where(reached, good, h), np.where(reached, good_err, e), reached
-
-
-def _subdivide(poly: LagrangeKeys, a: Array, b: Array, limit: float, room: int) -> tuple[Array, bool, bool]:
-    """Frames added inside the intervals [a, b] so that every segment is within
-    ``limit``: rounds in which each segment out of it is split into the equal parts the
-    ``h**4`` law predicts (at least 2); also whether ``room`` keys ran out first, and
-    whether the limit was reached (not when it is below the values' rounding)."""
-    added: list[Array] = []
-    count = 0
-    for _ in range(SEARCH_STEPS):
-        err = _segment_errors(poly, a, b)
-        out = err > limit
-        if not out.any():
-            return np.concatenate(added) if added else np.zeros(0), False, True
-        a, b, err = a[out], b[out], err[out]
-        parts = np.clip(np.ceil((err / limit) ** 0.25), 2, 64).astype(np.int64)
-        count += int(parts.sum()) - len(parts)
-        if count > room:
-            return np.concatenate(added) if added else np.zeros(0), True, False
-        owner = np.repeat(np.arange(len(a)), parts)
-        j = np.arange(int(parts.sum())) - np.repeat(np.cumsum(parts) - parts, parts)
-        width = (b - a)[owner] / parts[owner]
-        na = a[owner] + j * width
-        b = np.where(j == parts[owner] - 1, b[owner], na + width)
-        a = na
-        added.append(na[j > 0])
-    return np.concatenate(added) if added else np.zeros(0), False, False
-
-
-def lagrange_breaks(poly: LagrangeKeys, t: Array, tolerance: float) -> tuple[Array, float, list[Message]]:
-    """The frames of the keys (given and added) whose Hermite segments stay within
-    ``tolerance`` of the polynomial, the largest error measured, and messages.
-
-    Each interval between given keys is covered greedily, every segment as long as the
-    tolerance allows (:func:`_longest_pieces`), which needs the fewest segments when a
-    longer segment is never more accurate than a shorter one; if the same number of
-    equal parts is within tolerance too, those are taken instead (evenly spaced keys).
-    Intervals that need more than :data:`GREEDY_PIECES` segments are split in rounds
-    of the equal parts the ``h**4`` law predicts instead.  Segments are accepted a
-    little inside the tolerance (:data:`TOLERANCE_MARGIN`), so the error between the
-    sampled points stays within it too.
-
-    Raises
-    ------
-    InvalidParameterError
-        More than :data:`MAX_KEYS` keys would be needed (naming ``tolerance``).
-    """
-    limit = tolerance * (1.0 - TOLERANCE_MARGIN)
-    p = len(t) - 1
-    start, end = t[:-1].copy(), t[1:]
-    estimate = np.ceil(np.clip(_segment_errors(poly, t[:-1], t[1:]) / limit, 1.0, 1e300) ** 0.25)
-    if len(t) + float(estimate.sum()) > MAX_KEYS:
-        raise InvalidParameterError(
-            f"`tolerance`: the Lagrange polynomial through these {len(t)} keys oscillates so far between them that "
-            f"about {float(estimate.sum()):.3g} keys would be needed to stay within {tolerance:g} of it (at most "
-            f"{MAX_KEYS}); use natural-cubic or catmull-rom, fewer keys, or a larger tolerance.",
-            "tolerance",
-        )
-    cuts: list[Array] = []
-    pieces = np.zeros(p, dtype=np.int64)
-    messages: list[Message] = []
-    unreached = stopped = False
-    wild = np.flatnonzero(estimate > GREEDY_PIECES)
-    if wild.size:
-        more, stopped, wild_reached = _subdivide(poly, t[:-1][wild], end[wild], limit, MAX_KEYS - len(t))
-        unreached = not wild_reached
-        cuts.append(more)
-    active = np.flatnonzero(estimate <= GREEDY_PIECES)
-    while active.size:
-        a = start[active]
-        err = _segment_errors(poly, a, end[active])
-        pieces[active] += 1
-        whole = err <= limit
-        active, a, err = active[~whole], a[~whole], err[~whole]
-        if not active.size:
-            break
-        if len(t) + int(pieces.sum()) + sum(len(c) for c in cuts[:1] if wild.size) > MAX_KEYS:
-            stopped = True
-            break
-        h, _, reached = _longest_pieces(poly, a, end[active] - a, err, limit)
-        unreached |= not reached.all()
-        start[active] = a + h
-        cuts.append(a + h)
-    frames = np.concatenate([t] + cuts)
-    # Equal parts where they do as well: the same number of keys, evenly spaced.
-    split = np.flatnonzero(pieces > 1)
-    if split.size and not stopped:
-        parts = pieces[split]
-        owner = np.repeat(split, parts)
-        j = np.arange(int(parts.sum())) - np.repeat(np.cumsum(parts) - parts, parts)
-        width = (end - t[:-1])[owner] / pieces[owner]
-        a = t[:-1][owner] + j * width
-        b = np.where(j == pieces[owner] - 1, end[owner], a + width)
-        even = np.zeros(p, dtype=bool)
-        even[split] = True
-        np.logical_and.at(even, owner, _segment_errors(poly, a, b) <= limit)
-        interval = np.clip(np.searchsorted(t, frames, side="right") - 1, 0, p - 1)
-        keep = np.ones(len(frames), dtype=bool)
-        keep[len(t):] = ~even[interval[len(t):]]
-        frames = np.concatenate([frames[keep], a[even[owner] & (j > 0)]])
-    frames = np.unique(frames)
-    worst = float(_segment_errors(poly, frames[:-1], frames[1:]).max())
-    if stopped:
-        messages.append(Message.warning(
-            f"Lagrange: stopped at {MAX_KEYS} keys before reaching the tolerance {tolerance:g}; the largest error is "
-            f"{worst:.3g}."
-        ))
-    elif unreached and worst > tolerance:
-        messages.append(Message.warning(
-            f"Lagrange: the tolerance {tolerance:g} is below the values' rounding in places; the largest error is "
-            f"{worst:.3g}."
-        ))
-    return frames, worst, messages
-
-
-# ---------------------------------------------------------------------------- assembling
 def hermite_keys(t: Array, y: Array, m_in: Array, m_out: Array) -> tuple[Array, Array, Array]:
     """Keys and handles (k, c, 2) of Hermite segments: handles at thirds of each
     interval, on the slope; the end handles continue the end slopes."""
@@ -819,7 +573,7 @@ def bezier_keys(
             ))
         if n <= 4:
             tk = t
-            max_error = float(_segment_errors(poly, t[:-1], t[1:]).max())
+            max_error = float(segment_errors(poly, t[:-1], t[1:]).max())
         else:
             tk, max_error, more = lagrange_breaks(poly, t, tol)
             messages += more
@@ -867,111 +621,3 @@ def bezier_keys(
             ))
     co, left, right = hermite_keys(t, y, m_in, m_out)
     return BezierKeys(co, left, right, exact, max_error, messages, inserted)
-
-
-# ---------------------------------------------------------------------------- evaluation
-def _correct_bezpart(v1: Array, v2: Array, v3: Array, v4: Array) -> tuple[Array, Array]:
-    """Blender's ``BKE_fcurve_correct_bezpart``: handles whose lengths in time add up to
-    more than the interval are shortened in proportion."""
-    h1 = v1 - v2
-    h2 = v4 - v3
-    length = v4[..., 0] - v1[..., 0]
-    total = np.abs(h1[..., 0]) + np.abs(h2[..., 0])
-    over = (total > length) & (total > 0)
-    fac = np.where(over, length / np.where(over, total, 1.0), 1.0)[..., None]
-    return np.where(over[..., None], v1 - fac * h1, v2), np.where(over[..., None], v4 - fac * h2, v3)
-
-
-def _solve_x(x1: Array, x2: Array, f: Array) -> Array:
-    """``u`` in [0, 1] with ``3 x1 (1-u)^2 u + 3 x2 (1-u) u^2 + u^3 = f`` (the segment's
-    time, normalised to [0, 1]): Newton's method safeguarded by bisection."""
-    u = f.copy()
-    lo = np.zeros_like(f)
-    hi = np.ones_like(f)
-    for _ in range(80):
-        v = 1.0 - u
-        g = 3 * x1 * v * v * u + 3 * x2 * v * u * u + u * u * u - f
-        dg = 3 * x1 * v * (v - 2 * u) + 3 * x2 * u * (2 * v - u) + 3 * u * u
-        lo = np.where(g < 0, u, lo)
-        hi = np.where(g > 0, u, hi)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            new = u - g / dg
-        bad = ~(dg > 0) | ~(new >= lo) | ~(new <= hi)
-        new = np.where(g == 0, u, np.where(bad, 0.5 * (lo + hi), new))
-        if np.all(np.abs(new - u) <= 4e-16):
-            return new
-        u = new
-    return u
-
-
-def evaluate(keys: BezierKeys, frames: ArrayLike, extrapolation: str = "constant") -> Array:
-    """Values of Bézier keys at frames, as Blender evaluates a Bézier F-Curve.
-
-    On each segment Blender corrects handles that overlap in time, solves ``x(u) =
-    frame`` on the cubic in time for the Bézier parameter ``u``, and returns ``y(u)``;
-    this does the same in double precision (Newton's method safeguarded by bisection;
-    for handles at thirds ``x`` is linear and one step is exact).
-
-    Parameters
-    ----------
-    keys : BezierKeys
-        At least one key.
-    frames : array_like, shape (...)
-        Where to evaluate; NaN refused, infinities held.
-    extrapolation : {"constant", "linear"}
-        Before the first key and after the last: hold the end value (Blender's
-        default), or continue along the end handle.
-
-    Returns
-    -------
-    ndarray, shape (..., c)
-    """
-    if not isinstance(keys, BezierKeys):
-        raise InvalidParameterError(f"`keys` must be BezierKeys, got {type(keys).__name__}.", "keys")
-    extrapolation = one_of(extrapolation, "extrapolation", ("constant", "linear"))
-    f_in = parameters(frames, "frames")
-    if extrapolation == "linear" and f_in.size and not np.isfinite(f_in).all():
-        raise InvalidParameterError("`frames` must be finite for linear extrapolation.", "frames")
-    co, hl, hr = keys.co, keys.handle_left, keys.handle_right
-    k, c = co.shape[:2]
-    if k == 0:
-        raise InvalidParameterError("`keys` has no keys to evaluate.", "keys")
-    f = f_in.reshape(-1)
-    q = len(f)
-    ch = np.arange(c)
-    if k == 1:
-        out = np.broadcast_to(co[0, :, 1], (q, c)).copy()
-    else:
-        kx = co[:, :, 0]
-        if np.all(kx == kx[:, :1]):
-            idx = np.broadcast_to((np.searchsorted(kx[:, 0], f, side="right") - 1)[:, None], (q, c))
-        else:
-            idx = np.stack([np.searchsorted(kx[:, j], f, side="right") - 1 for j in range(c)], axis=1)
-        seg = np.clip(idx, 0, k - 2)
-        v1, v2, v3, v4 = co[seg, ch], hr[seg, ch], hl[seg + 1, ch], co[seg + 1, ch]
-        v2, v3 = _correct_bezpart(v1, v2, v3, v4)
-        length = v4[..., 0] - v1[..., 0]
-        safe = np.where(length > 0, length, 1.0)
-        ff = np.clip((f[:, None] - v1[..., 0]) / safe, 0.0, 1.0)
-        u = _solve_x((v2[..., 0] - v1[..., 0]) / safe, (v3[..., 0] - v1[..., 0]) / safe, ff)
-        w = 1.0 - u
-        out = w * w * w * v1[..., 1] + 3 * w * w * u * v2[..., 1] + 3 * w * u * u * v3[..., 1] + u * u * u * v4[..., 1]
-    first, last = co[0, :, 0], co[-1, :, 0]
-    before = f[:, None] < first
-    after = f[:, None] > last
-    if extrapolation == "constant":
-        out = np.where(before, co[0, :, 1], out)
-        out = np.where(after, co[-1, :, 1], out)
-    else:
-        def end_slope(handle: Array, key: Array) -> Array:
-            dx = key[:, 0] - handle[:, 0]
-            safe_dx = np.where(dx != 0, dx, 1.0)
-            return np.where(dx != 0, (key[:, 1] - handle[:, 1]) / safe_dx, 0.0)
-
-        with np.errstate(invalid="ignore", over="ignore"):
-            lin0 = co[0, :, 1] + end_slope(hl[0], co[0]) * (f[:, None] - first)
-            lin1 = co[-1, :, 1] + end_slope(hr[-1], co[-1]) * (f[:, None] - last)
-        out = np.where(before, lin0, out)
-        out = np.where(after, lin1, out)
-    return out.reshape(f_in.shape + (c,))
-

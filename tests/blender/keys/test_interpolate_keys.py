@@ -22,7 +22,8 @@ from scipy.spatial.transform import Rotation, Slerp
 import pathglide
 from pathglide.addon.bake.interpolate import RECORD
 from pathglide.core.errors import PathglideError
-from pathglide.core.keys.slopes import bezier_keys, evaluate
+from pathglide.core.keys.evaluation import evaluate
+from pathglide.core.keys.slopes import bezier_keys
 
 import scenes
 
