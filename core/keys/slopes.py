@@ -91,6 +91,7 @@ from ..errors import InvalidParameterError
 from ..messages import Message
 from ..paths.families import LAGRANGE_MAX_POINTS, LAGRANGE_WARN_POINTS
 from ..registry import did_you_mean
+from ..tridiagonal import solve_tridiagonal
 from .families import KeyFamily, key_family
 from .lagrange import LagrangeKeys, lagrange_breaks, segment_errors
 
@@ -298,25 +299,6 @@ def check_key_params(key_params: object, family: KeyFamily, ends: str) -> dict[s
 
 
 # ---------------------------------------------------------------------------- slopes
-def _tridiagonal(lower: list[float], diag: list[float], upper: list[float], rhs: Array) -> Array:
-    """Thomas algorithm for a diagonally dominant system, ``rhs`` shape (N, c): the
-    coefficients are scalars (the frames are shared), the right-hand sides vectors."""
-    n = len(diag)
-    cp = [0.0] * n
-    dp = np.empty_like(rhs)
-    cp[0] = upper[0] / diag[0]
-    dp[0] = rhs[0] / diag[0]
-    for i in range(1, n):
-        denom = diag[i] - lower[i] * cp[i - 1]
-        cp[i] = upper[i] / denom
-        dp[i] = (rhs[i] - lower[i] * dp[i - 1]) / denom
-    x = np.empty_like(rhs)
-    x[-1] = dp[-1]
-    for i in range(n - 2, -1, -1):
-        x[i] = dp[i] - cp[i] * x[i + 1]
-    return x
-
-
 def _parabola_end_slopes(dt: Array, d: Array) -> tuple[Array, Array]:
     """Slopes at the first and last key of the parabolas through the three end keys
     (the chord slope through two keys), each shape (c,)."""
@@ -357,11 +339,11 @@ def natural_cubic_slopes(t: Array, y: Array, ends: str, start: Array, end: Array
     if ends == "natural":
         diag[0], upper[0], rhs[0] = 2.0, 1.0, 3.0 * d[0]
         diag[-1], lower[-1], rhs[-1] = 2.0, 1.0, 3.0 * d[-1]
-        return _tridiagonal(lower, diag, upper, rhs)
+        return solve_tridiagonal(lower, diag, upper, rhs)
     if ends == "clamped":
         diag[0], upper[0], rhs[0] = 1.0, 0.0, start
         diag[-1], lower[-1], rhs[-1] = 1.0, 0.0, end
-        return _tridiagonal(lower, diag, upper, rhs)
+        return solve_tridiagonal(lower, diag, upper, rhs)
     # not-a-knot, n >= 4: row 0 is h1 m0 + (h0 + h1) m1 = b0 (scipy's); subtracting it from
     # row 1 leaves (h0 + h1) m1 + h0 m2 = r1 - b0, and likewise at the end.
     h0, h1 = hl[0], hl[1]
@@ -375,7 +357,7 @@ def natural_cubic_slopes(t: Array, y: Array, ends: str, start: Array, end: Array
     di[0], r[0] = s0, r[0] - b0
     di[-1], r[-1] = s1, r[-1] - b1
     lo[0], up[-1] = 0.0, 0.0
-    inner = _tridiagonal(lo, di, up, r)
+    inner = solve_tridiagonal(lo, di, up, r)
     m = np.empty((n, c))
     m[1:-1] = inner
     m[0] = (b0 - s0 * inner[0]) / h1

@@ -44,6 +44,7 @@ from ..checks import points as checked_points
 from ..errors import InvalidParameterError, PathError
 from ..messages import Message
 from ..registry import Parameter, Registry, format_parameters
+from ..tridiagonal import solve_tridiagonal
 from .bezier import BezierPath
 from .nurbs import BSplinePath
 from .path import Path, PolynomialPath, _affine, derivative_order
@@ -275,24 +276,6 @@ def hermite(points: ArrayLike, tangents: ArrayLike, cyclic: bool = False) -> Bez
     return _hermite_to_bezier(p[i], p[j], m[i], m[j], cyclic)
 
 
-def _solve_tridiagonal(lower: NDArray[np.float64], diag: NDArray[np.float64], upper: NDArray[np.float64], rhs: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Thomas algorithm; rhs shape (n, k).  Diagonally dominant systems only."""
-    n = len(diag)
-    c = np.zeros(n)
-    d = np.zeros_like(rhs)
-    c[0] = upper[0] / diag[0]
-    d[0] = rhs[0] / diag[0]
-    for i in range(1, n):
-        denom = diag[i] - lower[i] * c[i - 1]
-        c[i] = upper[i] / denom if i < n - 1 else 0.0
-        d[i] = (rhs[i] - lower[i] * d[i - 1]) / denom
-    x = np.empty_like(rhs)
-    x[-1] = d[-1]
-    for i in range(n - 2, -1, -1):
-        x[i] = d[i] - c[i] * x[i + 1]
-    return x
-
-
 def natural_cubic(points: ArrayLike, parameterisation: str = "chordal", cyclic: bool = False) -> BezierPath:
     """The C2 cubic spline through the points, natural (zero curvature) at open ends.
 
@@ -332,8 +315,8 @@ def natural_cubic(points: ArrayLike, parameterisation: str = "chordal", cyclic: 
         diag_mod[-1] -= lower[0] * upper[-1] / gamma
         uvec = np.zeros(n)
         uvec[0], uvec[-1] = gamma, upper[-1]
-        y = _solve_tridiagonal(lower, diag_mod, upper, rhs)
-        z = _solve_tridiagonal(lower, diag_mod, upper, uvec[:, None])[:, 0]
+        y = solve_tridiagonal(lower, diag_mod, upper, rhs)
+        z = solve_tridiagonal(lower, diag_mod, upper, uvec[:, None])[:, 0]
         vz = z[0] + lower[0] / gamma * z[-1]
         vy = y[0] + lower[0] / gamma * y[-1]
         d = y - np.outer(z, vy / (1.0 + vz))
@@ -352,7 +335,7 @@ def natural_cubic(points: ArrayLike, parameterisation: str = "chordal", cyclic: 
     lower[1:-1] = h[1:]
     upper[1:-1] = h[:-1]
     rhs[1:-1] = 3 * (h[1:, None] * dp[:-1] / h[:-1, None] + h[:-1, None] * dp[1:] / h[1:, None])
-    d = _solve_tridiagonal(lower, diag, upper, rhs)
+    d = solve_tridiagonal(lower, diag, upper, rhs)
     return _hermite_to_bezier(p[:-1], p[1:], d[:-1] * h[:, None], d[1:] * h[:, None], False, h)
 
 
