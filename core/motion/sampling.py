@@ -55,6 +55,22 @@ class MotionSpec:
     turn_warning : float
         Warn where the object turns faster than this, degrees per second (0: never): a
         snap at a polyline's corner or a spin at a fit's end is otherwise only a number.
+    offset : float
+        Arc length added to the distance the timing gives, scene units: a start
+        distance, and a follower's place in a formation (``offset - k * spacing``).
+        On an open path the result is held within ``[0, L]`` (an object behind the
+        start waits there until it has room; past the end it waits at the end); on a
+        closed path it wraps modulo ``L``.
+    laps : int
+        Times round a closed path: the timing runs over ``laps * L``, wrapping.
+    cycle : bool
+        Periodic motion (closed paths only): the timing runs over ``F`` frames
+        (``frame_end + 1 - frame_start``) instead of ``F - 1``, so the frame after the
+        last would be the first again; position and rotation are then periodic.
+    delay : float
+        With ``cycle``, frames the timing is shifted by, wrapping within the period
+        (a staggered follower of a loop).  Without ``cycle`` it must be 0: a stagger
+        without a cycle shifts the frame range instead.
     """
 
     frame_start: int
@@ -66,8 +82,13 @@ class MotionSpec:
     world_up: tuple[float, float, float] = (0.0, 0.0, 1.0)
     fps: float = 24.0
     turn_warning: float = 360.0
+    offset: float = 0.0
+    laps: int = 1
+    cycle: bool = False
+    delay: float = 0.0
 
     def __post_init__(self) -> None:
+        self._check_placement()
         for name in ("frame_start", "frame_end"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
@@ -112,6 +133,22 @@ class MotionSpec:
         if not np.abs(up).max() > 0:
             raise InvalidParameterError(f"`world_up` must be a non-zero 3D vector, got {self.world_up!r}.", "world_up")
 
+    def _check_placement(self) -> None:
+        if isinstance(self.offset, bool) or not isinstance(self.offset, (int, float)) or not math.isfinite(self.offset):
+            raise InvalidParameterError(f"`offset` must be a finite distance, got {self.offset!r}.", "offset")
+        if isinstance(self.laps, bool) or not isinstance(self.laps, (int, np.integer)) or self.laps < 1:
+            raise InvalidParameterError(f"`laps` must be a whole number of laps, 1 or more, got {self.laps!r}.", "laps")
+        if not isinstance(self.cycle, bool):
+            raise InvalidParameterError(f"`cycle` must be true or false, got {self.cycle!r}.", "cycle")
+        if isinstance(self.delay, bool) or not isinstance(self.delay, (int, float)) or not (
+            math.isfinite(self.delay) and self.delay >= 0
+        ):
+            raise InvalidParameterError(f"`delay` must be 0 or more frames, got {self.delay!r}.", "delay")
+        if self.delay and not self.cycle:
+            raise InvalidParameterError(
+                "`delay` shifts the timing within a cycle; without `cycle` shift the frame range instead.", "delay"
+            )
+
     @property
     def frames(self) -> NDArray[np.float64]:
         """Frame numbers, shape (F,), ``F = frame_end - frame_start + 1``."""
@@ -129,7 +166,9 @@ class Motion:
     times : ndarray, shape (F,)
         Normalised time in [0, 1].
     distances : ndarray, shape (F,)
-        Arc length travelled, scene units.
+        Arc length travelled, scene units, from the path's start: with an offset, and on
+        a closed path counted on through the seam (laps; the place on the path is this
+        modulo :attr:`path_length`).
     parameters : ndarray, shape (F,)
         Path parameter ``u`` at each frame.
     positions : ndarray, shape (F, 3)
@@ -257,13 +296,39 @@ def sample(
     table = arclength if arclength is not None else ArcLength(path)
     if table.path is not path:
         raise InvalidParameterError("`arclength` was prepared for a different path.", "arclength")
+    closed = path.cyclic
+    for name, asked in (("laps", spec.laps != 1), ("cycle", spec.cycle)):
+        if asked and not closed:
+            raise InvalidParameterError(
+                f"`{name}` needs a closed path (a cyclic spline), and this path is open: its ends are apart, so "
+                "the motion cannot go round again; close the curve (Toggle Cyclic) or drop it.",
+                name,
+            )
     frames = spec.frames
-    times = (frames - spec.frame_start) / float(spec.frame_end - spec.frame_start)
+    period = float(spec.frame_end - spec.frame_start + (1 if spec.cycle else 0))
+    times = (frames - spec.frame_start - spec.delay) / period
+    wraps = np.zeros_like(times)
+    if spec.cycle and spec.delay:
+        wraps = np.floor(times)
+        times = times - wraps
     timing = spec.timing
     fraction = timing.value(times)
     messages: list[Message] = []
+    if spec.cycle:
+        ends = timing.derivative(np.array([0.0, 1.0]))
+        if abs(float(ends[1] - ends[0])) > 1e-9 * max(1.0, float(np.abs(ends).max())):
+            messages.append(Message.info(
+                f"The loop is seamless in position and rotation, but the timing {timing.text()!r} ends at "
+                f"{ends[1]:.3g}x and starts at {ends[0]:.3g}x the mean speed, so the speed changes at the seam; "
+                "`timing` constant keeps one speed all the way round."
+            ))
+        elif float(np.abs(ends).max()) < 1e-9:
+            messages.append(Message.info(
+                f"The timing {timing.text()!r} comes to rest at its ends, so the loop pauses at the seam; "
+                "`timing` constant keeps one speed all the way round."
+            ))
     if not timing.may_reverse:
-        back = np.flatnonzero(np.diff(fraction) < -1e-12)
+        back = np.flatnonzero(np.diff(fraction + wraps) < -1e-12)
         if back.size:
             i = int(back[0]) + 1
             raise InvalidParameterError(
@@ -288,13 +353,22 @@ def sample(
             f"The arc length did not reach its tolerance (estimated error {table.error_estimate:.3g} of "
             f"{table.length:.6g}); the path has a sharp kink or extreme weights."
         ))
-    distances = fraction * table.length
-    u = table.u_of_s(distances)
+    length = table.length
+    distances = spec.offset + (fraction + wraps) * (spec.laps * length)
+    if closed:
+        # Wrapped into [0, L], a whole lap ending at L (not 0): without an offset or laps
+        # the distances are unchanged, and the last frame is at u = m.
+        along = np.mod(distances, length)
+        along[(along == 0) & (distances > 0)] = length
+    else:
+        along = _held_on_open_path(distances, length, frames, spec.offset, messages)
+        distances = along
+    u = table.u_of_s(along)
     positions = path.evaluate(u)
     if look_at is not None:
         inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=real_array(look_at, "look_at", finite=False))
     oriented = orient(
-        table, u, distances, positions, frames, times, spec.orientation,
+        table, u, along, positions, frames, times, spec.orientation,
         fps=spec.fps, forward_axis=spec.forward_axis, up_axis=spec.up_axis, world_up=spec.world_up, inputs=inputs,
     )
     messages.extend(oriented.messages)
@@ -312,7 +386,11 @@ def sample(
             "threshold."
         ))
 
-    achieved = np.diff(table.s_of_u(u))
+    # Where the distance wraps (a closed path), the error is taken modulo the length.
+    error = table.s_of_u(u) - along
+    if closed:
+        error = np.mod(error + 0.5 * length, length) - 0.5 * length
+    achieved = np.diff(distances + error)
     wanted = np.diff(distances)
     biggest = float(np.max(np.abs(wanted))) if wanted.size else 0.0
     deviation = float(np.max(np.abs(achieved - wanted)) / biggest) if biggest > 0 else 0.0
@@ -334,3 +412,30 @@ def sample(
         bank=oriented.bank,
         fps=spec.fps,
     )
+
+
+def _held_on_open_path(
+    distances: NDArray[np.float64], length: float, frames: NDArray[np.float64], offset: float, messages: list[Message]
+) -> NDArray[np.float64]:
+    """Distances (F,) held within ``[0, length]`` of an open path, with a note where they are.
+
+    Only an ``offset`` (a start distance, a place in a formation) moves an object
+    beyond the ends: behind the start it waits at the start until it has room, past
+    the end it waits at the end.
+    """
+    if offset == 0:
+        return distances
+    before, after = distances < 0, distances > length
+    if before.any():
+        spans = [(int(frames[a]), int(frames[b])) for a, b in runs(before)]
+        messages.append(Message.info(
+            f"Its place ({offset:.6g} along the path) is behind the start at frames {frame_ranges_text(spans)}: it "
+            "waits at the start of the open path until it has room."
+        ))
+    if after.any():
+        spans = [(int(frames[a]), int(frames[b])) for a, b in runs(after)]
+        messages.append(Message.info(
+            f"Its place ({offset:.6g} along the path) is past the end at frames {frame_ranges_text(spans)}: it waits "
+            "at the end of the open path there."
+        ))
+    return np.clip(distances, 0.0, length)

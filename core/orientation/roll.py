@@ -275,7 +275,9 @@ def banking(context: OrientationContext, view: Array, view_up: Array, fps: float
     f = len(s)
     view, view_up = _rows(view, "view", f), _rows(view_up, "view_up", f)
     fps = _fps(fps)
-    speed = np.abs(np.gradient(s)) * fps if len(s) > 1 else np.zeros(1)
+    # On a closed path s wraps at the seam (laps, offsets): the speed is that of the unwrapped distance.
+    travelled = np.unwrap(s, period=context.length) if context.path.cyclic and len(s) > 1 else s
+    speed = np.abs(np.gradient(travelled)) * fps if len(s) > 1 else np.zeros(1)
     free = _bank_angles(
         curvature_vectors(context.path, context.u), view, view_up, speed,
         spec.bank, spec.bank_limit, spec.bank_smooth, spec.gravity,

@@ -142,6 +142,33 @@ class BakeOptions:
         "timing", metavar="KEYS.csv", preset="timing",
     )
 
+    # ------------------------------------------------------------------ formations and laps
+    spacing: float = option(
+        0.0, Number(minimum=0.0, what="0 (none) or a distance"),
+        "objects baked together follow one another on the path, each this far (arc length) behind the previous one "
+        "at every frame; objects in natural name order (Wagon.2 before Wagon.10), the first leads", "timing",
+        unit="scene units", metavar="D", panel="spacing", label="Spacing", place="Timing › Formation and Laps", generated=True,
+    )
+    stagger: int = option(
+        0, Whole(0), "objects baked together start one after another, each this many frames after the previous one "
+        "(with cycle: that much later in the loop)", "timing", unit="frames", metavar="F", panel="stagger",
+        label="Stagger", place="Timing › Formation and Laps", generated=True,
+    )
+    offset: float = option(
+        0.0, Number(minimum=0.0, what="0 or a distance"),
+        "start this far along the path (arc length); on an open path an object waits at the end once there",
+        "timing", unit="scene units", metavar="S", panel="offset", label="Start Offset", place="Timing › Formation and Laps",
+        generated=True,
+    )
+    laps: int = option(
+        1, Whole(1), "times round a closed path in the frame range, continuous through the seam", "timing",
+        metavar="N", panel="laps", label="Laps", place="Timing › Formation and Laps", generated=True,
+    )
+    cycle: bool = option(
+        False, Switch(), "a seamless loop on a closed path: the frame after the last would be the first again",
+        "timing", panel="cycle", label="Cycle", place="Timing › Formation and Laps", generated=True,
+    )
+
     # ------------------------------------------------------------------ orientation
     orientation: Orientation | None = option(
         None, orientation_value(),
@@ -361,6 +388,9 @@ class BakeOptions:
             up_axis=up,
             fps=float(fps),
             turn_warning=self.turn_warning,
+            offset=float(self.offset),
+            laps=int(self.laps),
+            cycle=bool(self.cycle),
         )
 
     def replaced(self, **changes: Any) -> BakeOptions:
