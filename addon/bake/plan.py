@@ -12,6 +12,7 @@ nothing.
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections.abc import Callable, Hashable, Sequence
 
 import bpy
@@ -165,20 +166,61 @@ class PathCache:
         return source
 
 
+@dataclasses.dataclass(frozen=True)
+class Place:
+    """An object's place among the objects of its request (a formation).
+
+    Attributes
+    ----------
+    rank : int
+        0 for the lead, ``k`` for the ``k``-th follower, in natural name order.
+    count : int
+        How many objects the request bakes.
+    lead : str
+        The lead's name.
+    """
+
+    rank: int = 0
+    count: int = 1
+    lead: str = ""
+
+
+def natural_key(name: str) -> tuple[tuple[int, str, int], ...]:
+    """Sort key of natural name order: ``Wagon.2`` before ``Wagon.10``."""
+    return tuple((0, part.casefold(), 0) if i % 2 == 0 else (1, "", int(part))
+                 for i, part in enumerate(re.split(r"(\d+)", name)))
+
+
+def places(targets: Sequence[Target]) -> dict[int, Place]:
+    """Each target's place in its request's formation, by ``id`` of the target."""
+    groups: dict[int, list[Target]] = {}
+    for target in targets:
+        groups.setdefault(target.request, []).append(target)
+    out: dict[int, Place] = {}
+    for group in groups.values():
+        ordered = sorted(group, key=lambda t: (natural_key(t.obj.name), t.obj.name))
+        for rank, target in enumerate(ordered):
+            out[id(target)] = Place(rank, len(ordered), ordered[0].obj.name)
+    return out
+
+
 def plan_all(targets: Sequence[Target], scene: bpy.types.Scene) -> list[ObjectPlan]:
     """Plans for the targets that can be planned; the others' reports say why not."""
     paths = PathCache()
     plans = []
+    where = places(targets)
     for target in targets:
         try:
-            plans.append(plan_object(target, scene, paths))
+            plans.append(plan_object(target, scene, paths, where.get(id(target), Place())))
         except PathglideError as exc:
             target.fail(str(exc))
     return plans
 
 
-def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache) -> ObjectPlan:
+def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place: Place | None = None) -> ObjectPlan:
     """The plan of one object; its report gets the path, frames and planning messages.
+
+    ``place`` is its place in a formation (the objects baked with it); alone by default.
 
     Raises
     ------
@@ -196,7 +238,8 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache) -> Obj
         report.fit_residual_max, report.fit_residual_rms = source.fit.max_residual, source.fit.rms
         if end > start:
             report.time_lapse = source.duration / ((end - start) / _fps(scene))
-    spec = _motion_spec(obj, opts, scene, source, start, end)
+    spec = _formation(_motion_spec(obj, opts, scene, source, start, end), opts, source, place or Place(), report)
+    report.frame_start, report.frame_end = spec.frame_start, spec.frame_end
     look_at = _look_at(obj, opts.look_at, spec.orientation.along) if spec.orientation.method == "look-at" else None
     return ObjectPlan(
         target=target,
@@ -272,7 +315,7 @@ def _frame_range(
             report.add_messages([_time_lapse(source.duration, given, fps)])
         return given
     if opts.speed is not None:
-        return _range_at_speed(opts.speed, start, fps, source.arclength.length, report)
+        return _range_at_speed(opts.speed, start, fps, source.arclength.length * opts.laps, report)
     if source.duration is not None:
         end = start + max(1, round(source.duration * fps))
         report.add_messages([Message.info(
@@ -280,6 +323,68 @@ def _frame_range(
         )])
         return start, end
     return start, scene.frame_end
+
+
+def _formation(spec: MotionSpec, opts: BakeOptions, source: PathSource, place: Place, report: ObjectReport) -> MotionSpec:
+    """The spec of one object of a formation: its start distance and its timing's shift.
+
+    Follower ``k`` is ``k * spacing`` behind the lead at every frame (``offset - k *
+    spacing`` along the path) and ``k * stagger`` frames later: the frame range is
+    shifted, or with ``cycle`` the timing within the loop.
+    """
+    closed, length = source.path.cyclic, source.arclength.length
+    for name, asked in (("laps", opts.laps != 1), ("cycle", opts.cycle)):
+        if asked and not closed:
+            raise InvalidParameterError(
+                f"`{name}` needs a closed path, and {source.name!r} is open (its ends are apart, so the motion "
+                "cannot go round again): close the curve (Toggle Cyclic) or drop it.",
+                name,
+            )
+    if not closed and opts.offset > length:
+        raise InvalidParameterError(
+            f"`offset` ({opts.offset:g}) is longer than the open path {source.name!r} ({length:.6g}): the object "
+            "would never be on it.",
+            "offset",
+        )
+    together = opts.spacing > 0 or opts.stagger > 0
+    if place.count == 1:
+        if together:
+            report.add_messages([Message.info(
+                "`spacing` and `stagger` place objects baked together one behind another; with one object "
+                "they change nothing."
+            )])
+        return dataclasses.replace(spec, offset=float(opts.offset))
+    if not closed and opts.spacing * (place.count - 1) >= length:
+        raise InvalidParameterError(
+            f"`spacing` ({opts.spacing:g}) for {place.count} objects makes a formation "
+            f"{opts.spacing * (place.count - 1):.6g} long, not shorter than the open path {source.name!r} "
+            f"({length:.6g}): the last would never leave the start. Give a smaller spacing or a longer path.",
+            "spacing",
+        )
+    k = place.rank
+    behind, later = k * opts.spacing, k * opts.stagger
+    changes: dict[str, object] = {"offset": float(opts.offset - behind)}
+    if later and spec.cycle:
+        changes["delay"] = float(later)
+    elif later:
+        if spec.frame_end + later > MAX_FRAME:
+            raise InvalidParameterError(
+                f"`stagger` ({opts.stagger}) starts {report.object!r} at frame {spec.frame_start + later}, and its "
+                f"end ({spec.frame_end + later}) is beyond Blender's last frame ({MAX_FRAME}).",
+                "stagger",
+            )
+        changes["frame_start"], changes["frame_end"] = spec.frame_start + later, spec.frame_end + later
+    if closed and opts.spacing * (place.count - 1) >= length:
+        report.add_messages([Message.info(
+            f"The formation ({place.count} objects, {opts.spacing:g} apart) is longer than the closed path "
+            f"({length:.6g}): it wraps round onto itself."
+        )])
+    if k and together:
+        report.add_messages([Message.info(
+            f"Follower {k} of {place.count - 1} behind {place.lead!r}: {behind:g} behind along the path, "
+            f"{later} frame(s) later."
+        )])
+    return dataclasses.replace(spec, **changes)  # type: ignore[arg-type]
 
 
 def _time_lapse(recorded: float, frames: tuple[int, int], fps: float) -> Message:

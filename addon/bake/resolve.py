@@ -58,12 +58,15 @@ class Target:
         The object's entry in the bake report, filled in by every phase.
     prefix : str
         Where the request came from (``"shot.toml [[bake]] 2: "``), for messages.
+    request : int
+        Which request it came from: the objects of one request are one formation.
     """
 
     obj: bpy.types.Object
     options: BakeOptions
     report: ObjectReport
     prefix: str = ""
+    request: int = 0
 
     def fail(self, message: str) -> None:
         """Mark the object failed; a later failure replaces an earlier message."""
@@ -88,7 +91,7 @@ def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[li
     reports: list[ObjectReport] = []
     targets: list[Target] = []
     taken: set[bpy.types.Object] = set()
-    for req in requests:
+    for number, req in enumerate(requests):
         prefix = f"{req.where}: " if req.where else ""
         in_request: set[bpy.types.Object] = set()
         for item in req.objects:
@@ -102,7 +105,7 @@ def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[li
                 if obj in in_request:
                     continue  # overlapping names or globs within one request
                 in_request.add(obj)
-                target = Target(obj, req.options, ObjectReport(object=obj.name), prefix)
+                target = Target(obj, req.options, ObjectReport(object=obj.name), prefix, number)
                 reports.append(target.report)
                 if obj in taken:
                     target.fail(f"{obj.name!r} is already baked by an earlier entry of this bake.")

@@ -53,13 +53,19 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
         return True
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
-        requests = []
+        requests: list[BakeRequest] = []
         for obj in _bake_candidates(context):
             try:
-                requests.append(BakeRequest([obj], settings_to_options(settings_of(obj))))
+                options = settings_to_options(settings_of(obj))
             except PathglideError as exc:
                 self.report({"ERROR"}, f"{obj.name}: {_panel_words(str(exc))}")
                 return {"CANCELLED"}
+            # Objects with the same settings are baked together: one formation.
+            same = next((r for r in requests if r.options == options), None)
+            if same is None:
+                requests.append(BakeRequest([obj], options))
+            else:
+                same.objects = [*same.objects, obj]
         try:
             report = bake(requests, scene=context.scene)
         except BakeError as exc:

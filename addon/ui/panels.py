@@ -163,6 +163,18 @@ class VIEW3D_PT_pathglide_timing(_PathglidePanel):
             layout.template_icon(icon_value=icon, scale=6.0)
 
 
+class VIEW3D_PT_pathglide_formation(_PathglidePanel):
+    bl_label = "Formation and Laps"
+    bl_parent_id = "VIEW3D_PT_pathglide_timing"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context: bpy.types.Context) -> None:
+        layout = self._layout(self)
+        settings = settings_of(active_object(context))
+        for prop in ("spacing", "stagger", "offset", "laps", "cycle"):
+            layout.prop(settings, prop)
+
+
 class VIEW3D_PT_pathglide_orientation(_PathglidePanel):
     bl_label = "Orientation"
     bl_parent_id = "VIEW3D_PT_pathglide"
@@ -220,6 +232,7 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
 CLASSES = (
     VIEW3D_PT_pathglide,
     VIEW3D_PT_pathglide_timing,
+    VIEW3D_PT_pathglide_formation,
     VIEW3D_PT_pathglide_orientation,
     VIEW3D_PT_pathglide_camera,
     VIEW3D_PT_pathglide_roll,
