@@ -53,10 +53,10 @@ def positions(obj: bpy.types.Object, frames: range) -> np.ndarray:
     return scenes.world_matrices(obj, frames)[:, :3, 3]
 
 
-def time_pathglide(path, n: int, frames: tuple[int, int], timing: str):
+def time_pathglide(path, n: int, frames: tuple[int, int], timing: str, **formation):
     objs = new_objects("Glide", n)
     t0 = time.perf_counter()
-    pathglide.bake(objs, path, frames=frames, timing=timing, orientation="tangent")
+    pathglide.bake(objs, path, frames=frames, timing=timing, orientation="tangent", **formation)
     return time.perf_counter() - t0, objs
 
 
@@ -141,11 +141,15 @@ def main(argv: list[str] | None = None) -> int:
         frames = (1, args.frames)
         keys = args.objects * args.frames * 7
 
-        glide, follow, raw = [], [], []
+        glide, follow, raw, formation = [], [], [], []
         for _ in range(args.repeats):
             t, objs = time_pathglide(path, args.objects, frames, "sine")
             glide.append(t)
             glide_pos = positions(objs[0], range(1, args.frames + 1))
+            remove(objs)
+            # The same objects in formation: each its own offset, so each its own motion.
+            t, objs = time_pathglide(path, args.objects, frames, "sine", spacing=exact.length / (2 * args.objects))
+            formation.append(t)
             remove(objs)
             t, objs = time_follow_path(path, args.objects, frames, "sine")
             follow.append(t)
@@ -168,6 +172,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"| Follow Path + `nla.bake(visual_keying=True)` | {tf:.3f} | 1.0x | {exact.max_distance(follow_pos):.2e} |")
         print(f"| **Pathglide** `pathglide.bake` | {tg:.3f} | **{tf / tg:.1f}x faster** | {exact.max_distance(glide_pos):.2e} |")
         print(f"| raw `foreach_set` of the same keys (lower bound) | {tr:.3f} | {tf / tr:.1f}x | - |")
+        tn = min(formation)
+        print(f"\n{args.objects} followers in formation (`spacing`, each its own motion): {tn:.3f} s, beside "
+              f"{tg:.3f} s for {args.objects} single bakes of one shared motion ({tn / tg:.2f}x).")
         print("\nConstant timing, one object: per-frame arc-length steps against their mean, and distance "
               "from the curve (keys are stored in float32, about 1e-7 relative):\n")
         print("| method | max step deviation / mean step | ... / path length | max distance / path length |")
