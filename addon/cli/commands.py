@@ -10,6 +10,7 @@ usage.
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -197,63 +198,59 @@ def cmd_smooth(args: argparse.Namespace) -> int:
         return EXIT_OK
 
 
-# ---------------------------------------------------------------------------- surface-path
+# ---------------------------------------------------------------------------- requests
+def _request_command(
+    args: argparse.Namespace, schema: Schema, make: Callable[..., Any], run: Callable[[Any], Any],
+    summary: Callable[[Any, Any, dict[str, Any], Path], str], head: Callable[[Any], dict[str, Any]] = lambda o: {},
+) -> int:
+    """A command that reads one request's options from the schema, opens the input, runs
+    the request, says its messages, saves the output and writes the report:
+    ``surface-path`` and ``interpolate``.  ``head`` gives report entries put first."""
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    try:
+        options = make(**schema.from_cli(args))
+    except PathglideError as exc:
+        raise usage(exc, schema) from None
+    with _Registered():
+        if not open_input(src, out):
+            return EXIT_FAILED
+        try:
+            result = run(options)
+        except PathglideError as exc:
+            out.error(str(exc), schema)
+            return EXIT_FAILED
+        for m in result.messages:
+            (out.warning if m.level == "WARNING" else out.note)(m.text, schema)
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        report = result.to_dict()
+        if not out.write_report(args.report, {**head(options), **report, "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
+        out.summary(summary(options, result, report, dst))
+        return EXIT_OK
+
+
+def _surface_summary(options: SurfacePathOptions, result: Any, report: dict[str, Any], dst: Path) -> str:
+    prepared = f"prepared in {report['prepare_seconds']:.3g} s" if report["prepared"] else "already prepared"
+    return (f"Made {result.curve.name!r} on {report['surface']!r} by {report['method']} in {dst}: length "
+            f"{report['length']:.6g}, {report['points']} points (the surface {prepared}, read in "
+            f"{report['read_seconds']:.3g} s; the path {report['path_seconds']:.3g} s)")
+
+
 def cmd_surface_path(args: argparse.Namespace) -> int:
-    out = Output.from_args(args)
-    src, dst = check_files(args)
-    try:
-        options = SurfacePathOptions(**SURFACE_PATH_OPTIONS.from_cli(args))
-    except PathglideError as exc:
-        raise usage(exc, SURFACE_PATH_OPTIONS) from None
-    with _Registered():
-        if not open_input(src, out):
-            return EXIT_FAILED
-        try:
-            result = surface_path(options, scene=current_scene())
-        except PathglideError as exc:
-            out.error(str(exc), SURFACE_PATH_OPTIONS)
-            return EXIT_FAILED
-        for m in result.messages:
-            (out.warning if m.level == "WARNING" else out.note)(m.text, SURFACE_PATH_OPTIONS)
-        if save_output(dst, out, backup=args.in_place) is not None:
-            return EXIT_FAILED
-        report = result.to_dict()
-        if not out.write_report(args.report, {**report, "input": str(src), "output": str(dst)}):
-            return EXIT_FAILED
-        prepared = (f"prepared in {report['prepare_seconds']:.3g} s" if report["prepared"]
-                    else "already prepared")
-        out.summary(f"Made {result.curve.name!r} on {report['surface']!r} by {report['method']} in {dst}: length "
-                    f"{report['length']:.6g}, {report['points']} points (the surface {prepared}, read in "
-                    f"{report['read_seconds']:.3g} s; the path {report['path_seconds']:.3g} s)")
-        return EXIT_OK
+    return _request_command(args, SURFACE_PATH_OPTIONS, SurfacePathOptions,
+                            lambda options: surface_path(options, scene=current_scene()), _surface_summary)
 
 
-# ---------------------------------------------------------------------------- interpolate
+def _interpolate_summary(options: InterpolateOptions, result: Any, report: dict[str, Any], dst: Path) -> str:
+    return (f"Interpolated {len(result.channels)} channel(s) of {options.object!r} by {result.family} into "
+            f"{dst} ({report['keys_written']} keys)")
+
+
 def cmd_interpolate(args: argparse.Namespace) -> int:
-    out = Output.from_args(args)
-    src, dst = check_files(args)
-    try:
-        options = InterpolateOptions(**INTERPOLATE_OPTIONS.from_cli(args))
-    except PathglideError as exc:
-        raise usage(exc, INTERPOLATE_OPTIONS) from None
-    with _Registered():
-        if not open_input(src, out):
-            return EXIT_FAILED
-        try:
-            result = interpolate_as_asked(options)
-        except PathglideError as exc:
-            out.error(str(exc), INTERPOLATE_OPTIONS)
-            return EXIT_FAILED
-        for m in result.messages:
-            (out.warning if m.level == "WARNING" else out.note)(m.text, INTERPOLATE_OPTIONS)
-        report = result.to_dict()
-        if save_output(dst, out, backup=args.in_place) is not None:
-            return EXIT_FAILED
-        if not out.write_report(args.report, {"object": options.object, **report, "input": str(src), "output": str(dst)}):
-            return EXIT_FAILED
-        out.summary(f"Interpolated {len(result.channels)} channel(s) of {options.object!r} by {result.family} into "
-                    f"{dst} ({report['keys_written']} keys)")
-        return EXIT_OK
+    return _request_command(args, INTERPOLATE_OPTIONS, InterpolateOptions, interpolate_as_asked,
+                            _interpolate_summary, head=lambda options: {"object": options.object})
 
 
 def cmd_restore_keys(args: argparse.Namespace) -> int:

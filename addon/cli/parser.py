@@ -10,6 +10,7 @@ from typing import Any, NoReturn
 
 from ...core.requests.interpolate import INTERPOLATE_OPTIONS
 from ...core.requests.options import OPTIONS
+from ...core.requests.schema import Schema
 from ...core.requests.smooth import SMOOTH_OPTIONS
 from ...core.requests.surface_path import SURFACE_PATH_OPTIONS
 from ...core.requests.values import Axis, NameOrPoint, Up
@@ -54,6 +55,15 @@ def _files(parser: argparse.ArgumentParser, report_help: str) -> None:
     talk = parser.add_mutually_exclusive_group()
     talk.add_argument("-q", "--quiet", action="store_true", help="print errors only")
     talk.add_argument("-v", "--verbose", action="store_true", help="also print what Blender says (opening, saving)")
+
+
+def _request(sub: Any, commands: dict[str, Any], name: str, schema: Schema, report_help: str, **texts: str) -> None:
+    """A command whose flags are one request's options (``smooth``, ``surface-path``,
+    ``interpolate``): the files, the schema's flags, its function."""
+    parser = sub.add_parser(name, **texts)
+    _files(parser, report_help)
+    schema.add_arguments(parser)
+    parser.set_defaults(func=commands[name])
 
 
 def _objects(parser: argparse.ArgumentParser, what: str) -> None:
@@ -101,31 +111,25 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     _objects(clear, "clear (default: every baked object)")
     clear.set_defaults(func=commands["clear"])
 
-    smooth = sub.add_parser(
-        "smooth",
+    _request(
+        sub, commands, "smooth", SMOOTH_OPTIONS, "write what was done as JSON",
         help="smooth a measured path into a new curve, saved in a new .blend file",
         description="Smooth a mesh chain, a curve's points, a grease pencil stroke, an object's motion or a "
         "measured track (GPX or CSV) into a new curve object. The input file is never modified.",
         epilog="Example: --method gaussian:width=8",
     )
-    _files(smooth, "write what was done as JSON")
-    SMOOTH_OPTIONS.add_arguments(smooth)
-    smooth.set_defaults(func=commands["smooth"])
 
-    surface = sub.add_parser(
-        "surface-path",
+    _request(
+        sub, commands, "surface-path", SURFACE_PATH_OPTIONS, "write what was made as JSON (method, length, points, snap distances, times)",
         help="make a path on a mesh or NURBS surface into a new curve, saved in a new .blend file",
         description="Make a path on a surface -- the shortest (geodesic), a plane cut, a greedy walk, a segment in "
         "(u, v), or steepest descent -- into a new curve object (one Poly spline in world space) that every bake "
         "can follow. The input file is never modified.",
         epilog="Example: --surface Terrain --from Car --to 40,12,0 --offset 0.3",
     )
-    _files(surface, "write what was made as JSON (method, length, points, snap distances, times)")
-    SURFACE_PATH_OPTIONS.add_arguments(surface)
-    surface.set_defaults(func=commands["surface-path"])
 
-    interpolate = sub.add_parser(
-        "interpolate",
+    _request(
+        sub, commands, "interpolate", INTERPOLATE_OPTIONS, "write what was done per channel as JSON",
         help="re-interpolate an object's keys by a family of the lecture, into a new .blend file",
         description="Re-interpolate the keys of an object's F-Curves (any property: transforms, bones, custom "
         "properties, its data's and shape keys' values) by an interpolation family: the keys stay where they are "
@@ -136,9 +140,6 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
         epilog='Example: --object Arm --bone Forearm --channel rotation_euler --family '
         'kochanek-bartels:tension=0.5,continuity=0,bias=0',
     )
-    _files(interpolate, "write what was done per channel as JSON")
-    INTERPOLATE_OPTIONS.add_arguments(interpolate)
-    interpolate.set_defaults(func=commands["interpolate"])
 
     restore = sub.add_parser(
         "restore-keys",

@@ -33,3 +33,12 @@ def layout_of(ui: bpy.types.Panel | bpy.types.Menu | bpy.types.Operator) -> bpy.
 def active_object(context: bpy.types.Context) -> bpy.types.Object:
     """The active object, where ``poll`` made sure there is one."""
     return present(context.active_object, "the active object poll() asked for")
+
+
+def select_only(context: bpy.types.Context, obj: bpy.types.Object) -> None:
+    """Make ``obj`` the only selected object and the active one (a curve an operator made)."""
+    for other in context.selected_objects:
+        other.select_set(False)
+    obj.select_set(True)
+    if context.view_layer is not None:
+        context.view_layer.objects.active = obj

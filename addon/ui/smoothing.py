@@ -18,7 +18,7 @@ from .. import compat
 from ..bake.smooth import SmoothResult, smooth
 from ..scene.measured import GEOMETRY_TYPES, read_source, track_source
 from ..scene.transforms import is_animated
-from .context import OperatorResult, active_object, layout_of
+from .context import OperatorResult, active_object, layout_of, select_only
 
 # ---------------------------------------------------------------------------- operator
 _METHOD_ITEMS = [
@@ -236,11 +236,7 @@ class PATHGLIDE_OT_smooth_track(_SmoothingSettings, bpy.types.Operator, ImportHe
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         self.report_result(result)
-        for obj in context.selected_objects:
-            obj.select_set(False)
-        result.curve.select_set(True)
-        if context.view_layer is not None:
-            context.view_layer.objects.active = result.curve
+        select_only(context, result.curve)
         return {"FINISHED"}
 
 

@@ -16,7 +16,7 @@ from ...core.surfaces.route import NEEDS_NO_END
 from ..bake.surface import surface_path
 from ..scene.surfaces import SURFACE_TYPES
 from ..settings.surface import PATHGLIDE_PG_surface_path, surface_path_options, surface_settings
-from .context import OperatorResult, layout_of
+from .context import OperatorResult, layout_of, select_only
 
 
 def missing(settings: PATHGLIDE_PG_surface_path) -> str | None:
@@ -66,11 +66,7 @@ class PATHGLIDE_OT_surface_path(bpy.types.Operator):
         for m in result.messages:
             self.report({"WARNING" if m.level == "WARNING" else "INFO"},
                         SURFACE_PATH_OPTIONS.translate(m.text, "panel"))
-        for obj in context.selected_objects:
-            obj.select_set(False)
-        result.curve.select_set(True)
-        if context.view_layer is not None:
-            context.view_layer.objects.active = result.curve
+        select_only(context, result.curve)
         return {"FINISHED"}
 
 
