@@ -42,23 +42,26 @@ reads it from a pose bone: ``matrix_local``, the parent's ``matrix_local``, the 
 Per bake, with everything sampled at the same F frames (one frame loop: the armature's
 ``matrix_world`` and the parent's ``pose_bone.matrix``)::
 
-    motion = basis_from_world(rest, world, armature_world, parent_pose, scale)
-    motion.locations                 # (F, 3) -> pose.bones["NAME"].location
-    path, values = motion.rotation_channels(mode)   # "rotation_quaternion" (F, 4) or
-                                     # "rotation_euler" (F, 3), mode = the bone's rotation_mode
-    motion.skewed                    # warn: the parent space is sheared / unevenly scaled
+    world = world_matrices(sampled.positions, sampled.rotations)  # a core Motion -> (F, 4, 4)
+    bone_motion = basis_from_world(rest, world, armature_world, parent_pose, scale)
+    bone_motion.locations            # (F, 3) -> pose.bones["NAME"].location (if .uses_location)
+    data_name, values = bone_motion.rotation_channels(mode)  # mode: the bone's rotation_mode;
+                                     # "rotation_quaternion" (F, 4) or "rotation_euler" (F, 3)
+    bone_motion.skewed               # warn: the parent space is sheared / unevenly scaled
 
 Inputs: ``world`` (F, 4, 4), the desired world matrices (their translation and the
 nearest rotation of their 3×3 part are used; any scale in them is ignored);
 ``armature_world`` (4, 4) or (F, 4, 4); ``parent_pose`` (F, 4, 4) or (4, 4) in armature
 space, ``None`` for a root bone; ``scale`` (3,) or (F, 3), the bone's own scale (only
-``motion.basis`` uses it).  A connected bone writes no location (``motion.uses_location``
+``BoneMotion.basis`` uses it).  A connected bone writes no location (``uses_location``
 is False) and is refused (:class:`BoneError` naming ``use_connect``) unless the desired
 positions are where its head already is.  Errors are :class:`BoneError` (a
 :class:`~..errors.PathglideError`) naming the bone and the flag or argument at fault,
 with what to do; bad arrays are :class:`~..errors.InvalidParameterError` naming the
-argument.  Not modelled here (the scene reader refuses them): constraints and IK on the
-bone, Rest Position, Axis Angle rotation, the cyclic offset of NLA stride bones.
+argument.  Outside the model: constraints and IK moving the bone, and an armature in Rest
+Position (``addon/scene/bones.py``'s ``check_followable`` refuses them), Axis Angle
+rotation (:meth:`BoneMotion.rotation_channels` refuses it: bake quaternion or an Euler
+order), and the cyclic offset of NLA stride bones on root bones (not read).
 """
 
 from __future__ import annotations
@@ -255,7 +258,7 @@ class BoneMotion:
 
 # ---------------------------------------------------------------------------- checks
 def _affine(value: ArrayLike, name: str, trailing: tuple[int, int]) -> Array:
-    return real_array(value, name, trailing, f"(..., {trailing[0]}, {trailing[1]})")
+    return real_array(value, name, trailing, f"({trailing[0]}, {trailing[1]})", ndim=2)
 
 
 def _frames_of(value: ArrayLike, name: str, count: int | None) -> Array:
@@ -440,6 +443,32 @@ def parent_transform(bone: BoneRest, parent_pose: ArrayLike | None = None, frame
 
 
 # ---------------------------------------------------------------------------- forward and back
+def world_matrices(positions: ArrayLike, rotations: ArrayLike) -> Array:
+    """World matrices from a sampled motion's positions and rotations.
+
+    Parameters
+    ----------
+    positions : array_like, shape (F, 3)
+    rotations : array_like, shape (F, 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (F, 4, 4)
+        ``[[R, p], [0, 1]]`` at each frame, for :func:`basis_from_world`.
+    """
+    p = real_array(positions, "positions", (3,), "(F, 3)", ndim=2)
+    r = real_array(rotations, "rotations", (3, 3), "(F, 3, 3)", ndim=3)
+    if len(p) != len(r):
+        raise InvalidParameterError(
+            f"`positions` and `rotations` must have one row per frame each, got {len(p)} and {len(r)}.", "rotations"
+        )
+    out = np.zeros((len(p), 4, 4))
+    out[:, :3, :3] = r
+    out[:, :3, 3] = p
+    out[:, 3, 3] = 1.0
+    return out
+
+
 def pose_from_basis(bone: BoneRest, basis: ArrayLike, parent_pose: ArrayLike | None = None) -> Array:
     """The bone's pose matrices (``pose_bone.matrix``, armature space) for channel matrices.
 

@@ -192,6 +192,19 @@ def test_every_inherit_scale_mode_under_a_sheared_parent(inherit_scale, inherit_
         assert np.abs(unit_axes(got) - world[:, :3, :3]).max() < 0.5
 
 
+def test_a_parent_moved_by_a_constraint_is_followed_as_evaluated():
+    """Mid tracks the moving Carrier: the child inherits the pose after constraints."""
+    rig = rig_scene()
+    track = rig.pose.bones["Mid"].constraints.new("DAMPED_TRACK")
+    track.target = bpy.data.objects["Carrier"]
+    world = desired_world(8, rig)
+    motion = bake_bone(rig, world)
+    got, _, parent, _ = evaluated(rig)
+    assert not np.allclose(parent[0], parent[-1])
+    assert not motion.skewed
+    assert_follows(world, got)
+
+
 def test_an_unevenly_scaled_armature_keeps_positions_and_says_skewed():
     rig = rig_scene(rig_scale=(1.0, 2.0, 0.5))
     world = desired_world(3, rig)

@@ -25,6 +25,7 @@ from pathglide.core.motion.bones import (
     basis_from_world,
     parent_transform,
     pose_from_basis,
+    world_matrices,
 )
 
 
@@ -175,6 +176,17 @@ def test_a_static_parent_pose_broadcasts_over_frames():
     many = basis_from_world(bone, world, np.eye(4), np.stack([parent] * 3))
     np.testing.assert_allclose(one.basis, many.basis)
     assert parent_transform(bone, parent, 3).rotscale.shape == (3, 4, 4)
+
+
+def test_world_matrices_from_a_sampled_motion():
+    rng = np.random.default_rng(9)
+    p, r = rng.normal(size=(3, 3)), Rotation.random(3, random_state=9).as_matrix()
+    m = world_matrices(p, r)
+    np.testing.assert_array_equal(m[:, :3, :3], r)
+    np.testing.assert_array_equal(m[:, :3, 3], p)
+    np.testing.assert_array_equal(m[:, 3], np.tile([0.0, 0.0, 0.0, 1.0], (3, 1)))
+    with pytest.raises(InvalidParameterError, match="one row per frame each, got 3 and 2"):
+        world_matrices(p, r[:2])
 
 
 # ---------------------------------------------------------------------------- channels
