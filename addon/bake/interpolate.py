@@ -45,6 +45,7 @@ import bpy
 import numpy as np
 from numpy.typing import NDArray
 
+from ...core.datapaths import bone_prefix
 from ...core.errors import InvalidParameterError, PathglideError
 from ...core.keys.families import KeyFamily
 from ...core.keys.poses import retime_poses
@@ -151,10 +152,6 @@ def _owner_for(obj: bpy.types.Object, path: str) -> tuple[Any, str, str]:
     return obj, "", path
 
 
-def _bone_prefix(bone: str) -> str:
-    return f'pose.bones["{bone}"].'
-
-
 def resolve_channels(obj: bpy.types.Object, channels: Sequence[tuple[str, int | None]], bone: str | None = None) -> list[Target]:
     """The F-Curves the channels name (every F-Curve of the object, or of the bone, when none).
 
@@ -176,7 +173,7 @@ def resolve_channels(obj: bpy.types.Object, channels: Sequence[tuple[str, int | 
     if not channels:
         found = [t for t in everything if t.owner == obj]
         if bone is not None:
-            found = [t for t in found if t.path.startswith(_bone_prefix(bone))]
+            found = [t for t in found if t.path.startswith(bone_prefix(bone) + ".")]
         if not found:
             what = f"the bone {bone!r} of {obj.name!r}" if bone is not None else repr(obj.name)
             raise InvalidParameterError(f"{what} has no F-Curves to interpolate (no keys).", "object")
@@ -764,7 +761,7 @@ def restore(obj: bpy.types.Object, channels: Sequence[tuple[str, int | None]] = 
             path, index = entry["path"], int(entry["index"])
             if wanted and not any(o == owner and p == path and (i is None or i == index) for (o, _, p), i in wanted):
                 continue
-            if bone is not None and not path.startswith(_bone_prefix(bone)):
+            if bone is not None and not path.startswith(bone_prefix(bone) + "."):
                 continue
             todo.append((owner, prefix, key, entry))
     for owner in dict.fromkeys(o for o, *_ in todo):

@@ -32,6 +32,7 @@ import bpy
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ...core.datapaths import bone_prefix
 from ...core.errors import InvalidParameterError
 from ...core.motion.bones import BoneError, BoneMotion, BoneRest, basis_from_world
 from ...core.registry import did_you_mean
@@ -80,11 +81,6 @@ class BoneSpace:
     armature_world: NDArray[np.float64]
     parent_pose: NDArray[np.float64] | None
     scale: NDArray[np.float64]
-
-
-def bone_prefix(name: str) -> str:
-    """``pose.bones["NAME"]`` for a bone name, escaped (``"`` and ``\\`` in names)."""
-    return f'pose.bones["{bpy.utils.escape_identifier(name)}"]'
 
 
 def bone_paths(name: str) -> BonePaths:

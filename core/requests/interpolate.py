@@ -16,6 +16,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+from ..datapaths import bone_prefix
 from ..errors import InvalidParameterError
 from ..keys.families import KEY_FAMILIES, TCB_NAMES, KeyFamily
 from ..keys.slopes import ENDS
@@ -192,7 +193,7 @@ class InterpolateOptions:
     @property
     def channel_paths(self) -> list[tuple[str, int | None]]:
         """The channels as (full data path, index or None), the bone's prefix added."""
-        prefix = f'pose.bones["{self.bone}"].' if self.bone is not None else ""
+        prefix = bone_prefix(self.bone) + "." if self.bone is not None else ""
         out = []
         for text in self.channels or ():
             path, index = parse_channel(text)

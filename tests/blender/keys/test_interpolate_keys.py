@@ -21,6 +21,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 import pathglide
 from pathglide.addon.bake.interpolate import RECORD
+from pathglide.core.datapaths import escape_identifier
 from pathglide.core.errors import PathglideError
 from pathglide.core.keys.evaluation import evaluate
 from pathglide.core.keys.slopes import bezier_keys
@@ -182,6 +183,34 @@ def test_custom_property_pose_bone_light_and_shape_key():
                   CubicSpline(FRAMES, (VALUES + 1) / 4, bc_type="natural")(at), 1)
     assert pathglide.restore_keys("Lamp") == ["data.energy[0]"]
     assert pathglide.restore_keys("Face") == ['data.shape_keys.key_blocks["Smile"].value[0]']
+
+
+def test_core_escapes_names_as_blender_does():
+    names = [chr(c) for c in range(1, 400)] + ['Hand "L" \\1', "a\tb\nc", "Ünïcode€", ""]
+    assert [escape_identifier(n) for n in names] == [bpy.utils.escape_identifier(n) for n in names]
+
+
+def test_bone_names_with_quotes_and_backslashes():
+    # A bone's data path escapes its name: pose.bones["Hand \"L\" \\1"].location.
+    name = 'Hand "L" \\1'
+    arm_data = bpy.data.armatures.new("Arm")
+    arm = scenes.link(bpy.data.objects.new("Arm", arm_data))
+    bpy.context.view_layer.objects.active = arm
+    bpy.ops.object.mode_set(mode="EDIT")
+    bone = arm_data.edit_bones.new(name)
+    bone.head, bone.tail = (0, 0, 0), (0, 1, 0)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    pb = arm.pose.bones[name]
+    for f, v in zip(FRAMES, VALUES):
+        pb.location[0] = v
+        pb.keyframe_insert("location", index=0, frame=float(f))
+    escaped = bpy.utils.escape_identifier(name)
+    assert escaped != name
+    at = sub_frames()
+    pathglide.interpolate_keys("Arm", "location[0]", "natural-cubic", bone=name)
+    float32_close(blender_curve(arm, f'pose.bones["{escaped}"].location', 0, at),
+                  CubicSpline(FRAMES, VALUES, bc_type="natural")(at), 3)
+    assert pathglide.restore_keys("Arm") == [f'pose.bones["{escaped}"].location[0]']
 
 
 # ---------------------------------------------------------------------------- rotations

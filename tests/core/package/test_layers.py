@@ -21,7 +21,7 @@ ROOT = Path(pathglide.__file__).resolve().parent
 #: Layers of the core, lowest first; a unit may import units of lower layers only.
 CORE_LAYERS: list[set[str]] = [
     {"core.errors", "core.version", "core.files"},
-    {"core.messages", "core.checks", "core.registry", "core.tables", "core.tridiagonal"},
+    {"core.messages", "core.checks", "core.registry", "core.tables", "core.tridiagonal", "core.datapaths"},
     {"core.rotations", "core.timing"},
     {"core.paths"},
     {"core.keys"},
