@@ -1,29 +1,33 @@
-"""Placement: parent spaces and animated input objects, sampled in one frame loop.
+"""Placement: parent spaces, animated input objects and moving paths, sampled in one frame loop.
 
-Part of the sample phase.  An object's keys are local to its parent space, and a
-moving look-at target or up object must be known at every baked frame; both are
-read by stepping the scene once per frame for all the plans that share a frame
-range (:func:`~..scene.transforms.world_matrices_over_frames`), not once per object.
+Part of the sample phase.  An object's keys are local to its parent space, a moving
+look-at target or up object must be known at every baked frame, and so must a path
+that moves (a rail on a moving ship: it is followed where it is at each frame) or
+might change shape (refused when it does); all of them are read by stepping the
+scene once per frame for all the plans that share a frame range
+(:func:`~..scene.transforms.over_frames`), not once per object.  A still path, the
+common case, adds nothing to the loop.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import bpy
 import numpy as np
 from numpy.typing import NDArray
 
-from ...core.errors import InvalidParameterError, PathglideError
-from ..scene.transforms import (
-    ancestors,
-    has_plain_parent,
-    is_animated,
-    parent_space,
-    world_matrices_over_frames,
-)
+from ...core.errors import InvalidParameterError, PathError, PathglideError
+from ...core.orientation.space import non_rigid
+from ..scene.arrays import as_array
+from ..scene.deforming import shape_change
+from ..scene.transforms import ancestors, has_plain_parent, is_animated, over_frames, parent_space
 from .plan import ObjectPlan
+
+#: A path whose evaluated geometry moves by more than this fraction of its size
+#: (in its own space) during the bake changes shape.
+SHAPE_TOLERANCE = 1e-6
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,10 +43,15 @@ class Placement:
         World matrices of its look-at target and up object at each frame, for
         those that move and are not baked in the same run; the others are read as
         they are (:attr:`bpy.types.Object.matrix_world`) or from their bake.
+    path_motion : ndarray, shape (F, 4, 4), or None
+        The path's rigid motion at each frame from where it was read
+        (``world_f @ source.matrix⁻¹``), for a path that moves; ``None`` for a
+        still one.
     """
 
     parent_space: NDArray[np.float64]
     worlds: Mapping[bpy.types.Object, NDArray[np.float64]]
+    path_motion: NDArray[np.float64] | None = None
 
 
 def place(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> dict[bpy.types.Object, Placement]:
@@ -88,6 +97,23 @@ def _refuse_moved_by_batch(p: ObjectPlan, in_batch: set[bpy.types.Object]) -> No
         raise InvalidParameterError(
             f"Its parent {a!r} is baked in the same run; bake {a!r} first, then {obj.name!r}.", "object"
         )
+    path = p.path_obj
+    if path is not None:
+        movers = [o for o in (path, *ancestors(path)) if o in in_batch]
+        if movers and movers[0] == obj:
+            raise InvalidParameterError(
+                f"Its path {path.name!r} is its own child, so baking {obj.name!r} would move the path it follows. "
+                f"Unparent {path.name!r} (or parent {obj.name!r} to the path instead).",
+                "path",
+            )
+        if movers:
+            a = movers[0].name
+            how = "is baked" if movers[0] == path else f"moves it ({path.name!r} is its child) and is baked"
+            raise InvalidParameterError(
+                f"Its path {path.name!r} would move under it: {a!r} {how} in the same run. Bake {a!r} first, "
+                f"then {obj.name!r} along {path.name!r}.",
+                "path",
+            )
     for other, role, parameter in _inputs_of(p):
         if other not in in_batch:
             moved_by = [a for a in ancestors(other) if a in in_batch]
@@ -105,25 +131,134 @@ def _over_frames(
     in_batch: set[bpy.types.Object],
     static: Mapping[bpy.types.Object, NDArray[np.float64]],
 ) -> dict[bpy.types.Object, Placement]:
-    """One frame loop per frame range for the moving parents and input objects."""
-    groups: dict[tuple[int, int], tuple[list[bpy.types.Object], list[bpy.types.Object]]] = {}
+    """One frame loop per frame range for the moving parents, input objects and paths.
+
+    Plans whose path changes shape, or moves in a way that cannot be followed, fail
+    here with a message (their reports say why); the others are placed.
+    """
+    groups: dict[tuple[int, int], list[ObjectPlan]] = {}
     for p in plans:
-        targets, children = groups.setdefault(_range(p), ([], []))
-        for other, _, _ in _inputs_of(p):
-            if other not in in_batch and is_animated(other) and other not in targets:
-                targets.append(other)
-        if p.obj.parent is not None and is_animated(p.obj.parent) or not has_plain_parent(p.obj):
-            children.append(p.obj)
+        groups.setdefault(_range(p), []).append(p)
     out: dict[bpy.types.Object, Placement] = {}
-    for (start, end), (targets, children) in groups.items():
+    for (start, end), group in groups.items():
+        reads: dict[tuple[str, str], Callable[[], NDArray[np.float64]]] = {}
+        for p in group:
+            for other, _, _ in _inputs_of(p):
+                if other not in in_batch and is_animated(other):
+                    reads[("world", other.name)] = _world_of(other)
+            if p.obj.parent is not None and is_animated(p.obj.parent) or not has_plain_parent(p.obj):
+                reads[("parent", p.obj.name)] = _parent_space_of(p.obj)
+            path = p.path_obj
+            if path is not None and p.source.moves:
+                reads[("path", path.name)] = _world_of(path)
+            if path is not None and p.source.deformers:
+                # Animated points are read as they are now: measure from now, not from the first frame.
+                from_now = any("animation" in d for d in p.source.deformers)
+                reads.setdefault(("shape", path.name), shape_change(path, from_now))
         frames = range(start, end + 1)
-        worlds = world_matrices_over_frames(scene, targets, frames, "world")
-        parents = world_matrices_over_frames(scene, children, frames, "parent")
-        for p in plans:
-            if _range(p) == (start, end):
-                moving = {o: worlds[o.name] for o, _, _ in _inputs_of(p) if o.name in worlds}
-                out[p.obj] = Placement(parents.get(p.obj.name, static[p.obj]), moving)
+        now = int(scene.frame_current)  # where the paths were read; the loop comes back to it
+        read = over_frames(scene, frames, reads)
+        for p in group:
+            try:
+                out[p.obj] = _placement(p, read, static[p.obj], frames, now)
+            except PathglideError as exc:
+                p.target.fail(str(exc))
     return out
+
+
+def _world_of(obj: bpy.types.Object) -> Callable[[], NDArray[np.float64]]:
+    return lambda: as_array(obj.matrix_world)
+
+
+def _parent_space_of(obj: bpy.types.Object) -> Callable[[], NDArray[np.float64]]:
+    return lambda: parent_space(obj)
+
+
+def _placement(
+    p: ObjectPlan, read: Mapping[tuple[str, str], NDArray[np.float64]], static: NDArray[np.float64], frames: range, now: int
+) -> Placement:
+    """One plan's placement from what the frame loop read."""
+    moving = {o: read[("world", o.name)] for o, _, _ in _inputs_of(p) if ("world", o.name) in read}
+    parent = read.get(("parent", p.obj.name), static)
+    path = p.path_obj
+    motion = None
+    if path is not None:
+        shape = read.get(("shape", path.name))
+        if shape is not None:
+            _refuse_changing_shape(p, path, shape, frames, now)
+        worlds = read.get(("path", path.name))
+        if worlds is not None:
+            motion = path_motion(path, worlds, p.source.matrix, frames, now)
+    return Placement(parent, moving, motion)
+
+
+def path_motion(
+    path: bpy.types.Object, worlds: NDArray[np.float64], matrix: NDArray[np.float64] | None, frames: range, now: int
+) -> NDArray[np.float64] | None:
+    """The path's motion ``worlds[f] @ matrix⁻¹`` (F, 4, 4) from where it was read, or
+    ``None`` when it stays there.
+
+    Raises
+    ------
+    PathError
+        The motion scales, stretches or mirrors the path (its length would change from
+        frame to frame), or the path has a zero scale; the message names the frame.
+    """
+    if matrix is None or np.array_equal(worlds, np.broadcast_to(matrix, worlds.shape)):
+        return None  # still: the path is where it was read at every frame (no change at all)
+    try:
+        within = worlds @ np.linalg.inv(worlds[0])
+        start = worlds[0] @ np.linalg.inv(matrix)
+    except np.linalg.LinAlgError:
+        raise PathError(
+            f"The path {path.name!r} moves during the bake and has a zero scale, so its motion cannot be told; "
+            "give it a non-zero scale.",
+            "path",
+        ) from None
+    keep = ("Pathglide follows a path that turns and moves (rotation and translation, as a rail on a moving ship), "
+            "whose length stays the same. Keep the scale of the path and of its parents fixed over the bake "
+            "(animate location and rotation only), or apply the scale.")
+    found = non_rigid(within, "path_motion")
+    if found is not None:
+        i, what = found
+        raise PathError(
+            f"The path {path.name!r} moves during the bake, and at frame {frames[i]} its motion {what} compared "
+            f"with frame {frames[0]}: {keep}",
+            "path",
+        )
+    found = non_rigid(start[None], "path_motion")
+    if found is not None:
+        raise PathError(
+            f"The path {path.name!r} is not the same size at frame {frames[0]}, where the bake starts, as it stands "
+            f"now (frame {now}): from now to there its animation {found[1]}, so the length the bake was planned "
+            f"with would be wrong. {keep} Or go to a frame of the bake first.",
+            "path",
+        )
+    return worlds @ np.linalg.inv(matrix)
+
+
+def _refuse_changing_shape(
+    p: ObjectPlan, path: bpy.types.Object, shape: NDArray[np.float64], frames: range, now: int
+) -> None:
+    """Refuse a path whose evaluated geometry changes during the bake (``shape``: (F, 2) rows
+    of distance and size from :func:`~..scene.deforming.shape_change`)."""
+    distance, size = shape[:, 0], shape[:, 1]
+    changed = ~(distance <= SHAPE_TOLERANCE * np.maximum(size, 1e-300) + 1e-12)
+    if not changed.any():
+        return
+    i = int(np.flatnonzero(changed)[0])
+    how = "has a different number of points" if not np.isfinite(distance[i]) else f"is up to {distance[i]:.3g} away"
+    since = f"the current frame ({now})" if any("animation" in d for d in p.source.deformers) else (
+        f"frame {frames[0]}"
+    )
+    raise PathError(
+        f"The path {path.name!r} changes shape during the bake: at frame {frames[i]} its evaluated curve {how} "
+        f"from where it is at {since}, deformed by {' and '.join(p.source.deformers)}. Pathglide follows one "
+        "shape of a path, its points as drawn, so a path that deforms cannot be followed exactly. Keep the shape "
+        f"still over frames {frames[0]}-{frames[-1]} (or apply the deformation), or move the whole object "
+        "instead (keys, constraints or a parent): a moving path is followed where it is at each frame.",
+        "path",
+    )
 
 
 def _range(p: ObjectPlan) -> tuple[int, int]:

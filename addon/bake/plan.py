@@ -26,6 +26,7 @@ from ...core.requests.options import BakeOptions
 from ...core.requests.report import ObjectReport
 from ...core.tracks.cleaning import CleaningOptions
 from ...core.tracks.track_fit import NO_CLEANING
+from ..scene.context import current_scene
 from ..scene.keys import keyed_positions, keyed_rotations
 from ..scene.objects import find_object
 from ..scene.paths import PathSource, fitted_path, points_path, read_path
@@ -241,13 +242,15 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
     spec = _formation(_motion_spec(obj, opts, scene, source, start, end), opts, source, place or Place(), report)
     report.frame_start, report.frame_end = spec.frame_start, spec.frame_end
     look_at = _look_at(obj, opts.look_at, spec.orientation.along) if spec.orientation.method == "look-at" else None
+    up = _up(obj, opts.up_reference)
+    report.add_messages(_still_curve_notes(look_at, up))
     return ObjectPlan(
         target=target,
         source=source,
         path_obj=path_obj,
         spec=spec,
         look_at=look_at,
-        up=_up(obj, opts.up_reference),
+        up=up,
         quaternion=opts.rotation == "quaternion",
         interpolation="LINEAR" if opts.interpolation == "linear" else "BEZIER",
         step=opts.step,
@@ -506,3 +509,17 @@ def _curve_source(obj: bpy.types.Object, parameter: str, role: str) -> PathSourc
         return read_path(obj)
     except PathglideError as exc:
         raise InvalidParameterError(f"`{parameter}`: {obj.name!r} is the curve {role}, but {exc}", parameter) from None
+
+
+def _still_curve_notes(*given: Input | None) -> list[Message]:
+    """Warnings for curves travelled by an input (``C(s)``, ``U(s)``) that may move: they
+    are read as they are now (only the path followed is followed at each frame)."""
+    out = []
+    for g in given:
+        if isinstance(g, AlongCurve) and g.source.moves:
+            out.append(Message.warning(
+                f"The curve {g.source.name!r} that an orientation input travels is animated; it is read where it "
+                f"is on the current frame ({current_scene().frame_current}), not followed as it moves (the path "
+                "itself is)."
+            ))
+    return out

@@ -127,8 +127,8 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
     if isinstance(p.up, OnSurface):
         # Up is the surface normal where the object is: its positions come first (they do
         # not depend on the orientation), then the normals under them are its up.
-        inputs.up = _normals_under(p, p.up, _motion(p, inputs, motions).positions)
-    motion = _motion(p, inputs, motions)
+        inputs.up = _normals_under(p, p.up, _motion(p, placement, inputs, motions).positions)
+    motion = _motion(p, placement, inputs, motions)
     obj, mode = p.obj, rotation_mode(p.obj, p.quaternion)
     channels, messages = to_channels(obj, motion, placement.parent_space, mode)
     p.report.add_messages(messages)
@@ -141,12 +141,17 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
     return s
 
 
-def _motion(p: ObjectPlan, inputs: OrientationInputs, motions: _MotionCache) -> Motion:
-    """The sampled motion of a plan with these inputs (shared with plans that have the same)."""
-    # Sources are shared between plans exactly when they are the same path (see PathCache).
+def _motion(p: ObjectPlan, placement: Placement, inputs: OrientationInputs, motions: _MotionCache) -> Motion:
+    """The sampled motion of a plan with these inputs (shared with plans that have the same).
+
+    A moving path is followed where it is at each frame (``placement.path_motion``).
+    """
+    # Sources are shared between plans exactly when they are the same path (see PathCache);
+    # the path's motion then follows from the frames, which are in the spec.
     key = (id(p.source), p.spec, _inputs_key(inputs))
     if key not in motions:
-        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs)
+        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs,
+                              path_motion=placement.path_motion)
     return motions[key]
 
 

@@ -28,7 +28,7 @@ from ...core.tracks.cleaning import CleaningOptions
 from ...core.tracks.fitting import FittedTiming
 from ...core.tracks.track_fit import TrackFit, fit_track
 from .arrays import as_array, point_array
-from .context import current_scene
+from .deforming import deformers
 from .transforms import is_animated
 
 
@@ -53,6 +53,16 @@ class PathSource:
     tilt : ndarray, shape (m + 1,), or None
         The curve's tilt (radians) at the path's joints ``u = 0 .. m``; ``None`` when
         the path has none (a mesh, points, a fit).
+    matrix : ndarray, shape (4, 4), or None
+        The object's world matrix the path was read with (at the current frame);
+        ``None`` for points and fits, which are in world space.
+    moves : bool
+        The object's world transform may change over time (its own animation,
+        constraints or drivers, or a parent's): the bake samples it at each frame
+        and follows the path where it is there (:mod:`..bake.animated`).
+    deformers : tuple of str
+        What could change the path's shape over time (shape keys, modifiers,
+        animated points; :func:`.deforming.deformers`), checked by the bake.
     """
 
     name: str
@@ -63,6 +73,9 @@ class PathSource:
     fit: TrackFit | None = None
     curve: bpy.types.Object | None = None
     tilt: NDArray[np.float64] | None = None
+    matrix: NDArray[np.float64] | None = None
+    moves: bool = False
+    deformers: tuple[str, ...] = ()
 
     @property
     def timing(self) -> DistanceFunction | None:
@@ -92,7 +105,10 @@ def read_path(
     join_splines: bool = False,
     family: Family | None = None,
 ) -> PathSource:
-    """The path of a curve, mesh or Curves object, in world space.
+    """The path of a curve, mesh or Curves object, in world space at the current frame.
+
+    A path that moves over time (``moves``) is still read here as it is now; the
+    bake then follows it where it is at each frame (:mod:`..bake.animated`).
 
     Parameters
     ----------
@@ -160,12 +176,8 @@ def read_path(
             f"The curve {name!r} has shape keys or modifiers; Pathglide follows its control points as drawn "
             "in Edit Mode."
         ))
-    if is_animated(obj):
-        messages.append(Message.warning(
-            f"The path {name!r} moves during the animation; Pathglide follows it where it is on the "
-            f"current frame ({current_scene().frame_current})."
-        ))
-    return PathSource(name, index, path, table, messages, tilt=tilt)
+    return PathSource(name, index, path, table, messages, tilt=tilt, matrix=world, moves=is_animated(obj),
+                      deformers=tuple(deformers(obj)))
 
 
 def points_path(points: NDArray[np.float64], family: Family | None = None) -> PathSource:

@@ -6,8 +6,8 @@ restored.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
-from typing import cast
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
+from typing import TypeVar, cast
 
 import bpy
 import numpy as np
@@ -15,6 +15,9 @@ from numpy.typing import NDArray
 
 from ...core.errors import PathError
 from .arrays import as_array
+
+#: The keys of :func:`over_frames`' reads (object names, (kind, name) pairs ...).
+Key = TypeVar("Key", bound=Hashable)
 
 
 def to_world(obj: bpy.types.Object, local: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -70,8 +73,8 @@ def world_matrices_over_frames(
 ) -> dict[str, NDArray[np.float64]]:
     """World matrices of objects at each frame, shape (F, 4, 4) per object name.
 
-    Steps the scene through the frames (one depsgraph evaluation per frame for all
-    objects together) and restores the current frame afterwards.
+    Steps the scene through the frames once (:func:`over_frames`) and restores the
+    current frame afterwards.
 
     Parameters
     ----------
@@ -80,18 +83,48 @@ def world_matrices_over_frames(
         object's parent space (:func:`parent_space`).
     """
     frames = list(frames)
-    out = {o.name: np.empty((len(frames), 4, 4)) for o in objects}
-    if not objects:
-        return out
+    if not frames:
+        return {o.name: np.empty((0, 4, 4)) for o in objects}
+    reads = {o.name: _matrix_reader(o, what) for o in objects}
+    return over_frames(scene, frames, reads)
+
+
+def _matrix_reader(obj: bpy.types.Object, what: str) -> Callable[[], NDArray[np.float64]]:
+    if what == "parent":
+        return lambda: parent_space(obj)
+    return lambda: as_array(obj.matrix_world)
+
+
+def over_frames(
+    scene: bpy.types.Scene,
+    frames: Iterable[int],
+    reads: Mapping[Key, Callable[[], NDArray[np.float64]]],
+) -> dict[Key, NDArray[np.float64]]:
+    """Values read at each frame, stacked, shape (F, ...) per key: one frame loop for all.
+
+    Steps the scene through the frames (one depsgraph evaluation per frame for every
+    read together) and restores the current frame afterwards.  Nothing is stepped
+    when there is nothing to read.
+
+    Parameters
+    ----------
+    reads : mapping of key to callable
+        Each called once per frame, after the frame is set; it returns an array of
+        the same shape every frame (a matrix, a parent space, a measure).
+    """
+    frames = list(frames)
+    if not reads:
+        return {}
+    rows: dict[Key, list[NDArray[np.float64]]] = {k: [] for k in reads}
     original = (scene.frame_current, scene.frame_subframe)
     try:
-        for i, f in enumerate(frames):
+        for f in frames:
             scene.frame_set(int(f))
-            for o in objects:
-                out[o.name][i] = parent_space(o) if what == "parent" else as_array(o.matrix_world)
+            for key, read in reads.items():
+                rows[key].append(read())
     finally:
         scene.frame_set(original[0], subframe=original[1])
-    return out
+    return {k: np.array(v, dtype=np.float64) if v else np.zeros((0,)) for k, v in rows.items()}
 
 
 def parent_space(obj: bpy.types.Object) -> NDArray[np.float64]:

@@ -19,6 +19,7 @@ from ..checks import real_array
 from ..errors import InvalidParameterError
 from ..messages import Message, frame_ranges_text
 from ..orientation import Orientation, OrientationInputs, orient
+from ..orientation.space import rigid_motion
 from ..paths.path import Path
 from ..rotations.frames import parse_axis, runs
 from ..rotations.matrices import hemisphere_continuous, quaternion_from_matrix
@@ -255,13 +256,14 @@ def sample(
     arclength: ArcLength | None = None,
     look_at: ArrayLike | None = None,
     inputs: OrientationInputs | None = None,
+    path_motion: ArrayLike | None = None,
 ) -> Motion:
     """Sample an object's motion along a path at every frame of ``spec``.
 
     Parameters
     ----------
     path : Path
-        The path in world space.
+        The path in world space (or, with ``path_motion``, in its own space).
     spec : MotionSpec
     arclength : ArcLength, optional
         A prepared table of ``path`` (pass one to share it between objects).
@@ -271,7 +273,15 @@ def sample(
         Shorthand for ``inputs.look_at``.
     inputs : OrientationInputs, optional
         Up references, a centre-of-interest curve, the curve's tilt
-        (see :class:`~.orientation.OrientationInputs`).
+        (see :class:`~.orientation.OrientationInputs`), in world space.
+    path_motion : array_like, shape (F, 4, 4), optional
+        A path that moves: its rigid transform at each frame, ``world = M_f @ p``
+        for a point ``p`` of ``path`` (a rail on a moving ship).  The timing,
+        distances and speeds are along ``path`` itself (the distance travelled along
+        the rail); positions and rotations are mapped to world by each frame's
+        transform, and the orientation is worked out in the path's space with the
+        world-space inputs taken into it (:mod:`..orientation.space`): the path's
+        own frames turn with it, world up stays world up.
 
     Returns
     -------
@@ -281,7 +291,7 @@ def sample(
     ------
     InvalidParameterError
         ``look_at`` missing or of the wrong shape; the target coincides with the
-        object on every frame.
+        object on every frame; ``path_motion`` not one rigid transform per frame.
     """
     if not isinstance(path, Path):
         raise InvalidParameterError(f"`path` must be a Path (such as BezierPath), got {type(path).__name__}.", "path")
@@ -296,6 +306,14 @@ def sample(
     table = arclength if arclength is not None else ArcLength(path)
     if table.path is not path:
         raise InvalidParameterError("`arclength` was prepared for a different path.", "arclength")
+    space: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+    if path_motion is not None:
+        space = rigid_motion(path_motion, "path_motion")
+        if len(space[0]) != len(spec.frames):
+            raise InvalidParameterError(
+                f"`path_motion` has {len(space[0])} transforms; the spec has {len(spec.frames)} frames, one each.",
+                "path_motion",
+            )
     closed = path.cyclic
     for name, asked in (("laps", spec.laps != 1), ("cycle", spec.cycle)):
         if asked and not closed:
@@ -367,12 +385,19 @@ def sample(
     positions = path.evaluate(u)
     if look_at is not None:
         inputs = dataclasses.replace(inputs or OrientationInputs(), look_at=real_array(look_at, "look_at", finite=False))
+    if space is not None:
+        inputs = dataclasses.replace(inputs or OrientationInputs(), space=space[0])
     oriented = orient(
         table, u, along, positions, frames, times, spec.orientation,
         fps=spec.fps, forward_axis=spec.forward_axis, up_axis=spec.up_axis, world_up=spec.world_up, inputs=inputs,
     )
     messages.extend(oriented.messages)
     rotations = oriented.rotations
+    if space is not None:
+        matrices, turns = space
+        positions = np.einsum("fij,fj->fi", matrices[:, :3, :3], positions) + matrices[:, :3, 3]
+        rotations = turns @ rotations
+        messages.append(_world_speed_note(positions, distances, frames, spec.fps))
     quaternions = hemisphere_continuous(quaternion_from_matrix(rotations))
     angular = np.degrees(angle_between(quaternions[:-1], quaternions[1:])) * spec.fps
     if spec.turn_warning > 0 and angular.size and angular.max() > spec.turn_warning:
@@ -411,6 +436,23 @@ def sample(
         roll=oriented.roll,
         bank=oriented.bank,
         fps=spec.fps,
+    )
+
+
+def _world_speed_note(
+    positions: NDArray[np.float64], distances: NDArray[np.float64], frames: NDArray[np.float64], fps: float
+) -> Message:
+    """What the speeds mean on a moving path: along it; the world speed adds its motion."""
+    along = np.abs(np.diff(distances)) * fps
+    world = np.linalg.norm(np.diff(positions, axis=0), axis=1) * fps
+    if not world.size:
+        return Message.info("The path moves: the object follows it where it is at each frame.")
+    i = int(np.argmax(world))
+    return Message.info(
+        f"The path moves: the object follows it where it is at each frame. The timing and the speeds reported "
+        f"are along the path (up to {along.max():.4g} units per second); in the world, with the path's own "
+        f"motion, the object moves at up to {world[i]:.4g} units per second (frames {int(frames[i])}-"
+        f"{int(frames[i + 1])}), {world.mean():.4g} on average."
     )
 
 

@@ -43,6 +43,12 @@ class OrientationInputs:
     tilt : ndarray, shape (m + 1,), optional
         The path curve's tilt (radians) at its joints ``u = 0 .. m``, interpolated
         linearly in ``u`` as Blender's default tilt interpolation does.
+    space : ndarray, shape (F, 4, 4), optional
+        A path that moves: its rigid transform at each sample, from the space the
+        path, its table and the positions are given in to world.  Every other input
+        stays in world space: :func:`.orient.orient` takes them into the path's
+        space at each sample (:mod:`.space`), and the rotations it returns are in
+        the path's space too (``world = R_f @ rotation``).
     """
 
     look_at: Array | None = None
@@ -51,6 +57,7 @@ class OrientationInputs:
     up_points: Array | None = None
     up_path: ArcLength | None = None
     tilt: Array | None = None
+    space: Array | None = None
 
     def __post_init__(self) -> None:
         for name in ("look_at", "up", "up_points"):
@@ -67,6 +74,8 @@ class OrientationInputs:
                 setattr(self, name, a)
         if self.tilt is not None:
             self.tilt = real_array(self.tilt, "tilt", (), "(m + 1,)", ndim=1)
+        if self.space is not None:  # rigid or not: judged where it is used (.space.rigid_motion)
+            self.space = real_array(self.space, "space", (4, 4), "(F, 4, 4)", ndim=3)
         for name in ("look_at_path", "up_path"):
             value = getattr(self, name)
             if value is not None and not isinstance(value, ArcLength):

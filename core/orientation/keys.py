@@ -25,6 +25,7 @@ from ..rotations.quaternion import interpolate_keys, slerp
 from .context import OrientationContext, check_context
 from .method import Directions, method_named, register
 from .parameters import COMMON, Number
+from .space import space_rotations
 
 Array = NDArray[np.float64]
 
@@ -117,6 +118,10 @@ def keys_finish(context: OrientationContext, rotations: Array) -> Array:
     if len(rotations) != len(context.s):
         raise InvalidParameterError(f"`rotations` must have {len(context.s)} rows, got {len(rotations)}.", "rotations")
     keyed = keyed_rotations(context)
+    space = space_rotations(context.inputs)
+    if space is not None and not context.spec.relative:
+        # Keys are world rotations; the base frame is in the moving path's space.
+        keyed = np.swapaxes(space, 1, 2) @ keyed
     if context.spec.relative:
         keyed = rotations @ keyed
     if context.spec.blend > 0:

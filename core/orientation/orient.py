@@ -26,6 +26,7 @@ from .context import OrientationContext, frames_text
 from .inputs import OrientationInputs, up_reference
 from .method import method_named
 from .roll import roll_on_top
+from .space import inputs_in_space
 from .spec import Orientation
 from .tangents import path_tangents
 
@@ -102,6 +103,9 @@ def orient(
     world_up : array_like, shape (3,)
         Up reference when ``inputs`` gives none.
     inputs : OrientationInputs, optional
+        With ``space``: ``table`` and ``positions`` are in the space of a moving
+        path, the other inputs in world space (taken into the path's space at each
+        sample, :mod:`.space`), and the rotations returned are in the path's space.
 
     Returns
     -------
@@ -111,7 +115,7 @@ def orient(
     ------
     InvalidParameterError
         A look-at target missing or at the object on every frame; ``keys`` without
-        keys, or bad keys.
+        keys, or bad keys; a ``space`` that is not rigid or not one per sample.
     """
     if not isinstance(table, ArcLength):
         raise InvalidParameterError(f"`table` must be an ArcLength, got {type(table).__name__}.", "table")
@@ -137,6 +141,12 @@ def orient(
     parse_axis(up_axis, "up_axis")
     world_up = real_array(world_up, "world_up", (3,), "(3,)", ndim=1)
     inputs = inputs or OrientationInputs()
+    if inputs.space is not None:
+        if len(inputs.space) != count:
+            raise InvalidParameterError(
+                f"`space` has {len(inputs.space)} transforms; `u` has {count}, one per sample.", "space"
+            )
+        inputs = inputs_in_space(inputs, s / table.length, world_up)
     messages: list[Message] = []
     up = up_reference(inputs, positions, s / table.length, np.asarray(world_up, dtype=np.float64))
     tangent = _filled_tangent(table, u, frames, messages)
