@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from ...core.errors import InvalidParameterError, PathError, PathglideError
 from ...core.orientation.space import non_rigid
 from ..scene.arrays import as_array
-from ..scene.deforming import shape_change
+from ..scene.deforming import ANIMATED_POINTS, shape_change
 from ..scene.transforms import ancestors, has_plain_parent, is_animated, over_frames, parent_space
 from .plan import ObjectPlan
 
@@ -153,8 +153,7 @@ def _over_frames(
                 reads[("path", path.name)] = _world_of(path)
             if path is not None and p.source.deformers:
                 # Animated points are read as they are now: measure from now, not from the first frame.
-                from_now = any("animation" in d for d in p.source.deformers)
-                reads.setdefault(("shape", path.name), shape_change(path, from_now))
+                reads.setdefault(("shape", path.name), shape_change(path, ANIMATED_POINTS in p.source.deformers))
         frames = range(start, end + 1)
         now = int(scene.frame_current)  # where the paths were read; the loop comes back to it
         read = over_frames(scene, frames, reads)
@@ -248,9 +247,7 @@ def _refuse_changing_shape(
         return
     i = int(np.flatnonzero(changed)[0])
     how = "has a different number of points" if not np.isfinite(distance[i]) else f"is up to {distance[i]:.3g} away"
-    since = f"the current frame ({now})" if any("animation" in d for d in p.source.deformers) else (
-        f"frame {frames[0]}"
-    )
+    since = f"the current frame ({now})" if ANIMATED_POINTS in p.source.deformers else f"frame {frames[0]}"
     raise PathError(
         f"The path {path.name!r} changes shape during the bake: at frame {frames[i]} its evaluated curve {how} "
         f"from where it is at {since}, deformed by {' and '.join(p.source.deformers)}. Pathglide follows one "

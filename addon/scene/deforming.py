@@ -19,6 +19,9 @@ import bpy
 import numpy as np
 from numpy.typing import NDArray
 
+#: How :func:`deformers` names keyed or driven point data (read as it is on the current frame).
+ANIMATED_POINTS = "the animation of its points"
+
 
 def deformers(obj: bpy.types.Object) -> list[str]:
     """What could change the shape of an object's path over time, as message text.
@@ -35,7 +38,7 @@ def deformers(obj: bpy.types.Object) -> list[str]:
                    + ", ".join(repr(m.name) for m in obj.modifiers))
     ad = getattr(data, "animation_data", None)
     if ad is not None and (ad.action is not None or len(ad.drivers) or len(ad.nla_tracks)):
-        out.append("the animation of its points")
+        out.append(ANIMATED_POINTS)
     return out
 
 

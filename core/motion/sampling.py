@@ -173,7 +173,7 @@ class Motion:
     parameters : ndarray, shape (F,)
         Path parameter ``u`` at each frame.
     positions : ndarray, shape (F, 3)
-        World-space positions, on the path.
+        World-space positions, on the path (a moving path: where it is at that frame).
     rotations : ndarray, shape (F, 3, 3)
         World-space rotation matrices (columns: local X, Y, Z axes).
     quaternions : ndarray, shape (F, 4)

@@ -21,6 +21,7 @@
   path frame;
 - :mod:`.roll` — banking from curvature and speed, roll keys, tilt, added on top;
 - :mod:`.up` — the up reference as the front ends write it;
+- :mod:`.space` — a moving path: world-space inputs taken into the path's space;
 - :mod:`.orient` — all of it composed into one rotation per sample.
 
 Importing this package registers every method, in the order of :data:`METHODS`.

@@ -5,7 +5,8 @@ Orientation keys ``(at, w, x, y, z)`` at frame numbers or distances along the pa
 :func:`..rotations.quaternion.interpolate_keys`).  With ``relative=true`` the keys are
 rotations relative to a path frame ``base`` (tangent, fixed-up, frenet or rmf), so
 they ride along with it; ``blend`` slerps from the keyed rotation (0) to the base
-frame (1).
+frame (1).  On a moving path (:mod:`.space`) keys stay world rotations, and relative
+keys ride on the moving path's frame.
 
 The keys may come at bake time (from an object's keyed rotation), so an
 :class:`~.spec.Orientation` may have none; :func:`keys_directions` refuses it then.

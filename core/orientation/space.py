@@ -43,7 +43,7 @@ Array = NDArray[np.float64]
 #: is orthonormal to about 1e-7, and a real scale of 1.00001 is still refused.
 RIGID_TOLERANCE = 1e-5
 
-__all__ = ["RIGID_TOLERANCE", "inputs_in_space", "non_rigid", "rigid_motion"]
+__all__ = ["RIGID_TOLERANCE", "inputs_in_space", "non_rigid", "rigid_motion", "space_rotations"]
 
 
 def non_rigid(matrices: ArrayLike, name: str = "space") -> tuple[int, str] | None:

@@ -1380,6 +1380,71 @@ _spec_case("forward_axis_without_sign", _BAKE + 'forward_axis = "Y"\n', "", outc
 _spec_case("speed_so_small_the_duration_overflows", _BAKE + "speed = 5e-324\n", r"(speed|frame range)", code=1)
 
 
+# ============================================================================ moving and deforming paths
+def _keyed_transform(obj, rows):
+    obj.rotation_mode = "XYZ"
+    for f, loc, rot in rows:
+        obj.location, obj.rotation_euler = loc, rot
+        obj.keyframe_insert("location", frame=f)
+        obj.keyframe_insert("rotation_euler", frame=f)
+    bpy.context.scene.frame_set(1)
+
+
+@case(REJECT, r"The path 'Path' changes shape during the bake: at frame \d+ its evaluated curve is up to .* "
+              r"deformed by its shape keys\. .*cannot be followed exactly")
+def path_deformed_by_an_animated_shape_key(tmp):
+    path = s_curve()
+    path.shape_key_add(name="Basis")
+    key = path.shape_key_add(name="Lift")
+    for pt in key.data:
+        pt.co = (pt.co[0], pt.co[1], pt.co[2] + 1.0)
+    key.keyframe_insert("value", frame=1)
+    key.value = 1.0
+    key.keyframe_insert("value", frame=20)
+    bpy.context.scene.frame_set(1)
+    return Run(later(pathglide.bake, drone(), path, frames=(1, 20)))
+
+
+@case(REJECT, r"The path 'Path' moves during the bake, and at frame \d+ its motion scales it by [\d.]+ compared with "
+              r"frame 1: .*Keep the scale of the path and of its parents fixed")
+def path_scaled_by_its_animation(tmp):
+    path = s_curve()
+    path.keyframe_insert("scale", frame=1)
+    path.scale = (2, 2, 2)
+    path.keyframe_insert("scale", frame=20)
+    bpy.context.scene.frame_set(1)
+    return Run(later(pathglide.bake, drone(), path, frames=(1, 20)))
+
+
+@case(REJECT, r"Its path 'Path' is its own child, so baking 'Drone' would move the path it follows")
+def path_parented_to_its_follower(tmp):
+    path = s_curve()
+    obj = drone()
+    path.parent = obj
+    return Run(later(pathglide.bake, obj, path, frames=(1, 20)))
+
+
+@case(HANDLE, r"The path moves: the object follows it where it is at each frame")
+def path_on_a_moving_parent(tmp):
+    ship = drone("Ship")
+    _keyed_transform(ship, [(1, (0, 0, 0), (0, 0, 0)), (20, (3, 2, 1), (0.2, 0.1, 1.2))])
+    path = s_curve()
+    path.parent = ship
+    obj = drone()
+
+    def check(report):
+        entry(report)
+        local = scenes.stored_segments(path) @ np.linalg.inv(np.array(path.matrix_world))[:3, :3].T
+        local += np.linalg.inv(np.array(path.matrix_world))[:3, 3]
+        worlds = scenes.world_matrices(path, [1, 7, 20])
+        for f, w, p in zip([1, 7, 20], worlds, baked_positions(obj, [1, 7, 20])):
+            back = np.linalg.inv(w) @ np.append(p, 1.0)  # in the path's space at that frame: on the curve
+            assert ref.closest(local, back[:3])[1] < 1e-5, f"frame {f}"
+        assert_proper_rotations(obj, [1, 7, 20])
+
+    return Run(later(pathglide.bake, obj, path, frames=(1, 20)), check)
+
+
 # ============================================================================ the corpus
 def _param(c: Case):
     marks = [pytest.mark.xfail(strict=True, reason=c.bug)] if c.bug else []

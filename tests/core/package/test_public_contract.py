@@ -298,7 +298,7 @@ def test_orientation_fields(data, field):
     judged(*outcome(Orientation.from_text, text))
     if not isinstance(text, str):
         refused(outcome(Orientation.from_text, text)[1], {"orientation", "text"})
-    for name in ("look_at", "up", "up_points", "tilt"):
+    for name in ("look_at", "up", "up_points", "tilt", "space"):
         value = draw(st.sampled_from([np.array([1.0, math.nan, 0]), "x", np.zeros((2, 2)), [1, 2, None]]))
         refused(outcome(OrientationInputs, **{name: value})[1], name)
 
@@ -315,7 +315,7 @@ def straight_path(draw):
 @given(data=st.data(), method=st.sampled_from([m for m in ORIENTATIONS.names() if m != "keys"]),
        timing=st.sampled_from(["constant", "sine", "cubic", "sine-cruise", "quad-in-out", "back-in"]),
        spoiled=st.sampled_from([None, None, None, "frames", "fps", "axes", "world_up", "turn_warning", "timing",
-                                "orientation", "path", "arclength", "look_at"]))
+                                "orientation", "path", "arclength", "look_at", "path_motion", "moving"]))
 def test_motion_contract(data, method, timing, spoiled):
     draw = data.draw
     path, a, b, scale, offset = straight_path(draw)
@@ -361,6 +361,25 @@ def test_motion_contract(data, method, timing, spoiled):
         other = ArcLength(BezierPath.from_polyline([[0, 0, 0], [1, 0, 0], [2, 0, 0]]))
         refused(outcome(sample, path, spec, arclength=other)[1], "arclength")
         return
+    frames = fe - fs + 1
+    shift = np.zeros(3)
+    path_motion = None
+    if spoiled == "path_motion":
+        good = np.broadcast_to(np.eye(4), (frames, 4, 4)).copy()
+        bad = draw(st.sampled_from(["nan", "shape", "count", "scale", "none-row"]))
+        if bad == "nan":
+            good[-1, 0, 3] = math.nan
+        elif bad == "scale":
+            good[0, :3, :3] *= 2.0
+        elif bad == "none-row":
+            good[0, 3, 0] = 1.0
+        good = good[:, :3] if bad == "shape" else good[:-1] if bad == "count" else good
+        refused(outcome(sample, path, spec, path_motion=good)[1], "path_motion")
+        return
+    if spoiled == "moving":  # a translation by a multiple of the scale: the closed form, moved
+        shift = np.array([1.0, -2.0, 0.5]) * scale * draw(st.sampled_from([0.0, 1.0, 100.0]))
+        path_motion = np.broadcast_to(np.eye(4), (frames, 4, 4)).copy()
+        path_motion[:, :3, 3] = shift
     look_at = None
     if method == "look-at":
         look_at = offset + np.array([0.0, 0.0, 1.0]) * scale * 5
@@ -368,13 +387,12 @@ def test_motion_contract(data, method, timing, spoiled):
             bad, _ = spoil(draw, look_at, ("nan", "inf", "string", "bool", "complex", "none", "shape"))
             refused(outcome(sample, path, spec, look_at=bad)[1], {"look_at"})
             return
-    motion, error = outcome(sample, path, spec, look_at=look_at)
+    motion, error = outcome(sample, path, spec, look_at=look_at, path_motion=path_motion)
     if error is not None:  # e.g. looking at a point the path runs through: said by name
         assert method in ("look-at", "frenet", "fixed-up") or error.parameter is not None, str(error)
         judged(None, error)
         return
     accepted(motion, None)
-    frames = fe - fs + 1
     assert motion.positions.shape == (frames, 3) and motion.quaternions.shape == (frames, 4)
     np.testing.assert_allclose(np.linalg.norm(motion.quaternions, axis=1), 1.0, atol=1e-12)
     r = motion.rotations
@@ -383,8 +401,8 @@ def test_motion_contract(data, method, timing, spoiled):
         accepted(value, None)
     if a is not None:  # a straight line: P = a + s(t) (b - a), s the timing in closed form
         t = (np.arange(frames) / (frames - 1))
-        want = a + make_timing(timing).value(t)[:, None] * (b - a)
-        size = np.abs(offset).max() + scale * 100
+        want = a + make_timing(timing).value(t)[:, None] * (b - a) + shift
+        size = np.abs(offset).max() + scale * 100 + np.abs(shift).max()
         np.testing.assert_allclose(motion.positions, want, rtol=0, atol=1e-9 * np.linalg.norm(b - a) + 64 * EPS * size)
         if method in ("tangent", "fixed-up", "rmf"):
             forward = motion.rotations[:, :, 1]  # +Y is sent forward
