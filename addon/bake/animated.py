@@ -157,9 +157,10 @@ def _over_frames(
         frames = range(start, end + 1)
         now = int(scene.frame_current)  # where the paths were read; the loop comes back to it
         read = over_frames(scene, frames, reads)
+        paths: dict[str, NDArray[np.float64] | None | PathglideError] = {}  # one motion per path and range
         for p in group:
             try:
-                out[p.obj] = _placement(p, read, static[p.obj], frames, now)
+                out[p.obj] = _placement(p, read, static[p.obj], frames, now, paths)
             except PathglideError as exc:
                 p.target.fail(str(exc))
     return out
@@ -174,20 +175,32 @@ def _parent_space_of(obj: bpy.types.Object) -> Callable[[], NDArray[np.float64]]
 
 
 def _placement(
-    p: ObjectPlan, read: Mapping[tuple[str, str], NDArray[np.float64]], static: NDArray[np.float64], frames: range, now: int
+    p: ObjectPlan,
+    read: Mapping[tuple[str, str], NDArray[np.float64]],
+    static: NDArray[np.float64],
+    frames: range,
+    now: int,
+    paths: dict[str, NDArray[np.float64] | None | PathglideError],
 ) -> Placement:
-    """One plan's placement from what the frame loop read."""
+    """One plan's placement from what the frame loop read; ``paths`` keeps each path's
+    motion (or why it cannot be followed) for the other plans of the range."""
     moving = {o: read[("world", o.name)] for o, _, _ in _inputs_of(p) if ("world", o.name) in read}
     parent = read.get(("parent", p.obj.name), static)
     path = p.path_obj
-    motion = None
-    if path is not None:
-        shape = read.get(("shape", path.name))
-        if shape is not None:
-            _refuse_changing_shape(p, path, shape, frames, now)
-        worlds = read.get(("path", path.name))
-        if worlds is not None:
-            motion = path_motion(path, worlds, p.source.matrix, frames, now)
+    if path is None:
+        return Placement(parent, moving)
+    if path.name not in paths:
+        try:
+            shape = read.get(("shape", path.name))
+            if shape is not None:
+                _refuse_changing_shape(p, path, shape, frames, now)
+            worlds = read.get(("path", path.name))
+            paths[path.name] = None if worlds is None else path_motion(path, worlds, p.source.matrix, frames, now)
+        except PathglideError as exc:
+            paths[path.name] = exc
+    motion = paths[path.name]
+    if isinstance(motion, PathglideError):
+        raise motion
     return Placement(parent, moving, motion)
 
 

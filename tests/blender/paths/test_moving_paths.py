@@ -466,3 +466,20 @@ def test_a_path_moved_by_the_same_bake_is_refused(mover):
         assert f"Its path 'Rail' would move under it: '{moved_by}'" in text, text
         assert f"Bake '{moved_by}' first, then 'Car' along 'Rail'" in text, text
     assert scenes.fcurve_snapshot() == before
+
+
+def test_a_moving_mesh_path():
+    """A mesh edge chain on a moving parent: followed along its own edges, where it is."""
+    points = np.array([[0, 0, 0], [2, 0, 0], [3, 2, 0], [3, 4, 1.0]])
+    wire = scenes.mesh_chain("Wire", points)
+    wire.parent = turning_platform()
+    car = scenes.empty("Car")
+    pathglide.bake(car, wire, frames=FRAMES, timing="constant")
+    frames = frames_list()
+    edges = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(edges)])
+    where = s[-1] * expected_fraction("constant", len(frames))
+    local = np.stack([np.interp(where, s, points[:, k]) for k in range(3)], axis=1)  # exact on a polyline
+    mw = scenes.world_matrices(wire, frames)
+    mf = scenes.world_matrices(car, frames)
+    np.testing.assert_allclose(mf[:, :3, 3], np.einsum("fij,fj->fi", mw[:, :3, :3], local) + mw[:, :3, 3], atol=TOL)
