@@ -57,9 +57,10 @@ class Placement:
 def place(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> dict[bpy.types.Object, Placement]:
     """Placements of the plans that can be placed; the others' reports say why not.
 
-    A parent, target or up object moved by an object baked in the same run would be
-    sampled before that object moves: such plans fail with a message instead.  A
-    parent space that breaks at some frame fails every plan still placed.
+    A parent, target, up object or path moved by an object baked in the same run would
+    be sampled before that object moves: such plans fail with a message instead, as do
+    plans whose path changes shape or moves other than rigidly.  A parent space that
+    breaks at some frame fails every plan still placed.
     """
     in_batch = {p.obj for p in plans}
     static: dict[bpy.types.Object, NDArray[np.float64]] = {}

@@ -1398,6 +1398,7 @@ def path_deformed_by_an_animated_shape_key(tmp):
     key = path.shape_key_add(name="Lift")
     for pt in key.data:
         pt.co = (pt.co[0], pt.co[1], pt.co[2] + 1.0)
+    key.value = 0.0  # a new key's value is not 0 on every version
     key.keyframe_insert("value", frame=1)
     key.value = 1.0
     key.keyframe_insert("value", frame=20)
