@@ -5,7 +5,8 @@ Orientation keys ``(at, w, x, y, z)`` at frame numbers or distances along the pa
 :func:`..rotations.quaternion.interpolate_keys`).  With ``relative=true`` the keys are
 rotations relative to a path frame ``base`` (tangent, fixed-up, frenet or rmf), so
 they ride along with it; ``blend`` slerps from the keyed rotation (0) to the base
-frame (1).
+frame (1).  On a moving path (:mod:`.space`) keys stay world rotations, and relative
+keys ride on the moving path's frame.
 
 The keys may come at bake time (from an object's keyed rotation), so an
 :class:`~.spec.Orientation` may have none; :func:`keys_directions` refuses it then.
@@ -25,6 +26,7 @@ from ..rotations.quaternion import interpolate_keys, slerp
 from .context import OrientationContext, check_context
 from .method import Directions, method_named, register
 from .parameters import COMMON, Number
+from .space import space_rotations
 
 Array = NDArray[np.float64]
 
@@ -117,6 +119,10 @@ def keys_finish(context: OrientationContext, rotations: Array) -> Array:
     if len(rotations) != len(context.s):
         raise InvalidParameterError(f"`rotations` must have {len(context.s)} rows, got {len(rotations)}.", "rotations")
     keyed = keyed_rotations(context)
+    space = space_rotations(context.inputs)
+    if space is not None and not context.spec.relative:
+        # Keys are world rotations; the base frame is in the moving path's space.
+        keyed = np.swapaxes(space, 1, 2) @ keyed
     if context.spec.relative:
         keyed = rotations @ keyed
     if context.spec.blend > 0:
