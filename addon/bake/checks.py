@@ -27,8 +27,11 @@ OVERRIDING_CONSTRAINTS = frozenset({
 })
 
 
-def check_object(obj: bpy.types.Object) -> list[Message]:
+def check_object(obj: bpy.types.Object, adopted: str | None = None) -> list[Message]:
     """Refuse objects Pathglide must not write to; return warnings for the rest.
+
+    ``adopted`` names a Follow Path constraint the bake adopts (and mutes): it does
+    not fight the bake.
 
     Raises
     ------
@@ -44,7 +47,7 @@ def check_object(obj: bpy.types.Object) -> list[Message]:
         )
     ad = obj.animation_data
     messages = _check_animation(obj, ad) if ad is not None else []
-    return messages + _constraint_warnings(obj)
+    return messages + _constraint_warnings(obj, adopted)
 
 
 def _check_animation(obj: bpy.types.Object, ad: bpy.types.AnimData) -> list[Message]:
@@ -81,10 +84,10 @@ def _check_animation(obj: bpy.types.Object, ad: bpy.types.AnimData) -> list[Mess
     return messages
 
 
-def _constraint_warnings(obj: bpy.types.Object) -> list[Message]:
+def _constraint_warnings(obj: bpy.types.Object, adopted: str | None = None) -> list[Message]:
     """Warnings for active constraints: those that fight the bake, and the others."""
     name = obj.name
-    active = [c for c in obj.constraints if c.enabled and c.influence > 0]
+    active = [c for c in obj.constraints if c.enabled and c.influence > 0 and c.name != adopted]
     fighting = [c for c in active if c.type in OVERRIDING_CONSTRAINTS]
     messages: list[Message] = []
     if fighting:

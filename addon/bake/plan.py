@@ -30,6 +30,7 @@ from ..scene.keys import keyed_positions, keyed_rotations
 from ..scene.objects import find_object
 from ..scene.paths import PathSource, fitted_path, points_path, read_path
 from ..scene.surfaces import Surface, read_surface, surface_object, surface_of_up
+from .adopt import adopt_follow_path
 from .checks import check_object
 from .resolve import Target
 
@@ -111,6 +112,8 @@ class ObjectPlan:
         A key every ``step`` frames (and on the last).
     replace : bool
         Replace the user's keys in the baked channels and range.
+    adopted : str or None
+        The Follow Path constraint the bake adopted, which the write mutes.
     """
 
     target: Target
@@ -123,6 +126,7 @@ class ObjectPlan:
     interpolation: str
     step: int
     replace: bool
+    adopted: str | None = None
 
     @property
     def obj(self) -> bpy.types.Object:
@@ -228,7 +232,15 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         The object cannot be baked, or its options name something that cannot be used.
     """
     obj, opts, report = target.obj, target.options, target.report
-    report.add_messages(check_object(obj))
+    adopted = None
+    if opts.adopt_follow_path:
+        # The constraint's path, timing and axes become ordinary options, which the
+        # rest of the plan (and the panel, after the bake) sees instead.
+        adoption = adopt_follow_path(obj, opts, scene, _given_range(opts, scene) or (_start(opts, scene), scene.frame_end))
+        target = dataclasses.replace(target, options=adoption.options)
+        opts, adopted = adoption.options, adoption.constraint
+        report.add_messages(adoption.messages)
+    report.add_messages(check_object(obj, adopted))
     source, path_obj = _path_source(target, scene, paths)
     report.path, report.spline = source.name, source.spline
     report.add_messages(source.messages)
@@ -252,6 +264,7 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         interpolation="LINEAR" if opts.interpolation == "linear" else "BEZIER",
         step=opts.step,
         replace=bool(opts.replace),
+        adopted=adopted,
     )
 
 
@@ -302,14 +315,8 @@ def _frame_range(
     A range worked out from a speed or a fit's recorded time is explained in ``report``.
     """
     fps = _fps(scene)
-    start = opts.start if opts.start is not None else scene.frame_start
-    given: tuple[int, int] | None = None
-    if opts.frames is not None:
-        given = opts.frames
-    elif opts.duration is not None:
-        given = (start, start + opts.duration)
-    elif opts.arrive is not None:
-        given = (start, opts.arrive)
+    start = _start(opts, scene)
+    given = _given_range(opts, scene)
     if given is not None:
         if source.duration is not None:
             report.add_messages([_time_lapse(source.duration, given, fps)])
@@ -323,6 +330,22 @@ def _frame_range(
         )])
         return start, end
     return start, scene.frame_end
+
+
+def _start(opts: BakeOptions, scene: bpy.types.Scene) -> int:
+    """The first frame: given, or the scene's."""
+    return opts.start if opts.start is not None else scene.frame_start
+
+
+def _given_range(opts: BakeOptions, scene: bpy.types.Scene) -> tuple[int, int] | None:
+    """The frame range the options give (frames, or a start with a duration or an arrival), if any."""
+    if opts.frames is not None:
+        return opts.frames
+    if opts.duration is not None:
+        return _start(opts, scene), _start(opts, scene) + opts.duration
+    if opts.arrive is not None:
+        return _start(opts, scene), opts.arrive
+    return None
 
 
 def _formation(spec: MotionSpec, opts: BakeOptions, source: PathSource, place: Place, report: ObjectReport) -> MotionSpec:

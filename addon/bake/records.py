@@ -64,8 +64,8 @@ def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
     Keys outside the baked range and channels Pathglide did not bake are untouched;
     the user's keys a bake replaced (Replace Keys) are put back exactly (values,
     handles and their types, interpolation, easing, key type).  The rotation mode and
-    the static location and rotation are restored; an action the bake created is
-    removed again once it is empty.  Every object is checked
+    the static location and rotation are restored, a Follow Path constraint the bake
+    adopted is unmuted; an action the bake created is removed again once it is empty.  Every object is checked
     before any is changed.
 
     Returns
@@ -141,6 +141,12 @@ def _clear(obj: bpy.types.Object) -> None:
         for i in range(len(prop)):
             if (data_path, i) not in remaining:
                 prop[i] = previous[i]
+    if rec.muted_constraint:
+        # A Follow Path constraint the bake adopted acted before it: it acts again.
+        muted = obj.constraints.get(rec.muted_constraint)
+        if muted is not None:
+            muted.mute = False
+        rec.muted_constraint = ""
     rec.is_baked = False
     rec.channels = ""
     rec.action_name = ""

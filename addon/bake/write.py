@@ -50,6 +50,7 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     if not rebake:
         settings_of(obj).record.created_action = created
     _record(s, held, action)
+    _mute_adopted(s)
     obj.rotation_mode = s.rotation_mode
     keyed = key_indices(len(s.motion.frames), p.step)
     channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
@@ -119,6 +120,16 @@ def _record(s: Sampled, held: list[dict], action: bpy.types.Action) -> None:
     rec.held_keys_json = json.dumps(held) if held else ""
     rec.action_name = action.name
     rec.slot_identifier = compat.slot_identifier(obj)
+
+
+def _mute_adopted(s: Sampled) -> None:
+    """Mute the Follow Path constraint the bake adopted (it would override the keys),
+    recorded first so that Clear Bake unmutes it."""
+    name = s.plan.adopted
+    if name is None:
+        return
+    settings_of(s.plan.obj).record.muted_constraint = name
+    s.plan.obj.constraints[name].mute = True
 
 
 def _report(s: Sampled, keys: int) -> None:

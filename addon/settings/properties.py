@@ -181,6 +181,10 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
     previous_rotation_euler: FloatVectorProperty(size=3)
     previous_rotation_axis_angle: FloatVectorProperty(size=4, default=(0.0, 0.0, 1.0, 0.0))
+    muted_constraint: StringProperty(
+        name="Muted Constraint",
+        description="The Follow Path constraint a bake adopted and muted; Clear Bake unmutes it",
+    )
     held_keys_json: StringProperty(
         name="Held Keys", options={"HIDDEN"},
         description="The user's keys a bake replaced (Replace Keys), held exactly so Clear Bake puts them back",

@@ -106,6 +106,10 @@ class BakeOptions:
         False, Switch(), "keep the glitches a fit finds in a track (they are still reported)", "path",
         panel="fit_keep_glitches", label="Keep Glitches", place="Pathglide › Fit", generated=True,
     )
+    adopt_follow_path: bool = option(
+        False, Switch(), "take the path, timing, offset and axes from the object's Follow Path constraint, bake that "
+        "motion exactly on the true curve and mute the constraint (Clear Bake unmutes it)", "path",
+    )
 
     # ------------------------------------------------------------------ when
     frames: tuple[int, int] | None = option(
@@ -233,12 +237,24 @@ class BakeOptions:
 
     def __post_init__(self) -> None:
         OPTIONS.check_fields(self)
+        self._check_adopt()
         self._check_path()
         self._check_frames()
         effective_timing(self.timing, self.timing_keys, self.velocity_keys)  # keys checked here
         self._check_orientation()
 
     # ------------------------------------------------------------------ rules between options
+    def _check_adopt(self) -> None:
+        if not self.adopt_follow_path:
+            return
+        for name in ADOPTED_OPTIONS:
+            if getattr(self, name) != OPTIONS.defaults[name]:
+                raise InvalidParameterError(
+                    f"`{name}` comes from the Follow Path constraint when it is adopted (`adopt_follow_path`); "
+                    f"drop `{name}`, or bake without adopting.",
+                    name,
+                )
+
     def _check_path(self) -> None:
         if self.join_splines and self.spline is not None:
             raise InvalidParameterError("Choose one spline (`spline`) or join them all (`join_splines`), not both.", "spline")
@@ -321,7 +337,9 @@ class BakeOptions:
     @property
     def names_a_path(self) -> bool:
         """Whether the options say what to follow: a path, points, or positions to fit."""
-        return any(v is not None for v in (self.path, self.path_points, self.fit_positions, self.fit_object))
+        return self.adopt_follow_path or any(
+            v is not None for v in (self.path, self.path_points, self.fit_positions, self.fit_object)
+        )
 
     @property
     def up_reference(self) -> UpReference | None:
@@ -420,6 +438,14 @@ class BakeOptions:
         """Fields as TOML-friendly values (typed values as their text, ``None`` left out)."""
         return OPTIONS.to_data(self, keys)
 
+
+#: Options an adopted Follow Path constraint decides (`adopt_follow_path`): they must
+#: be left at their defaults.  The frame range and the keys written are the bake's.
+ADOPTED_OPTIONS = (
+    "path", "path_points", "fit_positions", "fit_object", "spline", "join_splines", "family", "speed", "timing",
+    "timing_keys", "velocity_keys", "spacing", "stagger", "offset", "laps", "cycle", "orientation", "look_at", "up",
+    "forward_axis", "up_axis", "roll_keys", "orientation_keys", "orientation_keys_object",
+)
 
 #: The schema of bake options: every front end is built from it.
 OPTIONS: Schema = schema_of(BakeOptions)
