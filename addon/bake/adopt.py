@@ -45,6 +45,7 @@ from ...core.rotations.matrices import matrix_from_euler, matrix_from_quaternion
 from ...core.timing.fractions import follow_path_fractions, timing_through_fractions
 from ..scene.arrays import as_array
 from ..scene.follow_path import FollowPathRig, find_follow_path, read_follow_path
+from ..scene.paths import read_path
 from ..settings.properties import settings_of
 from . import keyframes
 from .records import owned_keys
@@ -107,13 +108,14 @@ def adopt_follow_path(
     own = _own_rotations(obj, rig, where)
     messages: list[Message] = []
     fractions, timing_note = _fractions(rig)
-    fitted = timing_through_fractions(rig.frames, fractions, rig.cyclic)
+    start_at = _start_on_the_curve(rig)
+    fitted = timing_through_fractions(rig.frames, fractions + start_at, rig.cyclic)
     changes: dict[str, object] = {
         "adopt_follow_path": False, "path": rig.curve.name, "spline": 0, "frames": (start, end), "start": None,
         "duration": None, "arrive": None, "timing_keys": fitted.timing.keys, "laps": fitted.laps,
     }
     if rig.follow:
-        changes.update(_follow_orientation(obj, rig, curve_rotations, own, where, messages))
+        changes.update(_follow_orientation(obj, rig, curve_rotations, own, where, start_at % 1.0, messages))
     else:
         changes.update(_kept_rotation(rig, curve_rotations, own, messages))
     options = opts.replaced(**changes)
@@ -140,10 +142,12 @@ def _capital(text: str) -> str:
 
 def _check_constraint(rig: FollowPathRig, where: str) -> None:
     """Refuse settings whose effect a bake along the path does not have."""
-    if abs(rig.influence - 1.0) > TOLERANCE:
+    off = np.abs(rig.influence - 1.0) > TOLERANCE
+    if off.any():
+        f = int(np.argmax(off))
         raise InvalidParameterError(
-            f"{_capital(where)} has an influence of {rig.influence:g}, which blends the path motion with the object's own "
-            "place; set it to 1 to adopt the constraint.",
+            f"{_capital(where)} has an influence of {rig.influence[f]:g} at frame {int(rig.frames[f])}, which blends "
+            "the path motion with the object's own place; set it to 1 to adopt the constraint.",
             "adopt_follow_path",
         )
     if rig.follow and parse_axis(rig.forward_axis, "forward_axis")[0] == parse_axis(rig.up_axis, "up_axis")[0]:
@@ -272,14 +276,16 @@ def _own_rotations(obj: bpy.types.Object, rig: FollowPathRig, where: str) -> Arr
 # ---------------------------------------------------------------------------- timing
 def _fractions(rig: FollowPathRig) -> tuple[Array, str]:
     """The fraction of the path at each frame (F,) and a sentence saying where it came from."""
-    n = len(rig.frames)
     if rig.fixed:
-        return np.full(n, rig.offset_factor), f"Fixed Position at the offset factor {rig.offset_factor:g}"
-    if not rig.duration > 0:  # pragma: no cover - Blender keeps path_duration >= 1
-        raise InvalidParameterError(f"{rig.curve.name!r} has a path duration of {rig.duration:g} frames.", "adopt_follow_path")
+        x = rig.offset_factor
+        how = f"{x[0]:g}" if np.ptp(x) == 0 else f"keyed, {x[0]:g} at the first frame and {x[-1]:g} at the last"
+        return x, f"Fixed Position at the offset factor ({how})"
     fractions = follow_path_fractions(rig.eval_time, rig.offset, rig.duration, clamp=rig.clamp, cyclic=rig.cyclic)
     e0, e1 = float(rig.eval_time[0]), float(rig.eval_time[-1])
-    offset = f" minus the offset {rig.offset:g}" if rig.offset else ""
+    if np.ptp(rig.offset) > 0:
+        offset = f" minus the keyed offset ({rig.offset[0]:g} to {rig.offset[-1]:g})"
+    else:
+        offset = f" minus the offset {rig.offset[0]:g}" if rig.offset[0] else ""
     return fractions, (
         f"timing from its evaluation time ({e0:g} at the first frame, {e1:g} at the last{offset}) over the path "
         f"duration {rig.duration:g}: {fractions[0]:.4g} to {fractions[-1]:.4g} of the path"
@@ -287,6 +293,19 @@ def _fractions(rig: FollowPathRig) -> tuple[Array, str]:
 
 
 # ---------------------------------------------------------------------------- orientation
+def _start_on_the_curve(rig: FollowPathRig) -> float:
+    """Where Blender's path starts, as a fraction of the true curve from its first point.
+
+    Blender's polyline of a cyclic Bézier spline begins with the closing segment, from
+    the last control point to the first (measured: its fraction 0 is at the last point);
+    Poly and NURBS splines, and open ones, start at their start, as Pathglide's path does.
+    """
+    if not (rig.cyclic and rig.spline_type == "BEZIER"):
+        return 0.0
+    table = read_path(rig.curve, 0).arclength
+    return -float(table.segment_lengths()[-1]) / table.length
+
+
 def _axis_vector(name: str) -> Array:
     index, sign = parse_axis(name, "axis")
     v = np.zeros(3)
@@ -300,9 +319,13 @@ def _axis_name(v: Array) -> str:
 
 
 def _follow_orientation(
-    obj: bpy.types.Object, rig: FollowPathRig, curve_rotations: Array, own: Array, where: str, messages: list[Message]
+    obj: bpy.types.Object, rig: FollowPathRig, curve_rotations: Array, own: Array, where: str, seam: float,
+    messages: list[Message],
 ) -> dict[str, object]:
-    """Orientation, up and axes for Follow Curve: the path's frame turned by the object's own rotation."""
+    """Orientation, up and axes for Follow Curve: the path's frame turned by the object's own rotation.
+
+    ``seam`` is where Blender's path starts, a fraction of the true curve's length.
+    """
     quarter = np.round(own[0])
     if (
         np.abs(own - quarter).max() > TOLERANCE
@@ -329,11 +352,14 @@ def _follow_orientation(
         orientation = Orientation("tangent", tilt=False)
         how = "a 2D curve (no twist, no tilt): orientation 'tangent' without tilt"
     elif rig.twist_mode == "MINIMUM":
-        orientation = Orientation("rmf", tilt=True)
+        # Blender starts its minimum twist where its path starts (on a closed curve
+        # there too it spreads the closing twist from).
+        orientation = Orientation("rmf", tilt=True, seam=seam if seam < 1.0 else 0.0)
         how = ("Twist Method Minimum: orientation 'rmf' with the curve's tilt, the rotation-minimising frame of the "
                "true curve (Blender's is that of its polyline)"
-               + ("; on this closed curve Blender spreads the closing twist over its points, Pathglide over the "
-                  "arc length, so they differ slightly" if rig.cyclic else ""))
+               + (f", starting where Blender's path starts (seam {seam:.6g}); on this closed curve Blender spreads the "
+                  "closing twist by its points, Pathglide by the arc length, so they differ a little"
+                  if rig.cyclic else ""))
     else:
         orientation = Orientation("tangent")
         how = "Twist Method Z-Up: orientation 'tangent' with the curve's tilt"

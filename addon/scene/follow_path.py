@@ -54,17 +54,20 @@ class FollowPathRig:
         Its axes as Pathglide names them (``"+Y"``, ``"-X"``; up is always positive).
     follow, fixed, radius : bool
         *Follow Curve*, *Fixed Position*, *Curve Radius*.
-    offset : float
-        *Offset*, in the curve's evaluation time (frames of its path duration).
-    offset_factor : float
-        *Offset Factor*, the fraction used with *Fixed Position*.
-    influence : float
+    offset : ndarray, shape (F,)
+        *Offset* at each frame (it may be animated), in the curve's evaluation time
+        (frames of its path duration).
+    offset_factor : ndarray, shape (F,)
+        *Offset Factor* at each frame, the fraction used with *Fixed Position*.
+    influence : ndarray, shape (F,)
     twist_mode : str
         The curve's Twist Method (``"MINIMUM"``, ``"Z_UP"``, ``"TANGENT"``).
     twist_smooth : float
         The curve's Smooth (of the twist).
     flat : bool
         A 2D curve (no twist, no tilt: its frame has the curve's local +Z up).
+    spline_type : str
+        The first spline's type (``"BEZIER"``, ``"POLY"``, ``"NURBS"``).
     cyclic, clamp : bool
         The first spline is cyclic; the curve's *Clamp*.
     duration : float
@@ -90,12 +93,13 @@ class FollowPathRig:
     follow: bool
     fixed: bool
     radius: bool
-    offset: float
-    offset_factor: float
-    influence: float
+    offset: Array
+    offset_factor: Array
+    influence: Array
     twist_mode: str
     twist_smooth: float
     flat: bool
+    spline_type: str
     cyclic: bool
     clamp: bool
     duration: float
@@ -185,7 +189,7 @@ def read_follow_path(
     points = spline.bezier_points if spline.type == "BEZIER" else spline.points
     radii = np.empty(len(points), dtype=np.float64)
     points.foreach_get("radius", radii)
-    eval_time, curve_m, parents = _over_frames(obj, curve_obj, list(frames), scene)
+    per_frame = _over_frames(obj, con.name, curve_obj, list(frames), scene)
     return FollowPathRig(
         constraint=con.name,
         curve=curve_obj,
@@ -194,52 +198,70 @@ def read_follow_path(
         follow=bool(fp.use_curve_follow),
         fixed=bool(fp.use_fixed_location),
         radius=bool(fp.use_curve_radius),
-        offset=float(fp.offset),
-        offset_factor=float(fp.offset_factor),
-        influence=float(fp.influence),
+        offset=per_frame["offset"],
+        offset_factor=per_frame["offset_factor"],
+        influence=per_frame["influence"],
         twist_mode=str(cu.twist_mode),
         twist_smooth=float(cu.twist_smooth),
         flat=cu.dimensions == "2D",
+        spline_type=str(spline.type),
         cyclic=bool(spline.use_cyclic_u),
         clamp=bool(cu.use_path_clamp),
         duration=float(cu.path_duration),
         resolution=int(cu.resolution_u),
         radii=radii,
         frames=np.asarray(frames, dtype=np.float64),
-        eval_time=eval_time,
-        curve_matrices=curve_m,
-        parent_spaces=parents,
+        eval_time=per_frame["eval_time"],
+        curve_matrices=per_frame["curve"],
+        parent_spaces=per_frame["parent"],
     )
 
 
-def _curve_data_animated(cu: bpy.types.Curve) -> bool:
-    ad = cu.animation_data
+def _animated(ad: bpy.types.AnimData | None) -> bool:
     return ad is not None and (ad.action is not None or bool(len(ad.drivers)) or bool(len(ad.nla_tracks)))
 
 
+#: What is read at each frame, and its shape there.
+_PER_FRAME = {"eval_time": (), "offset": (), "offset_factor": (), "influence": (), "curve": (4, 4), "parent": (4, 4)}
+
+
 def _over_frames(
-    obj: bpy.types.Object, curve_obj: bpy.types.Object, frames: list[int], scene: bpy.types.Scene
-) -> tuple[Array, Array, Array]:
-    """The curve's evaluation time (F,), its world matrix (F, 4, 4) and the owner's
-    parent space (F, 4, 4), as Blender evaluates them at each frame."""
-    cu = cast(bpy.types.Curve, curve_obj.data)
+    obj: bpy.types.Object, name: str, curve_obj: bpy.types.Object, frames: list[int], scene: bpy.types.Scene
+) -> dict[str, Array]:
+    """What the constraint reads, as Blender evaluates it at each frame: the curve's
+    evaluation time, the constraint's offset, offset factor and influence (F,), the
+    curve's world matrix and the owner's parent space (F, 4, 4).
+
+    The frames are stepped only when something of it is animated (the curve's data or
+    object, the owner's animation, which may key the constraint, its parent)."""
     parent = obj.parent
-    moving = _curve_data_animated(cu) or is_animated(curve_obj) or (parent is not None and is_animated(parent))
+    moving = (
+        _animated(cast(bpy.types.Curve, curve_obj.data).animation_data) or _animated(obj.animation_data)
+        or is_animated(curve_obj) or (parent is not None and is_animated(parent))
+    )
+
+    def read() -> dict[str, object]:
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        con = cast(bpy.types.FollowPathConstraint, obj.evaluated_get(depsgraph).constraints[name])
+        evaluated = cast(bpy.types.Curve, curve_obj.evaluated_get(depsgraph).data)
+        return {
+            "eval_time": evaluated.eval_time, "offset": con.offset, "offset_factor": con.offset_factor,
+            "influence": con.influence, "curve": as_array(curve_obj.matrix_world), "parent": parent_space(obj),
+        }
+
     n = len(frames)
-
-    def read() -> tuple[float, Array, Array]:
-        evaluated = cast(bpy.types.Curve, curve_obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data)
-        return float(evaluated.eval_time), as_array(curve_obj.matrix_world), parent_space(obj)
-
+    out = {key: np.empty((n, *shape)) for key, shape in _PER_FRAME.items()}
     if not moving:
-        e, c, p = read()
-        return np.full(n, e), np.broadcast_to(c, (n, 4, 4)).copy(), np.broadcast_to(p, (n, 4, 4)).copy()
-    eval_time, curve_m, parents = np.empty(n), np.empty((n, 4, 4)), np.empty((n, 4, 4))
+        now = read()
+        for key in out:
+            out[key][:] = now[key]
+        return out
     original = (scene.frame_current, scene.frame_subframe)
     try:
         for i, f in enumerate(frames):
             scene.frame_set(int(f))
-            eval_time[i], curve_m[i], parents[i] = read()
+            for key, value in read().items():
+                out[key][i] = value
     finally:
         scene.frame_set(original[0], subframe=original[1])
-    return eval_time, curve_m, parents
+    return out

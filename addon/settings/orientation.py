@@ -104,6 +104,8 @@ def orientation_values(settings: Any) -> dict[str, Any]:
         params["gravity"] = _float32(settings.gravity)
     if settings.tilt_mode != "AUTO":
         params["tilt"] = settings.tilt_mode == "FOLLOW"
+    if method == "rmf" and settings.seam:
+        params["seam"] = _float32(settings.seam)
     look_at: Any = None
     if method in ("look-at", "look-ahead") and settings.near > 0:
         params["near"] = _float32(settings.near)
@@ -201,6 +203,7 @@ def apply_orientation_spec(settings: Any, spec: Orientation) -> None:
     settings.bank_smooth = spec.bank_smooth
     settings.gravity = spec.gravity
     settings.tilt_mode = "AUTO" if spec.tilt is None else "FOLLOW" if spec.tilt else "IGNORE"
+    settings.seam = spec.seam
     settings.near = spec.near or 0.0
     settings.look_along = spec.along
     settings.ahead = spec.ahead or 0.0

@@ -320,6 +320,11 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
         default="TIME",
     )
     tilt_mode: EnumProperty(name="Curve Tilt", items=TILT_ITEMS, default="AUTO")
+    seam: FloatProperty(
+        name="Seam", default=0.0, min=0.0, max=0.999999, subtype="FACTOR",
+        description="Rotation-minimising frame on a closed path: where it starts from the up reference and its "
+        "closing twist is spread from, as a fraction of the length from the path's start",
+    )
     bank: FloatProperty(
         name="Bank", default=0.0, soft_min=-2.0, soft_max=2.0,
         description="Bank into turns from curvature and actual speed (1: a coordinated turn, atan(v²κ/g)); "

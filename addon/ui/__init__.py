@@ -1,11 +1,11 @@
 """The user interface: panels, operators, menus, timing pictures."""
 
-from . import keys, operators, orientation, panels, path_tools, presets, smoothing, surface, timing
+from . import adopt, keys, operators, orientation, panels, path_tools, presets, smoothing, surface, timing
 
 #: Every class the user interface registers, in registration order (menus and
 #: operators before the panels that draw them).
 CLASSES = (
-    presets.CLASSES + operators.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing.CLASSES
+    presets.CLASSES + operators.CLASSES + adopt.CLASSES + path_tools.CLASSES + smoothing.CLASSES + timing.CLASSES
     + orientation.CLASSES + panels.CLASSES + surface.CLASSES + keys.CLASSES
 )
 

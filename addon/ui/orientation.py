@@ -38,6 +38,8 @@ def draw_orientation(layout: bpy.types.UILayout, obj: bpy.types.Object) -> None:
         col.prop(settings, "keys_blend", slider=True)
         if settings.keys_relative or settings.keys_blend > 0:
             col.prop(settings, "keys_base", text="Path Frame")
+    if method == "RMF":
+        layout.prop(settings, "seam")
     if method != "FRENET":
         col = layout.column()
         col.prop(settings, "up_kind", text="Up")

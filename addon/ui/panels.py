@@ -13,8 +13,10 @@ from typing import cast
 
 import bpy
 
+from ..scene.follow_path import follow_path_constraints
 from ..settings.options import drawn_curve_node, timing_parameter_props
 from ..settings.properties import PATHGLIDE_PG_settings, settings_of
+from .adopt import PATHGLIDE_OT_adopt_follow_path
 from .context import active_object, layout_of
 from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
 from .orientation import draw_camera, draw_orientation, draw_roll
@@ -206,7 +208,8 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
 
     def draw(self, context: bpy.types.Context) -> None:
         layout = self._layout(self)
-        settings = settings_of(active_object(context))
+        obj = active_object(context)
+        settings = settings_of(obj)
         layout.prop(settings, "rotation")
         layout.prop(settings, "interpolation")
         layout.prop(settings, "step")
@@ -216,6 +219,8 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         row.scale_y = 1.4
         row.operator(PATHGLIDE_OT_bake.bl_idname, text="Bake", icon="REC")
         row.operator(PATHGLIDE_OT_clear_bake.bl_idname, text="Clear Bake", icon="X")
+        if follow_path_constraints(obj):
+            layout.operator(PATHGLIDE_OT_adopt_follow_path.bl_idname, icon="CON_FOLLOWPATH")
         rec = settings.record
         if rec.is_baked:
             layout.label(text=f"Baked frames {rec.frame_start}-{rec.frame_end} into {rec.action_name!r}", icon="CHECKMARK")

@@ -17,7 +17,10 @@ starting at ``s = 0`` with the up hint made orthogonal to the tangent, so it doe
 depend on the timing; each sample then takes one more double-reflection step from the
 node before it.  On a closed path the frame comes back twisted by an angle ``φ``
 about the tangent (the path's total torsion); that twist is spread evenly over the
-length so the frame closes.
+length so the frame closes.  Where a closed loop's frame starts (and the twist is
+spread from) is its ``seam``, a fraction of the length from the path's start: 0 by
+default; Blender's own minimum twist of a cyclic Bézier spline starts at its last
+control point, which an adopted Follow Path rig says with it.
 
 The ``rmf`` orientation (:func:`rmf_directions`) sends forward along the tangent and
 up along ``r``, started from the up reference at the start of the path.
@@ -31,14 +34,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..arclength import ArcLength
-from ..checks import MAX_COORDINATE, real_array, whole_number
+from ..checks import MAX_COORDINATE, real_array, real_number, whole_number
 from ..errors import InvalidParameterError
 from ..messages import Message
 from ..rotations.frames import perpendicular_to
 from ..rotations.quaternion import multiply, rotate
 from .context import OrientationContext, check_context
 from .method import Directions, register
-from .parameters import COMMON
+from .parameters import COMMON, Number
 from .tangents import _path_tangents
 
 #: Most grid nodes :func:`rmf_normals` takes.
@@ -200,6 +203,7 @@ def rmf_normals(
     tangents: Array,
     up_hint: Array,
     nodes: int | None = None,
+    seam: float = 0.0,
 ) -> tuple[Array, float]:
     """The rotation-minimising reference vector ``r`` at samples along a path.
 
@@ -212,9 +216,13 @@ def rmf_normals(
     positions, tangents : ndarray, shape (F, 3)
         The samples' positions and unit tangents.
     up_hint : ndarray, shape (3,)
-        ``r`` at ``s = 0`` is this made orthogonal to the tangent there.
+        ``r`` at the start (``s = 0``, or the seam) is this made orthogonal to the
+        tangent there.
     nodes : int, optional
         Grid nodes, 2 to :data:`MAX_NODES` (default :func:`grid_size`).
+    seam : float
+        On a closed path, where the frame starts and its closing twist is spread from,
+        as a fraction of the length in [0, 1); ignored on an open path.
 
     Returns
     -------
@@ -229,7 +237,8 @@ def rmf_normals(
     ------
     InvalidParameterError
         ``table`` not an :class:`~..arclength.ArcLength`, arrays of other shapes or not
-        finite, tangents not of unit length, a zero ``up_hint``, ``nodes`` out of range.
+        finite, tangents not of unit length, a zero ``up_hint``, ``nodes`` out of range,
+        ``seam`` outside [0, 1).
     """
     if not isinstance(table, ArcLength):
         raise InvalidParameterError(f"`table` must be an ArcLength, got {type(table).__name__}.", "table")
@@ -239,17 +248,26 @@ def rmf_normals(
     if not np.any(hint):
         raise InvalidParameterError("`up_hint` must be a non-zero direction.", "up_hint")
     count = None if nodes is None else whole_number(nodes, "nodes", 2, MAX_NODES)
-    return _rmf_normals(table, arc, _rows(positions, "positions", 3, f), _unit_rows(tangents, "tangents", f), hint, count)
+    where = real_number(seam, "seam")
+    if not 0.0 <= where < 1.0:
+        raise InvalidParameterError(f"`seam` must be a fraction of the length in [0, 1), got {where:g}.", "seam")
+    rows = _rows(positions, "positions", 3, f)
+    return _rmf_normals(table, arc, rows, _unit_rows(tangents, "tangents", f), hint, count, where)
 
 
 def _rmf_normals(
-    table: ArcLength, s: Array, positions: Array, tangents: Array, up_hint: Array, nodes: int | None
+    table: ArcLength, s: Array, positions: Array, tangents: Array, up_hint: Array, nodes: int | None,
+    seam: float = 0.0,
 ) -> tuple[Array, float]:
     """:func:`rmf_normals` of checked arguments."""
     path = table.path
     length = table.length
     n = nodes or grid_size(path.n_segments)
-    s_grid = np.linspace(0.0, length, n)
+    # The grid runs from the seam once round a closed path (from the start otherwise),
+    # in distance ``d`` from the seam; ``s_grid`` is where that is from the path's start.
+    start = seam * length if path.cyclic else 0.0
+    s_grid = start + np.linspace(0.0, length, n)
+    s_grid = np.where(s_grid > length, s_grid - length, s_grid)
     u_grid = table.u_of_s(s_grid)
     x_grid = path.evaluate(u_grid)
     t_grid, _ = _path_tangents(path, u_grid, length)
@@ -263,18 +281,20 @@ def _rmf_normals(
         t0 = t_grid[0]
         # Carry the end frame through the seam (a corner there, on a closed polygon)
         # before comparing it with the start frame about the start tangent.
-        seam = _shortest_rotation(t_grid[-1:], t0[None, :], hint)
-        r_end = perpendicular_to(t0[None, :], rotate(seam, r_grid[-1:]))[0]
+        through = _shortest_rotation(t_grid[-1:], t0[None, :], hint)
+        r_end = perpendicular_to(t0[None, :], rotate(through, r_grid[-1:]))[0]
         twist = math.atan2(float(np.dot(np.cross(r_start, r_end), t0)), float(np.dot(r_start, r_end)))
         if abs(twist) < 1e-9:
             twist = 0.0  # rounding, not torsion
 
     h = length / (n - 1)
-    k = np.clip(np.floor(s / h).astype(np.intp), 0, n - 2)
+    d = s - start
+    d = np.where(d < 0, d + length, d)
+    k = np.clip(np.floor(d / h).astype(np.intp), 0, n - 2)
     r = _reflect_step(x_grid[k], t_grid[k], r_grid[k], positions, tangents)
     if twist:
         # Undo the fraction of the closing twist accumulated so far, about the tangent.
-        angle = -twist * (s / length)
+        angle = -twist * (d / length)
         c, sn = np.cos(angle)[:, None], np.sin(angle)[:, None]
         r = c * r + sn * np.cross(tangents, r)
         r = perpendicular_to(tangents, r)
@@ -285,12 +305,15 @@ def rmf_directions(context: OrientationContext) -> Directions:
     """Forward along the tangent, up the rotation-minimising ``r`` (F, 3), at F samples.
 
     ``r`` starts from the up reference at the sample nearest the start (a moving up
-    reference is read there only); a closed path's closing twist is reported.
+    reference is read there only), or on a closed path nearest its ``seam``; a closed
+    path's closing twist is reported.
     """
     context = check_context(context)
     up_ref, s = context.up, context.s
-    hint = up_ref if up_ref.ndim == 1 else up_ref[int(np.argmin(s))]
-    up, twist = _rmf_normals(context.table, s, context.positions, context.tangent, hint, None)
+    length = context.table.length
+    seam = context.spec.seam * length if context.table.path.cyclic else 0.0
+    hint = up_ref if up_ref.ndim == 1 else up_ref[int(np.argmin(np.mod(s - seam, length)))]
+    up, twist = _rmf_normals(context.table, s, context.positions, context.tangent, hint, None, context.spec.seam)
     if twist:
         context.messages.append(Message.info(
             f"The closed path twists the rotation-minimising frame by {np.degrees(twist):.3g}° per loop; the "
@@ -299,4 +322,9 @@ def rmf_directions(context: OrientationContext) -> Directions:
     return Directions(context.tangent, up)
 
 
-register("rmf", rmf_directions, COMMON, "rotation-minimising frame (double reflection): no spin about the tangent")
+register(
+    "rmf", rmf_directions,
+    COMMON + (Number("seam", float, "closed paths: where the frame starts from the up reference and its closing "
+                                    "twist is spread from, a fraction of the length from the path's start (default 0)"),),
+    "rotation-minimising frame (double reflection): no spin about the tangent",
+)

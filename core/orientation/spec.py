@@ -120,6 +120,10 @@ class Orientation:
         ``keys``: 0 uses the keys alone, 1 the base frame alone; in between slerps.
     relative : bool
         ``keys``: keys are rotations relative to the base frame, so they ride along.
+    seam : float
+        ``rmf`` on a closed path: where the frame starts from the up reference and its
+        closing twist is spread from, a fraction of the length in [0, 1) from the
+        path's start.
     roll_keys : tuple of (x, degrees) or None
         A roll function: extra roll interpolated (smoothly, Catmull-Rom) between
         keys at normalised time or distance ``x`` in [0, 1] (see ``roll_by``).
@@ -148,6 +152,7 @@ class Orientation:
     base: str = "tangent"
     blend: float = 0.0
     relative: bool = False
+    seam: float = 0.0
     roll_keys: tuple[tuple[float, float], ...] | None = None
     roll_by: str = "time"
     keys: tuple[tuple[float, ...], ...] | None = None
@@ -158,7 +163,7 @@ class Orientation:
                 f"Unknown orientation {self.method!r}{did_you_mean(str(self.method), ORIENTATIONS, 'orientations')}.",
                 "orientation",
             )
-        for name in ("roll", "bank", "bank_limit", "bank_smooth", "bank_rate", "gravity", "blend"):
+        for name in ("roll", "bank", "bank_limit", "bank_smooth", "bank_rate", "gravity", "blend", "seam"):
             object.__setattr__(self, name, _finite(getattr(self, name), name))
         if not 0 < self.bank_limit <= 90:
             raise InvalidParameterError(f"`bank_limit` must be in (0, 90] degrees, got {self.bank_limit:g}.", "bank_limit")
@@ -176,6 +181,8 @@ class Orientation:
             raise InvalidParameterError(f"`gravity` must be positive (scene units per s²), got {self.gravity:g}.", "gravity")
         if not 0 <= self.blend <= 1:
             raise InvalidParameterError(f"`blend` must be between 0 and 1, got {self.blend:g}.", "blend")
+        if not 0 <= self.seam < 1:
+            raise InvalidParameterError(f"`seam` must be a fraction of the length in [0, 1), got {self.seam:g}.", "seam")
         for name in ("near", "spacing"):
             value = getattr(self, name)
             if value is not None:

@@ -34,7 +34,7 @@ Array = NDArray[np.float64]
 
 
 def follow_path_fractions(
-    eval_time: ArrayLike, offset: float, duration: float, *, clamp: bool, cyclic: bool
+    eval_time: ArrayLike, offset: ArrayLike, duration: float, *, clamp: bool, cyclic: bool
 ) -> Array:
     """The fraction of the path a Follow Path constraint's owner is at, per frame.
 
@@ -42,8 +42,9 @@ def follow_path_fractions(
     ----------
     eval_time : array_like, shape (F,)
         The curve's evaluation time at each frame (``Curve.eval_time``).
-    offset : float
-        The constraint's offset, in the evaluation time's units (``offset``).
+    offset : float or array_like, shape (F,)
+        The constraint's offset (at each frame: it may be animated), in the evaluation
+        time's units.
     duration : float
         The curve's path duration (``Curve.path_duration``), > 0.
     clamp : bool
@@ -62,7 +63,10 @@ def follow_path_fractions(
         Arguments that are not finite numbers of those shapes, or a duration ≤ 0.
     """
     times = real_array(eval_time, "eval_time", ndim=1, expected="(F,)")
-    off = real_number(offset, "offset")
+    off = real_array(offset, "offset", finite=True)
+    if off.ndim > 1 or (off.ndim == 1 and off.shape != times.shape):
+        raise InvalidParameterError(f"`offset` must be a number or one per frame, shape {times.shape}, got {off.shape}.",
+                                    "offset")
     dur = real_number(duration, "duration")
     if not dur > 0:
         raise InvalidParameterError(f"`duration` must be a positive number of frames, got {dur:g}.", "duration")

@@ -274,6 +274,63 @@ def test_rmf_matches_the_integrated_rotation_minimising_ode():
 
 
 # ------------------------------------------------------------------ closed paths
+def rmf_by_ode_from(path: BezierPath, r0: np.ndarray, first: int, at_u: np.ndarray):
+    """Integrate r' = -(r · dT/du) T once round a closed path from the joint ``u = first``;
+    r at the end (back at ``first``) and at ``at_u`` (each on its way round)."""
+    def rhs(u, r):
+        p1, p2 = bezier_derivative(path, u, 1), bezier_derivative(path, u, 2)
+        sp = np.linalg.norm(p1)
+        return -(r @ ((p2 * sp * sp - p1 * (p1 @ p2)) / sp**3)) * (p1 / sp)
+
+    m = path.n_segments
+    r, out = np.array(r0, float), np.zeros((len(at_u), 3))
+    for i in [*range(first, m), *range(first)]:
+        sol = integrate.solve_ivp(rhs, (i, i + 1), r, method="DOP853", rtol=1e-12, atol=1e-13, dense_output=True)
+        inside = ((at_u >= i) & (at_u < i + 1)) | ((at_u == m) & (i == m - 1))
+        if inside.any():
+            out[inside] = sol.sol(at_u[inside]).T
+        r = sol.y[:, -1]
+    return r, out
+
+
+def test_a_closed_rmf_starts_at_its_seam_and_spreads_the_twist_from_there():
+    path = catmull_rom(KNOTS, cyclic=True)
+    table = ArcLength(path)
+    length = table.length
+    j = 2  # the seam at a joint, so the reference integrates whole pieces
+    at = float(table.s_of_u(np.array([float(j)]))[0])
+    s = np.linspace(0.0, length, 61)
+    u, pos, tan = frame_inputs(table, s)
+    r, twist = rmf_normals(table, s, pos, tan, Z, seam=at / length)
+    t_seam = path_tangents(path, np.array([float(j)]), 1.0)[0][0]
+    r0 = unit(Z - (Z @ t_seam) * t_seam)
+    r_end, r_open = rmf_by_ode_from(path, r0, j, u)
+    want_twist = math.atan2(np.cross(r0, r_end) @ t_seam, r0 @ r_end)
+    assert twist == pytest.approx(want_twist, abs=1e-8)
+    d = np.mod(s - at, length)
+    angle = -want_twist * d / length
+    closed = np.cos(angle)[:, None] * r_open + np.sin(angle)[:, None] * np.cross(tan, r_open)
+    np.testing.assert_allclose(r, closed, atol=1e-7)
+    np.testing.assert_allclose(r[0], r[-1], atol=1e-12)  # no seam at the path's own start
+    # The seam is where the frame starts from the up reference, made orthogonal.
+    at_seam, _ = rmf_normals(table, np.array([at]), path.evaluate(np.array([float(j)])), t_seam[None], Z, seam=at / length)
+    np.testing.assert_allclose(at_seam[0], r0, atol=1e-12)
+    # Seam 0 is the default; on an open path the seam does nothing.
+    np.testing.assert_array_equal(rmf_normals(table, s, pos, tan, Z, seam=0.0)[0], rmf_normals(table, s, pos, tan, Z)[0])
+    open_path = catmull_rom(KNOTS)
+    open_table = ArcLength(open_path)
+    so = np.linspace(0.0, open_table.length, 21)
+    _, po, to = frame_inputs(open_table, so)
+    np.testing.assert_array_equal(rmf_normals(open_table, so, po, to, Z, seam=0.4)[0],
+                                  rmf_normals(open_table, so, po, to, Z)[0])
+    for bad in (-0.1, 1.0, float("nan")):
+        with pytest.raises(InvalidParameterError, match="`seam`"):
+            rmf_normals(table, s, pos, tan, Z, seam=bad)
+    with pytest.raises(InvalidParameterError, match="`seam`"):
+        Orientation("rmf", seam=1.5)
+    assert Orientation.from_text("rmf:seam=0.25").to_text() == "rmf:seam=0.25"
+
+
 def test_closed_rmf_closes_and_reports_the_open_frames_twist():
     path = catmull_rom(KNOTS, cyclic=True)
     table = ArcLength(path)
