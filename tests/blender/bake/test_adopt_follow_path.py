@@ -276,6 +276,15 @@ def variant_a_quarter_turn_of_its_own():
     return path, obj, "(the constraint's +Z/+X, turned by the object's own rotation)"
 
 
+def variant_a_parent_turning_it_a_quarter():
+    path = tilted_s_curve()
+    obj, _ = follow_rig(path, resolution=128)
+    parent = scenes.empty("Rig")
+    parent.rotation_euler = (math.pi / 2, 0.0, 0.0)  # at the origin: it turns the object, moves it nowhere
+    obj.parent = parent
+    return path, obj, "(the constraint's +Y/+Z, turned by the object's own rotation)"
+
+
 def variant_rotated_and_scaled_curve():
     path = tilted_s_curve()
     path.location, path.rotation_euler, path.scale = (2, -1, 3), (0.5, 0.2, 1.0), (1.5, 1.5, 1.5)
@@ -297,7 +306,8 @@ def variant_without_follow_curve():
 
 
 @pytest.mark.parametrize("variant", [variant_minimum_twist, variant_axes_of_a_camera, variant_a_quarter_turn_of_its_own,
-                                     variant_rotated_and_scaled_curve, variant_a_2d_curve, variant_without_follow_curve])
+                                     variant_a_parent_turning_it_a_quarter, variant_rotated_and_scaled_curve,
+                                     variant_a_2d_curve, variant_without_follow_curve])
 def test_orientations_match_blender(variant):
     path, obj, said = variant()
     key_eval_time(path, [(1, 0.0), (60, 100.0)], duration=100)
@@ -451,6 +461,13 @@ def located_beside():
     follow_rig(tilted_s_curve())[0].location = (1.0, 0.0, 0.0)
 
 
+def a_parent_moving_it():
+    obj, _ = follow_rig(tilted_s_curve())
+    parent = scenes.empty("Rig")
+    obj.parent = parent
+    scenes.keyframe_location(parent, [1, 60], [(0, 0, 0), (0, 2, 0)])
+
+
 def turned_by_30_degrees():
     follow_rig(tilted_s_curve())[0].rotation_euler = (0.0, 0.0, math.radians(30))
 
@@ -489,6 +506,8 @@ BAD = [
     (half_influence, {}, "has an influence of 0.5 at frame 1"),
     (curve_radius, {}, "uses Curve Radius, which scales the object by the radius of 'Path' (from 1 to 2)"),
     (located_beside, {}, "'Car' is 1 away from the origin (by its location)"),
+    (a_parent_moving_it, {}, "'Car' is 2 away from the origin (by its location and parent) before its Follow Path "
+                             "constraint 'Follow Path' acts at frame 60"),
     (turned_by_30_degrees, {}, "by other than quarter turns"),
     (tangent_twist, {}, "whose Twist Method is Tangent"),
     (unevenly_scaled, {}, "'Path', which is scaled unevenly in the scene (1.0, 2.0, 1.0)"),

@@ -63,6 +63,7 @@ def build_scene(folder: Path) -> None:
     scenes.keyframe_location(hand, range(1, 61), [tuple(p) for p in np.column_stack([t[:60], 0 * t[:60], 2 + noise[:60, 2]])])
     _terrain("Terrain")
     scenes.empty("Car").location = (-4.0, -3.0, 0.0)
+    _follow_path_rig("Glider", bpy.data.objects["FlightPath"])
     # docs/python-api.md's keyed values: an arm and a crane camera.
     _keyed_arm()
     _keyed_camera("Crane")
@@ -94,6 +95,16 @@ def build_scene(folder: Path) -> None:
         '[defaults]\npath = "FlightPath"\nframes = [1, 240]\n\n[[bake]]\nobjects = ["Drone*"]\ntiming = "sine"\n'
     )
     bpy.ops.wm.open_mainfile(filepath=str(folder / "shot.blend"))
+
+
+def _follow_path_rig(name: str, path: bpy.types.Object) -> None:
+    """docs/paths.md's Follow Path rig: an empty on ``path``, its evaluation time keyed 0 to 240."""
+    con = scenes.empty(name).constraints.new("FOLLOW_PATH")
+    con.target, con.use_curve_follow = path, True
+    path.data.path_duration = 240
+    for frame, value in ((1, 0.0), (240, 240.0)):
+        path.data.eval_time = value
+        path.data.keyframe_insert("eval_time", frame=frame)
 
 
 def _keyed_files(folder: Path) -> None:
