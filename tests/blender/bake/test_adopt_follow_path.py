@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 import pathglide
+from pathglide.addon import compat
 from pathglide.addon.cli import main
 from pathglide.core.errors import InvalidParameterError
 
@@ -56,19 +57,9 @@ def key_eval_time(path, keys, duration, interpolation="LINEAR"):
     for frame, value in keys:
         cu.eval_time = value
         cu.keyframe_insert("eval_time", frame=frame)
-    ad = cu.animation_data
-    fcurves = _fcurves(ad)
-    for kp in fcurves[0].keyframe_points:
+    # The curve data's F-Curve, found as an object's would be (each Blender version's way).
+    for kp in compat.find_fcurve(cu, "eval_time", 0).keyframe_points:
         kp.interpolation = interpolation
-
-
-def _fcurves(ad):
-    """The F-Curves of an ID's assigned action (4.2: action.fcurves; 4.4+: its slot's channelbag)."""
-    from bpy_extras import anim_utils
-
-    if hasattr(ad, "action_slot"):
-        return list(anim_utils.action_get_channelbag_for_slot(ad.action, ad.action_slot).fcurves)
-    return list(ad.action.fcurves)
 
 
 def linear(keys, frames):
