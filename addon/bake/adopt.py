@@ -9,12 +9,14 @@ orientation:
 - *Follow Curve*, Twist Method *Z-Up*: ``tangent`` (the curve's tilt added), up the
   curve's local +Z -- the frame Blender evaluates on its polyline, here on the true
   curve;
-- *Minimum*: ``rmf`` with the tilt, starting from the same frame (Blender's minimum
-  twist is the discrete rotation-minimising frame of its polyline; on a closed curve it
-  spreads the closing twist over the points, Pathglide over the arc length);
+- *Minimum*: ``rmf`` with the tilt, starting from the same frame at the same place (its
+  ``seam``: Blender's path of a cyclic Bézier spline starts at the last control point).
+  Blender's minimum twist is the discrete rotation-minimising frame of its polyline; on
+  a closed curve it spreads the closing twist by polyline point, Pathglide by arc
+  length, so they differ a little;
 - a 2D curve: ``tangent`` without tilt (Blender ignores twist and tilt there);
 - *Tangent*: refused (its up is the Frenet normal with a sign Blender picks point by
-  point on its polyline, so it turns over where Pathglide's Frenet frame would not);
+  point on its polyline, so where it turns over depends on the polyline, not the curve);
 - without *Follow Curve*: the rotation the constraint leaves (the object's own, turned
   by the curve's rotation) as orientation keys.
 
