@@ -92,9 +92,13 @@ def _constraint_warnings(obj: bpy.types.Object, adopted: str | None = None) -> l
     messages: list[Message] = []
     if fighting:
         names = ", ".join(f"{c.name!r} ({c.type.replace('_', ' ').title()})" for c in fighting)
+        adopt = (
+            " To bake what its Follow Path does instead, adopt it (`adopt_follow_path`): the bake mutes it."
+            if any(c.type == "FOLLOW_PATH" for c in fighting) else ""
+        )
         messages.append(Message.warning(
             f"{name!r} has constraints that override its location or rotation: {names}. They fight the bake "
-            "(the baked keys are world-space motion along the path); mute them or set their influence to 0."
+            "(the baked keys are world-space motion along the path); mute them or set their influence to 0." + adopt
         ))
     others = [c for c in active if c not in fighting]
     if others:

@@ -284,6 +284,7 @@ def test_constraints_that_fight_the_bake_are_named():
     report = pathglide.bake(obj, path, frames=(1, 10))
     warnings = " ".join(report["objects"][0]["warnings"])
     assert "override its location or rotation: 'Old Follow Path' (Follow Path)" in warnings
+    assert "To bake what its Follow Path does instead, adopt it" in warnings  # docs/paths.md
     assert "(Limit Scale); they still act on top" in warnings
     old.mute = True  # muted: it no longer fights
     warnings = " ".join(pathglide.bake(obj, path, frames=(1, 10))["objects"][0]["warnings"])
