@@ -27,8 +27,11 @@ OVERRIDING_CONSTRAINTS = frozenset({
 })
 
 
-def check_object(obj: bpy.types.Object) -> list[Message]:
+def check_object(obj: bpy.types.Object, adopted: str | None = None) -> list[Message]:
     """Refuse objects Pathglide must not write to; return warnings for the rest.
+
+    ``adopted`` names a Follow Path constraint the bake adopts (and mutes): it does
+    not fight the bake.
 
     Raises
     ------
@@ -44,7 +47,7 @@ def check_object(obj: bpy.types.Object) -> list[Message]:
         )
     ad = obj.animation_data
     messages = _check_animation(obj, ad) if ad is not None else []
-    return messages + _constraint_warnings(obj)
+    return messages + _constraint_warnings(obj, adopted)
 
 
 def _check_animation(obj: bpy.types.Object, ad: bpy.types.AnimData) -> list[Message]:
@@ -81,17 +84,21 @@ def _check_animation(obj: bpy.types.Object, ad: bpy.types.AnimData) -> list[Mess
     return messages
 
 
-def _constraint_warnings(obj: bpy.types.Object) -> list[Message]:
+def _constraint_warnings(obj: bpy.types.Object, adopted: str | None = None) -> list[Message]:
     """Warnings for active constraints: those that fight the bake, and the others."""
     name = obj.name
-    active = [c for c in obj.constraints if c.enabled and c.influence > 0]
+    active = [c for c in obj.constraints if c.enabled and c.influence > 0 and c.name != adopted]
     fighting = [c for c in active if c.type in OVERRIDING_CONSTRAINTS]
     messages: list[Message] = []
     if fighting:
         names = ", ".join(f"{c.name!r} ({c.type.replace('_', ' ').title()})" for c in fighting)
+        adopt = (
+            " To bake what its Follow Path does instead, adopt it (`adopt_follow_path`): the bake mutes it."
+            if any(c.type == "FOLLOW_PATH" for c in fighting) else ""
+        )
         messages.append(Message.warning(
             f"{name!r} has constraints that override its location or rotation: {names}. They fight the bake "
-            "(the baked keys are world-space motion along the path); mute them or set their influence to 0."
+            "(the baked keys are world-space motion along the path); mute them or set their influence to 0." + adopt
         ))
     others = [c for c in active if c not in fighting]
     if others:
