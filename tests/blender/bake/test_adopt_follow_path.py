@@ -168,6 +168,27 @@ def test_blenders_polyline_converges_to_the_adopted_motion_as_resolution_grows()
     assert position[512] < 2e-6 and rotation[512] < 0.05, (position, rotation)
 
 
+def test_a_rig_whose_path_rides_a_moving_ship_matches_blender_at_every_frame():
+    # Follow Path reads the curve where it is at each frame; so does the bake of a moving path.
+    path = tilted_s_curve()
+    key_eval_time(path, [(1, 0.0), (60, 100.0)], duration=100, interpolation="BEZIER")
+    ship = scenes.empty("Ship")
+    path.parent = ship
+    for frame, x, turn in ((1, 0.0, 0.0), (60, 6.0, 70.0)):
+        ship.location = (x, 0.5 * x, 0.0)
+        ship.rotation_euler = (0.0, 0.0, math.radians(turn))
+        ship.keyframe_insert("location", frame=frame)
+        ship.keyframe_insert("rotation_euler", frame=frame)
+    obj, con = follow_rig(path, resolution=512)
+    blender = constrained(obj)
+    adopt(obj)
+    baked = scenes.world_matrices(obj, FRAMES)
+    assert gaps(baked, blender).max() / ref.S_CURVE_LENGTH < 2e-6
+    assert angles(baked, blender).max() < 0.05
+    # The ship really moves the path: the rig is far from where a still path would put it.
+    assert np.linalg.norm(blender[-1, :3, 3] - blender[0, :3, 3]) > 5
+
+
 def test_a_poly_path_is_followed_exactly_at_any_resolution():
     # Blender's polyline of a Poly spline is the spline itself: the positions agree to
     # float precision, whatever resolution_u says.
