@@ -31,7 +31,9 @@ from typing import Any, NamedTuple
 import bpy
 import numpy as np
 
+from ..core.checks import whole_number
 from ..core.errors import InvalidParameterError
+from ..core.motion.sampling import MAX_FRAME
 from ..core.requests.interpolate import INTERPOLATE_OPTIONS, InterpolateOptions, parse_channel
 from ..core.requests.options import OPTIONS, read_options
 from ..core.requests.presets import find_preset
@@ -153,22 +155,34 @@ InvalidParameterError
 """
 
 
-def clear_bake(objects: Any, *, scene: bpy.types.Scene | None = None) -> list[str]:
+def clear_bake(objects: Any, *, frame: int | None = None, scene: bpy.types.Scene | None = None) -> list[str]:
     """Remove Pathglide's keys from objects and restore what the bake changed.
 
     Parameters
     ----------
     objects : Object, str, or iterable of them
         Names may be glob patterns.
+    frame : int, optional
+        Clear only the segment whose frames include this one; the object's other
+        segments keep their keys exactly (the static values come back with the last
+        segment).  Objects without a segment there are left alone.
 
     Returns
     -------
     list of str
-        Names of the objects whose bake was cleared.
+        Names of the objects whose bake (or segment) was cleared.
+
+    Raises
+    ------
+    InvalidParameterError
+        A ``frame`` that is not a whole number; an object that cannot be changed
+        (linked, sharing its action, baked into an action it no longer uses).
     """
     ensure_registered(at_exit=True)
+    if frame is not None:
+        frame = whole_number(_plain(frame), "frame", -MAX_FRAME, MAX_FRAME)
     found = resolve_objects(_names(objects), _scene(scene))
-    return _clear_bake(found)
+    return _clear_bake(found, frame)
 
 
 def smooth(source: Any = None, method: Any = "average", *, scene: bpy.types.Scene | None = None, **options: Any) -> dict[str, Any]:

@@ -44,7 +44,7 @@ def rotation_mode(obj: bpy.types.Object, quaternion: bool) -> RotationMode:
         return "QUATERNION"
     rec = settings_of(obj).record
     # A quaternion bake changed the mode; the user's Euler order is in the record.
-    mode = rec.previous_rotation_mode if rec.is_baked and obj.rotation_mode == "QUATERNION" else obj.rotation_mode
+    mode = rec.previous_rotation_mode if rec.previous_rotation_mode and obj.rotation_mode == "QUATERNION" else obj.rotation_mode
     return cast(RotationMode, mode) if mode in EULER_ORDERS else "XYZ"
 
 

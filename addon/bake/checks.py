@@ -16,7 +16,6 @@ from ...core.errors import InvalidParameterError
 from ...core.messages import Message
 from .. import compat
 from . import keyframes
-from .records import owned_keys
 
 #: Constraints that set an object's location or rotation outright, so they override
 #: (fight) baked keys: a Follow Path or Track To left on an object being baked.
@@ -131,21 +130,26 @@ def check_channels(obj: bpy.types.Object, paths: Sequence[tuple[str, int]]) -> N
 
 
 def check_keys_in_the_way(
-    obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: int, end: int, replace: bool
+    obj: bpy.types.Object,
+    paths: Sequence[tuple[str, int]],
+    start: int,
+    end: int,
+    replace: bool,
+    owned: Sequence[tuple[set[tuple[str, int]], float, float]] = (),
 ) -> list[Message]:
     """Refuse (unless ``replace``) when the user's own keys are in frames ``start..end``.
 
-    Keys of the object's previous bake (see :func:`.records.owned_keys`) are not the
-    user's.  Keys the last bake replaced are held in its record, not in the curves:
-    they were given up once and need no Replace Keys again (the re-bake puts back
-    those outside its new range).
+    Keys of the segments the bake replaces (``owned``, see
+    :meth:`.segments.SegmentPlan.owned`) are not the user's.  Keys a segment replaced
+    are held in it, not in the curves: they were given up once and need no Replace
+    Keys again (the bake puts back those outside its range).
 
     Returns
     -------
     list of Message
         With ``replace``: a warning saying how many keys are replaced.
     """
-    found = keyframes.keys_in_range(obj, paths, start, end, exclude=owned_keys(obj))
+    found = keyframes.keys_in_range(obj, paths, start, end, exclude=owned)
     if found and not replace:
         detail = ", ".join(f"{label} ({n} key{'s' if n > 1 else ''})" for label, n in found.items())
         raise InvalidParameterError(

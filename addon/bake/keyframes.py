@@ -64,15 +64,15 @@ def keys_in_range(
     paths: Sequence[tuple[str, int]],
     start: float,
     end: float,
-    exclude: tuple[set[tuple[str, int]], float, float] | None = None,
+    exclude: Sequence[tuple[set[tuple[str, int]], float, float]] = (),
 ) -> dict[str, int]:
     """Count existing keys within ``[start, end]`` on each channel, by channel label.
 
     Parameters
     ----------
-    exclude : (channels, start, end), optional
-        Keys not to count: those of these channels within this range (the keys of a
-        previous bake, which a re-bake may replace).
+    exclude : sequence of (channels, start, end)
+        Keys not to count: those of these channels within these ranges (the keys of
+        segments a bake replaces).
 
     Returns
     -------
@@ -86,8 +86,9 @@ def keys_in_range(
             continue
         x = _frames_of(fc)
         hit = _in_range(x, start, end)
-        if exclude is not None and (data_path, index) in exclude[0]:
-            hit &= ~_in_range(x, exclude[1], exclude[2])
+        for channels, first, last in exclude:
+            if (data_path, index) in channels:
+                hit &= ~_in_range(x, first, last)
         n = int(hit.sum())
         if n:
             found[f"{data_path}[{index}]"] = n
@@ -280,6 +281,20 @@ def hold_keys(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: fl
             entry[name] = buf[hit].tolist()
         held.append(entry)
     return held
+
+
+def split_held(held: Sequence[dict], start: float, end: float) -> tuple[list[dict], list[dict]]:
+    """Held keys (entries of :func:`hold_keys`) within ``[start, end]``, and the others."""
+    inside: list[dict] = []
+    outside: list[dict] = []
+    for entry in held:
+        frames = np.array([co[0] for co in entry["co"]], dtype=np.float64)
+        hit = _in_range(frames, start, end)
+        for keep, out in ((hit, inside), (~hit, outside)):
+            if keep.any():
+                picked = np.flatnonzero(keep)
+                out.append({k: ([v[i] for i in picked] if isinstance(v, list) else v) for k, v in entry.items()})
+    return inside, outside
 
 
 def _update_keeping_all_handles(fcurve: bpy.types.FCurve) -> None:

@@ -86,6 +86,25 @@ Input = Fixed | FromObject | AlongCurve | OnSurface
 
 
 @dataclasses.dataclass(frozen=True)
+class Place:
+    """An object's place among the objects of its request (a formation).
+
+    Attributes
+    ----------
+    rank : int
+        0 for the lead, ``k`` for the ``k``-th follower, in natural name order.
+    count : int
+        How many objects the request bakes.
+    lead : str
+        The lead's name.
+    """
+
+    rank: int = 0
+    count: int = 1
+    lead: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
 class ObjectPlan:
     """Everything decided about one object before its motion is sampled.
 
@@ -111,6 +130,14 @@ class ObjectPlan:
         A key every ``step`` frames (and on the last).
     replace : bool
         Replace the user's keys in the baked channels and range.
+    join : {"keep", "blend"}
+        How the bake meets a segment of the object that ends on the frame before it.
+    blend_frames : int
+        Frames blended with ``join="blend"``.
+    place : Place
+        Its place in the formation of its request.
+    frames : (int, int)
+        The request's frame range (before a formation shifts a follower's).
     """
 
     target: Target
@@ -123,6 +150,10 @@ class ObjectPlan:
     interpolation: str
     step: int
     replace: bool
+    join: str = "keep"
+    blend_frames: int = 12
+    place: Place = Place()
+    frames: tuple[int, int] = (0, 0)
 
     @property
     def obj(self) -> bpy.types.Object:
@@ -166,25 +197,6 @@ class PathCache:
         return source
 
 
-@dataclasses.dataclass(frozen=True)
-class Place:
-    """An object's place among the objects of its request (a formation).
-
-    Attributes
-    ----------
-    rank : int
-        0 for the lead, ``k`` for the ``k``-th follower, in natural name order.
-    count : int
-        How many objects the request bakes.
-    lead : str
-        The lead's name.
-    """
-
-    rank: int = 0
-    count: int = 1
-    lead: str = ""
-
-
 def natural_key(name: str) -> tuple[tuple[int, str, int], ...]:
     """Sort key of natural name order: ``Wagon.2`` before ``Wagon.10``."""
     return tuple((0, part.casefold(), 0) if i % 2 == 0 else (1, "", int(part))
@@ -200,7 +212,10 @@ def places(targets: Sequence[Target]) -> dict[int, Place]:
     for group in groups.values():
         ordered = sorted(group, key=lambda t: (natural_key(t.obj.name), t.obj.name))
         for rank, target in enumerate(ordered):
-            out[id(target)] = Place(rank, len(ordered), ordered[0].obj.name)
+            # A segment baked again keeps the place it had in its formation.
+            out[id(target)] = Place(*target.place) if target.place is not None else Place(
+                rank, len(ordered), ordered[0].obj.name
+            )
     return out
 
 
@@ -252,6 +267,10 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         interpolation="LINEAR" if opts.interpolation == "linear" else "BEZIER",
         step=opts.step,
         replace=bool(opts.replace),
+        join=opts.join,
+        blend_frames=opts.blend_frames,
+        place=place or Place(),
+        frames=(int(start), int(end)),
     )
 
 

@@ -1,107 +1,102 @@
-"""Bake records: which keys are Pathglide's, the user's keys they replaced, Clear Bake.
+"""Clear Bake: take an object's segments back, one or all, and restore what the bakes changed.
 
-A bake records on the object (``object.pathglide.record``) the channels, frames,
-action and slot it wrote, the user's keys it replaced (held exactly) and, on the
-first bake, the rotation mode and static transform it changed.  A re-bake and
-Clear Bake trust the record only while it describes the object's current action
-and slot (:func:`record_matches`).
+Each bake is a segment of the object (:mod:`.segments`) holding the channels, frames,
+action and slot it wrote and the user's keys it replaced.  The object's record
+(``object.pathglide.record``) holds what the first bake changed besides keys: the
+rotation mode and static transform, restored when the last segment goes.  Clear Bake
+trusts a segment only while it describes the object's current action and slot
+(:func:`~.segments.segment_matches`).
 """
 
 from __future__ import annotations
 
-import json
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 import bpy
 
 from ...core.errors import InvalidParameterError
 from .. import compat
-from ..settings.properties import PATHGLIDE_PG_bake_record, record_channels, settings_of
+from ..settings.properties import settings_of
 from . import keyframes
+from .segments import Segment, adopt_legacy, remove_segment, segment_matches, segments_of, where_now
 
 
-def record_matches(obj: bpy.types.Object) -> bool:
-    """Whether the object's bake record describes its current action and slot.
+def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None) -> list[str]:
+    """Remove Pathglide's keys from objects and restore what the bakes changed.
 
-    Only then are the keys in the recorded range Pathglide's own: after the user
-    assigns another action or slot (or renames the action) they are the user's.
-    """
-    rec = settings_of(obj).record
-    action = compat.assigned_action(obj)
-    if not (rec.is_baked and action is not None and rec.action_name == action.name):
-        return False
-    slot = compat.slot_identifier(obj)
-    if rec.slot_identifier == slot:
-        return True
-    # Baked in Blender 4.2 (no slots), opened in 4.4+: the legacy action became a
-    # slotted one with a single slot, which is the one the keys went into.
-    return not rec.slot_identifier and compat.is_only_slot(obj)
-
-
-def owned_keys(obj: bpy.types.Object) -> tuple[set[tuple[str, int]], float, float] | None:
-    """The keys of the object's last bake: (channels, first frame, last frame), if it has any."""
-    if not record_matches(obj):
-        return None
-    rec = settings_of(obj).record
-    return set(record_channels(rec)), rec.frame_start, rec.frame_end
-
-
-def held_keys(rec: PATHGLIDE_PG_bake_record) -> list[dict]:
-    """The user's keys a bake replaced, from its record (see keyframes.hold_keys)."""
-    return json.loads(rec.held_keys_json) if rec.held_keys_json else []
-
-
-def take_back(obj: bpy.types.Object) -> None:
-    """Remove the recorded bake's keys and put back the user's keys it replaced."""
-    rec = settings_of(obj).record
-    keyframes.take_back(obj, record_channels(rec), rec.frame_start, rec.frame_end, held_keys(rec))
-    rec.held_keys_json = ""
-
-
-def clear_bake(objects: Iterable[bpy.types.Object]) -> list[str]:
-    """Remove Pathglide's keys from objects and restore what the first bake changed.
-
-    Keys outside the baked range and channels Pathglide did not bake are untouched;
+    Keys outside the baked segments and channels Pathglide did not bake are untouched;
     the user's keys a bake replaced (Replace Keys) are put back exactly (values,
-    handles and their types, interpolation, easing, key type).  The rotation mode and
-    the static location and rotation are restored; an action the bake created is
-    removed again once it is empty.  Every object is checked
-    before any is changed.
+    handles and their types, interpolation, easing, key type).  When an object's last
+    segment goes, its rotation mode and static location and rotation are restored and
+    an action its bakes created is removed again once it is empty.  Every object is
+    checked before any is changed.
+
+    Parameters
+    ----------
+    frame : int, optional
+        Clear only the segment(s) whose frames include this one (one per bone); the
+        object's other segments keep their keys exactly.  Objects without a segment
+        there are left alone.
 
     Returns
     -------
     list of str
-        Names of the objects that had a bake to clear.
+        Names of the objects whose bake (or segment) was cleared.
 
     Raises
     ------
     InvalidParameterError
         An object is linked from a library, shares its action with another object,
-        or no longer uses the action and slot its bake went into; nothing is changed.
+        or no longer uses the action and slot a segment went into; nothing is changed.
     """
-    baked = [o for o in objects if settings_of(o).record.is_baked]
-    for obj in baked:
-        _check_clearable(obj)
-    for obj in baked:
-        _clear(obj)
-    return [o.name for o in baked]
+    work = []
+    for obj in objects:
+        chosen = [s for s in segments_of(obj) if frame is None or s.covers(frame)]
+        if chosen:
+            work.append((obj, chosen))
+    return clear_segments(work)
 
 
-def _check_clearable(obj: bpy.types.Object) -> None:
-    """Refuse to clear a bake whose keys may no longer be Pathglide's alone."""
-    rec = settings_of(obj).record
+def clear_segment(obj: bpy.types.Object, index: int) -> list[str]:
+    """Clear the object's segment at ``index`` of ``object.pathglide.segments`` (as the panel lists them).
+
+    Raises
+    ------
+    InvalidParameterError
+        No such segment, or it cannot be cleared (see :func:`clear_bake`).
+    """
+    segments = segments_of(obj)
+    if not segments:
+        raise InvalidParameterError(f"{obj.name!r} has no Pathglide bake to clear.", "segment")
+    if not 0 <= index < len(segments):
+        raise InvalidParameterError(
+            f"{obj.name!r} has {len(segments)} segment(s) (0 to {len(segments) - 1}); there is no `segment` {index}.",
+            "segment",
+        )
+    return clear_segments([(obj, [segments[index]])])
+
+
+def clear_segments(work: Sequence[tuple[bpy.types.Object, Sequence[Segment]]]) -> list[str]:
+    """Clear these segments of these objects, after checking them all."""
+    for obj, chosen in work:
+        for seg in chosen:
+            _check_clearable(obj, seg)
+    for obj, chosen in work:
+        adopt_legacy(obj)
+        for seg in chosen:
+            _clear(obj, seg)
+    return [o.name for o, _ in work]
+
+
+def _check_clearable(obj: bpy.types.Object, seg: Segment) -> None:
+    """Refuse to clear a segment whose keys may no longer be Pathglide's alone."""
     if obj.library is not None:
         raise InvalidParameterError(f"{obj.name!r} is linked from a library; it cannot be changed.", "object")
-    if not record_matches(obj):
-        action = compat.assigned_action(obj)
-        slot = compat.slot_identifier(obj)
-        now = f"the action {action.name!r}" if action is not None else "no action"
-        if action is not None and slot:
-            now += f" (slot {slot!r})"
+    if not segment_matches(obj, seg):
         raise InvalidParameterError(
-            f"{obj.name!r} was baked into the action {rec.action_name!r}"
-            + (f" (slot {rec.slot_identifier!r})" if rec.slot_identifier else "")
-            + f" but now uses {now}; assign it again to clear the bake. Nothing was changed.",
+            f"{obj.name!r} was baked into the action {seg.action_name!r}"
+            + (f" (slot {seg.slot_identifier!r})" if seg.slot_identifier else "")
+            + f" but now uses {where_now(obj)}; assign it again to clear the bake. Nothing was changed.",
             "object",
         )
     others = compat.action_other_users(obj)
@@ -113,24 +108,38 @@ def _check_clearable(obj: bpy.types.Object) -> None:
         )
 
 
-def _clear(obj: bpy.types.Object) -> None:
-    """Take the bake's keys back, drop an action it created, restore the static values."""
-    rec = settings_of(obj).record
+def _clear(obj: bpy.types.Object, seg: Segment) -> None:
+    """Take a segment's keys back; after the last, drop what the bakes made and restore the static values."""
+    settings = settings_of(obj)
+    rec = settings.record
     action = compat.assigned_action(obj)
-    take_back(obj)
-    if rec.created_action and action is not None and compat.action_is_empty(action):
+    keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held())
+    drop_action = remove_segment(obj, seg)
+    if drop_action and action is not None and compat.action_is_empty(action):
         compat.unassign_action(obj)
         if action.users == 0:
             bpy.data.actions.remove(action)
+    if len(settings.segments):
+        if not any(s.bone == "" for s in settings.segments):
+            _restore_static(obj)
+        return
     ad = obj.animation_data
     if rec.created_animation_data and ad is not None and ad.action is None and not len(ad.drivers) and not len(ad.nla_tracks):
         # The first bake added the animation data; nothing else uses it now.
         obj.animation_data_clear()
+    _restore_static(obj)
+    rec.is_baked = False
+
+
+def _restore_static(obj: bpy.types.Object) -> None:
+    """The rotation mode and static transform from before the first bake of the object itself."""
+    rec = settings_of(obj).record
+    if not rec.previous_rotation_mode:
+        return  # no bake of the object itself changed them
     # Static values come back component by component: a user's curve on location X
     # must not keep the baked Y and Z.
     remaining = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}
-    if rec.previous_rotation_mode:
-        obj.rotation_mode = rec.previous_rotation_mode
+    obj.rotation_mode = rec.previous_rotation_mode
     for data_path, previous in (
         ("location", rec.previous_location),
         ("rotation_quaternion", rec.previous_rotation_quaternion),
@@ -141,7 +150,4 @@ def _clear(obj: bpy.types.Object) -> None:
         for i in range(len(prop)):
             if (data_path, i) not in remaining:
                 prop[i] = previous[i]
-    rec.is_baked = False
-    rec.channels = ""
-    rec.action_name = ""
-    rec.slot_identifier = ""
+    rec.previous_rotation_mode = ""

@@ -37,11 +37,14 @@ class BakeRequest:
     options : BakeOptions
     where : str
         Where the request came from (a shot file entry), prefixed to its errors.
+    place : (rank, count, lead), optional
+        A place in a formation to keep (a segment baked again on its own).
     """
 
     objects: Sequence[str | bpy.types.Object]
     options: BakeOptions
     where: str = ""
+    place: tuple[int, int, str] | None = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,6 +63,8 @@ class Target:
         Where the request came from (``"shot.toml [[bake]] 2: "``), for messages.
     request : int
         Which request it came from: the objects of one request are one formation.
+    place : (rank, count, lead), optional
+        Its place in a formation, when the request gives it.
     """
 
     obj: bpy.types.Object
@@ -67,6 +72,7 @@ class Target:
     report: ObjectReport
     prefix: str = ""
     request: int = 0
+    place: tuple[int, int, str] | None = None
 
     def fail(self, message: str) -> None:
         """Mark the object failed; a later failure replaces an earlier message."""
@@ -105,7 +111,7 @@ def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[li
                 if obj in in_request:
                     continue  # overlapping names or globs within one request
                 in_request.add(obj)
-                target = Target(obj, req.options, ObjectReport(object=obj.name), prefix, number)
+                target = Target(obj, req.options, ObjectReport(object=obj.name), prefix, number, req.place)
                 reports.append(target.report)
                 if obj in taken:
                     target.fail(f"{obj.name!r} is already baked by an earlier entry of this bake.")

@@ -25,8 +25,10 @@ from ..scene.surfaces import normals_under
 from .animated import Placement, place
 from .channels import RotationMode, check_storable, rotation_mode, to_channels
 from .checks import check_channels, check_keys_in_the_way, rotation_keys_left
+from .joins import Joined, join
 from .keyframes import Channel
 from .plan import AlongCurve, Fixed, FromObject, Input, ObjectPlan, OnSurface
+from .segments import SegmentPlan, plan_segments
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,12 +44,18 @@ class Sampled:
         Local location and rotation channels, F values each.
     rotation_mode : str
         The object's rotation mode for these channels (``"QUATERNION"``, ``"XYZ"`` ...).
+    segments : SegmentPlan
+        What the bake does to the object's other segments (replaces, trims, joins).
+    joined : Joined
+        How it meets the segment before it (a blend's frames and largest shift).
     """
 
     plan: ObjectPlan
     motion: Motion
     channels: tuple[Channel, ...]
     rotation_mode: RotationMode
+    segments: SegmentPlan
+    joined: Joined
 
     @property
     def paths(self) -> list[tuple[str, int]]:
@@ -133,9 +141,16 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
     channels, messages = to_channels(obj, motion, placement.parent_space, mode)
     p.report.add_messages(messages)
     check_storable(obj, channels)
-    s = Sampled(p, motion, channels, mode)
-    check_channels(obj, s.paths)
-    p.report.add_messages(check_keys_in_the_way(obj, s.paths, p.spec.frame_start, p.spec.frame_end, p.replace))
+    paths = [(c.data_path, c.index) for c in channels]
+    check_channels(obj, paths)
+    segments = plan_segments(obj, "", p.spec.frame_start, p.spec.frame_end, paths)
+    p.report.add_messages(
+        check_keys_in_the_way(obj, paths, p.spec.frame_start, p.spec.frame_end, p.replace, segments.owned())
+    )
+    p.report.add_messages(segments.messages(obj.name))
+    joined = join(obj, segments, channels, p.join, p.blend_frames)
+    p.report.add_messages(joined.messages)
+    s = Sampled(p, motion, joined.channels, mode, segments, joined)
     # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
     p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
     return s

@@ -1,9 +1,10 @@
-"""Write: the keys of one sampled object, its bake record and its report.
+"""Write: the keys of one sampled object, its segment and its report.
 
-The last phase of :func:`..bake`, and the only one that changes the scene.  A
-re-bake first takes back the previous bake's keys (a Clear Bake followed by a
-bake); the record is written before the keys, so that the keys of a write that
-fails half-way are still Pathglide's to clear.
+The last phase of :func:`..bake`, and the only one that changes the scene.  The
+segments the bake replaces are taken back first (their keys removed, the user's keys
+they held put back), and those it shares a boundary frame with give that frame up
+(:mod:`.segments`); the new segment is recorded before the keys are written, so that
+the keys of a write that fails half-way are still Pathglide's to clear.
 """
 
 from __future__ import annotations
@@ -20,14 +21,14 @@ from ...core.rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from .. import compat
 from ..scene.curves import new_curve, refill_curve
 from ..settings.options import store_options
-from ..settings.properties import set_record_channels, settings_of
+from ..settings.properties import settings_of
 from . import keyframes
-from .records import record_matches, take_back
 from .sample import Sampled
+from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_of, stored_options
 
 
 def write(s: Sampled, collection: bpy.types.Collection) -> None:
-    """Write the object's channels in bulk, record them, and fill in its report.
+    """Write the object's channels in bulk, record them as a segment, and fill in its report.
 
     Parameters
     ----------
@@ -35,21 +36,24 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         Where the curve made for a fitted path goes.
     """
     p, obj = s.plan, s.plan.obj
-    rebake = record_matches(obj)
-    if rebake:
-        # Our previous keys go first, wherever they were, and the user's keys the last
-        # bake replaced come back.
-        _say_what_a_rebake_removes(s)
-        take_back(obj)
-    elif not settings_of(obj).record.is_baked:
+    adopt_legacy(obj)
+    rec = settings_of(obj).record
+    if not rec.is_baked:
+        rec.created_animation_data = obj.animation_data is None
+    if not rec.previous_rotation_mode:
         _remember_static(obj)
+    # The segments this bake replaces go first, wherever they were, and the user's keys
+    # they held come back (to be held again below where this bake covers them).
+    took_over = give_way(obj, s.segments)
     path_obj = _path_object(s, collection)
     # The user's keys this bake replaces (only with Replace Keys) are held exactly.
     held = keyframes.hold_keys(obj, s.paths, p.spec.frame_start, p.spec.frame_end)
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
-    if not rebake:
-        settings_of(obj).record.created_action = created
-    _record(s, held, action)
+    place = p.place
+    add_segment(obj, NewSegment(
+        "", p.spec.frame_start, p.spec.frame_end, tuple(s.paths), held, action, created or took_over,
+        stored_options(p.target.options, p.frames), p.report.path or "", place.rank, place.count, place.lead,
+    ))
     obj.rotation_mode = s.rotation_mode
     keyed = key_indices(len(s.motion.frames), p.step)
     channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
@@ -60,21 +64,9 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         _report_error_between_keys(s)
 
 
-def _say_what_a_rebake_removes(s: Sampled) -> None:
-    """A re-bake replaces the previous bake: say so when that removes keys outside the new range."""
-    rec, spec = settings_of(s.plan.obj).record, s.plan.spec
-    if rec.frame_start < spec.frame_start or rec.frame_end > spec.frame_end:
-        s.plan.report.add_messages([Message.warning(
-            f"{s.plan.obj.name!r} was baked on frames {rec.frame_start}-{rec.frame_end}; this bake of frames "
-            f"{spec.frame_start}-{spec.frame_end} replaces it, so its keys outside {spec.frame_start}-"
-            f"{spec.frame_end} are gone (Clear Bake and Undo still restore what was there before Pathglide)."
-        )])
-
-
 def _remember_static(obj: bpy.types.Object) -> None:
-    """On the first bake, what it changes besides keys, for Clear Bake to restore."""
+    """On the first bake of the object itself, what it changes besides keys, for Clear Bake to restore."""
     rec = settings_of(obj).record
-    rec.created_animation_data = obj.animation_data is None
     rec.previous_rotation_mode = obj.rotation_mode
     rec.previous_location = obj.location
     rec.previous_rotation_quaternion = obj.rotation_quaternion
@@ -109,18 +101,6 @@ def _path_object(s: Sampled, collection: bpy.types.Collection) -> bpy.types.Obje
     return source.curve if source.curve is not None else s.plan.path_obj
 
 
-def _record(s: Sampled, held: list[dict], action: bpy.types.Action) -> None:
-    """What this bake writes: channels, frames, the keys it replaces, action and slot."""
-    obj, spec = s.plan.obj, s.plan.spec
-    rec = settings_of(obj).record
-    rec.is_baked = True
-    rec.frame_start, rec.frame_end = spec.frame_start, spec.frame_end
-    set_record_channels(rec, s.paths)
-    rec.held_keys_json = json.dumps(held) if held else ""
-    rec.action_name = action.name
-    rec.slot_identifier = compat.slot_identifier(obj)
-
-
 def _report(s: Sampled, keys: int) -> None:
     """The object's report, and the facts the panel shows from its record."""
     report, motion, rec = s.plan.report, s.motion, settings_of(s.plan.obj).record
@@ -137,6 +117,10 @@ def _report(s: Sampled, keys: int) -> None:
     report.max_angular_velocity = motion.max_angular_velocity
     report.max_angular_velocity_frame = motion.max_angular_velocity_frame
     report.add_messages(motion.messages)
+    report.segments = [[seg.frame_start, seg.frame_end] for seg in segments_of(s.plan.obj) if not seg.bone]
+    report.replaced_segments = [[seg.frame_start, seg.frame_end] for seg in s.segments.replaced]
+    report.blend_frames = s.joined.blended
+    report.blend_max_shift = s.joined.largest_shift
     rec.max_angular_velocity = motion.max_angular_velocity
     rec.max_angular_velocity_frame = motion.max_angular_velocity_frame or 0
     rec.warnings_json = json.dumps(report.warnings)

@@ -32,7 +32,6 @@ from ..scene.context import current_scene
 from ..scene.measured import source_of
 from ..scene.objects import find_object
 from ..settings.presets import all_presets, user_preset_dir
-from ..settings.properties import settings_of
 from .batch import cmd_batch
 from .files import check_files, open_input, save_output, say_if_large
 from .output import Output
@@ -158,18 +157,20 @@ def cmd_clear(args: argparse.Namespace) -> int:
         scene = current_scene()
         try:
             objects = resolve_objects(args.objects, scene) if args.objects else list(scene.objects)
-            cleared = clear_bake([o for o in objects if settings_of(o).record.is_baked])
+            cleared = clear_bake(objects, args.frame)
         except PathglideError as exc:
             out.error(str(exc))
             return EXIT_FAILED
         if not cleared:
-            out.warning("no object had a Pathglide bake to clear; nothing was written")
+            there = f" on frame {args.frame}" if args.frame is not None else ""
+            out.warning(f"no object had a Pathglide bake{there} to clear; nothing was written")
             return EXIT_OK if out.write_report(args.report, {"cleared": [], "input": str(src), "output": None}) else EXIT_FAILED
         if save_output(dst, out, backup=args.in_place) is not None:
             return EXIT_FAILED
         if not out.write_report(args.report, {"cleared": cleared, "input": str(src), "output": str(dst)}):
             return EXIT_FAILED
-        out.summary(f"Cleared the bake of {len(cleared)} object(s) into {dst}: {', '.join(cleared)}")
+        what = f"the segment on frame {args.frame}" if args.frame is not None else "the bake"
+        out.summary(f"Cleared {what} of {len(cleared)} object(s) into {dst}: {', '.join(cleared)}")
         return EXIT_OK
 
 

@@ -109,6 +109,10 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     )
     _files(clear, "write the names of the objects cleared as JSON")
     _objects(clear, "clear (default: every baked object)")
+    clear.add_argument(
+        "--frame", type=int, metavar="FRAME", default=None,
+        help="clear only the segment whose frames include FRAME (an object's other segments keep their keys)",
+    )
     clear.set_defaults(func=commands["clear"])
 
     _request(

@@ -22,7 +22,14 @@ from ...core.requests.options import OPTIONS, BakeOptions, check_partial
 from ...core.requests.timing_presets import TIMING_PRESET_KEYS
 from ...core.timing import TIMINGS, KeyedTiming, SineEase, VelocitySketch
 from .orientation import apply_orientation, apply_orientation_spec, orientation_values, preset_orientation
-from .properties import FROM_IDENT, TO_IDENT, PATHGLIDE_PG_settings, generated_values, set_generated_values
+from .properties import (
+    FROM_IDENT,
+    TO_IDENT,
+    PATHGLIDE_PG_settings,
+    generated_values,
+    set_generated_values,
+    settings_of,
+)
 
 
 def _float32(value: float) -> float:
@@ -116,6 +123,17 @@ def store_options(
     apply_orientation(settings, options, target)
     settings.forward_axis = TO_IDENT["axis"][options.forward_axis]
     settings.up_axis = TO_IDENT["axis"][options.up_axis]
+
+
+def show_options(obj: bpy.types.Object, options: BakeOptions) -> None:
+    """Show bake options in an object's panel (a segment's, to change and bake it again).
+
+    Objects the options name that are not in the file any more are left as the panel has them.
+    """
+    def found(name: object) -> bpy.types.Object | None:
+        return bpy.data.objects.get(name) if isinstance(name, str) else None
+
+    store_options(settings_of(obj), options, found(options.path), options.spline or 0, found(options.look_at))
 
 
 def preset_values_to_settings(settings: PATHGLIDE_PG_settings, values: Mapping[str, object], where: str = "preset") -> None:

@@ -9,12 +9,15 @@ the schema.  Their conversion to and from bake options is :mod:`.options`.
 
 from __future__ import annotations
 
+import json
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import bpy
 from bpy.props import (
     BoolProperty,
+    CollectionProperty,
     EnumProperty,
     FloatProperty,
     FloatVectorProperty,
@@ -88,6 +91,11 @@ PARAMETERISATION_ITEMS = [
     ("CHORDAL", "Chordal", "Knots by the distance between points"),
     ("UNIFORM", "Uniform", "Equally spaced knots"),
 ]
+JOIN_ITEMS = [
+    ("KEEP", "Keep", "Each segment exact on its own path; position and speed may jump where one meets the next"),
+    ("BLEND", "Blend", "Blend this bake's first frames into the segment that ends on the frame before it: position "
+     "and velocity continuous at the join"),
+]
 LOOK_AT_KIND_ITEMS = [
     ("OBJECT", "Object", "Look at an object (followed as it moves)"),
     ("POINT", "Point", "Look at a fixed point in world space"),
@@ -154,8 +162,49 @@ def is_path_object(_self: bpy.types.PropertyGroup, obj: bpy.types.Object) -> boo
     return obj.type in PATH_OBJECT_TYPES
 
 
+class PATHGLIDE_PG_bake_segment(bpy.types.PropertyGroup):
+    """One bake of an object (or of one of its bones) over one frame range: a segment.
+
+    An object's bakes over frame ranges that do not overlap are kept side by side, each
+    with the keys it wrote, the user's keys it replaced and the options it was baked
+    with (so it can be re-baked and cleared on its own); see ``addon/bake/segments.py``.
+    No methods here (see :class:`PATHGLIDE_PG_bake_record`); the helpers are module functions.
+    """
+
+    bone: StringProperty(
+        name="Bone", description="The pose bone the segment moves; empty for the object itself"
+    )
+    frame_start: IntProperty(name="Start", description="First frame the segment's keys are on")
+    frame_end: IntProperty(name="End", description="Last frame the segment's keys are on")
+    channels_json: StringProperty(
+        name="Channels", options={"HIDDEN"}, description='Channels written, as JSON rows ["location", 0]'
+    )
+    action_name: StringProperty(name="Action", description="Action the keys were written into")
+    slot_identifier: StringProperty(name="Slot", description="Action slot the keys were written into (4.4+)")
+    created_action: BoolProperty(name="Created Action", description="A bake of this object created the action")
+    held_keys_json: StringProperty(
+        name="Held Keys", options={"HIDDEN"},
+        description="The user's keys the segment replaced (Replace Keys), held exactly so Clear Bake puts them back",
+    )
+    options_json: StringProperty(
+        name="Options", options={"HIDDEN"},
+        description="The options the segment was baked with, as a shot file's [[bake]] table holds them (JSON)",
+    )
+    path_name: StringProperty(name="Path", description="What the segment followed, as the report names it")
+    formation_rank: IntProperty(name="Place in Formation", description="0 for the lead, k for the k-th follower")
+    formation_count: IntProperty(name="Formation", default=1, description="Objects baked together with it")
+    formation_lead: StringProperty(name="Lead", description="The lead of its formation")
+    serial: IntProperty(name="Bake Number", description="Which bake of the object wrote it (the latest is the largest)")
+
+
 class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
-    """What the last bake wrote, so a re-bake replaces it and Clear Bake removes it.
+    """What an object's bakes changed besides their segments' keys, and the last bake's figures.
+
+    ``is_baked`` is true while the object has segments (``object.pathglide.segments``).
+    The static values are those from before the first bake, restored when the last
+    segment is cleared.  The fields marked *before segments* are how a file saved
+    before segments existed holds its one bake; :func:`~..bake.segments.adopt_legacy`
+    turns them into a segment when the object is next baked or cleared.
 
     No methods here: on Blender 4.2 a property group with Python methods, nested in
     another through a PointerProperty, crashes the process at exit (measured with the
@@ -163,14 +212,6 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     """
 
     is_baked: BoolProperty(name="Baked", default=False)
-    frame_start: IntProperty(name="Baked Start")
-    frame_end: IntProperty(name="Baked End")
-    channels: StringProperty(
-        name="Baked Channels", description='Channels written, e.g. "location:0,1,2;rotation_quaternion:0,1,2,3"'
-    )
-    action_name: StringProperty(name="Action", description="Action the keys were written into")
-    slot_identifier: StringProperty(name="Slot", description="Action slot the keys were written into (4.4+)")
-    created_action: BoolProperty(name="Created Action", description="The bake created the action")
     created_animation_data: BoolProperty(
         name="Created Animation Data", description="The object had no animation data before the first bake"
     )
@@ -181,31 +222,43 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
     previous_rotation_euler: FloatVectorProperty(size=3)
     previous_rotation_axis_angle: FloatVectorProperty(size=4, default=(0.0, 0.0, 1.0, 0.0))
-    held_keys_json: StringProperty(
-        name="Held Keys", options={"HIDDEN"},
-        description="The user's keys a bake replaced (Replace Keys), held exactly so Clear Bake puts them back",
-    )
     # What the panel shows about the last bake (the report's figures and warnings).
     max_angular_velocity: FloatProperty(name="Fastest Turn", description="Degrees per second")
     max_angular_velocity_frame: IntProperty(name="Fastest Turn Frame")
     warnings_json: StringProperty(name="Warnings", description="The last bake's warnings, as JSON")
+    bakes: IntProperty(name="Bakes", description="Bakes of the object so far (numbers its segments)")
+    # Before segments: the one bake a file saved by Pathglide 0.1 holds.
+    frame_start: IntProperty(name="Baked Start")
+    frame_end: IntProperty(name="Baked End")
+    channels: StringProperty(
+        name="Baked Channels", description='Channels written, e.g. "location:0,1,2;rotation_quaternion:0,1,2,3"'
+    )
+    action_name: StringProperty(name="Action", description="Action the keys were written into")
+    slot_identifier: StringProperty(name="Slot", description="Action slot the keys were written into (4.4+)")
+    created_action: BoolProperty(name="Created Action", description="The bake created the action")
+    held_keys_json: StringProperty(
+        name="Held Keys", options={"HIDDEN"},
+        description="The user's keys a bake replaced (Replace Keys), held exactly so Clear Bake puts them back",
+    )
 
 
 def record_channels(record: PATHGLIDE_PG_bake_record) -> list[tuple[str, int]]:
-    """The channels a bake record lists, as (data_path, index) pairs."""
+    """The channels a bake record from before segments lists, as (data_path, index) pairs."""
     out: list[tuple[str, int]] = []
     for part in filter(None, record.channels.split(";")):
-        path, _, indices = part.partition(":")
+        path, _, indices = part.rpartition(":")
         out.extend((path, int(i)) for i in indices.split(",") if i)
     return out
 
 
-def set_record_channels(record: PATHGLIDE_PG_bake_record, paths: list[tuple[str, int]]) -> None:
-    """Store (data_path, index) pairs in a bake record."""
-    by_path: dict[str, list[int]] = {}
-    for path, index in paths:
-        by_path.setdefault(path, []).append(index)
-    record.channels = ";".join(f"{p}:{','.join(map(str, ix))}" for p, ix in by_path.items())
+def segment_channels(segment: PATHGLIDE_PG_bake_segment) -> list[tuple[str, int]]:
+    """The channels a segment wrote, as (data_path, index) pairs."""
+    return [(str(path), int(index)) for path, index in json.loads(segment.channels_json or "[]")]
+
+
+def set_segment_channels(segment: PATHGLIDE_PG_bake_segment, paths: Sequence[tuple[str, int]]) -> None:
+    """Store (data_path, index) pairs in a segment (JSON: a bone's name may hold any character)."""
+    segment.channels_json = json.dumps([[path, int(index)] for path, index in paths])
 
 
 class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
@@ -357,10 +410,13 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     cycle: panel_property("cycle")
     turn_warning: panel_property("turn_warning")
     replace: panel_property("replace")
+    join: panel_property("join", items=JOIN_ITEMS)
+    blend_frames: panel_property("blend_frames")
     record: PointerProperty(type=PATHGLIDE_PG_bake_record)
+    segments: CollectionProperty(type=PATHGLIDE_PG_bake_segment)
 
 
-CLASSES = (PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
+CLASSES = (PATHGLIDE_PG_bake_segment, PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
 
 
 def settings_of(obj: bpy.types.Object) -> PATHGLIDE_PG_settings:

@@ -1,18 +1,22 @@
-"""Operators: Bake and Clear Bake, for the panel and F3 search.
+"""Operators: Bake and Clear Bake (all segments or one), a segment baked again or shown in
+the panel, for the panel and F3 search.
 
-They gather each object's own settings, call the one bake function, and replay its
-messages with ``self.report``.  Preconditions are in ``poll`` with
+They gather each object's own settings (or a segment's), call the one bake function,
+and replay its messages with ``self.report``.  Preconditions are in ``poll`` with
 ``poll_message_set``, so a disabled button says why.
 """
 
 from __future__ import annotations
 
 import bpy
+from bpy.props import IntProperty
 
 from ...core.errors import PathglideError
 from ...core.requests.options import OPTIONS
 from ..bake import BakeError, BakeRequest, bake, clear_bake
-from ..settings.options import settings_to_options
+from ..bake.records import clear_segment
+from ..bake.segments import Segment, segment_options, segments_of
+from ..settings.options import settings_to_options, show_options
 from ..settings.properties import has_path, settings_of
 from .context import OperatorResult, active_object
 
@@ -66,25 +70,51 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
                 requests.append(BakeRequest([obj], options))
             else:
                 same.objects = [*same.objects, obj]
-        try:
-            report = bake(requests, scene=context.scene)
-        except BakeError as exc:
-            for failed in exc.report.failures:
-                self.report({"ERROR"}, _panel_words(failed.error or f"{failed.object}: not baked"))
-            return {"CANCELLED"}
-        for entry in report.objects:
-            for text in entry.warnings:
-                self.report({"WARNING"}, _panel_words(text))
-        baked = report.objects
-        frames = {(o.frame_start, o.frame_end) for o in baked}
-        span = f"frames {baked[0].frame_start}-{baked[0].frame_end}" if len(frames) == 1 else "their frame ranges"
-        fastest = max(baked, key=lambda o: o.max_angular_velocity or 0.0)
-        turn = (
-            f" Fastest turn: {fastest.max_angular_velocity:.0f}°/s ({fastest.object}, frame "
-            f"{fastest.max_angular_velocity_frame})." if fastest.max_angular_velocity else ""
-        )
-        self.report({"INFO"}, f"Baked {len(baked)} object(s) over {span}.{turn}")
-        return {"FINISHED"}
+        return _bake_and_say(self, context, requests)
+
+
+def _bake_and_say(op: bpy.types.Operator, context: bpy.types.Context, requests: list[BakeRequest]) -> OperatorResult:
+    """Bake, and replay the report with ``op.report``."""
+    try:
+        report = bake(requests, scene=context.scene)
+    except BakeError as exc:
+        for failed in exc.report.failures:
+            op.report({"ERROR"}, _panel_words(failed.error or f"{failed.object}: not baked"))
+        return {"CANCELLED"}
+    for entry in report.objects:
+        for text in entry.warnings:
+            op.report({"WARNING"}, _panel_words(text))
+    baked = report.objects
+    frames = {(o.frame_start, o.frame_end) for o in baked}
+    span = f"frames {baked[0].frame_start}-{baked[0].frame_end}" if len(frames) == 1 else "their frame ranges"
+    fastest = max(baked, key=lambda o: o.max_angular_velocity or 0.0)
+    turn = (
+        f" Fastest turn: {fastest.max_angular_velocity:.0f}°/s ({fastest.object}, frame "
+        f"{fastest.max_angular_velocity_frame})." if fastest.max_angular_velocity else ""
+    )
+    replaced = sum(len(o.replaced_segments) for o in baked)
+    segments = f" It replaced {replaced} segment(s)." if replaced else ""
+    op.report({"INFO"}, f"Baked {len(baked)} object(s) over {span}.{segments}{turn}")
+    return {"FINISHED"}
+
+
+def _segment_poll(cls: type[bpy.types.Operator], context: bpy.types.Context, what: str) -> bool:
+    obj = context.active_object
+    if obj is None:
+        cls.poll_message_set("Select a baked object")
+        return False
+    if not segments_of(obj):
+        cls.poll_message_set(f"The active object has no Pathglide bake {what}")
+        return False
+    return True
+
+
+def _chosen_segment(op: bpy.types.Operator, obj: bpy.types.Object, index: int) -> Segment | None:
+    segments = segments_of(obj)
+    if 0 <= index < len(segments):
+        return segments[index]
+    op.report({"ERROR"}, f"{obj.name!r} has {len(segments)} segment(s); there is no segment {index}.")
+    return None
 
 
 class PATHGLIDE_OT_clear_bake(bpy.types.Operator):
@@ -96,22 +126,28 @@ class PATHGLIDE_OT_clear_bake(bpy.types.Operator):
     )
     bl_options = {"REGISTER", "UNDO"}
 
+    segment: IntProperty(
+        name="Segment", default=-1, min=-1, options={"SKIP_SAVE"},
+        description="Clear only this segment of the active object (as the panel lists them); -1: every segment "
+        "of the active and selected objects",
+    )
+
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        obj = context.active_object
-        if obj is None:
-            cls.poll_message_set("Select a baked object")
-            return False
-        if not settings_of(obj).record.is_baked:
-            cls.poll_message_set("The active object has no Pathglide bake to clear")
-            return False
-        return True
+        return _segment_poll(cls, context, "to clear")
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         active = active_object(context)
-        objects = [active] + [o for o in context.selected_objects if o != active]
         try:
-            cleared = clear_bake(o for o in objects if settings_of(o).record.is_baked)
+            if self.segment >= 0:
+                seg = _chosen_segment(self, active, self.segment)
+                if seg is None:
+                    return {"CANCELLED"}
+                clear_segment(active, self.segment)
+                self.report({"INFO"}, f"Cleared the segment of {active.name!r} on frames {seg.frames}.")
+                return {"FINISHED"}
+            objects = [active] + [o for o in context.selected_objects if o != active]
+            cleared = clear_bake(objects)
         except PathglideError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -119,4 +155,62 @@ class PATHGLIDE_OT_clear_bake(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake)
+class PATHGLIDE_OT_rebake_segment(bpy.types.Operator):
+    bl_idname = "pathglide.rebake_segment"
+    bl_label = "Bake Segment Again"
+    bl_description = (
+        "Bake one segment of the active object again with the options it was baked with (its path, timing and "
+        "orientation as they are in the scene now), over the same frames; the other segments are kept"
+    )
+    bl_options = {"REGISTER", "UNDO"}
+
+    segment: IntProperty(name="Segment", default=0, min=0, description="The segment, as the panel lists them")
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        return _segment_poll(cls, context, "to bake again")
+
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        obj = active_object(context)
+        seg = _chosen_segment(self, obj, self.segment)
+        if seg is None:
+            return {"CANCELLED"}
+        try:
+            options = segment_options(obj, seg)
+        except PathglideError as exc:
+            self.report({"ERROR"}, _panel_words(str(exc)))
+            return {"CANCELLED"}
+        place = (seg.rank, seg.count, seg.lead) if seg.count > 1 else None
+        return _bake_and_say(self, context, [BakeRequest([obj], options, place=place)])
+
+
+class PATHGLIDE_OT_segment_settings(bpy.types.Operator):
+    bl_idname = "pathglide.segment_settings"
+    bl_label = "Show Segment Settings"
+    bl_description = (
+        "Show the settings one segment was baked with in the panel (its path, frames, timing and orientation), "
+        "to change them and bake it again"
+    )
+    bl_options = {"REGISTER", "UNDO"}
+
+    segment: IntProperty(name="Segment", default=0, min=0, description="The segment, as the panel lists them")
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        return _segment_poll(cls, context, "whose settings to show")
+
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        obj = active_object(context)
+        seg = _chosen_segment(self, obj, self.segment)
+        if seg is None:
+            return {"CANCELLED"}
+        try:
+            show_options(obj, segment_options(obj, seg))
+        except PathglideError as exc:
+            self.report({"ERROR"}, _panel_words(str(exc)))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"The panel shows the settings of the segment on frames {seg.frames}.")
+        return {"FINISHED"}
+
+
+CLASSES = (PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake, PATHGLIDE_OT_rebake_segment, PATHGLIDE_OT_segment_settings)

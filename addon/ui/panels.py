@@ -13,10 +13,16 @@ from typing import cast
 
 import bpy
 
+from ..bake.segments import Segment, segments_of
 from ..settings.options import drawn_curve_node, timing_parameter_props
 from ..settings.properties import PATHGLIDE_PG_settings, settings_of
 from .context import active_object, layout_of
-from .operators import PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake
+from .operators import (
+    PATHGLIDE_OT_bake,
+    PATHGLIDE_OT_clear_bake,
+    PATHGLIDE_OT_rebake_segment,
+    PATHGLIDE_OT_segment_settings,
+)
 from .orientation import draw_camera, draw_orientation, draw_roll
 from .path_tools import PATHGLIDE_OT_path_through_points, settings_path_facts
 from .presets import (
@@ -206,27 +212,46 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
 
     def draw(self, context: bpy.types.Context) -> None:
         layout = self._layout(self)
-        settings = settings_of(active_object(context))
+        obj = active_object(context)
+        settings = settings_of(obj)
         layout.prop(settings, "rotation")
         layout.prop(settings, "interpolation")
         layout.prop(settings, "step")
         layout.prop(settings, "turn_warning")
         layout.prop(settings, "replace")
+        layout.prop(settings, "join")
+        if settings.join == "BLEND":
+            layout.prop(settings, "blend_frames")
         row = layout.row(align=True)
         row.scale_y = 1.4
         row.operator(PATHGLIDE_OT_bake.bl_idname, text="Bake", icon="REC")
         row.operator(PATHGLIDE_OT_clear_bake.bl_idname, text="Clear Bake", icon="X")
+        segments = segments_of(obj)
+        if not segments:
+            return
+        self._draw_segments(layout, segments)
         rec = settings.record
-        if rec.is_baked:
-            layout.label(text=f"Baked frames {rec.frame_start}-{rec.frame_end} into {rec.action_name!r}", icon="CHECKMARK")
-            layout.label(
-                text=f"Fastest turn {rec.max_angular_velocity:.0f}°/s at frame {rec.max_angular_velocity_frame}",
-                icon="ORIENTATION_GIMBAL",
-            )
-            for text in json.loads(rec.warnings_json or "[]")[:4]:
-                box = layout.box()
-                for k, line in enumerate(textwrap.wrap(text, 48)[:4]):
-                    box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
+        layout.label(
+            text=f"Last bake: fastest turn {rec.max_angular_velocity:.0f}°/s at frame {rec.max_angular_velocity_frame}",
+            icon="ORIENTATION_GIMBAL",
+        )
+        for text in json.loads(rec.warnings_json or "[]")[:4]:
+            box = layout.box()
+            for k, line in enumerate(textwrap.wrap(text, 48)[:4]):
+                box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
+
+    @staticmethod
+    def _draw_segments(layout: bpy.types.UILayout, segments: list[Segment]) -> None:
+        """One row per segment: its frames and path, and buttons to show, re-bake or clear it."""
+        col = layout.column(align=True)
+        col.label(text=f"Baked: {len(segments)} segment(s), into {segments[0].action_name!r}", icon="CHECKMARK")
+        for i, seg in enumerate(segments):
+            row = col.row(align=True)
+            bone = f"{seg.bone}: " if seg.bone else ""
+            row.label(text=f"{bone}{seg.frames}  {seg.path or '(before segments)'}")
+            row.operator(PATHGLIDE_OT_segment_settings.bl_idname, text="", icon="PREFERENCES").segment = i
+            row.operator(PATHGLIDE_OT_rebake_segment.bl_idname, text="", icon="FILE_REFRESH").segment = i
+            row.operator(PATHGLIDE_OT_clear_bake.bl_idname, text="", icon="X").segment = i
 
 
 CLASSES = (

@@ -52,6 +52,7 @@ from .values import (
 
 ROTATION_FORMATS = ("quaternion", "euler")
 INTERPOLATIONS = ("bezier", "linear")
+JOINS = ("keep", "blend")
 
 Point = tuple[float, float, float]
 Rows = tuple[tuple[float, ...], ...]
@@ -229,6 +230,18 @@ class BakeOptions:
     replace: bool = option(
         False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "
         "stops and says which keys are in the way)", "keys", panel="replace", label="Replace Keys", place="Bake", generated=True,
+    )
+
+    join: str = option(
+        "keep", Choice(JOINS), "how this bake meets an earlier segment of the object that ends on the frame before "
+        "it: keep (each exact on its own path; position and speed may jump) or blend (its first blend_frames frames "
+        "blended so position and velocity are continuous at the join)", "keys", panel="join", label="Join",
+        place="Bake", generated=True,
+    )
+    blend_frames: int = option(
+        12, Whole(1), "frames of this bake blended into the segment before it (join=blend); it is exact on its own "
+        "path from the frame after them", "keys", unit="frames", metavar="N", panel="blend_frames",
+        label="Blend Frames", place="Bake", generated=True,
     )
 
     def __post_init__(self) -> None:

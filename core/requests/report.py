@@ -100,6 +100,14 @@ class ObjectReport(_ReadsAsItsJson):
     time_lapse : float or None
         A fitted path: recorded seconds per second of animation (1 plays the recording
         in real time, 10 ten times faster).
+    segments : list of [int, int]
+        The frame ranges of the object's segments after the bake (this one among them).
+    replaced_segments : list of [int, int]
+        The frame ranges of the segments this bake overlapped and replaced.
+    blend_frames : int
+        Frames blended into the segment before (``join="blend"``; 0: none).
+    blend_max_shift : float or None
+        How far the blend moved the location from this bake's own path, at most.
     warnings, info : list of str
     error : str or None
         Why the object was not baked.
@@ -129,6 +137,10 @@ class ObjectReport(_ReadsAsItsJson):
     fit_residual_max: float | None = None
     fit_residual_rms: float | None = None
     time_lapse: float | None = None
+    segments: list[list[int]] = dataclasses.field(default_factory=list)
+    replaced_segments: list[list[int]] = dataclasses.field(default_factory=list)
+    blend_frames: int = 0
+    blend_max_shift: float | None = None
     warnings: list[str] = dataclasses.field(default_factory=list)
     info: list[str] = dataclasses.field(default_factory=list)
     error: str | None = None

@@ -39,6 +39,13 @@ def user_keys(obj: bpy.types.Object) -> dict:
     return out
 
 
+def segments(obj: bpy.types.Object) -> dict:
+    """What the file must show of an object's bake segments."""
+    return {"is_baked": obj.pathglide.record.is_baked, "segments": [
+        [seg.frame_start, seg.frame_end, seg.channels_json, bool(seg.held_keys_json)] for seg in obj.pathglide.segments
+    ]}
+
+
 def main(blend: str, facts: str) -> None:
     bpy.ops.wm.read_factory_settings(use_empty=True)
     path = scenes.bezier_curve("Path")
@@ -59,9 +66,7 @@ def main(blend: str, facts: str) -> None:
         "Plane": {"orientation": plane.pathglide.orientation, "bank": plane.pathglide.bank,
                   "bank_limit": plane.pathglide.bank_limit, "replace": plane.pathglide.replace},
     }
-    records = {o.name: {"is_baked": o.pathglide.record.is_baked, "frame_start": o.pathglide.record.frame_start,
-                        "frame_end": o.pathglide.record.frame_end, "channels": o.pathglide.record.channels,
-                        "held": bool(o.pathglide.record.held_keys_json)} for o in (cam, plane)}
+    records = {o.name: segments(o) for o in (cam, plane)}
     bpy.ops.wm.save_as_mainfile(filepath=blend)
     Path(facts).write_text(json.dumps({
         "blender": bpy.app.version_string, "frames": FRAMES, "worlds": worlds, "settings": settings,

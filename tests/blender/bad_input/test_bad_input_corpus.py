@@ -1380,6 +1380,117 @@ _spec_case("forward_axis_without_sign", _BAKE + 'forward_axis = "Y"\n', "", outc
 _spec_case("speed_so_small_the_duration_overflows", _BAKE + "speed = 5e-324\n", r"(speed|frame range)", code=1)
 
 
+# ============================================================================ chained segments
+def _two_roads() -> tuple[bpy.types.Object, bpy.types.Object, bpy.types.Object]:
+    return s_curve("RoadA"), scenes.poly_curve("RoadB", [(8, 0, 0), (12, 3, 0), (16, 3, 1)]), drone()
+
+
+def _segment_ranges(obj) -> list[tuple[int, int]]:
+    return [(seg.frame_start, seg.frame_end) for seg in obj.pathglide.segments]
+
+
+@case(REJECT, r"'Drone' has a segment on frames 1-40 written as rotation_quaternion, and this bake writes "
+              r"rotation_euler; one rotation mode serves both\. Bake with the same `rotation`")
+def segment_beside_another_in_the_other_rotation_format(tmp):
+    a, b, obj = _two_roads()
+    pathglide.bake(obj, a, frames=(1, 40))
+    return Run(later(pathglide.bake, obj, b, frames=(50, 90), rotation="euler"))
+
+
+@case(HANDLE, r"'Drone' was baked on frames 1-60 \(along 'RoadA'\); this bake of frames 40-100 overlaps that "
+              r"segment and replaces it: its keys on frames 1-60 are taken back, so there are no baked keys outside 40-100")
+def overlapping_segment_is_replaced_and_said(tmp):
+    a, b, obj = _two_roads()
+    pathglide.bake(obj, a, frames=(1, 60))
+
+    def check(report):
+        assert entry(report)["replaced_segments"] == [[1, 60]]
+        assert _segment_ranges(obj) == [(40, 100)]
+        np.testing.assert_array_equal(location_key_frames(obj), np.arange(40, 101))
+
+    return Run(later(pathglide.bake, obj, b, frames=(40, 100)), check)
+
+
+@case(HANDLE, r"Frame 40 is shared with the segment on frames 1-40 \(along 'RoadA'\): this bake's key replaces "
+              r"that segment's there, which now covers frames 1-39")
+def segment_sharing_a_boundary_frame_takes_it(tmp):
+    a, b, obj = _two_roads()
+    pathglide.bake(obj, a, frames=(1, 40))
+
+    def check(report):
+        assert _segment_ranges(obj) == [(1, 39), (40, 80)]
+        np.testing.assert_array_equal(location_key_frames(obj), np.arange(1, 81))  # one key a frame, none lost
+        np.testing.assert_allclose(baked_positions(obj, [40])[0], (8, 0, 0), atol=1e-5)  # road B's start
+
+    return Run(later(pathglide.bake, obj, b, frames=(40, 80)), check)
+
+
+@case(HANDLE, r"`join` is blend, but no segment of 'Drone' ends on frame 0, the frame before this bake")
+def blend_with_no_segment_before(tmp):
+    a, _, obj = _two_roads()
+
+    def check(report):
+        assert entry(report)["blend_frames"] == 0
+        assert_follows(obj, scenes.stored_segments(a), [1, 5, 30], (1, 30), fraction=lambda t: t)
+
+    return Run(later(pathglide.bake, obj, a, frames=(1, 30), timing="constant", join="blend"), check)
+
+
+@case(REJECT, r"`join` must be one of keep, blend, got 'smooth'")
+def join_misspelled(tmp):
+    a, _, obj = _two_roads()
+    return Run(later(pathglide.bake, obj, a, frames=(1, 30), join="smooth"))
+
+
+@case(REJECT, r"`blend_frames` must be a whole number of at least 1, got 0")
+def blend_frames_zero(tmp):
+    a, _, obj = _two_roads()
+    return Run(later(pathglide.bake, obj, a, frames=(1, 30), join="blend", blend_frames=0))
+
+
+@case(REJECT, r"`frame` must be a whole number from -\d+ to \d+, got 'ten'")
+def clear_bake_of_a_frame_given_as_words(tmp):
+    a, _, obj = _two_roads()
+    pathglide.bake(obj, a, frames=(1, 30))
+    return Run(later(pathglide.clear_bake, obj, frame="ten"))
+
+
+@case(REJECT, r"`frame` must be a whole number from -\d+ to \d+, got True")
+def clear_bake_of_a_frame_given_as_a_switch(tmp):
+    a, _, obj = _two_roads()
+    pathglide.bake(obj, a, frames=(1, 30))
+    return Run(later(pathglide.clear_bake, obj, frame=True))
+
+
+@case(HANDLE)
+def clear_bake_of_a_frame_no_segment_covers(tmp):
+    a, b, obj = _two_roads()
+    pathglide.bake(obj, a, frames=(1, 30))
+    pathglide.bake(obj, b, frames=(41, 70))
+    before = scenes.fcurve_snapshot()
+
+    def check(result):
+        assert result == [] and scenes.fcurve_snapshot() == before
+        assert _segment_ranges(obj) == [(1, 30), (41, 70)]
+
+    return Run(later(pathglide.clear_bake, obj, frame=35), check)
+
+
+def _cli_clear_case(name: str, flags: Sequence[str], match: str, code: int = 2) -> None:
+    def build(tmp):
+        a, b, obj = _two_roads()
+        pathglide.bake(obj, a, frames=(1, 30))
+        pathglide.bake(obj, b, frames=(31, 60))
+        src, dst = save_input(tmp), tmp / "out.blend"
+        return Run(argv=["clear", str(src), "-o", str(dst), "--object", "Drone", *flags], src=src, dst=dst, code=code)
+
+    add(f"cli_clear_{name}", build, REJECT, match)
+
+
+_cli_clear_case("frame_of_words", ["--frame", "ten"], r"--frame: invalid int value: 'ten'")
+_cli_clear_case("frame_without_a_value", ["--frame"], r"--frame: expected one argument")
+
+
 # ============================================================================ the corpus
 def _param(c: Case):
     marks = [pytest.mark.xfail(strict=True, reason=c.bug)] if c.bug else []
@@ -1432,7 +1543,9 @@ def file_state() -> str:
         objects[obj.name] = (
             np.array(obj.matrix_world, dtype=float).round(9).tolist(),
             tuple(obj.location), tuple(obj.rotation_quaternion), tuple(obj.rotation_euler), obj.rotation_mode,
-            rec.is_baked, rec.frame_start, rec.frame_end, rec.channels, rec.action_name,
+            rec.is_baked, rec.frame_start, rec.frame_end, rec.channels, rec.action_name, rec.previous_rotation_mode,
+            [(seg.bone, seg.frame_start, seg.frame_end, seg.channels_json, seg.action_name, seg.slot_identifier,
+              seg.held_keys_json, seg.options_json) for seg in obj.pathglide.segments],
         )
     return repr((scenes.fcurve_snapshot(), datablocks(), objects, _curve_geometry(),
                  scene.frame_current, scene.frame_start, scene.frame_end))

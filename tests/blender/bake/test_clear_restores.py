@@ -2,12 +2,16 @@
 
 Random prior animation — keys on location and rotation channels at random frames,
 with random interpolation, easing, handle types and key types, in a named action or
-none, in any rotation mode — is baked over (replacing keys in the range), sometimes
-re-baked over another range in the other rotation format, then cleared.  Everything
-about the animation must be as before: the action and slot, every F-Curve with its
-group and extrapolation, every key's frame, value, handles and their types,
-interpolation, easing, key type and elastic/back parameters, the rotation mode and
-the evaluated transform.  Runs on every supported Blender version.
+none, in any rotation mode — is baked over (replacing keys in the range) up to three
+times over random ranges in either rotation format: each bake that overlaps a segment
+replaces it, one that does not is added beside the others (or refused, changing
+nothing, when it would write the other rotation channels).  While baked, the user's
+keys outside every segment are exactly as they were; clearing one segment leaves the
+others' keys exactly and gives back the keys it held; clearing them all gives back
+everything: the action and slot, every F-Curve with its group and extrapolation,
+every key's frame, value, handles and their types, interpolation, easing, key type
+and elastic/back parameters, the rotation mode and the evaluated transform.  Runs on
+every supported Blender version.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from hypothesis import strategies as st
 import pathglide
 from pathglide.addon import compat
 from pathglide.addon.bake import keyframes
+from pathglide.addon.bake.segments import segments_of
 
 import scenes
 
@@ -52,7 +57,8 @@ scenario = st.fixed_dictionaries({
     "mode": st.sampled_from(MODES),
     "action_name": st.one_of(st.none(), st.just("UserAction")),
     "channels": st.lists(channel, max_size=4, unique_by=lambda c: c[0]),
-    "bakes": st.lists(st.tuples(bake_range, st.sampled_from(["quaternion", "euler"])), min_size=1, max_size=2),
+    "bakes": st.lists(st.tuples(bake_range, st.sampled_from(["quaternion", "euler"])), min_size=1, max_size=3),
+    "clear_one": st.one_of(st.none(), st.integers(0, 2)),
     "extrapolation": st.sampled_from(["CONSTANT", "LINEAR"]),
 })
 
@@ -113,12 +119,19 @@ def state(obj: bpy.types.Object) -> dict:
     return out
 
 
-# Each example is a whole Blender scene: 40 in CI, a quarter of the profile's count under
-# HYPOTHESIS_PROFILE=long (500).
-def outside(curve: dict, start: int, end: int) -> dict:
-    """The keys of a curve state outside [start, end], every property."""
+def outside(curve: dict, ranges) -> dict:
+    """The keys of a curve state outside every (start, end) of ``ranges``, every property."""
     frames = curve["co"][0::2]
-    keep = [i for i, f in enumerate(frames) if not start - 1e-4 <= f <= end + 1e-4]
+    keep = [i for i, f in enumerate(frames) if not any(a - 1e-4 <= f <= b + 1e-4 for a, b in ranges)]
+    return pick(curve, keep)
+
+
+def inside(curve: dict, start: int, end: int) -> dict:
+    frames = curve["co"][0::2]
+    return pick(curve, [i for i, f in enumerate(frames) if start - 1e-4 <= f <= end + 1e-4])
+
+
+def pick(curve: dict, keep: list[int]) -> dict:
     out = {"group": curve["group"], "extrapolation": curve["extrapolation"]}
     for name in ("co", "handle_left", "handle_right"):
         out[name] = [curve[name][2 * i + j] for i in keep for j in (0, 1)]
@@ -127,6 +140,25 @@ def outside(curve: dict, start: int, end: int) -> dict:
     return out
 
 
+def segment_ranges(obj) -> dict:
+    """(start, end) of every segment, by the channels it wrote."""
+    out: dict = {}
+    for seg in segments_of(obj):
+        for channel in seg.channels:
+            out.setdefault(channel, []).append((seg.frame_start, seg.frame_end))
+    return out
+
+
+def assert_users_keys_outside_segments(obj, before: dict) -> None:
+    """The user's keys outside every segment, and channels no segment writes, are as they were."""
+    now, ranges = state(obj), segment_ranges(obj)
+    for channel, curve in before["curves"].items():
+        assert outside(now["curves"][channel], ranges.get(channel, [])) == outside(curve, ranges.get(channel, []))
+    assert set(now["curves"]) <= set(before["curves"]) | set(ranges)
+
+
+# Each example is a whole Blender scene: 40 in CI, a quarter of the profile's count under
+# HYPOTHESIS_PROFILE=long (500).
 @settings(max_examples=40 if settings.default.max_examples <= 60 else settings.default.max_examples // 4)
 @given(scenario)
 def test_bake_then_clear_gives_back_the_animation_exactly(s):
@@ -136,15 +168,30 @@ def test_bake_then_clear_gives_back_the_animation_exactly(s):
     animate(obj, s)
     before = state(obj)
     for (start, end), rotation in s["bakes"]:
-        pathglide.bake(obj, path, frames=(start, end), rotation=rotation, replace=True)
-        # While baked: the user's keys outside this range, and channels the bake does
-        # not write, are exactly as they were.
-        during = state(obj)
-        baked = {c for c in during["curves"] if c[0] == "location" or c[0] == f"rotation_{rotation}"}
-        for channel, curve in before["curves"].items():
-            kept = outside(curve, start, end) if channel in baked else curve
-            assert (outside(during["curves"][channel], start, end) if channel in baked else during["curves"][channel]) == kept
-    assert obj.pathglide.record.is_baked
+        prior = state(obj)
+        try:
+            pathglide.bake(obj, path, frames=(start, end), rotation=rotation, replace=True)
+        except pathglide.BakeError as exc:
+            # A segment that stays writes the other rotation channels: refused, nothing changed.
+            assert "one rotation mode serves both" in str(exc)
+            assert state(obj) == prior
+            continue
+        assert_users_keys_outside_segments(obj, before)
+    segments = segments_of(obj)
+    assert segments and obj.pathglide.record.is_baked
+    if s["clear_one"] is not None and len(segments) > 1:
+        gone = segments[s["clear_one"] % len(segments)]
+        prior = state(obj)
+        assert pathglide.clear_bake(obj, frame=gone.frame_start) == ["Subject"]
+        # The other segments' keys are exactly as they were, and the keys of yours the
+        # cleared one held are back.
+        now = state(obj)
+        for seg in segments_of(obj):
+            for channel in seg.channels:
+                assert inside(now["curves"][channel], seg.frame_start, seg.frame_end) == inside(
+                    prior["curves"][channel], seg.frame_start, seg.frame_end)
+        assert len(segments_of(obj)) == len(segments) - 1
+        assert_users_keys_outside_segments(obj, before)
     assert pathglide.clear_bake(obj) == ["Subject"]
     assert state(obj) == before
 
@@ -159,6 +206,6 @@ def test_the_property_can_fail():
     ]})
     before = state(obj)
     pathglide.bake(obj, path, frames=(1, 20), replace=True)
-    obj.pathglide.record.held_keys_json = ""  # what a bake that does not hold keys would leave
+    obj.pathglide.segments[0].held_keys_json = ""  # what a bake that does not hold keys would leave
     pathglide.clear_bake(obj)
     assert state(obj) != before

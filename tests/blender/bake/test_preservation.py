@@ -91,19 +91,19 @@ def test_baking_twice_is_the_same_as_baking_once():
     assert sorted(a.name for a in bpy.data.actions) == actions_once
 
 
-def test_rebaking_another_range_removes_the_old_keys():
+def test_an_overlapping_bake_replaces_the_segment_it_overlaps():
     path = scenes.bezier_curve("Path")
     obj = scenes.empty()
     pathglide.bake(obj, path, frames=(1, 60))
     report = pathglide.bake(obj, path, frames=(30, 40))
     np.testing.assert_array_equal(scenes.keys(obj, "location", 0)[:, 0], np.arange(30, 41))
     # Said, not silent: the first bake's keys outside the new range are gone.
-    assert any("was baked on frames 1-60; this bake of frames 30-40 replaces it" in w
-               for w in report["objects"][0]["warnings"])
+    assert any("was baked on frames 1-60 (along 'Path'); this bake of frames 30-40 overlaps that segment and "
+               "replaces it" in w for w in report["objects"][0]["warnings"])
+    assert report["objects"][0]["replaced_segments"] == [[1, 60]]
     same = pathglide.bake(obj, path, frames=(30, 40))
-    assert not any("replaces it" in w for w in same["objects"][0]["warnings"])
-    rec = obj.pathglide.record
-    assert (rec.frame_start, rec.frame_end) == (30, 40)
+    assert not any("replaces it" in m for m in same["objects"][0]["warnings"] + same["objects"][0]["info"])
+    assert [(seg.frame_start, seg.frame_end) for seg in obj.pathglide.segments] == [(30, 40)]
 
 
 def test_switching_to_euler_removes_the_baked_quaternion_keys():

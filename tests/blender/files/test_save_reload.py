@@ -28,7 +28,7 @@ def test_save_reload_evaluate(tmp_path):
     s = obj.pathglide
     assert s.path.name == "Path" and s.timing == "CONSTANT" and not s.use_scene_range
     assert (s.frame_start, s.frame_end) == (1, 48)
-    assert s.record.is_baked and s.record.action_name == obj.animation_data.action.name
+    assert s.record.is_baked and [seg.action_name for seg in s.segments] == [obj.animation_data.action.name]
     assert cam.pathglide.look_at_object == obj and cam.pathglide.forward_axis == "NEG_Z"
     # After reloading, a re-bake is still recognised as replacing Pathglide's own keys.
     report = pathglide.bake(obj, "Path", frames=(1, 48), timing="constant")

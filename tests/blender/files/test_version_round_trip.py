@@ -16,7 +16,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from round_trip_producer import user_keys
+from round_trip_producer import segments, user_keys
 
 import pathglide
 from pathglide.addon.bake import BakeRequest, bake
@@ -55,8 +55,7 @@ def test_settings_records_and_motion_survive(made_in_4_2):
             got = got.name if isinstance(got, bpy.types.ID) else got
             assert got == pytest.approx(value) if isinstance(value, float) else got == value, (name, key)
     for name, expected in facts["records"].items():
-        rec = bpy.data.objects[name].pathglide.record
-        assert {k: getattr(rec, k) if k != "held" else bool(rec.held_keys_json) for k in expected} == expected
+        assert segments(bpy.data.objects[name]) == expected
     for name, worlds in facts["worlds"].items():
         np.testing.assert_allclose(scenes.world_matrices(bpy.data.objects[name], facts["frames"]), worlds, atol=1e-6)
 
