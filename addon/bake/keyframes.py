@@ -54,7 +54,7 @@ def _frames_of(fcurve: bpy.types.FCurve) -> NDArray[np.float32]:
     return co[0::2]
 
 
-def _in_range(x: NDArray[np.float32], start: float, end: float) -> NDArray[np.bool_]:
+def _in_range(x: NDArray[np.floating], start: float, end: float) -> NDArray[np.bool_]:
     # Keys are stored in float32; allow for sub-frame keys right at the ends.
     return (x >= start - 1e-4) & (x <= end + 1e-4)
 
@@ -103,23 +103,34 @@ def _handles(kp: bpy.types.FCurveKeyframePoints) -> tuple[NDArray[np.float32], N
     return left.reshape(-1, 2), right.reshape(-1, 2)
 
 
-def update_keeping_handles(fcurve: bpy.types.FCurve, start: float, end: float) -> None:
+def _kept(x: NDArray[np.floating], start: float, end: float, free: Sequence[tuple[float, float]]) -> NDArray[np.bool_]:
+    kept = ~_in_range(x, start, end)
+    for first, last in free:
+        kept &= ~_in_range(x, first, last)
+    return kept
+
+
+def update_keeping_handles(
+    fcurve: bpy.types.FCurve, start: float, end: float, free: Sequence[tuple[float, float]] = ()
+) -> None:
     """``fcurve.update()`` -- sort keys, compute handles -- without touching kept keys.
 
     ``update`` recomputes the automatic handles of every key, including the user's
     keys outside ``[start, end]``; those get their handles back afterwards, so a bake
     (and a Clear Bake) leaves them exactly as they were.  Kept keys have distinct
     frames outside the range, so their order among themselves survives the sort.
+    Keys within the ranges ``free`` (the object's other bake segments) are
+    Pathglide's too: their automatic handles follow their new neighbours.
     """
     kp = fcurve.keyframe_points
-    outside = ~_in_range(_frames_of(fcurve), start, end)
+    outside = _kept(_frames_of(fcurve), start, end, free)
     if not outside.any():
         fcurve.update()
         return
     left, right = _handles(kp)
     saved_left, saved_right = left[outside], right[outside]
     fcurve.update()
-    outside = ~_in_range(_frames_of(fcurve), start, end)
+    outside = _kept(_frames_of(fcurve), start, end, free)
     left, right = _handles(kp)
     left[outside], right[outside] = saved_left, saved_right
     kp.foreach_set("handle_left", left.ravel())
@@ -166,12 +177,15 @@ def write_channels(
     frames: NDArray[np.float64],
     channels: Sequence[Channel],
     interpolation: str = "LINEAR",
+    free: Sequence[tuple[float, float]] = (),
 ) -> None:
     """Write one key per frame on each channel, replacing keys within the frame range.
 
     The object must have an action (``compat.ensure_action``).  Callers decide
     beforehand whether replacing keys in the range is allowed (see
-    :func:`keys_in_range`); this function does not ask.
+    :func:`keys_in_range`); this function does not ask.  Keys outside the range keep
+    their handles, except those within ``free`` (the object's other segments, whose
+    automatic handles then follow their new neighbours at a join).
 
     Parameters
     ----------
@@ -208,7 +222,7 @@ def write_channels(
             kp.foreach_set("co", co)
             kp.foreach_set("interpolation", interp)
             # Sorts the new keys in among the kept ones and computes handles.
-            update_keeping_handles(fc, start, end)
+            update_keeping_handles(fc, start, end, free)
         else:
             fresh_co[1::2] = ch.values
             kp.foreach_set("co", fresh_co)

@@ -224,6 +224,14 @@ class SegmentPlan:
         out = [(set(s.channels), float(s.frame_start), float(s.frame_end)) for s in self.replaced]
         return out + [(set(s.channels), float(f), float(f)) for s, f in self.trimmed]
 
+    def kept_ranges(self) -> list[tuple[float, float]]:
+        """The frames of the segments that stay once this bake is written (trimmed ones shortened)."""
+        out = [(float(s.frame_start), float(s.frame_end)) for s in self.others]
+        for seg, frame in self.trimmed:
+            first, last = (seg.frame_start, frame - 1) if frame == seg.frame_end else (frame + 1, seg.frame_end)
+            out.append((float(first), float(last)))
+        return out
+
     def end_of(self, seg: Segment) -> int:
         """A segment's last frame once this bake is written (a trimmed one's is sooner)."""
         return next((f - 1 for s, f in self.trimmed if s == seg and f == s.frame_end), seg.frame_end)

@@ -57,7 +57,11 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     obj.rotation_mode = s.rotation_mode
     keyed = key_indices(len(s.motion.frames), p.step)
     channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
-    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation)
+    # A blended join is smooth through the earlier segment's last key too: it takes the
+    # automatic handles its new neighbour gives it.  Otherwise every key outside the
+    # range keeps its handles (the segments meet as they were baked).
+    free = s.segments.kept_ranges() if s.joined.blended else []
+    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free)
     store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
     _report(s, len(keyed))
     if len(keyed) < len(s.motion.frames):
