@@ -5,9 +5,9 @@ Layers, each importing only those below it (``tests/core/package/test_layers.py`
 - :mod:`.ui` -- panels, operators, menus, timing pictures;
 - :mod:`.cli` and :mod:`.api` -- ``pathglide ...`` / ``blender -c pathglide ...`` and
   ``pathglide.bake(...)`` for scripts;
-- :mod:`.bake` -- the one bake (plan, sample, write, records) and smoothing;
-- :mod:`.settings` -- what Pathglide keeps in the file: each object's settings and bake
-  record, and their conversion to bake options; user presets;
+- :mod:`.bake` -- the one bake (plan, sample, write, segments, Clear Bake) and smoothing;
+- :mod:`.settings` -- what Pathglide keeps in the file: each object's settings, bake
+  segments and record, and their conversion to bake options; user presets;
 - :mod:`.scene` -- reading paths, transforms and keys from the scene, making curves;
 - :mod:`.compat` -- every difference between Blender 4.2, 4.5 and 5.0.
 
