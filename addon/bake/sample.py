@@ -150,6 +150,11 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
     p.report.add_messages(segments.messages(obj.name))
     joined = join(obj, segments, channels, p.join, p.blend_frames)
     p.report.add_messages(joined.messages)
+    if joined.blended and p.spec.cycle:
+        p.report.add_messages([Message.warning(
+            f"`cycle` makes the loop seamless, but the blend changes its first {joined.blended} frame(s): the frame "
+            "after the last no longer meets the first exactly."
+        )])
     s = Sampled(p, motion, joined.channels, mode, segments, joined)
     # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
     p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))

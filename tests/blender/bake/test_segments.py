@@ -527,3 +527,15 @@ def test_the_command_line_clears_one_segment(tmp_path, capsys):
     assert "no object had a Pathglide bake on frame 500 to clear" in capsys.readouterr().err
     assert not (tmp_path / "none.blend").exists()
 
+
+
+def test_a_blended_loop_says_it_is_no_longer_seamless():
+    pts = np.array([(0, 0, 0), (4, 0, 0), (4, 4, 1), (0, 4, 0)], float)
+    loop = scenes.bezier_curve("Loop", pts, pts - (1, 0.5, 0), pts + (1, 0.5, 0), cyclic=True)
+    car = scenes.empty("Car")
+    pathglide.bake(car, loop, frames=(1, 40), timing="constant", cycle=True)
+    report = pathglide.bake(car, loop, frames=(41, 80), timing="constant", cycle=True, join="blend", blend_frames=6)
+    assert any("`cycle` makes the loop seamless, but the blend changes its first 6 frame(s)" in w
+               for w in report["objects"][0]["warnings"])
+    plain = pathglide.bake(car, loop, frames=(41, 80), timing="constant", cycle=True)
+    assert not any("`cycle`" in w for w in plain["objects"][0]["warnings"])
