@@ -296,7 +296,6 @@ def test_an_euler_join_turns_the_short_way():
     car = scenes.empty("Car")
     car.rotation_mode = "ZXY"
     pathglide.bake(car, a, frames=(1, 20), rotation="euler", orientation="fixed-up")
-    car.pathglide.record.previous_rotation_mode  # noqa: B018 - the user's order is kept
     pathglide.bake(car, back, frames=(21, 60), rotation="euler", orientation="fixed-up")
     z = scenes.keys(car, "rotation_euler", 2)[:, 1]
     assert np.abs(np.diff(z)).max() < math.radians(95)  # a quarter turn at the corner, never a full one
