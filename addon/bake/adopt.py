@@ -50,7 +50,7 @@ from ..scene.follow_path import FollowPathRig, find_follow_path, read_follow_pat
 from ..scene.paths import read_path
 from ..settings.properties import settings_of
 from . import keyframes
-from .records import owned_keys
+from .segments import segment_matches, segments_of
 
 Array = NDArray[np.float64]
 
@@ -216,8 +216,8 @@ def _static_transform(obj: bpy.types.Object) -> tuple[Array, Array]:
     """The object's own location (3,) and rotation (3, 3) before any bake: its static
     values, or after a bake of Pathglide's those the bake record remembers."""
     rec = settings_of(obj).record
-    if rec.is_baked:
-        mode = rec.previous_rotation_mode or obj.rotation_mode
+    if rec.previous_rotation_mode:  # set while a bake of the object itself is on it
+        mode = rec.previous_rotation_mode
         loc, quat = as_array(rec.previous_location), as_array(rec.previous_rotation_quaternion)
         euler, axis_angle = as_array(rec.previous_rotation_euler), as_array(rec.previous_rotation_axis_angle)
     else:
@@ -239,7 +239,10 @@ def _own_rotations(obj: bpy.types.Object, rig: FollowPathRig, where: str) -> Arr
     """The rotation (F, 3, 3) of the object's world matrix before the constraint, which
     Follow Path turns with the path; refused when that matrix moves it off the path."""
     name = obj.name
-    found = keyframes.keys_in_range(obj, TRANSFORM_CHANNELS, -MAX_FRAME, MAX_FRAME, exclude=owned_keys(obj))
+    # The keys of the object's own bakes (an earlier adoption) are not keys of its own.
+    owned = [(set(seg.channels), seg.frame_start, seg.frame_end)
+             for seg in segments_of(obj) if not seg.bone and segment_matches(obj, seg)]
+    found = keyframes.keys_in_range(obj, TRANSFORM_CHANNELS, -MAX_FRAME, MAX_FRAME, exclude=owned)
     if found:
         detail = ", ".join(found)
         raise InvalidParameterError(

@@ -54,7 +54,7 @@ def _frames_of(fcurve: bpy.types.FCurve) -> NDArray[np.float32]:
     return co[0::2]
 
 
-def _in_range(x: NDArray[np.float32], start: float, end: float) -> NDArray[np.bool_]:
+def _in_range(x: NDArray[np.floating], start: float, end: float) -> NDArray[np.bool_]:
     # Keys are stored in float32; allow for sub-frame keys right at the ends.
     return (x >= start - 1e-4) & (x <= end + 1e-4)
 
@@ -64,15 +64,15 @@ def keys_in_range(
     paths: Sequence[tuple[str, int]],
     start: float,
     end: float,
-    exclude: tuple[set[tuple[str, int]], float, float] | None = None,
+    exclude: Sequence[tuple[set[tuple[str, int]], float, float]] = (),
 ) -> dict[str, int]:
     """Count existing keys within ``[start, end]`` on each channel, by channel label.
 
     Parameters
     ----------
-    exclude : (channels, start, end), optional
-        Keys not to count: those of these channels within this range (the keys of a
-        previous bake, which a re-bake may replace).
+    exclude : sequence of (channels, start, end)
+        Keys not to count: those of these channels within these ranges (the keys of
+        segments a bake replaces).
 
     Returns
     -------
@@ -86,8 +86,9 @@ def keys_in_range(
             continue
         x = _frames_of(fc)
         hit = _in_range(x, start, end)
-        if exclude is not None and (data_path, index) in exclude[0]:
-            hit &= ~_in_range(x, exclude[1], exclude[2])
+        for channels, first, last in exclude:
+            if (data_path, index) in channels:
+                hit &= ~_in_range(x, first, last)
         n = int(hit.sum())
         if n:
             found[f"{data_path}[{index}]"] = n
@@ -102,23 +103,34 @@ def _handles(kp: bpy.types.FCurveKeyframePoints) -> tuple[NDArray[np.float32], N
     return left.reshape(-1, 2), right.reshape(-1, 2)
 
 
-def update_keeping_handles(fcurve: bpy.types.FCurve, start: float, end: float) -> None:
+def _kept(x: NDArray[np.floating], start: float, end: float, free: Sequence[tuple[float, float]]) -> NDArray[np.bool_]:
+    kept = ~_in_range(x, start, end)
+    for first, last in free:
+        kept &= ~_in_range(x, first, last)
+    return kept
+
+
+def update_keeping_handles(
+    fcurve: bpy.types.FCurve, start: float, end: float, free: Sequence[tuple[float, float]] = ()
+) -> None:
     """``fcurve.update()`` -- sort keys, compute handles -- without touching kept keys.
 
     ``update`` recomputes the automatic handles of every key, including the user's
     keys outside ``[start, end]``; those get their handles back afterwards, so a bake
     (and a Clear Bake) leaves them exactly as they were.  Kept keys have distinct
     frames outside the range, so their order among themselves survives the sort.
+    Keys within the ranges ``free`` (the object's other bake segments) are
+    Pathglide's too: their automatic handles follow their new neighbours.
     """
     kp = fcurve.keyframe_points
-    outside = ~_in_range(_frames_of(fcurve), start, end)
+    outside = _kept(_frames_of(fcurve), start, end, free)
     if not outside.any():
         fcurve.update()
         return
     left, right = _handles(kp)
     saved_left, saved_right = left[outside], right[outside]
     fcurve.update()
-    outside = ~_in_range(_frames_of(fcurve), start, end)
+    outside = _kept(_frames_of(fcurve), start, end, free)
     left, right = _handles(kp)
     left[outside], right[outside] = saved_left, saved_right
     kp.foreach_set("handle_left", left.ravel())
@@ -165,12 +177,15 @@ def write_channels(
     frames: NDArray[np.float64],
     channels: Sequence[Channel],
     interpolation: str = "LINEAR",
+    free: Sequence[tuple[float, float]] = (),
 ) -> None:
     """Write one key per frame on each channel, replacing keys within the frame range.
 
     The object must have an action (``compat.ensure_action``).  Callers decide
     beforehand whether replacing keys in the range is allowed (see
-    :func:`keys_in_range`); this function does not ask.
+    :func:`keys_in_range`); this function does not ask.  Keys outside the range keep
+    their handles, except those within ``free`` (the object's other segments, whose
+    automatic handles then follow their new neighbours at a join).
 
     Parameters
     ----------
@@ -207,7 +222,7 @@ def write_channels(
             kp.foreach_set("co", co)
             kp.foreach_set("interpolation", interp)
             # Sorts the new keys in among the kept ones and computes handles.
-            update_keeping_handles(fc, start, end)
+            update_keeping_handles(fc, start, end, free)
         else:
             fresh_co[1::2] = ch.values
             kp.foreach_set("co", fresh_co)
@@ -280,6 +295,20 @@ def hold_keys(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: fl
             entry[name] = buf[hit].tolist()
         held.append(entry)
     return held
+
+
+def split_held(held: Sequence[dict], start: float, end: float) -> tuple[list[dict], list[dict]]:
+    """Held keys (entries of :func:`hold_keys`) within ``[start, end]``, and the others."""
+    inside: list[dict] = []
+    outside: list[dict] = []
+    for entry in held:
+        frames = np.array([co[0] for co in entry["co"]], dtype=np.float64)
+        hit = _in_range(frames, start, end)
+        for keep, out in ((hit, inside), (~hit, outside)):
+            if keep.any():
+                picked = np.flatnonzero(keep)
+                out.append({k: ([v[i] for i in picked] if isinstance(v, list) else v) for k, v in entry.items()})
+    return inside, outside
 
 
 def _update_keeping_all_handles(fcurve: bpy.types.FCurve) -> None:

@@ -88,6 +88,25 @@ Input = Fixed | FromObject | AlongCurve | OnSurface
 
 
 @dataclasses.dataclass(frozen=True)
+class Place:
+    """An object's place among the objects of its request (a formation).
+
+    Attributes
+    ----------
+    rank : int
+        0 for the lead, ``k`` for the ``k``-th follower, in natural name order.
+    count : int
+        How many objects the request bakes.
+    lead : str
+        The lead's name.
+    """
+
+    rank: int = 0
+    count: int = 1
+    lead: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
 class ObjectPlan:
     """Everything decided about one object before its motion is sampled.
 
@@ -115,6 +134,14 @@ class ObjectPlan:
         Replace the user's keys in the baked channels and range.
     adopted : str or None
         The Follow Path constraint the bake adopted, which the write mutes.
+    join : {"keep", "blend"}
+        How the bake meets a segment of the object that ends on the frame before it.
+    blend_frames : int
+        Frames blended with ``join="blend"``.
+    place : Place
+        Its place in the formation of its request.
+    frames : (int, int)
+        The request's frame range (before a formation shifts a follower's).
     """
 
     target: Target
@@ -128,6 +155,10 @@ class ObjectPlan:
     step: int
     replace: bool
     adopted: str | None = None
+    join: str = "keep"
+    blend_frames: int = 12
+    place: Place = Place()
+    frames: tuple[int, int] = (0, 0)
 
     @property
     def obj(self) -> bpy.types.Object:
@@ -171,25 +202,6 @@ class PathCache:
         return source
 
 
-@dataclasses.dataclass(frozen=True)
-class Place:
-    """An object's place among the objects of its request (a formation).
-
-    Attributes
-    ----------
-    rank : int
-        0 for the lead, ``k`` for the ``k``-th follower, in natural name order.
-    count : int
-        How many objects the request bakes.
-    lead : str
-        The lead's name.
-    """
-
-    rank: int = 0
-    count: int = 1
-    lead: str = ""
-
-
 def natural_key(name: str) -> tuple[tuple[int, str, int], ...]:
     """Sort key of natural name order: ``Wagon.2`` before ``Wagon.10``."""
     return tuple((0, part.casefold(), 0) if i % 2 == 0 else (1, "", int(part))
@@ -205,7 +217,10 @@ def places(targets: Sequence[Target]) -> dict[int, Place]:
     for group in groups.values():
         ordered = sorted(group, key=lambda t: (natural_key(t.obj.name), t.obj.name))
         for rank, target in enumerate(ordered):
-            out[id(target)] = Place(rank, len(ordered), ordered[0].obj.name)
+            # A segment baked again keeps the place it had in its formation.
+            out[id(target)] = Place(*target.place) if target.place is not None else Place(
+                rank, len(ordered), ordered[0].obj.name
+            )
     return out
 
 
@@ -268,6 +283,10 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         step=opts.step,
         replace=bool(opts.replace),
         adopted=adopted,
+        join=opts.join,
+        blend_frames=opts.blend_frames,
+        place=place or Place(),
+        frames=(int(start), int(end)),
     )
 
 
