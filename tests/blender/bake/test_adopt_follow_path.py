@@ -404,7 +404,7 @@ def test_the_panel_operator_adopts_with_the_panels_frames_and_says_what_it_adopt
     settings.use_scene_range, settings.frame_start, settings.frame_end = False, 11, 40
     select(obj)
     assert bpy.ops.pathglide.adopt_follow_path() == {"FINISHED"}
-    assert con.mute and obj.pathglide.record.frame_start == 11 and obj.pathglide.record.frame_end == 40
+    assert con.mute and [(s.frame_start, s.frame_end) for s in obj.pathglide.segments] == [(11, 40)]
     assert gaps(scenes.world_matrices(obj, range(11, 41)), blender).max() < 1e-3
     printed = capsys.readouterr()
     assert "Adopted the Follow Path constraint 'Follow Path' of 'Car'" in printed.out + printed.err
