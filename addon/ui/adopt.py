@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import bpy
 
-from ...core.errors import PathglideError
-from ...core.requests.options import OPTIONS, BakeOptions
-from ..bake import BakeError, BakeRequest, bake
+from ...core.requests.options import BakeOptions
+from ..bake import BakeRequest
 from ..scene.follow_path import follow_path_constraints
 from ..settings.properties import generated_values, settings_of
 from .context import OperatorResult, active_object
+from .operators import active_local_poll, bake_and_say
 
 #: The panel settings an adopting bake takes (the rest come from the constraint).
 _BAKE_SETTINGS = ("rotation", "interpolation", "step", "turn_warning", "replace")
@@ -41,12 +41,8 @@ class PATHGLIDE_OT_adopt_follow_path(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        obj = context.active_object
+        obj = active_local_poll(cls, context, "Select an object with a Follow Path constraint")
         if obj is None:
-            cls.poll_message_set("Select an object with a Follow Path constraint")
-            return False
-        if obj.library is not None:
-            cls.poll_message_set("The active object is linked from a library; make it local to bake it")
             return False
         if not follow_path_constraints(obj):
             cls.poll_message_set("The active object has no Follow Path constraint to adopt")
@@ -56,24 +52,9 @@ class PATHGLIDE_OT_adopt_follow_path(bpy.types.Operator):
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         active = active_object(context)
         objects = [active] + [o for o in context.selected_objects if o != active and follow_path_constraints(o)]
-        try:
-            # One request each: every object follows its own constraint (no formation).
-            requests = [BakeRequest([o], adopt_options(o)) for o in objects]
-            report = bake(requests, scene=context.scene)
-        except BakeError as exc:
-            for failed in exc.report.failures:
-                self.report({"ERROR"}, OPTIONS.translate(failed.error or f"{failed.object}: not baked", "panel"))
-            return {"CANCELLED"}
-        except PathglideError as exc:
-            self.report({"ERROR"}, OPTIONS.translate(str(exc), "panel"))
-            return {"CANCELLED"}
-        for entry in report.objects:
-            for text in entry.info:
-                self.report({"INFO"}, OPTIONS.translate(text, "panel"))
-            for text in entry.warnings:
-                self.report({"WARNING"}, OPTIONS.translate(text, "panel"))
-        self.report({"INFO"}, f"Adopted the Follow Path of {len(report.objects)} object(s).")
-        return {"FINISHED"}
+        # One request each: every object follows its own constraint (no formation).
+        requests = [BakeRequest([o], adopt_options(o)) for o in objects]
+        return bake_and_say(self, context, requests, infos=True, done="Adopted the Follow Path of")
 
 
 CLASSES = (PATHGLIDE_OT_adopt_follow_path,)

@@ -12,7 +12,7 @@ import bpy
 from bpy.props import IntProperty
 
 from ...core.errors import PathglideError
-from ...core.requests.options import OPTIONS
+from ...core.requests.options import OPTIONS, BakeOptions
 from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..bake.records import clear_segment
 from ..bake.segments import Segment, segment_options, segments_of
@@ -44,12 +44,8 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        obj = context.active_object
+        obj = active_local_poll(cls, context, "Select the object to move along a path")
         if obj is None:
-            cls.poll_message_set("Select the object to move along a path")
-            return False
-        if obj.library is not None:
-            cls.poll_message_set("The active object is linked from a library; make it local to bake it")
             return False
         if not has_path(obj):
             cls.poll_message_set("Choose a path (a curve object) or a track to fit for the active object")
@@ -70,18 +66,27 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
                 requests.append(BakeRequest([obj], options))
             else:
                 same.objects = [*same.objects, obj]
-        return _bake_and_say(self, context, requests)
+        return bake_and_say(self, context, requests)
 
 
-def _bake_and_say(op: bpy.types.Operator, context: bpy.types.Context, requests: list[BakeRequest]) -> OperatorResult:
-    """Bake, and replay the report with ``op.report``."""
+def bake_and_say(
+    op: bpy.types.Operator, context: bpy.types.Context, requests: list[BakeRequest], *, infos: bool = False,
+    done: str = "Baked",
+) -> OperatorResult:
+    """Bake, and replay the report with ``op.report``: errors, warnings, with ``infos`` the
+    info messages too, and a summary that starts with ``done``."""
     try:
         report = bake(requests, scene=context.scene)
     except BakeError as exc:
         for failed in exc.report.failures:
             op.report({"ERROR"}, _panel_words(failed.error or f"{failed.object}: not baked"))
         return {"CANCELLED"}
+    except PathglideError as exc:
+        op.report({"ERROR"}, _panel_words(str(exc)))
+        return {"CANCELLED"}
     for entry in report.objects:
+        for text in entry.info if infos else ():
+            op.report({"INFO"}, _panel_words(text))
         for text in entry.warnings:
             op.report({"WARNING"}, _panel_words(text))
     baked = report.objects
@@ -94,8 +99,21 @@ def _bake_and_say(op: bpy.types.Operator, context: bpy.types.Context, requests: 
     )
     replaced = sum(len(o.replaced_segments) for o in baked)
     segments = f" It replaced {replaced} segment(s)." if replaced else ""
-    op.report({"INFO"}, f"Baked {len(baked)} object(s) over {span}.{segments}{turn}")
+    op.report({"INFO"}, f"{done} {len(baked)} object(s) over {span}.{segments}{turn}")
     return {"FINISHED"}
+
+
+def active_local_poll(cls: type[bpy.types.Operator], context: bpy.types.Context, nothing: str) -> bpy.types.Object | None:
+    """The active object if there is one and it is not linked; else ``None``, with the poll message set
+    (``nothing`` when no object is active)."""
+    obj = context.active_object
+    if obj is None:
+        cls.poll_message_set(nothing)
+        return None
+    if obj.library is not None:
+        cls.poll_message_set("The active object is linked from a library; make it local to bake it")
+        return None
+    return obj
 
 
 def _segment_poll(cls: type[bpy.types.Operator], context: bpy.types.Context, what: str) -> bool:
@@ -115,6 +133,18 @@ def _chosen_segment(op: bpy.types.Operator, obj: bpy.types.Object, index: int) -
         return segments[index]
     op.report({"ERROR"}, f"{obj.name!r} has {len(segments)} segment(s); there is no segment {index}.")
     return None
+
+
+def _segment_with_options(op: bpy.types.Operator, obj: bpy.types.Object, index: int) -> tuple[Segment, BakeOptions] | None:
+    """The chosen segment and the options it was baked with; ``None`` (reported) when either is not there."""
+    seg = _chosen_segment(op, obj, index)
+    if seg is None:
+        return None
+    try:
+        return seg, segment_options(obj, seg)
+    except PathglideError as exc:
+        op.report({"ERROR"}, _panel_words(str(exc)))
+        return None
 
 
 class PATHGLIDE_OT_clear_bake(bpy.types.Operator):
@@ -172,16 +202,12 @@ class PATHGLIDE_OT_rebake_segment(bpy.types.Operator):
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         obj = active_object(context)
-        seg = _chosen_segment(self, obj, self.segment)
-        if seg is None:
+        chosen = _segment_with_options(self, obj, self.segment)
+        if chosen is None:
             return {"CANCELLED"}
-        try:
-            options = segment_options(obj, seg)
-        except PathglideError as exc:
-            self.report({"ERROR"}, _panel_words(str(exc)))
-            return {"CANCELLED"}
+        seg, options = chosen
         place = (seg.rank, seg.count, seg.lead) if seg.count > 1 else None
-        return _bake_and_say(self, context, [BakeRequest([obj], options, place=place)])
+        return bake_and_say(self, context, [BakeRequest([obj], options, place=place)])
 
 
 class PATHGLIDE_OT_segment_settings(bpy.types.Operator):
@@ -201,11 +227,12 @@ class PATHGLIDE_OT_segment_settings(bpy.types.Operator):
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         obj = active_object(context)
-        seg = _chosen_segment(self, obj, self.segment)
-        if seg is None:
+        chosen = _segment_with_options(self, obj, self.segment)
+        if chosen is None:
             return {"CANCELLED"}
+        seg, options = chosen
         try:
-            show_options(obj, segment_options(obj, seg))
+            show_options(obj, options)
         except PathglideError as exc:
             self.report({"ERROR"}, _panel_words(str(exc)))
             return {"CANCELLED"}
