@@ -144,3 +144,32 @@ def distance_to_path(path, x: np.ndarray, samples: int = 100_000) -> np.ndarray:
         dg = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", r, d2)
         u = np.clip(u - np.divide(g, dg, out=np.zeros_like(g), where=dg > 0), lo, hi)
     return np.linalg.norm(path.evaluate(u) - x, axis=1)
+
+
+def dense_bezier(segments: np.ndarray, per_segment: int = 20000) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A cubic Bézier spline sampled densely by the Bernstein form.
+
+    Parameters
+    ----------
+    segments : ndarray, shape (m, 4, 3)
+        Control points of each segment (``scenes.stored_segments``).
+    per_segment : int
+        Samples per segment: the polyline's arc length is then good to about
+        ``1/per_segment**2`` relative, and a nearest sample to ``L / (2 m per_segment)``.
+
+    Returns
+    -------
+    points : ndarray, shape (N, 3)
+    derivatives : ndarray, shape (N, 3)
+        ``dB/du`` of each sample's segment.
+    arc_length : ndarray, shape (N,)
+        Along the polyline through the samples, from 0.
+    """
+    t = np.linspace(0.0, 1.0, per_segment + 1)[:-1, None]
+    b = [(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3]
+    db = [-3 * (1 - t) ** 2, 3 * (1 - t) ** 2 - 6 * t * (1 - t), 6 * t * (1 - t) - 3 * t**2, 3 * t**2]
+    last = segments[-1]
+    pts = np.concatenate([sum(b[i] * seg[i] for i in range(4)) for seg in segments] + [last[3][None, :]])
+    d = np.concatenate([sum(db[i] * seg[i] for i in range(4)) for seg in segments] + [3 * (last[3] - last[2])[None, :]])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    return pts, d, s

@@ -15,6 +15,7 @@ import pathglide
 from pathglide.addon.cli import main
 from pathglide.core.errors import InvalidParameterError
 
+import reference as ref
 import scenes
 
 LOOP = [(0, 0, 0), (4, 0, 0.5), (5, 4, 1), (0, 5, 0), (-2, 2, -0.5)]
@@ -22,12 +23,8 @@ DENSE = 40000  # samples per segment: arc length by the polyline to ~1e-8, place
 
 
 def dense_polyline(curve_obj):
-    """Points (N, 3) and arc length (N,) of the stored Bézier spline, by de Casteljau's Bernstein form."""
-    segs = scenes.stored_segments(curve_obj)
-    t = np.linspace(0.0, 1.0, DENSE + 1)[:-1, None]
-    b = [(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3]
-    pts = np.concatenate([sum(b[i] * seg[i] for i in range(4)) for seg in segs] + [segs[-1][3][None, :]])
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    """Points (N, 3) and arc length (N,) of the stored Bézier spline, by the Bernstein form."""
+    pts, _, s = ref.dense_bezier(scenes.stored_segments(curve_obj), DENSE)
     return pts, s
 
 

@@ -22,6 +22,7 @@ from pathglide.addon.bake.segments import segments_of
 from pathglide.addon.cli import main
 from pathglide.addon.ui import operators, panels
 
+import reference as ref
 import scenes
 
 DENSE = 20000  # samples per Bézier segment: places to ~L/(2·m·DENSE)
@@ -44,11 +45,7 @@ def roads():
 
 def dense(curve_obj):
     """Points (N, 3) of the stored Bézier spline by the Bernstein form, and arc length (N,)."""
-    segs = scenes.stored_segments(curve_obj)
-    t = np.linspace(0.0, 1.0, DENSE + 1)[:-1, None]
-    b = [(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3]
-    pts = np.concatenate([sum(b[i] * seg[i] for i in range(4)) for seg in segs] + [segs[-1][3][None, :]])
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    pts, _, s = ref.dense_bezier(scenes.stored_segments(curve_obj), DENSE)
     return pts, s
 
 

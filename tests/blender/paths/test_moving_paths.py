@@ -23,6 +23,7 @@ from pathglide.addon.bake.service import bake
 from pathglide.core.errors import PathglideError
 from pathglide.core.requests.options import BakeOptions
 
+import reference as ref
 import scenes
 
 DENSE = 20000  # samples per segment: arc length and points by the polyline to ~1e-8
@@ -41,14 +42,7 @@ def local_segments(curve_obj, spline=0):
 
 def dense(segs):
     """Points (N, 3), derivatives (N, 3) and arc length (N,) along the segments."""
-    t = np.linspace(0.0, 1.0, DENSE + 1)[:-1, None]
-    b = [(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t**2 * (1 - t), t**3]
-    db = [-3 * (1 - t) ** 2, 3 * (1 - t) ** 2 - 6 * t * (1 - t), 6 * t * (1 - t) - 3 * t**2, 3 * t**2]
-    pts = np.concatenate([sum(b[i] * seg[i] for i in range(4)) for seg in segs] + [segs[-1][3][None, :]])
-    d = np.concatenate([sum(db[i] * seg[i] for i in range(4)) for seg in segs]
-                       + [3 * (segs[-1][3] - segs[-1][2])[None, :]])
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-    return pts, d, s
+    return ref.dense_bezier(segs, DENSE)
 
 
 def at_arc_length(pts, d, s, where):
