@@ -21,9 +21,14 @@ from numpy.typing import NDArray
 from ...core.errors import InvalidParameterError, PathError, PathglideError
 from ...core.orientation.space import non_rigid
 from ..scene.arrays import as_array
+from ..scene.bones import BoneSpace
 from ..scene.deforming import ANIMATED_POINTS, shape_change
 from ..scene.transforms import ancestors, has_plain_parent, is_animated, over_frames, parent_space
+from .bone import bone_space, space_reads
 from .plan import ObjectPlan
+
+#: What a bake moves: an object, or one of its pose bones (``(object, "")`` for the object).
+Key = tuple[bpy.types.Object, str]
 
 #: A path whose evaluated geometry moves by more than this fraction of its size
 #: (in its own space) during the bake changes shape.
@@ -47,37 +52,76 @@ class Placement:
         The path's rigid motion at each frame from where it was read
         (``world_f @ source.matrix⁻¹``), for a path that moves; ``None`` for a
         still one.
+    bone_space : BoneSpace or None
+        For a bone: the armature's world matrices and the parent bone's pose at each
+        frame (``parent_space`` is then unused).
     """
 
     parent_space: NDArray[np.float64]
     worlds: Mapping[bpy.types.Object, NDArray[np.float64]]
     path_motion: NDArray[np.float64] | None = None
+    bone_space: BoneSpace | None = None
 
 
-def place(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> dict[bpy.types.Object, Placement]:
-    """Placements of the plans that can be placed; the others' reports say why not.
+def place(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> dict[Key, Placement]:
+    """Placements of the plans that can be placed, by :attr:`.ObjectPlan.key`; the
+    others' reports say why not.
 
     A parent, target, up object or path moved by an object baked in the same run would
     be sampled before that object moves: such plans fail with a message instead, as do
-    plans whose path changes shape or moves other than rigidly.  A parent space that
-    breaks at some frame fails every plan still placed.
+    plans whose path changes shape or moves other than rigidly, and bones whose
+    armature or parent bone is baked in the same run.  A parent space that breaks at
+    some frame fails every plan still placed.
     """
-    in_batch = {p.obj for p in plans}
-    static: dict[bpy.types.Object, NDArray[np.float64]] = {}
+    in_batch = {p.obj for p in plans if p.bone is None}
+    bones = {(p.obj, p.bone.name) for p in plans if p.bone is not None}
+    static: dict[Key, NDArray[np.float64]] = {}
     for p in plans:
         try:
             _refuse_moved_by_batch(p, in_batch)
+            _refuse_moved_by_bones(p, in_batch, bones)
             # Validates the parent space now, so one object's problem fails only it.
-            static[p.obj] = parent_space(p.obj)
+            static[p.key] = parent_space(p.obj) if p.bone is None else np.eye(4)
         except PathglideError as exc:
             p.target.fail(str(exc))
-    placed = [p for p in plans if p.obj in static]
+    placed = [p for p in plans if p.key in static]
     try:
         return _over_frames(placed, scene, in_batch, static)
     except PathglideError as exc:
         for p in placed:
             p.target.fail(str(exc))
         return {}
+
+
+def _refuse_moved_by_bones(p: ObjectPlan, in_batch: set[bpy.types.Object], bones: set[tuple[bpy.types.Object, str]]) -> None:
+    """Refuse a bone whose armature or parent bone is baked in the same run, and an
+    object parented to a bone that is: it would be sampled before that one moves."""
+    obj = p.obj
+    if p.bone is not None:
+        if obj in in_batch:
+            raise InvalidParameterError(
+                f"Its armature {obj.name!r} is baked in the same run; bake {obj.name!r} first, then its bone "
+                f"{p.bone.name!r}.",
+                "bone",
+            )
+        baked = [b for b in p.bone.parents if (obj, b) in bones]
+        if baked:
+            raise InvalidParameterError(
+                f"Its parent bone {baked[0]!r} is baked in the same run, and the bone {p.bone.name!r} inherits its "
+                f"motion; bake {baked[0]!r} first, then {p.bone.name!r}.",
+                "bone",
+            )
+        return
+    parent, bone = obj.parent, obj.parent_bone
+    if parent is not None and obj.parent_type == "BONE" and parent.pose is not None and bone in parent.pose.bones:
+        chain = [bone] + [b.name for b in parent.pose.bones[bone].parent_recursive]
+        baked = [b for b in chain if (parent, b) in bones]
+        if baked:
+            raise InvalidParameterError(
+                f"Its parent bone {baked[0]!r} of {parent.name!r} is baked in the same run; bake it first, then "
+                f"{obj.name!r}.",
+                "object",
+            )
 
 
 def _inputs_of(p: ObjectPlan) -> list[tuple[bpy.types.Object, str, str]]:
@@ -130,8 +174,8 @@ def _over_frames(
     plans: Sequence[ObjectPlan],
     scene: bpy.types.Scene,
     in_batch: set[bpy.types.Object],
-    static: Mapping[bpy.types.Object, NDArray[np.float64]],
-) -> dict[bpy.types.Object, Placement]:
+    static: Mapping[Key, NDArray[np.float64]],
+) -> dict[Key, Placement]:
     """One frame loop per frame range for the moving parents, input objects and paths.
 
     Plans whose path changes shape, or moves in a way that cannot be followed, fail
@@ -140,14 +184,16 @@ def _over_frames(
     groups: dict[tuple[int, int], list[ObjectPlan]] = {}
     for p in plans:
         groups.setdefault(_range(p), []).append(p)
-    out: dict[bpy.types.Object, Placement] = {}
+    out: dict[Key, Placement] = {}
     for (start, end), group in groups.items():
         reads: dict[tuple[str, str], Callable[[], NDArray[np.float64]]] = {}
         for p in group:
             for other, _, _ in _inputs_of(p):
                 if other not in in_batch and is_animated(other):
                     reads[("world", other.name)] = _world_of(other)
-            if p.obj.parent is not None and is_animated(p.obj.parent) or not has_plain_parent(p.obj):
+            if p.bone is not None:
+                reads.update(space_reads(p.obj, p.bone))
+            elif p.obj.parent is not None and is_animated(p.obj.parent) or not has_plain_parent(p.obj):
                 reads[("parent", p.obj.name)] = _parent_space_of(p.obj)
             path = p.path_obj
             if path is not None and p.source.moves:
@@ -161,7 +207,7 @@ def _over_frames(
         paths: dict[str, NDArray[np.float64] | None | PathglideError] = {}  # one motion per path and range
         for p in group:
             try:
-                out[p.obj] = _placement(p, read, static[p.obj], frames, now, paths)
+                out[p.key] = _placement(p, read, static[p.key], frames, now, paths)
             except PathglideError as exc:
                 p.target.fail(str(exc))
     return out
@@ -187,9 +233,10 @@ def _placement(
     motion (or why it cannot be followed) for the other plans of the range."""
     moving = {o: read[("world", o.name)] for o, _, _ in _inputs_of(p) if ("world", o.name) in read}
     parent = read.get(("parent", p.obj.name), static)
+    space = bone_space(p.obj, p.bone, read) if p.bone is not None else None
     path = p.path_obj
     if path is None:
-        return Placement(parent, moving)
+        return Placement(parent, moving, bone_space=space)
     if path.name not in paths:
         try:
             shape = read.get(("shape", path.name))
@@ -202,7 +249,7 @@ def _placement(
     motion = paths[path.name]
     if isinstance(motion, PathglideError):
         raise motion
-    return Placement(parent, moving, motion)
+    return Placement(parent, moving, motion, space)
 
 
 def path_motion(

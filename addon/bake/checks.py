@@ -26,11 +26,12 @@ OVERRIDING_CONSTRAINTS = frozenset({
 })
 
 
-def check_object(obj: bpy.types.Object, adopted: str | None = None) -> list[Message]:
+def check_object(obj: bpy.types.Object, adopted: str | None = None, constraints: bool = True) -> list[Message]:
     """Refuse objects Pathglide must not write to; return warnings for the rest.
 
     ``adopted`` names a Follow Path constraint the bake adopts (and mutes): it does
-    not fight the bake.
+    not fight the bake.  ``constraints=False`` skips the warnings about the object's
+    constraints (a bone baked on an armature inherits them; they do not fight it).
 
     Raises
     ------
@@ -46,7 +47,7 @@ def check_object(obj: bpy.types.Object, adopted: str | None = None) -> list[Mess
         )
     ad = obj.animation_data
     messages = _check_animation(obj, ad) if ad is not None else []
-    return messages + _constraint_warnings(obj, adopted)
+    return messages + (_constraint_warnings(obj, adopted) if constraints else [])
 
 
 def _check_animation(obj: bpy.types.Object, ad: bpy.types.AnimData) -> list[Message]:

@@ -178,6 +178,7 @@ def write_channels(
     channels: Sequence[Channel],
     interpolation: str = "LINEAR",
     free: Sequence[tuple[float, float]] = (),
+    group: str = TRANSFORM_GROUP,
 ) -> None:
     """Write one key per frame on each channel, replacing keys within the frame range.
 
@@ -195,6 +196,8 @@ def write_channels(
         Values of shape (F,) each.
     interpolation : str
         Blender interpolation identifier of the new keys (``"LINEAR"``, ``"BEZIER"``).
+    group : str
+        The F-Curve group of curves made here (``"Object Transforms"``, or a bone's name).
     """
     n = len(frames)
     start, end = float(frames[0]), float(frames[-1])
@@ -206,7 +209,7 @@ def write_channels(
     fresh_co[0::2] = frames
     fresh_interp = np.full(n, interp_value, dtype=np.int32)
     for ch in channels:
-        fc = compat.ensure_fcurve(obj, ch.data_path, ch.index, TRANSFORM_GROUP)
+        fc = compat.ensure_fcurve(obj, ch.data_path, ch.index, group)
         remove_keys_in_range(fc, start, end)
         kp = fc.keyframe_points
         old = len(kp)

@@ -32,6 +32,7 @@ from ..scene.objects import find_object
 from ..scene.paths import PathSource, fitted_path, points_path, read_path
 from ..scene.surfaces import Surface, read_surface, surface_object, surface_of_up
 from .adopt import adopt_follow_path
+from .bone import BonePlan, plan_bone
 from .checks import check_object
 from .resolve import Target
 
@@ -142,6 +143,8 @@ class ObjectPlan:
         Its place in the formation of its request.
     frames : (int, int)
         The request's frame range (before a formation shifts a follower's).
+    bone : BonePlan or None
+        The pose bone baked (``obj`` is its armature); ``None`` for the object itself.
     """
 
     target: Target
@@ -159,10 +162,21 @@ class ObjectPlan:
     blend_frames: int = 12
     place: Place = Place()
     frames: tuple[int, int] = (0, 0)
+    bone: BonePlan | None = None
 
     @property
     def obj(self) -> bpy.types.Object:
         return self.target.obj
+
+    @property
+    def key(self) -> tuple[bpy.types.Object, str]:
+        """The object, or the object and the bone, that the plan moves (see :attr:`.Target.key`)."""
+        return self.target.key
+
+    @property
+    def label(self) -> str:
+        """``'Rig'`` or ``bone 'Hand' of 'Rig'``, for messages."""
+        return f"bone {self.target.bone!r} of {self.obj.name!r}" if self.bone is not None else repr(self.obj.name)
 
     @property
     def report(self) -> ObjectReport:
@@ -256,7 +270,9 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         target = dataclasses.replace(target, options=adoption.options)
         opts, adopted = adoption.options, adoption.constraint
         report.add_messages(adoption.messages)
-    report.add_messages(check_object(obj, adopted))
+    bone = plan_bone(obj, target.bone) if target.bone else None
+    # A bone inherits the armature's constraints (they are sampled): they do not fight it.
+    report.add_messages(check_object(obj, adopted, constraints=bone is None))
     source, path_obj = _path_source(target, scene, paths)
     report.path, report.spline = source.name, source.spline
     report.add_messages(source.messages)
@@ -287,6 +303,7 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         blend_frames=opts.blend_frames,
         place=place or Place(),
         frames=(int(start), int(end)),
+        bone=bone,
     )
 
 

@@ -3,7 +3,8 @@
 Each bake is a segment of the object (:mod:`.segments`) holding the channels, frames,
 action and slot it wrote and the user's keys it replaced.  The object's record
 (``object.pathglide.record``) holds what the first bake changed besides keys: the
-rotation mode and static transform, restored when the last segment goes.  Clear Bake
+rotation mode and static transform, restored when the last segment goes; for each
+baked pose bone its own (``record.bones``), restored when the bone's last segment goes.  Clear Bake
 trusts a segment only while it describes the object's current action and slot
 (:func:`~.segments.segment_matches`).
 """
@@ -18,6 +19,7 @@ from ...core.errors import InvalidParameterError
 from .. import compat
 from ..settings.properties import settings_of
 from . import keyframes
+from .bone import restore_bone
 from .segments import Segment, adopt_legacy, remove_segment, segment_matches, segments_of, where_now
 
 
@@ -113,12 +115,15 @@ def _clear(obj: bpy.types.Object, seg: Segment) -> None:
     settings = settings_of(obj)
     rec = settings.record
     action = compat.assigned_action(obj)
-    keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held())
+    group = seg.bone or keyframes.TRANSFORM_GROUP
+    keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held(), group)
     drop_action = remove_segment(obj, seg)
     if drop_action and action is not None and compat.action_is_empty(action):
         compat.unassign_action(obj)
         if action.users == 0:
             bpy.data.actions.remove(action)
+    if seg.bone and not any(s.bone == seg.bone for s in settings.segments):
+        restore_bone(obj, seg.bone)  # the bone's last segment: its static values come back
     if len(settings.segments):
         if not any(s.bone == "" for s in settings.segments):
             _restore_static(obj)

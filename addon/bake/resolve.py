@@ -74,6 +74,17 @@ class Target:
     request: int = 0
     place: tuple[int, int, str] | None = None
 
+    @property
+    def bone(self) -> str:
+        """The pose bone baked (``options.bone``), ``""`` for the object itself."""
+        return self.options.bone or ""
+
+    @property
+    def key(self) -> tuple[bpy.types.Object, str]:
+        """What one bake moves: the object, or one of its bones (the object and each of
+        its bones are baked apart, each into its own segments)."""
+        return self.obj, self.bone
+
     def fail(self, message: str) -> None:
         """Mark the object failed; a later failure replaces an earlier message."""
         self.report.status = "failed"
@@ -84,8 +95,9 @@ def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[li
     """Every object the requests name, each once.
 
     Each name is resolved on its own, so one unknown name fails only itself; an
-    object named twice in one request is baked once, and an object that an earlier
-    request already bakes fails (two sets of options cannot both be its keys).
+    object named twice in one request is baked once, and an object (or a bone of it)
+    that an earlier request already bakes fails (two sets of options cannot both be its
+    keys).  The object and each of its bones are separate targets.
 
     Returns
     -------
@@ -96,7 +108,7 @@ def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[li
     """
     reports: list[ObjectReport] = []
     targets: list[Target] = []
-    taken: set[bpy.types.Object] = set()
+    taken: set[tuple[bpy.types.Object, str]] = set()
     for number, req in enumerate(requests):
         prefix = f"{req.where}: " if req.where else ""
         in_request: set[bpy.types.Object] = set()
@@ -111,11 +123,13 @@ def resolve(requests: Sequence[BakeRequest], scene: bpy.types.Scene) -> tuple[li
                 if obj in in_request:
                     continue  # overlapping names or globs within one request
                 in_request.add(obj)
-                target = Target(obj, req.options, ObjectReport(object=obj.name), prefix, number, req.place)
+                report = ObjectReport(object=obj.name, bone=req.options.bone)
+                target = Target(obj, req.options, report, prefix, number, req.place)
                 reports.append(target.report)
-                if obj in taken:
-                    target.fail(f"{obj.name!r} is already baked by an earlier entry of this bake.")
+                if target.key in taken:
+                    what = f"The bone {target.bone!r} of {obj.name!r}" if target.bone else repr(obj.name)
+                    target.fail(f"{what} is already baked by an earlier entry of this bake.")
                     continue
-                taken.add(obj)
+                taken.add(target.key)
                 targets.append(target)
     return reports, targets

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping, Sequence
+from typing import cast
 
 import bpy
 import numpy as np
@@ -22,7 +23,9 @@ from ...core.orientation import OrientationInputs
 from ...core.rotations.frames import parse_axis
 from ..scene.arrays import as_array
 from ..scene.surfaces import normals_under
-from .animated import Placement, place
+from .animated import Key, Placement, place
+from .bone import bone_channels
+from .bone import rotation_mode as bone_rotation_mode
 from .channels import RotationMode, check_storable, rotation_mode, to_channels
 from .checks import check_channels, check_keys_in_the_way, rotation_keys_left
 from .joins import Joined, join
@@ -43,7 +46,8 @@ class Sampled:
     channels : tuple of Channel
         Local location and rotation channels, F values each.
     rotation_mode : str
-        The object's rotation mode for these channels (``"QUATERNION"``, ``"XYZ"`` ...).
+        The rotation mode for these channels (``"QUATERNION"``, ``"XYZ"`` ...), of the
+        object or of the bone baked.
     segments : SegmentPlan
         What the bake does to the object's other segments (replaces, trims, joins).
     joined : Joined
@@ -73,52 +77,53 @@ def sample_all(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> list[Samp
     The others' reports say why not; an object depending on one of them fails too.
     """
     placements = place(plans, scene)
-    in_batch = {p.obj for p in plans}
-    done: dict[bpy.types.Object, Sampled] = {}
+    in_batch = {p.obj for p in plans if p.bone is None}
+    done: dict[Key, Sampled] = {}
     baked = _Baked(in_batch, done)
     motions: _MotionCache = {}
-    for p in order_by_targets([p for p in plans if p.obj in placements]):
+    for p in order_by_targets([p for p in plans if p.key in placements]):
         try:
-            done[p.obj] = _sample_one(p, placements[p.obj], baked, motions)
+            done[p.key] = _sample_one(p, placements[p.key], baked, motions)
         except PathglideError as exc:
             p.target.fail(str(exc))
-    return [done[p.obj] for p in plans if p.obj in done]
+    return [done[p.key] for p in plans if p.key in done]
 
 
 def order_by_targets(plans: Sequence[ObjectPlan]) -> list[ObjectPlan]:
     """Plans ordered so a look-at target or up object baked in the same run comes first.
 
     Plans in a loop of targets, and plans whose target is in one, fail and are left out.
+    (Targets are objects: a bone baked in the run is never one.)
     """
-    by_obj = {p.obj: p for p in plans}
+    by_key = {p.key: p for p in plans}
     ordered: list[ObjectPlan] = []
-    state: dict[bpy.types.Object, int] = {}  # 1 visiting, 2 done
-    failed: set[bpy.types.Object] = set()
+    state: dict[Key, int] = {}  # 1 visiting, 2 done
+    failed: set[Key] = set()
 
     def fail(p: ObjectPlan, message: str) -> None:
-        failed.add(p.obj)
+        failed.add(p.key)
         p.target.fail(message)
 
     def visit(p: ObjectPlan, chain: list[str]) -> None:
-        s = state.get(p.obj)
+        s = state.get(p.key)
         if s == 2:
             return
         if s == 1:
             fail(p, f"Look-at targets and up objects form a loop ({' -> '.join(chain + [p.obj.name])}); break it.")
             return
-        state[p.obj] = 1
+        state[p.key] = 1
         for other, role in ((p.look_at_object, "look-at target"), (p.up_object, "up object")):
-            dep = by_obj.get(other) if other is not None else None
+            dep = by_key.get((other, "")) if other is not None else None
             if dep is not None:
                 visit(dep, chain + [p.obj.name])
-                if dep.obj in failed and p.obj not in failed:
+                if dep.key in failed and p.key not in failed:
                     fail(p, f"Its {role} {dep.obj.name!r} could not be baked.")
-        state[p.obj] = 2
+        state[p.key] = 2
         ordered.append(p)
 
     for p in plans:
         visit(p, [])
-    return [p for p in ordered if p.obj not in failed]
+    return [p for p in ordered if p.key not in failed]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -126,7 +131,7 @@ class _Baked:
     """The objects of this bake, and those sampled so far (``done`` grows as they are)."""
 
     in_batch: set[bpy.types.Object]
-    done: Mapping[bpy.types.Object, Sampled]
+    done: Mapping[Key, Sampled]
 
 
 def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _MotionCache) -> Sampled:
@@ -137,13 +142,19 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
         # not depend on the orientation), then the normals under them are its up.
         inputs.up = _normals_under(p, p.up, _motion(p, placement, inputs, motions).positions)
     motion = _motion(p, placement, inputs, motions)
-    obj, mode = p.obj, rotation_mode(p.obj, p.quaternion)
-    channels, messages = to_channels(obj, motion, placement.parent_space, mode)
+    obj = p.obj
+    mode: RotationMode
+    if p.bone is not None and placement.bone_space is not None:
+        mode = cast(RotationMode, bone_rotation_mode(obj, p.bone, p.quaternion))
+        channels, messages = bone_channels(obj, p.bone, motion, placement.bone_space, mode)
+    else:
+        mode = rotation_mode(obj, p.quaternion)
+        channels, messages = to_channels(obj, motion, placement.parent_space, mode)
     p.report.add_messages(messages)
     check_storable(obj, channels)
     paths = [(c.data_path, c.index) for c in channels]
     check_channels(obj, paths)
-    segments = plan_segments(obj, "", p.spec.frame_start, p.spec.frame_end, paths)
+    segments = plan_segments(obj, p.target.bone, p.spec.frame_start, p.spec.frame_end, paths)
     p.report.add_messages(
         check_keys_in_the_way(obj, paths, p.spec.frame_start, p.spec.frame_end, p.replace, segments.owned())
     )
@@ -156,8 +167,9 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
             "after the last no longer meets the first exactly."
         )])
     s = Sampled(p, motion, joined.channels, mode, segments, joined)
-    # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
-    p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
+    if p.bone is None:
+        # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
+        p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
     return s
 
 
@@ -235,7 +247,7 @@ def _object_motion(
     keys will be; a moving one its sampled world matrices; any other its current one.
     """
     if other in baked.in_batch:
-        dep = baked.done.get(other)
+        dep = baked.done.get((other, ""))
         if dep is None:  # ordered before this plan, so it failed
             raise InvalidParameterError(
                 f"Its {role} {other.name!r} could not be baked.", "up" if role == "up object" else "look_at"

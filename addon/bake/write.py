@@ -23,6 +23,7 @@ from ..scene.curves import new_curve, refill_curve
 from ..settings.options import store_options
 from ..settings.properties import settings_of
 from . import keyframes
+from .bone import remember_bone
 from .sample import Sampled
 from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_of, stored_options
 
@@ -40,7 +41,10 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     rec = settings_of(obj).record
     if not rec.is_baked:
         rec.created_animation_data = obj.animation_data is None
-    if not rec.previous_rotation_mode:
+    bone = p.bone
+    if bone is not None:
+        remember_bone(obj, bone)
+    elif not rec.previous_rotation_mode:
         _remember_static(obj)
     # The segments this bake replaces go first, wherever they were, and the user's keys
     # they held come back (to be held again below where this bake covers them).
@@ -51,18 +55,23 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
     place = p.place
     add_segment(obj, NewSegment(
-        "", p.spec.frame_start, p.spec.frame_end, tuple(s.paths), held, action, created or took_over,
+        p.target.bone, p.spec.frame_start, p.spec.frame_end, tuple(s.paths), held, action, created or took_over,
         stored_options(p.target.options, p.frames), p.report.path or "", place.rank, place.count, place.lead,
     ))
     _mute_adopted(s)
-    obj.rotation_mode = s.rotation_mode
+    if bone is not None:
+        bone.pose_bone.rotation_mode = s.rotation_mode
+    else:
+        obj.rotation_mode = s.rotation_mode
     keyed = key_indices(len(s.motion.frames), p.step)
     channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
     # A blended join is smooth through the earlier segment's last key too: it takes the
     # automatic handles its new neighbour gives it.  Otherwise every key outside the
     # range keeps its handles (the segments meet as they were baked).
     free = s.segments.kept_ranges() if s.joined.blended else []
-    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free)
+    # Bone keys go into a group named after the bone, as Blender groups them.
+    group = bone.name if bone is not None else keyframes.TRANSFORM_GROUP
+    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free, group)
     store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
     _report(s, len(keyed))
     if len(keyed) < len(s.motion.frames):
@@ -132,7 +141,8 @@ def _report(s: Sampled, keys: int) -> None:
     report.max_angular_velocity = motion.max_angular_velocity
     report.max_angular_velocity_frame = motion.max_angular_velocity_frame
     report.add_messages(motion.messages)
-    report.segments = [[seg.frame_start, seg.frame_end] for seg in segments_of(s.plan.obj) if not seg.bone]
+    bone = s.plan.target.bone
+    report.segments = [[seg.frame_start, seg.frame_end] for seg in segments_of(s.plan.obj) if seg.bone == bone]
     report.replaced_segments = [[seg.frame_start, seg.frame_end] for seg in s.segments.replaced]
     report.blend_frames = s.joined.blended
     report.blend_max_shift = s.joined.largest_shift

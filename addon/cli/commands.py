@@ -98,11 +98,11 @@ def _say_report(report: BakeReport, out: Output) -> None:
     """The report's messages, options named by their flags (the JSON report keeps the keys)."""
     for entry in report.objects:
         for text in entry.info:
-            out.note(f"{entry.object}: {text}")
+            out.note(f"{entry.label}: {text}")
         for text in entry.warnings:
-            out.warning(f"{entry.object}: {text}")
+            out.warning(f"{entry.label}: {text}")
         if entry.status != "baked":
-            out.error(f"{entry.object}: {entry.error}")
+            out.error(f"{entry.label}: {entry.error}")
 
 
 def _report_dict(report: BakeReport, src: Path, dst: Path, written: bool) -> dict[str, Any]:

@@ -197,6 +197,23 @@ class PATHGLIDE_PG_bake_segment(bpy.types.PropertyGroup):
     serial: IntProperty(name="Bake Number", description="Which bake of the object wrote it (the latest is the largest)")
 
 
+class PATHGLIDE_PG_bone_static(bpy.types.PropertyGroup):
+    """A baked pose bone's rotation mode and static transform from before its first bake.
+
+    Kept in ``object.pathglide.record.bones`` while the bone has segments and put back
+    by Clear Bake of its last one (``addon/bake/bone.py``).  Pose channels are float32,
+    as these properties are: they come back exactly.  No methods (see
+    :class:`PATHGLIDE_PG_bake_record`).
+    """
+
+    bone: StringProperty(name="Bone", description="The pose bone")
+    rotation_mode: StringProperty(name="Rotation Mode")
+    location: FloatVectorProperty(size=3)
+    rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
+    rotation_euler: FloatVectorProperty(size=3)
+    rotation_axis_angle: FloatVectorProperty(size=4, default=(0.0, 0.0, 1.0, 0.0))
+
+
 class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     """What an object's bakes changed besides their segments' keys, and the last bake's figures.
 
@@ -222,6 +239,10 @@ class PATHGLIDE_PG_bake_record(bpy.types.PropertyGroup):
     previous_rotation_quaternion: FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
     previous_rotation_euler: FloatVectorProperty(size=3)
     previous_rotation_axis_angle: FloatVectorProperty(size=4, default=(0.0, 0.0, 1.0, 0.0))
+    bones: CollectionProperty(
+        type=PATHGLIDE_PG_bone_static,
+        description="Baked pose bones' rotation modes and static transforms from before their first bakes",
+    )
     muted_constraint: StringProperty(
         name="Muted Constraint",
         description="The Follow Path constraint a bake adopted and muted; Clear Bake of the object's last segment unmutes it",
@@ -425,7 +446,7 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     segments: CollectionProperty(type=PATHGLIDE_PG_bake_segment)
 
 
-CLASSES = (PATHGLIDE_PG_bake_segment, PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
+CLASSES = (PATHGLIDE_PG_bake_segment, PATHGLIDE_PG_bone_static, PATHGLIDE_PG_bake_record, PATHGLIDE_PG_settings)
 
 
 def settings_of(obj: bpy.types.Object) -> PATHGLIDE_PG_settings:

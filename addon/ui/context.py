@@ -9,7 +9,7 @@ has checked for it, the rest in an operator run from the user interface.
 
 from __future__ import annotations
 
-from typing import Literal, TypeVar
+from typing import Literal, TypeVar, cast
 
 import bpy
 
@@ -42,3 +42,17 @@ def select_only(context: bpy.types.Context, obj: bpy.types.Object) -> None:
     obj.select_set(True)
     if context.view_layer is not None:
         context.view_layer.objects.active = obj
+
+
+def active_bone(obj: bpy.types.Object | None) -> str | None:
+    """The bone the Bake panel bakes: the active bone of an armature in Pose Mode, else None.
+
+    The armature's panel settings (path, timing, orientation) are used for its bones:
+    the bone baked is the active one, named on the panel ("Bone: Hand").
+    """
+    if obj is None or obj.type != "ARMATURE" or obj.mode != "POSE" or obj.pose is None:
+        return None
+    active = cast(bpy.types.Armature, obj.data).bones.active
+    if active is None or active.name not in obj.pose.bones:
+        return None
+    return str(active.name)

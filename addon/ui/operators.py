@@ -8,6 +8,8 @@ and replay its messages with ``self.report``.  Preconditions are in ``poll`` wit
 
 from __future__ import annotations
 
+import dataclasses
+
 import bpy
 from bpy.props import IntProperty
 
@@ -18,7 +20,7 @@ from ..bake.records import clear_segment
 from ..bake.segments import Segment, segment_options, segments_of
 from ..settings.options import settings_to_options, show_options
 from ..settings.properties import has_path, settings_of
-from .context import OperatorResult, active_object
+from .context import OperatorResult, active_bone, active_object
 
 
 def _panel_words(message: str) -> str:
@@ -61,6 +63,10 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
         for obj in _bake_candidates(context):
             try:
                 options = settings_to_options(settings_of(obj))
+                bone = active_bone(obj) if obj == context.active_object else None
+                if bone is not None:
+                    # An armature in Pose Mode: its active bone follows, with the armature's settings.
+                    options = dataclasses.replace(options, bone=bone)
             except PathglideError as exc:
                 self.report({"ERROR"}, f"{obj.name}: {_panel_words(str(exc))}")
                 return {"CANCELLED"}
@@ -79,7 +85,7 @@ def _bake_and_say(op: bpy.types.Operator, context: bpy.types.Context, requests: 
         report = bake(requests, scene=context.scene)
     except BakeError as exc:
         for failed in exc.report.failures:
-            op.report({"ERROR"}, _panel_words(failed.error or f"{failed.object}: not baked"))
+            op.report({"ERROR"}, _panel_words(failed.error or f"{failed.label}: not baked"))
         return {"CANCELLED"}
     for entry in report.objects:
         for text in entry.warnings:
@@ -89,12 +95,13 @@ def _bake_and_say(op: bpy.types.Operator, context: bpy.types.Context, requests: 
     span = f"frames {baked[0].frame_start}-{baked[0].frame_end}" if len(frames) == 1 else "their frame ranges"
     fastest = max(baked, key=lambda o: o.max_angular_velocity or 0.0)
     turn = (
-        f" Fastest turn: {fastest.max_angular_velocity:.0f}°/s ({fastest.object}, frame "
+        f" Fastest turn: {fastest.max_angular_velocity:.0f}°/s ({fastest.label}, frame "
         f"{fastest.max_angular_velocity_frame})." if fastest.max_angular_velocity else ""
     )
     replaced = sum(len(o.replaced_segments) for o in baked)
     segments = f" It replaced {replaced} segment(s)." if replaced else ""
-    op.report({"INFO"}, f"Baked {len(baked)} object(s) over {span}.{segments}{turn}")
+    what = f"bone {baked[0].bone!r} of {baked[0].object!r}" if len(baked) == 1 and baked[0].bone else f"{len(baked)} object(s)"
+    op.report({"INFO"}, f"Baked {what} over {span}.{segments}{turn}")
     return {"FINISHED"}
 
 

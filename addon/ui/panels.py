@@ -18,7 +18,7 @@ from ..scene.follow_path import follow_path_constraints
 from ..settings.options import drawn_curve_node, timing_parameter_props
 from ..settings.properties import PATHGLIDE_PG_settings, settings_of
 from .adopt import PATHGLIDE_OT_adopt_follow_path
-from .context import active_object, layout_of
+from .context import active_bone, active_object, layout_of
 from .operators import (
     PATHGLIDE_OT_bake,
     PATHGLIDE_OT_clear_bake,
@@ -224,6 +224,10 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         layout.prop(settings, "join")
         if settings.join == "BLEND":
             layout.prop(settings, "blend_frames")
+        bone = active_bone(obj)
+        if bone is not None:
+            # Pose Mode: the Bake button bakes the active bone, with the armature's settings.
+            layout.label(text=f"Bone: {bone}", icon="BONE_DATA")
         row = layout.row(align=True)
         row.scale_y = 1.4
         row.operator(PATHGLIDE_OT_bake.bl_idname, text="Bake", icon="REC")

@@ -63,6 +63,11 @@ class BakeOptions:
     """Settings of one bake, shared by every object it names (each field is an option)."""
 
     # ------------------------------------------------------------------ what to follow
+    bone: str | None = option(
+        None, Name("a pose bone's name"), "pose bone of the armature object to bake instead of the object itself: "
+        "its own channels are keyed so that its world motion follows the path (parents and rest pose respected)",
+        "path",
+    )
     path: str | None = option(
         None, Name(), "curve object to follow (a Bézier, Poly or NURBS curve, a mesh edge chain, a Curves object)",
         "path", panel="path", label="Path", place="Pathglide",
@@ -260,6 +265,12 @@ class BakeOptions:
     def _check_adopt(self) -> None:
         if not self.adopt_follow_path:
             return
+        if self.bone is not None:
+            raise InvalidParameterError(
+                "`adopt_follow_path` reads the object's own Follow Path constraint; a bone (`bone`) cannot adopt it. "
+                "Drop `bone`, or give the bone's path and timing instead.",
+                "bone",
+            )
         for name in ADOPTED_OPTIONS:
             if getattr(self, name) != OPTIONS.defaults[name]:
                 raise InvalidParameterError(

@@ -58,6 +58,8 @@ class ObjectReport(_ReadsAsItsJson):
     ----------
     object : str
         The object's name.
+    bone : str or None
+        The pose bone baked (``object`` is its armature); ``None`` for the object itself.
     status : {"baked", "failed"}
     path : str or None
         Name of the curve followed.
@@ -114,6 +116,7 @@ class ObjectReport(_ReadsAsItsJson):
     """
 
     object: str
+    bone: str | None = None
     status: Status = "failed"
     path: str | None = None
     spline: int | None = None
@@ -150,6 +153,11 @@ class ObjectReport(_ReadsAsItsJson):
             target = self.warnings if m.level == "WARNING" else self.info
             if m.text not in target:
                 target.append(m.text)
+
+    @property
+    def label(self) -> str:
+        """``"Rig"``, or ``"Rig › Hand"`` for a bone: what messages name."""
+        return f"{self.object} › {self.bone}" if self.bone else self.object
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
