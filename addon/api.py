@@ -155,7 +155,9 @@ InvalidParameterError
 """
 
 
-def clear_bake(objects: Any, *, frame: int | None = None, scene: bpy.types.Scene | None = None) -> list[str]:
+def clear_bake(
+    objects: Any, *, frame: int | None = None, bone: str | None = None, scene: bpy.types.Scene | None = None
+) -> list[str]:
     """Remove Pathglide's keys from objects and restore what the bake changed.
 
     Parameters
@@ -166,6 +168,10 @@ def clear_bake(objects: Any, *, frame: int | None = None, scene: bpy.types.Scene
         Clear only the segment whose frames include this one; the object's other
         segments keep their keys exactly (the static values come back with the last
         segment).  Objects without a segment there are left alone.
+    bone : str, optional
+        Clear only the bake of this pose bone of an armature (with ``frame``: its
+        segment there); the object's own segments and its other bones' are kept.
+        ``""`` clears only the object's own.
 
     Returns
     -------
@@ -181,8 +187,10 @@ def clear_bake(objects: Any, *, frame: int | None = None, scene: bpy.types.Scene
     ensure_registered(at_exit=True)
     if frame is not None:
         frame = whole_number(_plain(frame), "frame", -MAX_FRAME, MAX_FRAME)
+    if bone is not None and not isinstance(bone, str):
+        raise InvalidParameterError(f"`bone` must be a pose bone's name, got {bone!r}.", "bone")
     found = resolve_objects(_names(objects), _scene(scene))
-    return _clear_bake(found, frame)
+    return _clear_bake(found, frame, bone)
 
 
 def smooth(source: Any = None, method: Any = "average", *, scene: bpy.types.Scene | None = None, **options: Any) -> dict[str, Any]:

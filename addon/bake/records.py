@@ -23,7 +23,7 @@ from .bone import restore_bone
 from .segments import Segment, adopt_legacy, remove_segment, segment_matches, segments_of, where_now
 
 
-def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None) -> list[str]:
+def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None, bone: str | None = None) -> list[str]:
     """Remove Pathglide's keys from objects and restore what the bakes changed.
 
     Keys outside the baked segments and channels Pathglide did not bake are untouched;
@@ -39,6 +39,9 @@ def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None) ->
         Clear only the segment(s) whose frames include this one (one per bone); the
         object's other segments keep their keys exactly.  Objects without a segment
         there are left alone.
+    bone : str, optional
+        Clear only the segments of this pose bone (``""``: of the object itself); the
+        object's other bones and its own segments keep their keys exactly.
 
     Returns
     -------
@@ -53,7 +56,7 @@ def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None) ->
     """
     work = []
     for obj in objects:
-        chosen = [s for s in segments_of(obj) if frame is None or s.covers(frame)]
+        chosen = [s for s in segments_of(obj) if (frame is None or s.covers(frame)) and (bone is None or s.bone == bone)]
         if chosen:
             work.append((obj, chosen))
     return clear_segments(work)

@@ -157,12 +157,12 @@ def cmd_clear(args: argparse.Namespace) -> int:
         scene = current_scene()
         try:
             objects = resolve_objects(args.objects, scene) if args.objects else list(scene.objects)
-            cleared = clear_bake(objects, args.frame)
+            cleared = clear_bake(objects, args.frame, args.bone)
         except PathglideError as exc:
             out.error(str(exc))
             return EXIT_FAILED
         if not cleared:
-            there = f" on frame {args.frame}" if args.frame is not None else ""
+            there = (f" of bone {args.bone!r}" if args.bone else "") + (f" on frame {args.frame}" if args.frame is not None else "")
             out.warning(f"no object had a Pathglide bake{there} to clear; nothing was written")
             return EXIT_OK if out.write_report(args.report, {"cleared": [], "input": str(src), "output": None}) else EXIT_FAILED
         if save_output(dst, out, backup=args.in_place) is not None:

@@ -113,6 +113,10 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
         "--frame", type=int, metavar="FRAME", default=None,
         help="clear only the segment whose frames include FRAME (an object's other segments keep their keys)",
     )
+    clear.add_argument(
+        "--bone", metavar="NAME", default=None,
+        help="clear only the bake of this pose bone of the armature (its other bones and its own bake are kept)",
+    )
     clear.set_defaults(func=commands["clear"])
 
     _request(
