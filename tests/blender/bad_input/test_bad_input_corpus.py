@@ -1557,6 +1557,110 @@ _cli_clear_case("frame_of_words", ["--frame", "ten"], r"--frame: invalid int val
 _cli_clear_case("frame_without_a_value", ["--frame"], r"--frame: expected one argument")
 
 
+# ---------------------------------------------------------------------------- bones
+def _rig(connect: bool = False, mode: str = "QUATERNION") -> bpy.types.Object:
+    """An armature 'Rig' (rotated) with Root -> Hand -> Tip, and a curve 'Path'."""
+    data = bpy.data.armatures.new("Rig")
+    rig = scenes.link(bpy.data.objects.new("Rig", data))
+    rig.rotation_euler = (0.3, 0.0, 0.7)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    root = data.edit_bones.new("Root")
+    root.head, root.tail = (0.0, 0.0, 0.0), (0.0, 0.0, 1.0)
+    hand = data.edit_bones.new("Hand")
+    hand.head, hand.tail = (0.0, 0.0, 1.0) if connect else (0.2, 0.0, 1.2), (0.0, 0.8, 1.4)
+    hand.parent, hand.use_connect = root, connect
+    tip = data.edit_bones.new("Tip")
+    tip.head, tip.tail, tip.parent = (0.0, 0.8, 1.4), (0.0, 1.4, 1.5), hand
+    bpy.ops.object.mode_set(mode="OBJECT")
+    rig.pose.bones["Hand"].rotation_mode = mode
+    rig.pose.bones["Hand"].location = (0.1, 0.2, 0.3)
+    s_curve()
+    return rig
+
+
+@case(REJECT, r"'Rig' has no bone called 'Hnad'.*'Hand'")
+def bone_unknown_suggests_the_closest(tmp):
+    rig = _rig()
+    return Run(later(pathglide.bake, rig, "Path", bone="Hnad", frames=(1, 10)))
+
+
+@case(REJECT, r"'Drone' is not an armature; it has no bone 'Hand'")
+def bone_of_an_object_that_is_not_an_armature(tmp):
+    s_curve()
+    return Run(later(pathglide.bake, drone(), "Path", bone="Hand", frames=(1, 10)))
+
+
+@case(REJECT, r"`bone` must be a pose bone's name, got ''")
+def bone_given_as_an_empty_name(tmp):
+    rig = _rig()
+    return Run(later(pathglide.bake, rig, "Path", bone="", frames=(1, 10)))
+
+
+@case(REJECT, r"Bone 'Hand' of 'Rig' has constraints \('Copy Location'\) that would move it off the path")
+def bone_with_a_constraint(tmp):
+    rig = _rig()
+    rig.pose.bones["Hand"].constraints.new("COPY_LOCATION")
+    return Run(later(pathglide.bake, rig, "Path", bone="Hand", frames=(1, 10)))
+
+
+@case(REJECT, r"Bone 'Hand' of 'Rig' is in the IK chain of 'Tip' \('IK'\)")
+def bone_in_an_ik_chain(tmp):
+    rig = _rig()
+    ik = rig.pose.bones["Tip"].constraints.new("IK")
+    ik.chain_count = 2
+    return Run(later(pathglide.bake, rig, "Path", bone="Hand", frames=(1, 10)))
+
+
+@case(REJECT, r"Bone 'Hand' of 'Rig' is connected to its parent \(use_connect\)")
+def bone_connected_to_its_parent(tmp):
+    rig = _rig(connect=True)
+    return Run(later(pathglide.bake, rig, "Path", bone="Hand", frames=(1, 10)))
+
+
+@case(REJECT, r"Bone 'Hand' of 'Rig' uses Axis Angle rotation.*Quaternion or an Euler order")
+def bone_in_axis_angle_mode(tmp):
+    rig = _rig(mode="AXIS_ANGLE")
+    return Run(later(pathglide.bake, rig, "Path", bone="Hand", frames=(1, 10), rotation="euler"))
+
+
+@case(REJECT, r"The armature 'Rig' shows its Rest Position")
+def bone_of_an_armature_in_rest_position(tmp):
+    rig = _rig()
+    rig.data.pose_position = "REST"
+    return Run(later(pathglide.bake, rig, "Path", bone="Hand", frames=(1, 10)))
+
+
+@case(REJECT, r"a bone \(`bone`\) cannot adopt it")
+def bone_with_adopt_follow_path(tmp):
+    rig = _rig()
+    return Run(later(pathglide.bake, rig, bone="Hand", adopt_follow_path=True))
+
+
+@case(REJECT, r"`bone` must be a pose bone's name, got 3")
+def clear_bake_of_a_bone_given_as_a_number(tmp):
+    rig = _rig()
+    pathglide.bake(rig, "Path", bone="Hand", frames=(1, 10))
+    return Run(later(pathglide.clear_bake, rig, bone=3))
+
+
+@case(REJECT, r"Rig › Hnad: 'Rig' has no bone called 'Hnad' \(did you mean 'Hand'\?\)")
+def cli_bone_unknown(tmp):
+    _rig()
+    src, dst = save_input(tmp), tmp / "out.blend"
+    return Run(argv=["bake", str(src), "-o", str(dst), "--object", "Rig", "--bone", "Hnad", "--path", "Path"],
+               src=src, dst=dst, code=1)
+
+
+@case(REJECT, r"Its parent bone 'Hand' is baked in the same run.*bake 'Hand' first, then 'Tip'")
+def cli_spec_bone_and_its_parent_in_one_run(tmp):
+    _rig()
+    src, dst, spec = save_input(tmp), tmp / "out.blend", tmp / "shot.toml"
+    spec.write_text("".join(f'[[bake]]\nobjects = ["Rig"]\nbone = "{b}"\npath = "Path"\nframes = [1, 10]\n\n'
+                            for b in ("Hand", "Tip")))
+    return Run(argv=["bake", str(src), "-o", str(dst), "--spec", str(spec), "--fail-fast"], src=src, dst=dst, code=1)
+
+
 # ============================================================================ the corpus
 def _param(c: Case):
     marks = [pytest.mark.xfail(strict=True, reason=c.bug)] if c.bug else []
@@ -1613,7 +1717,13 @@ def file_state() -> str:
             [(seg.bone, seg.frame_start, seg.frame_end, seg.channels_json, seg.action_name, seg.slot_identifier,
               seg.held_keys_json, seg.options_json) for seg in obj.pathglide.segments],
         )
-    return repr((scenes.fcurve_snapshot(), datablocks(), objects, _curve_geometry(),
+    bones = {
+        (obj.name, pb.name): (tuple(pb.location), tuple(pb.rotation_quaternion), tuple(pb.rotation_euler),
+                              tuple(pb.rotation_axis_angle), pb.rotation_mode)
+        for obj in bpy.data.objects if obj.pose is not None for pb in obj.pose.bones
+    }
+    kept = {obj.name: [(b.bone, b.rotation_mode) for b in obj.pathglide.record.bones] for obj in bpy.data.objects}
+    return repr((scenes.fcurve_snapshot(), datablocks(), objects, bones, kept, _curve_geometry(),
                  scene.frame_current, scene.frame_start, scene.frame_end))
 
 
