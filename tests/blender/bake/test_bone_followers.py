@@ -386,3 +386,45 @@ def test_the_command_line_names_an_unknown_bone(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "'Rig' has no bone called 'Hnad'" in err and "'Hand'" in err
     assert not dst.exists()
+
+
+def test_bake_segment_again_rebakes_the_bone_with_its_options():
+    rig, road = rig_scene()
+    pathglide.bake(rig, road, bone="Other", frames=(FIRST, LAST))
+    pathglide.bake(rig, road, bone="Hand", frames=(FIRST, LAST), timing="constant")
+    others = key_state(rig, OTHER)
+    world = bone_worlds(rig)
+    # The parent chain moves differently now: the re-bake follows the path again through it.
+    rig.pose.bones["Root"].keyframe_insert("rotation_quaternion", frame=20)
+    fc = next(f for f in scenes.all_fcurves(rig) if f.data_path == 'pose.bones["Root"].rotation_quaternion' and f.array_index == 1)
+    fc.keyframe_points[-1].co.y += 0.3
+    fc.update()
+    assert np.abs(bone_worlds(rig)[:, :3, 3] - world[:, :3, 3]).max() > 1e-2
+    bpy.context.view_layer.objects.active = rig
+    index = next(i for i, s in enumerate(segments_of(rig)) if s.bone == "Hand")
+    assert bpy.ops.pathglide.rebake_segment(segment=index) == {"FINISHED"}
+    np.testing.assert_allclose(bone_worlds(rig), world, atol=1e-4)
+    assert_follows(rig, road)
+    assert key_state(rig, OTHER) == others  # Other was not re-baked
+    assert sorted((s.bone, s.frame_start) for s in segments_of(rig)) == [("Hand", 1), ("Other", 1)]
+
+
+def test_the_armature_and_its_bone_in_one_run_are_refused():
+    rig, road = rig_scene()
+    before = key_state(rig)
+    with pytest.raises(pathglide.BakeError) as info:
+        bake([BakeRequest(["Rig"], BakeOptions(path="Road", frames=(1, 40))),
+              BakeRequest(["Rig"], BakeOptions(path="Road", bone="Hand", frames=(1, 40)))])
+    assert "Its armature 'Rig' is baked in the same run; bake 'Rig' first, then its bone 'Hand'" in str(info.value)
+    assert key_state(rig) == before and not segments_of(rig)
+
+
+def test_an_object_parented_to_a_bone_baked_in_the_same_run_is_refused():
+    rig, road = rig_scene()
+    prop = scenes.empty("Prop")
+    prop.parent, prop.parent_type, prop.parent_bone = rig, "BONE", "Hand"
+    with pytest.raises(pathglide.BakeError) as info:
+        bake([BakeRequest(["Rig"], BakeOptions(path="Road", bone="Mid", frames=(1, 40))),
+              BakeRequest(["Prop"], BakeOptions(path="Road", frames=(1, 40)))])
+    assert "Its parent bone 'Mid' of 'Rig' is baked in the same run; bake it first, then 'Prop'" in str(info.value)
+    assert not segments_of(rig) and not segments_of(prop)
