@@ -428,3 +428,34 @@ def test_an_object_parented_to_a_bone_baked_in_the_same_run_is_refused():
               BakeRequest(["Prop"], BakeOptions(path="Road", frames=(1, 40)))])
     assert "Its parent bone 'Mid' of 'Rig' is baked in the same run; bake it first, then 'Prop'" in str(info.value)
     assert not segments_of(rig) and not segments_of(prop)
+
+
+def test_chained_segments_of_a_bone_with_a_blended_join():
+    rig, road = rig_scene()
+    pathglide.bake(rig, road, bone="Hand", frames=(1, 20), timing="constant")
+    report = pathglide.bake(rig, road, bone="Hand", frames=(21, 40), timing="constant", join="blend", blend_frames=5)
+    (entry,) = report["objects"]
+    assert entry["segments"] == [[1, 20], [21, 40]] and entry["blend_frames"] == 5
+    assert_follows(rig, road, first=1, last=20)
+    pts, s = dense(road)
+    world = bone_worlds(rig, "Hand", range(26, 41))
+    idx, dist = nearest(world[:, :3, 3], pts)
+    assert dist.max() < 1e-3  # exact on the path after the blend
+    np.testing.assert_allclose(s[idx], (np.arange(26, 41) - 21) / 19 * s[-1], atol=1e-3)
+
+
+def test_a_key_every_few_frames_reports_the_error_between_keys():
+    rig, road = rig_scene()
+    pathglide.bake(rig, road, bone="Hand", frames=(FIRST, LAST), timing="constant")
+    exact = np.array([scenes.keys(rig, f"{HAND}.location", i)[:, 1] for i in range(3)]).T  # (F, 3), a key a frame
+    pathglide.clear_bake(rig)
+    report = pathglide.bake(rig, road, bone="Hand", frames=(FIRST, LAST), timing="constant", step=3)
+    (entry,) = report["objects"]
+    fcs = [next(f for f in scenes.all_fcurves(rig) if f.data_path == f"{HAND}.location" and f.array_index == i)
+           for i in range(3)]
+    assert [kp.co.x for kp in fcs[0].keyframe_points] == list(range(1, 40, 3)) + [40]
+    # Blender's own evaluation of the sparse keys against the keys of a key-a-frame bake.
+    keyed = np.array([[fc.evaluate(float(f)) for fc in fcs] for f in range(FIRST, LAST + 1)])
+    off = np.linalg.norm(keyed - exact, axis=1)
+    assert off.max() > 1e-3
+    assert entry["max_error_between_keys"] == pytest.approx(off.max(), abs=1e-5)
