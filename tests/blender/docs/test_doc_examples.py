@@ -67,12 +67,13 @@ def build_scene(folder: Path) -> None:
     # docs/python-api.md's keyed values: an arm and a crane camera.
     _keyed_arm()
     _keyed_camera("Crane")
+    _rig()  # docs/bones.md's and docs/python-api.md's rig, its bones and the arc
     # README.md's and docs/surfaces.md's ends of a path over the terrain.
     for name, where in (("Start", (-4.0, -4.0, 0.0)), ("Goal", (4.0, 3.0, 0.0)),
                         ("CarStart", (-4.0, 3.5, 0.0)), ("CarGoal", (4.0, -2.5, 0.0))):
         scenes.empty(name).location = where
     bpy.context.scene.frame_start, bpy.context.scene.frame_end = 1, 240
-    for name in ("shot.blend", "track.blend", "terrain.blend", "scene.blend"):
+    for name in ("shot.blend", "track.blend", "terrain.blend", "scene.blend", "rig.blend"):
         bpy.ops.wm.save_as_mainfile(filepath=str(folder / name), copy=True)
     _keyed_files(folder)
     bpy.ops.wm.read_factory_settings(use_empty=True)
@@ -136,6 +137,21 @@ def _keyed_arm() -> None:
         pose.keyframe_insert("rotation_euler", frame=frame)
         arm["joint"] = angles[0] * 2.0
         arm.keyframe_insert('["joint"]', frame=frame)
+
+
+def _rig() -> None:
+    """An armature "Rig" (moved and turned) with Root -> Hand and Root -> Prop, and a curve "Arc"."""
+    rig = scenes.link(bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig")))
+    rig.location, rig.rotation_euler = (1.0, -2.0, 0.5), (0.0, 0.0, 0.6)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    root = rig.data.edit_bones.new("Root")
+    root.head, root.tail = (0, 0, 0), (0, 0, 1)
+    for name, x in (("Hand", 0.5), ("Prop", -0.5)):
+        bone = rig.data.edit_bones.new(name)
+        bone.head, bone.tail, bone.parent = (x, 0, 1), (x, 0.6, 1.2), root
+    bpy.ops.object.mode_set(mode="OBJECT")
+    scenes.auto_bezier_curve("Arc", [(0, 0, 1), (2, 2, 2), (4, 0, 1)])
 
 
 def _keyed_camera(name: str) -> None:
