@@ -98,11 +98,11 @@ def _say_report(report: BakeReport, out: Output) -> None:
     """The report's messages, options named by their flags (the JSON report keeps the keys)."""
     for entry in report.objects:
         for text in entry.info:
-            out.note(f"{entry.object}: {text}")
+            out.note(f"{entry.label}: {text}")
         for text in entry.warnings:
-            out.warning(f"{entry.object}: {text}")
+            out.warning(f"{entry.label}: {text}")
         if entry.status != "baked":
-            out.error(f"{entry.object}: {entry.error}")
+            out.error(f"{entry.label}: {entry.error}")
 
 
 def _report_dict(report: BakeReport, src: Path, dst: Path, written: bool) -> dict[str, Any]:
@@ -157,12 +157,12 @@ def cmd_clear(args: argparse.Namespace) -> int:
         scene = current_scene()
         try:
             objects = resolve_objects(args.objects, scene) if args.objects else list(scene.objects)
-            cleared = clear_bake(objects, args.frame)
+            cleared = clear_bake(objects, args.frame, args.bone)
         except PathglideError as exc:
             out.error(str(exc))
             return EXIT_FAILED
         if not cleared:
-            there = f" on frame {args.frame}" if args.frame is not None else ""
+            there = (f" of bone {args.bone!r}" if args.bone else "") + (f" on frame {args.frame}" if args.frame is not None else "")
             out.warning(f"no object had a Pathglide bake{there} to clear; nothing was written")
             return EXIT_OK if out.write_report(args.report, {"cleared": [], "input": str(src), "output": None}) else EXIT_FAILED
         if save_output(dst, out, backup=args.in_place) is not None:
