@@ -21,6 +21,7 @@ Adding an option is its field here plus the code that uses it.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import inspect
 import re
@@ -138,6 +139,20 @@ def option(
         raise ValueError(f"unknown section {section!r}")
     spec = {"value": value, "help": help, "section": section, **front_ends}
     return dataclasses.field(default=default, metadata={"option": spec})
+
+
+class _GivenOnce(argparse.Action):
+    """argparse's ``store``, refusing a second occurrence of the flag."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        before = getattr(namespace, self.dest, None)
+        if before is not None:
+            shown = " ".join(map(str, before)) if isinstance(before, list) else before
+            now = " ".join(map(str, values)) if isinstance(values, list) else values
+            parser.error(f"{option_string} is given twice ({shown} and {now}); it takes one value. To bake with "
+                         "several values (several bones, paths ...), give one [[bake]] entry each in a --spec file.")
+        setattr(namespace, self.dest, values)
 
 
 class Schema:
@@ -267,6 +282,8 @@ class Schema:
             kwargs.update(opt.value.argparse())
             if kwargs.get("action") != "store_true":
                 kwargs.setdefault("metavar", opt.metavar or opt.value.metavar)
+            # A flag that takes one value, given twice, would keep the last silently.
+            kwargs.setdefault("action", _GivenOnce)
             groups[opt.section].add_argument(flag, **kwargs)
 
     def help_text(self, opt: Option) -> str:

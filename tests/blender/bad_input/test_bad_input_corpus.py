@@ -1323,6 +1323,11 @@ _cli_flag_case("speed_so_small_the_duration_overflows", ["--speed", "5e-324"], r
 _cli_flag_case("timing_empty", ["--timing", ""], r"--timing needs a name, got ''")
 _cli_flag_case("orientation_misspelled", ["--orientation", "look-ahaed"],
                r"Unknown orientation 'look-ahaed' \(did you mean 'look-ahead'\?\)")
+# A one-value flag given twice would silently keep the last.
+_cli_flag_case("bone_given_twice", ["--bone", "Hand", "--bone", "Foot"],
+               r"--bone is given twice \(Hand and Foot\); it takes one value\. .*one \[\[bake\]\] entry each")
+_cli_flag_case("frames_given_twice", ["--frames", "1", "10", "--frames", "5", "20"],
+               r"--frames is given twice \(1 10 and 5 20\); it takes one value")
 
 
 # ============================================================================ command line: TOML spec
