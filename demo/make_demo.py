@@ -1,8 +1,10 @@
 """Build the Pathglide demo from nothing, bake it with the CLI, render it, plot it.
 
 ``make demo`` runs this.  A paper dart flies a Bézier path, banking into its turns, a
-camera rides a rail looking at it, and a car drives over a hilly terrain on the
-shortest path across it (``pathglide surface-path``), upright on the slopes.  It writes,
+camera rides a rail looking at it, a car drives over a hilly terrain on the
+shortest path across it (``pathglide surface-path``), upright on the slopes, and a
+train of four wagons runs two laps of a monorail loop, each wagon a fixed distance
+behind the one in front (a formation).  It writes,
 in this folder:
 
 - ``pathglide-demo-scene.blend``  the scene before baking (built here with bpy);
@@ -55,11 +57,13 @@ def material(name: str, rgb: tuple[float, float, float], emission: float = 0.0) 
     return mat
 
 
-def bezier_path(name: str, points: list[tuple[float, float, float]], bevel: float = 0.0) -> bpy.types.Object:
+def bezier_path(name: str, points: list[tuple[float, float, float]], bevel: float = 0.0,
+                cyclic: bool = False) -> bpy.types.Object:
     cu = bpy.data.curves.new(name, "CURVE")
     cu.dimensions = "3D"
     cu.bevel_depth = bevel
     sp = cu.splines.new("BEZIER")
+    sp.use_cyclic_u = cyclic
     sp.bezier_points.add(len(points) - 1)
     for bp, p in zip(sp.bezier_points, points):
         bp.co = p
@@ -117,6 +121,18 @@ def car() -> bpy.types.Object:
     return body
 
 
+def train(cars: int = 4) -> None:
+    """Monorail wagons ``Wagon.1`` … ``Wagon.4``, each 1.5 long along +Y: one formation."""
+    mat = material("WagonGreen", (0.1, 0.85, 0.35), emission=1.2)
+    for k in range(1, cars + 1):
+        bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0, 0, 0))
+        wagon = bpy.context.active_object
+        wagon.name = wagon.data.name = f"Wagon.{k}"
+        wagon.scale = (0.6, 1.5, 0.5)
+        bpy.ops.object.transform_apply(scale=True)
+        wagon.data.materials.append(mat)
+
+
 def build_scene() -> None:
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
@@ -137,6 +153,11 @@ def build_scene() -> None:
     scene.camera = cam
     terrain()
     car()
+    # A closed monorail loop over the hills, round which a train of wagons runs two laps.
+    rail = bezier_path("Monorail", [(-9, -3, 2.6), (-4, -9, 3.2), (5, -8, 2.8), (10, 0, 3.4), (6, 8, 3.0),
+                                    (-3, 9, 3.4), (-10, 5, 2.8)], bevel=0.04, cyclic=True)
+    rail.data.materials.append(material("RailGrey", (0.6, 0.6, 0.65)))
+    train()
     for name, where in (("CarStart", (-9.0, -9.0, 0.0)), ("CarGoal", (9.0, 6.0, 0.0))):
         marker = bpy.data.objects.new(name, None)
         marker.location = where
@@ -216,7 +237,8 @@ def plots(images: list[Path]) -> None:
         ax.set_title(f"frame {f}", fontsize=9)
         ax.axis("off")
     fig.suptitle("Pathglide demo: the dart eases along its path, banking into the turns; the camera rides a rail "
-                 "looking at it; the car takes the shortest way over the hills, upright on the slopes", fontsize=9)
+                 "looking at it;\nthe car takes the shortest way over the hills, upright on the slopes; a train of four wagons "
+                 "laps a monorail, 1.9 apart along it", fontsize=9)
     fig.tight_layout()
     fig.savefig(SHEET)
     plt.close(fig)
