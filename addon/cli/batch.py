@@ -125,6 +125,11 @@ class _Runner:
                                         start_new_session=True)
                 with self._lock:
                     self._running[shot.index] = proc
+                    # A stop that came after the check above but before this line did not
+                    # see the process (stop_all sets the flag before it takes the lock).
+                    stop_now = self.stopping.is_set()
+                if stop_now:
+                    _stop(proc)
                 try:
                     code = proc.wait(timeout=self.timeout)
                     timed_out = False

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from pathglide.addon.cli import main
+from pathglide.core.requests.shot_list import read_shot_list
 
 import scenes
 
@@ -139,6 +140,32 @@ def test_a_batch_stopped_half_way_leaves_no_partial_output_and_resumes(show):
     assert main(["batch", str(listed), "--skip-done", "--report", str(show / "half.json")]) == 0
     report = json.loads((show / "half.json").read_text())
     assert [s["status"] for s in report["shots"]] == ["skipped", "baked", "baked"]
+
+
+def test_a_stop_that_comes_while_a_shot_is_starting_stops_it_too(show, monkeypatch):
+    """The window between starting a shot's process and listing it as running: a stop
+    (SIGTERM) arriving there must still reach the process, or the batch waits on it for
+    ever (a hung shot here)."""
+    from pathglide.addon.cli import batch
+
+    listed = read_shot_list(show / "show.toml")
+    hung = next(s for s in listed.shots if s.name == "sh050")
+    runner = batch._Runner(jobs=1, timeout=None, verbose=False)
+    started = []
+    real_popen = subprocess.Popen
+
+    def popen_then_stop(*args, **kwargs):
+        proc = real_popen(*args, **kwargs)
+        started.append(proc)
+        runner.stop_all()  # the stop arrives now: the process is not listed as running yet
+        return proc
+
+    monkeypatch.setattr(batch.subprocess, "Popen", popen_then_stop)
+    t0 = time.monotonic()
+    result = runner.run(hung, batch.ShotResult(hung))
+    assert time.monotonic() - t0 < batch.GRACE_SECONDS + 30
+    assert result.status == "not-run" and started and started[0].poll() is not None
+    assert not (show / "baked" / "sh050.blend").exists()
 
 
 @pytest.mark.parametrize("change, flags, match", [
