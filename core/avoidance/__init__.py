@@ -1,0 +1,18 @@
+"""Obstacle avoidance: routes that keep a clearance from obstacles, proven.
+
+- :mod:`.shapes` -- obstacles (:class:`Sphere`, :class:`Box`), their growth by the
+  clearance and the mover's radius, and their footprints on the ground plane;
+- :mod:`.geometry2d` -- exact vectorised distances (segments, arcs, convex polygons);
+- :mod:`.ground` -- the exact shortest line-and-arc route among footprints (a tangent
+  visibility graph);
+- :mod:`.certify` -- the route as G1 cubic Béziers and a proof of its clearance;
+- :mod:`.planner` -- :func:`plan_ground`, the entry point;
+- :mod:`.errors` -- what can go wrong, naming the obstacle or parameter.
+"""
+
+from .errors import InsideObstacleError, NoRouteError, ObstacleError
+from .planner import GroundRoute, plan_ground
+from .shapes import Box, Footprint, Sphere
+
+__all__ = ["Box", "Footprint", "GroundRoute", "InsideObstacleError", "NoRouteError", "ObstacleError",
+           "Sphere", "plan_ground"]

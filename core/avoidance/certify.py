@@ -1,0 +1,119 @@
+"""Bézier form of a line-and-arc route, and a certificate of its clearance.
+
+Arcs become cubic Bézier pieces of at most 90° with the usual handles
+``(4/3) tan(phi/4) R``: each such cubic meets its circle at both ends with the circle's
+tangent there (so the chain stays G1 where lines and arcs meet) and stays just outside
+the circle between (by at most 2.7e-4 R for 90°).
+
+The certificate bounds the clearance along the **whole curve**, not at samples: a cubic
+lies in the convex hull of its control points, and every point of that hull is within
+``e`` of the chord ``P0P3`` (``e`` the larger distance of ``P1``, ``P2`` from the chord),
+so its distance to a footprint is at least the chord's exact distance minus ``e``.
+Pieces whose bound is not yet non-negative are halved (de Casteljau) and bounded again;
+halving an arc divides ``e`` by about 4, and the route was planned around footprints
+grown by a small margin, so the bound settles above zero in a few halvings.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import geometry2d as g2
+from .ground import Piece
+
+Array = NDArray[np.float64]
+
+#: Halvings after which a piece that still has no certificate is reported as failing.
+MAX_DEPTH = 24
+
+
+def bezier_controls(pieces: list[Piece]) -> Array:
+    """Cubic Bézier control points of the route, shape (m, 4, 2)."""
+    out: list[Array] = []
+    for p in pieces:
+        if p.circle < 0:
+            a, b = p.start, p.end
+            out.append(np.stack([a, a + (b - a) / 3, a + 2 * (b - a) / 3, b]))
+            continue
+        assert p.centre is not None
+        n = max(1, int(np.ceil(abs(p.turn) / (np.pi / 2) - 1e-12)))
+        phi = p.turn / n
+        k = 4.0 / 3.0 * np.tan(phi / 4) * p.radius
+        for i in range(n):
+            a0, a1 = p.angle0 + i * phi, p.angle0 + (i + 1) * phi
+            e0, e1 = np.array([np.cos(a0), np.sin(a0)]), np.array([np.cos(a1), np.sin(a1)])
+            t0, t1 = np.array([-e0[1], e0[0]]), np.array([-e1[1], e1[0]])
+            q0 = p.start if i == 0 else p.centre + p.radius * e0  # the joints exactly where the lines end
+            q3 = p.end if i == n - 1 else p.centre + p.radius * e1
+            out.append(np.stack([q0, q0 + k * t0, q3 - k * t1, q3]))
+    return np.array(out).reshape(-1, 4, 2)
+
+
+def _split(ctrl: Array) -> tuple[Array, Array]:
+    """De Casteljau halves of cubics (n, 4, 2)."""
+    p0, p1, p2, p3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
+    a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
+    d, e = (a + b) / 2, (b + c) / 2
+    f = (d + e) / 2
+    return np.stack([p0, a, d, f], 1), np.stack([f, e, c, p3], 1)
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """A proven lower bound of the margin along the whole curve.
+
+    Attributes
+    ----------
+    margin : float
+        A lower bound of ``distance(curve, polygon) - rho`` over the whole curve and
+        every footprint (scene units); the clearance holds where it is >= 0.
+    where : ndarray, shape (2,)
+        A point of the curve where the bound is reached (the middle of that piece).
+    obstacle : int
+        The footprint's index, -1 when there are none.
+    pieces : int
+        The number of sub-pieces the proof needed.
+    """
+
+    margin: float
+    where: Array
+    obstacle: int
+    pieces: int
+
+
+def certify(ctrl: Array, verts: Array, count: Array, rho: Array) -> Certificate:
+    """Certify that the cubics ``ctrl`` (m, 4, 2) keep ``rho`` from every polygon.
+
+    verts (o, K, 2) padded polygons, count (o,), rho (o,) the footprints' radii.
+    """
+    if not len(rho):
+        return Certificate(np.inf, ctrl[0, 0], -1, len(ctrl))
+    m = len(ctrl)
+    pi = np.repeat(np.arange(m), len(rho))
+    oi = np.tile(np.arange(len(rho)), m)
+    work = ctrl[pi]
+    best = (np.inf, ctrl[0, 0], -1)
+    n_pieces = 0
+    for depth in range(MAX_DEPTH + 1):
+        e = np.maximum(g2.point_segment(work[:, 1], work[:, 0], work[:, 3]),
+                       g2.point_segment(work[:, 2], work[:, 0], work[:, 3]))
+        d = g2.segment_polygon(work[:, 0], work[:, 3], verts[oi], count[oi])
+        lb = d - e - rho[oi]
+        ok = lb >= 0
+        last = depth == MAX_DEPTH
+        settled = ok | last
+        if settled.any():
+            j = int(np.argmin(np.where(settled, lb, np.inf)))
+            if lb[j] < best[0]:
+                best = (float(lb[j]), (work[j, 0] + work[j, 3]) / 2, int(oi[j]))
+        n_pieces += int(settled.sum())
+        work, oi = work[~settled], oi[~settled]
+        if not len(work):
+            break
+        left, right = _split(work)
+        work = np.concatenate([left, right])
+        oi = np.concatenate([oi, oi])
+    return Certificate(best[0], best[1], best[2], n_pieces)

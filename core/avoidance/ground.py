@@ -1,0 +1,362 @@
+"""The exact shortest route on the ground among rounded convex polygons.
+
+Every footprint (:class:`~.shapes.Footprint`) is the convex hull of circles of one radius
+around its polygon's corners, so the shortest route among them is made of straight
+segments tangent to those *corner circles* and arcs along them (a taut string).  The
+tangent visibility graph holds every candidate:
+
+- nodes: the start and the goal, and the tangent points on the corner circles;
+- segment edges: start-goal, point-to-circle tangents (2 a circle) and circle-to-circle
+  bitangents (4 a pair), kept when the line supports the footprints it touches (it
+  does not cut into them) and no footprint comes closer than its radius (exact,
+  vectorised: every segment against every nearby polygon at once);
+- arc edges: along each corner circle, in each sense, from each tangent point to the
+  next, kept when the arc lies on the footprint's boundary (within the corner's angle)
+  and meets no other footprint (exact arc-polygon distance).
+
+A* over that graph (the straight distance as the heuristic) gives the shortest route,
+tangent-continuous by construction (a segment leaves a circle along the circle's
+tangent).  Footprints are planned slightly grown (:data:`MARGIN` of their radius) so
+that the Bézier form of the route, whose arcs are approximations, keeps the clearance:
+see :mod:`.certify`.
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import geometry2d as g2
+from .shapes import Footprint
+
+Array = NDArray[np.float64]
+
+#: Relative growth of the footprints for planning: the route's length grows by at most
+#: this fraction of the arcs' length; the Bézier arcs' certificate needs room to hold.
+MARGIN = 1e-5
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One piece of a line-and-arc route on the ground.
+
+    A line from ``start`` to ``end`` (``circle`` is -1), or an arc of the circle
+    ``(centre, radius)`` from angle ``angle0`` turning by ``turn`` radians (positive
+    counter-clockwise) from ``start`` to ``end``.
+    """
+
+    start: Array
+    end: Array
+    circle: int = -1
+    centre: Array | None = None
+    radius: float = 0.0
+    angle0: float = 0.0
+    turn: float = 0.0
+
+    @property
+    def length(self) -> float:
+        if self.circle < 0:
+            return float(np.linalg.norm(self.end - self.start))
+        return abs(self.turn) * self.radius
+
+
+@dataclass
+class _Circles:
+    centre: Array  # (N, 2)
+    radius: Array  # (N,) planning radius
+    owner: Array  # (N,) footprint index
+    wedge0: Array  # (N,) ccw start angle of the corner's boundary arc
+    wedge: Array  # (N,) its angular extent (2 pi for a disc)
+
+
+def _padded(footprints: list[Footprint]) -> tuple[Array, Array]:
+    k = np.array([len(f.vertices) for f in footprints], int)
+    kmax = int(k.max()) if len(k) else 1
+    verts = np.zeros((len(footprints), kmax, 2))
+    for i, f in enumerate(footprints):
+        verts[i, : k[i]] = f.vertices
+        verts[i, k[i]:] = f.vertices[-1]
+    return verts, k
+
+
+def _circles(footprints: list[Footprint], scale: float) -> _Circles:
+    cs, rs, owners, w0, ws = [], [], [], [], []
+    for j, f in enumerate(footprints):
+        v = f.vertices
+        rho = f.rho * (1 + MARGIN) + 1e-9 * scale
+        k = len(v)
+        for i in range(k):
+            cs.append(v[i])
+            rs.append(rho)
+            owners.append(j)
+            if k == 1:
+                w0.append(0.0)
+                ws.append(g2.TAU)
+                continue
+            e_in = v[i] - v[i - 1]
+            e_out = v[(i + 1) % k] - v[i]
+            a_in = np.arctan2(-e_in[0], e_in[1])  # outward normal (e_y, -e_x) of a ccw polygon
+            a_out = np.arctan2(-e_out[0], e_out[1])
+            w0.append(a_in)
+            ws.append(float(np.mod(a_out - a_in, g2.TAU)) if k > 2 else np.pi)
+    return _Circles(np.array(cs, float).reshape(-1, 2), np.array(rs, float), np.array(owners, int),
+                    np.array(w0, float), np.array(ws, float))
+
+
+def _rot(u: Array, ang: Array) -> Array:
+    c, s = np.cos(ang), np.sin(ang)
+    return np.stack([c * u[..., 0] - s * u[..., 1], s * u[..., 0] + c * u[..., 1]], -1)
+
+
+def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Array, Array]:
+    """Every tangent segment: endpoints (S, 2) x 2 and their circles (-1 - point index)."""
+    p0s, p1s, i0s, i1s = [], [], [], []
+    n_p = len(points)
+    for a in range(n_p):  # point to point
+        for b in range(a + 1, n_p):
+            p0s.append(points[a:a + 1])
+            p1s.append(points[b:b + 1])
+            i0s.append(np.array([-1 - a]))
+            i1s.append(np.array([-1 - b]))
+    n = len(circ.radius)
+    if n:
+        for a in range(n_p):  # point to circle, both tangents
+            v = points[a] - circ.centre
+            d = np.linalg.norm(v, axis=-1)
+            ok = d > circ.radius
+            beta = np.arccos(np.clip(circ.radius[ok] / d[ok], -1, 1))
+            u = v[ok] / d[ok, None]
+            for sgn in (1.0, -1.0):
+                t = circ.centre[ok] + circ.radius[ok, None] * _rot(u, sgn * beta)
+                p0s.append(np.repeat(points[a:a + 1], len(t), 0))
+                p1s.append(t)
+                i0s.append(np.full(len(t), -1 - a))
+                i1s.append(np.flatnonzero(ok))
+        ia, ib = np.triu_indices(n, 1)
+        c1, c2, r1, r2 = circ.centre[ia], circ.centre[ib], circ.radius[ia], circ.radius[ib]
+        dv = c2 - c1
+        d = np.linalg.norm(dv, axis=-1)
+        u = dv / np.where(d > 0, d, 1.0)[:, None]
+        for inner in (False, True):
+            cosa = ((r1 + r2) if inner else (r1 - r2)) / np.where(d > 0, d, 1.0)
+            ok = (d > 0) & (np.abs(cosa) < 1)
+            alpha = np.arccos(np.clip(cosa[ok], -1, 1))
+            for sgn in (1.0, -1.0):
+                nrm = _rot(u[ok], sgn * alpha)
+                t1 = c1[ok] + r1[ok, None] * nrm
+                t2 = c2[ok] + (-1 if inner else 1) * r2[ok, None] * nrm
+                p0s.append(t1)
+                p1s.append(t2)
+                i0s.append(ia[ok])
+                i1s.append(ib[ok])
+    return (np.concatenate(p0s), np.concatenate(p1s), np.concatenate(i0s), np.concatenate(i1s))
+
+
+def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, count: Array, tol: float) -> Array:
+    """Whether the line through ``p`` (on circle ``idx``) towards ``q`` keeps its own
+    footprint on one side (the polygon's vertices no further out than the corner)."""
+    ok = np.ones(len(p), bool)
+    on = idx >= 0
+    if not on.any():
+        return ok
+    c = circ.centre[idx[on]]
+    nrm = p[on] - c
+    nrm /= np.linalg.norm(nrm, axis=-1, keepdims=True)
+    w = verts[circ.owner[idx[on]]]  # (s, K, 2)
+    ok[on] = (np.einsum("skj,sj->sk", w - c[:, None, :], nrm) <= tol).all(axis=-1)
+    return ok
+
+
+def _clear(p0: Array, p1: Array, fp_verts: Array, fp_count: Array, fp_rho: Array,
+           bound_c: Array, bound_r: Array, tol: float, chunk: int = 4096) -> Array:
+    """Whether each segment stays at least ``rho`` from every footprint (within ``tol``)."""
+    out = np.ones(len(p0), bool)
+    if not len(fp_rho):
+        return out
+    for s in range(0, len(p0), chunk):
+        a, b = p0[s:s + chunk], p1[s:s + chunk]
+        near = g2.point_segment(bound_c[None], a[:, None], b[:, None]) < bound_r[None] + fp_rho[None]
+        si, oi = np.nonzero(near)
+        if not len(si):
+            continue
+        d = g2.segment_polygon(a[si], b[si], fp_verts[oi], fp_count[oi])
+        bad = d < fp_rho[oi] - tol
+        blocked = np.zeros(len(a), bool)
+        blocked[si[bad]] = True
+        out[s:s + chunk] = ~blocked
+    return out
+
+
+def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[list[Piece], float] | None:
+    """The shortest route from ``points[0]`` to ``points[1]`` avoiding the footprints.
+
+    Parameters
+    ----------
+    points : ndarray, shape (2, 2)
+        Start and goal, outside every footprint.
+    footprints : list of Footprint
+
+    Returns
+    -------
+    (pieces, length) or None
+        The route as lines and arcs (planned around footprints grown by
+        :data:`MARGIN`), and its length; None when the goal cannot be reached.
+    """
+    pts = np.asarray(points, float)
+    allv = np.concatenate([pts] + [f.vertices for f in footprints]) if footprints else pts
+    scale = float(np.abs(allv).max() + 1.0)
+    tol = 1e-9 * scale
+    circ = _circles(footprints, scale)
+    verts, count = _padded(footprints) if footprints else (np.zeros((0, 1, 2)), np.zeros(0, int))
+    rho = np.array([f.rho * (1 + MARGIN) + 1e-9 * scale for f in footprints], float)
+    bc = np.array([f.vertices.mean(axis=0) for f in footprints]).reshape(-1, 2)
+    br = np.array([np.linalg.norm(f.vertices - f.vertices.mean(axis=0), axis=-1).max() for f in footprints])
+
+    p0, p1, i0, i1 = _candidates(pts, circ)
+    keep = _supports(p0, i0, p1, circ, verts, count, tol) & _supports(p1, i1, p0, circ, verts, count, tol)
+    p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
+    keep = _clear(p0, p1, verts, count, rho - 2 * tol, bc, br, tol) if len(footprints) else np.ones(len(p0), bool)
+    p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
+    seg_len = np.linalg.norm(p1 - p0, axis=-1)
+
+    # nodes: (circle or point, x, y, sense); a segment gives two directed edges
+    direction = (p1 - p0) / np.where(seg_len > 0, seg_len, 1.0)[:, None]
+
+    def sense(p: Array, idx: Array, d: Array) -> Array:
+        s = np.zeros(len(p), int)
+        on = idx >= 0
+        s[on] = np.where(g2.cross(p[on] - circ.centre[idx[on]], d[on]) > 0, 1, -1)
+        return s
+
+    node_xy: list[Array] = []
+    node_circle: list[Array] = []
+    node_sense: list[Array] = []
+    m = len(p0)
+    # forward: p0 (departure, sense s0f) -> p1 (arrival, s1f); backward: p1 (dep, -s1f) -> p0 (arr, -s0f)
+    s0f, s1f = sense(p0, i0, direction), sense(p1, i1, direction)
+    node_xy = [p0, p1, p1, p0]
+    node_circle = [i0, i1, i1, i0]
+    node_sense = [s0f, s1f, -s1f, -s0f]
+    xy = np.concatenate(node_xy)
+    cid = np.concatenate(node_circle)
+    sen = np.concatenate(node_sense)
+    ids = np.arange(4 * m)
+    edges_from = [ids[:m], ids[2 * m:3 * m]]
+    edges_to = [ids[m:2 * m], ids[3 * m:]]
+    edges_w = [seg_len, seg_len]
+
+    # arc edges along each circle and sense, between consecutive tangent points
+    on = cid >= 0
+    if on.any():
+        idx_on = np.flatnonzero(on)
+        c = circ.centre[cid[idx_on]]
+        ang = np.arctan2(xy[idx_on, 1] - c[:, 1], xy[idx_on, 0] - c[:, 0])
+        key_ang = np.mod(ang * sen[idx_on], g2.TAU)  # increasing along the sense of travel
+        order = np.lexsort((key_ang, sen[idx_on], cid[idx_on]))
+        o = idx_on[order]
+        ka = key_ang[order]
+        grp = cid[o] * 2 + (sen[o] > 0)
+        starts = np.flatnonzero(np.r_[True, grp[1:] != grp[:-1]])
+        ends = np.r_[starts[1:], len(o)]
+        a_from, a_to, a_sweep = [], [], []
+        for s, e in zip(starts, ends):
+            if e - s < 2:
+                continue
+            nxt = np.r_[np.arange(s + 1, e), s]
+            a_from.append(o[s:e])
+            a_to.append(o[nxt])
+            a_sweep.append(np.mod(ka[nxt] - ka[s:e], g2.TAU))
+        if a_from:
+            af, at, sw = np.concatenate(a_from), np.concatenate(a_to), np.concatenate(a_sweep)
+            ci = cid[af]
+            sgn = sen[af]
+            cc = circ.centre[ci]
+            a_start = np.arctan2(xy[af, 1] - cc[:, 1], xy[af, 0] - cc[:, 0])
+            ccw_start = np.where(sgn > 0, a_start, a_start - sw)  # the arc as a ccw sweep
+            ok = np.mod(ccw_start - circ.wedge0[ci] + 1e-9, g2.TAU) + sw <= circ.wedge[ci] + 2e-9
+            ok |= circ.wedge[ci] >= g2.TAU
+            ok &= _arcs_clear(cc, circ.radius[ci], ccw_start, sw, circ.owner[ci], verts, count, rho, bc, br, tol)
+            edges_from.append(af[ok])
+            edges_to.append(at[ok])
+            edges_w.append(sw[ok] * circ.radius[ci[ok]])
+
+    ef, et, ew = np.concatenate(edges_from), np.concatenate(edges_to), np.concatenate(edges_w)
+    path = _astar(xy, ef, et, ew, start_nodes=np.flatnonzero(cid == -1), goal_nodes=np.flatnonzero(cid == -2),
+                  goal=pts[1])
+    if path is None:
+        return None
+    pieces: list[Piece] = []
+    for a, b, w in path:
+        if w <= 0:
+            continue
+        if cid[a] >= 0 and cid[a] == cid[b] and _is_arc(a, b, m):
+            ci = int(cid[a])
+            cc = circ.centre[ci]
+            a0 = float(np.arctan2(xy[a, 1] - cc[1], xy[a, 0] - cc[0]))
+            turn = float(sen[a]) * w / circ.radius[ci]
+            pieces.append(Piece(xy[a].copy(), xy[b].copy(), ci, cc.copy(), float(circ.radius[ci]), a0, turn))
+        else:
+            pieces.append(Piece(xy[a].copy(), xy[b].copy()))
+    return pieces, float(sum(p.length for p in pieces))
+
+
+def _is_arc(a: int, b: int, m: int) -> bool:
+    """Segment edges join node k (departure) to k + m; anything else is an arc."""
+    return not ((a < m and b == a + m) or (2 * m <= a < 3 * m and b == a + m))
+
+
+def _arcs_clear(c: Array, r: Array, start: Array, sweep: Array, owner: Array, verts: Array, count: Array,
+                rho: Array, bc: Array, br: Array, tol: float) -> Array:
+    """Whether each arc stays ``rho`` from every footprint but its own."""
+    out = np.ones(len(r), bool)
+    if not len(rho):
+        return out
+    near = np.linalg.norm(c[:, None] - bc[None], axis=-1) < r[:, None] + br[None] + rho[None]
+    near[np.arange(len(r)), owner] = False
+    ai, oi = np.nonzero(near)
+    if len(ai):
+        d = g2.arc_polygon(c[ai], r[ai], start[ai], sweep[ai], verts[oi], count[oi])
+        bad = d < rho[oi] - 2 * tol
+        out[ai[bad]] = False
+    return out
+
+
+def _astar(xy: Array, ef: Array, et: Array, ew: Array, start_nodes: Array, goal_nodes: Array,
+           goal: Array) -> list[tuple[int, int, float]] | None:
+    """A* from any start node to any goal node; the edges of the best path, in order."""
+    order = np.argsort(ef, kind="stable")
+    ef, et, ew = ef[order], et[order], ew[order]
+    first = np.searchsorted(ef, np.arange(len(xy) + 1))
+    h = np.linalg.norm(xy - goal, axis=-1)
+    best = np.full(len(xy), np.inf)
+    prev = np.full(len(xy), -1)
+    prev_w = np.zeros(len(xy))
+    heap: list[tuple[float, float, int]] = []
+    for s in start_nodes:
+        best[s] = 0.0
+        heapq.heappush(heap, (float(h[s]), 0.0, int(s)))
+    goals = set(int(g) for g in goal_nodes)
+    done = np.zeros(len(xy), bool)
+    while heap:
+        _, g, u = heapq.heappop(heap)
+        if done[u]:
+            continue
+        done[u] = True
+        if u in goals:
+            out = []
+            while prev[u] >= 0:
+                out.append((int(prev[u]), u, float(prev_w[u])))
+                u = int(prev[u])
+            return out[::-1]
+        for k in range(first[u], first[u + 1]):
+            v = int(et[k])
+            ng = g + float(ew[k])
+            if ng < best[v] - 1e-15:
+                best[v] = ng
+                prev[v] = u
+                prev_w[v] = float(ew[k])
+                heapq.heappush(heap, (ng + float(h[v]), ng, v))
+    return None
