@@ -102,9 +102,15 @@ def certify(ctrl: Array, verts: Array, count: Array, rho: Array) -> Certificate:
                        g2.point_segment(work[:, 2], work[:, 0], work[:, 3]))
         d = g2.segment_polygon(work[:, 0], work[:, 3], verts[oi], count[oi])
         lb = d - e - rho[oi]
+        # a point of the curve itself (a piece's end) inside a footprint: a real breach,
+        # whose depth is known exactly; no halving can prove otherwise
+        ends = np.minimum(g2.segment_polygon(work[:, 0], work[:, 0], verts[oi], count[oi]),
+                          g2.segment_polygon(work[:, 3], work[:, 3], verts[oi], count[oi])) - rho[oi]
+        breach = ends < 0
+        lb = np.where(breach, ends, lb)
         ok = lb >= 0
         last = depth == MAX_DEPTH
-        settled = ok | last
+        settled = ok | breach | last
         if settled.any():
             j = int(np.argmin(np.where(settled, lb, np.inf)))
             if lb[j] < best[0]:

@@ -142,8 +142,8 @@ def plan_ground(
     z0 = float(s3[2])
     notes: list[str] = []
     if g3[2] != z0:
-        notes.append(f"The goal is {g3[2] - z0:+.6g} above the start's plane: the route ends below/above "
-                     "it, on the plane.")
+        notes.append(f"The goal is {g3[2] - z0:+.6g} off the start's plane z = {z0:g}: the route ends on "
+                     "that plane, straight below or above it.")
         g3 = np.array([g3[0], g3[1], z0])
     straight = float(np.linalg.norm(g3 - s3))
     if straight == 0:
