@@ -39,6 +39,13 @@ Array = NDArray[np.float64]
 MARGIN = 1e-5
 
 
+def planning_radius(rho: float, scale: float) -> float:
+    """The radius footprints are planned with: ``rho`` grown by :data:`MARGIN` and by
+    4e-9 of the scene's scale, twice the tolerance of the tangency tests (so that a
+    segment accepted as touching still keeps ``rho``)."""
+    return rho * (1 + MARGIN) + 4e-9 * scale
+
+
 @dataclass(frozen=True)
 class Piece:
     """One piece of a line-and-arc route on the ground.
@@ -86,7 +93,7 @@ def _circles(footprints: list[Footprint], scale: float) -> _Circles:
     cs, rs, owners, w0, ws = [], [], [], [], []
     for j, f in enumerate(footprints):
         v = f.vertices
-        rho = f.rho * (1 + MARGIN) + 1e-9 * scale
+        rho = planning_radius(f.rho, scale)
         k = len(v)
         for i in range(k):
             cs.append(v[i])
@@ -206,19 +213,20 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
         :data:`MARGIN`), and its length; None when the goal cannot be reached.
     """
     pts = np.asarray(points, float)
-    allv = np.concatenate([pts] + [f.vertices for f in footprints]) if footprints else pts
-    scale = float(np.abs(allv).max() + 1.0)
+    # the size the tolerances are relative to: the start's and goal's (not the far
+    # obstacles', so that an obstacle away from the route changes nothing)
+    scale = float(np.abs(pts).max() + np.linalg.norm(pts[1] - pts[0]) + 1.0)
     tol = 1e-9 * scale
     circ = _circles(footprints, scale)
     verts, count = _padded(footprints) if footprints else (np.zeros((0, 1, 2)), np.zeros(0, int))
-    rho = np.array([f.rho * (1 + MARGIN) + 1e-9 * scale for f in footprints], float)
+    rho = np.array([planning_radius(f.rho, scale) for f in footprints], float)
     bc = np.array([f.vertices.mean(axis=0) for f in footprints]).reshape(-1, 2)
     br = np.array([np.linalg.norm(f.vertices - f.vertices.mean(axis=0), axis=-1).max() for f in footprints])
 
     p0, p1, i0, i1 = _candidates(pts, circ)
     keep = _supports(p0, i0, p1, circ, verts, count, tol) & _supports(p1, i1, p0, circ, verts, count, tol)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
-    keep = _clear(p0, p1, verts, count, rho - 2 * tol, bc, br, tol) if len(footprints) else np.ones(len(p0), bool)
+    keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if len(footprints) else np.ones(len(p0), bool)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
     seg_len = np.linalg.norm(p1 - p0, axis=-1)
 
@@ -278,7 +286,8 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
             ccw_start = np.where(sgn > 0, a_start, a_start - sw)  # the arc as a ccw sweep
             ok = np.mod(ccw_start - circ.wedge0[ci] + 1e-9, g2.TAU) + sw <= circ.wedge[ci] + 2e-9
             ok |= circ.wedge[ci] >= g2.TAU
-            ok &= _arcs_clear(cc, circ.radius[ci], ccw_start, sw, circ.owner[ci], verts, count, rho, bc, br, tol)
+            ok &= _arcs_clear(cc, circ.radius[ci], ccw_start, sw, circ.owner[ci], verts, count, rho, bc, br,
+                              2 * tol)
             edges_from.append(af[ok])
             edges_to.append(at[ok])
             edges_w.append(sw[ok] * circ.radius[ci[ok]])
@@ -319,7 +328,7 @@ def _arcs_clear(c: Array, r: Array, start: Array, sweep: Array, owner: Array, ve
     ai, oi = np.nonzero(near)
     if len(ai):
         d = g2.arc_polygon(c[ai], r[ai], start[ai], sweep[ai], verts[oi], count[oi])
-        bad = d < rho[oi] - 2 * tol
+        bad = d < rho[oi] - tol
         out[ai[bad]] = False
     return out
 
