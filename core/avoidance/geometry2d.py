@@ -62,6 +62,16 @@ def segment_polygon(p0: Array, p1: Array, verts: Array, count: Array) -> Array:
     return np.where(inside_polygon(p0, verts, count), 0.0, d)
 
 
+def segment_shape(p0: Array, p1: Array, verts: Array, count: Array) -> Array:
+    """:func:`segment_polygon` with the one-vertex polygons (discs' centres) done as the
+    cheaper point-segment distance.  p0, p1 (s, 2); verts (s, K, 2); count (s,) -> (s,)."""
+    d = point_segment(verts[:, 0], p0, p1)
+    poly = count > 1
+    if poly.any():
+        d[poly] = segment_polygon(p0[poly], p1[poly], verts[poly], count[poly])
+    return d
+
+
 def _in_sweep(angle: Array, start: Array, sweep: Array) -> Array:
     return np.mod(angle - start, TAU) <= sweep
 

@@ -162,6 +162,19 @@ def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Array, Arr
     return (np.concatenate(p0s), np.concatenate(p1s), np.concatenate(i0s), np.concatenate(i1s))
 
 
+#: Footprints tested first, nearest each end of a segment.
+NEAREST = 12
+
+
+def _nearest(points: Array, centres: Array, k: int) -> Array:
+    """Indices of the ``k`` centres nearest each point, shape (n, k)."""
+    out = np.empty((len(points), k), int)
+    for s in range(0, len(points), 512):
+        d = np.linalg.norm(points[s:s + 512, None] - centres[None], axis=-1)
+        out[s:s + 512] = np.argpartition(d, k - 1, axis=1)[:, :k] if k < len(centres) else np.arange(k)
+    return out
+
+
 def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, count: Array, tol: float) -> Array:
     """Whether the line through ``p`` (on circle ``idx``) towards ``q`` keeps its own
     footprint on one side (the polygon's vertices no further out than the corner)."""
@@ -189,7 +202,7 @@ def _clear(p0: Array, p1: Array, fp_verts: Array, fp_count: Array, fp_rho: Array
         si, oi = np.nonzero(near)
         if not len(si):
             continue
-        d = g2.segment_polygon(a[si], b[si], fp_verts[oi], fp_count[oi])
+        d = g2.segment_shape(a[si], b[si], fp_verts[oi], fp_count[oi])
         bad = d < fp_rho[oi] - tol
         blocked = np.zeros(len(a), bool)
         blocked[si[bad]] = True
@@ -226,6 +239,19 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     p0, p1, i0, i1 = _candidates(pts, circ)
     keep = _supports(p0, i0, p1, circ, verts, count, tol) & _supports(p1, i1, p0, circ, verts, count, tol)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
+    if footprints:
+        # most segments of a crowded field are blocked next to one of their ends: test the
+        # footprints nearest each end first, then the survivors against all
+        near = _nearest(np.concatenate([pts, circ.centre]), bc, min(NEAREST, len(footprints)))
+        ends = np.concatenate([np.where((i0 >= 0)[:, None], near[len(pts) + np.maximum(i0, 0)],
+                                        near[np.clip(-1 - i0, 0, len(pts) - 1)]),
+                               np.where((i1 >= 0)[:, None], near[len(pts) + np.maximum(i1, 0)],
+                                        near[np.clip(-1 - i1, 0, len(pts) - 1)])], axis=1)
+        width = ends.shape[1]
+        d = g2.segment_shape(np.repeat(p0, width, 0), np.repeat(p1, width, 0), verts[ends.ravel()],
+                             count[ends.ravel()]).reshape(-1, width)
+        keep = ~(d < rho[ends] - 2 * tol).any(axis=1)
+        p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
     keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if len(footprints) else np.ones(len(p0), bool)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
     seg_len = np.linalg.norm(p1 - p0, axis=-1)
@@ -323,9 +349,17 @@ def _arcs_clear(c: Array, r: Array, start: Array, sweep: Array, owner: Array, ve
     out = np.ones(len(r), bool)
     if not len(rho):
         return out
-    near = np.linalg.norm(c[:, None] - bc[None], axis=-1) < r[:, None] + br[None] + rho[None]
-    near[np.arange(len(r)), owner] = False
-    ai, oi = np.nonzero(near)
+    # the footprints near each circle once (arcs share circles), then expanded per arc
+    circles, which = np.unique(np.c_[c, r, owner], axis=0, return_inverse=True)
+    which = which.ravel()
+    near = np.linalg.norm(circles[:, None, :2] - bc[None], axis=-1) < circles[:, 2:3] + br[None] + rho[None]
+    near[np.arange(len(circles)), circles[:, 3].astype(int)] = False
+    ci, fi = np.nonzero(near)
+    first = np.searchsorted(ci, np.arange(len(circles) + 1))
+    per = (first[1:] - first[:-1])[which]
+    ai = np.repeat(np.arange(len(r)), per)
+    offs = np.arange(len(ai)) - np.repeat(np.cumsum(per) - per, per)
+    oi = fi[first[which][ai] + offs]
     if len(ai):
         d = g2.arc_polygon(c[ai], r[ai], start[ai], sweep[ai], verts[oi], count[oi])
         bad = d < rho[oi] - tol

@@ -29,6 +29,7 @@ CORE_LAYERS: list[set[str]] = [
     {"core.tracks"},
     {"core.smoothing"},
     {"core.surfaces"},
+    {"core.avoidance"},
     {"core.orientation"},
     {"core.motion"},
     {"core.requests"},
