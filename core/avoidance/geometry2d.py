@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
+Mask = NDArray[np.bool_]
 TAU = 2.0 * np.pi
 
 
@@ -40,7 +41,7 @@ def segment_segment(p0: Array, p1: Array, a: Array, b: Array) -> Array:
     return np.where(crossing, 0.0, d)
 
 
-def inside_polygon(p: Array, verts: Array, count: Array) -> Array:
+def inside_polygon(p: Array, verts: Array, count: Array) -> Mask:
     """Whether points lie in convex ccw polygons (boundary included).
 
     p (..., 2); verts (..., K, 2) padded; count (...) true vertex counts -> bool (...).
@@ -72,7 +73,7 @@ def segment_shape(p0: Array, p1: Array, verts: Array, count: Array) -> Array:
     return d
 
 
-def _in_sweep(angle: Array, start: Array, sweep: Array) -> Array:
+def _in_sweep(angle: Array, start: Array, sweep: Array) -> Mask:
     return np.mod(angle - start, TAU) <= sweep
 
 

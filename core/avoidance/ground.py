@@ -33,6 +33,8 @@ from . import geometry2d as g2
 from .shapes import Footprint
 
 Array = NDArray[np.float64]
+Mask = NDArray[np.bool_]
+Index = NDArray[np.intp]
 
 #: Relative growth of the footprints for planning: the route's length grows by at most
 #: this fraction of the arcs' length; the Bézier arcs' certificate needs room to hold.
@@ -175,7 +177,7 @@ def _nearest(points: Array, centres: Array, k: int) -> Array:
     return out
 
 
-def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, count: Array, tol: float) -> Array:
+def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, count: Array, tol: float) -> Mask:
     """Whether the line through ``p`` (on circle ``idx``) towards ``q`` keeps its own
     footprint on one side (the polygon's vertices no further out than the corner)."""
     ok = np.ones(len(p), bool)
@@ -191,7 +193,7 @@ def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, coun
 
 
 def _clear(p0: Array, p1: Array, fp_verts: Array, fp_count: Array, fp_rho: Array,
-           bound_c: Array, bound_r: Array, tol: float, chunk: int = 4096) -> Array:
+           bound_c: Array, bound_r: Array, tol: float, chunk: int = 4096) -> Mask:
     """Whether each segment stays at least ``rho`` from every footprint (within ``tol``)."""
     out = np.ones(len(p0), bool)
     if not len(fp_rho):
@@ -248,9 +250,11 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
                                np.where((i1 >= 0)[:, None], near[len(pts) + np.maximum(i1, 0)],
                                         near[np.clip(-1 - i1, 0, len(pts) - 1)])], axis=1)
         width = ends.shape[1]
-        d = g2.segment_shape(np.repeat(p0, width, 0), np.repeat(p1, width, 0), verts[ends.ravel()],
-                             count[ends.ravel()]).reshape(-1, width)
-        keep = ~(d < rho[ends] - 2 * tol).any(axis=1)
+        q0, q1, e = np.repeat(p0, width, 0), np.repeat(p1, width, 0), ends.ravel()
+        d = g2.point_segment(bc[e], q0, q1) - br[e]  # a lower bound: the bounding circle
+        close = d < rho[e]
+        d[close] = g2.segment_shape(q0[close], q1[close], verts[e[close]], count[e[close]])
+        keep = ~(d.reshape(-1, width) < rho[ends] - 2 * tol).any(axis=1)
         p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
     keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if len(footprints) else np.ones(len(p0), bool)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
@@ -344,7 +348,7 @@ def _is_arc(a: int, b: int, m: int) -> bool:
 
 
 def _arcs_clear(c: Array, r: Array, start: Array, sweep: Array, owner: Array, verts: Array, count: Array,
-                rho: Array, bc: Array, br: Array, tol: float) -> Array:
+                rho: Array, bc: Array, br: Array, tol: float) -> Mask:
     """Whether each arc stays ``rho`` from every footprint but its own."""
     out = np.ones(len(r), bool)
     if not len(rho):
@@ -367,7 +371,7 @@ def _arcs_clear(c: Array, r: Array, start: Array, sweep: Array, owner: Array, ve
     return out
 
 
-def _astar(xy: Array, ef: Array, et: Array, ew: Array, start_nodes: Array, goal_nodes: Array,
+def _astar(xy: Array, ef: Array, et: Array, ew: Array, start_nodes: Index, goal_nodes: Index,
            goal: Array) -> list[tuple[int, int, float]] | None:
     """A* from any start node to any goal node; the edges of the best path, in order."""
     order = np.argsort(ef, kind="stable")

@@ -54,7 +54,8 @@ def main() -> None:
         for kind in ("discs", "boxes", "mixed"):
             obs, s, g = field(n, kind, seed=n)
             try:
-                t, route = best_of(lambda: plan_ground(s, g, obs, clearance=CLEARANCE), 1 if n >= 1000 else 3)
+                t, route = best_of(lambda s=s, g=g, obs=obs: plan_ground(s, g, obs, clearance=CLEARANCE),
+                                   1 if n >= 1000 else 3)
             except NoRouteError:
                 print(f"{n:>9} {kind:>6}   no route")
                 continue

@@ -8,9 +8,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from disc_routes import shortest_route_among_discs
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from disc_routes import shortest_route_among_discs
 from strategies import examples
 
 from pathglide.core.avoidance import Box, InsideObstacleError, NoRouteError, Sphere, plan_ground

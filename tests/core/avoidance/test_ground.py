@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 from disc_routes import shortest_route_among_discs
 
-from pathglide.core.avoidance import Box, InsideObstacleError, NoRouteError, ObstacleError, Sphere, plan_ground
+from pathglide.core.avoidance import (
+    Box,
+    InsideObstacleError,
+    NoRouteError,
+    ObstacleError,
+    Sphere,
+    plan_ground,
+)
 from pathglide.core.avoidance.ground import MARGIN
 from pathglide.core.errors import InvalidParameterError, PathglideError
 
