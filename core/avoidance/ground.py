@@ -39,13 +39,16 @@ Index = NDArray[np.intp]
 #: Relative growth of the footprints for planning: the route's length grows by at most
 #: this fraction of the arcs' length; the Bézier arcs' certificate needs room to hold.
 MARGIN = 1e-5
+#: Tolerance of the tangency tests relative to the scene's size (the start's and goal's
+#: coordinates and distance): well above float64 rounding, well below any clearance.
+TOLERANCE = 1e-12
 
 
 def planning_radius(rho: float, scale: float) -> float:
     """The radius footprints are planned with: ``rho`` grown by :data:`MARGIN` and by
-    4e-9 of the scene's scale, twice the tolerance of the tangency tests (so that a
+    :data:`TOLERANCE` of the scene's scale, twice the tolerance of the tangency tests (so that a
     segment accepted as touching still keeps ``rho``)."""
-    return rho * (1 + MARGIN) + 4e-9 * scale
+    return rho * (1 + MARGIN) + 4 * TOLERANCE * scale
 
 
 @dataclass(frozen=True)
@@ -164,19 +167,6 @@ def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Array, Arr
     return (np.concatenate(p0s), np.concatenate(p1s), np.concatenate(i0s), np.concatenate(i1s))
 
 
-#: Footprints tested first, nearest each end of a segment.
-NEAREST = 12
-
-
-def _nearest(points: Array, centres: Array, k: int) -> Array:
-    """Indices of the ``k`` centres nearest each point, shape (n, k)."""
-    out = np.empty((len(points), k), int)
-    for s in range(0, len(points), 512):
-        d = np.linalg.norm(points[s:s + 512, None] - centres[None], axis=-1)
-        out[s:s + 512] = np.argpartition(d, k - 1, axis=1)[:, :k] if k < len(centres) else np.arange(k)
-    return out
-
-
 def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, count: Array, tol: float) -> Mask:
     """Whether the line through ``p`` (on circle ``idx``) towards ``q`` keeps its own
     footprint on one side (the polygon's vertices no further out than the corner)."""
@@ -193,22 +183,62 @@ def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, coun
 
 
 def _clear(p0: Array, p1: Array, fp_verts: Array, fp_count: Array, fp_rho: Array,
-           bound_c: Array, bound_r: Array, tol: float, chunk: int = 4096) -> Mask:
-    """Whether each segment stays at least ``rho`` from every footprint (within ``tol``)."""
-    out = np.ones(len(p0), bool)
-    if not len(fp_rho):
+           bound_c: Array, bound_r: Array, tol: float) -> Mask:
+    """Whether each segment stays at least ``rho`` from every footprint (within ``tol``).
+
+    The footprints are binned on a grid of cells of side ``h``, at least 1.16 times the
+    largest bounding radius ``R`` (centre to farthest point, ``rho`` included): a
+    footprint that reaches a segment has its centre within ``R`` of it, hence within
+    ``sqrt(R^2 + (h/2)^2) <= h`` of one of the segment's points spaced ``h`` apart, hence
+    in the 3 x 3 cells around that point.  Each segment is walked from both ends inwards,
+    one point a step, every segment at once, and dropped when a footprint blocks it: in
+    a crowded field most are blocked a few steps from an end.  The distances are exact.
+    """
+    n = len(p0)
+    out = np.ones(n, bool)
+    if not len(fp_rho) or not n:
         return out
-    for s in range(0, len(p0), chunk):
-        a, b = p0[s:s + chunk], p1[s:s + chunk]
-        near = g2.point_segment(bound_c[None], a[:, None], b[:, None]) < bound_r[None] + fp_rho[None]
-        si, oi = np.nonzero(near)
-        if not len(si):
-            continue
-        d = g2.segment_shape(a[si], b[si], fp_verts[oi], fp_count[oi])
-        bad = d < fp_rho[oi] - tol
-        blocked = np.zeros(len(a), bool)
-        blocked[si[bad]] = True
-        out[s:s + chunk] = ~blocked
+    reach = bound_r + fp_rho
+    lo, hi = bound_c.min(axis=0), bound_c.max(axis=0)
+    h = max(1.16 * float(reach.max()), float((hi - lo).max()) / max(np.sqrt(4.0 * len(reach)), 1.0), 1e-300)
+    origin = lo - h
+    dims = np.floor((hi - origin) / h).astype(int) + 2
+    cell = np.floor((bound_c - origin) / h).astype(int)
+    flat = cell[:, 0] * dims[1] + cell[:, 1]
+    order = np.argsort(flat, kind="stable")
+    per = np.bincount(flat, minlength=int(dims[0] * dims[1]))
+    width = int(per.max())
+    table = np.full((int(dims[0] * dims[1]), width), -1)
+    rank = np.arange(len(flat)) - np.repeat(np.cumsum(per) - per, per)
+    table[flat[order], rank] = order
+    offsets = np.array([(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)])
+
+    length = np.linalg.norm(p1 - p0, axis=-1)
+    samples = np.ceil(length / h).astype(int) + 1
+    active = np.arange(n)
+    step = 0
+    while len(active):
+        m = samples[active]
+        live = step < m
+        active = active[live]
+        if not len(active):
+            break
+        m = m[live]
+        j = np.where(step % 2 == 0, step // 2, m - 1 - step // 2)  # from both ends inwards
+        t = (j / np.maximum(m - 1, 1))[:, None]
+        q = p0[active] + t * (p1[active] - p0[active])
+        c = np.clip(np.floor((q - origin) / h).astype(int)[:, None, :] + offsets[None], 0, dims - 1)
+        cand = table[c[..., 0] * dims[1] + c[..., 1]].reshape(len(active), -1)  # (a, 9 width)
+        si, k = np.nonzero(cand >= 0)
+        oi = cand[si, k]
+        seg = active[si]
+        d = g2.point_segment(bound_c[oi], p0[seg], p1[seg]) - bound_r[oi]  # a lower bound first
+        close = d < fp_rho[oi]
+        d[close] = g2.segment_shape(p0[seg[close]], p1[seg[close]], fp_verts[oi[close]], fp_count[oi[close]])
+        blocked = np.unique(seg[d < fp_rho[oi] - tol])
+        out[blocked] = False
+        active = active[out[active]]
+        step += 1
     return out
 
 
@@ -231,7 +261,7 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     # the size the tolerances are relative to: the start's and goal's (not the far
     # obstacles', so that an obstacle away from the route changes nothing)
     scale = float(np.abs(pts).max() + np.linalg.norm(pts[1] - pts[0]) + 1.0)
-    tol = 1e-9 * scale
+    tol = TOLERANCE * scale
     circ = _circles(footprints, scale)
     verts, count = _padded(footprints) if footprints else (np.zeros((0, 1, 2)), np.zeros(0, int))
     rho = np.array([planning_radius(f.rho, scale) for f in footprints], float)
@@ -241,22 +271,7 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     p0, p1, i0, i1 = _candidates(pts, circ)
     keep = _supports(p0, i0, p1, circ, verts, count, tol) & _supports(p1, i1, p0, circ, verts, count, tol)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
-    if footprints:
-        # most segments of a crowded field are blocked next to one of their ends: test the
-        # footprints nearest each end first, then the survivors against all
-        near = _nearest(np.concatenate([pts, circ.centre]), bc, min(NEAREST, len(footprints)))
-        ends = np.concatenate([np.where((i0 >= 0)[:, None], near[len(pts) + np.maximum(i0, 0)],
-                                        near[np.clip(-1 - i0, 0, len(pts) - 1)]),
-                               np.where((i1 >= 0)[:, None], near[len(pts) + np.maximum(i1, 0)],
-                                        near[np.clip(-1 - i1, 0, len(pts) - 1)])], axis=1)
-        width = ends.shape[1]
-        q0, q1, e = np.repeat(p0, width, 0), np.repeat(p1, width, 0), ends.ravel()
-        d = g2.point_segment(bc[e], q0, q1) - br[e]  # a lower bound: the bounding circle
-        close = d < rho[e]
-        d[close] = g2.segment_shape(q0[close], q1[close], verts[e[close]], count[e[close]])
-        keep = ~(d.reshape(-1, width) < rho[ends] - 2 * tol).any(axis=1)
-        p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
-    keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if len(footprints) else np.ones(len(p0), bool)
+    keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if footprints else np.ones(len(p0), bool)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
     seg_len = np.linalg.norm(p1 - p0, axis=-1)
 

@@ -19,7 +19,7 @@ from ..errors import InvalidParameterError
 from ..paths.bezier import BezierPath
 from .certify import Certificate, bezier_controls, certify
 from .errors import InsideObstacleError, NoRouteError, ObstacleError
-from .ground import MARGIN, Piece, _padded, shortest_ground_route
+from .ground import MARGIN, TOLERANCE, Piece, _padded, shortest_ground_route
 from .shapes import Box, Footprint, Obstacle, Sphere
 
 Array = NDArray[np.float64]
@@ -158,7 +158,7 @@ def plan_ground(
     for name, p in (("start", s3), ("goal", g3)):
         for f in footprints:
             sd = float(f.signed_distance(p[:2]))
-            if sd < -1e-9 * scale:
+            if sd < -TOLERANCE * scale:
                 depth = -sd
                 raise InsideObstacleError(
                     f"The `{name}` is inside {_label(obstacles, f.source)} grown by {growth:g} "

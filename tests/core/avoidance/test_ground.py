@@ -174,3 +174,36 @@ def test_goal_off_the_plane_is_moved_onto_it_with_a_note():
     route = plan_ground([0, 0, 0], [10, 0, 2], [])
     assert np.allclose(route.path.control[-1, 3], [10, 0, 0])
     assert any("+2 off the start's plane z = 0" in n for n in route.notes)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"start": "here"}, "start"),
+        ({"start": [0, np.inf, 0]}, "start"),
+        ({"goal": [1j, 0, 0]}, "goal"),
+        ({"clearance": "wide"}, "clearance"),
+        ({"clearance": [0.1, 0.2]}, "clearance"),
+        ({"radius": None}, "radius"),
+    ],
+)
+def test_wrong_types_are_refused_by_name(kwargs, name):
+    args = {"start": [0, 0, 0], "goal": [10, 0, 0], "obstacles": [Sphere([5, 3, 0], 1)]} | kwargs
+    with pytest.raises(PathglideError, match=f"`{name}`") as e:
+        plan_ground(**args)
+    assert e.value.parameter == name
+
+
+@pytest.mark.parametrize(("scale", "offset"), [(1e-4, 0.0), (1e-4, 10.0), (1.0, 0.0), (1e4, 0.0), (1.0, 1e5),
+                                               (1e4, 1e5)])
+def test_one_disc_at_any_scale_and_offset(scale, offset):
+    # the tolerances are 1e-12 of the coordinates' size: an obstacle 1e-4 across 1e5
+    # from the origin is below what they resolve (see docs/avoidance.md)
+    d, big = 5.0 * scale, 1.5 * scale
+    o = np.array([offset, -offset, 0.0])
+    route = plan_ground(o, o + [10 * scale, 0, 0], [Sphere(o + [5 * scale, 0, 0], 1.0 * scale)],
+                        clearance=0.5 * scale)
+    exact = 2 * math.sqrt(d * d - big * big) + big * (math.pi - 2 * math.acos(big / d))
+    assert route.length == pytest.approx(exact, rel=REL)
+    assert route.certificate.margin >= 0
+    assert route.min_clearance >= 0.5 * scale
