@@ -6,13 +6,15 @@
 - :mod:`.ground` -- the exact shortest line-and-arc route among footprints (a tangent
   visibility graph);
 - :mod:`.certify` -- the route as G1 cubic Béziers and a proof of its clearance;
-- :mod:`.planner` -- :func:`plan_ground`, the entry point;
+- :mod:`.planner` -- :func:`plan_ground`, the entry point on the ground;
+- :mod:`.space` -- :func:`plan_space`, a first (not yet shortest) planner in free 3D;
 - :mod:`.errors` -- what can go wrong, naming the obstacle or parameter.
 """
 
 from .errors import InsideObstacleError, NoRouteError, ObstacleError
 from .planner import GroundRoute, plan_ground
 from .shapes import Box, Footprint, Sphere
+from .space import SpaceRoute, plan_space
 
 __all__ = ["Box", "Footprint", "GroundRoute", "InsideObstacleError", "NoRouteError", "ObstacleError",
-           "Sphere", "plan_ground"]
+           "SpaceRoute", "Sphere", "plan_ground", "plan_space"]
