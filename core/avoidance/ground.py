@@ -123,9 +123,12 @@ def _rot(u: Array, ang: Array) -> Array:
     return np.stack([c * u[..., 0] - s * u[..., 1], s * u[..., 0] + c * u[..., 1]], -1)
 
 
-def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Array, Array]:
+def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Index, Index]:
     """Every tangent segment: endpoints (S, 2) x 2 and their circles (-1 - point index)."""
-    p0s, p1s, i0s, i1s = [], [], [], []
+    p0s: list[Array] = []
+    p1s: list[Array] = []
+    i0s: list[Index] = []
+    i1s: list[Index] = []
     n_p = len(points)
     for a in range(n_p):  # point to point
         for b in range(a + 1, n_p):
@@ -167,18 +170,19 @@ def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Array, Arr
     return (np.concatenate(p0s), np.concatenate(p1s), np.concatenate(i0s), np.concatenate(i1s))
 
 
-def _supports(p: Array, idx: Array, q: Array, circ: _Circles, verts: Array, count: Array, tol: float) -> Mask:
-    """Whether the line through ``p`` (on circle ``idx``) towards ``q`` keeps its own
-    footprint on one side (the polygon's vertices no further out than the corner)."""
+def _supports(p: Array, idx: Index, circ: _Circles) -> Mask:
+    """Whether the tangent line at ``p`` (on circle ``idx``; points always pass) keeps
+    its own footprint on one side: a line supports a convex polygon at a corner exactly
+    when its outward normal lies in the corner's normal cone, the wedge of the corner's
+    boundary arc."""
     ok = np.ones(len(p), bool)
-    on = idx >= 0
-    if not on.any():
+    on = np.flatnonzero(idx >= 0)
+    if not len(on):
         return ok
-    c = circ.centre[idx[on]]
-    nrm = p[on] - c
-    nrm /= np.linalg.norm(nrm, axis=-1, keepdims=True)
-    w = verts[circ.owner[idx[on]]]  # (s, K, 2)
-    ok[on] = (np.einsum("skj,sj->sk", w - c[:, None, :], nrm) <= tol).all(axis=-1)
+    ci = idx[on]
+    nrm = p[on] - circ.centre[ci]
+    ang = np.arctan2(nrm[:, 1], nrm[:, 0])
+    ok[on] = (circ.wedge[ci] >= g2.TAU) | (np.mod(ang - circ.wedge0[ci] + 1e-9, g2.TAU) <= circ.wedge[ci] + 2e-9)
     return ok
 
 
@@ -269,7 +273,7 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     br = np.array([np.linalg.norm(f.vertices - f.vertices.mean(axis=0), axis=-1).max() for f in footprints])
 
     p0, p1, i0, i1 = _candidates(pts, circ)
-    keep = _supports(p0, i0, p1, circ, verts, count, tol) & _supports(p1, i1, p0, circ, verts, count, tol)
+    keep = _supports(p0, i0, circ) & _supports(p1, i1, circ)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
     keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if footprints else np.ones(len(p0), bool)
     p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
@@ -278,15 +282,12 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     # nodes: (circle or point, x, y, sense); a segment gives two directed edges
     direction = (p1 - p0) / np.where(seg_len > 0, seg_len, 1.0)[:, None]
 
-    def sense(p: Array, idx: Array, d: Array) -> Array:
-        s = np.zeros(len(p), int)
+    def sense(p: Array, idx: Index, d: Array) -> Index:
+        s = np.zeros(len(p), np.intp)
         on = idx >= 0
         s[on] = np.where(g2.cross(p[on] - circ.centre[idx[on]], d[on]) > 0, 1, -1)
         return s
 
-    node_xy: list[Array] = []
-    node_circle: list[Array] = []
-    node_sense: list[Array] = []
     m = len(p0)
     # forward: p0 (departure, sense s0f) -> p1 (arrival, s1f); backward: p1 (dep, -s1f) -> p0 (arr, -s0f)
     s0f, s1f = sense(p0, i0, direction), sense(p1, i1, direction)
