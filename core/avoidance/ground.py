@@ -94,11 +94,11 @@ def _padded(footprints: list[Footprint]) -> tuple[Array, Array]:
     return verts, k
 
 
-def _circles(footprints: list[Footprint], scale: float) -> _Circles:
+def _circles(footprints: list[Footprint], radii: Array) -> _Circles:
     cs, rs, owners, w0, ws = [], [], [], [], []
     for j, f in enumerate(footprints):
         v = f.vertices
-        rho = planning_radius(f.rho, scale)
+        rho = float(radii[j])
         k = len(v)
         for i in range(k):
             cs.append(v[i])
@@ -141,7 +141,7 @@ def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Index, Ind
         for a in range(n_p):  # point to circle, both tangents
             v = points[a] - circ.centre
             d = np.linalg.norm(v, axis=-1)
-            ok = d > circ.radius
+            ok = d >= circ.radius  # a point on a circle is its own tangent point
             beta = np.arccos(np.clip(circ.radius[ok] / d[ok], -1, 1))
             u = v[ok] / d[ok, None]
             for sgn in (1.0, -1.0):
@@ -266,9 +266,15 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     # obstacles', so that an obstacle away from the route changes nothing)
     scale = float(np.abs(pts).max() + np.linalg.norm(pts[1] - pts[0]) + 1.0)
     tol = TOLERANCE * scale
-    circ = _circles(footprints, scale)
     verts, count = _padded(footprints) if footprints else (np.zeros((0, 1, 2)), np.zeros(0, int))
     rho = np.array([planning_radius(f.rho, scale) for f in footprints], float)
+    # a start or goal between a footprint and its planning radius (outside the one, inside
+    # the other) keeps half its room: that footprint is planned closer
+    for f_i, f in enumerate(footprints):
+        room = float(g2.point_segment(pts[:, None], f.vertices, np.roll(f.vertices, -1, axis=0)).min())
+        if room < rho[f_i] + tol:
+            rho[f_i] = min(rho[f_i], f.rho + (room - f.rho) / 2)
+    circ = _circles(footprints, rho)
     bc = np.array([f.vertices.mean(axis=0) for f in footprints]).reshape(-1, 2)
     br = np.array([np.linalg.norm(f.vertices - f.vertices.mean(axis=0), axis=-1).max() for f in footprints])
 
@@ -290,7 +296,17 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
 
     m = len(p0)
     # forward: p0 (departure, sense s0f) -> p1 (arrival, s1f); backward: p1 (dep, -s1f) -> p0 (arr, -s0f)
+    # a point on a circle (a zero-length tangent) joins the circle in both senses
+    zero = np.flatnonzero(seg_len == 0)
+    p0, p1, i0, i1 = (np.concatenate([a, a[zero]]) for a in (p0, p1, i0, i1))
+    seg_len, direction = np.concatenate([seg_len, seg_len[zero]]), np.concatenate([direction, direction[zero]])
+    m = len(p0)
     s0f, s1f = sense(p0, i0, direction), sense(p1, i1, direction)
+    if len(zero):
+        both = np.r_[np.ones(len(zero), np.intp), -np.ones(len(zero), np.intp)]
+        at = np.r_[zero, m - len(zero) + np.arange(len(zero))]
+        s0f[at] = np.where(i0[at] >= 0, both, 0)
+        s1f[at] = np.where(i1[at] >= 0, both, 0)
     node_xy = [p0, p1, p1, p0]
     node_circle = [i0, i1, i1, i0]
     node_sense = [s0f, s1f, -s1f, -s0f]

@@ -207,3 +207,19 @@ def test_one_disc_at_any_scale_and_offset(scale, offset):
     assert route.length == pytest.approx(exact, rel=REL)
     assert route.certificate.margin >= 0
     assert route.min_clearance >= 0.5 * scale
+
+
+@pytest.mark.parametrize("eps", [1e-6, 1e-10, 0.0])
+def test_start_or_goal_on_the_grown_boundary(eps):
+    # closer than the planning margin: the footprint is planned closer there
+    ob = [Sphere([0, 0, 0], 1.0)]
+    away = plan_ground([1.5 * (1 + eps), 0, 0], [10, 0, 0], ob, clearance=0.5)
+    assert away.length == pytest.approx(10 - 1.5 * (1 + eps), rel=1e-12)
+    assert away.certificate.margin >= 0
+    past = plan_ground([-5, 0, 0], [0, 1.5 * (1 + eps), 0], ob, clearance=0.5)
+    exact = math.sqrt(25 - 1.5**2) + 1.5 * (math.pi / 2 - math.acos(1.5 / 5))
+    assert past.length == pytest.approx(exact, rel=REL)
+    # a goal exactly on the boundary: the curve touches it there, the bound meets
+    # rounding (a few ulps) at the contact
+    assert past.certificate.margin >= (0 if eps else -1e-14)
+    assert dense_clearance(past, ob) >= 0.5 - 1e-12
