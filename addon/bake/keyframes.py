@@ -332,9 +332,13 @@ def take_back(
     end: float,
     held: Sequence[dict],
     group: str = TRANSFORM_GROUP,
+    free: Sequence[tuple[float, float]] = (),
 ) -> int:
     """Undo a bake's keys: remove keys within ``[start, end]`` on ``paths``, put the
     held keys back exactly, and drop curves left empty.
+
+    Keys within ``free`` (segments whose handles the bake let follow its keys: a
+    blended join) take their automatic handles again from the neighbours left.
 
     Returns
     -------
@@ -360,7 +364,7 @@ def take_back(
         elif entry is not None:
             _update_keeping_all_handles(fc)
         else:
-            update_keeping_handles(fc, start, end)
+            update_keeping_handles(fc, start, end, free)
     return removed
 
 

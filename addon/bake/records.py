@@ -20,7 +20,7 @@ from .. import compat
 from ..settings.properties import settings_of
 from . import keyframes
 from .bone import restore_bone
-from .segments import Segment, adopt_legacy, remove_segment, segment_matches, segments_of, where_now
+from .segments import Segment, adopt_legacy, freed_by, remove_segment, segment_matches, segments_of, where_now
 
 
 def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None, bone: str | None = None) -> list[str]:
@@ -119,7 +119,7 @@ def _clear(obj: bpy.types.Object, seg: Segment) -> None:
     rec = settings.record
     action = compat.assigned_action(obj)
     group = seg.bone or keyframes.TRANSFORM_GROUP
-    keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held(), group)
+    keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held(), group, freed_by(obj, seg))
     drop_action = remove_segment(obj, seg)
     if drop_action and action is not None and compat.action_is_empty(action):
         compat.unassign_action(obj)

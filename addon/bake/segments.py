@@ -323,6 +323,16 @@ def _find(obj: bpy.types.Object, seg: Segment) -> int:
     raise KeyError(f"{obj.name!r} has no segment on frames {seg.frames}")
 
 
+def freed_by(obj: bpy.types.Object, seg: Segment) -> list[tuple[float, float]]:
+    """The frames of the other segments whose keys took their automatic handles from
+    ``seg``'s (a blended join, see the write); when ``seg`` goes they take them from
+    the neighbours left, as they had before it was baked."""
+    if not seg.options_json or json.loads(seg.options_json).get("join") != "blend":
+        return []
+    return [(float(s.frame_start), float(s.frame_end)) for s in segments_of(obj)
+            if s.bone == seg.bone and s.key != seg.key and segment_matches(obj, s)]
+
+
 def give_way(obj: bpy.types.Object, plan: SegmentPlan) -> bool:
     """Take back the segments a new bake replaces, and the shared frames of those it trims.
 
@@ -333,7 +343,7 @@ def give_way(obj: bpy.types.Object, plan: SegmentPlan) -> bool:
     """
     created = False
     for seg in plan.replaced:
-        keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held())
+        keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held(), free=freed_by(obj, seg))
         i = _find(obj, seg)
         created |= bool(_items(obj)[i].created_action)
         _items(obj).remove(i)

@@ -148,6 +148,24 @@ def test_clearing_one_segment_leaves_the_other_exactly():
     assert not car.pathglide.record.is_baked and tuple(car.location) == (0.0, 0.0, 0.0)
 
 
+@pytest.mark.parametrize("then", ["clear", "replace with keep"])
+def test_a_blended_segment_gone_gives_the_earlier_one_back_exactly(then):
+    # A blend lets road A's last key take its handles from road B's first; when the
+    # blended segment goes (cleared, or replaced by a bake that does not blend), road A
+    # is as it was baked, handles and all.
+    a, b, car = roads()
+    pathglide.bake(car, a, frames=(1, 80), timing="constant")
+    car_a = key_state(car)
+    pathglide.bake(car, b, frames=(81, 160), timing="constant", join="blend")
+    assert within(key_state(car), 1, 80) != car_a  # the blend did free road A's last key
+    if then == "clear":
+        pathglide.clear_bake(car, frame=120)
+        assert key_state(car) == car_a
+    else:
+        pathglide.bake(car, b, frames=(81, 160), timing="constant")
+        assert within(key_state(car), 1, 80) == within(car_a, 1, 80)
+
+
 def test_clearing_the_first_segment_leaves_the_second_exactly_and_all_clears_both():
     a, b, car, _ = bake_two_roads()
     car_b = within(key_state(car), 81, 160)
@@ -326,7 +344,10 @@ def test_the_users_keys_a_segment_held_come_back_when_it_is_cleared():
 
 # ---------------------------------------------------------------------------- the file
 def test_segments_survive_save_and_reopen(tmp_path):
-    a, b, car, _ = bake_two_roads(join="blend")
+    a, b, car = roads()
+    pathglide.bake(car, a, frames=(1, 80), timing="constant")
+    car_a = key_state(car)  # as road A was baked, before the blend freed its last key
+    pathglide.bake(car, b, frames=(81, 160), timing="constant", join="blend")
     before = [(s.frames, s.path, s.channels, s.options_json) for s in segments_of(car)]
     keys = key_state(car)
     out = tmp_path / "segments.blend"
@@ -336,7 +357,6 @@ def test_segments_survive_save_and_reopen(tmp_path):
     car = bpy.data.objects["Car"]
     assert [(s.frames, s.path, s.channels, s.options_json) for s in segments_of(car)] == before
     assert key_state(car) == keys
-    car_a = within(keys, 1, 80)
     pathglide.clear_bake(car, frame=81)
     assert key_state(car) == car_a
     pathglide.clear_bake(car)
