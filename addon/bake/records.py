@@ -52,13 +52,19 @@ def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None, bo
     ------
     InvalidParameterError
         An object is linked from a library, shares its action with another object,
-        or no longer uses the action and slot a segment went into; nothing is changed.
+        or none of the segments asked for is in the action and slot it uses now;
+        nothing is changed.  (Segments in another action are left while some are in
+        the current one.)
     """
     work = []
     for obj in objects:
         chosen = [s for s in segments_of(obj) if (frame is None or s.covers(frame)) and (bone is None or s.bone == bone)]
+        # Segments baked into another action (or slot) than the one assigned now keep
+        # their keys there: they are cleared once that action is assigned again.  Only
+        # when every chosen one is elsewhere is that an error (it says where).
+        here = [s for s in chosen if segment_matches(obj, s)]
         if chosen:
-            work.append((obj, chosen))
+            work.append((obj, here or chosen))
     return clear_segments(work)
 
 

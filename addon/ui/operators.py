@@ -197,7 +197,8 @@ class PATHGLIDE_OT_rebake_segment(bpy.types.Operator):
     bl_label = "Bake Segment Again"
     bl_description = (
         "Bake one segment of the active object again with the options it was baked with (its path, timing and "
-        "orientation as they are in the scene now), over the same frames; the other segments are kept"
+        "orientation as they are in the scene now), over the frames it was baked on; the other segments are kept "
+        "(a boundary frame a later segment took from it, it takes back, as any later bake does)"
     )
     bl_options = {"REGISTER", "UNDO"}
 

@@ -21,6 +21,7 @@ import pathglide
 from pathglide.addon.bake.segments import segments_of
 from pathglide.addon.cli import main
 from pathglide.addon.ui import operators, panels
+from pathglide.core.errors import InvalidParameterError
 
 import reference as ref
 import scenes
@@ -164,6 +165,28 @@ def test_a_blended_segment_gone_gives_the_earlier_one_back_exactly(then):
     else:
         pathglide.bake(car, b, frames=(81, 160), timing="constant")
         assert within(key_state(car), 1, 80) == within(car_a, 1, 80)
+
+
+def test_clear_bake_clears_the_segments_of_the_action_in_use_and_leaves_those_of_another():
+    a, _, car = roads()
+    pathglide.bake(car, a, frames=(1, 80), timing="constant")
+    first = car.animation_data.action
+    first.use_fake_user = True
+    first_keys = key_state(car)
+    car.animation_data.action = bpy.data.actions.new("Take2")
+    pathglide.bake(car, a, frames=(1, 80), timing="sine")
+    assert sorted(s.action_name for s in segments_of(car)) == sorted([first.name, "Take2"])
+    assert pathglide.clear_bake(car) == ["Car"]  # Take2's segment; the first action's stays
+    assert [s.action_name for s in segments_of(car)] == [first.name]
+    assert not [fc for fc in scenes.all_fcurves(car)]
+    car.animation_data.action = first
+    assert key_state(car) == first_keys
+    assert pathglide.clear_bake(car) == ["Car"] and not segments_of(car)
+    # With nothing of the chosen in the action assigned now, the error says where they are.
+    pathglide.bake(car, a, frames=(1, 80), timing="constant")
+    car.animation_data.action = bpy.data.actions.new("Take3")
+    with pytest.raises(InvalidParameterError, match=r"was baked into the action .* but now uses the action 'Take3'"):
+        pathglide.clear_bake(car)
 
 
 def test_clearing_the_first_segment_leaves_the_second_exactly_and_all_clears_both():
