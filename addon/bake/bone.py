@@ -21,7 +21,7 @@ different bones, and of the armature object itself, never touch each other.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 
 import bpy
 import numpy as np
@@ -32,12 +32,18 @@ from ...core.motion.bones import BoneError, BoneRest, basis_from_world, world_ma
 from ...core.motion.sampling import Motion
 from ...core.rotations.matrices import EULER_ORDERS
 from .. import compat
-from ..scene.arrays import as_array
-from ..scene.bones import BoneSpace, bone_paths, bone_rest, check_followable, find_pose_bone, parent_chain
+from ..scene import bones
+from ..scene.bones import (
+    BoneSpace,
+    Read,
+    bone_paths,
+    bone_rest,
+    check_followable,
+    find_pose_bone,
+    parent_chain,
+)
 from ..settings.properties import PATHGLIDE_PG_bone_static, settings_of
 from .keyframes import Channel
-
-Read = Callable[[], NDArray[np.float64]]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -89,30 +95,14 @@ def plan_bone(obj: bpy.types.Object, name: str) -> BonePlan:
     return BonePlan(name, pose_bone, bone_rest(pose_bone), tuple(b.name for b in parent_chain(pose_bone)))
 
 
-def _key(obj: bpy.types.Object, bone: str) -> tuple[str, str]:
-    return ("bone", f"{obj.name}\x00{bone}")
-
-
 def space_reads(obj: bpy.types.Object, bone: BonePlan) -> dict[tuple[str, str], Read]:
-    """What the frame loop reads for a bone: the armature's world matrix and the parent's pose.
-
-    The bone's own scale is kept as it is now (its channels are not keyed by the bake).
-    """
-    reads: dict[tuple[str, str], Read] = {("world", obj.name): lambda: as_array(obj.matrix_world)}
-    parent = bone.pose_bone.parent
-    if parent is not None:
-        reads[_key(obj, parent.name)] = lambda: as_array(parent.matrix)
-    return reads
+    """What the frame loop reads for a bone (:func:`~..scene.bones.space_reads`)."""
+    return bones.space_reads(obj, bone.pose_bone)
 
 
 def bone_space(obj: bpy.types.Object, bone: BonePlan, read: Mapping[tuple[str, str], NDArray[np.float64]]) -> BoneSpace:
     """The bone's space over the frames from what the loop read (see :func:`space_reads`)."""
-    parent = bone.pose_bone.parent
-    return BoneSpace(
-        read[("world", obj.name)],
-        read[_key(obj, parent.name)] if parent is not None else None,
-        as_array(bone.pose_bone.scale),
-    )
+    return bones.space_from(obj, bone.pose_bone, read)
 
 
 def rotation_mode(obj: bpy.types.Object, bone: BonePlan, quaternion: bool) -> str:

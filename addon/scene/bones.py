@@ -11,8 +11,8 @@ Using this from the bake
     check_followable(rig, pose_bone)                 # BoneError: constraints, IK, Rest Position
     rest = bone_rest(pose_bone)                      # core BoneRest
     space = sample_bone_space(scene, rig, pose_bone, frames)   # or in the bake's own loop:
-    #   worlds, poses, scales = transforms.bone_matrices_over_frames(
-    #       scene, [(rig, pose_bone.parent.name)], frames, objects=[rig, ...])
+    #   read = transforms.over_frames(scene, frames, {**space_reads(rig, pose_bone), ...})
+    #   space = space_from(rig, pose_bone, read)
     motion = basis_from_world(rest, world, space.armature_world, space.parent_pose, space.scale)
     paths = bone_paths(pose_bone.name)               # paths.location, paths.rotation_quaternion ...
 
@@ -25,7 +25,7 @@ needs the parent baked first, as for objects.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import cast
 
 import bpy
@@ -37,7 +37,7 @@ from ...core.errors import InvalidParameterError
 from ...core.motion.bones import BoneError, BoneMotion, BoneRest, basis_from_world
 from ...core.registry import did_you_mean
 from .arrays import as_array
-from .transforms import bone_matrices_over_frames
+from .transforms import over_frames
 
 
 @dataclasses.dataclass(frozen=True)
@@ -197,19 +197,45 @@ def check_followable(obj: bpy.types.Object, pose_bone: bpy.types.PoseBone) -> No
                 )
 
 
+#: What :func:`.transforms.over_frames` is given to read at each frame.
+Read = Callable[[], NDArray[np.float64]]
+
+
+def _pose_key(obj: bpy.types.Object, bone: str) -> tuple[str, str]:
+    return ("bone", f"{obj.name}\x00{bone}")
+
+
+def space_reads(obj: bpy.types.Object, pose_bone: bpy.types.PoseBone) -> dict[tuple[str, str], Read]:
+    """What a frame loop reads for a bone: the armature's world matrix and the parent's
+    pose (keys shared with other reads of the same bake, so each is read once a frame)."""
+    reads: dict[tuple[str, str], Read] = {("world", obj.name): lambda: as_array(obj.matrix_world)}
+    parent = pose_bone.parent
+    if parent is not None:
+        reads[_pose_key(obj, parent.name)] = lambda: as_array(parent.matrix)
+    return reads
+
+
+def space_from(
+    obj: bpy.types.Object, pose_bone: bpy.types.PoseBone, read: Mapping[tuple[str, str], NDArray[np.float64]]
+) -> BoneSpace:
+    """The bone's space over the frames from what the loop read (see :func:`space_reads`).
+
+    The bone's own scale is kept as it is now (a bake does not key it).
+    """
+    parent = pose_bone.parent
+    return BoneSpace(
+        read[("world", obj.name)],
+        read[_pose_key(obj, parent.name)] if parent is not None else None,
+        as_array(pose_bone.scale),
+    )
+
+
 def sample_bone_space(
     scene: bpy.types.Scene, obj: bpy.types.Object, pose_bone: bpy.types.PoseBone, frames: Sequence[float]
 ) -> BoneSpace:
-    """The armature's world matrices, the parent's pose matrices and the bone's scale
-    at each frame (one loop over the frames; the current frame is restored)."""
-    parent = pose_bone.parent
-    bones = [(obj, pose_bone.name)] + ([(obj, parent.name)] if parent is not None else [])
-    worlds, poses, scales = bone_matrices_over_frames(scene, bones, frames, objects=[obj])
-    return BoneSpace(
-        worlds[obj.name],
-        poses[(obj.name, parent.name)] if parent is not None else None,
-        scales[(obj.name, pose_bone.name)],
-    )
+    """What the bone inherits at each frame, in one loop over the frames (the current
+    frame is restored), as the bake reads it."""
+    return space_from(obj, pose_bone, over_frames(scene, frames, space_reads(obj, pose_bone)))
 
 
 def follow_world(

@@ -6,6 +6,7 @@ restored.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from typing import TypeVar, cast
 
@@ -97,14 +98,14 @@ def _matrix_reader(obj: bpy.types.Object, what: str) -> Callable[[], NDArray[np.
 
 def over_frames(
     scene: bpy.types.Scene,
-    frames: Iterable[int],
+    frames: Iterable[float],
     reads: Mapping[Key, Callable[[], NDArray[np.float64]]],
 ) -> dict[Key, NDArray[np.float64]]:
     """Values read at each frame, stacked, shape (F, ...) per key: one frame loop for all.
 
     Steps the scene through the frames (one depsgraph evaluation per frame for every
     read together) and restores the current frame afterwards.  Nothing is stepped
-    when there is nothing to read.
+    when there is nothing to read.  A frame with a fractional part is set as a sub-frame.
 
     Parameters
     ----------
@@ -119,7 +120,8 @@ def over_frames(
     original = (scene.frame_current, scene.frame_subframe)
     try:
         for f in frames:
-            scene.frame_set(int(f))
+            whole = math.floor(f)
+            scene.frame_set(int(whole), subframe=float(f - whole))
             for key, read in reads.items():
                 rows[key].append(read())
     finally:
@@ -157,55 +159,3 @@ def parent_space(obj: bpy.types.Object) -> NDArray[np.float64]:
         return as_array(obj.matrix_world) @ np.linalg.inv(basis)
     except np.linalg.LinAlgError:
         raise PathError(f"{obj.name!r} has a zero scale; its parent space is undefined.", "object") from None
-
-
-def bone_matrices_over_frames(
-    scene: bpy.types.Scene,
-    bones: Sequence[tuple[bpy.types.Object, str]],
-    frames: Iterable[float],
-    objects: Sequence[bpy.types.Object] = (),
-) -> tuple[dict[str, NDArray[np.float64]], dict[tuple[str, str], NDArray[np.float64]], dict[tuple[str, str], NDArray[np.float64]]]:
-    """Pose matrices of bones and world matrices of objects, in one loop over the frames.
-
-    One depsgraph evaluation per frame serves everything asked for; the current frame is
-    restored afterwards.  A frame with a fractional part is set as a sub-frame.
-
-    Parameters
-    ----------
-    bones : sequence of (armature object, bone name)
-        Pose bones that exist (see ``scene.bones.find_pose_bone``).
-    frames : iterable of float
-    objects : sequence of Object
-        Objects whose ``matrix_world`` is wanted too (an armature, its parents).
-
-    Returns
-    -------
-    worlds : dict, object name -> ndarray, shape (F, 4, 4)
-        ``matrix_world`` of each object.
-    poses : dict, (object name, bone name) -> ndarray, shape (F, 4, 4)
-        ``pose_bone.matrix``: armature space, after the bone's constraints (what its
-        children inherit).
-    scales : dict, (object name, bone name) -> ndarray, shape (F, 3)
-        ``pose_bone.scale``, the bone's own scale channels.
-    """
-    frames = list(frames)
-    n = len(frames)
-    worlds = {o.name: np.empty((n, 4, 4)) for o in objects}
-    poses = {(o.name, b): np.empty((n, 4, 4)) for o, b in bones}
-    scales = {(o.name, b): np.empty((n, 3)) for o, b in bones}
-    if not objects and not bones:
-        return worlds, poses, scales
-    pose_bones = [((o.name, b), cast(bpy.types.Pose, o.pose).bones[b]) for o, b in bones]
-    original = (scene.frame_current, scene.frame_subframe)
-    try:
-        for i, f in enumerate(frames):
-            whole = float(np.floor(f))
-            scene.frame_set(int(whole), subframe=float(f - whole))
-            for o in objects:
-                worlds[o.name][i] = as_array(o.matrix_world)
-            for key, pb in pose_bones:
-                poses[key][i] = as_array(pb.matrix)
-                scales[key][i] = as_array(pb.scale)
-    finally:
-        scene.frame_set(original[0], subframe=original[1])
-    return worlds, poses, scales

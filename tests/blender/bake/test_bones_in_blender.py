@@ -22,7 +22,6 @@ from scipy.spatial.transform import Rotation
 from pathglide.addon import compat
 from pathglide.addon.bake.keyframes import Channel, write_channels
 from pathglide.addon.scene import bones
-from pathglide.addon.scene.transforms import bone_matrices_over_frames
 from pathglide.core.errors import InvalidParameterError
 from pathglide.core.motion.bones import INHERIT_SCALE_MODES, BoneError, pose_from_basis
 
@@ -247,20 +246,22 @@ def test_escaped_names_and_the_data_paths():
 
 # ---------------------------------------------------------------------------- sampling
 def test_sampling_in_one_loop_matches_stepping_by_hand_and_restores_the_frame():
+    # What the bake reads for a bone, in its one frame loop (sub-frames too).
     rig = rig_scene()
     scene = bpy.context.scene
     scene.frame_set(4)
     frames = [1.0, 2.5, 6.0]
-    worlds, poses, scales = bone_matrices_over_frames(scene, [(rig, "Mid"), (rig, "Root")], frames, objects=[rig])
+    hand = rig.pose.bones["Hand"]
+    space = bones.sample_bone_space(scene, rig, hand, frames)
     assert (scene.frame_current, scene.frame_subframe) == (4, 0.0)
     for i, f in enumerate(frames):
         scene.frame_set(int(f), subframe=f - int(f))
-        np.testing.assert_allclose(worlds["Rig"][i], np.array(rig.matrix_world), atol=1e-6)
+        np.testing.assert_allclose(space.armature_world[i], np.array(rig.matrix_world), atol=1e-6)
         depsgraph = bpy.context.evaluated_depsgraph_get()
         ev = rig.evaluated_get(depsgraph).pose.bones["Mid"]
-        np.testing.assert_allclose(poses[("Rig", "Mid")][i], np.array(ev.matrix), atol=1e-6)
-        np.testing.assert_allclose(scales[("Rig", "Mid")][i], np.array(ev.scale), atol=1e-6)
-    assert not np.allclose(poses[("Rig", "Mid")][0], poses[("Rig", "Mid")][1])  # the parent moves
+        np.testing.assert_allclose(space.parent_pose[i], np.array(ev.matrix), atol=1e-6)
+    assert not np.allclose(space.parent_pose[0], space.parent_pose[1])  # the parent moves
+    np.testing.assert_allclose(space.scale, np.array(hand.scale))  # the bone's own, as it is
 
 
 def test_bone_rest_reads_the_flags_and_the_parent_chain():

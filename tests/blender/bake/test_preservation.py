@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import pathglide
+from pathglide.addon.bake.segments import segments_of
 from pathglide.core.errors import InvalidParameterError
 
 import scenes
@@ -193,12 +194,22 @@ def test_keys_in_another_slot_of_the_action_are_the_users():
     assert {10.0, 20.0} <= set(frames.tolist())
     with pytest.raises(pathglide.BakeError, match="already has keys in frames 1-50"):
         pathglide.bake(a, path, frames=(1, 50))  # keys 10, 20 in the way: refused
-    # Back to the first slot: its baked keys are no longer what the record describes.
+    # Back to the first slot: Clear Bake clears the segment baked there and leaves the
+    # one in slot "Alt" (keys and record) for when that slot is assigned again.
+    a.animation_data.action_slot = a.animation_data.action.slots[0]
+    assert pathglide.clear_bake(a) == ["A"]
+    assert [s.frames for s in segments_of(a)] == ["60-100"]
+    a.animation_data.action_slot = alt
+    assert set(scenes.keys(a, "location", 0)[:, 0].tolist()) == {10.0, 20.0, *map(float, range(60, 101))}
+    # Nothing chosen is in the slot assigned now: refused, saying where it is.
     a.animation_data.action_slot = a.animation_data.action.slots[0]
     before = scenes.fcurve_snapshot()
     with pytest.raises(InvalidParameterError, match=r"slot 'OBAlt'\) but now uses the action 'AAction' \(slot 'OBA'\)"):
         pathglide.clear_bake(a)
     assert scenes.fcurve_snapshot() == before
+    a.animation_data.action_slot = alt
+    assert pathglide.clear_bake(a) == ["A"] and not segments_of(a)
+    assert set(scenes.keys(a, "location", 0)[:, 0].tolist()) == {10.0, 20.0}
 
 
 def test_clear_bake_refuses_an_action_shared_after_the_bake():
