@@ -44,6 +44,7 @@ from ..scene.bones import (
 )
 from ..settings.properties import PATHGLIDE_PG_bone_static, settings_of
 from .keyframes import Channel
+from .statics import remember_static, restore_static
 
 
 @dataclasses.dataclass(frozen=True)
@@ -166,14 +167,9 @@ def remember_bone(obj: bpy.types.Object, bone: BonePlan) -> None:
     """Before the bone's first bake, keep what the bake changes besides keys (once)."""
     if _record(obj, bone.name) is not None:
         return
-    pb = bone.pose_bone
     kept = settings_of(obj).record.bones.add()
     kept.bone = bone.name
-    kept.rotation_mode = pb.rotation_mode
-    kept.location = pb.location
-    kept.rotation_quaternion = pb.rotation_quaternion
-    kept.rotation_euler = pb.rotation_euler
-    kept.rotation_axis_angle = pb.rotation_axis_angle
+    remember_static(bone.pose_bone, kept)
 
 
 def restore_bone(obj: bpy.types.Object, name: str) -> None:
@@ -187,11 +183,6 @@ def restore_bone(obj: bpy.types.Object, name: str) -> None:
     kept = bones[index]
     if pb is not None:
         paths = bone_paths(name)
-        remaining = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}
-        pb.rotation_mode = kept.rotation_mode
-        for data_name in ("location", "rotation_quaternion", "rotation_euler", "rotation_axis_angle"):
-            prop, previous, path = getattr(pb, data_name), getattr(kept, data_name), getattr(paths, data_name)
-            for i in range(len(prop)):
-                if (path, i) not in remaining:
-                    prop[i] = previous[i]
+        animated = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}
+        restore_static(pb, kept, "", lambda prop: str(getattr(paths, prop)), animated)
     bones.remove(index)

@@ -21,6 +21,7 @@ from ..settings.properties import settings_of
 from . import keyframes
 from .bone import restore_bone
 from .segments import Segment, adopt_legacy, freed_by, remove_segment, segment_matches, segments_of, where_now
+from .statics import restore_static
 
 
 def clear_bake(objects: Iterable[bpy.types.Object], frame: int | None = None, bone: str | None = None) -> list[str]:
@@ -156,18 +157,6 @@ def _restore_static(obj: bpy.types.Object) -> None:
         rec.muted_constraint = ""
     if not rec.previous_rotation_mode:
         return  # no bake of the object itself changed them
-    # Static values come back component by component: a user's curve on location X
-    # must not keep the baked Y and Z.
-    remaining = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}
-    obj.rotation_mode = rec.previous_rotation_mode
-    for data_path, previous in (
-        ("location", rec.previous_location),
-        ("rotation_quaternion", rec.previous_rotation_quaternion),
-        ("rotation_euler", rec.previous_rotation_euler),
-        ("rotation_axis_angle", rec.previous_rotation_axis_angle),
-    ):
-        prop = getattr(obj, data_path)
-        for i in range(len(prop)):
-            if (data_path, i) not in remaining:
-                prop[i] = previous[i]
+    animated = {(fc.data_path, fc.array_index) for fc in compat.object_fcurves(obj)}
+    restore_static(obj, rec, "previous_", lambda prop: prop, animated)
     rec.previous_rotation_mode = ""

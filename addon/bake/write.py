@@ -26,6 +26,7 @@ from . import keyframes
 from .bone import remember_bone
 from .sample import Sampled
 from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_of, stored_options
+from .statics import remember_static
 
 
 def write(s: Sampled, collection: bpy.types.Collection) -> None:
@@ -80,12 +81,7 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
 
 def _remember_static(obj: bpy.types.Object) -> None:
     """On the first bake of the object itself, what it changes besides keys, for Clear Bake to restore."""
-    rec = settings_of(obj).record
-    rec.previous_rotation_mode = obj.rotation_mode
-    rec.previous_location = obj.location
-    rec.previous_rotation_quaternion = obj.rotation_quaternion
-    rec.previous_rotation_euler = obj.rotation_euler
-    rec.previous_rotation_axis_angle = obj.rotation_axis_angle
+    remember_static(obj, settings_of(obj).record, "previous_")
 
 
 #: The custom property that marks a curve a fit made (and a re-bake may refill).
