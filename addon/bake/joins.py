@@ -69,9 +69,7 @@ def join(
                 "more; the bake is not blended into it."
             ))
         return Joined(channels, messages)
-    count = min(3, end - earlier.frame_start + 1)
-    at = [float(end - count + 1 + k) for k in range(count)]
-    previous = np.array([[fc.evaluate(f) for fc in fcurves if fc is not None] for f in at], dtype=np.float64)
+    previous = _last_frames(fcurves, earlier.frame_start, end)
     values = np.column_stack([c.values for c in channels])
     paths = [c.data_path for c in channels]
     quaternion = [i for i, p in enumerate(paths) if p.endswith("rotation_quaternion")] or None
@@ -94,6 +92,40 @@ def join(
         f"frame {end}; exact on its own path from frame {plan.frame_start + n}."
     ))
     return Joined(_as_channels(channels, blended.values), messages, n, shift)
+
+
+def _last_frames(fcurves: Sequence[bpy.types.FCurve | None], first: int, end: int) -> np.ndarray:
+    """The earlier segment's values at its last frames ``E-2, E-1, E`` (fewer when it is
+    shorter), shape (K, C), from its keys.
+
+    Its keys are exact samples of its motion; with a key every frame they are these
+    values.  With fewer (``step``), Blender's curve between the last keys is not the
+    motion (the last key's handles are an end's), so the values come from the
+    quadratic through the last three keys instead.
+    """
+    count = min(3, end - first + 1)
+    at = np.arange(end - count + 1, end + 1, dtype=np.float64)
+    out = np.empty((count, len(fcurves)), dtype=np.float64)
+    for j, fc in enumerate(fcurves):
+        assert fc is not None
+        co = np.empty(2 * len(fc.keyframe_points), dtype=np.float64)
+        fc.keyframe_points.foreach_get("co", co)
+        x, y = co[0::2], co[1::2]
+        mine = (x >= first - 1e-3) & (x <= end + 1e-3)
+        x, y = x[mine][-3:], y[mine][-3:]
+        if len(x) < 2 or np.allclose(x, at[-len(x):]):
+            out[:, j] = [fc.evaluate(float(f)) for f in at]
+            continue
+        # Lagrange form of the polynomial through the keys, at the last frames.
+        total = np.zeros(count)
+        for i in range(len(x)):
+            weight = np.ones(count)
+            for k in range(len(x)):
+                if k != i:
+                    weight *= (at - x[k]) / (x[i] - x[k])
+            total += weight * y[i]
+        out[:, j] = total
+    return out
 
 
 def _as_channels(channels: Sequence[Channel], values: np.ndarray) -> tuple[Channel, ...]:

@@ -291,6 +291,20 @@ def test_a_blended_join_has_continuous_position_and_velocity():
     assert snap > 60 and max(turns) < own_turn + 2 * 1.5 * snap / n and max(turns) < snap / 3, (turns, own_turn)
 
 
+def test_a_blend_into_a_segment_with_a_key_every_few_frames_matches_its_motion():
+    # The earlier segment's rate at the join comes from its keys (exact samples), not
+    # from Blender's curve between them, whose last key has an end's flat handles.
+    steps = {}
+    for step in (1, 3):
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        a, b, car = roads()
+        pathglide.bake(car, a, frames=(1, 80), timing="constant", step=step)
+        pathglide.bake(car, b, frames=(81, 160), timing="constant", join="blend")
+        pts = positions(car, range(74, 95))
+        steps[step] = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    np.testing.assert_allclose(steps[3], steps[1], atol=0.01 * steps[1].max())
+
+
 def test_keep_leaves_the_jump_which_the_same_measures_see():
     """The continuity measures of the blend test fail on an unblended join (they can fail)."""
     a, b, car, report = bake_two_roads(join="keep")
