@@ -35,6 +35,7 @@ from .adopt import adopt_follow_path
 from .bone import BonePlan, plan_bone
 from .checks import check_object
 from .resolve import Target
+from .segments import baked_below
 
 Point = tuple[float, float, float]
 
@@ -284,6 +285,7 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
             report.time_lapse = source.duration / ((end - start) / _fps(scene))
     spec = _formation(_motion_spec(obj, opts, scene, source, start, end), opts, source, place or Place(), report)
     report.frame_start, report.frame_end = spec.frame_start, spec.frame_end
+    report.add_messages(baked_below(obj, bone.name if bone is not None else None, spec.frame_start, spec.frame_end))
     look_at = _look_at(obj, opts.look_at, spec.orientation.along) if spec.orientation.method == "look-at" else None
     up = _up(obj, opts.up_reference)
     report.add_messages(_still_curve_notes(look_at, up))

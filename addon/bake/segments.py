@@ -311,6 +311,35 @@ def plan_segments(obj: bpy.types.Object, bone: str, start: int, end: int, paths:
     return dataclasses.replace(plan, previous=previous, earlier=earlier)
 
 
+def baked_below(obj: bpy.types.Object, bone: str | None, start: int, end: int) -> list[Message]:
+    """A warning when this bake moves what other bakes on these frames hang from.
+
+    A baked child object, or a baked bone of an armature (or a child bone of a baked
+    bone), follows its path in world space through what it inherits at bake time;
+    baking the parent afterwards moves it off.  Baking in one run refuses this (the
+    parent must come first); over separate runs it is said here.
+    """
+    below: list[str] = []
+    if bone is None:
+        for child in obj.children_recursive:
+            if any(s.frame_start <= end and s.frame_end >= start for s in segments_of(child)):
+                below.append(repr(child.name))
+        names = {s.bone for s in segments_of(obj) if s.bone and s.frame_start <= end and s.frame_end >= start}
+    else:
+        pose_bone = obj.pose.bones.get(bone) if obj.pose is not None else None
+        children: set[str] = {b.name for b in pose_bone.children_recursive} if pose_bone is not None else set()
+        names = {s.bone for s in segments_of(obj) if s.bone in children and s.frame_start <= end and s.frame_end >= start}
+    below += [f"the bone {n!r} of {obj.name!r}" for n in sorted(names)]
+    if not below:
+        return []
+    what = f"the bone {bone!r} of {obj.name!r}" if bone else repr(obj.name)
+    return [Message.warning(
+        f"Baked on these frames and hanging from {what}: {', '.join(below)}. This bake moves what they hang from, "
+        "and so moves them off their paths: bake them again afterwards (Bake Segment Again), or bake the parent "
+        "first next time."
+    )]
+
+
 # ---------------------------------------------------------------------------- writing
 def _items(obj: bpy.types.Object) -> Any:
     return settings_of(obj).segments

@@ -419,6 +419,14 @@ def test_the_armature_and_its_bone_in_one_run_are_refused():
     assert key_state(rig) == before and not segments_of(rig)
 
 
+def test_baking_the_armature_or_a_parent_bone_after_a_bone_says_the_bone_moves_off_its_path():
+    rig, road = rig_scene()
+    pathglide.bake(rig, road, bone="Hand", frames=(1, 40))
+    for options in ({"bone": "Mid", "replace": True}, {"replace": True}):
+        (entry,) = pathglide.bake(rig, road, frames=(1, 40), **options)["objects"]
+        assert any("hanging from" in w and "the bone 'Hand' of 'Rig'" in w for w in entry["warnings"]), entry["warnings"]
+
+
 def test_an_object_parented_to_a_bone_baked_in_the_same_run_is_refused():
     rig, road = rig_scene()
     prop = scenes.empty("Prop")

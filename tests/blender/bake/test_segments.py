@@ -305,6 +305,18 @@ def test_a_blend_into_a_segment_with_a_key_every_few_frames_matches_its_motion()
     np.testing.assert_allclose(steps[3], steps[1], atol=0.01 * steps[1].max())
 
 
+def test_baking_a_parent_after_its_baked_child_says_the_child_moves_off_its_path():
+    a, b, car = roads()
+    trailer = scenes.empty("Trailer")
+    trailer.parent = car
+    pathglide.bake(trailer, a, frames=(1, 40), timing="constant")
+    (entry,) = pathglide.bake(car, b, frames=(1, 40), timing="constant")["objects"]
+    assert any("Baked on these frames and hanging from 'Car': 'Trailer'" in w and "Bake Segment Again" in w
+               for w in entry["warnings"]), entry["warnings"]
+    (entry,) = pathglide.bake(car, b, frames=(50, 90), timing="constant")["objects"]  # other frames: nothing said
+    assert not any("hanging from" in w for w in entry["warnings"])
+
+
 def test_keep_leaves_the_jump_which_the_same_measures_see():
     """The continuity measures of the blend test fail on an unblended join (they can fail)."""
     a, b, car, report = bake_two_roads(join="keep")
