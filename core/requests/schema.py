@@ -46,6 +46,8 @@ SECTIONS = {
     "smoothing": "How to smooth",
     "surface": "Where the path runs",
     "surface_result": "What is made",
+    "avoid": "What to avoid",
+    "avoid_result": "The route made",
     "channels": "Which keys",
     "interpolation": "How they are interpolated",
     "key_timing": "Speed over the key poses",

@@ -1,0 +1,87 @@
+"""Obstacle avoidance options: what ``pathglide avoid``, ``pathglide.avoid`` and the
+panel's Avoid Obstacles ask for.
+
+Each field of :class:`AvoidOptions` is an option of the schema (:mod:`.schema`); the
+command line's flags and the Python API's keywords are made from it.  The start is the
+field ``from_`` (``from`` is a Python keyword): ``--from`` on the command line, ``from_=``
+in Python.  Via points are not an option: the core's planners join one start to one goal.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from ..errors import InvalidParameterError
+from .schema import Schema, option, schema_of
+from .values import Choice, Name, NameOrPoint, Number, Point, Switch
+
+#: How each obstacle is modelled: ``auto`` takes the tighter of its enclosing sphere and
+#: its box (the smaller volume).
+OBSTACLE_SHAPES = ("auto", "sphere", "box")
+
+
+@dataclasses.dataclass(frozen=True)
+class AvoidOptions:
+    """A route around static obstacles and the curve made of it (each field is an option)."""
+
+    from_: str | Point | None = option(
+        None, NameOrPoint(), "where the route starts: an object (its world position) or a point x,y,z",
+        "avoid", flag="--from",
+    )
+    to: str | Point | None = option(
+        None, NameOrPoint(), "where the route ends: an object (its world position) or a point x,y,z", "avoid",
+    )
+    obstacles: str | None = option(
+        None, Name("a collection or object names"),
+        "the obstacles: a collection (its objects and its child collections', as evaluated, in world space) or "
+        "object names separated by commas", "avoid", metavar="COLLECTION|A,B,...",
+    )
+    clearance: float = option(
+        0.5, Number(what="a length >= 0", minimum=0.0),
+        "the distance to keep from every obstacle's shape (beyond the mover's radius)", "avoid", unit="scene units",
+    )
+    radius: float | None = option(
+        None, Number(what="a length >= 0", minimum=0.0),
+        "the mover's radius (default: the smallest sphere around `object`'s mesh, 0 without `object`)", "avoid",
+        unit="scene units",
+    )
+    object: str | None = option(  # noqa: A003 - the option's name on every front end
+        None, Name(), "the object that moves: its mesh sets the default `radius` (it is not moved, nor an obstacle)",
+        "avoid",
+    )
+    shape: str = option(
+        "auto", Choice(OBSTACLE_SHAPES),
+        "how each obstacle is modelled: its smallest enclosing sphere, its box (the object's own axes around its "
+        "evaluated mesh), or auto: the one of smaller volume", "avoid",
+    )
+    ground: bool = option(
+        False, Switch(),
+        "route on the ground: the shortest route in the horizontal plane through the start (default: in free 3D, "
+        "a route that keeps the clearance but is not the shortest)", "avoid",
+    )
+    name: str | None = option(
+        None, Name("a non-empty text"), "name of the new curve (default: FROM.route); a curve of that name made "
+        "by Pathglide's Avoid Obstacles is replaced", "avoid_result",
+    )
+
+    def __post_init__(self) -> None:
+        AVOID_OPTIONS.check_fields(self)
+        if self.from_ is None:
+            raise InvalidParameterError("Give where the route starts (`from_`): an object or a point x,y,z.", "from_")
+        if self.to is None:
+            raise InvalidParameterError("Give where the route ends (`to`): an object or a point x,y,z.", "to")
+        if self.obstacles is None or not self.obstacles.strip():
+            raise InvalidParameterError("Name the obstacles (`obstacles`): a collection or object names.", "obstacles")
+        if self.name is not None and not self.name.strip():
+            raise InvalidParameterError(f"`name` must be a non-empty text, got {self.name!r}.", "name")
+
+    @property
+    def curve_name(self) -> str:
+        """The name of the curve to make: ``name``, or ``"<from>.route"`` (``"route"`` from a point)."""
+        if self.name is not None:
+            return self.name
+        return f"{self.from_}.route" if isinstance(self.from_, str) else "route"
+
+
+#: The schema of obstacle avoidance options.
+AVOID_OPTIONS: Schema = schema_of(AvoidOptions)
