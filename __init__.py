@@ -26,6 +26,7 @@ _LAZY = {
     "clear_bake": ".addon.api",
     "smooth": ".addon.api",
     "surface_path": ".addon.api",
+    "avoid": ".addon.api",
     "interpolate_keys": ".addon.api",
     "restore_keys": ".addon.api",
     "BakeError": ".addon.bake",

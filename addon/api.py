@@ -34,6 +34,7 @@ import numpy as np
 from ..core.checks import whole_number
 from ..core.errors import InvalidParameterError
 from ..core.motion.sampling import MAX_FRAME
+from ..core.requests.avoid import AVOID_OPTIONS, AvoidOptions
 from ..core.requests.interpolate import INTERPOLATE_OPTIONS, InterpolateOptions, parse_channel
 from ..core.requests.options import OPTIONS, read_options
 from ..core.requests.presets import find_preset
@@ -43,6 +44,7 @@ from ..core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOption
 from .bake import BakeRequest, resolve_objects
 from .bake import bake as _bake
 from .bake import clear_bake as _clear_bake
+from .bake.avoid import avoid as _avoid
 from .bake.interpolate import interpolate_as_asked
 from .bake.interpolate import restore as _restore
 from .bake.smooth import smooth_as_asked
@@ -301,6 +303,71 @@ Raises
 ------
 pathglide.core.PathglideError
     Bad input (the message names it); nothing is changed.
+"""
+
+
+class RouteMade(NamedTuple):
+    """What :func:`avoid` returns: the curve object and the report (a dict)."""
+
+    curve: bpy.types.Object
+    report: dict[str, Any]
+
+
+def avoid(from_: Any = None, to: Any = None, obstacles: Any = None, *, scene: bpy.types.Scene | None = None,
+          **options: Any) -> RouteMade:
+    """Make a route around static obstacles into a new curve object; nothing else changes."""
+    ensure_registered(at_exit=True)
+    scene = _scene(scene)
+    if isinstance(obstacles, (list, tuple)):
+        # A list of objects or names: the option's comma-separated names.
+        obstacles = ",".join(o if isinstance(o, str) else getattr(o, "name", repr(o)) for o in obstacles)
+    elif isinstance(obstacles, bpy.types.Collection):
+        obstacles = obstacles.name
+    values = _keywords({"from_": from_, "to": to, "obstacles": obstacles, **options})
+    for key in ("from_", "to"):
+        if isinstance(values.get(key), (np.ndarray, list)):
+            values[key] = tuple(_plain(c) for c in values[key])
+    opts = AvoidOptions(**AVOID_OPTIONS.read(values, "", unknown="keyword", error=InvalidParameterError))
+    result = _avoid(opts, scene=scene)
+    return RouteMade(result.curve, result.to_dict())
+
+
+avoid.__signature__ = AVOID_OPTIONS.signature(  # type: ignore[attr-defined]
+    leading=[
+        inspect.Parameter("from_", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("to", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+        inspect.Parameter("obstacles", inspect.Parameter.POSITIONAL_OR_KEYWORD, default=None),
+    ],
+    trailing=[inspect.Parameter("scene", inspect.Parameter.KEYWORD_ONLY, default=None)],
+)
+avoid.__doc__ = f"""Make a route around static obstacles into a new curve object; nothing else changes.
+
+The curve holds one Bézier spline in world space (the object at the identity transform).
+``obstacles`` is a collection (or its name), a list of objects or names, or names
+separated by commas.  A curve of the same name made by this function before is refilled;
+any other object of that name is left alone and the call refused.
+
+Parameters
+----------
+{AVOID_OPTIONS.docstring()}
+scene : bpy.types.Scene, optional
+    The context scene by default.
+
+Returns
+-------
+RouteMade
+    ``(curve, report)``: the curve object, and ``{{"curve": ..., "mode": "ground" or "space",
+    "length": ..., "straight": ..., "ratio": ..., "clearance": ..., "radius": ...,
+    "min_clearance": ..., "min_clearance_at": [x, y, z] or None, "min_clearance_obstacle":
+    name or None, "certified_margin": ..., "obstacles": [{{"name": ..., "shape": "sphere"}}],
+    "read_seconds": ..., "plan_seconds": ..., "replaced": False, "messages": [...]}}`` --
+    the JSON ``pathglide avoid --report`` writes.
+
+Raises
+------
+pathglide.core.PathglideError
+    Bad input (the message names it; an end inside an obstacle names the obstacle and
+    by how much); nothing is changed.
 """
 
 

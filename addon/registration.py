@@ -16,12 +16,13 @@ from types import ModuleType
 
 import bpy
 
+from .settings import avoid as avoid_settings
 from .settings import properties
 from .settings import surface as surface_settings
 from .ui import CLASSES, MENUS
 from .ui import timing as timing_ui
 
-_CLASSES: tuple[type, ...] = properties.CLASSES + surface_settings.CLASSES + CLASSES
+_CLASSES: tuple[type, ...] = properties.CLASSES + surface_settings.CLASSES + avoid_settings.CLASSES + CLASSES
 _state: dict[str, bool] = {"registered": False, "atexit": False}
 
 
@@ -53,6 +54,7 @@ def register_classes() -> None:
     _register_classes()
     properties.register_properties()
     surface_settings.register_properties()
+    avoid_settings.register_properties()
     timing_ui.register_previews()
     for menu, draw in MENUS:
         getattr(bpy.types, menu).append(draw)
@@ -64,6 +66,7 @@ def unregister_classes() -> None:
     for menu, draw in reversed(MENUS):
         getattr(bpy.types, menu).remove(draw)
     timing_ui.unregister_previews()
+    avoid_settings.unregister_properties()
     surface_settings.unregister_properties()
     properties.unregister_properties()
     _unregister_classes()

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ...core.errors import PathglideError
+from ...core.requests.avoid import AVOID_OPTIONS, AvoidOptions
 from ...core.requests.interpolate import INTERPOLATE_OPTIONS, InterpolateOptions, parse_channel
 from ...core.requests.options import OPTIONS, BakeOptions, check_partial
 from ...core.requests.presets import find_preset
@@ -24,6 +25,7 @@ from ...core.requests.shot import load_shot
 from ...core.requests.smooth import SMOOTH_OPTIONS, SmoothOptions
 from ...core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOptions
 from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
+from ..bake.avoid import avoid
 from ..bake.interpolate import interpolate_as_asked, restore
 from ..bake.smooth import smooth_as_asked
 from ..bake.surface import surface_path
@@ -244,6 +246,17 @@ def cmd_surface_path(args: argparse.Namespace) -> int:
                             lambda options: surface_path(options, scene=current_scene()), _surface_summary)
 
 
+def _avoid_summary(options: AvoidOptions, result: Any, report: dict[str, Any], dst: Path) -> str:
+    return (f"Made {result.curve.name!r} around {len(report['obstacles'])} obstacle(s) in {dst}: length "
+            f"{report['length']:.6g} ({report['ratio']:.4f} of the straight distance), smallest clearance "
+            f"{report['min_clearance']:.4g} (asked {options.clearance:g}; planned in {report['plan_seconds']:.3g} s)")
+
+
+def cmd_avoid(args: argparse.Namespace) -> int:
+    return _request_command(args, AVOID_OPTIONS, AvoidOptions,
+                            lambda options: avoid(options, scene=current_scene()), _avoid_summary)
+
+
 def _interpolate_summary(options: InterpolateOptions, result: Any, report: dict[str, Any], dst: Path) -> str:
     return (f"Interpolated {len(result.channels)} channel(s) of {options.object!r} by {result.family} into "
             f"{dst} ({report['keys_written']} keys)")
@@ -305,4 +318,5 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "surface-path": cmd_surface_path,
+            "avoid": cmd_avoid,
             "interpolate": cmd_interpolate, "restore-keys": cmd_restore_keys, "batch": cmd_batch, "presets": cmd_presets}

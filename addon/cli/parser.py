@@ -8,6 +8,7 @@ import os
 import sys
 from typing import Any, NoReturn
 
+from ...core.requests.avoid import AVOID_OPTIONS
 from ...core.requests.interpolate import INTERPOLATE_OPTIONS
 from ...core.requests.options import OPTIONS
 from ...core.requests.schema import Schema
@@ -134,6 +135,17 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
         "(u, v), or steepest descent -- into a new curve object (one Poly spline in world space) that every bake "
         "can follow. The input file is never modified.",
         epilog="Example: --surface Terrain --from Car --to 40,12,0 --offset 0.3",
+    )
+
+    _request(
+        sub, commands, "avoid", AVOID_OPTIONS,
+        "write what was made as JSON (length, ratio, smallest clearance and where, shapes, times)",
+        help="make a route around static obstacles into a new curve, saved in a new .blend file",
+        description="Make a route from one object or point to another that keeps a clearance from every "
+        "obstacle of a collection -- on the ground the shortest such route, in 3D one that keeps it -- into a new "
+        "curve object (one Bezier spline in world space) that every bake can follow. The input file is never "
+        "modified.",
+        epilog="Example: --from Start --to Goal --obstacles Pillars --clearance 0.5 --ground",
     )
 
     _request(

@@ -6,6 +6,7 @@ says, so the page cannot fall behind an option.
 
 from __future__ import annotations
 
+from .avoid import AVOID_OPTIONS
 from .interpolate import INTERPOLATE_OPTIONS
 from .options import OPTIONS
 from .schema import SECTIONS, Schema
@@ -21,7 +22,7 @@ arrives; Python also takes the typed values (`Orientation("rmf", bank=1)`).  Row
 given inline or as a CSV file (relative to the shot file in TOML).
 
 This page is made from the option schema (`core/requests/options.py`,
-`core/requests/smooth.py`, `core/requests/surface_path.py`, `core/requests/interpolate.py`) by `make docs`; do not edit it by hand.
+`core/requests/smooth.py`, `core/requests/surface_path.py`, `core/requests/avoid.py`, `core/requests/interpolate.py`) by `make docs`; do not edit it by hand.
 """
 
 
@@ -55,5 +56,6 @@ def reference() -> str:
     lines += _table(OPTIONS, "Bake (`pathglide bake`, `pathglide.bake`, `[[bake]]` tables, the panel)")
     lines += _table(SMOOTH_OPTIONS, "Smoothing (`pathglide smooth`, `pathglide.smooth`)")
     lines += _table(SURFACE_PATH_OPTIONS, "Paths on surfaces (`pathglide surface-path`, `pathglide.surface_path`, the panel's Path on Surface)")
+    lines += _table(AVOID_OPTIONS, "Routes around obstacles (`pathglide avoid`, `pathglide.avoid`, the panel's Avoid Obstacles)")
     lines += _table(INTERPOLATE_OPTIONS, "Key interpolation (`pathglide interpolate`, `pathglide.interpolate_keys`)")
     return "\n".join(lines).rstrip("\n") + "\n"

@@ -1,0 +1,214 @@
+"""Avoid Obstacles: a route around static obstacles into a new curve object.
+
+One function, :func:`avoid`, serves the operator, the command line (``pathglide avoid``)
+and the Python API (``pathglide.avoid``).  The obstacles are read as evaluated
+(:mod:`..scene.obstacles`), the route is planned by the core -- on the ground the exact
+shortest route with a certified clearance (:func:`...core.avoidance.plan_ground`), else in
+free 3D (:func:`...core.avoidance.plan_space`: certified, not the shortest) -- and written
+as one Bézier spline in world space (the curve object at the identity transform).
+
+Nothing in the scene changes until the route is planned and the name is known to be
+free: a name taken by anything but a curve Avoid Obstacles made is refused, and such a
+curve has its splines replaced rather than a second one made.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Any, cast
+
+import bpy
+import numpy as np
+from mathutils import Matrix
+
+from ...core.avoidance import GroundRoute, InsideObstacleError, SpaceRoute, Sphere, plan_ground, plan_space
+from ...core.errors import InvalidParameterError, PathglideError
+from ...core.messages import Message
+from ...core.requests.avoid import AvoidOptions
+from ..scene.context import current_scene
+from ..scene.curves import new_curve, refill_curve
+from ..scene.objects import find_object
+from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
+
+#: The custom property that marks a curve made by Avoid Obstacles (its value: the
+#: obstacles option); only such a curve is replaced by a route of the same name.
+AVOID_CURVE_TAG = "pathglide_avoid_route"
+#: Blender's longest name, in bytes.
+MAX_NAME_BYTES = 63
+
+
+@dataclasses.dataclass
+class AvoidResult:
+    """What :func:`avoid` made: the curve, the core's route, the obstacles as modelled,
+    the mover's radius used, the seconds taken (reading, planning), messages."""
+
+    curve: bpy.types.Object
+    route: GroundRoute | SpaceRoute
+    obstacles: list[SceneObstacle]
+    options: AvoidOptions
+    radius: float
+    read_seconds: float
+    plan_seconds: float
+    replaced: bool
+    messages: list[Message]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The report (``--report`` writes it; ``pathglide.avoid`` returns it)."""
+        r = self.route
+        ground = isinstance(r, GroundRoute)
+        where = r.min_clearance_at.tolist() if ground else None
+        nearest = None
+        if ground and r.min_clearance_obstacle >= 0:
+            nearest = self.obstacles[r.min_clearance_obstacle].name
+        return {
+            "curve": self.curve.name,
+            "mode": "ground" if ground else "space",
+            "length": r.length,
+            "straight": r.straight,
+            "ratio": r.ratio,
+            "clearance": self.options.clearance,
+            "radius": self.radius,
+            "min_clearance": r.min_clearance,
+            "min_clearance_at": where,
+            "min_clearance_obstacle": nearest,
+            "certified_margin": r.certificate.margin if ground else r.margin,
+            "obstacles": [{"name": o.name, "shape": o.kind} for o in self.obstacles],
+            "read_seconds": self.read_seconds,
+            "plan_seconds": self.plan_seconds,
+            "replaced": self.replaced,
+            "messages": [str(m) for m in self.messages],
+        }
+
+
+def _a(word: str) -> str:
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+def _existing_curve(name: str) -> bpy.types.Object | None:
+    """The curve to refill for ``name``, None when the name is free (else refused)."""
+    if len(name.encode("utf-8")) > MAX_NAME_BYTES:
+        raise InvalidParameterError(
+            f"`name` {name!r} is longer than Blender's {MAX_NAME_BYTES} bytes; choose a shorter one.", "name"
+        )
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        return None
+    if obj.type != "CURVE":
+        raise InvalidParameterError(
+            f"The name {name!r} is taken by {_a(obj.type.lower())} object; choose another `name`. Nothing was changed.",
+            "name",
+        )
+    if obj.library is not None or not obj.get(AVOID_CURVE_TAG):
+        raise InvalidParameterError(
+            f"The curve {name!r} was not made by Avoid Obstacles, so it is not replaced; choose another `name`. "
+            "Nothing was changed.", "name",
+        )
+    return obj
+
+
+def _end(value: str | tuple[float, ...], what: str, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
+    if isinstance(value, str):
+        obj = find_object(value, what)
+        return np.array(obj.evaluated_get(depsgraph).matrix_world.translation, dtype=np.float64)
+    return np.asarray(value, dtype=np.float64)
+
+
+def _mover_radius(options: AvoidOptions, depsgraph: bpy.types.Depsgraph) -> float:
+    if options.radius is not None:
+        return float(options.radius)
+    if options.object is None:
+        return 0.0
+    obj = find_object(options.object, "object")
+    verts = world_vertices(obj, depsgraph)
+    if len(verts) == 0:
+        return 0.0
+    origin = np.array(obj.evaluated_get(depsgraph).matrix_world.translation, dtype=np.float64)
+    # The mover's centre follows the route, so its radius is measured from its origin.
+    return float(np.linalg.norm(verts - origin, axis=1).max())
+
+
+def _renamed(exc: PathglideError) -> PathglideError:
+    """The core's error in the options' words: `start`/`goal` are `from_`/`to`."""
+    words = {"start": "from_", "goal": "to"}
+    text = str(exc).replace("`start`", "`from_`").replace("`goal`", "`to`")
+    parameter = words.get(exc.parameter or "", exc.parameter)
+    if isinstance(exc, InsideObstacleError):
+        return InsideObstacleError(text, parameter or "from_", exc.obstacle, exc.depth)
+    return type(exc)(text, parameter)
+
+
+def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
+          collection: bpy.types.Collection | None = None) -> AvoidResult:
+    """Plan the route the options ask for and make it a curve object (see the module).
+
+    Raises
+    ------
+    PathglideError
+        Bad options, an obstacle without geometry, an end inside a grown obstacle
+        (named, with the depth), an enclosed goal, a name that is taken; nothing is changed.
+    """
+    scene = scene or current_scene()
+    obstacles: list[SceneObstacle] = []
+    try:
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        name = options.curve_name
+        existing = _existing_curve(name)
+        assert options.from_ is not None and options.to is not None and options.obstacles is not None
+        start, goal = _end(options.from_, "from_", depsgraph), _end(options.to, "to", depsgraph)
+        radius = _mover_radius(options, depsgraph)
+        skip = {v for v in (options.from_, options.to, options.object) if isinstance(v, str)}
+        started = time.perf_counter()
+        # In 3D the core takes a box as its enclosing sphere, never tighter than the mesh's own.
+        shape = "sphere" if options.shape == "auto" and not options.ground else options.shape
+        obstacles, notes = read_obstacles(options.obstacles, shape, depsgraph, skip)
+        read_seconds = time.perf_counter() - started
+        shapes = [o.shape for o in obstacles]
+        started = time.perf_counter()
+        route: GroundRoute | SpaceRoute
+        if options.ground:
+            route = plan_ground(start, goal, shapes, clearance=options.clearance, radius=radius)
+        else:
+            route = plan_space(start, goal, shapes, clearance=options.clearance, radius=radius)
+        plan_seconds = time.perf_counter() - started
+    except PathglideError as exc:
+        raise _renamed(exc) from None
+    # With no obstacles read, the note naming what was empty replaces the core's own.
+    core_notes = [n for n in route.notes if obstacles or not n.startswith("No obstacles")]
+    messages = [Message.info(n) for n in notes]
+    messages += [Message.info(n.replace("`goal`", "`to`").replace("`start`", "`from_`")) for n in core_notes]
+    curve = _write_curve(name, np.asarray(route.path.control, dtype=np.float64), existing,
+                         collection or scene.collection, scene, options.obstacles)
+    kinds = sum(isinstance(o.shape, Sphere) for o in obstacles)
+    messages.append(Message.info(
+        f"{'Replaced' if existing is not None else 'Made'} {curve.name!r} around {len(obstacles)} obstacle(s) "
+        f"({kinds} sphere(s), {len(obstacles) - kinds} box(es)){' on the ground' if options.ground else ''}: "
+        f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance), smallest clearance "
+        f"{route.min_clearance:.4g}."
+    ))
+    return AvoidResult(curve, route, obstacles, options, radius, read_seconds, plan_seconds,
+                       existing is not None, messages)
+
+
+def _write_curve(name: str, control: np.ndarray, existing: bpy.types.Object | None,
+                 collection: bpy.types.Collection, scene: bpy.types.Scene, obstacles: str) -> bpy.types.Object:
+    """One Bézier spline through the segments ``control`` (m, 4, 3): free handles, the
+    ends' outer handles on their points."""
+    points = np.vstack([control[:, 0], control[-1:, 3]])
+    left = np.vstack([control[:1, 0], control[:, 2]])
+    right = np.vstack([control[:, 1], control[-1:, 3]])
+    spline = ("bezier", points, left, right, False)
+    if existing is None:
+        curve = new_curve(name, [spline], collection)
+    else:
+        curve = refill_curve(existing, [spline])
+        cast(bpy.types.Curve, curve.data).dimensions = "3D"
+        curve.parent = None
+        curve.matrix_world = Matrix.Identity(4)
+        if scene.objects.get(curve.name) is None:
+            collection.objects.link(curve)
+    curve[AVOID_CURVE_TAG] = obstacles
+    return curve
+
+
+__all__ = ["AVOID_CURVE_TAG", "AvoidResult", "avoid"]

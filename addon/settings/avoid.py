@@ -1,0 +1,82 @@
+"""The panel's Avoid Obstacles settings (``scene.pathglide_avoid``) and their options.
+
+A property group on the scene, as Path on Surface's (an operator cannot hold pointers to
+objects and collections).  Tooltips and defaults come from the option schema
+(:mod:`...core.requests.avoid`); :func:`avoid_options` turns the settings into
+:class:`~...core.requests.avoid.AvoidOptions`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
+
+from ...core.requests.avoid import AVOID_OPTIONS, AvoidOptions
+
+SHAPE_ITEMS = [
+    ("AUTO", "Tighter", "Per obstacle, its enclosing sphere or its box, whichever has the smaller volume"),
+    ("SPHERE", "Sphere", "Each obstacle as the smallest sphere around its evaluated mesh"),
+    ("BOX", "Box", "Each obstacle as a box along its own axes around its evaluated mesh"),
+]
+
+
+def _tooltip(name: str) -> str:
+    option = AVOID_OPTIONS[name]
+    return option.help[:1].upper() + option.help[1:] + (f" ({option.unit})" if option.unit else "")
+
+
+class PATHGLIDE_PG_avoid(bpy.types.PropertyGroup):
+    """What Avoid Obstacles makes: between which objects, around which collection, how."""
+
+    from_object: PointerProperty(name="From", type=bpy.types.Object, description=_tooltip("from_"))
+    to_object: PointerProperty(name="To", type=bpy.types.Object, description=_tooltip("to"))
+    obstacles: PointerProperty(name="Obstacles", type=bpy.types.Collection, description=_tooltip("obstacles"))
+    mover: PointerProperty(name="Mover", type=bpy.types.Object, description=_tooltip("object"))
+    clearance: FloatProperty(
+        name="Clearance", default=AVOID_OPTIONS.defaults["clearance"], min=0.0, soft_max=10.0, subtype="DISTANCE",
+        description=_tooltip("clearance"),
+    )
+    radius: FloatProperty(
+        name="Radius", default=0.0, min=0.0, soft_max=10.0, subtype="DISTANCE",
+        description=_tooltip("radius") + " (0: the mover's, or none)",
+    )
+    shape: EnumProperty(name="Shape", items=SHAPE_ITEMS, default="AUTO", description=_tooltip("shape"))
+    ground: BoolProperty(name="On the Ground", default=False, description=_tooltip("ground"))
+    name: StringProperty(name="Curve Name", default="", description=_tooltip("name") + " (empty: FROM.route)")
+
+
+CLASSES = (PATHGLIDE_PG_avoid,)
+
+
+def avoid_settings(scene: bpy.types.Scene) -> PATHGLIDE_PG_avoid:
+    """``scene.pathglide_avoid``, typed."""
+    return scene.pathglide_avoid  # type: ignore[attr-defined]  # added by register_properties()
+
+
+def avoid_options(settings: PATHGLIDE_PG_avoid) -> AvoidOptions:
+    """The settings as options (the checks of :class:`AvoidOptions` apply)."""
+    values: dict[str, Any] = {"clearance": float(settings.clearance), "shape": settings.shape.lower(),
+                              "ground": bool(settings.ground)}
+    if settings.from_object is not None:
+        values["from_"] = settings.from_object.name
+    if settings.to_object is not None:
+        values["to"] = settings.to_object.name
+    if settings.obstacles is not None:
+        values["obstacles"] = settings.obstacles.name
+    if settings.mover is not None:
+        values["object"] = settings.mover.name
+    if settings.radius > 0 or settings.mover is None:
+        values["radius"] = float(settings.radius)
+    if settings.name.strip():
+        values["name"] = settings.name
+    return AvoidOptions(**values)
+
+
+def register_properties() -> None:
+    bpy.types.Scene.pathglide_avoid = PointerProperty(type=PATHGLIDE_PG_avoid)  # type: ignore[attr-defined,func-returns-value]
+
+
+def unregister_properties() -> None:
+    del bpy.types.Scene.pathglide_avoid  # type: ignore[attr-defined]
