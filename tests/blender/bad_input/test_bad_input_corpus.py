@@ -1667,6 +1667,88 @@ def cli_spec_bone_and_its_parent_in_one_run(tmp):
 
 
 # ============================================================================ the corpus
+# ---------------------------------------------------------------------------- routes around obstacles
+def _obstacles(name: str = "Pillars", boxes: Sequence[tuple[float, float]] = ((4.0, 0.0),),
+               size: float = 2.0) -> bpy.types.Collection:
+    """A collection of upright cubes (``size`` wide, 4 high) at ``boxes`` (x, y), named
+    Block0, Block1, ..., and the ends 'Start' (0, 0, 1) and 'Goal' (10, 0, 1)."""
+    col = bpy.data.collections.new(name)
+    bpy.context.scene.collection.children.link(col)
+    for i, (x, y) in enumerate(boxes):
+        me = bpy.data.meshes.new(f"Block{i}")
+        h = size / 2
+        verts = [(x + sx * h, y + sy * h, z) for sx in (-1, 1) for sy in (-1, 1) for z in (0.0, 4.0)]
+        me.from_pydata(verts, [], [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)])
+        col.objects.link(bpy.data.objects.new(f"Block{i}", me))
+    for n, loc in (("Start", (0.0, 0.0, 1.0)), ("Goal", (10.0, 0.0, 1.0))):
+        drone(n).location = loc
+    bpy.context.view_layer.update()
+    return col
+
+
+@case(REJECT, r"The `from_` is inside obstacle 0 \('Block0'\) grown by 0\.5 \(clearance 0\.5 \+ radius 0\), by 0\.2\b")
+def avoid_start_inside_a_grown_obstacle(tmp):
+    _obstacles(boxes=[(5.8, 0.0)])  # its face at x = 4.8, grown by the clearance to x = 4.3
+    bpy.data.objects["Start"].location = (4.5, 0.0, 1.0)  # 0.2 inside that
+    return Run(later(pathglide.avoid, "Start", "Goal", "Pillars", clearance=0.5, ground=True))
+
+
+@case(REJECT, r"No route from `from_` to `to` keeps 0\.5 .*the goal or the start is enclosed")
+def avoid_goal_enclosed_by_obstacles(tmp):
+    # Four walls round the goal, gaps of 0.4 between them (closed by the clearance).
+    walls = [(8.0, 0.0), (12.0, 0.0), (10.0, 2.0), (10.0, -2.0)]
+    _obstacles(boxes=walls, size=1.6)
+    return Run(later(pathglide.avoid, "Start", "Goal", "Pillars", clearance=0.5, ground=True))
+
+
+@case(HANDLE)
+def avoid_empty_collection_gives_a_straight_route(tmp):
+    _obstacles(boxes=[])
+    bpy.data.collections["Pillars"].name = "Nothing"
+
+    def check(made):
+        curve, report = made
+        seg = scenes.stored_segments(curve)
+        assert report["ratio"] == pytest.approx(1.0) and report["obstacles"] == []
+        np.testing.assert_allclose(seg[0, 0], (0, 0, 1), atol=1e-6)
+        np.testing.assert_allclose(seg[-1, 3], (10, 0, 1), atol=1e-6)
+        assert report["length"] == pytest.approx(10.0)
+        assert "info: No obstacles in the collection 'Nothing': the route is straight." in report["messages"]
+
+    return Run(later(pathglide.avoid, "Start", "Goal", "Nothing"), check)
+
+
+@case(REJECT, r"The obstacle 'Marker' \(empty\) has no geometry to avoid; take it out of `obstacles`")
+def avoid_obstacle_without_geometry(tmp):
+    col = _obstacles()
+    marker = drone("Marker")
+    bpy.context.scene.collection.objects.unlink(marker)
+    col.objects.link(marker)
+    return Run(later(pathglide.avoid, "Start", "Goal", "Pillars"))
+
+
+@case(REJECT, r"`clearance` must be a length >= 0, got -0\.5")
+def avoid_negative_clearance(tmp):
+    _obstacles()
+    return Run(later(pathglide.avoid, "Start", "Goal", "Pillars", clearance=-0.5))
+
+
+@case(REJECT, r"--clearance must be a length >= 0, got -0\.5")
+def cli_avoid_negative_clearance(tmp):
+    _obstacles()
+    src, dst = save_input(tmp), tmp / "out.blend"
+    return Run(argv=["avoid", str(src), "-o", str(dst), "--from", "Start", "--to", "Goal", "--obstacles", "Pillars",
+                     "--clearance", "-0.5"], src=src, dst=dst)
+
+
+@case(REJECT, r"The --to is inside obstacle 0 \('Block0'\) grown by 0\.5")
+def cli_avoid_goal_inside_an_obstacle(tmp):
+    _obstacles(boxes=[(10.0, 0.0)])
+    src, dst = save_input(tmp), tmp / "out.blend"
+    return Run(argv=["avoid", str(src), "-o", str(dst), "--from", "Start", "--to", "Goal", "--obstacles", "Pillars",
+                     "--ground"], src=src, dst=dst, code=1)
+
+
 def _param(c: Case):
     marks = [pytest.mark.xfail(strict=True, reason=c.bug)] if c.bug else []
     return pytest.param(c, id=c.id, marks=marks)
