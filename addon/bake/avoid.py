@@ -57,10 +57,11 @@ class AvoidResult:
         """The report (``--report`` writes it; ``pathglide.avoid`` returns it)."""
         r = self.route
         ground = isinstance(r, GroundRoute)
-        where = r.min_clearance_at.tolist() if ground else None
-        nearest = None
-        if ground and r.min_clearance_obstacle >= 0:
-            nearest = self.obstacles[r.min_clearance_obstacle].name
+        where, nearest, margin = None, None, r.margin if isinstance(r, SpaceRoute) else 0.0
+        if isinstance(r, GroundRoute):
+            where, margin = r.min_clearance_at.tolist(), r.certificate.margin
+            if r.min_clearance_obstacle >= 0:
+                nearest = self.obstacles[r.min_clearance_obstacle].name
         return {
             "curve": self.curve.name,
             "mode": "ground" if ground else "space",
@@ -72,7 +73,7 @@ class AvoidResult:
             "min_clearance": r.min_clearance,
             "min_clearance_at": where,
             "min_clearance_obstacle": nearest,
-            "certified_margin": r.certificate.margin if ground else r.margin,
+            "certified_margin": margin,
             "obstacles": [{"name": o.name, "shape": o.kind} for o in self.obstacles],
             "read_seconds": self.read_seconds,
             "plan_seconds": self.plan_seconds,

@@ -80,12 +80,12 @@ def obstacle_objects(text: str, skip: set[str]) -> tuple[list[bpy.types.Object],
     the mover) are left out with a note."""
     collection = bpy.data.collections.get(text)
     notes: list[str] = []
+    objects: list[bpy.types.Object] = []
     if collection is not None:
         objects = list(collection.all_objects)
         what = f"the collection {text!r}"
     else:
         names = [n.strip() for n in text.split(",") if n.strip()]
-        objects = []
         for n in names:
             obj = bpy.data.objects.get(n)
             if obj is None:
