@@ -52,7 +52,7 @@ class AvoidOptions:
     shape: str = option(
         "auto", Choice(OBSTACLE_SHAPES),
         "how each obstacle is modelled: its smallest enclosing sphere, its box (the object's own axes around its "
-        "evaluated mesh), or auto: the one of smaller volume", "avoid",
+        "evaluated mesh), or auto: the one of smaller volume", "avoid", metavar="auto|sphere|box",
     )
     ground: bool = option(
         False, Switch(),
