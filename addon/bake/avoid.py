@@ -23,19 +23,17 @@ import numpy as np
 from mathutils import Matrix
 
 from ...core.avoidance import GroundRoute, InsideObstacleError, SpaceRoute, Sphere, plan_ground, plan_space
-from ...core.errors import InvalidParameterError, PathglideError
+from ...core.errors import PathglideError
 from ...core.messages import Message
 from ...core.requests.avoid import AvoidOptions
 from ..scene.context import current_scene
-from ..scene.curves import new_curve, refill_curve
+from ..scene.curves import curve_to_refill, new_curve, refill_curve
 from ..scene.objects import find_object
 from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
 
 #: The custom property that marks a curve made by Avoid Obstacles (its value: the
 #: obstacles option); only such a curve is replaced by a route of the same name.
 AVOID_CURVE_TAG = "pathglide_avoid_route"
-#: Blender's longest name, in bytes.
-MAX_NAME_BYTES = 63
 
 
 @dataclasses.dataclass
@@ -80,32 +78,6 @@ class AvoidResult:
             "replaced": self.replaced,
             "messages": [str(m) for m in self.messages],
         }
-
-
-def _a(word: str) -> str:
-    return ("an " if word[:1] in "aeiou" else "a ") + word
-
-
-def _existing_curve(name: str) -> bpy.types.Object | None:
-    """The curve to refill for ``name``, None when the name is free (else refused)."""
-    if len(name.encode("utf-8")) > MAX_NAME_BYTES:
-        raise InvalidParameterError(
-            f"`name` {name!r} is longer than Blender's {MAX_NAME_BYTES} bytes; choose a shorter one.", "name"
-        )
-    obj = bpy.data.objects.get(name)
-    if obj is None:
-        return None
-    if obj.type != "CURVE":
-        raise InvalidParameterError(
-            f"The name {name!r} is taken by {_a(obj.type.lower())} object; choose another `name`. Nothing was changed.",
-            "name",
-        )
-    if obj.library is not None or not obj.get(AVOID_CURVE_TAG):
-        raise InvalidParameterError(
-            f"The curve {name!r} was not made by Avoid Obstacles, so it is not replaced; choose another `name`. "
-            "Nothing was changed.", "name",
-        )
-    return obj
 
 
 def _end(value: str | tuple[float, ...], what: str, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
@@ -154,7 +126,7 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
     try:
         depsgraph = bpy.context.evaluated_depsgraph_get()
         name = options.curve_name
-        existing = _existing_curve(name)
+        existing = curve_to_refill(name, AVOID_CURVE_TAG, "Avoid Obstacles")
         assert options.from_ is not None and options.to is not None and options.obstacles is not None
         start, goal = _end(options.from_, "from_", depsgraph), _end(options.to, "to", depsgraph)
         radius = _mover_radius(options, depsgraph)

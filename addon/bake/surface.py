@@ -29,14 +29,12 @@ from ...core.surfaces.route import SurfacePath
 from ...core.surfaces.route import surface_path as core_surface_path
 from ...core.surfaces.walk import polyline_length
 from ..scene.context import current_scene
-from ..scene.curves import new_curve, refill_curve
+from ..scene.curves import curve_to_refill, new_curve, refill_curve
 from ..scene.surfaces import Surface, end_point, read_surface, surface_object
 
 #: The custom property that marks a curve made by Path on Surface (its value: the
 #: surface's name); only such a curve is replaced by a path of the same name.
 SURFACE_CURVE_TAG = "pathglide_surface_path"
-#: Blender's longest name, in bytes.
-MAX_NAME_BYTES = 63
 
 
 @dataclasses.dataclass
@@ -102,39 +100,6 @@ def _renamed(exc: PathglideError) -> PathglideError:
     return type(exc)(_option_names(str(exc)), parameter)
 
 
-def _a(word: str) -> str:
-    return ("an " if word[:1] in "aeiou" else "a ") + word
-
-
-def _existing_curve(name: str) -> bpy.types.Object | None:
-    """The curve to refill for ``name``, None when the name is free.
-
-    Raises
-    ------
-    InvalidParameterError
-        The name is taken by something that is not a curve Pathglide made on a surface.
-    """
-    if len(name.encode("utf-8")) > MAX_NAME_BYTES:
-        raise InvalidParameterError(
-            f"`name` {name!r} is longer than Blender's {MAX_NAME_BYTES} bytes; choose a shorter one.", "name"
-        )
-    obj = bpy.data.objects.get(name)
-    if obj is None:
-        return None
-    if obj.type != "CURVE":
-        raise InvalidParameterError(
-            f"The name {name!r} is taken by {_a(obj.type.lower())} object; choose another `name`. Nothing was changed.",
-            "name",
-        )
-    if obj.library is not None or not obj.get(SURFACE_CURVE_TAG):
-        raise InvalidParameterError(
-            f"The curve {name!r} was not made by Path on Surface, so it is not replaced; choose another `name`. "
-            "Nothing was changed.",
-            "name",
-        )
-    return obj
-
-
 def surface_path(
     options: SurfacePathOptions,
     *,
@@ -163,7 +128,7 @@ def surface_path(
         depsgraph = bpy.context.evaluated_depsgraph_get()
         obj = surface_object(str(options.surface))
         name = options.curve_name
-        existing = _existing_curve(name)
+        existing = curve_to_refill(name, SURFACE_CURVE_TAG, "Path on Surface")
         if options.from_ is None:  # SurfacePathOptions refuses it; for the type checker
             raise InvalidParameterError("Give where the path starts (`from_`).", "from_")
         surface = read_surface(obj, depsgraph)

@@ -11,6 +11,8 @@ import bpy
 import numpy as np
 from numpy.typing import NDArray
 
+from ...core.errors import InvalidParameterError
+
 _HANDLE_TYPE = cast(bpy.types.EnumProperty, bpy.types.BezierSplinePoint.bl_rna.properties["handle_left_type"])
 _FREE = _HANDLE_TYPE.enum_items["FREE"].value
 
@@ -76,3 +78,47 @@ def _add_poly(cu: bpy.types.Curve, points: NDArray[np.float64], cyclic: bool) ->
     co[:, :3] = points
     sp.points.foreach_set("co", co.ravel())
     sp.use_cyclic_u = cyclic
+
+
+#: Blender's longest object name, in bytes of UTF-8.
+MAX_NAME_BYTES = 63
+
+
+def _a(word: str) -> str:
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+def curve_to_refill(name: str, tag: str, tool: str) -> bpy.types.Object | None:
+    """The curve a tool made before under ``name`` (to refill), or None when the name is free.
+
+    Parameters
+    ----------
+    tag : str
+        The custom property the tool marks its curves with.
+    tool : str
+        The tool's name, for the message ("Path on Surface", "Avoid Obstacles").
+
+    Raises
+    ------
+    InvalidParameterError
+        The name is too long, or taken by something the tool did not make.
+    """
+    if len(name.encode("utf-8")) > MAX_NAME_BYTES:
+        raise InvalidParameterError(
+            f"`name` {name!r} is longer than Blender's {MAX_NAME_BYTES} bytes; choose a shorter one.", "name"
+        )
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        return None
+    if obj.type != "CURVE":
+        raise InvalidParameterError(
+            f"The name {name!r} is taken by {_a(obj.type.lower())} object; choose another `name`. Nothing was changed.",
+            "name",
+        )
+    if obj.library is not None or not obj.get(tag):
+        raise InvalidParameterError(
+            f"The curve {name!r} was not made by {tool}, so it is not replaced; choose another `name`. "
+            "Nothing was changed.",
+            "name",
+        )
+    return obj

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import bpy
 
-from ...core.errors import PathglideError
 from ...core.requests.avoid import AVOID_OPTIONS
 from ..bake.avoid import avoid
 from ..settings.avoid import PATHGLIDE_PG_avoid, avoid_options, avoid_settings
-from .context import OperatorResult, layout_of, select_only
+from .context import OperatorResult
+from .curve_tools import CurveTool
 
 
 def missing(settings: PATHGLIDE_PG_avoid) -> str | None:
@@ -41,29 +41,13 @@ class PATHGLIDE_OT_avoid_obstacles(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        scene = context.scene
-        why = "No scene" if scene is None else missing(avoid_settings(scene))
-        if why is not None:
-            cls.poll_message_set(why)
-            return False
-        return True
+        return AVOID.poll(cls, context)
 
     def draw(self, context: bpy.types.Context) -> None:
-        if context.scene is not None:
-            draw_settings(layout_of(self), avoid_settings(context.scene))
+        AVOID.draw_operator(self, context)
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
-        scene = context.scene
-        assert scene is not None, "poll() asked for a scene"
-        try:
-            result = avoid(avoid_options(avoid_settings(scene)), scene=scene, collection=context.collection)
-        except PathglideError as exc:
-            self.report({"ERROR"}, AVOID_OPTIONS.translate(str(exc), "panel"))
-            return {"CANCELLED"}
-        for m in result.messages:
-            self.report({"WARNING" if m.level == "WARNING" else "INFO"}, AVOID_OPTIONS.translate(m.text, "panel"))
-        select_only(context, result.curve)
-        return {"FINISHED"}
+        return AVOID.execute(self, context)
 
 
 def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> None:
@@ -80,6 +64,13 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> N
     layout.prop(settings, "name")
 
 
+AVOID = CurveTool(
+    avoid_settings, missing, draw_settings,
+    lambda settings, scene, collection: avoid(avoid_options(settings), scene=scene, collection=collection),
+    lambda text: AVOID_OPTIONS.translate(text, "panel"),
+)
+
+
 class VIEW3D_PT_pathglide_avoid(bpy.types.Panel):
     bl_label = "Avoid Obstacles"
     bl_space_type = "VIEW_3D"
@@ -89,17 +80,7 @@ class VIEW3D_PT_pathglide_avoid(bpy.types.Panel):
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context: bpy.types.Context) -> None:
-        layout = layout_of(self)
-        if context.scene is None:
-            return
-        settings = avoid_settings(context.scene)
-        draw_settings(layout, settings)
-        why = missing(settings)
-        row = layout.row()
-        row.scale_y = 1.3
-        row.operator(PATHGLIDE_OT_avoid_obstacles.bl_idname, icon="CON_OBJECTSOLVER")
-        if why is not None:
-            layout.label(text=why, icon="INFO")
+        AVOID.draw_panel(self, context, PATHGLIDE_OT_avoid_obstacles.bl_idname, "CON_OBJECTSOLVER")
 
 
 CLASSES = (PATHGLIDE_OT_avoid_obstacles, VIEW3D_PT_pathglide_avoid)

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import bpy
 
-from ...core.errors import PathglideError
 from ...core.requests.surface_path import SURFACE_PATH_OPTIONS
 from ...core.surfaces.route import NEEDS_NO_END
 from ..bake.surface import surface_path
 from ..scene.surfaces import SURFACE_TYPES
 from ..settings.surface import PATHGLIDE_PG_surface_path, surface_path_options, surface_settings
-from .context import OperatorResult, layout_of, select_only
+from .context import OperatorResult
+from .curve_tools import CurveTool
 
 
 def missing(settings: PATHGLIDE_PG_surface_path) -> str | None:
@@ -43,31 +43,13 @@ class PATHGLIDE_OT_surface_path(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        scene = context.scene
-        why = "No scene" if scene is None else missing(surface_settings(scene))
-        if why is not None:
-            cls.poll_message_set(why)
-            return False
-        return True
+        return SURFACE.poll(cls, context)
 
     def draw(self, context: bpy.types.Context) -> None:
-        if context.scene is not None:
-            draw_settings(layout_of(self), surface_settings(context.scene))
+        SURFACE.draw_operator(self, context)
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
-        scene = context.scene
-        assert scene is not None, "poll() asked for a scene"
-        try:
-            result = surface_path(surface_path_options(surface_settings(scene)), scene=scene,
-                                  collection=context.collection)
-        except PathglideError as exc:
-            self.report({"ERROR"}, SURFACE_PATH_OPTIONS.translate(str(exc), "panel"))
-            return {"CANCELLED"}
-        for m in result.messages:
-            self.report({"WARNING" if m.level == "WARNING" else "INFO"},
-                        SURFACE_PATH_OPTIONS.translate(m.text, "panel"))
-        select_only(context, result.curve)
-        return {"FINISHED"}
+        return SURFACE.execute(self, context)
 
 
 def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_surface_path) -> None:
@@ -83,6 +65,13 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_surface_pat
     layout.prop(settings, "name")
 
 
+SURFACE = CurveTool(
+    surface_settings, missing, draw_settings,
+    lambda settings, scene, collection: surface_path(surface_path_options(settings), scene=scene, collection=collection),
+    lambda text: SURFACE_PATH_OPTIONS.translate(text, "panel"),
+)
+
+
 class VIEW3D_PT_pathglide_surface(bpy.types.Panel):
     bl_label = "Path on Surface"
     bl_space_type = "VIEW_3D"
@@ -92,17 +81,7 @@ class VIEW3D_PT_pathglide_surface(bpy.types.Panel):
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context: bpy.types.Context) -> None:
-        layout = layout_of(self)
-        if context.scene is None:
-            return
-        settings = surface_settings(context.scene)
-        draw_settings(layout, settings)
-        why = missing(settings)
-        row = layout.row()
-        row.scale_y = 1.3
-        row.operator(PATHGLIDE_OT_surface_path.bl_idname, icon="MOD_SHRINKWRAP")
-        if why is not None:
-            layout.label(text=why, icon="INFO")
+        SURFACE.draw_panel(self, context, PATHGLIDE_OT_surface_path.bl_idname, "MOD_SHRINKWRAP")
 
 
 CLASSES = (PATHGLIDE_OT_surface_path, VIEW3D_PT_pathglide_surface)
