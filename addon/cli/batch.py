@@ -239,24 +239,33 @@ def cmd_batch(args: argparse.Namespace) -> int:
     runner = _Runner(args.jobs, args.timeout, out.verbose)
     progress = _Progress(out, len(chosen), len(chosen) - len(to_run), args.jobs)
     started = time.monotonic()
-    interrupted = False
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt) if threading.current_thread() is threading.main_thread() else None
+    # A farm cancels a task with SIGTERM, a user with Ctrl-C: both only ask the loop below
+    # to stop.  Raising from the handler instead (KeyboardInterrupt) can land inside the
+    # thread pool's bookkeeping with a future's lock held, and the batch then waits for
+    # ever on the shot that finishes into it.
+    stop = threading.Event()
+    previous: dict[signal.Signals, Any] = {}
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            previous[sig] = signal.signal(sig, lambda signum, frame: stop.set())
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs, thread_name_prefix="pathglide-shot")
     try:
         futures = {pool.submit(runner.run, s, results[s.index]): s for s in to_run}
         pending = set(futures)
-        while pending:
-            done, pending = concurrent.futures.wait(pending, timeout=0.5, return_when=concurrent.futures.FIRST_COMPLETED)
+        while pending and not stop.is_set():
+            done, pending = concurrent.futures.wait(pending, timeout=0.2, return_when=concurrent.futures.FIRST_COMPLETED)
             for f in done:
                 progress.finished(f.result())
             progress.tick(running=min(len(pending), args.jobs))
-    except KeyboardInterrupt:
-        interrupted = True
-        runner.stop_all()
+    except KeyboardInterrupt:  # not the main thread: the handlers above are not installed
+        stop.set()
     finally:
+        interrupted = stop.is_set()
+        if interrupted:
+            runner.stop_all()
         pool.shutdown(wait=True, cancel_futures=True)
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     progress.end()
     wall = time.monotonic() - started
     rows = [results[s.index] for s in chosen]
@@ -279,11 +288,6 @@ def cmd_batch(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 130
     return EXIT_OK if report["ok"] else EXIT_FAILED
-
-
-def _raise_interrupt(signum: int, frame: Any) -> None:
-    # A farm cancels a task with SIGTERM: stop the shots as Ctrl-C would.
-    raise KeyboardInterrupt
 
 
 def _checked(args: argparse.Namespace) -> ShotList:

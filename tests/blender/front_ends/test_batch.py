@@ -117,8 +117,9 @@ def test_skip_done_reruns_only_what_is_left(show):
     assert [(s["name"], s["status"]) for s in report["shots"]] == [("sh020", "baked")]
 
 
-def test_a_batch_stopped_half_way_leaves_no_partial_output_and_resumes(show):
-    """Stopped (as a farm cancels a task: SIGTERM) while its second shot hangs: the first
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "Ctrl-C"])
+def test_a_batch_stopped_half_way_leaves_no_partial_output_and_resumes(show, sig):
+    """Stopped (as a farm cancels a task: SIGTERM; or Ctrl-C) while its second shot hangs: the first
     stays baked, the hung one leaves nothing behind, the third never started; a rerun
     with --skip-done does only what is left."""
     shots = [("sh010", "bake.toml"), ("sh050", "hang.toml"), ("sh020", "bake.toml")]
@@ -130,7 +131,7 @@ def test_a_batch_stopped_half_way_leaves_no_partial_output_and_resumes(show):
     first = json.loads(proc.stdout.readline())  # the first shot is done: the second now hangs
     assert first["name"] == "sh010" and first["status"] == "baked"
     time.sleep(1.0)
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and b"resumed with --skip-done" in err
     report = json.loads((show / "half.json").read_text())
