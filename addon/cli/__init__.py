@@ -89,7 +89,14 @@ def console_main() -> None:
     (a background job of a non-interactive shell inherits that).
     """
     signal.signal(signal.SIGTERM, _interrupt)
-    sys.exit(main())
+    code = main()
+    # Everything the command writes is written (atomically) and closed by now.  The bpy
+    # wheel's own C++ destructors can then hang at process exit (seen on 4.5: its
+    # delayed-close thread and the global state that waits for it), which a farm or
+    # `pathglide batch` would take for a hung shot; so the process leaves without them.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def _interrupt(signum: int, frame: object) -> None:
