@@ -16,18 +16,17 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any, cast
+from typing import Any
 
 import bpy
 import numpy as np
-from mathutils import Matrix
 
 from ...core.avoidance import GroundRoute, InsideObstacleError, SpaceRoute, Sphere, plan_ground, plan_space
 from ...core.errors import PathglideError
 from ...core.messages import Message
 from ...core.requests.avoid import AvoidOptions
 from ..scene.context import current_scene
-from ..scene.curves import curve_to_refill, new_curve, refill_curve
+from ..scene.curves import curve_to_refill, write_tool_curve
 from ..scene.objects import find_object
 from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
 
@@ -171,17 +170,7 @@ def _write_curve(name: str, control: np.ndarray, existing: bpy.types.Object | No
     left = np.vstack([control[:1, 0], control[:, 2]])
     right = np.vstack([control[:, 1], control[-1:, 3]])
     spline = ("bezier", points, left, right, False)
-    if existing is None:
-        curve = new_curve(name, [spline], collection)
-    else:
-        curve = refill_curve(existing, [spline])
-        cast(bpy.types.Curve, curve.data).dimensions = "3D"
-        curve.parent = None
-        curve.matrix_world = Matrix.Identity(4)
-        if scene.objects.get(curve.name) is None:
-            collection.objects.link(curve)
-    curve[AVOID_CURVE_TAG] = obstacles
-    return curve
+    return write_tool_curve(name, spline, existing, collection, scene, AVOID_CURVE_TAG, obstacles)
 
 
 __all__ = ["AVOID_CURVE_TAG", "AvoidResult", "avoid"]

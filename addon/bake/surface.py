@@ -16,11 +16,10 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any, cast
+from typing import Any
 
 import bpy
 import numpy as np
-from mathutils import Matrix
 
 from ...core.errors import InvalidParameterError, PathError, PathglideError
 from ...core.messages import Message
@@ -29,7 +28,7 @@ from ...core.surfaces.route import SurfacePath
 from ...core.surfaces.route import surface_path as core_surface_path
 from ...core.surfaces.walk import polyline_length
 from ..scene.context import current_scene
-from ..scene.curves import curve_to_refill, new_curve, refill_curve
+from ..scene.curves import curve_to_refill, write_tool_curve
 from ..scene.surfaces import Surface, end_point, read_surface, surface_object
 
 #: The custom property that marks a curve made by Path on Surface (its value: the
@@ -161,17 +160,7 @@ def _write_curve(
     scene: bpy.types.Scene, surface: str,
 ) -> bpy.types.Object:
     spline = ("poly", points, False)
-    if existing is None:
-        curve = new_curve(name, [spline], collection)
-    else:
-        curve = refill_curve(existing, [spline])
-        cast(bpy.types.Curve, curve.data).dimensions = "3D"
-        curve.parent = None
-        curve.matrix_world = Matrix.Identity(4)
-        if scene.objects.get(curve.name) is None:
-            collection.objects.link(curve)
-    curve[SURFACE_CURVE_TAG] = surface
-    return curve
+    return write_tool_curve(name, spline, existing, collection, scene, SURFACE_CURVE_TAG, surface)
 
 
 __all__ = ["SURFACE_CURVE_TAG", "SurfacePathResult", "surface_path"]

@@ -9,6 +9,7 @@ from typing import Any, cast
 
 import bpy
 import numpy as np
+from mathutils import Matrix
 from numpy.typing import NDArray
 
 from ...core.errors import InvalidParameterError
@@ -122,3 +123,22 @@ def curve_to_refill(name: str, tag: str, tool: str) -> bpy.types.Object | None:
             "name",
         )
     return obj
+
+
+def write_tool_curve(
+    name: str, spline: Spline, existing: bpy.types.Object | None, collection: bpy.types.Collection,
+    scene: bpy.types.Scene, tag: str, value: str,
+) -> bpy.types.Object:
+    """A tool's curve (see :func:`curve_to_refill`): made new, or ``existing`` refilled and
+    put back in world space, in the scene, 3D; marked ``tag = value``."""
+    if existing is None:
+        curve = new_curve(name, [spline], collection)
+    else:
+        curve = refill_curve(existing, [spline])
+        cast(bpy.types.Curve, curve.data).dimensions = "3D"
+        curve.parent = None
+        curve.matrix_world = Matrix.Identity(4)
+        if scene.objects.get(curve.name) is None:
+            collection.objects.link(curve)
+    curve[tag] = value
+    return curve
