@@ -22,11 +22,15 @@ def cross(a: Array, b: Array) -> Array:
 
 def point_segment(p: Array, a: Array, b: Array) -> Array:
     """Distance from points to segments, all (..., 2) broadcast -> (...)."""
-    ab = b - a
-    den = np.einsum("...j,...j->...", ab, ab)
-    t = np.einsum("...j,...j->...", p - a, ab) / np.where(den > 0, den, 1.0)
-    t = np.clip(np.where(den > 0, t, 0.0), 0.0, 1.0)
-    return np.linalg.norm(p - a - t[..., None] * ab, axis=-1)
+    # by components: these run on many small arrays, where einsum's and norm's set-up
+    # costs more than the arithmetic
+    abx, aby = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
+    apx, apy = p[..., 0] - a[..., 0], p[..., 1] - a[..., 1]
+    den = abx * abx + aby * aby
+    t = (apx * abx + apy * aby) / np.where(den > 0, den, 1.0)  # 0 for a point (ab = 0)
+    t = np.minimum(np.maximum(t, 0.0), 1.0)
+    dx, dy = apx - t * abx, apy - t * aby
+    return np.sqrt(dx * dx + dy * dy)
 
 
 def segment_segment(p0: Array, p1: Array, a: Array, b: Array) -> Array:

@@ -5,20 +5,32 @@ around its polygon's corners, so the shortest route among them is made of straig
 segments tangent to those *corner circles* and arcs along them (a taut string).  The
 tangent visibility graph holds every candidate:
 
-- nodes: the start and the goal, and the tangent points on the corner circles;
-- segment edges: start-goal, point-to-circle tangents (2 a circle) and circle-to-circle
-  bitangents (4 a pair), kept when the line supports the footprints it touches (it
-  does not cut into them) and no footprint comes closer than its radius (exact,
-  vectorised: every segment against every nearby polygon at once);
-- arc edges: along each corner circle, in each sense, from each tangent point to the
-  next, kept when the arc lies on the footprint's boundary (within the corner's angle)
-  and meets no other footprint (exact arc-polygon distance).
+- segments: start-goal, point-to-circle tangents (2 a circle) and circle-to-circle
+  bitangents (4 a pair), kept when the line supports the footprints it touches (it does
+  not cut into them) and no footprint comes closer than its radius;
+- arcs: along a corner circle, in the sense the route arrived in, from where it arrived
+  to where it leaves, kept when the arc lies on the footprint's boundary (within the
+  corner's angle) and meets no other footprint.
 
-A* over that graph (the straight distance as the heuristic) gives the shortest route,
-tangent-continuous by construction (a segment leaves a circle along the circle's
-tangent).  Footprints are planned slightly grown (:data:`MARGIN` of their radius) so
-that the Bézier form of the route, whose arcs are approximations, keeps the clearance:
-see :mod:`.certify`.
+The graph is searched with A* (the straight distance to the goal as the heuristic) and
+built only where the search goes (*lazily*): a corner circle's tangents are made, and
+tested, when the search first reaches the circle, and only those that can still lie on
+a route of length at most a bound ``U``.  Leaving the circle at ``P`` for ``T`` costs at
+least ``f0 - |P - goal| + |P T| + |T - goal|`` (``f0`` the A* key the circle was reached
+with: every later arrival has a key >= ``f0``, and the heuristic is consistent), so the
+others cannot be on such a route.  When the search finds the goal within ``U`` the route
+is the exact shortest (any shorter one would have all its tangents kept); when it does
+not, ``U`` grows and the search starts again.  ``U`` starts just above the straight
+distance (routes in a forest are a fraction of a percent longer), so the search makes a
+few hundred circles' tangents instead of all pairs of thousands.  Every distance test is
+exact (:mod:`.geometry2d`); a grid (:mod:`.spatial`) only chooses which footprints to
+measure.  The result is the same route length as building the whole graph (kept as the
+tests' oracle, ``tests/support/ground_full_graph.py``).
+
+A segment leaves a circle along the circle's tangent, so the route is tangent-continuous
+by construction.  Footprints are planned slightly grown (:data:`MARGIN` of their radius)
+so that the Bézier form of the route, whose arcs are approximations, keeps the
+clearance: see :mod:`.certify`.
 """
 
 from __future__ import annotations
@@ -31,6 +43,7 @@ from numpy.typing import NDArray
 
 from . import geometry2d as g2
 from .shapes import Footprint
+from .spatial import FootprintGrid
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
@@ -42,6 +55,19 @@ MARGIN = 1e-5
 #: Tolerance of the tangency tests relative to the scene's size (the start's and goal's
 #: coordinates and distance): well above float64 rounding, well below any clearance.
 TOLERANCE = 1e-12
+#: The first bound on the route's length, over the straight distance, minus 1: routes
+#: through random forests measured 1.001-1.009 times the straight distance.
+FIRST_EXCESS = 0.002
+#: How much the excess over the straight distance grows when the bound was too small.
+EXCESS_GROWTH = 4.0
+#: Slack of the length bound relative to the scene's size (float64 rounding of the sums).
+BOUND_SLACK = 1e-9
+#: How far (radians) inside its corner's wedge a tangent's normal must be for the segment
+#: not to be measured against the footprint it touches (it cannot come closer than the
+#: footprint's radius): well above the wedge tests' slack, 1e-9.
+STRICT = 1e-7
+#: Start and goal node ids.
+_START, _GOAL = -1, -2
 
 
 def planning_radius(rho: float, scale: float) -> float:
@@ -79,12 +105,13 @@ class Piece:
 class _Circles:
     centre: Array  # (N, 2)
     radius: Array  # (N,) planning radius
-    owner: Array  # (N,) footprint index
+    owner: Index  # (N,) footprint index
     wedge0: Array  # (N,) ccw start angle of the corner's boundary arc
     wedge: Array  # (N,) its angular extent (2 pi for a disc)
 
 
 def _padded(footprints: list[Footprint]) -> tuple[Array, Array]:
+    """The footprints' polygons padded to one vertex count: (n, K, 2) and counts (n,)."""
     k = np.array([len(f.vertices) for f in footprints], int)
     kmax = int(k.max()) if len(k) else 1
     verts = np.zeros((len(footprints), kmax, 2))
@@ -94,28 +121,23 @@ def _padded(footprints: list[Footprint]) -> tuple[Array, Array]:
     return verts, k
 
 
-def _circles(footprints: list[Footprint], radii: Array) -> _Circles:
-    cs, rs, owners, w0, ws = [], [], [], [], []
-    for j, f in enumerate(footprints):
-        v = f.vertices
-        rho = float(radii[j])
-        k = len(v)
-        for i in range(k):
-            cs.append(v[i])
-            rs.append(rho)
-            owners.append(j)
-            if k == 1:
-                w0.append(0.0)
-                ws.append(g2.TAU)
-                continue
-            e_in = v[i] - v[i - 1]
-            e_out = v[(i + 1) % k] - v[i]
-            a_in = np.arctan2(-e_in[0], e_in[1])  # outward normal (e_y, -e_x) of a ccw polygon
-            a_out = np.arctan2(-e_out[0], e_out[1])
-            w0.append(a_in)
-            ws.append(float(np.mod(a_out - a_in, g2.TAU)) if k > 2 else np.pi)
-    return _Circles(np.array(cs, float).reshape(-1, 2), np.array(rs, float), np.array(owners, int),
-                    np.array(w0, float), np.array(ws, float))
+def _circles(verts: Array, count: Array, radii: Array) -> _Circles:
+    """The corner circles of padded polygons, in footprint then vertex order, with the
+    arc of each that lies on its footprint's boundary (between the outward normals of
+    the corner's two edges)."""
+    n = count.astype(np.intp)
+    owner = np.repeat(np.arange(len(n)), n)
+    k = n[owner]
+    local = np.arange(len(owner)) - np.repeat(np.cumsum(n) - n, n)
+    v = verts[owner, local]
+    e_in = v - verts[owner, (local - 1) % k]
+    e_out = verts[owner, (local + 1) % k] - v
+    a_in = np.arctan2(-e_in[:, 0], e_in[:, 1])  # outward normal (e_y, -e_x) of a ccw polygon
+    a_out = np.arctan2(-e_out[:, 0], e_out[:, 1])
+    disc = k == 1
+    wedge0 = np.where(disc, 0.0, a_in)
+    wedge = np.where(disc, g2.TAU, np.where(k > 2, np.mod(a_out - a_in, g2.TAU), np.pi))
+    return _Circles(v.reshape(-1, 2), radii[owner], owner, wedge0, wedge)
 
 
 def _rot(u: Array, ang: Array) -> Array:
@@ -123,127 +145,323 @@ def _rot(u: Array, ang: Array) -> Array:
     return np.stack([c * u[..., 0] - s * u[..., 1], s * u[..., 0] + c * u[..., 1]], -1)
 
 
-def _candidates(points: Array, circ: _Circles) -> tuple[Array, Array, Index, Index]:
-    """Every tangent segment: endpoints (S, 2) x 2 and their circles (-1 - point index)."""
-    p0s: list[Array] = []
-    p1s: list[Array] = []
-    i0s: list[Index] = []
-    i1s: list[Index] = []
-    n_p = len(points)
-    for a in range(n_p):  # point to point
-        for b in range(a + 1, n_p):
-            p0s.append(points[a:a + 1])
-            p1s.append(points[b:b + 1])
-            i0s.append(np.array([-1 - a]))
-            i1s.append(np.array([-1 - b]))
-    n = len(circ.radius)
-    if n:
-        for a in range(n_p):  # point to circle, both tangents
-            v = points[a] - circ.centre
-            d = np.linalg.norm(v, axis=-1)
-            ok = d >= circ.radius  # a point on a circle is its own tangent point
-            beta = np.arccos(np.clip(circ.radius[ok] / d[ok], -1, 1))
-            u = v[ok] / d[ok, None]
-            for sgn in (1.0, -1.0):
-                t = circ.centre[ok] + circ.radius[ok, None] * _rot(u, sgn * beta)
-                p0s.append(np.repeat(points[a:a + 1], len(t), 0))
-                p1s.append(t)
-                i0s.append(np.full(len(t), -1 - a))
-                i1s.append(np.flatnonzero(ok))
-        ia, ib = np.triu_indices(n, 1)
-        c1, c2, r1, r2 = circ.centre[ia], circ.centre[ib], circ.radius[ia], circ.radius[ib]
-        dv = c2 - c1
-        d = np.linalg.norm(dv, axis=-1)
-        u = dv / np.where(d > 0, d, 1.0)[:, None]
-        for inner in (False, True):
-            cosa = ((r1 + r2) if inner else (r1 - r2)) / np.where(d > 0, d, 1.0)
-            ok = (d > 0) & (np.abs(cosa) < 1)
-            alpha = np.arccos(np.clip(cosa[ok], -1, 1))
-            for sgn in (1.0, -1.0):
-                nrm = _rot(u[ok], sgn * alpha)
-                t1 = c1[ok] + r1[ok, None] * nrm
-                t2 = c2[ok] + (-1 if inner else 1) * r2[ok, None] * nrm
-                p0s.append(t1)
-                p1s.append(t2)
-                i0s.append(ia[ok])
-                i1s.append(ib[ok])
-    return (np.concatenate(p0s), np.concatenate(p1s), np.concatenate(i0s), np.concatenate(i1s))
-
-
-def _supports(p: Array, idx: Index, circ: _Circles) -> Mask:
-    """Whether the tangent line at ``p`` (on circle ``idx``; points always pass) keeps
-    its own footprint on one side: a line supports a convex polygon at a corner exactly
-    when its outward normal lies in the corner's normal cone, the wedge of the corner's
-    boundary arc."""
-    ok = np.ones(len(p), bool)
-    on = np.flatnonzero(idx >= 0)
-    if not len(on):
-        return ok
-    ci = idx[on]
-    nrm = p[on] - circ.centre[ci]
+def _in_wedge(p: Array, ci: Index, circ: _Circles) -> Mask:
+    """Whether the tangent line at ``p`` (n, 2) on circle ``ci`` (n,) keeps the circle's
+    footprint on one side: a line supports a convex polygon at a corner exactly when its
+    outward normal lies in the corner's normal cone, the wedge of the corner's boundary
+    arc."""
+    nrm = p - circ.centre[ci]
     ang = np.arctan2(nrm[:, 1], nrm[:, 0])
-    ok[on] = (circ.wedge[ci] >= g2.TAU) | (np.mod(ang - circ.wedge0[ci] + 1e-9, g2.TAU) <= circ.wedge[ci] + 2e-9)
-    return ok
+    return (circ.wedge[ci] >= g2.TAU) | (np.mod(ang - circ.wedge0[ci] + 1e-9, g2.TAU) <= circ.wedge[ci] + 2e-9)
 
 
-def _clear(p0: Array, p1: Array, fp_verts: Array, fp_count: Array, fp_rho: Array,
-           bound_c: Array, bound_r: Array, tol: float) -> Mask:
-    """Whether each segment stays at least ``rho`` from every footprint (within ``tol``).
+def _strictly_in_wedge(p: Array, ci: Index, circ: _Circles) -> Mask:
+    """Whether the tangent line at ``p`` (n, 2) on circle ``ci`` (n,) supports its footprint
+    with its normal :data:`STRICT` radians inside the corner's wedge: the footprint is
+    then on one side of the line (touching it at ``p`` only), and a segment along it keeps
+    the footprint's radius from its polygon without measuring it."""
+    nrm = p - circ.centre[ci]
+    ang = np.arctan2(nrm[:, 1], nrm[:, 0])
+    w = circ.wedge[ci]
+    return (w >= g2.TAU) | (np.mod(ang - circ.wedge0[ci] - STRICT, g2.TAU) <= w - 2 * STRICT)
 
-    The footprints are binned on a grid of cells of side ``h``, at least 1.16 times the
-    largest bounding radius ``R`` (centre to farthest point, ``rho`` included): a
-    footprint that reaches a segment has its centre within ``R`` of it, hence within
-    ``sqrt(R^2 + (h/2)^2) <= h`` of one of the segment's points spaced ``h`` apart, hence
-    in the 3 x 3 cells around that point.  Each segment is walked from both ends inwards,
-    one point a step, every segment at once, and dropped when a footprint blocks it: in
-    a crowded field most are blocked a few steps from an end.  The distances are exact.
+
+def _sense(p: Array, centre: Array, direction: Array) -> Index:
+    """+1 where travel along ``direction`` at ``p`` on a circle about ``centre`` is
+    counter-clockwise, else -1 (all (n, 2))."""
+    return np.where(g2.cross(p - centre, direction) > 0, 1, -1).astype(np.intp)
+
+
+def _point_tangents(q: Array, ci: Index, circ: _Circles) -> tuple[Array, Index, Index]:
+    """The tangent points from the point ``q`` (2,) to circles ``ci``, both tangents:
+    points (t, 2), their circles (t,) and which tangent (+1 / -1, the rotation's sign)."""
+    v = q - circ.centre[ci]
+    d = np.linalg.norm(v, axis=-1)
+    ok = d >= circ.radius[ci]  # a point on a circle is its own tangent point
+    ci, v, d = ci[ok], v[ok], d[ok]
+    r = circ.radius[ci]
+    beta = np.arccos(np.clip(r / d, -1, 1))
+    u = v / d[:, None]
+    pts = [circ.centre[ci] + r[:, None] * _rot(u, sgn * beta) for sgn in (1.0, -1.0)]
+    return (np.concatenate(pts), np.concatenate([ci, ci]),
+            np.r_[np.ones(len(ci), np.intp), -np.ones(len(ci), np.intp)])
+
+
+def _bitangents(c: int, ci: Index, circ: _Circles) -> tuple[Array, Array, Index]:
+    """The four tangents from circle ``c`` to each circle ``ci`` (outer and inner, both
+    sides): points on ``c`` (t, 2), on the other circle (t, 2), and the other circle (t,)."""
+    c1, r1 = circ.centre[c], circ.radius[c]
+    c2, r2 = circ.centre[ci], circ.radius[ci]
+    dv = c2 - c1
+    d = np.linalg.norm(dv, axis=-1)
+    safe = np.where(d > 0, d, 1.0)
+    u = dv / safe[:, None]
+    t1s, t2s, idx = [], [], []
+    for inner in (False, True):
+        cosa = ((r1 + r2) if inner else (r1 - r2)) / safe
+        ok = (d > 0) & (np.abs(cosa) < 1)
+        alpha = np.arccos(np.clip(cosa[ok], -1, 1))
+        for sgn in (1.0, -1.0):
+            nrm = _rot(u[ok], sgn * alpha)
+            t1s.append(c1 + r1 * nrm)
+            t2s.append(c2[ok] + (-1 if inner else 1) * r2[ok, None] * nrm)
+            idx.append(ci[ok])
+    return np.concatenate(t1s), np.concatenate(t2s), np.concatenate(idx)
+
+
+class _Nodes:
+    """The search's nodes, grown as circles are reached: arrivals at a tangent point.
+
+    Node ``i`` is reached by the segment from ``dep[i]`` to ``xy[i]``; it lies on circle
+    ``circle[i]`` (-2 for the goal) at angle ``theta[i]``, travelling in ``sense[i]``.
     """
-    n = len(p0)
-    out = np.ones(n, bool)
-    if not len(fp_rho) or not n:
-        return out
-    reach = bound_r + fp_rho
-    lo, hi = bound_c.min(axis=0), bound_c.max(axis=0)
-    h = max(1.16 * float(reach.max()), float((hi - lo).max()) / max(np.sqrt(4.0 * len(reach)), 1.0), 1e-300)
-    origin = lo - h
-    dims = np.floor((hi - origin) / h).astype(int) + 2
-    cell = np.floor((bound_c - origin) / h).astype(int)
-    flat = cell[:, 0] * dims[1] + cell[:, 1]
-    order = np.argsort(flat, kind="stable")
-    per = np.bincount(flat, minlength=int(dims[0] * dims[1]))
-    width = int(per.max())
-    table = np.full((int(dims[0] * dims[1]), width), -1)
-    rank = np.arange(len(flat)) - np.repeat(np.cumsum(per) - per, per)
-    table[flat[order], rank] = order
-    offsets = np.array([(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)])
 
-    length = np.linalg.norm(p1 - p0, axis=-1)
-    samples = np.ceil(length / h).astype(int) + 1
-    active = np.arange(n)
-    step = 0
-    while len(active):
-        m = samples[active]
-        live = step < m
-        active = active[live]
-        if not len(active):
-            break
-        m = m[live]
-        j = np.where(step % 2 == 0, step // 2, m - 1 - step // 2)  # from both ends inwards
-        t = (j / np.maximum(m - 1, 1))[:, None]
-        q = p0[active] + t * (p1[active] - p0[active])
-        c = np.clip(np.floor((q - origin) / h).astype(int)[:, None, :] + offsets[None], 0, dims - 1)
-        cand = table[c[..., 0] * dims[1] + c[..., 1]].reshape(len(active), -1)  # (a, 9 width)
-        si, k = np.nonzero(cand >= 0)
-        oi = cand[si, k]
-        seg = active[si]
-        d = g2.point_segment(bound_c[oi], p0[seg], p1[seg]) - bound_r[oi]  # a lower bound first
-        close = d < fp_rho[oi]
-        d[close] = g2.segment_shape(p0[seg[close]], p1[seg[close]], fp_verts[oi[close]], fp_count[oi[close]])
-        blocked = np.unique(seg[d < fp_rho[oi] - tol])
-        out[blocked] = False
-        active = active[out[active]]
-        step += 1
-    return out
+    def __init__(self) -> None:
+        self.size = 0
+        cap = 1024
+        self.xy = np.zeros((cap, 2))
+        self.dep = np.zeros((cap, 2))
+        self.circle = np.zeros(cap, np.intp)
+        self.theta = np.zeros(cap)
+        self.sense = np.zeros(cap, np.intp)
+        self.h = np.zeros(cap)
+        self.best = np.full(cap, np.inf)
+        self.prev = np.full(cap, _START, np.intp)
+        self.sweep = np.zeros(cap)
+
+    def add(self, xy: Array, dep: Array, circle: Index, theta: Array, sense: Index, h: Array) -> int:
+        """Append len(xy) nodes; returns the first one's id."""
+        base, n = self.size, len(xy)
+        if base + n > len(self.best):
+            cap = max(2 * len(self.best), base + n)
+            for name, fill in (("xy", 0.0), ("dep", 0.0), ("circle", 0), ("theta", 0.0), ("sense", 0), ("h", 0.0),
+                               ("best", np.inf), ("prev", _START), ("sweep", 0.0)):
+                old = getattr(self, name)
+                new = np.full((cap,) + old.shape[1:], fill, old.dtype)
+                new[:base] = old[:base]
+                setattr(self, name, new)
+        sl = slice(base, base + n)
+        self.xy[sl], self.dep[sl], self.circle[sl] = xy, dep, circle
+        self.theta[sl], self.sense[sl], self.h[sl] = theta, sense, h
+        self.size = base + n
+        return base
+
+
+@dataclass
+class _Departures:
+    """The tangents leaving one circle (or the start) in one sense: the angle of their
+    departure point on the circle (n,), their length (n,) and the node each reaches
+    (``base`` .. ``base + n - 1``)."""
+
+    theta: Array
+    length: Array
+    base: int
+
+
+class _Search:
+    """Lazy A* over the tangent visibility graph, for one bound ``U`` on the length."""
+
+    def __init__(self, pts: Array, circ: _Circles, grid: FootprintGrid, tol: float, scale: float,
+                 bound: float) -> None:
+        self.start, self.goal = pts[0], pts[1]
+        self.circ, self.grid, self.tol = circ, grid, tol
+        self.bound = bound + BOUND_SLACK * scale
+        self.slack = BOUND_SLACK * scale
+        self.h_circle = np.linalg.norm(circ.centre - self.goal, axis=-1)
+        self.nodes = _Nodes()
+        self.done: dict[int, tuple[_Departures | None, _Departures | None, Index]] = {}
+        #: the smallest lower bound of a route that was left out (inf: none was)
+        self.pruned = np.inf
+
+    def _keep(self, lower: Array) -> Mask:
+        """Which candidates' lower bounds are within the bound; records the others'."""
+        keep = lower <= self.bound
+        if not keep.all():
+            self.pruned = min(self.pruned, float(lower[~keep].min()))
+        return keep
+
+    def _targets(self, f0: float, q: Array, reach: float, own: int) -> Index:
+        """Circles that a tangent leaving within ``reach`` of ``q`` can reach within the bound
+        (a cheap bound from the centres); ``own`` excluded."""
+        c = self.circ
+        r = c.radius
+        lower = f0 - np.linalg.norm(q - self.goal) - reach + np.maximum(
+            np.linalg.norm(c.centre - q, axis=-1) - reach - r, 0.0) + self.h_circle - r
+        keep = self._keep(lower)
+        if own >= 0:
+            keep[own] = False
+        return np.flatnonzero(keep)
+
+    def _arrivals(self, p: Array, t: Array, ci: Index, direction: Array, sgn: Index | None) -> tuple[Index, Array]:
+        """Senses and angles at the arrival points ``t`` on circles ``ci`` (-2: the goal)."""
+        on = ci >= 0
+        sense = np.zeros(len(t), np.intp)
+        theta = np.zeros(len(t))
+        cc = self.circ.centre[ci[on]]
+        sense[on] = _sense(t[on], cc, direction[on])
+        theta[on] = np.arctan2(t[on, 1] - cc[:, 1], t[on, 0] - cc[:, 0])
+        if sgn is not None:  # a zero-length tangent joins its circle in both senses
+            zero = on & (np.linalg.norm(t - p, axis=-1) <= self.tol)
+            sense[zero] = sgn[zero]
+        return sense, theta
+
+    def _touched(self, p: Array, ci: Index) -> Index:
+        """The footprint each tangent point ``p`` (n, 2) on circle ``ci`` (n,; < 0 for the start
+        or goal) touches, where its line strictly supports it (else -1: to be measured)."""
+        out = np.full(len(p), -1, np.intp)
+        on = np.flatnonzero(ci >= 0)
+        strict = _strictly_in_wedge(p[on], ci[on], self.circ)
+        out[on[strict]] = self.circ.owner[ci[on[strict]]]
+        return out
+
+    def _store(self, p: Array, t: Array, ci: Index, sense: Index, theta: Array) -> int:
+        h = np.linalg.norm(t - self.goal, axis=-1)
+        return self.nodes.add(t, p, ci, theta, sense, h)
+
+    def _expand_start(self) -> _Departures:
+        """The tangents from the start: to the goal and to every circle within the bound."""
+        s = self.start
+        f0 = float(np.linalg.norm(self.goal - s))
+        ci = self._targets(f0, s, 0.0, -1)
+        t, ci, sgn = _point_tangents(s, ci, self.circ)
+        zero = np.linalg.norm(t - s, axis=-1) <= self.tol
+        t[zero] = s  # the start on a circle: its own tangent point
+        lower = np.linalg.norm(t - s, axis=-1) + np.linalg.norm(t - self.goal, axis=-1)
+        keep = self._keep(lower) & _in_wedge(t, ci, self.circ)
+        t, ci, sgn = t[keep], ci[keep], sgn[keep]
+        t = np.concatenate([self.goal[None], t])
+        ci = np.r_[_GOAL, ci]
+        sgn = np.r_[0, sgn]
+        p = np.repeat(s[None], len(t), 0)
+        free = self.grid.segments_clear(p, t, 2 * self.tol, (self._touched(t, ci),))
+        p, t, ci, sgn = p[free], t[free], ci[free], sgn[free]
+        sense, theta = self._arrivals(p, t, ci, t - p, sgn)
+        base = self._store(p, t, ci, sense, theta)
+        return _Departures(np.zeros(len(t)), np.linalg.norm(t - p, axis=-1), base)
+
+    def _expand_circle(self, c: int, f0: float) -> tuple[_Departures | None, _Departures | None, Index]:
+        """The tangents leaving circle ``c`` that can lie on a route within the bound, given
+        that every arrival on ``c`` has an A* key >= ``f0``: by sense (+1, -1), and the
+        footprints near the circle (for its arcs)."""
+        circ = self.circ
+        cc, r = circ.centre[c], float(circ.radius[c])
+        ci = self._targets(f0, cc, r, c)
+        p_goal, _, sgn_goal = _point_tangents(self.goal, np.array([c], np.intp), circ)
+        zero = np.linalg.norm(p_goal - self.goal, axis=-1) <= self.tol
+        p_goal[zero] = self.goal  # the goal on the circle
+        p_pair, t_pair, ci_pair = _bitangents(c, ci, circ)
+        p = np.concatenate([p_goal, p_pair])
+        t = np.concatenate([np.repeat(self.goal[None], len(p_goal), 0), t_pair])
+        ci = np.r_[np.full(len(p_goal), _GOAL, np.intp), ci_pair]
+        seg = np.linalg.norm(t - p, axis=-1)
+        lower = f0 - np.linalg.norm(p - self.goal, axis=-1) + seg + np.linalg.norm(t - self.goal, axis=-1)
+        keep = self._keep(lower) & _in_wedge(p, np.full(len(p), c, np.intp), circ)
+        on = keep & (ci >= 0)
+        keep[on] = _in_wedge(t[on], ci[on], circ)
+        p, t, ci, seg = p[keep], t[keep], ci[keep], seg[keep]
+        goal_sgn = np.r_[sgn_goal, np.zeros(len(p_pair), np.intp)][keep]
+        own = self._touched(p, np.full(len(p), c, np.intp))
+        free = self.grid.segments_clear(p, t, 2 * self.tol, (own, self._touched(t, ci)))
+        p, t, ci, seg, goal_sgn = p[free], t[free], ci[free], seg[free], goal_sgn[free]
+        direction = t - p
+        leave = _sense(p, cc, direction)
+        to_goal = ci == _GOAL
+        zero = to_goal & (seg <= self.tol)
+        leave[zero] = goal_sgn[zero]  # a zero-length tangent leaves in both senses
+        sense, theta = self._arrivals(p, t, ci, direction, None)
+        ang = np.arctan2(p[:, 1] - cc[1], p[:, 0] - cc[0])
+        groups: list[_Departures | None] = []
+        for s in (1, -1):
+            k = np.flatnonzero(leave == s)
+            if not len(k):
+                groups.append(None)
+                continue
+            base = self._store(p[k], t[k], ci[k], sense[k], theta[k])
+            groups.append(_Departures(ang[k], seg[k], base))
+        near = self.grid.near_discs(cc, r)
+        near = near[near != circ.owner[c]]
+        return groups[0], groups[1], near
+
+    def _relax(self, u: int, g: float, dep: _Departures, sweep: Array, ok: Mask,
+               heap: list[tuple[float, float, int]]) -> None:
+        nodes = self.nodes
+        n = len(dep.length)
+        sl = slice(dep.base, dep.base + n)
+        r = 0.0 if u == _START else float(self.circ.radius[nodes.circle[u]])
+        cost = g + sweep * r + dep.length
+        f = cost + nodes.h[sl]
+        ok &= self._keep(f) & (cost < nodes.best[sl] - 1e-15)
+        for k in np.flatnonzero(ok):
+            v = dep.base + int(k)
+            nodes.best[v] = cost[k]
+            nodes.prev[v] = u
+            nodes.sweep[v] = sweep[k]
+            heapq.heappush(heap, (float(f[k]), float(cost[k]), v))
+
+    def _arcs(self, u: int, dep: _Departures, near: Index) -> tuple[Array, Mask]:
+        """Sweeps from node ``u`` along its circle, in its sense, to each departure, and
+        whether each such arc lies on the footprint's boundary and meets no other footprint."""
+        nodes, circ = self.nodes, self.circ
+        c, s, a = int(nodes.circle[u]), int(nodes.sense[u]), float(nodes.theta[u])
+        sweep = np.mod(s * (dep.theta - a), g2.TAU)
+        ccw_start = np.where(s > 0, a, a - sweep)  # the arc as a ccw sweep
+        ok = np.ones(len(sweep), bool)
+        if circ.wedge[c] < g2.TAU:
+            ok = np.mod(ccw_start - circ.wedge0[c] + 1e-9, g2.TAU) + sweep <= circ.wedge[c] + 2e-9
+        test = np.flatnonzero(ok & (sweep > 0))
+        if len(near) and len(test):
+            grid = self.grid
+            ai = np.repeat(test, len(near))
+            oi = np.tile(near, len(test))
+            d = g2.arc_polygon(np.broadcast_to(circ.centre[c], (len(ai), 2)), np.full(len(ai), circ.radius[c]),
+                               ccw_start[ai], sweep[ai], grid.verts[oi], grid.count[oi])
+            ok[ai[d < grid.rho[oi] - 2 * self.tol]] = False
+        return sweep, ok
+
+    def run(self) -> list[Piece] | None:
+        nodes = self.nodes
+        heap: list[tuple[float, float, int]] = []
+        start = self._expand_start()
+        self._relax(_START, 0.0, start, np.zeros(len(start.length)), np.ones(len(start.length), bool), heap)
+        closed: set[int] = set()
+        while heap:
+            f, g, u = heapq.heappop(heap)
+            if u in closed or g > nodes.best[u]:
+                continue
+            closed.add(u)
+            c = int(nodes.circle[u])
+            if c == _GOAL:
+                return self._pieces(u)
+            if c not in self.done:
+                self.done[c] = self._expand_circle(c, f)
+            ccw, cw, near = self.done[c]
+            dep = ccw if nodes.sense[u] > 0 else cw
+            if dep is None:
+                continue
+            sweep, ok = self._arcs(u, dep, near)
+            self._relax(u, g, dep, sweep, ok, heap)
+        return None
+
+    def _pieces(self, v: int) -> list[Piece]:
+        nodes, circ = self.nodes, self.circ
+        chain = []
+        while v != _START:
+            chain.append(v)
+            v = int(nodes.prev[v])
+        pieces: list[Piece] = []
+        for w in reversed(chain):
+            u = int(nodes.prev[w])
+            sweep = float(nodes.sweep[w])
+            dep, end = nodes.dep[w].copy(), nodes.xy[w].copy()
+            if u != _START and sweep > 0:
+                ci = int(nodes.circle[u])
+                cc = circ.centre[ci]
+                a0 = float(nodes.theta[u])
+                pieces.append(Piece(nodes.xy[u].copy(), dep, ci, cc.copy(), float(circ.radius[ci]), a0,
+                                    float(nodes.sense[u]) * sweep))
+            if np.linalg.norm(end - dep) > 0:
+                pieces.append(Piece(dep, end))
+        return pieces
 
 
 def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[list[Piece], float] | None:
@@ -262,180 +480,34 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
         :data:`MARGIN`), and its length; None when the goal cannot be reached.
     """
     pts = np.asarray(points, float)
+    straight = float(np.linalg.norm(pts[1] - pts[0]))
     # the size the tolerances are relative to: the start's and goal's (not the far
     # obstacles', so that an obstacle away from the route changes nothing)
-    scale = float(np.abs(pts).max() + np.linalg.norm(pts[1] - pts[0]) + 1.0)
+    scale = float(np.abs(pts).max() + straight + 1.0)
     tol = TOLERANCE * scale
-    verts, count = _padded(footprints) if footprints else (np.zeros((0, 1, 2)), np.zeros(0, int))
-    rho = np.array([planning_radius(f.rho, scale) for f in footprints], float)
+    if not footprints:
+        return [Piece(pts[0].copy(), pts[1].copy())], straight
+    verts, count = _padded(footprints)
+    f_rho = np.array([f.rho for f in footprints], float)
+    rho = f_rho * (1 + MARGIN) + 4 * TOLERANCE * scale  # planning_radius, for every footprint
     # a start or goal between a footprint and its planning radius (outside the one, inside
     # the other) keeps half its room: that footprint is planned closer
-    for f_i, f in enumerate(footprints):
-        room = float(g2.point_segment(pts[:, None], f.vertices, np.roll(f.vertices, -1, axis=0)).min())
-        if room < rho[f_i] + tol:
-            rho[f_i] = min(rho[f_i], f.rho + (room - f.rho) / 2)
-    circ = _circles(footprints, rho)
-    bc = np.array([f.vertices.mean(axis=0) for f in footprints]).reshape(-1, 2)
-    br = np.array([np.linalg.norm(f.vertices - f.vertices.mean(axis=0), axis=-1).max() for f in footprints])
+    room = g2.point_segment(pts[:, None, None], verts[None], np.roll(verts, -1, axis=1)[None]).min(axis=(0, 2))
+    close = room < rho + tol
+    rho[close] = np.minimum(rho[close], f_rho[close] + (room[close] - f_rho[close]) / 2)
+    circ = _circles(verts, count, rho)
+    real = np.arange(verts.shape[1])[None, :] < count[:, None]
+    centre = (verts * real[..., None]).sum(axis=1) / count[:, None]
+    bound = np.where(real, np.linalg.norm(verts - centre[:, None], axis=-1), 0.0).max(axis=1)
+    grid = FootprintGrid(verts, count, rho, centre, bound)
 
-    p0, p1, i0, i1 = _candidates(pts, circ)
-    keep = _supports(p0, i0, circ) & _supports(p1, i1, circ)
-    p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
-    keep = _clear(p0, p1, verts, count, rho, bc, br, 2 * tol) if footprints else np.ones(len(p0), bool)
-    p0, p1, i0, i1 = p0[keep], p1[keep], i0[keep], i1[keep]
-    seg_len = np.linalg.norm(p1 - p0, axis=-1)
-
-    # nodes: (circle or point, x, y, sense); a segment gives two directed edges
-    direction = (p1 - p0) / np.where(seg_len > 0, seg_len, 1.0)[:, None]
-
-    def sense(p: Array, idx: Index, d: Array) -> Index:
-        s = np.zeros(len(p), np.intp)
-        on = idx >= 0
-        s[on] = np.where(g2.cross(p[on] - circ.centre[idx[on]], d[on]) > 0, 1, -1)
-        return s
-
-    m = len(p0)
-    # forward: p0 (departure, sense s0f) -> p1 (arrival, s1f); backward: p1 (dep, -s1f) -> p0 (arr, -s0f)
-    # a point on a circle (a zero-length tangent) joins the circle in both senses
-    zero = np.flatnonzero(seg_len == 0)
-    p0, p1, i0, i1 = (np.concatenate([a, a[zero]]) for a in (p0, p1, i0, i1))
-    seg_len, direction = np.concatenate([seg_len, seg_len[zero]]), np.concatenate([direction, direction[zero]])
-    m = len(p0)
-    s0f, s1f = sense(p0, i0, direction), sense(p1, i1, direction)
-    if len(zero):
-        both = np.r_[np.ones(len(zero), np.intp), -np.ones(len(zero), np.intp)]
-        at = np.r_[zero, m - len(zero) + np.arange(len(zero))]
-        s0f[at] = np.where(i0[at] >= 0, both, 0)
-        s1f[at] = np.where(i1[at] >= 0, both, 0)
-    node_xy = [p0, p1, p1, p0]
-    node_circle = [i0, i1, i1, i0]
-    node_sense = [s0f, s1f, -s1f, -s0f]
-    xy = np.concatenate(node_xy)
-    cid = np.concatenate(node_circle)
-    sen = np.concatenate(node_sense)
-    ids = np.arange(4 * m)
-    edges_from = [ids[:m], ids[2 * m:3 * m]]
-    edges_to = [ids[m:2 * m], ids[3 * m:]]
-    edges_w = [seg_len, seg_len]
-
-    # arc edges along each circle and sense, between consecutive tangent points
-    on = cid >= 0
-    if on.any():
-        idx_on = np.flatnonzero(on)
-        c = circ.centre[cid[idx_on]]
-        ang = np.arctan2(xy[idx_on, 1] - c[:, 1], xy[idx_on, 0] - c[:, 0])
-        key_ang = np.mod(ang * sen[idx_on], g2.TAU)  # increasing along the sense of travel
-        order = np.lexsort((key_ang, sen[idx_on], cid[idx_on]))
-        o = idx_on[order]
-        ka = key_ang[order]
-        grp = cid[o] * 2 + (sen[o] > 0)
-        starts = np.flatnonzero(np.r_[True, grp[1:] != grp[:-1]])
-        ends = np.r_[starts[1:], len(o)]
-        a_from, a_to, a_sweep = [], [], []
-        for s, e in zip(starts, ends):
-            if e - s < 2:
-                continue
-            nxt = np.r_[np.arange(s + 1, e), s]
-            a_from.append(o[s:e])
-            a_to.append(o[nxt])
-            a_sweep.append(np.mod(ka[nxt] - ka[s:e], g2.TAU))
-        if a_from:
-            af, at, sw = np.concatenate(a_from), np.concatenate(a_to), np.concatenate(a_sweep)
-            ci = cid[af]
-            sgn = sen[af]
-            cc = circ.centre[ci]
-            a_start = np.arctan2(xy[af, 1] - cc[:, 1], xy[af, 0] - cc[:, 0])
-            ccw_start = np.where(sgn > 0, a_start, a_start - sw)  # the arc as a ccw sweep
-            ok = np.mod(ccw_start - circ.wedge0[ci] + 1e-9, g2.TAU) + sw <= circ.wedge[ci] + 2e-9
-            ok |= circ.wedge[ci] >= g2.TAU
-            ok &= _arcs_clear(cc, circ.radius[ci], ccw_start, sw, circ.owner[ci], verts, count, rho, bc, br,
-                              2 * tol)
-            edges_from.append(af[ok])
-            edges_to.append(at[ok])
-            edges_w.append(sw[ok] * circ.radius[ci[ok]])
-
-    ef, et, ew = np.concatenate(edges_from), np.concatenate(edges_to), np.concatenate(edges_w)
-    path = _astar(xy, ef, et, ew, start_nodes=np.flatnonzero(cid == -1), goal_nodes=np.flatnonzero(cid == -2),
-                  goal=pts[1])
-    if path is None:
-        return None
-    pieces: list[Piece] = []
-    for a, b, w in path:
-        if w <= 0:
-            continue
-        if cid[a] >= 0 and cid[a] == cid[b] and _is_arc(a, b, m):
-            ci = int(cid[a])
-            cc = circ.centre[ci]
-            a0 = float(np.arctan2(xy[a, 1] - cc[1], xy[a, 0] - cc[0]))
-            turn = float(sen[a]) * w / circ.radius[ci]
-            pieces.append(Piece(xy[a].copy(), xy[b].copy(), ci, cc.copy(), float(circ.radius[ci]), a0, turn))
-        else:
-            pieces.append(Piece(xy[a].copy(), xy[b].copy()))
-    return pieces, float(sum(p.length for p in pieces))
-
-
-def _is_arc(a: int, b: int, m: int) -> bool:
-    """Segment edges join node k (departure) to k + m; anything else is an arc."""
-    return not ((a < m and b == a + m) or (2 * m <= a < 3 * m and b == a + m))
-
-
-def _arcs_clear(c: Array, r: Array, start: Array, sweep: Array, owner: Array, verts: Array, count: Array,
-                rho: Array, bc: Array, br: Array, tol: float) -> Mask:
-    """Whether each arc stays ``rho`` from every footprint but its own."""
-    out = np.ones(len(r), bool)
-    if not len(rho):
-        return out
-    # the footprints near each circle once (arcs share circles), then expanded per arc
-    circles, which = np.unique(np.c_[c, r, owner], axis=0, return_inverse=True)
-    which = which.ravel()
-    near = np.linalg.norm(circles[:, None, :2] - bc[None], axis=-1) < circles[:, 2:3] + br[None] + rho[None]
-    near[np.arange(len(circles)), circles[:, 3].astype(int)] = False
-    ci, fi = np.nonzero(near)
-    first = np.searchsorted(ci, np.arange(len(circles) + 1))
-    per = (first[1:] - first[:-1])[which]
-    ai = np.repeat(np.arange(len(r)), per)
-    offs = np.arange(len(ai)) - np.repeat(np.cumsum(per) - per, per)
-    oi = fi[first[which][ai] + offs]
-    if len(ai):
-        d = g2.arc_polygon(c[ai], r[ai], start[ai], sweep[ai], verts[oi], count[oi])
-        bad = d < rho[oi] - tol
-        out[ai[bad]] = False
-    return out
-
-
-def _astar(xy: Array, ef: Array, et: Array, ew: Array, start_nodes: Index, goal_nodes: Index,
-           goal: Array) -> list[tuple[int, int, float]] | None:
-    """A* from any start node to any goal node; the edges of the best path, in order."""
-    order = np.argsort(ef, kind="stable")
-    ef, et, ew = ef[order], et[order], ew[order]
-    first = np.searchsorted(ef, np.arange(len(xy) + 1))
-    h = np.linalg.norm(xy - goal, axis=-1)
-    best = np.full(len(xy), np.inf)
-    prev = np.full(len(xy), -1)
-    prev_w = np.zeros(len(xy))
-    heap: list[tuple[float, float, int]] = []
-    for s in start_nodes:
-        best[s] = 0.0
-        heapq.heappush(heap, (float(h[s]), 0.0, int(s)))
-    goals = set(int(g) for g in goal_nodes)
-    done = np.zeros(len(xy), bool)
-    while heap:
-        _, g, u = heapq.heappop(heap)
-        if done[u]:
-            continue
-        done[u] = True
-        if u in goals:
-            out = []
-            while prev[u] >= 0:
-                out.append((int(prev[u]), u, float(prev_w[u])))
-                u = int(prev[u])
-            return out[::-1]
-        for k in range(first[u], first[u + 1]):
-            v = int(et[k])
-            ng = g + float(ew[k])
-            if ng < best[v] - 1e-15:
-                best[v] = ng
-                prev[v] = u
-                prev_w[v] = float(ew[k])
-                heapq.heappush(heap, (ng + float(h[v]), ng, v))
-    return None
+    excess = FIRST_EXCESS * straight
+    while True:
+        search = _Search(pts, circ, grid, tol, scale, straight + excess)
+        pieces = search.run()
+        if pieces is not None:
+            return pieces, float(sum(p.length for p in pieces))
+        if np.isinf(search.pruned):  # nothing was left out: there is no route
+            return None
+        # the next bound takes in at least the smallest route left out
+        excess = max(EXCESS_GROWTH * excess, search.pruned - straight)
