@@ -88,16 +88,32 @@ def certify(ctrl: Array, verts: Array, count: Array, rho: Array) -> Certificate:
     """Certify that the cubics ``ctrl`` (m, 4, 2) keep ``rho`` from every polygon.
 
     verts (o, K, 2) padded polygons, count (o,), rho (o,) the footprints' radii.
+
+    A pair (piece, footprint) whose bounding discs (the piece's control points' and the
+    footprint's, radius included) are more than the largest ``rho`` apart is bounded by
+    the discs' gap alone, which is a proof too: far from the route (most of a large
+    field) nothing is measured.
     """
     if not len(rho):
         return Certificate(np.inf, ctrl[0, 0], -1, len(ctrl))
-    m = len(ctrl)
-    pi = np.repeat(np.arange(m), len(rho))
-    oi = np.tile(np.arange(len(rho)), m)
-    work = ctrl[pi]
+    pc = ctrl.mean(axis=1)
+    pr = np.linalg.norm(ctrl - pc[:, None], axis=-1).max(axis=1)
+    n = count.astype(np.intp)
+    real = np.arange(verts.shape[1])[None, :] < n[:, None]
+    fc = (verts * real[..., None]).sum(axis=1) / n[:, None]
+    fr = np.where(real, np.linalg.norm(verts - fc[:, None], axis=-1), 0.0).max(axis=1)
+    gap = np.linalg.norm(pc[:, None] - fc[None], axis=-1) - pr[:, None] - fr[None] - rho[None]  # (m, o)
+    near = gap < float(rho.max())
     best = (np.inf, ctrl[0, 0], -1)
-    n_pieces = 0
+    n_pieces = int((~near).sum())
+    if n_pieces:
+        pj, oj = np.unravel_index(int(np.argmin(np.where(near, np.inf, gap))), gap.shape)
+        best = (float(gap[pj, oj]), (ctrl[pj, 0] + ctrl[pj, 3]) / 2, int(oj))
+    pi, oi = np.nonzero(near)
+    work = ctrl[pi]
     for depth in range(MAX_DEPTH + 1):
+        if not len(work):
+            break
         e = np.maximum(g2.point_segment(work[:, 1], work[:, 0], work[:, 3]),
                        g2.point_segment(work[:, 2], work[:, 0], work[:, 3]))
         d = g2.segment_polygon(work[:, 0], work[:, 3], verts[oi], count[oi])

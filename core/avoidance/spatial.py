@@ -135,7 +135,7 @@ class FootprintGrid:
             # distance only where these bounds do not decide
             dc = g2.point_segment(self.centre[fi], p0[si], p1[si])
             rho = self.rho[fi]
-            blocked = dc - self.inner[fi] < rho - tol
+            blocked = np.maximum(dc - self.inner[fi], 0.0) < rho - tol  # the exact distance is no more
             close = np.flatnonzero(~blocked & (dc - self.bound[fi] < rho))
             exact = g2.segment_shape(p0[si[close]], p1[si[close]], self.verts[fi[close]], self.count[fi[close]])
             blocked[close] = exact < rho[close] - tol
