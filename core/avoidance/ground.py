@@ -60,6 +60,11 @@ TOLERANCE = 1e-12
 FIRST_EXCESS = 0.002
 #: How much the excess over the straight distance grows when the bound was too small.
 EXCESS_GROWTH = 4.0
+#: A failed search that reached this many circles is followed by one search from the goal
+#: with no bound on the length and at most :data:`CHECK_CIRCLES` circles: it proves at
+#: little cost that a goal enclosed by obstacles has no route (the search from the start
+#: would otherwise explore everything outside the enclosure, with ever larger bounds).
+CHECK_AFTER, CHECK_CIRCLES = 100, 32
 #: Slack of the length bound relative to the scene's size (float64 rounding of the sums).
 BOUND_SLACK = 1e-9
 #: How far (radians) inside its corner's wedge a tangent's normal must be for the segment
@@ -262,7 +267,7 @@ class _Search:
     """Lazy A* over the tangent visibility graph, for one bound ``U`` on the length."""
 
     def __init__(self, pts: Array, circ: _Circles, grid: FootprintGrid, tol: float, scale: float,
-                 bound: float) -> None:
+                 bound: float, max_circles: int | None = None) -> None:
         self.start, self.goal = pts[0], pts[1]
         self.circ, self.grid, self.tol = circ, grid, tol
         self.bound = bound + BOUND_SLACK * scale
@@ -272,6 +277,9 @@ class _Search:
         self.done: dict[int, tuple[_Departures | None, _Departures | None, Index]] = {}
         #: the smallest lower bound of a route that was left out (inf: none was)
         self.pruned = np.inf
+        #: at most this many circles are reached; beyond, the search gives up
+        self.max_circles = max_circles
+        self.gave_up = False
 
     def _keep(self, lower: Array) -> Mask:
         """Which candidates' lower bounds are within the bound; records the others'."""
@@ -433,6 +441,9 @@ class _Search:
             if c == _GOAL:
                 return self._pieces(u)
             if c not in self.done:
+                if self.max_circles is not None and len(self.done) >= self.max_circles:
+                    self.gave_up = True
+                    return None
                 self.done[c] = self._expand_circle(c, f)
             ccw, cw, near = self.done[c]
             dep = ccw if nodes.sense[u] > 0 else cw
@@ -502,12 +513,33 @@ def shortest_ground_route(points: Array, footprints: list[Footprint]) -> tuple[l
     grid = FootprintGrid(verts, count, rho, centre, bound)
 
     excess = FIRST_EXCESS * straight
+    checked = False
     while True:
         search = _Search(pts, circ, grid, tol, scale, straight + excess)
         pieces = search.run()
+        if pieces is None and not checked and len(search.done) >= CHECK_AFTER:
+            # many circles reached and no route within the bound: is the goal enclosed?
+            checked = True
+            back = _Search(pts[::-1], circ, grid, tol, scale, np.inf, CHECK_CIRCLES)
+            found = back.run()
+            if found is not None:  # the exact shortest route (no bound), from the goal
+                pieces = _reversed(found)
+            elif not back.gave_up:
+                return None
         if pieces is not None:
             return pieces, float(sum(p.length for p in pieces))
         if np.isinf(search.pruned):  # nothing was left out: there is no route
             return None
         # the next bound takes in at least the smallest route left out
         excess = max(EXCESS_GROWTH * excess, search.pruned - straight)
+
+
+def _reversed(pieces: list[Piece]) -> list[Piece]:
+    """The same route travelled from its end to its start."""
+    out = []
+    for p in reversed(pieces):
+        if p.circle < 0:
+            out.append(Piece(p.end, p.start))
+        else:
+            out.append(Piece(p.end, p.start, p.circle, p.centre, p.radius, p.angle0 + p.turn, -p.turn))
+    return out

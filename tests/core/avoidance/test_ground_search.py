@@ -18,9 +18,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from strategies import examples, seeds
 
-from pathglide.core.avoidance import Box, Sphere
+from pathglide.core.avoidance import Box, Sphere, ground
 from pathglide.core.avoidance import geometry2d as g2
-from pathglide.core.avoidance import ground
 from pathglide.core.avoidance.ground import shortest_ground_route
 from pathglide.core.avoidance.spatial import FootprintGrid
 
@@ -75,14 +74,60 @@ def test_lazy_search_finds_the_exhaustive_search_length(seed, n, box_share, grow
 def test_dense_fields_with_long_detours(seed):
     # crowded (most tangents blocked) and long routes round walls: the first bound on the
     # length (FIRST_EXCESS over the straight distance) is far too small and grows
+    route = same_length(*walled_field(seed))
+    assert route[1] > 16.0 * (1 + ground.FIRST_EXCESS)
+
+
+def walled_field(seed):
     rng = np.random.default_rng(100 + seed)
     points = np.array([[0.0, 8.0], [16.0, 8.0]])
     obs = [o for o in random_field(rng, 70, 16.0, 0.5) if outside(points, footprints([o], 0.2))]
     obs += [Box.aligned([7.5, -6.0 + 3 * seed, -1], [8.5, 22.0 - 2 * seed, 1])]  # a wall across the field
-    fps = footprints(obs, 0.2)
-    route = same_length(points, fps)
-    if route is not None:
-        assert route[1] > 16.0 * (1 + ground.FIRST_EXCESS)
+    return points, footprints(obs, 0.2)
+
+
+@pytest.mark.parametrize(("after", "circles"), [(0, 10**6), (0, 1), (0, 40)])
+@pytest.mark.parametrize("seed", range(2))
+def test_the_search_from_the_goal_gives_the_same_route(monkeypatch, seed, after, circles):
+    # after a failed search, one from the goal with no bound: when it finds the route
+    # (it is then exact) the route is turned round; when it gives up, the search from
+    # the start goes on
+    monkeypatch.setattr(ground, "CHECK_AFTER", after)
+    monkeypatch.setattr(ground, "CHECK_CIRCLES", circles)
+    route = same_length(*walled_field(seed))
+    arcs = [p for p in route[0] if p.circle >= 0]
+    assert arcs and all(np.allclose(p.centre + p.radius * np.array([math.cos(p.angle0), math.sin(p.angle0)]),
+                                    p.start) for p in arcs)
+    for p in arcs:
+        a1 = p.angle0 + p.turn
+        assert np.allclose(p.centre + p.radius * np.array([math.cos(a1), math.sin(a1)]), p.end)
+
+
+def test_an_enclosed_goal_in_a_large_field_is_proven_so_quickly():
+    # the search from the start would explore the whole field outside the ring with ever
+    # larger bounds; the one from the goal finds the ring closed
+    rng = np.random.default_rng(8)
+    side = 8.0 * math.sqrt(200)
+    centre = np.array([side / 2, side / 2])
+    obs = [o for o in random_field(rng, 200, side, 0.5) if np.linalg.norm(o.centre[:2] - centre) > 12]
+    ring = [Sphere([*(centre + 5 * np.array([math.cos(t), math.sin(t)])), 0], 1.2)
+            for t in np.linspace(0, 2 * np.pi, 16, False)]
+    fps = footprints(obs + ring, 0.3)
+    points = np.array([[-3.0, -3.0], centre])
+    searches = []
+    init = ground._Search.__init__
+
+    def counting(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        searches.append(self)
+
+    ground._Search.__init__ = counting
+    try:
+        assert same_length(points, fps) is None
+    finally:
+        ground._Search.__init__ = init
+    assert searches[-1].max_circles == ground.CHECK_CIRCLES and not searches[-1].gave_up
+    assert sum(len(s.done) for s in searches) < 500
 
 
 def test_an_enclosed_goal_is_found_enclosed_by_both():
