@@ -65,6 +65,9 @@ EXCESS_GROWTH = 4.0
 #: little cost that a goal enclosed by obstacles has no route (the search from the start
 #: would otherwise explore everything outside the enclosure, with ever larger bounds).
 CHECK_AFTER, CHECK_CIRCLES = 100, 32
+#: At most this many circles are expanded together, those whose smallest A* key is within
+#: ``BATCH_REACH`` times the bound's excess over the straight distance of the first one's.
+BATCH, BATCH_REACH = 32, 0.25
 #: Slack of the length bound relative to the scene's size (float64 rounding of the sums).
 BOUND_SLACK = 1e-9
 #: How far (radians) inside its corner's wedge a tangent's normal must be for the segment
@@ -192,26 +195,28 @@ def _point_tangents(q: Array, ci: Index, circ: _Circles) -> tuple[Array, Index, 
             np.r_[np.ones(len(ci), np.intp), -np.ones(len(ci), np.intp)])
 
 
-def _bitangents(c: int, ci: Index, circ: _Circles) -> tuple[Array, Array, Index]:
-    """The four tangents from circle ``c`` to each circle ``ci`` (outer and inner, both
-    sides): points on ``c`` (t, 2), on the other circle (t, 2), and the other circle (t,)."""
-    c1, r1 = circ.centre[c], circ.radius[c]
+def _bitangents(src: Index, ci: Index, circ: _Circles) -> tuple[Array, Array, Index, Index]:
+    """The four tangents from each circle ``src`` to the circle ``ci`` of the same place
+    (pairs, (p,) each; outer and inner, both sides): points on the first circle (t, 2), on
+    the second (t, 2), and the two circles (t,) each."""
+    c1, r1 = circ.centre[src], circ.radius[src]
     c2, r2 = circ.centre[ci], circ.radius[ci]
     dv = c2 - c1
     d = np.linalg.norm(dv, axis=-1)
     safe = np.where(d > 0, d, 1.0)
     u = dv / safe[:, None]
-    t1s, t2s, idx = [], [], []
+    t1s, t2s, i1, i2 = [], [], [], []
     for inner in (False, True):
         cosa = ((r1 + r2) if inner else (r1 - r2)) / safe
         ok = (d > 0) & (np.abs(cosa) < 1)
         alpha = np.arccos(np.clip(cosa[ok], -1, 1))
         for sgn in (1.0, -1.0):
             nrm = _rot(u[ok], sgn * alpha)
-            t1s.append(c1 + r1 * nrm)
+            t1s.append(c1[ok] + r1[ok, None] * nrm)
             t2s.append(c2[ok] + (-1 if inner else 1) * r2[ok, None] * nrm)
-            idx.append(ci[ok])
-    return np.concatenate(t1s), np.concatenate(t2s), np.concatenate(idx)
+            i1.append(src[ok])
+            i2.append(ci[ok])
+    return np.concatenate(t1s), np.concatenate(t2s), np.concatenate(i1), np.concatenate(i2)
 
 
 class _Nodes:
@@ -280,6 +285,10 @@ class _Search:
         #: at most this many circles are reached; beyond, the search gives up
         self.max_circles = max_circles
         self.gave_up = False
+        #: the smallest A* key pushed on each circle not yet expanded
+        self.pending: dict[int, float] = {}
+        #: circles whose smallest key is within this of the one being expanded are expanded with it
+        self.batch_reach = BATCH_REACH * (bound - float(np.linalg.norm(pts[1] - pts[0])))
 
     def _keep(self, lower: Array) -> Mask:
         """Which candidates' lower bounds are within the bound; records the others'."""
@@ -288,17 +297,18 @@ class _Search:
             self.pruned = min(self.pruned, float(lower[~keep].min()))
         return keep
 
-    def _targets(self, f0: float, q: Array, reach: float, own: int) -> Index:
-        """Circles that a tangent leaving within ``reach`` of ``q`` can reach within the bound
-        (a cheap bound from the centres); ``own`` excluded."""
+    def _targets(self, f0: float, cs: Index) -> tuple[Index, Index]:
+        """Pairs (source circle, target circle) for which a tangent leaving a circle of ``cs``
+        can reach the target within the bound (a cheap bound from the centres)."""
         c = self.circ
         r = c.radius
-        lower = f0 - np.linalg.norm(q - self.goal) - reach + np.maximum(
-            np.linalg.norm(c.centre - q, axis=-1) - reach - r, 0.0) + self.h_circle - r
+        q, reach = c.centre[cs], r[cs]
+        lower = (f0 - self.h_circle[cs] - 2 * reach)[:, None] + np.maximum(
+            np.linalg.norm(c.centre[None] - q[:, None], axis=-1) - r[None], reach[:, None]) + (self.h_circle - r)[None]
         keep = self._keep(lower)
-        if own >= 0:
-            keep[own] = False
-        return np.flatnonzero(keep)
+        keep[np.arange(len(cs)), cs] = False
+        bi, ti = np.nonzero(keep)
+        return cs[bi], ti
 
     def _arrivals(self, p: Array, t: Array, ci: Index, direction: Array, sgn: Index | None) -> tuple[Index, Array]:
         """Senses and angles at the arrival points ``t`` on circles ``ci`` (-2: the goal)."""
@@ -329,9 +339,10 @@ class _Search:
     def _expand_start(self) -> _Departures:
         """The tangents from the start: to the goal and to every circle within the bound."""
         s = self.start
-        f0 = float(np.linalg.norm(self.goal - s))
-        ci = self._targets(f0, s, 0.0, -1)
-        t, ci, sgn = _point_tangents(s, ci, self.circ)
+        c = self.circ
+        lower = np.maximum(np.linalg.norm(c.centre - s, axis=-1) - c.radius, 0.0) + self.h_circle - c.radius
+        ci = np.flatnonzero(self._keep(lower))
+        t, ci, sgn = _point_tangents(s, ci, c)
         zero = np.linalg.norm(t - s, axis=-1) <= self.tol
         t[zero] = s  # the start on a circle: its own tangent point
         lower = np.linalg.norm(t - s, axis=-1) + np.linalg.norm(t - self.goal, axis=-1)
@@ -347,48 +358,65 @@ class _Search:
         base = self._store(p, t, ci, sense, theta)
         return _Departures(np.zeros(len(t)), np.linalg.norm(t - p, axis=-1), base)
 
-    def _expand_circle(self, c: int, f0: float) -> tuple[_Departures | None, _Departures | None, Index]:
-        """The tangents leaving circle ``c`` that can lie on a route within the bound, given
-        that every arrival on ``c`` has an A* key >= ``f0``: by sense (+1, -1), and the
-        footprints near the circle (for its arcs)."""
+    def _expand_circles(self, cs: Index, f0: float) -> None:
+        """Make the tangents leaving each circle of ``cs`` that can lie on a route within the
+        bound, given that every arrival on these circles has an A* key >= ``f0``: stored by
+        circle and sense (+1, -1) in :attr:`done`, with the footprints near the circle (for
+        its arcs).  Several circles at once: the array calls cost the same for one."""
         circ = self.circ
-        cc, r = circ.centre[c], float(circ.radius[c])
-        ci = self._targets(f0, cc, r, c)
-        p_goal, _, sgn_goal = _point_tangents(self.goal, np.array([c], np.intp), circ)
+        src, ci = self._targets(f0, cs)
+        p_goal, src_goal, sgn_goal = _point_tangents(self.goal, cs, circ)
         zero = np.linalg.norm(p_goal - self.goal, axis=-1) <= self.tol
         p_goal[zero] = self.goal  # the goal on the circle
-        p_pair, t_pair, ci_pair = _bitangents(c, ci, circ)
+        p_pair, t_pair, src_pair, ci_pair = _bitangents(src, ci, circ)
         p = np.concatenate([p_goal, p_pair])
         t = np.concatenate([np.repeat(self.goal[None], len(p_goal), 0), t_pair])
+        src = np.r_[src_goal, src_pair]
         ci = np.r_[np.full(len(p_goal), _GOAL, np.intp), ci_pair]
         seg = np.linalg.norm(t - p, axis=-1)
         lower = f0 - np.linalg.norm(p - self.goal, axis=-1) + seg + np.linalg.norm(t - self.goal, axis=-1)
-        keep = self._keep(lower) & _in_wedge(p, np.full(len(p), c, np.intp), circ)
+        keep = self._keep(lower) & _in_wedge(p, src, circ)
         on = keep & (ci >= 0)
         keep[on] = _in_wedge(t[on], ci[on], circ)
-        p, t, ci, seg = p[keep], t[keep], ci[keep], seg[keep]
+        p, t, src, ci, seg = p[keep], t[keep], src[keep], ci[keep], seg[keep]
         goal_sgn = np.r_[sgn_goal, np.zeros(len(p_pair), np.intp)][keep]
-        own = self._touched(p, np.full(len(p), c, np.intp))
-        free = self.grid.segments_clear(p, t, 2 * self.tol, (own, self._touched(t, ci)))
-        p, t, ci, seg, goal_sgn = p[free], t[free], ci[free], seg[free], goal_sgn[free]
+        free = self.grid.segments_clear(p, t, 2 * self.tol, (self._touched(p, src), self._touched(t, ci)))
+        p, t, src, ci, seg, goal_sgn = p[free], t[free], src[free], ci[free], seg[free], goal_sgn[free]
         direction = t - p
+        cc = circ.centre[src]
         leave = _sense(p, cc, direction)
-        to_goal = ci == _GOAL
-        zero = to_goal & (seg <= self.tol)
+        zero = (ci == _GOAL) & (seg <= self.tol)
         leave[zero] = goal_sgn[zero]  # a zero-length tangent leaves in both senses
         sense, theta = self._arrivals(p, t, ci, direction, None)
-        ang = np.arctan2(p[:, 1] - cc[1], p[:, 0] - cc[0])
-        groups: list[_Departures | None] = []
-        for s in (1, -1):
-            k = np.flatnonzero(leave == s)
-            if not len(k):
-                groups.append(None)
-                continue
-            base = self._store(p[k], t[k], ci[k], sense[k], theta[k])
-            groups.append(_Departures(ang[k], seg[k], base))
-        near = self.grid.near_discs(cc, r)
-        near = near[near != circ.owner[c]]
-        return groups[0], groups[1], near
+        ang = np.arctan2(p[:, 1] - cc[:, 1], p[:, 0] - cc[:, 0])
+        order = np.lexsort((-leave, src))  # by circle, then ccw before cw
+        bounds = np.searchsorted(src[order] * 2 + (leave[order] < 0), np.arange(2 * circ.owner.size + 1))
+        for c in cs.tolist():
+            groups: list[_Departures | None] = []
+            for j in (2 * c, 2 * c + 1):
+                k = order[bounds[j]:bounds[j + 1]]
+                if not len(k):
+                    groups.append(None)
+                    continue
+                base = self._store(p[k], t[k], ci[k], sense[k], theta[k])
+                groups.append(_Departures(ang[k], seg[k], base))
+            near = self.grid.near_discs(circ.centre[c], float(circ.radius[c]))
+            self.done[c] = (groups[0], groups[1], near[near != circ.owner[c]])
+
+    def _batch(self, c: int, f: float, room: int) -> Index:
+        """Circle ``c``, reached with key ``f``, and up to ``room - 1`` circles the search will
+        soon reach (their smallest key within :attr:`batch_reach` of ``f``): every later
+        arrival on them has a key >= ``f`` too."""
+        out = [c]
+        reach = f + self.batch_reach
+        for k, fk in sorted(self.pending.items(), key=lambda item: (item[1], item[0])):
+            if len(out) >= room or fk > reach:
+                break
+            if k != c and k not in self.done:
+                out.append(k)
+        for k in out:
+            self.pending.pop(k, None)
+        return np.array(out, np.intp)
 
     def _relax(self, u: int, g: float, dep: _Departures, sweep: Array, ok: Mask,
                heap: list[tuple[float, float, int]]) -> None:
@@ -399,12 +427,17 @@ class _Search:
         cost = g + sweep * r + dep.length
         f = cost + nodes.h[sl]
         ok &= self._keep(f) & (cost < nodes.best[sl] - 1e-15)
+        pending = self.pending
         for k in np.flatnonzero(ok):
             v = dep.base + int(k)
             nodes.best[v] = cost[k]
             nodes.prev[v] = u
             nodes.sweep[v] = sweep[k]
-            heapq.heappush(heap, (float(f[k]), float(cost[k]), v))
+            fv = float(f[k])
+            heapq.heappush(heap, (fv, float(cost[k]), v))
+            c = int(nodes.circle[v])
+            if c >= 0 and fv < pending.get(c, np.inf) and c not in self.done:
+                pending[c] = fv
 
     def _arcs(self, u: int, dep: _Departures, near: Index) -> tuple[Array, Mask]:
         """Sweeps from node ``u`` along its circle, in its sense, to each departure, and
@@ -441,10 +474,11 @@ class _Search:
             if c == _GOAL:
                 return self._pieces(u)
             if c not in self.done:
-                if self.max_circles is not None and len(self.done) >= self.max_circles:
+                room = BATCH if self.max_circles is None else self.max_circles - len(self.done)
+                if room <= 0:
                     self.gave_up = True
                     return None
-                self.done[c] = self._expand_circle(c, f)
+                self._expand_circles(self._batch(c, f, room), f)
             ccw, cw, near = self.done[c]
             dep = ccw if nodes.sense[u] > 0 else cw
             if dep is None:
