@@ -4,7 +4,8 @@
   clearance and the mover's radius, and their footprints on the ground plane;
 - :mod:`.geometry2d` -- exact vectorised distances (segments, arcs, convex polygons);
 - :mod:`.ground` -- the exact shortest line-and-arc route among footprints (a tangent
-  visibility graph);
+  visibility graph, built lazily where A* goes);
+- :mod:`.spatial` -- a uniform grid of footprints for the segment tests;
 - :mod:`.certify` -- the route as G1 cubic Béziers and a proof of its clearance;
 - :mod:`.planner` -- :func:`plan_ground`, the entry point on the ground;
 - :mod:`.space` -- :func:`plan_space`, a first (not yet shortest) planner in free 3D;

@@ -22,10 +22,14 @@ others cannot be on such a route.  When the search finds the goal within ``U`` t
 is the exact shortest (any shorter one would have all its tangents kept); when it does
 not, ``U`` grows and the search starts again.  ``U`` starts just above the straight
 distance (routes in a forest are a fraction of a percent longer), so the search makes a
-few hundred circles' tangents instead of all pairs of thousands.  Every distance test is
-exact (:mod:`.geometry2d`); a grid (:mod:`.spatial`) only chooses which footprints to
-measure.  The result is the same route length as building the whole graph (kept as the
-tests' oracle, ``tests/support/ground_full_graph.py``).
+few hundred circles' tangents instead of all pairs of thousands.  Circles the search is
+about to reach are expanded together, to share the array calls.  A goal enclosed by
+obstacles would make the search explore everything outside the enclosure with ever
+larger bounds; after one failed search that reached many circles, a search from the goal
+with no bound, limited to a few circles, proves it enclosed (or finds the route, exact).
+Every distance test is exact (:mod:`.geometry2d`); a grid (:mod:`.spatial`) only chooses
+which footprints to measure.  The result is the same route length as building the whole
+graph (kept as the tests' oracle, ``tests/support/ground_full_graph.py``).
 
 A segment leaves a circle along the circle's tangent, so the route is tangent-continuous
 by construction.  Footprints are planned slightly grown (:data:`MARGIN` of their radius)
