@@ -280,7 +280,6 @@ class _Search:
         self.start, self.goal = pts[0], pts[1]
         self.circ, self.grid, self.tol = circ, grid, tol
         self.bound = bound + BOUND_SLACK * scale
-        self.slack = BOUND_SLACK * scale
         self.h_circle = np.linalg.norm(circ.centre - self.goal, axis=-1)
         self.nodes = _Nodes()
         self.done: dict[int, tuple[_Departures | None, _Departures | None, Index]] = {}
@@ -309,8 +308,10 @@ class _Search:
         q, reach = c.centre[cs], r[cs]
         lower = (f0 - self.h_circle[cs] - 2 * reach)[:, None] + np.maximum(
             np.linalg.norm(c.centre[None] - q[:, None], axis=-1) - r[None], reach[:, None]) + (self.h_circle - r)[None]
+        own = (np.arange(len(cs)), cs)
+        lower[own] = -np.inf  # not a target (and not a route left out)
         keep = self._keep(lower)
-        keep[np.arange(len(cs)), cs] = False
+        keep[own] = False
         bi, ti = np.nonzero(keep)
         return cs[bi], ti
 
