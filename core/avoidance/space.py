@@ -1,22 +1,33 @@
 """Routes in free 3D space (flying) among spheres and boxes, with a certified clearance.
 
-A first, simple and deterministic planner -- not yet the shortest route:
+Every obstacle is grown by ``g`` (clearance + mover radius): a sphere into a larger
+sphere, a box into a **rounded box** (its exact Minkowski sum with a ball; no enclosing
+sphere), all handled as rounded boxes by :mod:`.distance3d` with exact point and segment
+distances.  The route is found in four deterministic steps:
 
-1. every obstacle is a ball: a sphere grown by the growth ``g`` (clearance + mover
-   radius), a box by its circumscribed sphere grown by ``g`` (**conservative**: a box is
-   avoided by more than asked);
-2. a visibility graph over the start, the goal and points spread evenly (a Fibonacci
-   lattice) on each ball inflated by :data:`INFLATE`, joined where the segment keeps out of
-   every ball (segment-ball distance, exact); Dijkstra over it, then shortcuts (from
-   each point, straight to the farthest point of the route it sees);
-3. each corner is rounded by a quadratic Bézier (written as a cubic) inside the triangle
-   of the corner and two points on its edges, which is tangent to both edges (G1); the
-   triangle -- the curve's convex hull -- is shrunk towards the corner until its exact
-   distance to every ball proves the clearance, so the certificate covers the whole
-   curve.
-
-Its length is that of a graph path over sampled points: a few per cent above the
-shortest route (measured in the tests against the closed form for one sphere).
+1. **A coarse route**: a graph over the start, the goal and points on each grown
+   obstacle pushed out by :data:`INFLATE` of its size (a Fibonacci lattice on spheres;
+   the 26 face, edge and corner directions on boxes), each joined to its
+   :data:`NEIGHBOURS` nearest (the ends to :data:`END_NEIGHBOURS`) where the segment
+   keeps out of every grown obstacle (exact segment distances, a grid broad phase);
+   Dijkstra, then shortcuts.  This picks the way round the obstacles.
+2. **Tightening** (a taut string): the route is resampled, coarse to fine, and each
+   interior vertex is moved in turn to the middle of its neighbours (red-black
+   Gauss-Seidel, which shortens the polyline) and pushed back out to the grown
+   obstacles' surfaces offset by :data:`SLACK` of their size.  The vertices slide over
+   the surfaces to a locally shortest route, close to the true shortest (measured in
+   the tests: within 0.5 % of the closed form round one sphere).
+3. **Repair and pruning**: a segment that still touches a grown obstacle (between two
+   surface vertices) gets its middle pushed out, until every segment keeps
+   :data:`SLACK` / 4; vertices whose neighbours see each other are dropped.  If that
+   fails the coarse route of step 1 is used.
+4. **Smoothing with a certificate**: each corner becomes a quadratic Bézier (written as
+   a cubic) tangent to both edges (G1).  A cubic lies in the convex hull of its control
+   points, which is within ``e`` (the larger distance of the inner control points from
+   the chord) of its chord, so its distance to an obstacle is at least the chord's exact
+   distance minus ``e``; pieces not yet proven are halved and bounded again, and a corner
+   that cannot be proven is made smaller.  So the clearance holds for **every point of
+   the curve**, not only at samples.
 """
 
 from __future__ import annotations
@@ -31,14 +42,33 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import real_array, real_number
 from ..errors import InvalidParameterError
 from ..paths.bezier import BezierPath
+from .distance3d import GrownShapes
 from .errors import InsideObstacleError, NoRouteError, ObstacleError
 from .shapes import Box, Obstacle, Sphere
 
 Array = NDArray[np.float64]
+Index = NDArray[np.intp]
 
-#: The balls the graph's points lie on are the grown obstacles inflated by this fraction:
-#: room for the rounded corners.
+#: Graph points lie this fraction of an obstacle's size (bounding radius) outside it.
 INFLATE = 0.08
+#: The tightened route's vertices lie this fraction of an obstacle's size outside it:
+#: room for the rounded corners (and what the route gives away in length, roughly).
+SLACK = 0.004
+#: Points on each grown sphere for the coarse graph.
+SPHERE_POINTS = 20
+#: Each graph point is joined to this many nearest points of other obstacles and of its
+#: own; the ends to more.
+NEIGHBOURS = 12
+OWN_NEIGHBOURS = 6
+END_NEIGHBOURS = 64
+#: Resolutions (segments over the route's length) of the tightening, coarse to fine,
+#: and Gauss-Seidel sweeps at each.
+LEVELS = (8, 16, 32, 64, 128, 256)
+SWEEPS = (80, 60, 40, 30, 20, 20)
+#: Halvings of a curve piece before the certificate gives up on it (a corner is then
+#: made smaller), and of a corner.
+MAX_DEPTH = 18
+MAX_SHRINK = 40
 
 
 @dataclass(frozen=True)
@@ -50,12 +80,12 @@ class SpaceRoute:
     path : BezierPath
         Lines and rounded corners as cubic Bézier segments (G1).
     polyline : ndarray, shape (n, 3)
-        The shortcut graph path the curve rounds.
+        The tightened polyline the curve rounds.
     length, straight : float
         The curve's length (sampled finely) and the straight distance.
     margin : float
         A proven lower bound, over the whole curve, of the distance to every grown
-        obstacle ball (>= 0: the clearance holds everywhere).
+        obstacle (>= 0: the clearance holds everywhere).
     min_clearance : float
         The smallest clearance on a dense sampling, from the obstacles' true shapes.
     notes : tuple of str
@@ -74,76 +104,22 @@ class SpaceRoute:
         return self.length / self.straight
 
 
-def _balls(obstacles: Sequence[Obstacle], growth: float) -> tuple[Array, Array]:
-    c, r = [], []
-    for ob in obstacles:
-        if isinstance(ob, Sphere):
-            c.append(ob.centre)
-            r.append(ob.radius + growth)
-        else:
-            c.append(ob.centre)
-            r.append(float(np.linalg.norm(ob.half_sizes)) + growth)
-    return np.array(c, float).reshape(-1, 3), np.array(r, float)
-
-
-def _fibonacci(n: int) -> Array:
-    k = np.arange(n) + 0.5
-    z = 1 - 2 * k / n
-    phi = np.pi * (1 + 5**0.5) * k
-    s = np.sqrt(1 - z * z)
-    return np.c_[s * np.cos(phi), s * np.sin(phi), z]
-
-
-def _point_segment(p: Array, a: Array, b: Array) -> Array:
-    ab = b - a
-    den = np.einsum("...j,...j->...", ab, ab)
-    t = np.einsum("...j,...j->...", p - a, ab) / np.where(den > 0, den, 1.0)
-    t = np.clip(np.where(den > 0, t, 0.0), 0, 1)
-    return np.linalg.norm(p - a - t[..., None] * ab, axis=-1)
-
-
-def _segments_clear(a: Array, b: Array, centres: Array, radii: Array) -> NDArray[np.bool_]:
-    """Whether each segment a-b (s, 3) keeps out of every ball (exact)."""
-    out = np.ones(len(a), bool)
-    for s in range(0, len(a), 2048):
-        d = _point_segment(centres[None], a[s:s + 2048, None], b[s:s + 2048, None])
-        out[s:s + 2048] = (d >= radii[None]).all(axis=1)
-    return out
-
-
-def point_triangle(p: Array, a: Array, b: Array, c: Array) -> Array:
-    """Distance from points p (n, 3) to the triangle abc (each (3,)), exact."""
-    n = np.cross(b - a, c - a)
-    nn = float(n @ n)
-    d = np.minimum(np.minimum(_point_segment(p, a, b), _point_segment(p, b, c)), _point_segment(p, c, a))
-    if nn == 0:
-        return d
-    # the projection inside the triangle: barycentric signs
-    q = p - ((p - a) @ n / nn)[:, None] * n
-    inside = ((np.cross(b - a, q - a) @ n >= 0) & (np.cross(c - b, q - b) @ n >= 0)
-              & (np.cross(a - c, q - c) @ n >= 0))
-    plane = np.abs((p - a) @ n) / np.sqrt(nn)
-    return np.where(inside, plane, d)
-
-
 def plan_space(
     start: ArrayLike,
     goal: ArrayLike,
     obstacles: Sequence[Obstacle],
     clearance: float = 0.0,
     radius: float = 0.0,
-    points_per_obstacle: int = 48,
 ) -> SpaceRoute:
-    """A smooth route in 3D keeping the clearance (not yet the shortest; see the module).
+    """A short smooth route in 3D keeping the clearance along the whole curve.
 
     Parameters
     ----------
     start, goal : array_like, shape (3,)
     obstacles : sequence of Sphere or Box
+        Boxes are taken as boxes (grown into rounded boxes).
     clearance, radius : float
         As :func:`~.planner.plan_ground`, >= 0.
-    points_per_obstacle : int
-        Graph points on each grown obstacle; more gives a shorter route, slower.
 
     Raises
     ------
@@ -169,50 +145,153 @@ def plan_space(
     if straight == 0:
         raise InvalidParameterError("`start` and `goal` are the same point: there is no route to plan.", "goal")
     growth = c + r
-    centres, radii = _balls(obstacles, growth)
-    notes: list[str] = []
-    for name, p in (("start", s), ("goal", g)):
-        d = np.linalg.norm(centres - p, axis=-1) - radii
-        if len(d) and d.min() < 0:
-            i = int(np.argmin(d))
+    shapes = GrownShapes(obstacles, growth)
+    ends = np.stack([s, g])
+    depth, which = shapes.nearest_signed(ends)
+    for k, name in enumerate(("start", "goal")):
+        if depth[k] < 0:
+            i = int(which[k])
             label = f"obstacle {i} ({obstacles[i].name!r})" if obstacles[i].name else f"obstacle {i}"
-            shape = "" if isinstance(obstacles[i], Sphere) else " (a box is taken as its enclosing sphere in 3D)"
-            raise InsideObstacleError(f"The `{name}` is inside {label} grown by {growth:g}{shape}, by "
-                                      f"{-d[i]:.6g}.", name, i, float(-d[i]))
+            raise InsideObstacleError(f"The `{name}` is inside {label} grown by {growth:g}, by "
+                                      f"{-depth[k]:.6g}.", name, i, float(-depth[k]))
+    notes: list[str] = []
     if not obstacles:
         notes.append("No obstacles: the route is straight.")
-    if any(isinstance(ob, Box) for ob in obstacles):
-        notes.append("Boxes are avoided as their enclosing spheres in 3D (conservative).")
+    # the slack each obstacle keeps the tightened route at; never 0 (a point obstacle)
+    tau = SLACK * np.maximum(shapes.size, 1e-3 * straight)
+    if _clear(shapes, s[None], g[None], 0.0)[0]:
+        poly = ends
+    else:
+        coarse = _coarse(s, g, shapes)
+        poly = _tighten(coarse, shapes, tau)
+        if poly is None:
+            poly = coarse
+    ctrl, margin = _rounded(poly, shapes)
+    path = BezierPath(ctrl)
+    u = np.linspace(0, path.n_segments, path.n_segments * 64 + 1)
+    p = path.evaluate(u)
+    length = float(np.linalg.norm(np.diff(p, axis=0), axis=-1).sum())
+    return SpaceRoute(path, poly, length, straight, margin, _min_clearance(p, obstacles, shapes, c, r), tuple(notes))
 
-    lattice = _fibonacci(int(points_per_obstacle))
-    pts = [s[None], g[None]]
-    for cc, rr in zip(centres, radii):
-        pts.append(cc + rr * (1 + INFLATE) * lattice)
-    nodes = np.concatenate(pts)
-    if len(radii):
-        free = (np.linalg.norm(nodes[:, None] - centres[None], axis=-1) >= radii[None]).all(axis=1)
-        free[:2] = True
-        nodes = nodes[free]
-    ia, ib = np.triu_indices(len(nodes), 1)
-    ok = _segments_clear(nodes[ia], nodes[ib], centres, radii) if len(radii) else np.ones(len(ia), bool)
-    ia, ib = ia[ok], ib[ok]
-    w = np.linalg.norm(nodes[ia] - nodes[ib], axis=-1)
-    order = _dijkstra(len(nodes), ia, ib, w)
+
+# -- segment tests ----------------------------------------------------------------------
+
+
+def _clear(shapes: GrownShapes, a: Array, b: Array, extra: Array | float) -> NDArray[np.bool_]:
+    """Whether each segment a-b (n, 3) keeps ``extra`` (per obstacle, or one value) from
+    every grown obstacle (exact)."""
+    ex = np.broadcast_to(np.asarray(extra, float), (len(shapes),))
+    qi, oi = shapes.pairs(a, b, pad=float(ex.max(initial=0.0)))
+    ok = np.ones(len(a), bool)
+    if len(qi):
+        d = shapes.segment_distance(a[qi], b[qi], oi)
+        ok[qi[d < ex[oi]]] = False
+    return ok
+
+
+def _segment_margin(shapes: GrownShapes, a: Array, b: Array, pad: float) -> Array:
+    """The exact distance of each segment to the nearest grown obstacle, capped at ``pad``."""
+    out = np.full(len(a), pad)
+    qi, oi = shapes.pairs(a, b, pad=pad)
+    if len(qi):
+        np.minimum.at(out, qi, shapes.segment_distance(a[qi], b[qi], oi))
+    return out
+
+
+# -- 1. the coarse route --------------------------------------------------------------
+
+
+def _fibonacci(n: int) -> Array:
+    k = np.arange(n) + 0.5
+    z = 1 - 2 * k / n
+    phi = np.pi * (1 + 5**0.5) * k
+    w = np.sqrt(1 - z * z)
+    return np.c_[w * np.cos(phi), w * np.sin(phi), z]
+
+
+_DIRECTIONS = np.array([[i, j, k] for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
+                        if (i, j, k) != (0, 0, 0)], float)
+
+
+def _graph_points(shapes: GrownShapes) -> tuple[Array, Index]:
+    """Points just outside each grown obstacle, (n, 3), and the obstacle of each (n,)."""
+    out, owner = [], []
+    sphere = _fibonacci(SPHERE_POINTS)
+    unit = _DIRECTIONS / np.linalg.norm(_DIRECTIONS, axis=1)[:, None]
+    for i in range(len(shapes)):
+        off = shapes.rho[i] + INFLATE * shapes.size[i]
+        if not shapes.half[i].any():
+            out.append(shapes.centre[i] + off * sphere)
+        else:
+            local = _DIRECTIONS * shapes.half[i] + off * unit
+            out.append(shapes.centre[i] + local @ shapes.axes[i])
+        owner.append(np.full(len(out[-1]), i, np.intp))
+    if not out:
+        return np.zeros((0, 3)), np.zeros(0, np.intp)
+    return np.concatenate(out), np.concatenate(owner)
+
+
+def _nearest(points: Array, queries: Array, k: int, owner: Index | None = None,
+             same: bool = False) -> tuple[Index, Index]:
+    """Pairs (query, point) to the ``k`` nearest points of each query (deterministic).
+
+    With ``owner`` (the obstacle of each point; the queries are the points), only points
+    of the same obstacle (``same``) or only of the others count."""
+    k = min(k, len(points))
+    qs, ps = [], []
+    for lo in range(0, len(queries), 512):
+        d = np.linalg.norm(queries[lo:lo + 512, None] - points[None], axis=-1)
+        if owner is not None:
+            mine = owner[lo:lo + 512, None] == owner[None]
+            d[mine != same] = np.inf
+        idx = np.argsort(d, axis=1, kind="stable")[:, :k]
+        q = np.repeat(np.arange(lo, lo + len(d)), k)
+        fine = np.isfinite(d[q - lo, idx.ravel()])
+        qs.append(q[fine])
+        ps.append(idx.ravel()[fine])
+    return np.concatenate(qs), np.concatenate(ps)
+
+
+def _coarse(s: Array, g: Array, shapes: GrownShapes) -> Array:
+    pts, owner = _graph_points(shapes)
+    depth, _ = shapes.nearest_signed(pts)
+    pts, owner = pts[depth > 0], owner[depth > 0]
+    nodes = np.concatenate([s[None], g[None], pts])
+    n = len(nodes)
+    if n > 2:
+        # neighbours round the same obstacle, and across to the others
+        qo, po = _nearest(pts, pts, OWN_NEIGHBOURS + 1, owner, same=True)
+        qa, pa = _nearest(pts, pts, NEIGHBOURS, owner, same=False)
+        qe, pe = _nearest(pts, nodes[:2], END_NEIGHBOURS)
+        ia = np.concatenate([qo + 2, qa + 2, qe, [0]])
+        ib = np.concatenate([po + 2, pa + 2, pe + 2, [1]])
+    else:
+        ia, ib = np.array([0]), np.array([1])
+    order = _search(nodes, ia, ib, shapes)
+    if order is None and n <= 1000:
+        # the nearest-neighbour graph may miss a way a complete one has (a narrow entry)
+        ia, ib = np.triu_indices(n, 1)
+        order = _search(nodes, ia, ib, shapes)
     if order is None:
         raise NoRouteError("No route from `start` to `goal` keeps the clearance: the goal or the start is "
                            "enclosed by the obstacles.", "goal")
-    poly = nodes[order]
-    poly = _shortcut(poly, centres, radii)
-    ctrl, margin = _rounded(poly, centres, radii)
-    path = BezierPath(ctrl)
-    u = np.linspace(0, path.n_segments, path.n_segments * 200 + 1)
-    p = path.evaluate(u)
-    length = float(np.linalg.norm(np.diff(p, axis=0), axis=-1).sum())
-    minc = min((float((ob.distance(p) - r).min()) for ob in obstacles), default=np.inf)
-    return SpaceRoute(path, poly, length, straight, margin, minc, tuple(notes))
+    return _shortcut(nodes[order], shapes)
 
 
-def _dijkstra(n: int, ia: NDArray[np.intp], ib: NDArray[np.intp], w: Array) -> list[int] | None:
+def _search(nodes: Array, ia: Index, ib: Index, shapes: GrownShapes) -> list[int] | None:
+    lo, hi = np.minimum(ia, ib), np.maximum(ia, ib)
+    key = np.unique(lo.astype(np.int64) * len(nodes) + hi)
+    key = key[(key // len(nodes)) != (key % len(nodes))]
+    a, b = (key // len(nodes)).astype(np.intp), (key % len(nodes)).astype(np.intp)
+    ok = np.ones(len(a), bool)
+    for c in range(0, len(a), 50000):
+        ok[c:c + 50000] = _clear(shapes, nodes[a[c:c + 50000]], nodes[b[c:c + 50000]], 0.0)
+    a, b = a[ok], b[ok]
+    w = np.linalg.norm(nodes[a] - nodes[b], axis=-1)
+    return _dijkstra(len(nodes), a, b, w)
+
+
+def _dijkstra(n: int, ia: Index, ib: Index, w: Array) -> list[int] | None:
     adj: list[list[tuple[int, float]]] = [[] for _ in range(n)]
     for a, b, x in zip(ia.tolist(), ib.tolist(), w.tolist()):
         adj[a].append((b, x))
@@ -238,58 +317,188 @@ def _dijkstra(n: int, ia: NDArray[np.intp], ib: NDArray[np.intp], w: Array) -> l
     return None
 
 
-def _shortcut(poly: Array, centres: Array, radii: Array) -> Array:
+def _shortcut(poly: Array, shapes: GrownShapes, extra: Array | float = 0.0, window: int = 96) -> Array:
+    """From each kept vertex, straight on to the farthest later vertex it sees (within
+    ``window``) keeping ``extra``."""
     keep = [0]
     i = 0
     while i < len(poly) - 1:
-        j = len(poly) - 1
-        while j > i + 1 and len(radii) and not _segments_clear(poly[i:i + 1], poly[j:j + 1], centres, radii)[0]:
-            j -= 1
-        keep.append(j)
-        i = j
+        j = np.arange(i + 1, min(len(poly), i + 1 + window))
+        ok = _clear(shapes, np.repeat(poly[i:i + 1], len(j), 0), poly[j], extra)
+        ok[0] = True  # the route's own edge
+        i = int(j[np.flatnonzero(ok)[-1]])
+        keep.append(i)
     return poly[keep]
 
 
-def _rounded(poly: Array, centres: Array, radii: Array) -> tuple[Array, float]:
-    """G1 cubic chain rounding each corner of ``poly``, and its certified margin."""
+# -- 2. and 3. tightening ---------------------------------------------------------------
+
+
+def _resample(poly: Array, step: float) -> Array:
+    """The polyline with points inserted so no segment is longer than ``step``."""
+    seg = np.diff(poly, axis=0)
+    n = np.maximum(1, np.ceil(np.linalg.norm(seg, axis=1) / step).astype(int))
+    t = np.concatenate([np.arange(k) / k for k in n])
+    owner = np.repeat(np.arange(len(seg)), n)
+    return np.concatenate([poly[owner] + t[:, None] * seg[owner], poly[-1:]])
+
+
+def _push(p: Array, cand: Index, shapes: GrownShapes, tau: Array, rounds: int = 2) -> Array:
+    """Points (n, 3) pushed out to the offset ``tau`` of the most violated candidate."""
+    if not len(cand):
+        return p
+    for _ in range(rounds):
+        qi = np.repeat(np.arange(len(p)), len(cand))
+        oi = np.tile(cand, len(p))
+        sd = (shapes.signed_distance(p[qi], oi) - tau[oi]).reshape(len(p), len(cand))
+        k = np.argmin(sd, axis=1)
+        bad = sd[np.arange(len(p)), k] < 0
+        if not bad.any():
+            break
+        o = cand[k[bad]]
+        p = p.copy()
+        p[bad] = shapes.push_out(p[bad], o, tau[o])
+    return p
+
+
+def _tighten(poly: Array, shapes: GrownShapes, tau: Array) -> Array | None:
+    """The taut string (see the module), or None when it cannot be repaired clear."""
+    p = poly.copy()
+    for level, sweeps in zip(LEVELS, SWEEPS):
+        length = float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+        step = length / level
+        p = _resample(p, step)
+        qi, oi = shapes.pairs(p[:-1], p[1:], pad=2 * step + float(tau.max()))
+        cand = np.unique(oi)
+        if len(p) < 3:
+            continue
+        inner = np.arange(1, len(p) - 1)
+        halves = (inner[inner % 2 == 1], inner[inner % 2 == 0])
+        for _ in range(sweeps):
+            for h in halves:
+                if len(h):
+                    p[h] = _push((p[h - 1] + p[h + 1]) / 2, cand, shapes, tau)
+    return _repair(p, shapes, tau)
+
+
+def _repair(p: Array, shapes: GrownShapes, tau: Array) -> Array | None:
+    need = tau / 4
+    for _ in range(16):
+        depth, _w = shapes.nearest_signed(p)
+        if (depth[1:-1] < 0).any():
+            return None
+        ok = _clear(shapes, p[:-1], p[1:], need)
+        if ok.all():
+            return _shortcut(p, shapes, tau / 2)
+        bad = np.flatnonzero(~ok)
+        mids = (p[bad] + p[bad + 1]) / 2
+        _, oi = shapes.pairs(mids, mids, pad=float(tau.max()) + float(np.linalg.norm(p[bad + 1] - p[bad], axis=1).max()))
+        mids = _push(mids, np.unique(oi), shapes, tau, rounds=4)
+        p = np.insert(p, bad + 1, mids, axis=0)
+    return None
+
+
+# -- 4. corners and the certificate ------------------------------------------------------
+
+
+def _split(ctrl: Array) -> tuple[Array, Array]:
+    """De Casteljau halves of cubics (n, 4, 3)."""
+    p0, p1, p2, p3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
+    a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
+    d, e = (a + b) / 2, (b + c) / 2
+    f = (d + e) / 2
+    return np.stack([p0, a, d, f], 1), np.stack([f, e, c, p3], 1)
+
+
+def _chord_gap(ctrl: Array) -> Array:
+    """The larger distance of the inner control points from the chord, (n,)."""
+    a, b = ctrl[:, 0], ctrl[:, 3]
+    ab = b - a
+    den = np.einsum("ij,ij->i", ab, ab)
+    out = np.zeros(len(ctrl))
+    for k in (1, 2):
+        t = np.einsum("ij,ij->i", ctrl[:, k] - a, ab) / np.where(den > 0, den, 1.0)
+        t = np.clip(np.where(den > 0, t, 0.0), 0, 1)
+        out = np.maximum(out, np.linalg.norm(ctrl[:, k] - a - t[:, None] * ab, axis=1))
+    return out
+
+
+def certify_pieces(ctrl: Array, shapes: GrownShapes, pad: float) -> Array:
+    """A proven lower bound, per cubic (m, 4, 3), of its distance to every grown obstacle
+    (capped at ``pad``); negative where it could not be proven within :data:`MAX_DEPTH`
+    halvings or a point of the curve is inside."""
+    out = np.full(len(ctrl), pad)
+    lo, hi = ctrl.min(axis=1), ctrl.max(axis=1)
+    owner, oi = shapes.pairs(lo, hi, pad=pad)
+    work = ctrl[owner]
+    for depth in range(MAX_DEPTH + 1):
+        if not len(work):
+            break
+        d = shapes.segment_distance(work[:, 0], work[:, 3], oi)
+        lb = d - _chord_gap(work)
+        ends = np.minimum(shapes.signed_distance(work[:, 0], oi), shapes.signed_distance(work[:, 3], oi))
+        breach = ends < 0
+        lb = np.where(breach, ends, lb)
+        settled = (lb >= 0) | breach | (depth == MAX_DEPTH)
+        np.minimum.at(out, owner[settled], np.minimum(lb[settled], pad))
+        work, owner, oi = work[~settled], owner[~settled], oi[~settled]
+        left, right = _split(work)
+        work = np.concatenate([left, right])
+        owner, oi = np.concatenate([owner, owner]), np.concatenate([oi, oi])
+    return out
+
+
+def _line(a: Array, b: Array) -> Array:
+    return np.stack([a, a + (b - a) / 3, a + 2 * (b - a) / 3, b], axis=-2)
+
+
+def _rounded(poly: Array, shapes: GrownShapes) -> tuple[Array, float]:
+    """G1 cubic chain rounding each corner of ``poly`` (n, 3), and its certified margin."""
+    pad = float(np.linalg.norm(poly[-1] - poly[0]))
     n = len(poly)
-    margin = np.inf
-
-    def seg_margin(a: Array, b: Array) -> float:
-        return float((_point_segment(centres, a, b) - radii).min()) if len(radii) else np.inf
-
-    if n == 2:
-        a, b = poly
-        return np.stack([a, a + (b - a) / 3, a + 2 * (b - a) / 3, b])[None], seg_margin(a, b)
+    if n == 2 or not len(shapes):
+        ctrl = _line(poly[:-1], poly[1:])
+        return ctrl, float(_segment_margin(shapes, poly[:-1], poly[1:], pad).min())
+    v = poly[1:-1]
+    lengths = np.linalg.norm(np.diff(poly, axis=0), axis=1)
+    ui = (poly[:-2] - v) / lengths[:-1, None]
+    uo = (poly[2:] - v) / lengths[1:, None]
     # each corner takes at most half of each of its edges
-    lengths = np.linalg.norm(np.diff(poly, axis=0), axis=-1)
-    corners = []
-    for k in range(1, n - 1):
-        v = poly[k]
-        ui = (poly[k - 1] - v) / lengths[k - 1]
-        uo = (poly[k + 1] - v) / lengths[k]
-        t = 0.5 * min(lengths[k - 1], lengths[k])
-        for _ in range(60):
-            a, b = v + t * ui, v + t * uo
-            m = float((point_triangle(centres, a, v, b) - radii).min()) if len(radii) else np.inf
-            if m >= 0:
-                break
-            t /= 2
-        else:  # pragma: no cover - the corner itself keeps INFLATE of room
-            raise RuntimeError("a corner of the route could not be certified")
-        margin = min(margin, m)
-        corners.append((a, v, b))
-    ctrl = []
-    prev_end = poly[0]
-    for a, v, b in corners:
-        ctrl.append(np.stack([prev_end, prev_end + (a - prev_end) / 3, prev_end + 2 * (a - prev_end) / 3, a]))
-        margin = min(margin, seg_margin(prev_end, a))
-        ctrl.append(np.stack([a, a + 2 / 3 * (v - a), b + 2 / 3 * (v - b), b]))
-        prev_end = b
-    end = poly[-1]
-    ctrl.append(np.stack([prev_end, prev_end + (end - prev_end) / 3, prev_end + 2 * (end - prev_end) / 3, end]))
-    margin = min(margin, seg_margin(prev_end, end))
-    c = np.array(ctrl)
+    t = 0.5 * np.minimum(lengths[:-1], lengths[1:])
+    corner_lb = np.full(len(v), -np.inf)
+    todo = np.arange(len(v))
+    for _ in range(MAX_SHRINK):
+        a, b = v[todo] + t[todo, None] * ui[todo], v[todo] + t[todo, None] * uo[todo]
+        quad = np.stack([a, a + 2 / 3 * (v[todo] - a), b + 2 / 3 * (v[todo] - b), b], axis=1)
+        lb = certify_pieces(quad, shapes, pad)
+        corner_lb[todo] = lb
+        todo = todo[lb < 0]
+        if not len(todo):
+            break
+        t[todo] /= 2
+    else:  # pragma: no cover - every vertex keeps room outside the obstacles
+        raise RuntimeError("a corner of the route could not be certified")
+    a_pts, b_pts = v + t[:, None] * ui, v + t[:, None] * uo
+    starts = np.concatenate([poly[:1], b_pts])
+    stops = np.concatenate([a_pts, poly[-1:]])
+    lines = _line(starts, stops)
+    quads = np.stack([a_pts, a_pts + 2 / 3 * (v - a_pts), b_pts + 2 / 3 * (v - b_pts), b_pts], axis=1)
+    ctrl = np.empty((len(lines) + len(quads), 4, 3))
+    ctrl[0::2], ctrl[1::2] = lines, quads
+    margin = min(float(corner_lb.min()), float(_segment_margin(shapes, starts, stops, pad).min()))
     # a zero-length straight piece (two corners meeting at an edge's middle) is dropped
-    keep = np.linalg.norm(c[:, 3] - c[:, 0], axis=-1) > 0
-    return c[keep], margin
+    keep = np.linalg.norm(ctrl[:, 3] - ctrl[:, 0], axis=-1) > 0
+    return ctrl[keep], margin
+
+
+def _min_clearance(p: Array, obstacles: Sequence[Obstacle], shapes: GrownShapes, clearance: float,
+                   radius: float) -> float:
+    """The smallest distance of the sample points (k, 3) to the obstacles' true shapes,
+    minus the mover's radius."""
+    if not obstacles:
+        return float(np.inf)
+    d, _ = shapes.nearest_signed(p)
+    if np.isfinite(d).any():
+        # outside a grown shape, the true shape's distance is the grown one's plus the growth
+        return float(d.min()) + clearance
+    return min(float(ob.distance(p).min()) for ob in obstacles) - radius
