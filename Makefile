@@ -33,12 +33,14 @@ $(RUN_STAMP): requirements-run.txt pyproject.toml
 # numpy >= 2, which would replace the numpy 1.26 bpy needs (import bpy then fails); their
 # wheels run on 1.26, so they go in with --no-deps after it (their other dependency,
 # scipy, is in requirements-dev.txt), and the check below fails the step if they do not import.
-NO_DEPS_REFS := pygeodesic==0.1.11 potpourri3d==1.4.0
+# OMPL (RRT*/PRM*, the reference for routes in 3D: tests/support/ompl_reference.py) declares
+# no dependencies; --no-deps keeps it that way.
+NO_DEPS_REFS := pygeodesic==0.1.11 potpourri3d==1.4.0 ompl==2.0.1
 
 $(STAMP): $(RUN_STAMP) requirements-dev.txt Makefile
 	$(PY) -m pip install --quiet -r requirements-dev.txt "bpy==$(BPY_VERSION)"
 	$(PY) -m pip install --quiet --no-deps $(NO_DEPS_REFS)
-	$(PY) -c 'import numpy, pygeodesic.geodesic, potpourri3d; assert numpy.__version__ < "2", numpy.__version__'
+	$(PY) -c 'import numpy, pygeodesic.geodesic, potpourri3d, ompl.base, ompl.geometric; assert numpy.__version__ < "2", numpy.__version__'
 	@touch $@
 
 # Public GPS tracks the tests read (gpxpy's sample files, fetched from PyPI; see the tool).

@@ -56,10 +56,11 @@ INFLATE = 0.08
 SLACK = 0.004
 #: Points on each grown sphere for the coarse graph.
 SPHERE_POINTS = 20
-#: Each graph point is joined to this many nearest points of other obstacles and of its
-#: own; the ends to more.
-NEIGHBOURS = 12
+#: Each graph point is joined to this many nearest points of its own obstacle, and of
+#: the :data:`NEAR_OBSTACLES` obstacles nearest to its own; the ends to more.
+NEIGHBOURS = 16
 OWN_NEIGHBOURS = 6
+NEAR_OBSTACLES = 16
 END_NEIGHBOURS = 64
 #: Resolutions (segments over the route's length) of the tightening, coarse to fine,
 #: and Gauss-Seidel sweeps at each.
@@ -211,60 +212,97 @@ def _fibonacci(n: int) -> Array:
 
 _DIRECTIONS = np.array([[i, j, k] for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
                         if (i, j, k) != (0, 0, 0)], float)
+_SPHERE = _fibonacci(SPHERE_POINTS)
 
 
-def _graph_points(shapes: GrownShapes) -> tuple[Array, Index]:
-    """Points just outside each grown obstacle, (n, 3), and the obstacle of each (n,)."""
-    out, owner = [], []
-    sphere = _fibonacci(SPHERE_POINTS)
+def _template_edges(points: Array, k: int) -> NDArray[np.intp]:
+    """Each point of a template (one obstacle's graph points) to its ``k`` nearest, (e, 2)."""
+    d = np.linalg.norm(points[:, None] - points[None], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    nn = np.argsort(d, axis=1, kind="stable")[:, :k]
+    return np.stack([np.repeat(np.arange(len(points)), k), nn.ravel()], axis=1)
+
+
+_SPHERE_EDGES = _template_edges(_SPHERE, OWN_NEIGHBOURS)
+# on a box, the 26 directions joined to those differing by one step in one coordinate
+_BOX_EDGES = np.argwhere(np.abs(_DIRECTIONS[:, None] - _DIRECTIONS[None]).sum(axis=-1) == 1)
+
+
+def _graph_points(shapes: GrownShapes) -> tuple[Array, Index, NDArray[np.intp]]:
+    """Points just outside each grown obstacle, (n, 3), the obstacle of each (n,), and
+    the edges between points of the same obstacle (e, 2)."""
+    out, owner, edges = [], [], []
     unit = _DIRECTIONS / np.linalg.norm(_DIRECTIONS, axis=1)[:, None]
+    count = 0
     for i in range(len(shapes)):
         off = shapes.rho[i] + INFLATE * shapes.size[i]
         if not shapes.half[i].any():
-            out.append(shapes.centre[i] + off * sphere)
+            out.append(shapes.centre[i] + off * _SPHERE)
+            edges.append(_SPHERE_EDGES + count)
         else:
             local = _DIRECTIONS * shapes.half[i] + off * unit
             out.append(shapes.centre[i] + local @ shapes.axes[i])
+            edges.append(_BOX_EDGES + count)
         owner.append(np.full(len(out[-1]), i, np.intp))
+        count += len(out[-1])
     if not out:
-        return np.zeros((0, 3)), np.zeros(0, np.intp)
-    return np.concatenate(out), np.concatenate(owner)
+        return np.zeros((0, 3)), np.zeros(0, np.intp), np.zeros((0, 2), np.intp)
+    return np.concatenate(out), np.concatenate(owner), np.concatenate(edges)
 
 
-def _nearest(points: Array, queries: Array, k: int, owner: Index | None = None,
-             same: bool = False) -> tuple[Index, Index]:
-    """Pairs (query, point) to the ``k`` nearest points of each query (deterministic).
-
-    With ``owner`` (the obstacle of each point; the queries are the points), only points
-    of the same obstacle (``same``) or only of the others count."""
-    k = min(k, len(points))
+def _cross_edges(pts: Array, owner: Index, shapes: GrownShapes) -> tuple[Index, Index]:
+    """Each point to its :data:`NEIGHBOURS` nearest points on the :data:`NEAR_OBSTACLES`
+    obstacles nearest its own (by the gap between bounding spheres)."""
+    m = len(shapes)
+    if m < 2 or not len(pts):
+        return np.zeros(0, np.intp), np.zeros(0, np.intp)
+    k_o = min(NEAR_OBSTACLES, m - 1)
+    near = np.empty((m, k_o), np.intp)
+    for lo in range(0, m, 1024):
+        gap = (np.linalg.norm(shapes.centre[lo:lo + 1024, None] - shapes.centre[None], axis=-1)
+               - shapes.size[lo:lo + 1024, None] - shapes.size[None])
+        gap[np.arange(len(gap)), np.arange(lo, lo + len(gap))] = np.inf
+        near[lo:lo + 1024] = np.argsort(gap, axis=1, kind="stable")[:, :k_o]
+    # the points of each obstacle, padded with -1
+    counts = np.bincount(owner, minlength=m)
+    width = int(counts.max())
+    table = np.full((m, width), -1, np.intp)
+    order = np.argsort(owner, kind="stable")
+    slot = np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
+    table[owner[order], slot] = order
     qs, ps = [], []
-    for lo in range(0, len(queries), 512):
-        d = np.linalg.norm(queries[lo:lo + 512, None] - points[None], axis=-1)
-        if owner is not None:
-            mine = owner[lo:lo + 512, None] == owner[None]
-            d[mine != same] = np.inf
-        idx = np.argsort(d, axis=1, kind="stable")[:, :k]
-        q = np.repeat(np.arange(lo, lo + len(d)), k)
-        fine = np.isfinite(d[q - lo, idx.ravel()])
-        qs.append(q[fine])
-        ps.append(idx.ravel()[fine])
+    for lo in range(0, len(pts), 4096):
+        q = np.arange(lo, min(lo + 4096, len(pts)))
+        cand = table[near[owner[q]]].reshape(len(q), -1)
+        diff = pts[q, None] - pts[np.maximum(cand, 0)]
+        d = np.einsum("qcj,qcj->qc", diff, diff)
+        d[cand < 0] = np.inf
+        k = min(NEIGHBOURS, d.shape[1])
+        idx = np.argpartition(d, k - 1, axis=1)[:, :k] if k < d.shape[1] else np.argsort(d, axis=1)
+        pick = np.take_along_axis(cand, idx, axis=1)
+        fine = np.isfinite(np.take_along_axis(d, idx, axis=1))
+        qs.append(np.repeat(q, k)[fine.ravel()])
+        ps.append(pick[fine])
     return np.concatenate(qs), np.concatenate(ps)
 
 
 def _coarse(s: Array, g: Array, shapes: GrownShapes) -> Array:
-    pts, owner = _graph_points(shapes)
+    pts, owner, own = _graph_points(shapes)
     depth, _ = shapes.nearest_signed(pts)
-    pts, owner = pts[depth > 0], owner[depth > 0]
+    free = depth > 0
+    renumber = np.cumsum(free) - 1
+    own = own[free[own[:, 0]] & free[own[:, 1]]]
+    own = renumber[own]
+    pts, owner = pts[free], owner[free]
     nodes = np.concatenate([s[None], g[None], pts])
     n = len(nodes)
     if n > 2:
-        # neighbours round the same obstacle, and across to the others
-        qo, po = _nearest(pts, pts, OWN_NEIGHBOURS + 1, owner, same=True)
-        qa, pa = _nearest(pts, pts, NEIGHBOURS, owner, same=False)
-        qe, pe = _nearest(pts, nodes[:2], END_NEIGHBOURS)
-        ia = np.concatenate([qo + 2, qa + 2, qe, [0]])
-        ib = np.concatenate([po + 2, pa + 2, pe + 2, [1]])
+        qa, pa = _cross_edges(pts, owner, shapes)
+        d = np.linalg.norm(nodes[:2, None] - pts[None], axis=-1)
+        k = min(END_NEIGHBOURS, len(pts))
+        pe = np.argsort(d, axis=1, kind="stable")[:, :k]
+        ia = np.concatenate([own[:, 0] + 2, qa + 2, np.repeat([0, 1], k), [0]])
+        ib = np.concatenate([own[:, 1] + 2, pa + 2, pe.ravel() + 2, [1]])
     else:
         ia, ib = np.array([0]), np.array([1])
     order = _search(nodes, ia, ib, shapes)
@@ -455,6 +493,12 @@ def _line(a: Array, b: Array) -> Array:
 def _rounded(poly: Array, shapes: GrownShapes) -> tuple[Array, float]:
     """G1 cubic chain rounding each corner of ``poly`` (n, 3), and its certified margin."""
     pad = float(np.linalg.norm(poly[-1] - poly[0]))
+    # vertices that (nearly) repeat the one before, or make no turn, are not corners
+    keep = np.r_[True, np.linalg.norm(np.diff(poly, axis=0), axis=1) > 1e-9 * pad]
+    keep[-1] = True
+    poly = poly[keep]
+    if len(poly) > 2 and np.linalg.norm(poly[-1] - poly[-2]) <= 1e-9 * pad:
+        poly = np.delete(poly, -2, axis=0)
     n = len(poly)
     if n == 2 or not len(shapes):
         ctrl = _line(poly[:-1], poly[1:])
@@ -479,14 +523,19 @@ def _rounded(poly: Array, shapes: GrownShapes) -> tuple[Array, float]:
     else:  # pragma: no cover - every vertex keeps room outside the obstacles
         raise RuntimeError("a corner of the route could not be certified")
     a_pts, b_pts = v + t[:, None] * ui, v + t[:, None] * uo
+    # two corners meeting on an edge (each took half of it) meet at one point exactly
+    meet = np.linalg.norm(a_pts[1:] - b_pts[:-1], axis=1) <= 1e-12 * pad
+    a_pts[1:][meet] = b_pts[:-1][meet]
     starts = np.concatenate([poly[:1], b_pts])
     stops = np.concatenate([a_pts, poly[-1:]])
     lines = _line(starts, stops)
     quads = np.stack([a_pts, a_pts + 2 / 3 * (v - a_pts), b_pts + 2 / 3 * (v - b_pts), b_pts], axis=1)
+    if meet.any():  # moved by rounding only; proven again as they are
+        corner_lb = certify_pieces(quads, shapes, pad)
     ctrl = np.empty((len(lines) + len(quads), 4, 3))
     ctrl[0::2], ctrl[1::2] = lines, quads
     margin = min(float(corner_lb.min()), float(_segment_margin(shapes, starts, stops, pad).min()))
-    # a zero-length straight piece (two corners meeting at an edge's middle) is dropped
+    # the straight pieces of zero length (where two corners meet) are dropped
     keep = np.linalg.norm(ctrl[:, 3] - ctrl[:, 0], axis=-1) > 0
     return ctrl[keep], margin
 
