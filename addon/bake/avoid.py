@@ -4,7 +4,7 @@ One function, :func:`avoid`, serves the operator, the command line (``pathglide 
 and the Python API (``pathglide.avoid``).  The obstacles are read as evaluated
 (:mod:`..scene.obstacles`), the route is planned by the core -- on the ground the exact
 shortest route with a certified clearance (:func:`...core.avoidance.plan_ground`), else in
-free 3D (:func:`...core.avoidance.plan_space`: certified, not the shortest) -- and written
+free 3D (:func:`...core.avoidance.plan_space`: certified, near the shortest) -- and written
 as one Bézier spline in world space (the curve object at the identity transform).
 
 Nothing in the scene changes until the route is planned and the name is known to be
@@ -131,9 +131,7 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         radius = _mover_radius(options, depsgraph)
         skip = {v for v in (options.from_, options.to, options.object) if isinstance(v, str)}
         started = time.perf_counter()
-        # In 3D the core takes a box as its enclosing sphere, never tighter than the mesh's own.
-        shape = "sphere" if options.shape == "auto" and not options.ground else options.shape
-        obstacles, notes = read_obstacles(options.obstacles, shape, depsgraph, skip)
+        obstacles, notes = read_obstacles(options.obstacles, options.shape, depsgraph, skip)
         read_seconds = time.perf_counter() - started
         shapes = [o.shape for o in obstacles]
         started = time.perf_counter()

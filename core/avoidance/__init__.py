@@ -7,7 +7,8 @@
   visibility graph);
 - :mod:`.certify` -- the route as G1 cubic Béziers and a proof of its clearance;
 - :mod:`.planner` -- :func:`plan_ground`, the entry point on the ground;
-- :mod:`.space` -- :func:`plan_space`, a first (not yet shortest) planner in free 3D;
+- :mod:`.distance3d` -- grown spheres and boxes in 3D (rounded boxes), exact distances;
+- :mod:`.space` -- :func:`plan_space`, locally shortest certified routes in free 3D;
 - :mod:`.errors` -- what can go wrong, naming the obstacle or parameter.
 """
 

@@ -52,6 +52,8 @@ class GrownShapes:
         Half widths of each grown obstacle's axis-aligned bounding box.
     size : ndarray, shape (M,)
         A length scale of each grown obstacle (its bounding sphere's radius).
+    is_box : ndarray of bool, shape (M,)
+        Whether the inner box has a size (False: a sphere).
     """
 
     def __init__(self, obstacles: Sequence[Obstacle], growth: float) -> None:
@@ -71,6 +73,7 @@ class GrownShapes:
                 self.rho[i] = growth
         self.extent = np.einsum("mij,mi->mj", np.abs(self.axes), self.half) + self.rho[:, None]
         self.size = np.linalg.norm(self.half, axis=1) + self.rho
+        self.is_box = self.half.any(axis=1)
         self._grid: tuple[float, NDArray[np.int64], Index, Array, NDArray[np.int64]] | None = None
 
     def __len__(self) -> int:
@@ -83,9 +86,27 @@ class GrownShapes:
 
     def signed_distance(self, p: Array, o: Index) -> Array:
         """Signed distance of points ``p`` (P, 3) to obstacles ``o`` (P,), negative inside."""
+        box = self.is_box[o]
+        if not box.any():  # spheres only: the distance to the centre
+            return np.linalg.norm(p - self.centre[o], axis=1) - self.rho[o]
         q = np.abs(self._local(p, o)) - self.half[o]
         out = np.linalg.norm(np.maximum(q, 0.0), axis=1)
         return out + np.minimum(q.max(axis=1), 0.0) - self.rho[o]
+
+    def segments_clear(self, a: Array, b: Array, o: Index, extra: Array) -> NDArray[np.bool_]:
+        """Whether each segment ``a``-``b`` (P, 3) keeps ``extra`` (P,) from obstacle ``o``
+        (P,): exact, through the bounding sphere first (which is the sphere itself for
+        spheres), the exact box distance only where that sphere is reached."""
+        ab = b - a
+        den = np.einsum("ij,ij->i", ab, ab)
+        t = np.einsum("ij,ij->i", self.centre[o] - a, ab) / np.where(den > 0, den, 1.0)
+        t = np.clip(np.where(den > 0, t, 0.0), 0.0, 1.0)
+        bound = np.linalg.norm(a + t[:, None] * ab - self.centre[o], axis=1) - self.size[o]
+        ok = bound >= extra
+        near = np.flatnonzero(~ok & self.is_box[o])
+        if len(near):
+            ok[near] = self.segment_distance(a[near], b[near], o[near]) >= extra[near]
+        return ok
 
     def nearest_signed(self, p: Array) -> tuple[Array, Index]:
         """The smallest signed distance of each point (n, 3) to any obstacle, and which

@@ -185,8 +185,7 @@ def _clear(shapes: GrownShapes, a: Array, b: Array, extra: Array | float) -> NDA
     qi, oi = shapes.pairs(a, b, pad=float(ex.max(initial=0.0)))
     ok = np.ones(len(a), bool)
     if len(qi):
-        d = shapes.segment_distance(a[qi], b[qi], oi)
-        ok[qi[d < ex[oi]]] = False
+        ok[qi[~shapes.segments_clear(a[qi], b[qi], oi, ex[oi])]] = False
     return ok
 
 
@@ -381,22 +380,25 @@ def _resample(poly: Array, step: float) -> Array:
     return np.concatenate([poly[owner] + t[:, None] * seg[owner], poly[-1:]])
 
 
-def _push(p: Array, cand: Index, shapes: GrownShapes, tau: Array, rounds: int = 2) -> Array:
-    """Points (n, 3) pushed out to the offset ``tau`` of the most violated candidate."""
-    if not len(cand):
+def _push(p: Array, qi: Index, oi: Index, shapes: GrownShapes, tau: Array, rounds: int = 2) -> Array:
+    """Points (n, 3) pushed out to the offset ``tau`` of the most violated of their
+    candidate obstacles (pairs ``qi``, ``oi``, sorted by point)."""
+    if not len(qi):
         return p
     for _ in range(rounds):
-        qi = np.repeat(np.arange(len(p)), len(cand))
-        oi = np.tile(cand, len(p))
-        sd = (shapes.signed_distance(p[qi], oi) - tau[oi]).reshape(len(p), len(cand))
-        k = np.argmin(sd, axis=1)
-        bad = sd[np.arange(len(p)), k] < 0
-        if not bad.any():
+        sd = shapes.signed_distance(p[qi], oi) - tau[oi]
+        order = np.lexsort((oi, sd, qi))  # per point, the most violated first
+        first = order[np.r_[True, qi[order][1:] != qi[order][:-1]]]
+        bad = first[sd[first] < 0]
+        if not len(bad):
             break
-        o = cand[k[bad]]
         p = p.copy()
-        p[bad] = shapes.push_out(p[bad], o, tau[o])
+        p[qi[bad]] = shapes.push_out(p[qi[bad]], oi[bad], tau[oi[bad]])
     return p
+
+
+def _near(p: Array, shapes: GrownShapes, pad: float) -> tuple[Index, Index]:
+    return shapes.pairs(p, p, pad=pad)
 
 
 def _tighten(poly: Array, shapes: GrownShapes, tau: Array) -> Array | None:
@@ -406,16 +408,22 @@ def _tighten(poly: Array, shapes: GrownShapes, tau: Array) -> Array | None:
         length = float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
         step = length / level
         p = _resample(p, step)
-        qi, oi = shapes.pairs(p[:-1], p[1:], pad=2 * step + float(tau.max()))
-        cand = np.unique(oi)
         if len(p) < 3:
             continue
+        # the obstacles each vertex may meet while this level moves it (a vertex that
+        # wanders farther is caught by the repair)
+        qi, oi = _near(p, shapes, 2 * step + float(tau.max()))
         inner = np.arange(1, len(p) - 1)
-        halves = (inner[inner % 2 == 1], inner[inner % 2 == 0])
+        halves = []
+        for h in (inner[inner % 2 == 1], inner[inner % 2 == 0]):
+            slot = np.full(len(p), -1)
+            slot[h] = np.arange(len(h))
+            m = slot[qi] >= 0
+            halves.append((h, slot[qi][m], oi[m]))
         for _ in range(sweeps):
-            for h in halves:
+            for h, hq, ho in halves:
                 if len(h):
-                    p[h] = _push((p[h - 1] + p[h + 1]) / 2, cand, shapes, tau)
+                    p[h] = _push((p[h - 1] + p[h + 1]) / 2, hq, ho, shapes, tau)
     return _repair(p, shapes, tau)
 
 
@@ -430,8 +438,8 @@ def _repair(p: Array, shapes: GrownShapes, tau: Array) -> Array | None:
             return _shortcut(p, shapes, tau / 2)
         bad = np.flatnonzero(~ok)
         mids = (p[bad] + p[bad + 1]) / 2
-        _, oi = shapes.pairs(mids, mids, pad=float(tau.max()) + float(np.linalg.norm(p[bad + 1] - p[bad], axis=1).max()))
-        mids = _push(mids, np.unique(oi), shapes, tau, rounds=4)
+        qi, oi = _near(mids, shapes, float(tau.max()))
+        mids = _push(mids, qi, oi, shapes, tau, rounds=4)
         p = np.insert(p, bad + 1, mids, axis=0)
     return None
 

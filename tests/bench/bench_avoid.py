@@ -5,8 +5,8 @@ both mixed, at a constant density (the field's side grows with the square root o
 count), prints the planning time (best of a few runs), the route's length relative to
 the straight distance and, for discs, relative to the independent exact reference of
 the tests (``tests/support/disc_routes.py``, plain Python: slow, run up to 100 discs),
-the certified margin and the sampled minimum clearance; then the first 3D planner on
-10 and 30 spheres.
+the certified margin and the sampled minimum clearance.  Routes in 3D, beside OMPL, are
+in ``bench_avoid_space.py``.
 
 Run with ``.venv/bin/python tests/bench/bench_avoid.py``.  Not a test: nothing is asserted.
 """
@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from disc_routes import shortest_route_among_discs  # noqa: E402
 from timer import best_of  # noqa: E402
 
-from pathglide.core.avoidance import Box, NoRouteError, Sphere, plan_ground, plan_space  # noqa: E402
+from pathglide.core.avoidance import Box, NoRouteError, Sphere, plan_ground  # noqa: E402
 
 CLEARANCE = 0.3
 REFERENCE_UP_TO = 100
@@ -69,17 +69,6 @@ def main() -> None:
                 rel = f"{route.length / ref - 1:12.2e}"
             print(f"{n:>9} {kind:>6} {t:8.3f} {route.ratio:12.4f} {rel:>12} {ref_t:>7} "
                   f"{route.certificate.margin:10.2e} {route.min_clearance:11.5f}")
-
-    print()
-    print("3D routes (plan_space, 48 points an obstacle; not yet the shortest), clearance", CLEARANCE)
-    print(f"{'obstacles':>9} {'time s':>8} {'len/straight':>12} {'certified':>10} {'sampled min':>11}")
-    for n in (10, 30):
-        rng = np.random.default_rng(n)
-        side = 8.0 * n ** (1 / 3)
-        obs = [Sphere(rng.uniform(0, side, 3), rng.uniform(0.5, 2.0)) for _ in range(n)]
-        s3, g3 = [-3.0] * 3, [side + 3] * 3
-        t, route = best_of(lambda obs=obs, s3=s3, g3=g3: plan_space(s3, g3, obs, clearance=CLEARANCE), 1)
-        print(f"{n:>9} {t:8.3f} {route.ratio:12.4f} {route.margin:10.2e} {route.min_clearance:11.5f}")
 
 
 if __name__ == "__main__":

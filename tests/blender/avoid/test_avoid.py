@@ -193,7 +193,7 @@ def test_api_route_in_3d_keeps_the_clearance_with_the_movers_radius():
     curve, report = pathglide.avoid("Start", "Goal", "Pillars", object="Drone", clearance=0.2, name="Flight")
     assert report["mode"] == "space" and curve.name == "Flight"
     assert report["radius"] == pytest.approx(0.3, rel=1e-6)  # the UV sphere's vertices lie on radius 0.3
-    assert all(o["shape"] == "sphere" for o in report["obstacles"])
+    assert all(o["shape"] == "box" for o in report["obstacles"])  # auto: the smaller volume, in 3D too
     assert report["certified_margin"] >= 0
     assert_route_keeps_clear(curve, (0, 0, 2), (15, 0.3, 2.5), 0.2, radius=0.3)
     # Again: the curve it made is refilled, not a second one.
