@@ -164,9 +164,11 @@ def plan_space(
         poly = ends
     else:
         coarse = _coarse(s, g, shapes)
-        poly = _tighten(coarse, shapes, tau)
-        if poly is None:
-            poly = coarse
+        taut = _tighten(coarse, shapes, tau)
+        poly = coarse if taut is None else taut
+        if taut is None:
+            notes.append("The route could not be tightened clear of the obstacles; it follows the coarse "
+                         "graph route (certified, a little longer).")
     ctrl, margin = _rounded(poly, shapes)
     path = BezierPath(ctrl)
     u = np.linspace(0, path.n_segments, path.n_segments * 64 + 1)

@@ -3,8 +3,8 @@
 Each field scatters its obstacles round the segment from the start to the goal (centres
 along it, offsets normal with 12 % of its length), so the straight line is blocked and
 the route has to weave; spheres of radius 0.5-1.6, boxes turned at random with half
-sizes 0.3-1.3; clearance 0.3.  For each: our planning time (best of 3; 1 for 1 000),
-length, ratio to the straight distance, certified margin and sampled clearance; then
+sizes 0.3-1.3; clearance 0.3.  For each: our planning time (wall, best of 3; 1 for
+1 000; and the process's CPU time per run, steadier on a shared machine), length, ratio to the straight distance, certified margin and sampled clearance; then
 OMPL's RRT* and PRM* given :data:`OMPL_SECONDS` each (``tests/support/ompl_reference.py``,
 in this same process) and the ratio of our length to the better of the two (< 1: ours
 is shorter).
@@ -17,7 +17,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -60,18 +62,20 @@ def main() -> None:
     have = available()
     print(f"3D routes (plan_space), clearance {CLEARANCE}; OMPL RRT*/PRM* {args.ompl_seconds:g} s each"
           + ("" if have else " (ompl not installed: skipped)"))
-    print(f"{'obstacles':>9} {'kind':>7} {'time s':>7} {'length':>9} {'ratio':>7} {'certified':>9} "
+    print(f"{'obstacles':>9} {'kind':>7} {'time s':>7} {'cpu s':>7} {'length':>9} {'ratio':>7} {'certified':>9} "
           f"{'sampled':>8} {'RRT*':>9} {'PRM*':>9} {'ours/OMPL':>9}")
     for n in (10, 100, 1000):
         for kind in ("spheres", "boxes"):
             s, g, obs = field(n, kind, seed=n + (kind == "boxes"))
             try:
+                c0 = time.process_time()
                 t, route = best_of(lambda s=s, g=g, obs=obs: plan_space(s, g, obs, clearance=CLEARANCE),
                                    1 if n >= 1000 else 3)
+                cpu = (time.process_time() - c0) / (1 if n >= 1000 else 3)
             except NoRouteError:
                 print(f"{n:>9} {kind:>7}   no route")
                 continue
-            line = (f"{n:>9} {kind:>7} {t:7.3f} {route.length:9.4f} {route.ratio:7.4f} {route.margin:9.2e} "
+            line = (f"{n:>9} {kind:>7} {t:7.3f} {cpu:7.3f} {route.length:9.4f} {route.ratio:7.4f} {route.margin:9.2e} "
                     f"{route.min_clearance:8.4f}")
             if have:
                 ref = best_length(s, g, obs, CLEARANCE, args.ompl_seconds)
@@ -82,3 +86,6 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    sys.stdout.flush()
+    # ompl's bindings print a page of reference-leak warnings at interpreter exit
+    os._exit(0)
