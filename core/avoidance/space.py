@@ -54,6 +54,8 @@ INFLATE = 0.08
 #: The tightened route's vertices lie this fraction of an obstacle's size outside it:
 #: room for the rounded corners (and what the route gives away in length, roughly).
 SLACK = 0.004
+#: Multiples of the slack tried in turn when the tightened route cannot be repaired clear.
+RETRY_SLACK = (1.0, 4.0)
 #: Points on each grown sphere for the coarse graph.
 SPHERE_POINTS = 20
 #: Each graph point is joined to this many nearest points of its own obstacle, and of
@@ -164,7 +166,11 @@ def plan_space(
         poly = ends
     else:
         coarse = _coarse(s, g, shapes)
-        taut = _tighten(coarse, shapes, tau)
+        taut = None
+        for more in RETRY_SLACK:  # more slack: shallower chords, easier to repair
+            taut = _tighten(coarse, shapes, tau * more)
+            if taut is not None:
+                break
         poly = coarse if taut is None else taut
         if taut is None:
             notes.append("The route could not be tightened clear of the obstacles; it follows the coarse "
@@ -399,6 +405,23 @@ def _push(p: Array, qi: Index, oi: Index, shapes: GrownShapes, tau: Array, round
     return p
 
 
+def _kept_out(before: Array, old: Array, new: Array, after: Array, qi: Index, oi: Index,
+              shapes: GrownShapes, core: Array) -> Array:
+    """``new`` vertices (n, 3) whose two edges (to ``before`` and ``after``) keep out of
+    the candidate obstacles' cores, else the ``old`` ones: moved through a thin box, a
+    vertex would leave the string crossing it, which no pushing out can repair."""
+    if not len(qi):
+        return new
+    # an edge from a vertex this far from the obstacle cannot reach its core
+    reach = np.maximum(np.linalg.norm(before - new, axis=1), np.linalg.norm(after - new, axis=1))
+    m = np.flatnonzero(shapes.signed_distance(new[qi], oi) - reach[qi] < core[oi])
+    q, o = qi[m], oi[m]
+    ok = (shapes.segments_clear(before[q], new[q], o, core[o]) & shapes.segments_clear(new[q], after[q], o, core[o]))
+    stay = np.zeros(len(new), bool)
+    stay[q[~ok]] = True
+    return np.where(stay[:, None], old, new)
+
+
 def _near(p: Array, shapes: GrownShapes, pad: float) -> tuple[Index, Index]:
     return shapes.pairs(p, p, pad=pad)
 
@@ -406,6 +429,9 @@ def _near(p: Array, shapes: GrownShapes, pad: float) -> tuple[Index, Index]:
 def _tighten(poly: Array, shapes: GrownShapes, tau: Array) -> Array | None:
     """The taut string (see the module), or None when it cannot be repaired clear."""
     p = poly.copy()
+    # the string may cut into the grown obstacles between vertices (the repair pushes it
+    # out) but never through their cores: the box itself, the inner half of a sphere
+    core = np.where(shapes.is_box, -shapes.rho + 1e-9 * shapes.size, -0.5 * shapes.rho)
     for level, sweeps in zip(LEVELS, SWEEPS):
         length = float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
         step = length / level
@@ -425,7 +451,8 @@ def _tighten(poly: Array, shapes: GrownShapes, tau: Array) -> Array | None:
         for _ in range(sweeps):
             for h, hq, ho in halves:
                 if len(h):
-                    p[h] = _push((p[h - 1] + p[h + 1]) / 2, hq, ho, shapes, tau)
+                    new = _push((p[h - 1] + p[h + 1]) / 2, hq, ho, shapes, tau)
+                    p[h] = _kept_out(p[h - 1], p[h], new, p[h + 1], hq, ho, shapes, core)
     return _repair(p, shapes, tau)
 
 
@@ -436,6 +463,9 @@ def _repair(p: Array, shapes: GrownShapes, tau: Array) -> Array | None:
         if (depth[1:-1] < 0).any():
             return None
         ok = _clear(shapes, p[:-1], p[1:], need)
+        # the ends may be nearer an obstacle than that: their segments need only keep clear
+        ends = np.array([0, len(p) - 2])
+        ok[ends] |= _clear(shapes, p[ends], p[ends + 1], 0.0)
         if ok.all():
             return _shortcut(p, shapes, tau / 2)
         bad = np.flatnonzero(~ok)
