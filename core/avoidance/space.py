@@ -67,7 +67,7 @@ END_NEIGHBOURS = 64
 #: Resolutions (segments over the route's length) of the tightening, coarse to fine,
 #: and Gauss-Seidel sweeps at each.
 LEVELS = (8, 16, 32, 64, 128, 256)
-SWEEPS = (80, 60, 40, 30, 20, 20)
+SWEEPS = (60, 40, 25, 15, 10, 8)
 #: Halvings of a curve piece before the certificate gives up on it (a corner is then
 #: made smaller), and of a corner.
 MAX_DEPTH = 18

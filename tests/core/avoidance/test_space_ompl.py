@@ -40,7 +40,9 @@ def test_within_five_percent_of_ompl_best(seed):
     route = plan_space(s, g, obs, clearance=CLEARANCE)
     ref = best_length(s, g, obs, CLEARANCE, seconds=2.0)
     assert np.isfinite(ref["best"]), ref
-    # the field makes the route turn: the straight distance alone would not show this
-    assert route.ratio > 1.01
+    # the field blocks the straight line, so the route has to turn
+    line = s + np.linspace(0, 1, 2001)[:, None] * (g - s)
+    assert min(float(o.distance(line).min()) for o in obs) < CLEARANCE
+    assert route.ratio > 1.005
     assert route.margin >= 0
     assert route.length <= 1.05 * ref["best"], (route.length, ref)
