@@ -8,19 +8,24 @@ distances.  The route is found in four deterministic steps:
 1. **A coarse route**: a graph over the start, the goal and points on each grown
    obstacle pushed out by :data:`INFLATE` of its size (a Fibonacci lattice on spheres;
    the 26 face, edge and corner directions on boxes), each joined to its
-   :data:`NEIGHBOURS` nearest (the ends to :data:`END_NEIGHBOURS`) where the segment
+   :data:`OWN_NEIGHBOURS` nearest on its obstacle and :data:`NEIGHBOURS` nearest on the
+   :data:`NEAR_OBSTACLES` obstacles nearest to it (the ends to their
+   :data:`END_NEIGHBOURS` nearest) where the segment
    keeps out of every grown obstacle (exact segment distances, a grid broad phase);
    Dijkstra, then shortcuts.  This picks the way round the obstacles.
 2. **Tightening** (a taut string): the route is resampled, coarse to fine, and each
    interior vertex is moved in turn to the middle of its neighbours (red-black
    Gauss-Seidel, which shortens the polyline) and pushed back out to the grown
    obstacles' surfaces offset by :data:`SLACK` of their size.  The vertices slide over
-   the surfaces to a locally shortest route, close to the true shortest (measured in
-   the tests: within 0.5 % of the closed form round one sphere).
+   the surfaces to a locally shortest route (measured in the tests: within 0.03 % of
+   the closed form round one sphere, 0.1 % round a box).  A move that would make an
+   edge cross an obstacle's core (the box itself, the inner half of a sphere) is not
+   made: the string never ends up through a thin box, which no pushing out could undo.
 3. **Repair and pruning**: a segment that still touches a grown obstacle (between two
    surface vertices) gets its middle pushed out, until every segment keeps
    :data:`SLACK` / 4; vertices whose neighbours see each other are dropped.  If that
-   fails the coarse route of step 1 is used.
+   fails (again with more slack, :data:`RETRY_SLACK`) the coarse route of step 1 is
+   used, with a note.
 4. **Smoothing with a certificate**: each corner becomes a quadratic Bézier (written as
    a cubic) tangent to both edges (G1).  A cubic lies in the convex hull of its control
    points, which is within ``e`` (the larger distance of the inner control points from
