@@ -1,6 +1,6 @@
 """Obstacle avoidance: routes that keep a clearance from obstacles, proven.
 
-- :mod:`.shapes` -- obstacles (:class:`Sphere`, :class:`Box`), their growth by the
+- :mod:`.shapes` -- obstacles (:class:`Sphere`, :class:`Box`, :class:`Hull`), their growth by the
   clearance and the mover's radius, and their footprints on the ground plane;
 - :mod:`.geometry2d` -- exact vectorised distances (segments, arcs, convex polygons);
 - :mod:`.ground` -- the exact shortest line-and-arc route among footprints (a tangent
@@ -8,13 +8,14 @@
 - :mod:`.certify` -- the route as G1 cubic Béziers and a proof of its clearance;
 - :mod:`.planner` -- :func:`plan_ground`, the entry point on the ground;
 - :mod:`.space` -- :func:`plan_space`, a first (not yet shortest) planner in free 3D;
+- :mod:`.via` -- legs joined at via points by fillets through them, proven clear;
 - :mod:`.errors` -- what can go wrong, naming the obstacle or parameter.
 """
 
 from .errors import InsideObstacleError, NoRouteError, ObstacleError
-from .planner import GroundRoute, plan_ground
-from .shapes import Box, Footprint, Sphere
+from .planner import GroundRoute, SpaceViaRoute, plan_ground, plan_space_via
+from .shapes import Box, Footprint, Hull, Sphere
 from .space import SpaceRoute, plan_space
 
-__all__ = ["Box", "Footprint", "GroundRoute", "InsideObstacleError", "NoRouteError", "ObstacleError",
-           "SpaceRoute", "Sphere", "plan_ground", "plan_space"]
+__all__ = ["Box", "Footprint", "GroundRoute", "Hull", "InsideObstacleError", "NoRouteError", "ObstacleError",
+           "SpaceRoute", "SpaceViaRoute", "Sphere", "plan_ground", "plan_space", "plan_space_via"]

@@ -19,7 +19,11 @@ circular arcs around the corners.
   the exact cross-section (every plane point within ``g`` of the box is within ``g`` of
   that shadow), so it is **conservative**; it *is* the exact cross-section when the box
   has a vertical axis and the plane passes through its height (a pillar, a crate on the
-  ground), the common case.  A tilted box gets a slightly larger footprint.
+  ground), the common case.  A tilted box gets a slightly larger footprint;
+- hull (:class:`Hull`, the convex hull of a mesh's vertices): the same construction -- the
+  2D convex hull of the shadow of the hull's part inside the slab, rounded by ``g`` --
+  conservative, and exact for an upright prism (any convex polygon extruded vertically)
+  cut within its height.
 """
 
 from __future__ import annotations
@@ -139,7 +143,169 @@ class Box:
         return Footprint(convex_hull(pts[:, :2]), growth)
 
 
-Obstacle = Sphere | Box
+class Hull:
+    """A convex polytope obstacle: the convex hull of points (a mesh's vertices).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3), n >= 1
+        The points; only the hull's vertices are kept (:func:`convex_hull_3d`).
+    name : str
+        Shown in messages.
+
+    Attributes
+    ----------
+    vertices : ndarray, shape (k, 3)
+        The hull's vertices.
+    triangles : ndarray of int, shape (t, 3)
+        Its boundary as triangles (outward, counter-clockwise) into ``vertices``; for a
+        flat, straight or single-point set, the fan of its polygon (or degenerate
+        triangles) and ``solid`` False.
+    """
+
+    def __init__(self, points: object, name: str = "") -> None:
+        p = real_array(points, "points", error=ObstacleError)
+        if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0:
+            raise ObstacleError(f"`points` of a hull must have shape (n, 3), n >= 1, got {p.shape}.", "points")
+        self.name = name
+        self.vertices, self.triangles, self.solid = convex_hull_3d(p)
+        a, b, c = (self.vertices[self.triangles[:, i]] for i in range(3))
+        n = np.cross(b - a, c - a)
+        norm = np.linalg.norm(n, axis=1)
+        self._normals = n / np.where(norm > 0, norm, 1.0)[:, None]
+        self._offsets = np.einsum("ij,ij->i", self._normals, a)
+
+    def __repr__(self) -> str:
+        return f"Hull({len(self.vertices)} vertices, {len(self.triangles)} triangles, name={self.name!r})"
+
+    @property
+    def centre(self) -> Array:
+        """The vertices' mean, shape (3,) (inside the hull)."""
+        return np.asarray(self.vertices.mean(axis=0))
+
+    def distance(self, points: Array) -> Array:
+        """**Exact** distance from each point to the hull (0 inside).  (..., 3) -> (...).
+
+        Outside, the smallest exact distance to its boundary triangles; inside (every
+        face plane's signed distance <= 0, for a solid hull) 0.
+        """
+        from .via import point_triangles  # one exact point-triangle distance for the package
+
+        p = np.asarray(points, float)
+        flat = p.reshape(-1, 3)
+        out = np.empty(len(flat))
+        a, b, c = (self.vertices[self.triangles[:, i]] for i in range(3))
+        step = max(1, 200_000 // max(len(a), 1))
+        for s in range(0, len(flat), step):
+            q = flat[s:s + step]
+            d = point_triangles(q, a, b, c).min(axis=1)
+            if self.solid:
+                inside = (q @ self._normals.T - self._offsets <= 0).all(axis=1)
+                d = np.where(inside, 0.0, d)
+            out[s:s + step] = d
+        return out.reshape(p.shape[:-1])
+
+    def footprint(self, z0: float, growth: float) -> Footprint | None:
+        """A conservative (exact for upright prisms) footprint on ``z = z0``, or None."""
+        lo, hi = z0 - growth, z0 + growth
+        v = self.vertices
+        z = v[:, 2]
+        parts = [v[(z >= lo) & (z <= hi)]]
+        e = np.concatenate([self.triangles[:, [0, 1]], self.triangles[:, [1, 2]], self.triangles[:, [2, 0]]])
+        e = np.unique(np.sort(e, axis=1), axis=0)
+        za, zb = z[e[:, 0]], z[e[:, 1]]
+        for plane in (lo, hi):
+            cross = (za - plane) * (zb - plane) < 0
+            if cross.any():
+                t = (plane - za[cross]) / (zb[cross] - za[cross])
+                parts.append(v[e[cross, 0]] + t[:, None] * (v[e[cross, 1]] - v[e[cross, 0]]))
+        pts = np.concatenate(parts)
+        if not len(pts):
+            return None
+        return Footprint(convex_hull(pts[:, :2]), growth)
+
+
+def convex_hull_3d(points: Array) -> tuple[Array, NDArray[np.intp], bool]:
+    """The convex hull of 3D points: ``(vertices (k, 3), triangles (t, 3), solid)``.
+
+    Incremental: a first tetrahedron of extreme points, then each point (farthest from
+    the centre first) that lies outside some face by more than ``1e-10`` of the set's
+    size replaces the faces it sees by a cone over their horizon.  Points within that
+    tolerance of the hull are not kept as vertices (the hull is then smaller by at most
+    that).  A flat set gives its polygon as a fan of triangles (``solid`` False), a
+    straight one its two ends, one point itself.
+    """
+    p = np.unique(np.asarray(points, float), axis=0)
+    scale = float(np.ptp(p, axis=0).max()) if len(p) > 1 else 0.0
+    eps = 1e-10 * max(scale, 1e-300)
+    i0 = int(np.argmin(p[:, 0] + 1e-3 * p[:, 1] + 1e-6 * p[:, 2]))
+    d0 = np.linalg.norm(p - p[i0], axis=1)
+    i1 = int(np.argmax(d0))
+    if d0[i1] <= eps:
+        return p[[i0]], np.zeros((1, 3), np.intp), False
+    u = (p[i1] - p[i0]) / d0[i1]
+    w = p - p[i0]
+    off = w - np.outer(w @ u, u)
+    d1 = np.linalg.norm(off, axis=1)
+    i2 = int(np.argmax(d1))
+    if d1[i2] <= eps:
+        t = w @ u
+        ends = p[[int(np.argmin(t)), int(np.argmax(t))]]
+        return ends, np.array([[0, 1, 1]], np.intp), False
+    n = np.cross(p[i1] - p[i0], p[i2] - p[i0])
+    n /= np.linalg.norm(n)
+    h = w @ n
+    i3 = int(np.argmax(np.abs(h)))
+    if abs(h[i3]) <= eps:
+        e1 = u
+        e2 = np.cross(n, e1)
+        ring = convex_hull(np.c_[w @ e1, w @ e2])
+        verts = p[i0] + np.outer(ring[:, 0], e1) + np.outer(ring[:, 1], e2)
+        k = len(verts)
+        tris = np.array([[0, i, i + 1] for i in range(1, k - 1)] or [[0, 1, 1]], np.intp)
+        return verts, tris, False
+    faces = [(i0, i1, i2), (i0, i3, i1), (i1, i3, i2), (i2, i3, i0)]
+    inner = p[[i0, i1, i2, i3]].mean(axis=0)
+
+    def plane(f: tuple[int, int, int]) -> tuple[Array, float]:
+        a, b, c = p[f[0]], p[f[1]], p[f[2]]
+        nv = np.cross(b - a, c - a)
+        nv = nv / np.linalg.norm(nv)
+        return nv, float(nv @ a)
+
+    faces = [f if (plane(f)[0] @ inner - plane(f)[1]) < 0 else (f[0], f[2], f[1]) for f in faces]
+    planes = [plane(f) for f in faces]
+    used = {i0, i1, i2, i3}
+    rest = np.array([i for i in np.argsort(-np.linalg.norm(p - inner, axis=1)) if i not in used], np.intp)
+    normals = np.array([q[0] for q in planes])
+    offsets = np.array([q[1] for q in planes])
+    pos = 0
+    while pos < len(rest):
+        if pos and pos % 256 == 0:  # drop, all at once, the points now inside
+            left = rest[pos:]
+            out = (p[left] @ normals.T - offsets > eps).any(axis=1)
+            rest = np.concatenate([rest[:pos], left[out]])
+            if pos >= len(rest):
+                break
+        i = int(rest[pos])
+        pos += 1
+        seen = p[i] @ normals.T - offsets > eps
+        if not seen.any():
+            continue
+        visible = [faces[j] for j in np.flatnonzero(seen)]
+        edges = {(f[a], f[(a + 1) % 3]) for f in visible for a in range(3)}
+        horizon = [(a, b) for (a, b) in edges if (b, a) not in edges]
+        keep = np.flatnonzero(~seen)
+        faces = [faces[j] for j in keep] + [(a, b, i) for (a, b) in horizon]
+        new = [plane((a, b, i)) for (a, b) in horizon]
+        normals = np.concatenate([normals[keep], np.array([q[0] for q in new]).reshape(-1, 3)])
+        offsets = np.concatenate([offsets[keep], np.array([q[1] for q in new])])
+    tri = np.array(faces, np.intp)
+    idx, inverse = np.unique(tri, return_inverse=True)
+    return p[idx], inverse.reshape(-1, 3).astype(np.intp), True
+
+
+Obstacle = Sphere | Box | Hull
 
 
 def _slab_section(box: Box, lo: float, hi: float) -> Array | None:
