@@ -222,7 +222,29 @@ class Hull:
         pts = np.concatenate(parts)
         if not len(pts):
             return None
-        return Footprint(convex_hull(pts[:, :2]), growth)
+        return Footprint(_drop_collinear(convex_hull(pts[:, :2])), growth)
+
+
+def _drop_collinear(poly: Array) -> Array:
+    """A convex polygon (k, 2) without the vertices that are on their neighbours' edge to
+    within 1e-12 of its size (cut points of a triangulation's diagonals on a face): each
+    is a corner circle fewer for the planner, and moves the boundary by that much at most."""
+    if len(poly) <= 3:
+        return poly
+    size = float(np.ptp(poly, axis=0).max())
+    keep = list(range(len(poly)))
+    changed = True
+    while changed and len(keep) > 3:
+        changed = False
+        for n, i in enumerate(keep):
+            a, b = poly[keep[n - 1]], poly[keep[(n + 1) % len(keep)]]
+            ab = b - a
+            length = float(np.linalg.norm(ab))
+            if length > 0 and abs(_cross(ab, poly[i] - a)) / length <= 1e-12 * size:
+                keep.pop(n)
+                changed = True
+                break
+    return poly[keep]
 
 
 def convex_hull_3d(points: Array) -> tuple[Array, NDArray[np.intp], bool]:
