@@ -4,8 +4,10 @@ One function, :func:`avoid`, serves the operator, the command line (``pathglide 
 and the Python API (``pathglide.avoid``).  The obstacles are read as evaluated
 (:mod:`..scene.obstacles`), the route is planned by the core -- on the ground the exact
 shortest route with a certified clearance (:func:`...core.avoidance.plan_ground`), else in
-free 3D (:func:`...core.avoidance.plan_space`: certified, not the shortest) -- and written
-as one Bézier spline in world space (the curve object at the identity transform).
+free 3D (:func:`...core.avoidance.plan_space`: certified, not the shortest; through via
+points :func:`...core.avoidance.plan_space_via`, leg by leg) -- and written as one Bézier
+spline in world space (the curve object at the identity transform).  In 3D a convex hull
+obstacle is taken as its enclosing sphere (the 3D planner takes balls), with a note.
 
 Nothing in the scene changes until the route is planned and the name is known to be
 free: a name taken by anything but a curve Avoid Obstacles made is refused, and such a
@@ -21,7 +23,16 @@ from typing import Any
 import bpy
 import numpy as np
 
-from ...core.avoidance import GroundRoute, InsideObstacleError, SpaceRoute, Sphere, plan_ground, plan_space
+from ...core.avoidance import (
+    GroundRoute,
+    Hull,
+    InsideObstacleError,
+    SpaceRoute,
+    SpaceViaRoute,
+    plan_ground,
+    plan_space,
+    plan_space_via,
+)
 from ...core.errors import PathglideError
 from ...core.messages import Message
 from ...core.requests.avoid import AvoidOptions
@@ -41,7 +52,7 @@ class AvoidResult:
     the mover's radius used, the seconds taken (reading, planning), messages."""
 
     curve: bpy.types.Object
-    route: GroundRoute | SpaceRoute
+    route: GroundRoute | SpaceRoute | SpaceViaRoute
     obstacles: list[SceneObstacle]
     options: AvoidOptions
     radius: float
@@ -54,7 +65,7 @@ class AvoidResult:
         """The report (``--report`` writes it; ``pathglide.avoid`` returns it)."""
         r = self.route
         ground = isinstance(r, GroundRoute)
-        where, nearest, margin = None, None, r.margin if isinstance(r, SpaceRoute) else 0.0
+        where, nearest, margin = None, None, 0.0 if isinstance(r, GroundRoute) else r.margin
         if isinstance(r, GroundRoute):
             where, margin = r.min_clearance_at.tolist(), r.certificate.margin
             if r.min_clearance_obstacle >= 0:
@@ -72,6 +83,9 @@ class AvoidResult:
             "min_clearance_obstacle": nearest,
             "certified_margin": margin,
             "obstacles": [{"name": o.name, "shape": o.kind} for o in self.obstacles],
+            "via": [list(map(float, v)) for v in getattr(r, "via", ())],
+            "fillet_radii": list(getattr(r, "fillet_radii", ())),
+            "turn_radius": self.options.turn_radius,
             "read_seconds": self.read_seconds,
             "plan_seconds": self.plan_seconds,
             "replaced": self.replaced,
@@ -128,20 +142,30 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         existing = curve_to_refill(name, AVOID_CURVE_TAG, "Avoid Obstacles")
         assert options.from_ is not None and options.to is not None and options.obstacles is not None
         start, goal = _end(options.from_, "from_", depsgraph), _end(options.to, "to", depsgraph)
+        via = [_end(v, "via", depsgraph) for v in options.via]
         radius = _mover_radius(options, depsgraph)
-        skip = {v for v in (options.from_, options.to, options.object) if isinstance(v, str)}
+        skip = {v for v in (options.from_, options.to, options.object, *options.via) if isinstance(v, str)}
         started = time.perf_counter()
         # In 3D the core takes a box as its enclosing sphere, never tighter than the mesh's own.
-        shape = "sphere" if options.shape == "auto" and not options.ground else options.shape
+        shape = "sphere" if options.shape in ("auto", "hull") and not options.ground else options.shape
         obstacles, notes = read_obstacles(options.obstacles, shape, depsgraph, skip)
+        if options.shape == "hull" and not options.ground and obstacles:
+            notes.append("In 3D each obstacle's convex hull is taken as its enclosing sphere (the 3D planner avoids "
+                         "balls); `shape` hull is the tightest on the ground.")
         read_seconds = time.perf_counter() - started
         shapes = [o.shape for o in obstacles]
         started = time.perf_counter()
-        route: GroundRoute | SpaceRoute
+        route: GroundRoute | SpaceRoute | SpaceViaRoute
         if options.ground:
-            route = plan_ground(start, goal, shapes, clearance=options.clearance, radius=radius)
+            route = plan_ground(start, goal, shapes, clearance=options.clearance, radius=radius, via=via,
+                                turn_radius=options.turn_radius)
         else:
-            route = plan_space(start, goal, shapes, clearance=options.clearance, radius=radius)
+            balls = [s for s in shapes if not isinstance(s, Hull)]  # hulls were read as spheres above
+            assert len(balls) == len(shapes)
+            if via:
+                route = plan_space_via(start, goal, balls, clearance=options.clearance, radius=radius, via=via)
+            else:
+                route = plan_space(start, goal, balls, clearance=options.clearance, radius=radius)
         plan_seconds = time.perf_counter() - started
     except PathglideError as exc:
         raise _renamed(exc) from None
@@ -151,10 +175,12 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
     messages += [Message.info(n.replace("`goal`", "`to`").replace("`start`", "`from_`")) for n in core_notes]
     curve = _write_curve(name, np.asarray(route.path.control, dtype=np.float64), existing,
                          collection or scene.collection, scene, options.obstacles)
-    kinds = sum(isinstance(o.shape, Sphere) for o in obstacles)
+    kinds = [sum(o.kind == k for o in obstacles) for k in ("sphere", "box", "hull")]
+    shown = f"{kinds[0]} sphere(s), {kinds[1]} box(es)" + (f", {kinds[2]} hull(s)" if kinds[2] else "")
+    through = f" through {len(via)} via point(s)" if via else ""
     messages.append(Message.info(
         f"{'Replaced' if existing is not None else 'Made'} {curve.name!r} around {len(obstacles)} obstacle(s) "
-        f"({kinds} sphere(s), {len(obstacles) - kinds} box(es)){' on the ground' if options.ground else ''}: "
+        f"({shown}){through}{' on the ground' if options.ground else ''}: "
         f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance), smallest clearance "
         f"{route.min_clearance:.4g}."
     ))

@@ -5,8 +5,10 @@ object names separated by commas), reads each object as the depsgraph evaluates 
 (modifiers applied; meshes, curves, text and metaballs through ``to_mesh``) and models it
 as the core's :class:`~...core.avoidance.Sphere` -- its vertices' smallest enclosing
 sphere -- or :class:`~...core.avoidance.Box` -- the object's own axes (its world matrix,
-made orthonormal) around its vertices, exact for a box-shaped mesh.  ``auto`` takes the
-shape of smaller volume.  Both enclose every vertex, so both enclose the mesh.
+made orthonormal) around its vertices, exact for a box-shaped mesh -- or
+:class:`~...core.avoidance.Hull` -- the convex hull of its vertices, the tightest convex
+shape.  ``auto`` takes the one of sphere and box of smaller volume.  Each encloses every
+vertex, so each encloses the mesh.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import bpy
 import numpy as np
 from numpy.typing import NDArray
 
-from ...core.avoidance import Box, ObstacleError, Sphere
+from ...core.avoidance import Box, Hull, ObstacleError, Sphere
 from ...core.avoidance.enclosing import enclosing_sphere, oriented_box
 from ...core.errors import InvalidParameterError
 from ...core.registry import did_you_mean
@@ -32,11 +34,11 @@ class SceneObstacle:
 
     name: str
     vertices: Array
-    shape: Sphere | Box
+    shape: Sphere | Box | Hull
 
     @property
     def kind(self) -> str:
-        return "sphere" if isinstance(self.shape, Sphere) else "box"
+        return "sphere" if isinstance(self.shape, Sphere) else "hull" if isinstance(self.shape, Hull) else "box"
 
 
 def world_vertices(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> Array:
@@ -58,9 +60,12 @@ def world_vertices(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> Arr
     return local @ m[:3, :3].T + m[:3, 3]
 
 
-def model(name: str, vertices: Array, matrix: Array, shape: str) -> Sphere | Box:
+def model(name: str, vertices: Array, matrix: Array, shape: str) -> Sphere | Box | Hull:
     """The obstacle's shape: ``sphere``, ``box`` (along the rows of ``matrix[:3, :3].T``,
-    the object's axes) or ``auto`` (the smaller volume)."""
+    the object's axes), ``hull`` (the vertices' convex hull) or ``auto`` (the smaller
+    volume of sphere and box)."""
+    if shape == "hull":
+        return Hull(vertices, name=name)
     centre, radius = enclosing_sphere(vertices, name)
     sphere = Sphere(centre, radius, name=name)
     frame = np.asarray(matrix, float)[:3, :3].T

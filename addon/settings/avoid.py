@@ -19,6 +19,8 @@ SHAPE_ITEMS = [
     ("AUTO", "Tighter", "Per obstacle, its enclosing sphere or its box, whichever has the smaller volume"),
     ("SPHERE", "Sphere", "Each obstacle as the smallest sphere around its evaluated mesh"),
     ("BOX", "Box", "Each obstacle as a box along its own axes around its evaluated mesh"),
+    ("HULL", "Hull", "Each obstacle as the convex hull of its evaluated mesh (the tightest, on the ground; in 3D its "
+     "enclosing sphere)"),
 ]
 
 
@@ -43,6 +45,15 @@ class PATHGLIDE_PG_avoid(bpy.types.PropertyGroup):
         description=_tooltip("radius") + " (0: the mover's, or none)",
     )
     shape: EnumProperty(name="Shape", items=SHAPE_ITEMS, default="AUTO", description=_tooltip("shape"))
+    via: StringProperty(
+        name="Via", default="", description=_tooltip("via").replace("objects (their world positions) or points x,y,z",
+                                                                    "objects (their world positions)")
+        + ": object names separated by commas, in order",
+    )
+    turn_radius: FloatProperty(
+        name="Turn Radius", default=AVOID_OPTIONS.defaults["turn_radius"], min=0.0, soft_max=50.0,
+        subtype="DISTANCE", description=_tooltip("turn_radius"),
+    )
     ground: BoolProperty(name="On the Ground", default=False, description=_tooltip("ground"))
     name: StringProperty(name="Curve Name", default="", description=_tooltip("name") + " (empty: FROM.route)")
 
@@ -71,6 +82,11 @@ def avoid_options(settings: PATHGLIDE_PG_avoid) -> AvoidOptions:
         values["radius"] = float(settings.radius)
     if settings.name.strip():
         values["name"] = settings.name
+    via = tuple(n.strip() for n in settings.via.split(",") if n.strip())
+    if via:
+        values["via"] = via
+    if settings.turn_radius > 0:
+        values["turn_radius"] = float(settings.turn_radius)
     return AvoidOptions(**values)
 
 

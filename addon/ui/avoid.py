@@ -1,7 +1,8 @@
 """Avoid Obstacles: the panel's way into :func:`..bake.avoid.avoid`.
 
 The operator reads the scene's Avoid Obstacles settings (``scene.pathglide_avoid``: the
-objects at the ends, the obstacles' collection, the clearance, the mover), makes the
+objects at the ends, the via objects (names, in order), the obstacles' collection, the
+clearance, the mover, the shape, the turning radius on the ground), makes the
 route's curve, selects it and replays the messages.  The sub-panel shows the settings
 and the button; the button is greyed out, with the reason, while something is missing.
 """
@@ -27,6 +28,8 @@ def missing(settings: PATHGLIDE_PG_avoid) -> str | None:
         return "The route needs two different objects at its ends"
     if settings.obstacles is None:
         return "Choose the collection of obstacles to avoid"
+    if settings.turn_radius > 0 and not settings.ground:
+        return "A turning radius needs On the Ground (or set Turn Radius to 0)"
     return None
 
 
@@ -60,7 +63,11 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> N
     layout.prop(settings, "mover")
     layout.prop(settings, "radius")
     layout.prop(settings, "shape")
+    layout.prop(settings, "via")
     layout.prop(settings, "ground")
+    row = layout.row()
+    row.active = settings.ground  # a turning radius is for routes on the ground
+    row.prop(settings, "turn_radius")
     layout.prop(settings, "name")
 
 

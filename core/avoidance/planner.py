@@ -34,8 +34,8 @@ from ..paths.bezier import BezierPath
 from .certify import Certificate, bezier_controls, certify
 from .errors import InsideObstacleError, NoRouteError, ObstacleError
 from .ground import MARGIN, TOLERANCE, Piece, _padded, shortest_ground_route
-from .shapes import Box, Footprint, Hull, Obstacle, Sphere
-from .space import plan_space
+from .shapes import Box, Footprint, GroundObstacle, Hull, Sphere
+from .space import SpaceRoute, plan_space
 from .via import ARC_RADIUS_FACTOR, ball_certifier, fillet_reach, join_legs
 
 Array = NDArray[np.float64]
@@ -107,16 +107,14 @@ def _point(value: ArrayLike, name: str) -> Array:
     return p
 
 
-def _label(obstacles: Sequence[Obstacle], i: int) -> str:
+def _label(obstacles: Sequence[GroundObstacle], i: int) -> str:
     name = obstacles[i].name
     return f"obstacle {i} ({name!r})" if name else f"obstacle {i}"
 
 
 def _via_points(via: Sequence[ArrayLike]) -> list[Array]:
-    if isinstance(via, np.ndarray) and via.ndim == 2:
-        via = list(via)
     out = []
-    for i, v in enumerate(via):
+    for i, v in enumerate(list(via)):
         p = real_array(v, "via", error=InvalidParameterError)
         if p.shape != (3,):
             raise InvalidParameterError(f"`via` point {i + 1} must be a point of shape (3,), got {p.shape}.", "via")
@@ -153,7 +151,7 @@ def _cubic_length(ctrl: Array) -> float:
 def plan_ground(
     start: ArrayLike,
     goal: ArrayLike,
-    obstacles: Sequence[Obstacle],
+    obstacles: Sequence[GroundObstacle],
     clearance: float = 0.0,
     radius: float = 0.0,
     samples: int = 64,
@@ -314,7 +312,7 @@ def plan_ground(
                        np.array(vias, float).reshape(-1, 3), fillets, turn)
 
 
-def _sampled_clearance(path: BezierPath, obstacles: Sequence[Obstacle], r: float,
+def _sampled_clearance(path: BezierPath, obstacles: Sequence[GroundObstacle], r: float,
                        samples: int) -> tuple[float, Array, int]:
     """The smallest sampled clearance of ``path``, where, and the obstacle's index."""
     u = np.linspace(0.0, path.n_segments, path.n_segments * samples + 1)
@@ -351,7 +349,7 @@ class SpaceViaRoute:
     """
 
     path: BezierPath
-    legs: list[object]
+    legs: list[SpaceRoute]
     length: float
     straight: float
     margin: float
@@ -365,7 +363,7 @@ class SpaceViaRoute:
         return self.length / self.straight if self.straight > 0 else 1.0
 
 
-def space_balls(obstacles: Sequence[Obstacle], growth: float) -> tuple[Array, Array]:
+def space_balls(obstacles: Sequence[GroundObstacle], growth: float) -> tuple[Array, Array]:
     """The balls a 3D route avoids: each obstacle's enclosing ball (a sphere itself; a
     box or a hull its circumscribed ball about its centre) grown by ``growth``."""
     c, r = [], []
@@ -422,8 +420,8 @@ def plan_space_via(
                                         "point: there is no route to plan.", "via")
     growth = c + r
     centres, radii = space_balls(obstacles, growth)
-    for k, v in enumerate(vias, start=1):
-        d = np.linalg.norm(centres - v, axis=-1) - radii
+    for k, point in enumerate(vias, start=1):
+        d = np.linalg.norm(centres - point, axis=-1) - radii
         if len(d) and d.min() < 0:
             i = int(np.argmin(d))
             shape = "" if isinstance(obstacles[i], Sphere) else " (taken as its enclosing sphere in 3D)"

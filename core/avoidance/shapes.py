@@ -327,7 +327,9 @@ def convex_hull_3d(points: Array) -> tuple[Array, NDArray[np.intp], bool]:
     return p[idx], inverse.reshape(-1, 3).astype(np.intp), True
 
 
-Obstacle = Sphere | Box | Hull
+#: What the 3D planner takes; on the ground a :class:`Hull` too.
+Obstacle = Sphere | Box
+GroundObstacle = Sphere | Box | Hull
 
 
 def _slab_section(box: Box, lo: float, hi: float) -> Array | None:

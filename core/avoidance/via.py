@@ -189,15 +189,15 @@ def join_legs(legs: Sequence[Array], certify: Certifier, turn_radius: float = 0.
         an obstacle's grown boundary; (``turn_radius``) a fillet that cannot turn that widely in
         the straight ends or without coming too close to an obstacle.
     """
-    clean = []
-    for leg in legs:
-        leg = np.asarray(leg, float)
-        size = np.abs(leg).max() + 1.0
-        keep = np.linalg.norm(leg - leg[:, :1], axis=-1).max(axis=1) > 1e-12 * size
+    clean: list[list[Array]] = []
+    for given in legs:
+        leg = np.asarray(given, float)
+        extent = np.abs(leg).max() + 1.0
+        keep = np.linalg.norm(leg - leg[:, :1], axis=-1).max(axis=1) > 1e-12 * extent
         if not keep.any():
             raise InvalidParameterError("A leg of the route has no length (two consecutive points are the same).",
                                         "via")
-        clean.append([s for s in leg[keep]])
+        clean.append(list(leg[keep]))
     n_via = len(clean) - 1
     trim_end = [0.0] * len(clean)
     trim_start = [0.0] * len(clean)
@@ -252,8 +252,8 @@ def join_legs(legs: Sequence[Array], certify: Certifier, turn_radius: float = 0.
         made[k] = fillet(v, d1, d2, size)
         trim_end[k] = trim_start[k + 1] = size * reach
     out: list[Array] = []
-    for k, leg in enumerate(clean):
-        segs = list(leg)
+    for k, pieces in enumerate(clean):
+        segs = list(pieces)
         if trim_start[k] > 0:
             s = segs[0]
             u = (s[3] - s[0]) / np.linalg.norm(s[3] - s[0])

@@ -4,20 +4,63 @@ panel's Avoid Obstacles ask for.
 Each field of :class:`AvoidOptions` is an option of the schema (:mod:`.schema`); the
 command line's flags and the Python API's keywords are made from it.  The start is the
 field ``from_`` (``from`` is a Python keyword): ``--from`` on the command line, ``from_=``
-in Python.  Via points are not an option: the core's planners join one start to one goal.
+in Python.  Via points (``via``) are objects or points in order: ``--via A 1,2,3`` (the
+flag may also be repeated), ``via=["A", (1, 2, 3)]``.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
+from typing import Any
 
 from ..errors import InvalidParameterError
 from .schema import Schema, option, schema_of
-from .values import Choice, Name, NameOrPoint, Number, Point, Switch
+from .values import Choice, Name, NameOrPoint, Number, Point, Switch, Value
 
 #: How each obstacle is modelled: ``auto`` takes the tighter of its enclosing sphere and
-#: its box (the smaller volume).
-OBSTACLE_SHAPES = ("auto", "sphere", "box")
+#: its box (the smaller volume); ``hull`` its convex hull (on the ground; in 3D its
+#: enclosing sphere).
+OBSTACLE_SHAPES = ("auto", "sphere", "box", "hull")
+
+
+class ViaPoints(Value["tuple[str | Point, ...]"]):
+    """Objects or points (x, y, z) in order; on the command line one flag taking several
+    values, which may also be repeated (``--via A --via 1,2,3``)."""
+
+    python = "sequence of (str or (float, float, float))"
+    metavar = "NAME|X,Y,Z"
+
+    def check(self, value: Any, name: str) -> tuple[str | Point, ...]:
+        one = NameOrPoint()
+        if hasattr(value, "tolist"):
+            value = value.tolist()
+        if isinstance(value, str) or (isinstance(value, (tuple, list)) and len(value) == 3
+                                      and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in value)):
+            value = [value]  # one object or one point
+        if not isinstance(value, (list, tuple)):
+            raise InvalidParameterError(f"`{name}` must be objects or points (x, y, z) in order, got {value!r}.", name)
+        out = []
+        for i, item in enumerate(value, start=1):
+            try:
+                out.append(one.check(item, name))
+            except InvalidParameterError:
+                raise InvalidParameterError(
+                    f"`{name}` item {i} must be an object name or a point (x, y, z), got {item!r}.", name) from None
+        return tuple(out)
+
+    def from_cli(self, value: Any, name: str) -> tuple[str | Point, ...]:
+        one = NameOrPoint()
+        return self.check([one.from_text(v, name) for v in value], name)
+
+    def from_data(self, value: Any, name: str, base_dir: Path | None = None) -> tuple[str | Point, ...]:
+        return self.check(value, name)
+
+    def to_data(self, value: tuple[str | Point, ...]) -> Any:
+        return [v if isinstance(v, str) else list(v) for v in value]
+
+    def argparse(self) -> dict[str, Any]:
+        return {"nargs": "+", "action": "extend"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,7 +95,18 @@ class AvoidOptions:
     shape: str = option(
         "auto", Choice(OBSTACLE_SHAPES),
         "how each obstacle is modelled: its smallest enclosing sphere, its box (the object's own axes around its "
-        "evaluated mesh), or auto: the one of smaller volume", "avoid", metavar="auto|sphere|box",
+        "evaluated mesh), its convex hull (the tightest, on the ground; in 3D its enclosing sphere), or auto: the "
+        "smaller of sphere and box", "avoid", metavar="auto|sphere|box|hull",
+    )
+    via: tuple[str | Point, ...] = option(
+        (), ViaPoints(),
+        "points the route passes through, in order: objects (their world positions) or points x,y,z; the route "
+        "stays smooth through each", "avoid",
+    )
+    turn_radius: float = option(
+        0.0, Number(what="a length >= 0", minimum=0.0),
+        "the smallest radius of every turn of the route, for vehicles (on the ground only; 0: none); near "
+        "obstacles the route then keeps more than the clearance", "avoid", unit="scene units",
     )
     ground: bool = option(
         False, Switch(),
@@ -72,6 +126,10 @@ class AvoidOptions:
             raise InvalidParameterError("Give where the route ends (`to`): an object or a point x,y,z.", "to")
         if self.obstacles is None or not self.obstacles.strip():
             raise InvalidParameterError("Name the obstacles (`obstacles`): a collection or object names.", "obstacles")
+        if self.turn_radius > 0 and not self.ground:
+            raise InvalidParameterError(
+                f"`turn_radius` ({self.turn_radius:g}) works on the ground only: add `ground`, or leave it at 0 (the "
+                "3D planner has no turning radius).", "turn_radius")
         if self.name is not None and not self.name.strip():
             raise InvalidParameterError(f"`name` must be a non-empty text, got {self.name!r}.", "name")
 
