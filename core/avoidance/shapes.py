@@ -186,23 +186,36 @@ class Hull:
     def distance(self, points: Array) -> Array:
         """**Exact** distance from each point to the hull (0 inside).  (..., 3) -> (...).
 
-        Outside, the smallest exact distance to its boundary triangles; inside (every
-        face plane's signed distance <= 0, for a solid hull) 0.
+        Inside a solid hull (every face plane's signed distance <= 0) 0.  Outside, the
+        smallest exact distance to the boundary triangles that can hold the nearest
+        point: those whose plane the point is on the outer side of (the nearest point's
+        faces all are), and whose plane is nearer than the nearest vertex (a plane's
+        distance is a lower bound of its triangle's).
         """
-        from .via import point_triangles  # one exact point-triangle distance for the package
+        from .via import point_triangle_pairs  # one exact point-triangle distance for the package
 
         p = np.asarray(points, float)
         flat = p.reshape(-1, 3)
-        out = np.empty(len(flat))
-        a, b, c = (self.vertices[self.triangles[:, i]] for i in range(3))
-        step = max(1, 200_000 // max(len(a), 1))
-        for s in range(0, len(flat), step):
-            q = flat[s:s + step]
-            d = point_triangles(q, a, b, c).min(axis=1)
+        out = np.zeros(len(flat))
+        tri = self.triangles
+        step = max(1, 400_000 // max(len(tri), len(self.vertices), 1))
+        for s0 in range(0, len(flat), step):
+            q = flat[s0:s0 + step]
+            side = q @ self._normals.T - self._offsets  # (n, t)
+            nearest_vertex = np.linalg.norm(q[:, None] - self.vertices[None], axis=-1).min(axis=1)
             if self.solid:
-                inside = (q @ self._normals.T - self._offsets <= 0).all(axis=1)
-                d = np.where(inside, 0.0, d)
-            out[s:s + step] = d
+                outside = np.flatnonzero(side.max(axis=1) > 0)
+                cand = (side[outside] >= -1e-12 * (1 + np.abs(self._offsets))) \
+                    & (side[outside] <= nearest_vertex[outside, None])
+            else:
+                outside = np.arange(len(q))
+                cand = np.ones((len(q), len(tri)), bool)
+            d = nearest_vertex[outside].copy()
+            i, j = np.nonzero(cand)
+            if len(i):
+                pair = point_triangle_pairs(q[outside[i]], *(self.vertices[tri[j, k]] for k in range(3)))
+                np.minimum.at(d, i, pair)
+            out[s0 + outside] = d
         return out.reshape(p.shape[:-1])
 
     def footprint(self, z0: float, growth: float) -> Footprint | None:

@@ -302,6 +302,32 @@ def point_triangles(p: Array, a: Array, b: Array, c: Array) -> Array:
     return np.where(inside, plane, edges)
 
 
+def point_triangle_pairs(p: Array, a: Array, b: Array, c: Array) -> Array:
+    """Exact distance from each point ``p[i]`` to its triangle ``a[i] b[i] c[i]``, all (k, 3) -> (k,).
+
+    The projection on the plane where it falls inside the triangle, else the nearest
+    edge; degenerate triangles are measured by their edges.
+    """
+    def seg(q: Array, u: Array, v: Array) -> Array:
+        uv = v - u
+        den = np.einsum("ij,ij->i", uv, uv)
+        t = np.einsum("ij,ij->i", q - u, uv) / np.where(den > 0, den, 1.0)
+        t = np.clip(np.where(den > 0, t, 0.0), 0.0, 1.0)
+        return np.linalg.norm(q - u - t[:, None] * uv, axis=1)
+
+    edges = np.minimum(np.minimum(seg(p, a, b), seg(p, b, c)), seg(p, c, a))
+    n = np.cross(b - a, c - a)
+    nn = np.einsum("ij,ij->i", n, n)
+    ok = nn > 0
+    safe = np.where(ok, nn, 1.0)
+    h = np.einsum("ij,ij->i", p - a, n) / safe
+    q = p - h[:, None] * n
+    inside = ok.copy()
+    for u, v in ((a, b), (b, c), (c, a)):
+        inside &= np.einsum("ij,ij->i", np.cross(v - u, q - u), n) >= 0
+    return np.where(inside, np.abs(h) * np.sqrt(safe), edges)
+
+
 def _split(ctrl: Array) -> tuple[Array, Array]:
     p0, p1, p2, p3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
     a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
@@ -350,4 +376,4 @@ def ball_certifier(centres: Array, radii: Array, depth: int = 6) -> Certifier:
 
 
 __all__ = ["ARC_RADIUS_FACTOR", "Certifier", "Joined", "ball_certifier", "fillet", "fillet_reach", "join_legs",
-           "point_triangles"]
+           "point_triangle_pairs", "point_triangles"]
