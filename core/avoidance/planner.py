@@ -51,9 +51,12 @@ class GroundRoute:
         The route as cubic Bézier segments on the plane ``z = z0`` (G1: no corners where
         every obstacle is grown by more than 0).
     pieces : list of Piece
-        The route as lines and arcs, in the plane's (x, y).
+        The route as lines and arcs, in the plane's (x, y); with via points, the legs'
+        pieces one after the other, before the fillets replace the corners at the via
+        points (``path`` has the fillets).
     length : float
-        The length of the line-and-arc route (the Bézier's is within 1e-4 of it).
+        The length of the line-and-arc route (the Bézier's is within 1e-4 of it), the
+        fillets at via points included.
     straight : float
         The straight distance from start to goal.
     clearance : float
