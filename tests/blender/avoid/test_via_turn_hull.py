@@ -272,10 +272,15 @@ def test_hull_vertices_are_blenders_convex_hull():
         for v in verts:
             bm.verts.new(v)
         result = bmesh.ops.convex_hull(bm, input=list(bm.verts))
-        on_hull = {tuple(np.round(v.co, 4)) for v in result["geom"] if isinstance(v, bmesh.types.BMVert)}
+        # the vertices of the hull's faces (what "geom" lists besides them differs by version)
+        theirs = {v.index: np.asarray(v.co, dtype=np.float64) for f in result["geom"]
+                  if isinstance(f, bmesh.types.BMFace) for v in f.verts}
         bm.free()
-        # Blender's hull works in float32; its vertices and ours agree to 1e-4
-        assert {tuple(np.round(v, 4)) for v in shape.vertices} == on_hull, name
+        blender = np.array(list(theirs.values()))
+        # Blender's hull works in float32: the same vertices, one for one, to 1e-5
+        assert len(blender) == len(shape.vertices), name
+        gap = np.linalg.norm(shape.vertices[:, None] - blender[None], axis=-1)
+        assert gap.min(axis=1).max() <= 1e-5 and gap.min(axis=0).max() <= 1e-5, name
         assert np.all(shape.distance(verts) <= 1e-9)
 
 
