@@ -30,6 +30,11 @@ margin, >= 0 when clear, and the obstacle).  The via point itself keeps the clea
 (checked before planning), so a small enough fillet always passes; with a turning
 radius ``R`` it may not shrink below ``R / 0.992``.
 
+A leg that reaches (or leaves) a via point along a curve rather than a line is joined
+there by two G1 cubics from a point of its last segment, through V along the bisector,
+to a point of the next leg's first segment, brought closer to V until proven clear (no
+turning radius then).
+
 Also here: a small certifier of cubics against balls (3D routes): every cubic lies in
 the convex hull of its control points, which is the union of the four triangles of
 those points, so the exact point-triangle distance from each ball's centre gives a
@@ -199,31 +204,51 @@ def join_legs(legs: Sequence[Array], certify: Certifier, turn_radius: float = 0.
                                         "via")
         clean.append(list(leg[keep]))
     n_via = len(clean) - 1
-    trim_end = [0.0] * len(clean)
-    trim_start = [0.0] * len(clean)
+    size0 = float(max(np.abs(np.concatenate([np.stack(c) for c in clean])).max(), 1.0))
+    # straight segments as lines with their handles at thirds: the parameter is then
+    # proportional to length, and a cut by length is a cut by parameter
+    for pieces in clean:
+        for i, seg in enumerate(pieces):
+            if _straight(seg, 1e-6 * size0):
+                pieces[i] = _line(seg[0], seg[3])
+    cut_end = [1.0] * len(clean)  # the parameter where each leg's last segment is cut
+    cut_start = [0.0] * len(clean)  # and its first
     lengths, turns, margin = [], [], np.inf
     made: dict[int, Array] = {}
     for k in range(n_via):
         seg_in, seg_out = clean[k][-1], clean[k + 1][0]
         v = seg_in[3]
-        scale = float(np.abs(v).max() + 1.0)
-        tol = 1e-9 * scale
-        for seg, which in ((seg_in, "reaches"), (seg_out, "leaves")):
-            if not _straight(seg, tol * 1e3):
-                raise InvalidParameterError(f"The route {which} via point {k + 1} along a curve; it cannot be "
-                                            "filleted there.", "via")
-        l_in = float(np.linalg.norm(seg_in[3] - seg_in[0]))
-        l_out = float(np.linalg.norm(seg_out[3] - seg_out[0]))
-        d1, d2 = (seg_in[3] - seg_in[0]) / l_in, (seg_out[3] - seg_out[0]) / l_out
-        cos = float(np.clip(d1 @ d2, -1.0, 1.0))
-        turn = float(np.arccos(cos))
+        shared_in = len(clean[k]) == 1 and k > 0  # its first segment is also cut by the previous joint
+        shared_out = len(clean[k + 1]) == 1 and k + 1 < n_via
+        d1, d2 = _unit(seg_in[3] - seg_in[2], seg_in[3] - seg_in[0]), _unit(seg_out[1] - seg_out[0],
+                                                                             seg_out[3] - seg_out[0])
+        turn = float(np.arccos(float(np.clip(d1 @ d2, -1.0, 1.0))))
         turns.append(turn)
-        if turn < 1e-9:
+        lines = _straight(seg_in, 1e-6 * size0) and _straight(seg_out, 1e-6 * size0)
+        if turn < 1e-9 and lines:
             lengths.append(0.0)
             continue
+        if not lines:
+            if turn_radius > 0:
+                raise InvalidParameterError(
+                    f"The route reaches or leaves via point {k + 1} along a curve: the turn there cannot keep "
+                    f"`turn_radius` {turn_radius:g}.", "turn_radius")
+            tau, m, who = _hermite_joint(seg_in, seg_out, d1, d2, 0.5 if shared_in else 1.0,
+                                         0.5 if shared_out else 1.0, certify)
+            if m < 0:
+                raise InvalidParameterError(
+                    f"Via point {k + 1} is on the edge of {label(who)} grown by the clearance: no smooth turn there "
+                    "keeps the clearance. Move it out a little.", "via")
+            margin = min(margin, m)
+            lengths.append(0.0)
+            made[k] = _hermite(seg_in, seg_out, d1, d2, tau)
+            cut_end[k], cut_start[k + 1] = 1.0 - tau, tau
+            continue
+        l_in = float(np.linalg.norm(seg_in[3] - seg_in[0]))
+        l_out = float(np.linalg.norm(seg_out[3] - seg_out[0]))
         # a straight leg between two via points lends half of itself to each fillet
-        room_in = l_in / 2 if (len(clean[k]) == 1 and k > 0) else l_in
-        room_out = l_out / 2 if (len(clean[k + 1]) == 1 and k + 1 < n_via) else l_out
+        room_in = l_in / 2 if shared_in else l_in
+        room_out = l_out / 2 if shared_out else l_out
         reach = fillet_reach(turn)
         most = min(room_in, room_out) / reach
         least = turn_radius / ARC_RADIUS_FACTOR
@@ -250,25 +275,82 @@ def join_legs(legs: Sequence[Array], certify: Certifier, turn_radius: float = 0.
         margin = min(margin, m)
         lengths.append(size)
         made[k] = fillet(v, d1, d2, size)
-        trim_end[k] = trim_start[k + 1] = size * reach
+        cut_end[k] = 1.0 - min(size * reach / l_in, 1.0)
+        cut_start[k + 1] = min(size * reach / l_out, 1.0)
     out: list[Array] = []
     for k, pieces in enumerate(clean):
         segs = list(pieces)
-        if trim_start[k] > 0:
-            s = segs[0]
-            u = (s[3] - s[0]) / np.linalg.norm(s[3] - s[0])
-            segs[0] = _line(s[0] + trim_start[k] * u, s[3])
-        if trim_end[k] > 0:
-            s = segs[-1]
-            u = (s[3] - s[0]) / np.linalg.norm(s[3] - s[0])
-            segs[-1] = _line(s[0], s[3] - trim_end[k] * u)
-        for s in segs:
-            if np.linalg.norm(s - s[:1], axis=-1).max() > 1e-12 * (np.abs(s).max() + 1.0):
-                out.append(s)
+        if len(segs) == 1:
+            segs[0] = _piece(segs[0], cut_start[k], cut_end[k]) if cut_start[k] < cut_end[k] else segs[0][:0]
+        else:
+            segs[0] = _piece(segs[0], cut_start[k], 1.0)
+            segs[-1] = _piece(segs[-1], 0.0, cut_end[k])
+        for seg in segs:
+            if len(seg) and np.linalg.norm(seg - seg[:1], axis=-1).max() > 1e-12 * (np.abs(seg).max() + 1.0):
+                out.append(seg)
         if k in made:
             out.extend(made[k])
     return Joined(np.array(out), tuple(lengths), tuple(turns), float(margin),
                   tuple(made.get(k, np.zeros((0, 4, out[0].shape[-1]))) for k in range(n_via)))
+
+
+def _unit(u: Array, fallback: Array) -> Array:
+    n = float(np.linalg.norm(u))
+    if n == 0:
+        u, n = fallback, float(np.linalg.norm(fallback))
+    return u / n
+
+
+def _piece(seg: Array, t0: float, t1: float) -> Array:
+    """The part of a cubic (4, d) between parameters ``t0 < t1`` (de Casteljau)."""
+    if t0 == 0.0 and t1 == 1.0:
+        return seg
+    left = _split_at(seg, t1)[0] if t1 < 1.0 else seg
+    if t0 == 0.0:
+        return left
+    return _split_at(left, t0 / t1)[1]
+
+
+def _split_at(seg: Array, t: float) -> tuple[Array, Array]:
+    p0, p1, p2, p3 = seg
+    a, b, c = p0 + t * (p1 - p0), p1 + t * (p2 - p1), p2 + t * (p3 - p2)
+    d, e = a + t * (b - a), b + t * (c - b)
+    f = d + t * (e - d)
+    return np.stack([p0, a, d, f]), np.stack([f, e, c, p3])
+
+
+def _through(d1: Array, d2: Array) -> Array:
+    """The tangent at a via point: the bisector of the directions in and out (for a
+    reversal, a perpendicular)."""
+    t = d1 + d2
+    if np.linalg.norm(t) < 1e-9:
+        t = np.array([-d1[1], d1[0]]) if len(d1) == 2 else np.cross(d1, np.eye(3)[int(np.argmin(np.abs(d1)))])
+    return t / np.linalg.norm(t)
+
+
+def _hermite(seg_in: Array, seg_out: Array, d1: Array, d2: Array, tau: float) -> Array:
+    """Two G1 cubics from the incoming segment at ``1 - tau`` through V (along the
+    bisector) to the outgoing one at ``tau``: for legs that meet a via point on a curve."""
+    head, _ = _split_at(seg_in, 1.0 - tau)
+    _, tail = _split_at(seg_out, tau)
+    a, da = head[3], _unit(head[3] - head[2], seg_in[3] - seg_in[2])
+    b, db = tail[0], _unit(tail[1] - tail[0], seg_out[1] - seg_out[0])
+    v, t = seg_in[3], _through(d1, d2)
+    la, lb = np.linalg.norm(v - a) / 3, np.linalg.norm(b - v) / 3
+    return np.stack([np.stack([a, a + la * da, v - la * t, v]), np.stack([v, v + lb * t, b - lb * db, b])])
+
+
+def _hermite_joint(seg_in: Array, seg_out: Array, d1: Array, d2: Array, room_in: float, room_out: float,
+                   certify: Certifier) -> tuple[float, float, int]:
+    """The largest ``tau`` (halving from half the room) whose Hermite joint is proven clear."""
+    tau = min(room_in, room_out) / 2
+    m, who = -np.inf, -1
+    for _ in range(MAX_HALVINGS):
+        m, who = certify(_hermite(seg_in, seg_out, d1, d2, tau))
+        if m >= 0:
+            break
+        tau /= 2
+    return tau, m, who
 
 
 # ---------------------------------------------------------------------------- 3D balls

@@ -303,8 +303,39 @@ def test_routes_through_via_points_are_g1_clear_and_pass_through_each(field):
         assert min(min_curvature_radius(s) for s in ctrl[..., :2]) >= turn * (1 - 1e-9)
 
 
-def test_join_legs_refuses_a_leg_that_reaches_the_via_along_a_curve():
-    arc = fillet(np.array([1.0, 1.0]), np.array([1.0, 0.0]), np.array([0.0, 1.0]), 0.5)[:2]
-    line = np.array([[arc[-1, 3], arc[-1, 3] + [1, 0], arc[-1, 3] + [2, 0], arc[-1, 3] + [3, 0]]])
-    with pytest.raises(InvalidParameterError, match="reaches via point 1 along a curve"):
-        join_legs([arc, line], lambda c: (np.inf, -1))
+def _curved_legs():
+    """Two legs in 3D meeting at V = (4, 1, 0.5): the first ends on an S-shaped cubic, the
+    second leaves along a curve too."""
+    v = np.array([4.0, 1.0, 0.5])
+    leg1 = np.array([[[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]],
+                     [[3, 0, 0], [4, 0, 0], [3.5, 1.5, 0.5], v]], float)
+    leg2 = np.array([[v, v + [0.2, 1.0, 0.0], [6, 3, 1], [7, 2, 1]]], float)
+    return v, leg1, leg2
+
+
+def test_join_legs_with_curved_ends_passes_through_v_g1_and_proven():
+    v, leg1, leg2 = _curved_legs()
+    # a ball on the joint the legs' halves would make (found by hand): the joint must shrink
+    ball = (np.array([[3.73801142, 0.81386659, 0.33125453]]), np.array([0.1]))
+    joined = join_legs([leg1, leg2], ball_certifier(*ball))
+    ctrl = joined.control
+    assert_g1(ctrl)
+    assert passes_through(ctrl, v, atol=1e-12)
+    np.testing.assert_allclose(ctrl[0, 0], leg1[0, 0], atol=1e-15)
+    np.testing.assert_allclose(ctrl[-1, 3], leg2[-1, 3], atol=1e-15)
+    # the kept parts lie on the legs: every joint of ctrl outside the joint is a point of a leg
+    legs = np.concatenate([bernstein(leg1, 20001), bernstein(leg2, 20001)])
+    far = np.linalg.norm(ctrl[:, 0] - v, axis=1) > 0.5
+    assert np.linalg.norm(ctrl[far, 0][:, None] - legs[None], axis=-1).min(axis=1).max() < 1e-3
+    # the joint (two cubics) keeps out of the ball (sampled), as its certificate says
+    assert len(joined.fillets[0]) == 2 and joined.margin >= 0
+    half = bernstein(leg1[-1:], 3)[1]  # the last segment's point at t = 1/2
+    assert np.linalg.norm(joined.fillets[0][0, 0] - v) < 0.9 * np.linalg.norm(half - v)
+    joint = bernstein(joined.fillets[0], 4000)
+    assert float((np.linalg.norm(joint - ball[0][0], axis=1) - ball[1][0]).min()) >= 0
+
+
+def test_join_legs_with_curved_ends_refuses_a_turning_radius():
+    v, leg1, leg2 = _curved_legs()
+    with pytest.raises(InvalidParameterError, match="reaches or leaves via point 1 along a curve.*`turn_radius` 1"):
+        join_legs([leg1, leg2], lambda c: (np.inf, -1), turn_radius=1.0)
