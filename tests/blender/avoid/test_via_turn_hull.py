@@ -183,7 +183,7 @@ def test_cli_via_points_ground_route_passes_through_each_smoothly(tmp_path):
     code, text = cli("avoid", str(src), "-o", str(out), "--from", "Start", "--to", "Goal", "--obstacles", "Pillars",
                      "--clearance", str(CLEARANCE), "--ground", "--via", "Mid", "9.5,-2.5,1", "--report", str(rep))
     assert code == 0, text
-    assert "through 2 via point(s)" in text or "Made 'Start.route'" in text
+    assert "(0 sphere(s), 3 box(es)) through 2 via point(s) on the ground" in text, text
     assert digest(src) == before
     report = json.loads(rep.read_text())
     assert report["via"] == [[6.0, 2.5, 1.0], [9.5, -2.5, 1.0]]
@@ -343,8 +343,7 @@ def test_cli_via_inside_an_obstacle_names_it_and_writes_nothing(tmp_path):
     code, text = cli("avoid", str(src), "-o", str(out), "--from", "Start", "--to", "Goal", "--obstacles", "Pillars",
                      "--clearance", str(CLEARANCE), "--ground", "--shape", "hull", "--via", "5.2,0.2,1")
     assert code == 1, text
-    assert "`via` point 1 is inside obstacle 0 ('Column')" in text.replace("--via", "`via`") or \
-        "--via point 1 is inside obstacle 0 ('Column')" in text, text
+    assert "The --via point 1 is inside obstacle 0 ('Column') grown by 0.4" in text, text
     assert "by 0.2" in text and "Traceback" not in text
     assert not out.exists() and digest(src) == before
 

@@ -339,3 +339,23 @@ def test_join_legs_with_curved_ends_refuses_a_turning_radius():
     v, leg1, leg2 = _curved_legs()
     with pytest.raises(InvalidParameterError, match="reaches or leaves via point 1 along a curve.*`turn_radius` 1"):
         join_legs([leg1, leg2], lambda c: (np.inf, -1), turn_radius=1.0)
+
+
+@settings(max_examples=examples(8), deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 2))
+def test_space_routes_through_via_points_are_g1_clear_and_pass_through_each(seed, n_via):
+    rng = np.random.default_rng(seed)
+    obs = [Sphere(rng.uniform(0, 10, 3), rng.uniform(0.3, 1.2)) for _ in range(5)]
+    via = [rng.uniform(0, 10, 3) for _ in range(n_via)]
+    try:
+        route = plan_space_via([-2, 5, 5], [12, 5, 5], obs, clearance=0.2, via=via)
+    except (InsideObstacleError, NoRouteError):
+        return
+    ctrl = np.asarray(route.path.control)
+    assert_g1(ctrl, atol=1e-8)
+    for v in via:
+        assert passes_through(ctrl, v, atol=1e-8)
+    assert route.margin >= 0
+    pts = bernstein(ctrl, 200)
+    for o in obs:
+        assert float(o.distance(pts).min()) >= 0.2 - 1e-9
