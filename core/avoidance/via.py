@@ -61,6 +61,11 @@ Certifier = Callable[[Array], tuple[float, int]]
 #: unless the via point sits on a grown obstacle's boundary).
 MAX_HALVINGS = 48
 
+#: How far (relative to the scene's size) a segment's handles may be off its chord for it
+#: to count as a line: rounding only -- a short arc piece is off its chord by little more
+#: than its sagitta, and flattening it would cut into the footprint it goes round.
+STRAIGHT = 1e-12
+
 #: The smallest radius of curvature of the cubic form of an arc of radius 1 turning by at
 #: most 90°, rounded down (0.99205860 at 90°; less deviation for smaller turns).
 ARC_RADIUS_FACTOR = 0.992
@@ -209,7 +214,7 @@ def join_legs(legs: Sequence[Array], certify: Certifier, turn_radius: float = 0.
     # proportional to length, and a cut by length is a cut by parameter
     for pieces in clean:
         for i, seg in enumerate(pieces):
-            if _straight(seg, 1e-6 * size0):
+            if _straight(seg, STRAIGHT * size0):
                 pieces[i] = _line(seg[0], seg[3])
     cut_end = [1.0] * len(clean)  # the parameter where each leg's last segment is cut
     cut_start = [0.0] * len(clean)  # and its first
@@ -224,7 +229,7 @@ def join_legs(legs: Sequence[Array], certify: Certifier, turn_radius: float = 0.
                                                                              seg_out[3] - seg_out[0])
         turn = float(np.arccos(float(np.clip(d1 @ d2, -1.0, 1.0))))
         turns.append(turn)
-        lines = _straight(seg_in, 1e-6 * size0) and _straight(seg_out, 1e-6 * size0)
+        lines = _straight(seg_in, STRAIGHT * size0) and _straight(seg_out, STRAIGHT * size0)
         if turn < 1e-9 and lines:
             lengths.append(0.0)
             continue

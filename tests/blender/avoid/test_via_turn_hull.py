@@ -299,6 +299,19 @@ def test_api_hull_on_the_ground_is_tighter_than_box_and_keeps_the_clearance():
     assert any("1 hull" in m or "3 hull" in m for m in report["messages"])
 
 
+def test_api_hull_with_via_points_is_certified_round_the_many_sided_column():
+    """Round the 24-sided Column the route is many short arcs; the joined route is proven."""
+    pillars()
+    empties(Start=(0.0, 0.0, 1.0), Goal=(15.0, 0.3, 1.0), Mid=(6.0, 2.5, 1.0))
+    curve, report = pathglide.avoid("Start", "Goal", "Pillars", clearance=CLEARANCE, ground=True, shape="hull",
+                                    via=["Mid", (9.5, -2.5, 1.0)])
+    assert report["certified_margin"] >= 0
+    seg = scenes.stored_segments(curve)
+    g1(seg)
+    passes_through(seg, (6.0, 2.5, 1.0))
+    keeps_clear(seg, CLEARANCE)
+
+
 def test_api_hull_in_3d_is_its_enclosing_sphere_with_a_note():
     pillars()
     empties(Start=(0.0, 0.0, 2.0), Goal=(15.0, 0.3, 2.5))

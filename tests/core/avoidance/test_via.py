@@ -19,6 +19,7 @@ from strategies import examples
 
 from pathglide.core.avoidance import (
     Box,
+    Hull,
     InsideObstacleError,
     NoRouteError,
     Sphere,
@@ -181,6 +182,21 @@ def test_route_around_a_pillar_through_two_via_points_keeps_the_clearance():
         assert float(o.distance(pts).min()) >= 0.4 - 1e-9
 
 
+def test_short_arc_pieces_round_a_many_sided_hull_stay_arcs():
+    """Round a 24-sided column the route is many short arcs (0.005 long, turning 0.7°):
+    joining legs must not take them for lines (flattened, they cut 4e-6 into the
+    footprint, and the certificate failed)."""
+    a = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    ring = np.c_[4 + np.cos(a), 0.2 + np.sin(a)]
+    column = Hull(np.concatenate([np.c_[ring, np.zeros(24)], np.c_[ring, np.full(24, 4.0)]]), name="column")
+    route = plan_ground([0, 0, 1], [15, 0.3, 1], [column], clearance=0.4, via=[[6, 2.5, 1], [9.5, -2.5, 1]])
+    short = [p for p in route.pieces if p.circle >= 0 and p.length < 0.01]
+    assert short  # the case this is about
+    assert route.certificate.margin >= 0
+    pts = bernstein(np.asarray(route.path.control), 2000)
+    assert float(column.distance(pts).min()) >= 0.4 - 1e-9
+
+
 def test_via_inside_a_grown_obstacle_names_the_via_point_the_obstacle_and_the_depth():
     obs = [Sphere([5, 0, 0], 1.0, "pillar")]
     with pytest.raises(InsideObstacleError, match=r"`via` point 2 is inside obstacle 0 \('pillar'\) grown by 0.5.*"
@@ -278,9 +294,15 @@ def test_ball_certifier_bounds_below_the_true_distance():
 def fields(draw):
     seed = draw(st.integers(0, 2**32 - 1))
     rng = np.random.default_rng(seed)
-    obs = [Sphere([*rng.uniform(0, 20, 2), 0.0], rng.uniform(0.3, 1.5)) for _ in range(draw(st.integers(0, 8)))]
+    obs: list = [Sphere([*rng.uniform(0, 20, 2), 0.0], rng.uniform(0.3, 1.5)) for _ in range(draw(st.integers(0, 8)))]
+    for _ in range(draw(st.integers(0, 2))):  # many-sided hulls: short arcs round their corners
+        a = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+        c, r = rng.uniform(0, 20, 2), rng.uniform(0.5, 1.5)
+        ring = np.c_[c[0] + r * np.cos(a), c[1] + r * np.sin(a)]
+        obs.append(Hull(np.concatenate([np.c_[ring, np.full(16, -1.0)], np.c_[ring, np.full(16, 1.0)]])))
     via = [[*rng.uniform(0, 20, 2), 0.0] for _ in range(draw(st.integers(1, 3)))]
-    return obs, via, draw(st.sampled_from([0.0, 0.2])), draw(st.sampled_from([0.0, 0.5]))
+    # a clearance > 0: a polygon grown by 0 has corners, and so has a route round it
+    return obs, via, draw(st.sampled_from([0.05, 0.2])), draw(st.sampled_from([0.0, 0.5]))
 
 
 @settings(max_examples=examples(40), deadline=None)
