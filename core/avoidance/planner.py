@@ -308,6 +308,9 @@ def plan_ground(
     if footprints:
         cert = Certificate(cert.margin, cert.where, footprints[cert.obstacle].source if cert.obstacle >= 0 else -1,
                            cert.pieces)
+    if cert.margin < 0:  # never seen since the fix of short arcs; said, not hidden, if it comes back
+        notes.append(f"The clearance is not proven along the whole route: the proof falls {-cert.margin:.3g} short "
+                     f"near ({cert.where[0]:.6g}, {cert.where[1]:.6g}), by {_label(obstacles, cert.obstacle)}.")
     ctrl3 = np.concatenate([ctrl2, np.full(ctrl2.shape[:2] + (1,), z0)], axis=-1)
     path = BezierPath(ctrl3)
     best, at, who = _sampled_clearance(path, obstacles, r, samples)
