@@ -260,7 +260,35 @@ def test_cli_turn_radius_every_turn_is_at_least_r(tmp_path):
     assert min_curvature_radius(scenes.stored_segments(bpy.data.objects["Start.route"])) < R
 
 
+def test_api_turn_radius_on_the_ground():
+    pillars()
+    empties(Start=(0.0, 0.0, 1.0), Goal=(15.0, 0.3, 1.0))
+    curve, report = pathglide.avoid("Start", "Goal", "Pillars", clearance=CLEARANCE, ground=True, turn_radius=2.0)
+    assert report["turn_radius"] == 2.0 and report["certified_margin"] >= 0
+    seg = scenes.stored_segments(curve)
+    g1(seg)
+    keeps_turn_radius(seg, 2.0)
+    keeps_clear(seg, CLEARANCE)
+
+
 # ---------------------------------------------------------------------------- hull
+def test_cli_hull_on_the_ground(tmp_path):
+    pillars()
+    empties(Start=(0.0, 0.0, 1.0), Goal=(15.0, 0.3, 1.0))
+    src = save(tmp_path)
+    out, rep = tmp_path / "out.blend", tmp_path / "r.json"
+    code, text = cli("avoid", str(src), "-o", str(out), "--from", "Start", "--to", "Goal", "--obstacles", "Pillars",
+                     "--clearance", str(CLEARANCE), "--ground", "--shape", "hull", "--report", str(rep))
+    assert code == 0, text
+    assert "(0 sphere(s), 0 box(es), 3 hull(s)) on the ground" in text
+    report = json.loads(rep.read_text())
+    assert [o["shape"] for o in report["obstacles"]] == ["hull"] * 3 and report["certified_margin"] >= 0
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    seg = scenes.stored_segments(bpy.data.objects["Start.route"])
+    g1(seg)
+    assert keeps_clear(seg, CLEARANCE) == pytest.approx(CLEARANCE, abs=1e-3)
+
+
 def test_hull_vertices_are_blenders_convex_hull():
     pillars()
     depsgraph = bpy.context.evaluated_depsgraph_get()
