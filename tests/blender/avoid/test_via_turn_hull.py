@@ -340,12 +340,16 @@ def test_api_hull_with_via_points_is_certified_round_the_many_sided_column():
     keeps_clear(seg, CLEARANCE)
 
 
-def test_api_hull_in_3d_is_its_enclosing_sphere_with_a_note():
+def test_api_hull_in_3d_is_the_tighter_of_sphere_and_box_with_a_note():
     pillars()
     empties(Start=(0.0, 0.0, 2.0), Goal=(15.0, 0.3, 2.5))
     _, report = pathglide.avoid("Start", "Goal", "Pillars", clearance=0.2, shape="hull")
-    assert {o["shape"] for o in report["obstacles"]} == {"sphere"}
-    assert any("convex hull is taken as its enclosing sphere" in m for m in report["messages"])
+    _, auto = pathglide.avoid("Start", "Goal", "Pillars", clearance=0.2, shape="auto", name="Auto")
+    assert [o["shape"] for o in report["obstacles"]] == [o["shape"] for o in auto["obstacles"]]
+    assert {o["shape"] for o in report["obstacles"]} <= {"sphere", "box"}
+    assert report["length"] == pytest.approx(auto["length"], rel=1e-12)
+    assert any("convex hull is taken as the tighter of its enclosing sphere and its box" in m
+               for m in report["messages"])
 
 
 # ---------------------------------------------------------------------------- operator
