@@ -37,6 +37,9 @@ from ..errors import InvalidParameterError, PathglideError
 from ..paths.path import Path
 from ..timing.keyed import KeyedTiming
 from .errors import ObstacleError
+from .planner import GroundRoute, plan_ground
+from .shapes import Obstacle, Sphere
+from .space import SpaceRoute, plan_space
 
 Array = NDArray[np.float64]
 
@@ -494,4 +497,99 @@ def plan_timing(
         len(t), cells, tuple(notes))
 
 
-__all__ = ["DEFAULT_SPEED_FACTOR", "MovingObstacle", "NoTimingError", "PlannedTiming", "plan_timing"]
+@dataclass(frozen=True)
+class MovingRoute:
+    """A route and its timing planned together.
+
+    Attributes
+    ----------
+    route : GroundRoute or SpaceRoute
+        The route among the still obstacles (and, after a detour, the blocking obstacle's
+        positions around the time it blocked, taken as still spheres).
+    timing : PlannedTiming
+    detours : tuple of str
+        The obstacles routed around (in order), empty when the first route had a timing.
+    """
+
+    route: GroundRoute | SpaceRoute
+    timing: PlannedTiming
+    detours: tuple[str, ...]
+
+
+#: Routes tried past the first: each goes round the obstacle that blocked the one before.
+MAX_DETOURS = 3
+#: Positions of a blocking obstacle taken as still spheres for a detour.
+DETOUR_SPHERES = 9
+
+
+def _swept_spheres(ob: MovingObstacle, time: float, reach: float, name: str) -> list[Sphere]:
+    """The obstacle's balls around ``time``: the positions it passes while it is within
+    ``reach`` of where it was then (at most :data:`DETOUR_SPHERES`)."""
+    here = ob.at([time])[0]
+    near = np.flatnonzero(np.linalg.norm(ob.centres - here, axis=1) <= reach)
+    if near.size == 0:
+        return [Sphere(here, ob.radius, name=name)]
+    pick = near[np.unique(np.linspace(0, near.size - 1, min(DETOUR_SPHERES, near.size)).round().astype(int))]
+    return [Sphere(c, ob.radius, name=name) for c in ob.centres[pick]]
+
+
+def plan_moving(
+    start: ArrayLike,
+    goal: ArrayLike,
+    still: Sequence[Obstacle],
+    moving: Sequence[MovingObstacle],
+    t0: float,
+    t1: float,
+    clearance: float = 0.0,
+    radius: float = 0.0,
+    max_speed: float | None = None,
+    ground: bool = False,
+    slack: float = 0.0,
+    unit: str = "frame",
+) -> MovingRoute:
+    """The route among the still obstacles and a timing past the moving ones.
+
+    The route is :func:`~.planner.plan_ground` (``ground``) or :func:`~.space.plan_space`
+    among ``still``; :func:`plan_timing` times it.  When no timing exists and an obstacle
+    blocks, the route is planned again around that obstacle's positions near the time it
+    blocks (taken as still spheres) and timed again, up to :data:`MAX_DETOURS` times.
+
+    Raises
+    ------
+    NoTimingError
+        The first route's error when no route tried has a timing.
+    InvalidParameterError, InsideObstacleError, NoRouteError
+        As the planners (for the still obstacles).
+    """
+    def route_among(obstacles: Sequence[Obstacle]) -> GroundRoute | SpaceRoute:
+        if ground:
+            return plan_ground(start, goal, obstacles, clearance=clearance, radius=radius)
+        return plan_space(start, goal, obstacles, clearance=clearance, radius=radius)
+
+    obstacles = list(still)
+    route = route_among(obstacles)
+    first: NoTimingError | None = None
+    detours: list[str] = []
+    for _attempt in range(MAX_DETOURS + 1):
+        try:
+            timing = plan_timing(route.path, moving, t0, t1, clearance, radius, max_speed, slack, unit)
+            return MovingRoute(route, timing, tuple(detours))
+        except NoTimingError as exc:
+            first = first or exc
+            if exc.obstacle < 0 or _attempt == MAX_DETOURS:
+                break
+            ob = moving[exc.obstacle]
+            name = ob.name or f"obstacle {exc.obstacle}"
+            reach = 2.0 * (ob.radius + clearance + radius)
+            obstacles += _swept_spheres(ob, exc.time, reach, name)
+            try:
+                route = route_among(obstacles)
+            except PathglideError:
+                break
+            detours.append(name)
+    assert first is not None
+    raise first
+
+
+__all__ = ["DEFAULT_SPEED_FACTOR", "MovingObstacle", "MovingRoute", "NoTimingError", "PlannedTiming", "plan_moving",
+           "plan_timing"]

@@ -168,3 +168,30 @@ def test_timing_keeps_out_of_the_forbidden_region(case):
         gap = np.linalg.norm(pos - ob.at(t), axis=1) - ob.radius - 0.2
         assert gap.min() >= clearance + plan.certified - 1e-7
     assert plan.certified >= 0
+
+
+def test_detour_round_a_blocking_obstacle():
+    # A ball parked on the straight route for the whole time, slowly rocking: no timing
+    # exists on the line, the detour goes round it and is timed.
+    from pathglide.core.avoidance.moving import plan_moving
+    ob = ball(lambda t: 0.2 * np.sin(t / 10), name="Van")
+    with pytest.raises(NoTimingError, match="'Van'"):
+        plan_timing(ROUTE, [ob], 0, 100, clearance=0.5)
+    made = plan_moving((0, 0, 0), (10, 0, 0), [], [ob], 0, 100, clearance=0.5, ground=True)
+    assert made.detours == ("Van",)
+    assert made.timing.certified >= 0
+    t = np.linspace(0, 100, 4001)
+    u = made.route.path  # the timed positions, from the route's own evaluation
+    from pathglide.core.arclength import ArcLength
+    table = ArcLength(u, tolerance=1e-9)
+    pos = u.evaluate(table.u_of_s(made.timing.distance(t)))
+    gap = np.linalg.norm(pos - ob.at(t), axis=1) - ob.radius
+    assert gap.min() >= 0.5 - 1e-7
+
+
+def test_no_detour_helps_the_first_error_is_kept():
+    from pathglide.core.avoidance.moving import plan_moving
+    ob = ball(lambda t: max(0.0, t - 80.0) * 1.0, name="Truck", x=9.0)
+    with pytest.raises(NoTimingError, match="'Truck'"):
+        # The truck sits on the goal until frame 80 and leaves too late at this limit.
+        plan_moving((0, 0, 0), (10, 0, 0), [], [ob], 0, 100, clearance=0.5, max_speed=0.11, ground=True)
