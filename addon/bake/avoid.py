@@ -29,6 +29,7 @@ from ..scene.context import current_scene
 from ..scene.curves import curve_to_refill, write_tool_curve
 from ..scene.objects import find_object
 from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
+from .avoid_moving import MoverPlan, bake_mover, plan_mover
 
 #: The custom property that marks a curve made by Avoid Obstacles (its value: the
 #: obstacles option); only such a curve is replaced by a route of the same name.
@@ -49,6 +50,7 @@ class AvoidResult:
     plan_seconds: float
     replaced: bool
     messages: list[Message]
+    mover: MoverPlan | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The report (``--report`` writes it; ``pathglide.avoid`` returns it)."""
@@ -59,7 +61,7 @@ class AvoidResult:
             where, margin = r.min_clearance_at.tolist(), r.certificate.margin
             if r.min_clearance_obstacle >= 0:
                 nearest = self.obstacles[r.min_clearance_obstacle].name
-        return {
+        report = {
             "curve": self.curve.name,
             "mode": "ground" if ground else "space",
             "length": r.length,
@@ -77,6 +79,9 @@ class AvoidResult:
             "replaced": self.replaced,
             "messages": [str(m) for m in self.messages],
         }
+        if self.mover is not None:
+            report["mover"] = self.mover.to_dict()
+        return report
 
 
 def _end(value: str | tuple[float, ...], what: str, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
@@ -137,8 +142,11 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         read_seconds = time.perf_counter() - started
         shapes = [o.shape for o in obstacles]
         started = time.perf_counter()
+        mover = plan_mover(options, obstacles, scene, start, goal, radius)  # None without `frames`
         route: GroundRoute | SpaceRoute
-        if options.ground:
+        if mover is not None:
+            route, obstacles = mover.made.route, mover.obstacles
+        elif options.ground:
             route = plan_ground(start, goal, shapes, clearance=options.clearance, radius=radius)
         else:
             route = plan_space(start, goal, shapes, clearance=options.clearance, radius=radius)
@@ -158,8 +166,10 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance), smallest clearance "
         f"{route.min_clearance:.4g}."
     ))
+    if mover is not None:
+        messages += bake_mover(options, curve, mover, scene, existing is None)
     return AvoidResult(curve, route, obstacles, options, radius, read_seconds, plan_seconds,
-                       existing is not None, messages)
+                       existing is not None, messages, mover)
 
 
 def _write_curve(name: str, control: np.ndarray, existing: bpy.types.Object | None,

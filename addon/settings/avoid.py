@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
 from ...core.requests.avoid import AVOID_OPTIONS, AvoidOptions
 
@@ -45,6 +45,16 @@ class PATHGLIDE_PG_avoid(bpy.types.PropertyGroup):
     shape: EnumProperty(name="Shape", items=SHAPE_ITEMS, default="AUTO", description=_tooltip("shape"))
     ground: BoolProperty(name="On the Ground", default=False, description=_tooltip("ground"))
     name: StringProperty(name="Curve Name", default="", description=_tooltip("name") + " (empty: FROM.route)")
+    bake_mover: BoolProperty(
+        name="Bake the Mover", default=False,
+        description="Plan the route and its timing together over the frame range, past moving obstacles, and bake "
+        "the mover along the route",
+    )
+    frame_start: IntProperty(name="Start", default=1, description=_tooltip("frames") + " (first frame)")
+    frame_end: IntProperty(name="End", default=250, description=_tooltip("frames") + " (last frame)")
+    max_speed: FloatProperty(
+        name="Max Speed", default=0.0, min=0.0, soft_max=100.0, description=_tooltip("max_speed") + " (0: the default)",
+    )
 
 
 CLASSES = (PATHGLIDE_PG_avoid,)
@@ -71,6 +81,10 @@ def avoid_options(settings: PATHGLIDE_PG_avoid) -> AvoidOptions:
         values["radius"] = float(settings.radius)
     if settings.name.strip():
         values["name"] = settings.name
+    if settings.bake_mover:
+        values["frames"] = (int(settings.frame_start), int(settings.frame_end))
+        if settings.max_speed > 0:
+            values["max_speed"] = float(settings.max_speed)
     return AvoidOptions(**values)
 
 

@@ -27,6 +27,8 @@ def missing(settings: PATHGLIDE_PG_avoid) -> str | None:
         return "The route needs two different objects at its ends"
     if settings.obstacles is None:
         return "Choose the collection of obstacles to avoid"
+    if settings.bake_mover and settings.mover is None:
+        return "Choose the mover to bake along the route"
     return None
 
 
@@ -62,6 +64,12 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> N
     layout.prop(settings, "shape")
     layout.prop(settings, "ground")
     layout.prop(settings, "name")
+    layout.prop(settings, "bake_mover")
+    if settings.bake_mover:
+        col = layout.column(align=True)
+        col.prop(settings, "frame_start", text="Frames Start")
+        col.prop(settings, "frame_end", text="End")
+        layout.prop(settings, "max_speed")
 
 
 AVOID = CurveTool(

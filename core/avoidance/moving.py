@@ -61,7 +61,8 @@ class NoTimingError(PathglideError, ValueError):
     makes the route impossible), ``time`` when it blocks, ``distance`` where along the route.
     """
 
-    def __init__(self, message: str, parameter: str, obstacle: int, time: float, distance: float) -> None:
+    def __init__(self, message: str, parameter: str, obstacle: int = -1, time: float = float("nan"),
+                 distance: float = float("nan")) -> None:
         super().__init__(message, parameter)
         self.obstacle = obstacle
         self.time = time
@@ -194,7 +195,8 @@ def _time_grid(obstacles: Sequence[MovingObstacle], t0: float, t1: float, target
     return t
 
 
-def _free_values(points: Array, obstacles: Sequence[MovingObstacle], t: Array, growth: float) -> tuple[Array, Array]:
+def _free_values(points: Array, obstacles: Sequence[MovingObstacle], t: Array,
+                 growth: float) -> tuple[Array, NDArray[np.int32]]:
     """``F`` (rows, cells) -- the distance from each route point to every grown ball at each
     row, minus half the obstacle's longest chord next to the row -- and the obstacle that
     sets it (rows, cells) int."""
@@ -311,7 +313,7 @@ def _peak_speed(timing: KeyedTiming, span: float, length: float, n: int) -> floa
     return float(np.abs(timing.derivative(u)).max()) * length / span
 
 
-def _blocked(values: Array, who: Array, free: NDArray[np.bool_], furthest: NDArray[np.intp], t: Array, ds: float,
+def _blocked(values: Array, who: NDArray[np.int32], free: NDArray[np.bool_], furthest: NDArray[np.intp], t: Array, ds: float,
              speed: float, kmax: int, obstacles: Sequence[MovingObstacle], unit: str) -> NoTimingError:
     """The error naming the obstacle and the time that stop every timing."""
     rows, cells = free.shape
@@ -509,11 +511,15 @@ class MovingRoute:
     timing : PlannedTiming
     detours : tuple of str
         The obstacles routed around (in order), empty when the first route had a timing.
+    extra : tuple of Sphere
+        The still spheres the detours added, after ``still`` in the route planner's list
+        (a route's obstacle index past ``still`` is one of them).
     """
 
     route: GroundRoute | SpaceRoute
     timing: PlannedTiming
     detours: tuple[str, ...]
+    extra: tuple[Sphere, ...] = ()
 
 
 #: Routes tried past the first: each goes round the obstacle that blocked the one before.
@@ -573,7 +579,8 @@ def plan_moving(
     for _attempt in range(MAX_DETOURS + 1):
         try:
             timing = plan_timing(route.path, moving, t0, t1, clearance, radius, max_speed, slack, unit)
-            return MovingRoute(route, timing, tuple(detours))
+            extra = tuple(o for o in obstacles[len(still):] if isinstance(o, Sphere))
+            return MovingRoute(route, timing, tuple(detours), extra)
         except NoTimingError as exc:
             first = first or exc
             if exc.obstacle < 0 or _attempt == MAX_DETOURS:

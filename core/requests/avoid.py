@@ -5,15 +5,31 @@ Each field of :class:`AvoidOptions` is an option of the schema (:mod:`.schema`);
 command line's flags and the Python API's keywords are made from it.  The start is the
 field ``from_`` (``from`` is a Python keyword): ``--from`` on the command line, ``from_=``
 in Python.  Via points are not an option: the core's planners join one start to one goal.
+
+With ``frames`` (and ``object``) the route and its timing are planned together past
+moving obstacles and the mover is baked along the route; the bake's options it takes
+(:data:`BAKE_FIELDS`) are declared once, by the bake's schema.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 from ..errors import InvalidParameterError
+from ..orientation import Orientation
+from ..orientation.up import UpReference
+from .options import OPTIONS, BakeOptions
 from .schema import Schema, option, schema_of
-from .values import Choice, Name, NameOrPoint, Number, Point, Switch
+from .values import Choice, FrameRange, Name, NameOrPoint, Number, Point, Switch, Whole
+
+
+def _bake_option(name: str) -> Any:
+    """A field declared as the bake's option ``name`` (its value, help, section, flag), for the
+    mover's bake: the declaration stays in :class:`~.options.BakeOptions`."""
+    o = OPTIONS[name]
+    return option(OPTIONS.defaults[name], o.value, o.help + " (the mover's bake)", o.section, unit=o.unit,
+                  flag=o.flag, metavar=o.metavar)
 
 #: How each obstacle is modelled: ``auto`` takes the tighter of its enclosing sphere and
 #: its box (the smaller volume).
@@ -46,7 +62,8 @@ class AvoidOptions:
         unit="scene units",
     )
     object: str | None = option(  # noqa: A003 - the option's name on every front end
-        None, Name(), "the object that moves: its mesh sets the default `radius` (it is not moved, nor an obstacle)",
+        None, Name(),
+        "the object that moves: its mesh sets the default `radius`; never an obstacle, baked along the route with `frames`",
         "avoid",
     )
     shape: str = option(
@@ -63,6 +80,29 @@ class AvoidOptions:
         None, Name("a non-empty text"), "name of the new curve (default: FROM.route); a curve of that name made "
         "by Pathglide's Avoid Obstacles is replaced", "avoid_result",
     )
+    # ------------------------------------------------------------------ moving obstacles: plan and bake the mover
+    frames: tuple[int, int] | None = option(
+        None, FrameRange(), "plan the route and its timing together for these frames and bake `object` along it: at "
+        "`from_` on the first frame, at `to` on the last, keeping the clearance from every obstacle where it is at "
+        "each frame and sub-frame (needed when obstacles move)", "avoid",
+    )
+    max_speed: float | None = option(
+        None, Number(True, "a positive number of units per second"),
+        "the mover's largest speed along the route (default: four times its average speed)", "avoid",
+        unit="scene units per second", metavar="UNITS/S",
+    )
+    substeps: int = option(
+        4, Whole(1), "samples a frame of the moving obstacles' motion (the planner moves each in a straight line "
+        "between samples)", "avoid", metavar="N",
+    )
+    orientation: Orientation | None = _bake_option("orientation")
+    look_at: str | Point | None = _bake_option("look_at")
+    up: UpReference | None = _bake_option("up")
+    forward_axis: str = _bake_option("forward_axis")
+    up_axis: str = _bake_option("up_axis")
+    rotation: str = _bake_option("rotation")
+    interpolation: str = _bake_option("interpolation")
+    replace: bool = _bake_option("replace")
 
     def __post_init__(self) -> None:
         AVOID_OPTIONS.check_fields(self)
@@ -74,6 +114,25 @@ class AvoidOptions:
             raise InvalidParameterError("Name the obstacles (`obstacles`): a collection or object names.", "obstacles")
         if self.name is not None and not self.name.strip():
             raise InvalidParameterError(f"`name` must be a non-empty text, got {self.name!r}.", "name")
+        self._check_mover()
+
+    def _check_mover(self) -> None:
+        if self.frames is not None and self.object is None:
+            raise InvalidParameterError(
+                "`frames` plans the timing of the mover and bakes it: name it (`object`).", "object")
+        if self.frames is None:
+            for name in ("max_speed", *BAKE_FIELDS):
+                if getattr(self, name) != AVOID_OPTIONS.defaults[name]:
+                    raise InvalidParameterError(
+                        f"`{name}` is for baking the mover (`object`) over a frame range: give `frames` too.", name)
+        else:
+            self.bake_options("route")  # the bake's own rules (look-at needs look_at, ...)
+
+    def bake_options(self, path: str, timing_keys: tuple[tuple[float, ...], ...] | None = None) -> BakeOptions:
+        """The options of the mover's bake along the route curve ``path`` with the planned
+        timing (``timing_keys``, normalised t, s)."""
+        values = {name: getattr(self, name) for name in BAKE_FIELDS}
+        return BakeOptions(path=path, frames=self.frames, timing_keys=timing_keys, **values)
 
     @property
     def curve_name(self) -> str:
@@ -85,3 +144,5 @@ class AvoidOptions:
 
 #: The schema of obstacle avoidance options.
 AVOID_OPTIONS: Schema = schema_of(AvoidOptions)
+#: The bake options Avoid Obstacles passes on to the mover's bake (declared by the bake's schema).
+BAKE_FIELDS = ("orientation", "look_at", "up", "forward_axis", "up_axis", "rotation", "interpolation", "replace")
