@@ -1,0 +1,235 @@
+"""Avoid Obstacles past moving obstacles (``frames``): a character crossing a street with
+keyed cars, built from factory settings.
+
+The independent check is Blender's own evaluation: after the bake the scene is stepped
+through every frame and sub-frame (``frame_set(f, subframe=x)``), the walker's world
+position read from its baked F-curves and each car's from its own keys, parent or
+constraint, and the distance measured to the car's enclosing sphere -- its radius from the
+car's dimensions in closed form (half the box's diagonal), not from the code under test.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+import math
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+
+import pathglide
+from pathglide.addon.cli import main
+from pathglide.core.errors import PathglideError
+
+import scenes
+
+CLEARANCE = 0.5
+FRAMES = (1, 121)
+CAR = (4.0, 1.8, 1.0)  # the cars' box: length, width, height
+CAR_RADIUS = 0.5 * math.sqrt(sum(c * c for c in CAR))
+WALKER = 0.3
+
+
+def street() -> bpy.types.Collection:
+    """Two cars in two lanes: CarA keyed along +x (through x = 0 at frame 61), CarB carried by
+    a keyed parent empty (a convoy) along -x, and a parked van far away that does not move;
+    Start and Goal on either side, the walker (a ball of radius 0.3) at the start."""
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = FRAMES
+    col = bpy.data.collections.new("Traffic")
+    scene.collection.children.link(col)
+
+    def box(name: str, location) -> bpy.types.Object:
+        bpy.ops.mesh.primitive_cube_add(size=1.0, location=location, scale=CAR)
+        obj = bpy.context.object
+        obj.name = name
+        for c in list(obj.users_collection):
+            c.objects.unlink(obj)
+        col.objects.link(obj)
+        return obj
+
+    a = box("CarA", (-40.0, -2.0, 0.5))
+    scenes.keyframe_location(a, [1, 121], [(-40.0, -2.0, 0.5), (40.0, -2.0, 0.5)])
+    convoy = scenes.empty("Convoy")
+    scenes.keyframe_location(convoy, [1, 121], [(45.0, 2.0, 0.5), (-35.0, 2.0, 0.5)])
+    b = box("CarB", (0.0, 0.0, 0.0))
+    b.parent = convoy
+    box("Van", (30.0, 8.0, 0.5))
+    for name, loc in (("Start", (0.0, -6.0, 0.5)), ("Goal", (0.0, 6.0, 0.5))):
+        scenes.empty(name).location = loc
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=WALKER, location=(0.0, -6.0, 0.5))
+    bpy.context.object.name = "Walker"
+    scene.frame_set(1)
+    return col
+
+
+def blender_clearance(step: float = 0.1) -> tuple[float, float, str, np.ndarray]:
+    """The walker's smallest clearance from the cars' spheres over every frame and sub-frame,
+    as Blender evaluates both: (clearance, frame, car, walker positions (n, 3))."""
+    scene = bpy.context.scene
+    walker = bpy.data.objects["Walker"]
+    cars = [bpy.data.objects[n] for n in ("CarA", "CarB")]
+    original = scene.frame_current
+    worst, at, who, path = math.inf, 0.0, "", []
+    try:
+        for f in np.arange(FRAMES[0], FRAMES[1] + 1e-9, step):
+            whole = math.floor(f)
+            scene.frame_set(int(whole), subframe=float(f - whole))
+            p = np.array(walker.matrix_world.translation)
+            path.append(p)
+            for car in cars:
+                d = float(np.linalg.norm(p - np.array(car.matrix_world.translation))) - CAR_RADIUS - WALKER
+                if d < worst:
+                    worst, at, who = d, float(f), car.name
+    finally:
+        scene.frame_set(original)
+    return worst, at, who, np.array(path)
+
+
+def digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def cli(*argv: str) -> tuple[int, str]:
+    err, out = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        code = main(list(argv))
+    return code, err.getvalue() + out.getvalue()
+
+
+def test_api_walker_crosses_the_street_between_the_cars():
+    street()
+    curve, report = pathglide.avoid("Start", "Goal", "Traffic", object="Walker", frames=FRAMES,
+                                    clearance=CLEARANCE, ground=True)
+    mover = report["mover"]
+    assert mover["moving_obstacles"] == ["CarA", "CarB"]  # the van stands still: a still obstacle
+    assert [o["name"] for o in report["obstacles"]] == ["Van"]
+    assert mover["certified_margin"] >= 0
+    assert mover["bake"]["ok"]
+    worst, at, who, path = blender_clearance()
+    # Blender's own evaluation at frames and sub-frames keeps the clearance.
+    assert worst >= CLEARANCE, f"clearance {worst:.4g} at frame {at:g} from {who}"
+    # The report's figure is the plan's; Blender's keys, interpolated between frames, agree closely.
+    assert worst == pytest.approx(mover["min_clearance"], abs=0.02)
+    np.testing.assert_allclose(path[0], (0, -6, 0.5), atol=1e-5)
+    np.testing.assert_allclose(path[-1], (0, 6, 0.5), atol=1e-5)
+    assert (np.diff(path[:, 1]) >= -1e-5).all()  # it never walks back
+    # It has to wait or hurry: the constant-speed crossing is hit by a car.
+    t = np.arange(FRAMES[0], FRAMES[1] + 1e-9, 0.1)
+    y = -6 + 12 * (t - FRAMES[0]) / (FRAMES[1] - FRAMES[0])
+    xa, xb = -40 + 80 * (t - 1) / 120, 45 - 80 * (t - 1) / 120
+    naive = np.minimum(np.hypot(xa, y + 2), np.hypot(xb, y - 2)) - CAR_RADIUS - WALKER
+    assert naive.min() < 0
+    print(f"\nstreet: Blender's clearance {worst:.4f} at frame {at:.2f} ({who}); planned "
+          f"{mover['min_clearance']:.4f}; proven margin {mover['certified_margin']:.4g}; plan "
+          f"{mover['plan_seconds']:.3f} s, bake {mover['bake_seconds']:.3f} s")
+
+
+def test_max_speed_is_kept_in_units_per_second():
+    street()
+    _, report = pathglide.avoid("Start", "Goal", "Traffic", object="Walker", frames=FRAMES, clearance=CLEARANCE,
+                                ground=True, max_speed=6.0)
+    assert report["mover"]["peak_speed"] <= 6.0 * (1 + 1e-6)
+    _, _, _, path = blender_clearance(step=0.25)
+    fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
+    speed = np.linalg.norm(np.diff(path, axis=0), axis=1) / 0.25 * fps
+    assert speed.max() <= 6.0 * 1.02  # Blender's interpolation between keys, within 2 %
+
+
+def test_cli_input_unchanged_and_clear_bake_restores(tmp_path):
+    street()
+    src = tmp_path / "street.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    before = digest(src)
+    out, rep = tmp_path / "out.blend", tmp_path / "report.json"
+    code, text = cli("avoid", str(src), "-o", str(out), "--from", "Start", "--to", "Goal", "--obstacles", "Traffic",
+                     "--object", "Walker", "--frames", "1", "121", "--clearance", str(CLEARANCE), "--ground",
+                     "--orientation", "tangent", "--report", str(rep))
+    assert code == 0, text
+    assert digest(src) == before
+    report = json.loads(rep.read_text())
+    assert report["mover"]["bake"]["objects"][0]["status"] == "baked"
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    walker = bpy.data.objects["Walker"]
+    assert walker.animation_data is not None and walker.animation_data.action is not None
+    worst, at, who, _ = blender_clearance()
+    assert worst >= CLEARANCE, f"clearance {worst:.4g} at frame {at:g} from {who}"
+    # Tangent orientation: the walker's +Y looks along the route (+Y, the street's crossing).
+    bpy.context.scene.frame_set(30)
+    np.testing.assert_allclose(np.array(walker.matrix_world)[:3, 1], (0, 1, 0), atol=1e-4)
+    pathglide.clear_bake(["Walker"])
+    assert not scenes.all_fcurves(walker)
+    np.testing.assert_allclose(np.array(walker.location), (0.0, -6.0, 0.5), atol=1e-6)
+
+
+def _unchanged(snapshot, count):
+    assert scenes.fcurve_snapshot() == snapshot
+    assert len(bpy.data.objects) == count and "Start.route" not in bpy.data.objects
+
+
+def test_moving_obstacles_without_frames_are_refused_by_name():
+    street()
+    snapshot, count = scenes.fcurve_snapshot(), len(bpy.data.objects)
+    with pytest.raises(PathglideError, match=r"'CarA', 'CarB' move .*Give the frame range \(`frames`\)"):
+        pathglide.avoid("Start", "Goal", "Traffic", clearance=CLEARANCE, ground=True)
+    _unchanged(snapshot, count)
+    assert bpy.context.scene.frame_current == 1
+
+
+def test_too_fast_to_dodge_names_the_car_and_the_frame(tmp_path):
+    street()
+    # A third car parked on the crossing until frame 100, then leaving: at 1.5 units/s the
+    # walker cannot cross the rest of the street in the 21 frames left.
+    col = bpy.data.collections["Traffic"]
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0.0, 0.0, 0.5), scale=CAR)
+    bus = bpy.context.object
+    bus.name = "Bus"
+    for c in list(bus.users_collection):
+        c.objects.unlink(bus)
+    col.objects.link(bus)
+    scenes.keyframe_location(bus, [1, 100, 121], [(0.0, 0.0, 0.5), (0.0, 0.0, 0.5), (30.0, 0.0, 0.5)])
+    bpy.context.scene.frame_set(1)
+    snapshot, count = scenes.fcurve_snapshot(), len(bpy.data.objects)
+    with pytest.raises(PathglideError, match=r"'Bus' blocks the route at frame \d+(\.\d+)?.*`max_speed`") as info:
+        pathglide.avoid("Start", "Goal", "Traffic", object="Walker", frames=FRAMES, clearance=CLEARANCE,
+                        ground=True, max_speed=3.0)
+    assert info.value.parameter == "max_speed"
+    _unchanged(snapshot, count)
+    # The command line says the same, in its words, and writes nothing.
+    src = tmp_path / "bus.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    out = tmp_path / "out.blend"
+    code, text = cli("avoid", str(src), "-o", str(out), "--from", "Start", "--to", "Goal", "--obstacles", "Traffic",
+                     "--object", "Walker", "--frames", "1", "121", "--ground", "--max-speed", "3")
+    assert code != 0 and "'Bus' blocks the route at frame" in text and "--max-speed" in text, text
+    assert not out.exists()
+
+
+def test_frames_without_a_mover_and_speed_without_frames_are_refused():
+    street()
+    snapshot, count = scenes.fcurve_snapshot(), len(bpy.data.objects)
+    with pytest.raises(PathglideError, match=r"`frames` plans the timing of the mover.*`object`"):
+        pathglide.avoid("Start", "Goal", "Traffic", frames=FRAMES)
+    with pytest.raises(PathglideError, match=r"`max_speed` is for baking the mover"):
+        pathglide.avoid("Start", "Goal", "Van", max_speed=2.0)
+    _unchanged(snapshot, count)
+
+
+def test_panel_bakes_the_mover():
+    col = street()
+    scene = bpy.context.scene
+    settings = scene.pathglide_avoid
+    settings.from_object, settings.to_object = bpy.data.objects["Start"], bpy.data.objects["Goal"]
+    settings.obstacles, settings.ground, settings.clearance = col, True, CLEARANCE
+    settings.bake_mover, settings.frame_start, settings.frame_end = True, *FRAMES
+    with bpy.context.temp_override(scene=scene):
+        with pytest.raises(RuntimeError, match="Choose the mover to bake"):
+            bpy.ops.pathglide.avoid_obstacles()
+        settings.mover = bpy.data.objects["Walker"]
+        assert bpy.ops.pathglide.avoid_obstacles() == {"FINISHED"}
+    worst, at, who, _ = blender_clearance(step=0.25)
+    assert worst >= CLEARANCE, f"clearance {worst:.4g} at frame {at:g} from {who}"
