@@ -49,7 +49,7 @@ DEFAULT_SPEED_FACTOR = 4.0
 MAX_CELLS = 3000
 MAX_ROWS = 2400
 #: Cells the mover may cross in one time row at the speed limit (the speed's resolution).
-STEPS_PER_ROW = 16
+STEPS_PER_ROW = 10
 #: Fewest time rows over the range.
 MIN_ROWS = 100
 
@@ -209,8 +209,11 @@ def _free_values(points: Array, obstacles: Sequence[MovingObstacle], t: Array,
         half = 0.5 * np.maximum(np.concatenate([[0.0], chord]), np.concatenate([chord, [0.0]]))
         for a in range(0, rows, 256):
             b = min(rows, a + 256)
-            d = np.linalg.norm(points[None, :, :] - c[a:b, None, :], axis=-1)
-            d -= (ob.radius + growth) + half[a:b, None]
+            d2 = np.zeros((b - a, cells))
+            for axis in range(3):
+                diff = points[None, :, axis] - c[a:b, axis, None]
+                d2 += diff * diff
+            d = np.sqrt(d2) - ((ob.radius + growth) + half[a:b, None])
             closer = d < best[a:b]
             best[a:b] = np.where(closer, d, best[a:b])
             who[a:b] = np.where(closer, k, who[a:b])
@@ -240,20 +243,22 @@ def _search(free: NDArray[np.bool_], dt: Array, ds: float, speed: float, average
     back = np.zeros((rows, cells), dtype=np.int16)
     furthest = np.full(rows, -1, dtype=np.intp)
     furthest[0] = 0 if free[0, 0] else -1
+    kk = np.arange(kmax + 1)
     for j in range(rows - 1):
         limit = min(kmax, cells - 1, int(math.floor(speed * dt[j] / ds + 1e-9)))
         # A move of k cells from i is allowed when cells i..i+k are free in both rows.
         reach = np.minimum(run[j], run[j + 1]) - 1
-        new = np.full(cells, np.inf)
-        arg = np.zeros(cells, dtype=np.int16)
-        for k in range(limit + 1):
-            ok = (reach[: cells - k] >= k) & np.isfinite(cost[: cells - k])
-            step = ((k * ds / dt[j] - average) ** 2) * dt[j]
-            cand = np.where(ok, cost[: cells - k] + step, np.inf)
-            better = cand < new[k:]
-            new[k:] = np.where(better, cand, new[k:])
-            arg[k:] = np.where(better, k, arg[k:])
-        cost, back[j + 1] = new, arg
+        # Windows over the cells padded in front: column m is the move k = limit - m into each cell.
+        pad_cost = np.concatenate([np.full(limit, np.inf), cost])
+        pad_reach = np.concatenate([np.full(limit, -1), reach])
+        win_cost = np.lib.stride_tricks.sliding_window_view(pad_cost, limit + 1)
+        win_reach = np.lib.stride_tricks.sliding_window_view(pad_reach, limit + 1)
+        k = kk[limit::-1]
+        step = ((k * ds / dt[j] - average) ** 2) * dt[j]
+        cand = np.where(win_reach >= k, win_cost + step, np.inf)
+        m = np.argmin(cand, axis=1)
+        cost = cand[np.arange(cells), m]
+        back[j + 1] = k[m]
         finite = np.flatnonzero(np.isfinite(cost))
         furthest[j + 1] = finite[-1] if finite.size else -1
         if not finite.size:

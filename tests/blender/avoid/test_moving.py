@@ -126,7 +126,7 @@ def test_api_walker_crosses_the_street_between_the_cars():
     assert naive.min() < 0
     print(f"\nstreet: Blender's clearance {worst:.4f} at frame {at:.2f} ({who}); planned "
           f"{mover['min_clearance']:.4f}; proven margin {mover['certified_margin']:.4g}; plan "
-          f"{mover['plan_seconds']:.3f} s, bake {mover['bake_seconds']:.3f} s")
+          f"{mover['plan_seconds']:.3f} s ({mover['grid']} rows, cells), bake {mover['bake_seconds']:.3f} s")
 
 
 def test_max_speed_is_kept_in_units_per_second():
@@ -233,3 +233,69 @@ def test_panel_bakes_the_mover():
         assert bpy.ops.pathglide.avoid_obstacles() == {"FINISHED"}
     worst, at, who, _ = blender_clearance(step=0.25)
     assert worst >= CLEARANCE, f"clearance {worst:.4g} at frame {at:g} from {who}"
+
+
+def test_rebake_replaces_the_segment_and_user_keys_stop_it_cleanly():
+    street()
+    args = dict(object="Walker", frames=FRAMES, clearance=CLEARANCE, ground=True)
+    pathglide.avoid("Start", "Goal", "Traffic", **args)
+    curve, report = pathglide.avoid("Start", "Goal", "Traffic", **args)  # again: curve refilled, bake replaced
+    assert report["replaced"] and report["mover"]["bake"]["ok"]
+    walker = bpy.data.objects["Walker"]
+    assert len(walker.pathglide.segments) == 1
+    assert sum(o.name.startswith("Start.route") for o in bpy.data.objects) == 1
+    # A walker with a key of the user's in the way: the bake stops, the new curve goes again.
+    pathglide.clear_bake(["Walker"])
+    bpy.data.objects.remove(curve)
+    walker.location = (0.0, -6.0, 0.5)
+    walker.keyframe_insert("location", frame=50)
+    snapshot, count = scenes.fcurve_snapshot(), len(bpy.data.objects)
+    with pytest.raises(PathglideError, match="Walker"):
+        pathglide.avoid("Start", "Goal", "Traffic", **args)
+    _unchanged(snapshot, count)
+
+
+def test_constraints_and_drivers_move_obstacles_sampled_as_blender_evaluates_them():
+    from pathglide.addon.scene.moving_obstacles import sample_frames, split_moving
+    from pathglide.addon.scene.obstacles import read_obstacles
+
+    col = street()
+    scene = bpy.context.scene
+    # A cube that follows the keyed convoy by a Copy Location constraint, one moved by a
+    # driver on its x (x = frame / 4), and one with a constraint that keeps it where it is.
+    def cube(name, location):
+        bpy.ops.mesh.primitive_cube_add(size=1.0, location=location)
+        obj = bpy.context.object
+        obj.name = name
+        for c in list(obj.users_collection):
+            c.objects.unlink(obj)
+        col.objects.link(obj)
+        return obj
+
+    follower = cube("Follower", (0.0, 20.0, 0.5))
+    con = follower.constraints.new("COPY_LOCATION")
+    con.target, con.use_offset = bpy.data.objects["Convoy"], True
+    driven = cube("Driven", (0.0, 30.0, 0.5))
+    fc = driven.driver_add("location", 0)
+    fc.driver.expression = "frame / 4"
+    kept = cube("Kept", (10.0, 30.0, 0.5))
+    kept.constraints.new("LIMIT_ROTATION")
+    scene.frame_set(1)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    obstacles, _ = read_obstacles("Traffic", "sphere", depsgraph)
+    frames = sample_frames(1, 9, 4)
+    still, moving = split_moving(obstacles, scene, frames)
+    assert scene.frame_current == 1 and scene.frame_subframe == 0.0  # the frame is restored
+    assert sorted(o.name for o in still) == ["Kept", "Van"]
+    by_name = {m.name: m for m in moving}
+    assert sorted(by_name) == ["CarA", "CarB", "Driven", "Follower"]
+    # Against Blender's own evaluation at each sub-frame (a cube's sphere is centred on its origin).
+    for f in frames[::3]:
+        whole = math.floor(f)
+        scene.frame_set(int(whole), subframe=float(f - whole))
+        for name, m in by_name.items():
+            np.testing.assert_allclose(m.at([f])[0], np.array(bpy.data.objects[name].matrix_world.translation),
+                                       atol=1e-5)
+    scene.frame_set(1)
+    assert by_name["Driven"].radius == pytest.approx(math.sqrt(3) / 2, rel=1e-6)
+    assert by_name["CarA"].radius == pytest.approx(CAR_RADIUS, rel=1e-6)
