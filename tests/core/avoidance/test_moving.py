@@ -195,3 +195,29 @@ def test_no_detour_helps_the_first_error_is_kept():
     with pytest.raises(NoTimingError, match="'Truck'"):
         # The truck sits on the goal until frame 80 and leaves too late at this limit.
         plan_moving((0, 0, 0), (10, 0, 0), [], [ob], 0, 100, clearance=0.5, max_speed=0.11, ground=True)
+
+
+def test_flying_route_times_past_a_ball_in_3d():
+    from pathglide.core.arclength import ArcLength
+    from pathglide.core.avoidance import Sphere, plan_space
+    from pathglide.core.avoidance.moving import plan_moving
+
+    # A still pillar (the route goes round it in 3D) and a ball dropping through the route.
+    first = plan_space((0, 0, 0), (12, 0, 0), [Sphere([4, 0, 0], 1.0, name="Pillar")], clearance=0.3, radius=0.1)
+    half = ArcLength(first.path, tolerance=1e-9)
+    mid = first.path.evaluate(half.u_of_s(np.array([0.5 * half.length])))[0]
+    times = TIMES
+    # The rock drops through the route's midpoint at frame 50, where an even pace would be.
+    drop = MovingObstacle(times, mid + (times - 50)[:, None] * np.array([0.0, 0.0, -0.6]), 0.8, "Rock")
+    made = plan_moving((0, 0, 0), (12, 0, 0), [Sphere([4, 0, 0], 1.0, name="Pillar")], [drop], 0, 100,
+                       clearance=0.3, radius=0.1)
+    table = ArcLength(made.route.path, tolerance=1e-9)
+    t = np.linspace(0, 100, 8001)
+    pos = made.route.path.evaluate(table.u_of_s(made.timing.distance(t)))
+    gap = np.linalg.norm(pos - drop.at(t), axis=1) - 0.8 - 0.1
+    assert gap.min() >= 0.3 - 1e-7
+    np.testing.assert_allclose(pos[0], (0, 0, 0), atol=1e-9)
+    np.testing.assert_allclose(pos[-1], (12, 0, 0), atol=1e-9)
+    # At an even pace it would have been hit: the timing had to wait or hurry.
+    even = made.route.path.evaluate(table.u_of_s(table.length * t / 100))
+    assert (np.linalg.norm(even - drop.at(t), axis=1) - 0.9).min() < 0.3
