@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..arclength import ArcLength
-from ..checks import real_array, real_number
+from ..checks import one_of, real_array, real_number
 from ..errors import InvalidParameterError, PathglideError
 from ..paths.path import Path
 from ..timing.keyed import KeyedTiming
@@ -140,6 +140,11 @@ class PlannedTiming:
     rows, cells : int
         The grid searched.
     notes : tuple of str
+    unevenness : float
+        The grid timing's departure from an even pace, ``Σ (speed - average)² dt`` over
+        ``average² (t1 - t0)`` (0: an even pace; what the search makes least).
+    method : str
+        ``search`` or ``greedy`` (see :func:`plan_timing`).
     """
 
     timing: KeyedTiming
@@ -159,6 +164,8 @@ class PlannedTiming:
     rows: int
     cells: int
     notes: tuple[str, ...] = field(default=())
+    unevenness: float = 0.0
+    method: str = "search"
 
     def distance(self, time: ArrayLike) -> Array:
         """Arc length along the route at ``time`` (m,) -> (m,)."""
@@ -273,6 +280,33 @@ def _search(free: NDArray[np.bool_], dt: Array, ds: float, speed: float, average
     return path, furthest
 
 
+def _greedy(free: NDArray[np.bool_], dt: Array, ds: float, speed: float,
+            kmax: int) -> tuple[NDArray[np.intp] | None, NDArray[np.intp]]:
+    """The lecture's baseline on the same grid: each row, the pace that arrives on time
+    (what is left over the rows left); when that is blocked, slow down or wait for the
+    obstacle to pass; when waiting is blocked too, go ahead of it as fast as allowed; stuck
+    otherwise.  Returns ``(path or None, furthest)`` as :func:`_search`."""
+    rows, cells = free.shape
+    run = _runs(free)
+    path = np.zeros(rows, dtype=np.intp)
+    furthest = np.full(rows, -1, dtype=np.intp)
+    if not free[0, 0]:
+        return None, furthest
+    i = 0
+    furthest[0] = 0
+    for j in range(rows - 1):
+        limit = min(kmax, cells - 1 - i, int(math.floor(speed * dt[j] / ds + 1e-9)))
+        reach = min(int(run[j, i]), int(run[j + 1, i])) - 1
+        pace = min(limit, int(math.ceil((cells - 1 - i) / (rows - 1 - j) - 1e-9)))
+        order = [pace, *range(pace - 1, -1, -1), *range(pace + 1, limit + 1)]
+        step = next((k for k in order if k <= reach), None)
+        if step is None:
+            return None, furthest
+        i += step
+        path[j + 1] = furthest[j + 1] = i
+    return (path, furthest) if i == cells - 1 else (None, furthest)
+
+
 def _simplify(t: Array, s: Array, tolerance: float) -> NDArray[np.intp]:
     """Indices of a Douglas–Peucker simplification of the polyline (t, s) (vertical error)."""
     keep = np.zeros(len(t), dtype=bool)
@@ -366,6 +400,7 @@ def plan_timing(
     max_speed: float | None = None,
     slack: float = 0.0,
     unit: str = "frame",
+    method: str = "search",
 ) -> PlannedTiming:
     """A timing along ``path`` from ``t0`` to ``t1`` keeping the clearance from moving obstacles.
 
@@ -387,6 +422,10 @@ def plan_timing(
         differently (keys interpolated between frames).
     unit : str
         The time unit's word in messages.
+    method : {"search", "greedy"}
+        ``search``: the least departure from an even pace over every timing of the grid;
+        ``greedy``: the lecture's baseline (keep the pace that arrives on time, wait when
+        blocked, go ahead when waiting is blocked), which can miss timings the search finds.
 
     Returns
     -------
@@ -411,6 +450,7 @@ def plan_timing(
     for name, v in (("clearance", c), ("radius", r), ("slack", sl)):
         if v < 0:
             raise InvalidParameterError(f"`{name}` must be >= 0, got {v}.", name)
+    method = one_of(method, "method", ("search", "greedy"))
     obstacles = list(obstacles)
     for i, ob in enumerate(obstacles):
         if not isinstance(ob, MovingObstacle):
@@ -460,7 +500,10 @@ def plan_timing(
     limit = vmax
     found: tuple[KeyedTiming, float, float] | None = None
     for _attempt in range(4):
-        grid, furthest = _search(free, dt, ds, limit, average, kmax)
+        if method == "greedy":
+            grid, furthest = _greedy(free, dt, ds, limit, kmax)
+        else:
+            grid, furthest = _search(free, dt, ds, limit, average, kmax)
         if grid is None:
             if found is not None:
                 break
@@ -477,14 +520,15 @@ def plan_timing(
                 break
         assert timing is not None  # every row's key: the grid path itself, swept free
         peak = _peak_speed(timing, span, length, 64 * len(t))
-        found = (timing, peak, limit)
+        speeds = np.diff(grid) * ds / dt
+        found = (timing, peak, float(((speeds - average) ** 2 * dt).sum() / (average**2 * span)))
         if peak <= vmax * (1 + 1e-6):
             break
         limit *= vmax / peak * 0.98
         if average > limit:
             break
     assert found is not None
-    timing, peak, limit = found
+    timing, peak, unevenness = found
     if peak > vmax * (1 + 1e-6):
         notes.append(f"The smooth timing peaks at {peak:.4g} per {unit}, {peak / vmax - 1:.2%} over the speed limit.")
     bound, row, cell = _swept_bound(timing, t, t0, span, length, values, ds)
@@ -501,7 +545,7 @@ def plan_timing(
     return PlannedTiming(
         timing, tuple((float(a), float(b)) for a, b in timing.keys), t0, t1, length, float(bound),
         float(t[row]), float(cell * ds), certified_obstacle, float(min_c), min_t, min_k, float(vmax), float(peak),
-        len(t), cells, tuple(notes))
+        len(t), cells, tuple(notes), unevenness, method)
 
 
 @dataclass(frozen=True)

@@ -221,3 +221,71 @@ def test_flying_route_times_past_a_ball_in_3d():
     # At an even pace it would have been hit: the timing had to wait or hurry.
     even = made.route.path.evaluate(table.u_of_s(table.length * t / 100))
     assert (np.linalg.norm(even - drop.at(t), axis=1) - 0.9).min() < 0.3
+
+
+def _grid_cost(path, dt, ds, average):
+    speeds = np.diff(path) * ds / dt
+    return float(((speeds - average) ** 2 * dt).sum())
+
+
+@st.composite
+def grids(draw):
+    """A random free/blocked grid (rows of time, cells of length) with round blocked blobs."""
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    rows, cells = int(rng.integers(20, 60)), int(rng.integers(20, 80))
+    free = np.ones((rows, cells), bool)
+    jj, ii = np.mgrid[0:rows, 0:cells]
+    for _ in range(int(rng.integers(0, 5))):
+        cj, ci, r = rng.uniform(0, rows), rng.uniform(3, cells - 3), rng.uniform(2, 8)
+        free &= (jj - cj) ** 2 + (ii - ci) ** 2 > r * r
+    free[0, 0] = free[-1, -1] = True
+    return free, int(rng.integers(2, 8))
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(grids())
+def test_search_finds_every_timing_the_greedy_baseline_finds_and_is_more_even(case):
+    from pathglide.core.avoidance.moving import _greedy, _search
+    free, kmax = case
+    rows, cells = free.shape
+    dt, ds = np.ones(rows - 1), 1.0
+    average = (cells - 1) / (rows - 1)
+    found, _ = _search(free, dt, ds, float(kmax), average, kmax)
+    greedy, _ = _greedy(free, dt, ds, float(kmax), kmax)
+    for path in (p for p in (found, greedy) if p is not None):
+        assert path[0] == 0 and path[-1] == cells - 1
+        steps = np.diff(path)
+        assert ((steps >= 0) & (steps <= kmax)).all()
+        for j, (a, b) in enumerate(zip(path[:-1], path[1:])):  # swept cells free in both rows
+            assert free[j, a:b + 1].all() and free[j + 1, a:b + 1].all()
+    if greedy is not None:
+        assert found is not None
+        assert _grid_cost(found, dt, ds, average) <= _grid_cost(greedy, dt, ds, average) + 1e-9
+
+
+def test_search_beats_the_greedy_baseline_on_random_crossings():
+    """Measured: on 16 random streets the search times every crossing the greedy baseline
+    times, and more."""
+    route = line((0, 0, 0), (20, 0, 0))
+    counts = {"search": 0, "greedy": 0}
+    for seed in range(16):
+        rng = np.random.default_rng(seed)
+        times = np.arange(0.0, 120.0 + 1e-9, 0.5)
+        obs = []
+        for k in range(4):
+            x, when, speed = rng.uniform(3, 17), rng.uniform(10, 110), rng.uniform(0.1, 0.6)
+            angle = rng.uniform(0.3, np.pi - 0.3)
+            d = np.array([np.cos(angle), np.sin(angle), 0.0])
+            obs.append(MovingObstacle(times, np.array([x, 0.0, 0.0]) + (times - when)[:, None] * speed * d,
+                                      rng.uniform(0.5, 1.5), f"Car.{k}"))
+        ok = {}
+        for method in counts:
+            try:
+                plan_timing(route, obs, 0, 120, clearance=0.3, max_speed=0.5, method=method)
+                ok[method] = True
+            except NoTimingError:
+                ok[method] = False
+            counts[method] += ok[method]
+        assert ok["search"] or not ok["greedy"]
+    print(f"\nrandom crossings timed: search {counts['search']}/16, greedy {counts['greedy']}/16")
+    assert counts["search"] > counts["greedy"]
