@@ -26,8 +26,10 @@ from ...core.avoidance.moving import MovingObstacle, MovingRoute, NoTimingError,
 from ...core.errors import InvalidParameterError, PathglideError
 from ...core.messages import Message
 from ...core.requests.avoid import AvoidOptions
+from ..scene.arrays import as_array
 from ..scene.moving_obstacles import moving_matrices, sample_frames, split_moving
 from ..scene.obstacles import SceneObstacle
+from ..scene.transforms import is_animated, over_frames
 from .resolve import BakeError, BakeRequest
 from .service import bake
 
@@ -106,6 +108,10 @@ def plan_mover(options: AvoidOptions, obstacles: list[SceneObstacle], scene: bpy
         return None
     first, last = options.frames
     fps = _fps(scene)
+    mover = bpy.data.objects.get(options.object) if isinstance(options.object, str) else None
+    if mover is not None and options.from_ == mover.name and is_animated(mover):
+        # The mover starts where it is on the first frame (a re-bake: where its bake starts).
+        start = over_frames(scene, [float(first)], {"at": lambda: as_array(mover.matrix_world)[:3, 3]})["at"][0]
     frames = sample_frames(first, last, options.substeps)
     still, moving = split_moving(obstacles, scene, frames)
     started = time.perf_counter()

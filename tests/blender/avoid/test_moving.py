@@ -299,3 +299,16 @@ def test_constraints_and_drivers_move_obstacles_sampled_as_blender_evaluates_the
     scene.frame_set(1)
     assert by_name["Driven"].radius == pytest.approx(math.sqrt(3) / 2, rel=1e-6)
     assert by_name["CarA"].radius == pytest.approx(CAR_RADIUS, rel=1e-6)
+
+
+def test_the_mover_as_its_own_start_starts_where_it_is_on_the_first_frame():
+    street()
+    args = dict(object="Walker", frames=FRAMES, clearance=CLEARANCE, ground=True, name="Crossing")
+    pathglide.avoid("Walker", "Goal", "Traffic", **args)
+    bpy.context.scene.frame_set(60)  # the walker is half-way across now
+    curve, report = pathglide.avoid("Walker", "Goal", "Traffic", **args)
+    assert report["replaced"]
+    np.testing.assert_allclose(scenes.stored_segments(curve)[0, 0], (0.0, -6.0, 0.5), atol=1e-5)
+    worst, at, who, path = blender_clearance()
+    np.testing.assert_allclose(path[0], (0.0, -6.0, 0.5), atol=1e-5)
+    assert worst >= CLEARANCE, f"clearance {worst:.4g} at frame {at:g} from {who}"
