@@ -81,6 +81,10 @@ class AvoidResult:
         }
         if self.mover is not None:
             report["mover"] = self.mover.to_dict()
+            for key in ("min_clearance", "certified_margin"):  # every obstacle moves: the route meets none
+                value = report[key]
+                if isinstance(value, float) and not np.isfinite(value):
+                    report[key] = None
         return report
 
 

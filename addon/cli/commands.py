@@ -247,6 +247,13 @@ def cmd_surface_path(args: argparse.Namespace) -> int:
 
 
 def _avoid_summary(options: AvoidOptions, result: Any, report: dict[str, Any], dst: Path) -> str:
+    mover = report.get("mover")
+    if mover is not None:
+        near = (f", smallest clearance {mover['min_clearance']:.4g} at frame {mover['min_clearance_frame']:.4g}"
+                if mover["min_clearance"] is not None else "")
+        return (f"Made {result.curve.name!r} and baked {options.object!r} along it over frames "
+                f"{mover['frames'][0]:g}-{mover['frames'][1]:g} in {dst}: past {len(mover['moving_obstacles'])} moving "
+                f"obstacle(s){near} (asked {options.clearance:g}; planned in {mover['plan_seconds']:.3g} s)")
     return (f"Made {result.curve.name!r} around {len(report['obstacles'])} obstacle(s) in {dst}: length "
             f"{report['length']:.6g} ({report['ratio']:.4f} of the straight distance), smallest clearance "
             f"{report['min_clearance']:.4g} (asked {options.clearance:g}; planned in {report['plan_seconds']:.3g} s)")

@@ -164,6 +164,18 @@ def test_cli_input_unchanged_and_clear_bake_restores(tmp_path):
     pathglide.clear_bake(["Walker"])
     assert not scenes.all_fcurves(walker)
     np.testing.assert_allclose(np.array(walker.location), (0.0, -6.0, 0.5), atol=1e-6)
+    # Only moving obstacles: the report is strict JSON (no Infinity for the route's own clearance).
+    bpy.data.objects.remove(bpy.data.objects["Van"])
+    bpy.data.objects.remove(bpy.data.objects["Start.route"])
+    src2 = tmp_path / "cars.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src2), copy=True)
+    code, text = cli("avoid", str(src2), "-o", str(tmp_path / "out2.blend"), "--from", "Start", "--to", "Goal",
+                     "--obstacles", "Traffic", "--object", "Walker", "--frames", "1", "121", "--ground",
+                     "--report", str(rep))
+    assert code == 0, text
+    strict = json.loads(rep.read_text(), parse_constant=lambda c: pytest.fail(f"not JSON: {c}"))
+    assert strict["min_clearance"] is None and strict["mover"]["min_clearance"] >= CLEARANCE
+    assert "baked 'Walker' along it over frames 1-121" in text and "past 2 moving obstacle(s)" in text, text
 
 
 def _unchanged(snapshot, count):
