@@ -29,7 +29,7 @@ from ..scene.context import current_scene
 from ..scene.curves import curve_to_refill, write_tool_curve
 from ..scene.objects import find_object
 from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
-from .avoid_moving import MoverPlan, bake_mover, plan_mover
+from .avoid_moving import MoverPlan, NoTimingError, bake_mover, plan_mover
 
 #: The custom property that marks a curve made by Avoid Obstacles (its value: the
 #: obstacles option); only such a curve is replaced by a route of the same name.
@@ -116,6 +116,8 @@ def _renamed(exc: PathglideError) -> PathglideError:
     parameter = words.get(exc.parameter or "", exc.parameter)
     if isinstance(exc, InsideObstacleError):
         return InsideObstacleError(text, parameter or "from_", exc.obstacle, exc.depth)
+    if isinstance(exc, NoTimingError):
+        return NoTimingError(text, parameter or "max_speed", exc.obstacle, exc.time, exc.distance)
     return type(exc)(text, parameter)
 
 

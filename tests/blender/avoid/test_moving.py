@@ -210,6 +210,7 @@ def test_too_fast_to_dodge_names_the_car_and_the_frame(tmp_path):
         pathglide.avoid("Start", "Goal", "Traffic", object="Walker", frames=FRAMES, clearance=CLEARANCE,
                         ground=True, max_speed=3.0)
     assert info.value.parameter == "max_speed"
+    assert 1 <= info.value.time <= 100  # while the bus is parked on the crossing
     _unchanged(snapshot, count)
     # The command line says the same, in its words, and writes nothing.
     src = tmp_path / "bus.blend"
