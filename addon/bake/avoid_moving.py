@@ -16,6 +16,7 @@ scene's frame rate.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from typing import Any
 
@@ -60,7 +61,7 @@ class MoverPlan:
             "frames": [p.t0, p.t1],
             "moving_obstacles": named,
             "detours": list(self.made.detours),
-            "certified_margin": p.certified,
+            "certified_margin": p.certified if math.isfinite(p.certified) else None,  # None: nothing moves
             "certified_frame": p.certified_time,
             "certified_obstacle": named[p.certified_obstacle] if 0 <= p.certified_obstacle < len(named) else None,
             "min_clearance": p.min_clearance if named else None,
@@ -152,7 +153,9 @@ def bake_mover(options: AvoidOptions, curve: bpy.types.Object, plan: MoverPlan, 
             "goes round where it blocks."))
     moving = ", ".join(repr(o.name) for o in plan.moving) or "none"
     text = (f"Baked {options.object!r} along {curve.name!r} over frames {p.t0:g}-{p.t1:g} past the moving "
-            f"obstacle(s) {moving}: proven margin {p.certified:.4g} beyond the clearance")
+            f"obstacle(s) {moving}")
+    if plan.moving:
+        text += f": proven margin {p.certified:.4g} beyond the clearance"
     if plan.moving:
         text += (f", smallest clearance {p.min_clearance:.4g} at frame {p.min_clearance_time:.4g} "
                  f"({plan.moving[p.min_clearance_obstacle].name!r})")

@@ -251,6 +251,13 @@ def _search(free: NDArray[np.bool_], dt: Array, ds: float, speed: float, average
     furthest = np.full(rows, -1, dtype=np.intp)
     furthest[0] = 0 if free[0, 0] else -1
     kk = np.arange(kmax + 1)
+    # Many grid timings cost the same (an average of 2.5 cells a row is any mix of 2 and 3):
+    # a pull towards the even pace, too small to outweigh any real difference, picks the
+    # most even of them.
+    where = np.arange(cells) * ds
+    elapsed = np.concatenate([[0.0], np.cumsum(dt)])
+    quantum = (ds / float(dt.max())) ** 2 * float(dt.min())
+    tie = 1e-3 * quantum / ((ds * cells) ** 2 * float(elapsed[-1]))
     for j in range(rows - 1):
         limit = min(kmax, cells - 1, int(math.floor(speed * dt[j] / ds + 1e-9)))
         # A move of k cells from i is allowed when cells i..i+k are free in both rows.
@@ -264,7 +271,7 @@ def _search(free: NDArray[np.bool_], dt: Array, ds: float, speed: float, average
         step = ((k * ds / dt[j] - average) ** 2) * dt[j]
         cand = np.where(win_reach >= k, win_cost + step, np.inf)
         m = np.argmin(cand, axis=1)
-        cost = cand[np.arange(cells), m]
+        cost = cand[np.arange(cells), m] + tie * (where - average * elapsed[j + 1]) ** 2 * dt[j]
         back[j + 1] = k[m]
         finite = np.flatnonzero(np.isfinite(cost))
         furthest[j + 1] = finite[-1] if finite.size else -1

@@ -325,3 +325,14 @@ def test_the_mover_as_its_own_start_starts_where_it_is_on_the_first_frame():
     worst, at, who, path = blender_clearance()
     np.testing.assert_allclose(path[0], (0.0, -6.0, 0.5), atol=1e-5)
     assert worst >= CLEARANCE, f"clearance {worst:.4g} at frame {at:g} from {who}"
+
+
+def test_frames_with_nothing_moving_bake_an_even_pace():
+    street()
+    curve, report = pathglide.avoid("Start", "Goal", "Van", object="Walker", frames=FRAMES, ground=True)
+    mover = report["mover"]
+    assert mover["moving_obstacles"] == [] and mover["certified_margin"] is None
+    json.dumps(report, allow_nan=False)  # strict JSON
+    _, _, _, path = blender_clearance(step=1.0)
+    # An even pace: Blender's positions at every frame on the straight crossing.
+    np.testing.assert_allclose(path[:, 1], np.linspace(-6, 6, len(path)), atol=1e-4)
