@@ -41,6 +41,7 @@ from ..scene.context import current_scene
 from ..scene.curves import curve_to_refill, write_tool_curve
 from ..scene.objects import find_object
 from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
+from .avoid_moving import MoverPlan, NoTimingError, bake_mover, plan_mover
 
 #: The custom property that marks a curve made by Avoid Obstacles (its value: the
 #: obstacles option); only such a curve is replaced by a route of the same name.
@@ -61,6 +62,7 @@ class AvoidResult:
     plan_seconds: float
     replaced: bool
     messages: list[Message]
+    mover: MoverPlan | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The report (``--report`` writes it; ``pathglide.avoid`` returns it)."""
@@ -71,7 +73,7 @@ class AvoidResult:
             where, margin = r.min_clearance_at.tolist(), r.certificate.margin
             if r.min_clearance_obstacle >= 0:
                 nearest = self.obstacles[r.min_clearance_obstacle].name
-        return {
+        report = {
             "curve": self.curve.name,
             "mode": "ground" if ground else "space",
             "length": r.length,
@@ -92,6 +94,13 @@ class AvoidResult:
             "replaced": self.replaced,
             "messages": [str(m) for m in self.messages],
         }
+        if self.mover is not None:
+            report["mover"] = self.mover.to_dict()
+            for key in ("min_clearance", "certified_margin"):  # every obstacle moves: the route meets none
+                value = report[key]
+                if isinstance(value, float) and not np.isfinite(value):
+                    report[key] = None
+        return report
 
 
 def _end(value: str | tuple[float, ...], what: str, depsgraph: bpy.types.Depsgraph) -> np.ndarray:
@@ -122,6 +131,8 @@ def _renamed(exc: PathglideError) -> PathglideError:
     parameter = words.get(exc.parameter or "", exc.parameter)
     if isinstance(exc, InsideObstacleError):
         return InsideObstacleError(text, parameter or "from_", exc.obstacle, exc.depth)
+    if isinstance(exc, NoTimingError):
+        return NoTimingError(text, parameter or "max_speed", exc.obstacle, exc.time, exc.distance)
     return type(exc)(text, parameter)
 
 
@@ -157,12 +168,15 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         read_seconds = time.perf_counter() - started
         shapes = [o.shape for o in obstacles]
         started = time.perf_counter()
+        mover = plan_mover(options, obstacles, scene, start, goal, radius, via)  # None without `frames`
         route: GroundRoute | SpaceRoute | SpaceViaRoute
-        if options.ground:
+        if mover is not None:
+            route, obstacles = mover.made.route, mover.obstacles
+        elif options.ground:
             route = plan_ground(start, goal, shapes, clearance=options.clearance, radius=radius, via=via,
                                 turn_radius=options.turn_radius)
         else:
-            balls = [s for s in shapes if not isinstance(s, Hull)]  # hulls were read as spheres above
+            balls = [s for s in shapes if not isinstance(s, Hull)]  # hulls were read as spheres or boxes
             assert len(balls) == len(shapes)
             if via:
                 route = plan_space_via(start, goal, balls, clearance=options.clearance, radius=radius, via=via)
@@ -186,8 +200,10 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance), smallest clearance "
         f"{route.min_clearance:.4g}."
     ))
+    if mover is not None:
+        messages += bake_mover(options, curve, mover, scene, existing is None)
     return AvoidResult(curve, route, obstacles, options, radius, read_seconds, plan_seconds,
-                       existing is not None, messages)
+                       existing is not None, messages, mover)
 
 
 def _write_curve(name: str, control: np.ndarray, existing: bpy.types.Object | None,

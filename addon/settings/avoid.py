@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
 from ...core.requests.avoid import AVOID_OPTIONS, AvoidOptions
 
@@ -19,8 +19,8 @@ SHAPE_ITEMS = [
     ("AUTO", "Tighter", "Per obstacle, its enclosing sphere or its box, whichever has the smaller volume"),
     ("SPHERE", "Sphere", "Each obstacle as the smallest sphere around its evaluated mesh"),
     ("BOX", "Box", "Each obstacle as a box along its own axes around its evaluated mesh"),
-    ("HULL", "Hull", "Each obstacle as the convex hull of its evaluated mesh (the tightest, on the ground; in 3D its "
-     "enclosing sphere)"),
+    ("HULL", "Hull", "Each obstacle as the convex hull of its evaluated mesh (the tightest, on the ground; in 3D the "
+     "tighter of its sphere and box)"),
 ]
 
 
@@ -56,6 +56,16 @@ class PATHGLIDE_PG_avoid(bpy.types.PropertyGroup):
     )
     ground: BoolProperty(name="On the Ground", default=False, description=_tooltip("ground"))
     name: StringProperty(name="Curve Name", default="", description=_tooltip("name") + " (empty: FROM.route)")
+    bake_mover: BoolProperty(
+        name="Bake the Mover", default=False,
+        description="Plan the route and its timing together over the frame range, past moving obstacles, and bake "
+        "the mover along the route",
+    )
+    frame_start: IntProperty(name="Start", default=1, description=_tooltip("frames") + " (first frame)")
+    frame_end: IntProperty(name="End", default=250, description=_tooltip("frames") + " (last frame)")
+    max_speed: FloatProperty(
+        name="Max Speed", default=0.0, min=0.0, soft_max=100.0, description=_tooltip("max_speed") + " (0: the default)",
+    )
 
 
 CLASSES = (PATHGLIDE_PG_avoid,)
@@ -87,6 +97,10 @@ def avoid_options(settings: PATHGLIDE_PG_avoid) -> AvoidOptions:
         values["via"] = via
     if settings.turn_radius > 0:
         values["turn_radius"] = float(settings.turn_radius)
+    if settings.bake_mover:
+        values["frames"] = (int(settings.frame_start), int(settings.frame_end))
+        if settings.max_speed > 0:
+            values["max_speed"] = float(settings.max_speed)
     return AvoidOptions(**values)
 
 

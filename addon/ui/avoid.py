@@ -30,6 +30,8 @@ def missing(settings: PATHGLIDE_PG_avoid) -> str | None:
         return "Choose the collection of obstacles to avoid"
     if settings.turn_radius > 0 and not settings.ground:
         return "A turning radius needs On the Ground (or set Turn Radius to 0)"
+    if settings.bake_mover and settings.mover is None:
+        return "Choose the mover to bake along the route"
     return None
 
 
@@ -69,6 +71,12 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> N
     row.active = settings.ground  # a turning radius is for routes on the ground
     row.prop(settings, "turn_radius")
     layout.prop(settings, "name")
+    layout.prop(settings, "bake_mover")
+    if settings.bake_mover:
+        col = layout.column(align=True)
+        col.prop(settings, "frame_start", text="Frames Start")
+        col.prop(settings, "frame_end", text="End")
+        layout.prop(settings, "max_speed")
 
 
 AVOID = CurveTool(
