@@ -4,12 +4,14 @@
 camera rides a rail looking at it, a car drives over a hilly terrain on the
 shortest path across it (``pathglide surface-path``), upright on the slopes, and a
 train of four wagons runs two laps of a monorail loop, each wagon a fixed distance
-behind the one in front (a formation).  It writes,
-in this folder:
+behind the one in front (a formation), and a drone flies through a row of pillars past a
+drifting balloon: ``pathglide avoid`` plans its route and its timing together (it slows
+to let the balloon pass) and bakes it.  It writes, in this folder:
 
 - ``pathglide-demo-scene.blend``  the scene before baking (built here with bpy);
 - ``pathglide-demo-route.blend``  the scene with the car's route on the terrain
                                   (written by ``pathglide surface-path``);
+- ``pathglide-demo-drone.blend``  with the drone's route and bake (written by ``pathglide avoid``);
 - ``pathglide-demo.blend``        the baked scene (written by ``pathglide bake --spec shot.toml``);
 - ``report.json``                 the bake report;
 - ``contact-sheet.png``           frames rendered with Cycles on the CPU;
@@ -38,6 +40,8 @@ from pathglide.addon.cli.output import Output  # noqa: E402
 SCENE = HERE / "pathglide-demo-scene.blend"
 ROUTED = HERE / "pathglide-demo-route.blend"
 ROUTE_REPORT = HERE / "route-report.json"
+DRONE = HERE / "pathglide-demo-drone.blend"
+DRONE_REPORT = HERE / "drone-report.json"
 BAKED = HERE / "pathglide-demo.blend"
 REPORT = HERE / "report.json"
 SHEET = HERE / "contact-sheet.png"
@@ -133,6 +137,44 @@ def train(cars: int = 4) -> None:
         wagon.data.materials.append(mat)
 
 
+def pillars_and_balloon() -> None:
+    """A row of pillars on the far side of the hills, a balloon that drifts across the row
+    (keyed), both in the collection ``Pillars``; the drone and the ends of its flight."""
+    col = bpy.data.collections.new("Pillars")
+    bpy.context.scene.collection.children.link(col)
+    stone = material("PillarStone", (0.55, 0.5, 0.45))
+    spots = [(-11, 13), (-8, 15.5), (-5, 12.5), (-2, 15), (1, 13.2), (4, 15.8), (7, 12.8), (10, 14.6), (13, 13)]
+    for k, (x, y) in enumerate(spots):
+        bpy.ops.mesh.primitive_cube_add(size=1.0, location=(x, y, 4.0), rotation=(0.0, 0.0, 0.35 * k))
+        pillar = bpy.context.active_object
+        pillar.name = f"Pillar.{k + 1}"
+        pillar.scale = (1.0, 1.0, 8.0)
+        pillar.data.materials.append(stone)
+        for c in pillar.users_collection:
+            c.objects.unlink(pillar)
+        col.objects.link(pillar)
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.9, location=(2.5, 24.0, 5.0))
+    balloon = bpy.context.active_object
+    balloon.name = "Balloon"
+    balloon.data.materials.append(material("BalloonRed", (0.95, 0.15, 0.1), emission=0.8))
+    # It drifts south across the drone's way, where an even pace would meet it.
+    for frame, y in ((1, 24.0), (120, 10.0)):
+        balloon.location.y = y
+        balloon.keyframe_insert("location", index=1, frame=frame)  # two keys set up the scene
+    for c in balloon.users_collection:
+        c.objects.unlink(balloon)
+    col.objects.link(balloon)
+    bpy.ops.mesh.primitive_cone_add(radius1=0.35, depth=0.5, location=(0, 0, 0), rotation=(0.0, math.pi / 2, 0.0))
+    drone = bpy.context.active_object
+    drone.name = "Drone"
+    bpy.ops.object.transform_apply(rotation=True)
+    drone.data.materials.append(material("DroneYellow", (1.0, 0.8, 0.1), emission=1.5))
+    for name, where in (("DroneStart", (-15.0, 14.0, 5.0)), ("DroneGoal", (16.0, 14.5, 5.5))):
+        marker = bpy.data.objects.new(name, None)
+        marker.location = where
+        bpy.context.scene.collection.objects.link(marker)
+
+
 def build_scene() -> None:
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
@@ -158,6 +200,7 @@ def build_scene() -> None:
                                     (-3, 9, 3.4), (-10, 5, 2.8)], bevel=0.04, cyclic=True)
     rail.data.materials.append(material("RailGrey", (0.6, 0.6, 0.65)))
     train()
+    pillars_and_balloon()
     for name, where in (("CarStart", (-9.0, -9.0, 0.0)), ("CarGoal", (9.0, 6.0, 0.0))):
         marker = bpy.data.objects.new(name, None)
         marker.location = where
@@ -191,9 +234,19 @@ def route_with_the_cli() -> None:
     subprocess.run(cmd, check=True, timeout=600)
 
 
+def fly_the_drone_with_the_cli() -> None:
+    """The drone's route through the pillars in 3D and its timing past the balloon, baked."""
+    cli = Path(sys.executable).with_name("pathglide")
+    cmd = [str(cli), "avoid", str(ROUTED), "-o", str(DRONE), "--from", "DroneStart", "--to", "DroneGoal",
+           "--obstacles", "Pillars", "--clearance", "0.6", "--object", "Drone", "--frames", "1", "120",
+           "--orientation", "tangent", "--name", "DroneRoute", "--report", str(DRONE_REPORT)]
+    print("$", " ".join(os.path.relpath(c) if os.path.isabs(c) else c for c in cmd))
+    subprocess.run(cmd, check=True, timeout=600)
+
+
 def bake_with_the_cli() -> None:
     cli = Path(sys.executable).with_name("pathglide")
-    cmd = [str(cli), "bake", str(ROUTED), "-o", str(BAKED), "--spec", str(HERE / "shot.toml"), "--report", str(REPORT)]
+    cmd = [str(cli), "bake", str(DRONE), "-o", str(BAKED), "--spec", str(HERE / "shot.toml"), "--report", str(REPORT)]
     print("$", " ".join(os.path.relpath(c) if os.path.isabs(c) else c for c in cmd))
     subprocess.run(cmd, check=True, timeout=600)
 
@@ -231,14 +284,14 @@ def plots(images: list[Path]) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 4, figsize=(12.8, 3.9), dpi=100)
+    fig, axes = plt.subplots(2, 4, figsize=(12.8, 4.1), dpi=100)
     for ax, img, f in zip(axes.ravel(), images, SHEET_FRAMES):
         ax.imshow(plt.imread(img))
         ax.set_title(f"frame {f}", fontsize=9)
         ax.axis("off")
     fig.suptitle("Pathglide demo: the dart eases along its path, banking into the turns; the camera rides a rail "
                  "looking at it;\nthe car takes the shortest way over the hills, upright on the slopes; a train of four wagons "
-                 "laps a monorail, 1.9 apart along it", fontsize=9)
+                 "laps a monorail, 1.9 apart along it;\na drone threads a row of pillars, slowing to let a red balloon pass", fontsize=9)
     fig.tight_layout()
     fig.savefig(SHEET)
     plt.close(fig)
@@ -263,6 +316,7 @@ def main() -> int:
     t0 = time.perf_counter()
     build_scene()
     route_with_the_cli()
+    fly_the_drone_with_the_cli()
     bake_with_the_cli()
     with tempfile.TemporaryDirectory() as tmp:
         images = render_contact_sheet(Path(tmp))
@@ -272,11 +326,17 @@ def main() -> int:
     print()
     print(f"  CarRoute: {route['method']} over 'Terrain' ({route['triangles']} triangles), length "
           f"{route['length']:.3f}, {route['points']} points, made in {route['path_seconds'] * 1e3:.0f} ms")
+    drone = json.loads(DRONE_REPORT.read_text())
+    mover = drone["mover"]
+    print(f"  DroneRoute: through {len(drone['obstacles'])} pillars in 3D, length {drone['length']:.3f} "
+          f"({drone['ratio']:.4f} of the straight distance), smallest clearance {drone['min_clearance']:.3f} "
+          f"(asked {drone['clearance']:g}); past the Balloon at least {mover['min_clearance']:.3f} away "
+          f"(frame {mover['min_clearance_frame']:.2f}), planned in {drone['plan_seconds'] * 1e3:.0f} ms")
     for entry in report["objects"]:
         print(f"  {entry['object']}: {entry['frames_written']} frames along {entry['path']!r} "
               f"({entry['path_length']:.3f} units), speed deviation {entry['max_speed_deviation']:.1e}")
     print(f"\nDemo ready in {time.perf_counter() - t0:.0f} s:")
-    for p in (ROUTED, BAKED, SHEET, SPEED, REPORT, ROUTE_REPORT):
+    for p in (ROUTED, DRONE, BAKED, SHEET, SPEED, REPORT, ROUTE_REPORT, DRONE_REPORT):
         print(f"  {os.path.relpath(p)}")
     print("Open the .blend in Blender 4.2 or later and press Play; the Pathglide tab is in the N panel.")
     return 0
