@@ -194,11 +194,13 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
     kinds = [sum(o.kind == k for o in obstacles) for k in ("sphere", "box", "hull")]
     shown = f"{kinds[0]} sphere(s), {kinds[1]} box(es)" + (f", {kinds[2]} hull(s)" if kinds[2] else "")
     through = f" through {len(via)} via point(s)" if via else ""
+    around = (f"around {len(obstacles)} {'still ' if mover is not None else ''}obstacle(s) ({shown})" if obstacles
+              else "with no still obstacle")
+    smallest = (f", smallest clearance {route.min_clearance:.4g}" if np.isfinite(route.min_clearance) else "")
     messages.append(Message.info(
-        f"{'Replaced' if existing is not None else 'Made'} {curve.name!r} around {len(obstacles)} obstacle(s) "
-        f"({shown}){through}{' on the ground' if options.ground else ''}: "
-        f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance), smallest clearance "
-        f"{route.min_clearance:.4g}."
+        f"{'Replaced' if existing is not None else 'Made'} {curve.name!r} {around}{through}"
+        f"{' on the ground' if options.ground else ''}: "
+        f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance){smallest}."
     ))
     if mover is not None:
         messages += bake_mover(options, curve, mover, scene, existing is None)

@@ -336,3 +336,13 @@ def test_frames_with_nothing_moving_bake_an_even_pace():
     _, _, _, path = blender_clearance(step=1.0)
     # An even pace: Blender's positions at every frame on the straight crossing.
     np.testing.assert_allclose(path[:, 1], np.linspace(-6, 6, len(path)), atol=1e-4)
+
+
+def test_every_obstacle_moving_says_so_without_an_infinite_clearance():
+    street()
+    _, report = pathglide.avoid("Start", "Goal", "CarA,CarB", object="Walker", frames=FRAMES,
+                                clearance=CLEARANCE, ground=True)
+    assert report["obstacles"] == [] and report["mover"]["moving_obstacles"] == ["CarA", "CarB"]
+    made = [m for m in report["messages"] if "Made " in m]
+    assert made and "with no still obstacle" in made[0] and "clearance inf" not in made[0], report["messages"]
+    json.dumps(report, allow_nan=False)
