@@ -315,7 +315,7 @@ class RouteMade(NamedTuple):
 
 def avoid(from_: Any = None, to: Any = None, obstacles: Any = None, *, scene: bpy.types.Scene | None = None,
           **options: Any) -> RouteMade:
-    """Make a route around static obstacles into a new curve object; nothing else changes."""
+    """Make a route around obstacles into a new curve object (and with ``frames``, bake ``object`` along it)."""
     ensure_registered(at_exit=True)
     scene = _scene(scene)
     if isinstance(obstacles, (list, tuple)):
@@ -327,6 +327,15 @@ def avoid(from_: Any = None, to: Any = None, obstacles: Any = None, *, scene: bp
     for key in ("from_", "to"):
         if isinstance(values.get(key), (np.ndarray, list)):
             values[key] = tuple(_plain(c) for c in values[key])
+        elif isinstance(values.get(key), bpy.types.Object):
+            values[key] = values[key].name
+    if isinstance(values.get("via"), (list, tuple)):
+        # Via points: objects (by name), names, or points (x, y, z).
+        values["via"] = [v.name if isinstance(v, bpy.types.Object) else
+                         tuple(_plain(c) for c in v) if isinstance(v, (np.ndarray, list, tuple)) else v
+                         for v in values["via"]]
+    if isinstance(values.get("object"), bpy.types.Object):
+        values["object"] = values["object"].name
     opts = AvoidOptions(**AVOID_OPTIONS.read(values, "", unknown="keyword", error=InvalidParameterError))
     result = _avoid(opts, scene=scene)
     return RouteMade(result.curve, result.to_dict())
@@ -340,9 +349,14 @@ avoid.__signature__ = AVOID_OPTIONS.signature(  # type: ignore[attr-defined]
     ],
     trailing=[inspect.Parameter("scene", inspect.Parameter.KEYWORD_ONLY, default=None)],
 )
-avoid.__doc__ = f"""Make a route around static obstacles into a new curve object; nothing else changes.
+avoid.__doc__ = f"""Make a route around obstacles into a new curve object; with ``frames``, bake ``object`` along it.
 
 The curve holds one Bézier spline in world space (the object at the identity transform).
+``from_``, ``to``, ``object`` and each of ``via`` may be objects or names (``from_``,
+``to`` and ``via`` also points x, y, z).  With ``frames`` (and ``object``) obstacles that
+move are sampled over the frames and sub-frames, the route's timing keeps the clearance
+from each at every time, and ``object`` is baked along the route (a bake like any other:
+Clear Bake removes it); without ``frames`` nothing else changes.
 ``obstacles`` is a collection (or its name), a list of objects or names, or names
 separated by commas.  A curve of the same name made by this function before is refilled;
 any other object of that name is left alone and the call refused.
@@ -360,8 +374,12 @@ RouteMade
     "length": ..., "straight": ..., "ratio": ..., "clearance": ..., "radius": ...,
     "min_clearance": ..., "min_clearance_at": [x, y, z] or None, "min_clearance_obstacle":
     name or None, "certified_margin": ..., "obstacles": [{{"name": ..., "shape": "sphere"}}],
-    "read_seconds": ..., "plan_seconds": ..., "replaced": False, "messages": [...]}}`` --
-    the JSON ``pathglide avoid --report`` writes.
+    "via": [[x, y, z], ...], "fillet_radii": [...], "turn_radius": ..., "read_seconds": ...,
+    "plan_seconds": ..., "replaced": False, "messages": [...]}}`` and, with ``frames``,
+    ``"mover": {{"frames", "moving_obstacles", "detours", "certified_margin",
+    "certified_frame", "min_clearance", "min_clearance_frame", "min_clearance_obstacle",
+    "max_speed", "peak_speed", "timing_keys", "plan_seconds", "bake_seconds", "bake"}}``
+    -- the JSON ``pathglide avoid --report`` writes.
 
 Raises
 ------

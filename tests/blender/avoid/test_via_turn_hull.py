@@ -230,6 +230,12 @@ def test_api_via_points_in_3d_pass_through_and_keep_the_clearance():
     keeps_clear(seg, 0.3)
     # the via object is not an obstacle, nor moved
     assert "High" not in [o["name"] for o in report["obstacles"]]
+    # Objects and arrays are taken as their names and points.
+    objects = bpy.data.objects
+    again, same = pathglide.avoid(objects["Start"], objects["Goal"], bpy.data.collections["Pillars"], clearance=0.3,
+                                  via=[objects["High"], np.array([12.5, 4.0, 2.0])], name="Flight2")
+    np.testing.assert_array_equal(scenes.stored_segments(again), seg)
+    assert same["length"] == report["length"]
 
 
 # ---------------------------------------------------------------------------- turning radius
