@@ -124,6 +124,29 @@ def _mover_radius(options: AvoidOptions, depsgraph: bpy.types.Depsgraph) -> floa
     return float(np.linalg.norm(verts - origin, axis=1).max())
 
 
+#: Object types without geometry: as via points they are markers, never obstacles.
+_MARKERS = ("EMPTY", "CAMERA", "LIGHT", "SPEAKER", "LIGHT_PROBE", "LIGHTPROBE")
+
+
+def _not_obstacles(options: AvoidOptions, curve_name: str) -> dict[str, str]:
+    """Objects never taken as obstacles, by name, with what each is: the ends, the mover,
+    via markers without geometry (an empty; a via *mesh* stays an obstacle, so a via point
+    inside it is refused by name), this route's curve and every other route Avoid
+    Obstacles made (a route left in the obstacles' collection is not an obstacle)."""
+    skip: dict[str, str] = {}
+    for obj in bpy.data.objects:
+        if obj.get(AVOID_CURVE_TAG) is not None or obj.name == curve_name:
+            skip[obj.name] = "a route made by Avoid Obstacles"
+    for v in options.via:
+        if isinstance(v, str) and (obj := bpy.data.objects.get(v)) is not None and obj.type in _MARKERS:
+            kind = obj.type.lower().replace("_", " ")
+            skip[v] = f"a via point ({'an' if kind[0] in 'aeiou' else 'a'} {kind})"
+    for role, v in (("an end (`from_`)", options.from_), ("an end (`to`)", options.to), ("the mover", options.object)):
+        if isinstance(v, str):
+            skip[v] = role
+    return skip
+
+
 def _renamed(exc: PathglideError) -> PathglideError:
     """The core's error in the options' words: `start`/`goal` are `from_`/`to`."""
     words = {"start": "from_", "goal": "to"}
@@ -156,7 +179,7 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         start, goal = _end(options.from_, "from_", depsgraph), _end(options.to, "to", depsgraph)
         via = [_end(v, "via", depsgraph) for v in options.via]
         radius = _mover_radius(options, depsgraph)
-        skip = {v for v in (options.from_, options.to, options.object, *options.via) if isinstance(v, str)}
+        skip = _not_obstacles(options, name)
         started = time.perf_counter()
         # In 3D the planner takes spheres and boxes: a hull becomes the tighter of the two.
         shape = "auto" if options.shape == "hull" and not options.ground else options.shape

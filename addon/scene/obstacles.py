@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 
 import bpy
 import numpy as np
@@ -80,9 +81,9 @@ def model(name: str, vertices: Array, matrix: Array, shape: str) -> Sphere | Box
     return box if 8 * float(np.prod(half)) <= 4 / 3 * math.pi * radius**3 else sphere
 
 
-def obstacle_objects(text: str, skip: set[str]) -> tuple[list[bpy.types.Object], str, list[str]]:
-    """The objects ``obstacles`` names: ``(objects, what, notes)``; ``skip`` (the ends and
-    the mover) are left out with a note."""
+def obstacle_objects(text: str, skip: Mapping[str, str]) -> tuple[list[bpy.types.Object], str, list[str]]:
+    """The objects ``obstacles`` names: ``(objects, what, notes)``; those in ``skip`` (name
+    -> what it is: an end, the mover, a via marker, a route) are left out with a note."""
     collection = bpy.data.collections.get(text)
     notes: list[str] = []
     objects: list[bpy.types.Object] = []
@@ -104,12 +105,12 @@ def obstacle_objects(text: str, skip: set[str]) -> tuple[list[bpy.types.Object],
     kept = [o for o in objects if o.name not in skip]
     for o in objects:
         if o.name in skip:
-            notes.append(f"{o.name!r} is in `obstacles` but is an end or the mover; it is not avoided.")
+            notes.append(f"{o.name!r} is in `obstacles` but is {skip[o.name]}; it is not avoided.")
     return kept, what, notes
 
 
 def read_obstacles(text: str, shape: str, depsgraph: bpy.types.Depsgraph,
-                   skip: set[str] | None = None) -> tuple[list[SceneObstacle], list[str]]:
+                   skip: Mapping[str, str] | None = None) -> tuple[list[SceneObstacle], list[str]]:
     """The obstacles ``text`` names, modelled (see the module), and notes.
 
     Raises
@@ -119,7 +120,7 @@ def read_obstacles(text: str, shape: str, depsgraph: bpy.types.Depsgraph,
     ObstacleError
         An obstacle without geometry (an empty, a camera, a mesh of no vertices), named.
     """
-    objects, what, notes = obstacle_objects(text, skip or set())
+    objects, what, notes = obstacle_objects(text, skip or {})
     if not objects:
         notes.append(f"No obstacles in {what}: the route is straight.")
     found: list[SceneObstacle] = []

@@ -201,6 +201,23 @@ def test_api_route_in_3d_keeps_the_clearance_with_the_movers_radius():
     assert again == curve and report2["replaced"] and len(bpy.data.curves) == 1
 
 
+def test_api_routes_made_into_the_obstacles_collection_are_not_obstacles():
+    # The panel puts a new curve in the active collection: often the obstacles' own.
+    col = pillars()
+    ends()
+    first, report = pathglide.avoid("Start", "Goal", "Pillars", ground=True)
+    for c in list(first.users_collection):
+        c.objects.unlink(first)
+    col.objects.link(first)
+    again, report2 = pathglide.avoid("Start", "Goal", "Pillars", ground=True)  # refilled, not an obstacle
+    other, report3 = pathglide.avoid("Start", "Goal", "Pillars", ground=True, name="Second")
+    for r in (report2, report3):
+        assert "Start.route" not in [o["name"] for o in r["obstacles"]]
+    assert any("'Start.route' is in `obstacles` but is a route made by Avoid Obstacles" in m
+               for m in report3["messages"])
+    assert again == first and report3["length"] == pytest.approx(report["length"], rel=1e-12)
+
+
 def test_api_refuses_a_name_taken_by_another_object():
     pillars()
     ends()

@@ -408,6 +408,27 @@ def test_api_via_inside_an_obstacle_leaves_the_scene_unchanged():
     assert state() == before
 
 
+def test_api_via_object_that_is_an_obstacle_is_refused_not_dropped():
+    # The via point is the Column's origin: inside it, so refused by name (the Column is
+    # not quietly taken out of the obstacles).
+    pillars()
+    empties(Start=(0.0, 0.0, 1.0), Goal=(15.0, 0.3, 1.0))
+    before = state()
+    with pytest.raises(PathglideError, match=r"`via` point 1 is inside obstacle 0 \('Column'\)"):
+        pathglide.avoid("Start", "Goal", "Pillars", ground=True, via=["Column"])
+    assert state() == before
+
+
+def test_api_via_empty_in_the_obstacles_is_a_marker_with_a_note():
+    col = pillars()
+    empties(Start=(0.0, 0.0, 1.0), Goal=(15.0, 0.3, 1.0), Mid=(6.0, 2.5, 1.0))
+    col.objects.link(bpy.data.objects["Mid"])
+    _, report = pathglide.avoid("Start", "Goal", "Pillars", ground=True, via=["Mid"])
+    assert "Mid" not in [o["name"] for o in report["obstacles"]]
+    assert any("'Mid' is in `obstacles` but is a via point (an empty)" in m for m in report["messages"]), \
+        report["messages"]
+
+
 @pytest.mark.parametrize("bad", ["-1", "nan"])
 def test_cli_turn_radius_negative_or_nan_is_refused(tmp_path, bad):
     pillars()
