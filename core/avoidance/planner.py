@@ -249,12 +249,14 @@ def plan_ground(
         for f, fp in zip(footprints, planned):
             sd = float(f.signed_distance(p[:2]))
             if sd < -TOLERANCE * scale:
+                depth = float(f.depth(p[:2]))  # exact (the signed distance stops at -rho)
                 raise InsideObstacleError(
                     f"The {what} is inside {_label(obstacles, f.source)} grown by {growth:g} "
-                    f"(clearance {c:g} + radius {r:g}), by {-sd:.6g}: move it that far out or lower the "
-                    "clearance.", name, f.source, -sd)
+                    f"(clearance {c:g} + radius {r:g}), by {depth:.6g}: move it that far out or lower the "
+                    "clearance.", name, f.source, depth)
             sd = float(fp.signed_distance(p[:2]))
             if sd < -TOLERANCE * scale:
+                sd = -float(fp.depth(p[:2]))
                 raise InsideObstacleError(
                     f"With `turn_radius` {turn:g} the route keeps {fp.rho:.6g} from the outline of "
                     f"{_label(obstacles, f.source)} (its footprint's corners rounded by the turning radius), and "

@@ -419,6 +419,21 @@ class Footprint:
         """
         return polygon_distance(points, self.vertices) - self.rho
 
+    def depth(self, points: Array) -> Array:
+        """How far each point is inside the footprint (<= 0 outside), exact: the distance
+        it must move to reach the rounded boundary.  (..., 2) -> (...)."""
+        p = np.asarray(points, float)
+        outside = polygon_distance(p, self.vertices)
+        depth = self.rho - outside
+        if len(self.vertices) >= 3:
+            # Inside the polygon: its distance to the polygon's edges, plus the rounding.
+            a, b = self.vertices, np.roll(self.vertices, -1, axis=0)
+            ab, ap = b - a, p[..., None, :] - a
+            t = np.clip(np.einsum("...kj,kj->...k", ap, ab) / np.einsum("kj,kj->k", ab, ab), 0.0, 1.0)
+            edge = np.linalg.norm(ap - t[..., None] * ab, axis=-1).min(axis=-1)
+            depth = np.where(outside == 0.0, self.rho + edge, depth)
+        return depth
+
 
 def polygon_distance(points: Array, vertices: Array) -> Array:
     """Distance from points to a convex polygon (0 inside).  (..., 2), (k, 2) -> (...)."""

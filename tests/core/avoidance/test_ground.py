@@ -223,3 +223,12 @@ def test_start_or_goal_on_the_grown_boundary(eps):
     # rounding (a few ulps) at the contact
     assert past.certificate.margin >= (0 if eps else -1e-14)
     assert dense_clearance(past, ob) >= 0.5 - 1e-12
+
+
+@pytest.mark.parametrize("inside, depth", [((4.0, 0.0, 0.0), 1.5), ((4.8, 0.0, 0.0), 0.7), ((5.4, 0.0, 0.0), 0.1)])
+def test_an_end_inside_a_grown_box_is_told_how_far_to_move_exactly(inside, depth):
+    # A 2 x 2 box at (4, 0) grown by 0.5: its edge at x = 5.5; from the centre 1.5 out.
+    box = Box.aligned([3, -1, -1], [5, 1, 1], name="Crate")
+    with pytest.raises(InsideObstacleError, match=rf"'Crate'.* by {depth:g}: move it") as info:
+        plan_ground(inside, [12, 0, 0], [box], clearance=0.5)
+    assert info.value.depth == pytest.approx(depth, abs=1e-12)
