@@ -257,6 +257,7 @@ def sample(
     look_at: ArrayLike | None = None,
     inputs: OrientationInputs | None = None,
     path_motion: ArrayLike | None = None,
+    at: ArrayLike | None = None,
 ) -> Motion:
     """Sample an object's motion along a path at every frame of ``spec``.
 
@@ -282,6 +283,11 @@ def sample(
         transform, and the orientation is worked out in the path's space with the
         world-space inputs taken into it (:mod:`..orientation.space`): the path's
         own frames turn with it, world up stays world up.
+    at : array_like, shape (N,), optional
+        Frame times to sample instead of the spec's frames, sub-frames allowed
+        (increasing, within the frame range): the exact motion between frames, for
+        a fit of few keys.  Per-frame inputs (moving targets, ``path_motion``) must
+        then have one row per time.
 
     Returns
     -------
@@ -309,9 +315,10 @@ def sample(
     space: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
     if path_motion is not None:
         space = rigid_motion(path_motion, "path_motion")
-        if len(space[0]) != len(spec.frames):
+        wanted = len(spec.frames) if at is None else np.size(at)
+        if len(space[0]) != wanted:
             raise InvalidParameterError(
-                f"`path_motion` has {len(space[0])} transforms; the spec has {len(spec.frames)} frames, one each.",
+                f"`path_motion` has {len(space[0])} transforms; the spec has {wanted} frames, one each.",
                 "path_motion",
             )
     closed = path.cyclic
@@ -322,7 +329,7 @@ def sample(
                 "the motion cannot go round again; close the curve (Toggle Cyclic) or drop it.",
                 name,
             )
-    frames = spec.frames
+    frames = spec.frames if at is None else _times_within(at, spec)
     period = float(spec.frame_end - spec.frame_start + (1 if spec.cycle else 0))
     times = (frames - spec.frame_start - spec.delay) / period
     wraps = np.zeros_like(times)
@@ -437,6 +444,16 @@ def sample(
         bank=oriented.bank,
         fps=spec.fps,
     )
+
+
+def _times_within(at: ArrayLike, spec: MotionSpec) -> NDArray[np.float64]:
+    """Sample times (N,) checked: finite, increasing, within the spec's frame range."""
+    times = real_array(at, "at", ndim=1)
+    if not len(times) or np.any(np.diff(times) <= 0) or times[0] < spec.frame_start or times[-1] > spec.frame_end:
+        raise InvalidParameterError(
+            f"`at` must be increasing frame times within {spec.frame_start}-{spec.frame_end}.", "at"
+        )
+    return times
 
 
 def _world_speed_note(

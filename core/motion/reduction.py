@@ -1,0 +1,361 @@
+"""Few keys within a stated tolerance: Bézier keys fitted to the exact motion.
+
+A bake with a key tolerance samples the exact motion densely (``S`` samples a frame)
+and writes the fewest keys whose curves, as Blender evaluates them, stay within a
+distance of the exact positions and an angle of the exact rotations at every sample
+-- frames, half frames and the sub-frames between.
+
+Blender's F-Curve segment between keys ``(t0, v0)`` and ``(t1, v1)``, with the first
+key's right handle at ``(t0 + h0, v0 + a)`` and the second's left handle at
+``(t1 - h1, v1 - b)``, is a cubic Bézier in the (time, value) plane.  With both
+handle times at a third of the interval (``h0 = h1 = (t1 - t0) / 3``) the time is
+linear in the Bézier parameter, and the value is the cubic Hermite polynomial with
+slopes ``m0 = a / h0`` and ``m1 = b / h1`` at the keys (:func:`hermite`): the fit
+works with slopes, and writes handles a third of the way to each neighbour.  The
+slopes are the exact motion's derivatives (finite differences of the dense samples);
+every channel of an object shares the key times.  Key times are chosen greedily:
+each segment is extended as far as the bound holds at every sample in it (doubling,
+then bisection on its end).
+
+Rotation errors are measured as Blender forms the rotation from the channels it
+evaluates: quaternion channels are interpolated one by one and normalised, Euler
+angles are interpolated and composed in the object's order.
+
+:func:`evaluate_bezier` evaluates any F-Curve of Bézier keys as Blender does
+(handles that overlap in time shortened first), so the error of what is written --
+float32 values and handles, per-frame keys with automatic handles -- can be measured
+too.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import InvalidParameterError
+from ..rotations.matrices import EULER_ORDERS, matrix_from_euler, quaternion_from_matrix
+
+Array = NDArray[np.float64]
+
+#: Samples a frame at which a tolerance fit checks its bound (frames and half frames among them).
+SUBFRAMES = 8
+
+#: The fit aims this far inside the tolerances, so that float32 keys and handles stay within them.
+MARGIN = 0.95
+
+
+def hermite(t: ArrayLike, t0: ArrayLike, t1: ArrayLike, v0: ArrayLike, v1: ArrayLike,
+            m0: ArrayLike, m1: ArrayLike) -> Array:
+    """The cubic Hermite polynomial from ``(t0, v0)`` with slope ``m0`` to ``(t1, v1)`` with slope ``m1``.
+
+    This is Blender's Bézier F-Curve segment when both handles are a third of the
+    interval long in time.  All arguments broadcast; ``t`` in frames, slopes in value
+    units per frame.
+
+    Returns
+    -------
+    ndarray
+        The broadcast shape of the arguments.
+    """
+    t, t0, t1 = np.asarray(t, np.float64), np.asarray(t0, np.float64), np.asarray(t1, np.float64)
+    d = t1 - t0
+    u = (t - t0) / d
+    u2, u3 = u * u, u * u * u
+    return ((2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * d * m0
+            + (-2 * u3 + 3 * u2) * v1 + (u3 - u2) * d * m1)
+
+
+def _cubic_root(x0: Array, x1: Array, x2: Array, x3: Array, t: Array) -> Array:
+    """The Bézier parameter in [0, 1] where the time cubic ``x(u)`` equals ``t`` (x increasing).
+
+    Bisection to full precision, vectorised; the time cubic of a corrected F-Curve
+    segment is monotonic, so the root is unique.
+    """
+    lo, hi = np.zeros_like(t), np.ones_like(t)
+    for _ in range(52):
+        mid = 0.5 * (lo + hi)
+        s = 1 - mid
+        x = s * s * s * x0 + 3 * s * s * mid * x1 + 3 * s * mid * mid * x2 + mid * mid * mid * x3
+        below = x < t
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def evaluate_bezier(co: ArrayLike, left: ArrayLike, right: ArrayLike, t: ArrayLike) -> Array:
+    """An F-Curve of Bézier keys at times ``t``, as Blender evaluates it.
+
+    Parameters
+    ----------
+    co, left, right : array_like, shape (K, 2)
+        The keys and their left and right handles, (time, value), increasing in time.
+    t : array_like, shape (N,)
+        Times, frames.  Before the first key and after the last the curve holds its
+        value (constant extrapolation).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+
+    Notes
+    -----
+    Where the handles of a segment reach past each other in time, Blender shortens both
+    by the same factor so the segment stays a function of time; this does the same.
+    """
+    k = np.asarray(co, np.float64)
+    hl, hr = np.asarray(left, np.float64), np.asarray(right, np.float64)
+    tt = np.asarray(t, np.float64)
+    if k.ndim != 2 or k.shape[1] != 2 or hl.shape != k.shape or hr.shape != k.shape or len(k) < 1:
+        raise InvalidParameterError(f"`co`, `left` and `right` must be (K, 2) with K >= 1, got {k.shape}.", "co")
+    out = np.empty(tt.shape, np.float64)
+    before, after = tt <= k[0, 0], tt >= k[-1, 0]
+    out[before] = k[0, 1]
+    out[after & ~before] = k[-1, 1]
+    inside = ~(before | after)
+    if not inside.any():
+        return out
+    x = tt[inside]
+    seg = np.clip(np.searchsorted(k[:, 0], x, side="right") - 1, 0, len(k) - 2)
+    x0, y0 = k[seg, 0], k[seg, 1]
+    x3, y3 = k[seg + 1, 0], k[seg + 1, 1]
+    dx1, dy1 = hr[seg, 0] - x0, hr[seg, 1] - y0
+    dx2, dy2 = x3 - hl[seg + 1, 0], y3 - hl[seg + 1, 1]
+    # Handles pointing backwards in time count as zero long; too long ones are shortened together.
+    dx1, dx2 = np.maximum(dx1, 0.0), np.maximum(dx2, 0.0)
+    span = x3 - x0
+    total = dx1 + dx2
+    scale = np.where(total > span, span / np.where(total > 0, total, 1.0), 1.0)
+    x1, x2 = x0 + dx1 * scale, x3 - dx2 * scale
+    y1, y2 = y0 + dy1 * scale, y3 - dy2 * scale
+    u = _cubic_root(x0, x1, x2, x3, x)
+    s = 1 - u
+    out[inside] = s * s * s * y0 + 3 * s * s * u * y1 + 3 * s * u * u * y2 + u * u * u * y3
+    return out
+
+
+def slopes(values: ArrayLike, spacing: float) -> Array:
+    """Derivatives of evenly spaced samples, per frame: fourth-order central differences.
+
+    Parameters
+    ----------
+    values : array_like, shape (N, C)
+        Samples ``spacing`` frames apart, ``N >= 2``.
+    spacing : float
+        Frames between samples.
+
+    Returns
+    -------
+    ndarray, shape (N, C)
+        Second-order one-sided differences at the two samples at each end.
+    """
+    v = np.asarray(values, np.float64)
+    n = len(v)
+    if n < 2:
+        raise InvalidParameterError(f"Slopes need at least 2 samples, got {n}.", "values")
+    if n < 5:
+        return np.gradient(v, spacing, axis=0, edge_order=1 if n < 3 else 2)
+    out = np.gradient(v, spacing, axis=0, edge_order=2)
+    out[2:-2] = (v[:-4] - 8 * v[1:-3] + 8 * v[3:-1] - v[4:]) / (12 * spacing)
+    return out
+
+
+def _quaternions(values: Array, rotation: str) -> Array:
+    """Unit quaternions (…, 4) of rotation channels as Blender forms them."""
+    if rotation == "QUATERNION":
+        return values / np.linalg.norm(values, axis=-1, keepdims=True)
+    return quaternion_from_matrix(matrix_from_euler(values, rotation))
+
+
+def _angles(a: Array, b: Array) -> Array:
+    """Angles between unit quaternions, degrees (``q`` and ``-q`` alike)."""
+    dot = np.abs(np.einsum("...i,...i->...", a, b))
+    # atan2 of the relative rotation's parts: accurate for tiny angles.
+    w = dot
+    x = np.linalg.norm(a[..., :1] * b[..., 1:] - b[..., :1] * a[..., 1:] - np.cross(a[..., 1:], b[..., 1:]), axis=-1)
+    return np.degrees(2.0 * np.arctan2(x, w))
+
+
+def _check_rotation(rotation: str, width: int) -> None:
+    expected = 4 if rotation == "QUATERNION" else 3
+    if rotation != "QUATERNION" and rotation not in EULER_ORDERS:
+        raise InvalidParameterError(f"`rotation` must be QUATERNION or an Euler order, got {rotation!r}.", "rotation")
+    if width != 3 + expected:
+        raise InvalidParameterError(
+            f"`values` must have 3 location and {expected} rotation channels for {rotation}, got {width}.", "values"
+        )
+
+
+def motion_errors(exact: ArrayLike, fitted: ArrayLike, rotation: str,
+                  metric: ArrayLike | None = None) -> tuple[Array, Array]:
+    """Distance and rotation angle between exact and fitted channel values.
+
+    Parameters
+    ----------
+    exact, fitted : array_like, shape (N, 7) or (N, 6)
+        Location x, y, z then the rotation channels (quaternion w, x, y, z or Euler angles, radians).
+    rotation : str
+        ``"QUATERNION"`` or an Euler order (``"XYZ"`` ...).
+    metric : array_like, shape (3, 3), optional
+        Maps a location difference to world space (the parent's linear part); identity by default.
+
+    Returns
+    -------
+    distance : ndarray, shape (N,)
+        Scene units.
+    angle : ndarray, shape (N,)
+        Degrees.
+    """
+    a, b = np.asarray(exact, np.float64), np.asarray(fitted, np.float64)
+    if a.ndim != 2 or a.shape != b.shape:
+        raise InvalidParameterError(f"`exact` and `fitted` must be (N, C) alike, got {a.shape} and {b.shape}.", "fitted")
+    _check_rotation(rotation, a.shape[1])
+    d = b[:, :3] - a[:, :3]
+    if metric is not None:
+        d = d @ np.asarray(metric, np.float64).T
+    return np.linalg.norm(d, axis=1), _angles(_quaternions(a[:, 3:], rotation), _quaternions(b[:, 3:], rotation))
+
+
+@dataclasses.dataclass(frozen=True)
+class KeyFit:
+    """Keys fitted within a tolerance; every channel shares the key times.
+
+    Attributes
+    ----------
+    times : ndarray, shape (K,)
+        Key times, frames (on the sample grid: sub-frames allowed).
+    values : ndarray, shape (K, C)
+        Channel values at the keys.
+    slopes : ndarray, shape (K, C)
+        Slopes at the keys, value units per frame (one slope a key: aligned handles).
+    max_distance, max_angle : float
+        The largest errors of the fitted curves at the samples, scene units and degrees.
+    """
+
+    times: Array
+    values: Array
+    slopes: Array
+    max_distance: float
+    max_angle: float
+
+    def handles(self) -> tuple[Array, Array]:
+        """Left and right handles of every key and channel, shape (K, C, 2) each: (time, value).
+
+        Each handle reaches a third of the way to the neighbouring key in time (the
+        Hermite form); the first key's left and the last key's right handle mirror
+        the other one.
+        """
+        gaps = np.diff(self.times) / 3.0
+        before = np.concatenate([gaps[:1], gaps]) if gaps.size else np.zeros(1)
+        after = np.concatenate([gaps, gaps[-1:]]) if gaps.size else np.zeros(1)
+        t = self.times[:, None]
+        left = np.stack(np.broadcast_arrays(t - before[:, None], self.values - self.slopes * before[:, None]), axis=-1)
+        right = np.stack(np.broadcast_arrays(t + after[:, None], self.values + self.slopes * after[:, None]), axis=-1)
+        return left, right
+
+    def evaluate(self, t: ArrayLike) -> Array:
+        """The fitted curves at times ``t`` (N,), shape (N, C): the Hermite segments (constant outside)."""
+        tt = np.clip(np.asarray(t, np.float64), self.times[0], self.times[-1])
+        if len(self.times) == 1:
+            return np.broadcast_to(self.values[0], (len(tt), self.values.shape[1])).copy()
+        seg = np.clip(np.searchsorted(self.times, tt, side="right") - 1, 0, len(self.times) - 2)
+        c = slice(None)
+        return hermite(tt[:, None], self.times[seg, None], self.times[seg + 1, None], self.values[seg, c],
+                       self.values[seg + 1, c], self.slopes[seg, c], self.slopes[seg + 1, c])
+
+
+def reduce_keys(
+    times: ArrayLike,
+    values: ArrayLike,
+    rotation: str,
+    tolerance: float,
+    angle_tolerance: float,
+    *,
+    metric: ArrayLike | None = None,
+    derivatives: ArrayLike | None = None,
+) -> KeyFit:
+    """The fewest shared keys (greedily) whose Hermite curves stay within the tolerances.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Evenly spaced sample times, frames (e.g. ``SUBFRAMES`` a frame), ``N >= 2``.
+    values : array_like, shape (N, 7) or (N, 6)
+        The exact channel values there: location x, y, z, then quaternion w, x, y, z or
+        Euler angles (radians).
+    rotation : str
+        ``"QUATERNION"`` or an Euler order.
+    tolerance : float
+        Largest distance from the exact positions at every sample, scene units (> 0).
+    angle_tolerance : float
+        Largest angle from the exact rotations at every sample, degrees (> 0).
+    metric : array_like, shape (3, 3), optional
+        Maps location differences to world space (a parent's scale); identity by default.
+    derivatives : array_like, shape (N, C), optional
+        Exact slopes per frame; by default finite differences of the samples (:func:`slopes`).
+
+    Returns
+    -------
+    KeyFit
+        Keys at sample times, the first and last samples among them.
+    """
+    t = np.asarray(times, np.float64)
+    v = np.asarray(values, np.float64)
+    if t.ndim != 1 or len(t) < 2 or v.ndim != 2 or len(v) != len(t):
+        raise InvalidParameterError(f"`times` (N,) and `values` (N, C) must agree with N >= 2, got {t.shape}, {v.shape}.",
+                                    "values")
+    _check_rotation(rotation, v.shape[1])
+    for name, value in (("key_tolerance", tolerance), ("angle_tolerance", angle_tolerance)):
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise InvalidParameterError(f"`{name}` must be a positive number, got {value!r}.", name)
+    spacing = float(t[1] - t[0])
+    m = slopes(v, spacing) if derivatives is None else np.asarray(derivatives, np.float64)
+    exact_q = _quaternions(v[:, 3:], rotation)
+    met = None if metric is None else np.asarray(metric, np.float64)
+    tol, atol = MARGIN * float(tolerance), MARGIN * float(angle_tolerance)
+
+    def fits(i: int, j: int) -> bool:
+        if j - i < 2:
+            return True
+        inner = slice(i + 1, j)
+        f = hermite(t[inner, None], t[i], t[j], v[i], v[j], m[i], m[j])
+        d = f[:, :3] - v[inner, :3]
+        if met is not None:
+            d = d @ met.T
+        if np.einsum("ij,ij->i", d, d).max() > tol * tol:
+            return False
+        return bool(_angles(exact_q[inner], _quaternions(f[:, 3:], rotation)).max() <= atol)
+
+    n = len(t)
+    keys = [0]
+    i = 0
+    reach = 2 * SUBFRAMES
+    while i < n - 1:
+        # Double the segment while it fits, then bisect between the last fit and the first miss.
+        good, step = i + 1, max(2, reach // 2)
+        bad = None
+        while True:
+            j = min(i + step, n - 1)
+            if fits(i, j):
+                good = j
+                if j == n - 1:
+                    break
+                step *= 2
+            else:
+                bad = j
+                break
+        if bad is not None:
+            while bad - good > 1:
+                mid = (good + bad) // 2
+                if fits(i, mid):
+                    good = mid
+                else:
+                    bad = mid
+        reach = good - i
+        keys.append(good)
+        i = good
+    idx = np.asarray(keys)
+    fit = KeyFit(t[idx], v[idx], m[idx], 0.0, 0.0)
+    distance, angle = motion_errors(v, fit.evaluate(t), rotation, met)
+    return dataclasses.replace(fit, max_distance=float(distance.max()), max_angle=float(angle.max()))
