@@ -23,6 +23,8 @@ TRANSFORM_GROUP = "Object Transforms"
 
 _INTERPOLATION = cast(bpy.types.EnumProperty, bpy.types.Keyframe.bl_rna.properties["interpolation"])
 _INTERPOLATION_VALUES = {key: item.value for key, item in _INTERPOLATION.enum_items.items()}
+_HANDLE = cast(bpy.types.EnumProperty, bpy.types.Keyframe.bl_rna.properties["handle_left_type"])
+_HANDLE_VALUES = {key: item.value for key, item in _HANDLE.enum_items.items()}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -232,6 +234,95 @@ def write_channels(
             if set_interp:
                 kp.foreach_set("interpolation", fresh_interp)
             fc.update()  # handles of the new keys
+
+
+@dataclasses.dataclass(frozen=True)
+class FittedChannel:
+    """One channel's fitted Bézier keys: values and both handles at the shared key times.
+
+    Attributes
+    ----------
+    data_path : str
+    index : int
+    values : ndarray, shape (K,)
+    left, right : ndarray, shape (K, 2)
+        Handles as (frame, value).
+    """
+
+    data_path: str
+    index: int
+    values: NDArray[np.float64]
+    left: NDArray[np.float64]
+    right: NDArray[np.float64]
+
+
+def write_fitted_channels(
+    obj: bpy.types.Object,
+    times: NDArray[np.float64],
+    channels: Sequence[FittedChannel],
+    start: float,
+    end: float,
+    free: Sequence[tuple[float, float]] = (),
+    group: str = TRANSFORM_GROUP,
+) -> None:
+    """Write fitted Bézier keys (sub-frame times allowed) with their handles, in bulk,
+    replacing keys within ``[start, end]``.
+
+    The handles are Aligned (one slope through each key, as an animator edits it) and
+    Blender keeps them; keys outside the range keep theirs (see :func:`write_channels`).
+
+    Parameters
+    ----------
+    times : ndarray, shape (K,)
+        Key times, frames, increasing, from ``start`` to ``end``.
+    """
+    n = len(times)
+    bezier = _INTERPOLATION_VALUES["BEZIER"]
+    aligned = _HANDLE_VALUES["ALIGNED"]
+    for ch in channels:
+        fc = compat.ensure_fcurve(obj, ch.data_path, ch.index, group)
+        remove_keys_in_range(fc, start, end)
+        kp = fc.keyframe_points
+        old = len(kp)
+        kp.add(n)
+        total = old + n
+        for name, new in (("co", np.column_stack([times, ch.values])), ("handle_left", ch.left),
+                          ("handle_right", ch.right)):
+            buf = np.empty(2 * total, dtype=np.float64)
+            if old:
+                kp.foreach_get(name, buf)
+            buf[2 * old:] = new.ravel()
+            kp.foreach_set(name, buf)
+        for name, value in (("interpolation", bezier), ("handle_left_type", aligned), ("handle_right_type", aligned)):
+            ints = np.empty(total, dtype=np.int32)
+            if old:
+                kp.foreach_get(name, ints)
+            ints[old:] = value
+            kp.foreach_set(name, ints)
+        update_keeping_handles(fc, start, end, free)
+
+
+def fcurve_arrays(obj: bpy.types.Object, data_path: str, index: int) -> tuple[NDArray[np.float64], ...]:
+    """A channel's keys as Blender holds them: ``co``, ``handle_left``, ``handle_right``
+    (each (K, 2)) and ``interpolation`` (K,) as identifiers' values."""
+    fc = compat.find_fcurve(obj, data_path, index)
+    if fc is None:
+        raise KeyError(f"{obj.name!r} has no F-Curve {data_path}[{index}]")
+    kp = fc.keyframe_points
+    n = len(kp)
+    out = []
+    for name in ("co", "handle_left", "handle_right"):
+        buf = np.empty(2 * n, dtype=np.float64)
+        kp.foreach_get(name, buf)
+        out.append(buf.reshape(n, 2))
+    interp = np.empty(n, dtype=np.int32)
+    kp.foreach_get("interpolation", interp)
+    out.append(interp.astype(np.float64))
+    return tuple(out)
+
+
+#: The value of each interpolation identifier in :func:`fcurve_arrays`.
+INTERPOLATION_VALUES = _INTERPOLATION_VALUES
 
 
 def remove_channels_in_range(obj: bpy.types.Object, paths: Sequence[tuple[str, int]], start: float, end: float) -> int:

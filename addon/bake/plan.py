@@ -132,6 +132,11 @@ class ObjectPlan:
         Blender's interpolation of the keys written.
     step : int
         A key every ``step`` frames (and on the last).
+    key_tolerance : float or None
+        Write the fewest keys within this distance of the exact motion (scene units);
+        ``None``: a key per frame (or per ``step``).
+    angle_tolerance : float
+        With ``key_tolerance``: the angle the keys' rotation stays within, degrees.
     replace : bool
         Replace the user's keys in the baked channels and range.
     adopted : str or None
@@ -159,6 +164,8 @@ class ObjectPlan:
     step: int
     replace: bool
     adopted: str | None = None
+    key_tolerance: float | None = None
+    angle_tolerance: float = 0.05
     join: str = "keep"
     blend_frames: int = 12
     place: Place = Place()
@@ -299,6 +306,8 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         quaternion=opts.rotation == "quaternion",
         interpolation="LINEAR" if opts.interpolation == "linear" else "BEZIER",
         step=opts.step,
+        key_tolerance=opts.key_tolerance,
+        angle_tolerance=opts.angle_tolerance,
         replace=bool(opts.replace),
         adopted=adopted,
         join=opts.join,

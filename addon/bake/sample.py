@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from ...core.errors import InvalidParameterError, PathglideError
 from ...core.messages import Message
+from ...core.motion.reduction import SUBFRAMES
 from ...core.motion.sampling import Motion, sample
 from ...core.orientation import OrientationInputs
 from ...core.rotations.frames import parse_axis
@@ -32,6 +33,26 @@ from .joins import Joined, join
 from .keyframes import Channel
 from .plan import AlongCurve, Fixed, FromObject, Input, ObjectPlan, OnSurface
 from .segments import SegmentPlan, plan_segments
+
+
+@dataclasses.dataclass(frozen=True)
+class Between:
+    """The exact channel values between frames, where they can be sampled there.
+
+    Attributes
+    ----------
+    times : ndarray, shape (N,)
+        Sample times, frames: every ``1 / SUBFRAMES`` of a frame for a bake with a key
+        tolerance, else the half frames.
+    values : ndarray, shape (N, C)
+        The channels' exact values there (the channels of :class:`Sampled`, in order).
+    metric : ndarray, shape (3, 3)
+        Takes a location difference to world space (the parent's linear part).
+    """
+
+    times: NDArray[np.float64]
+    values: NDArray[np.float64]
+    metric: NDArray[np.float64]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,6 +73,9 @@ class Sampled:
         What the bake does to the object's other segments (replaces, trims, joins).
     joined : Joined
         How it meets the segment before it (a blend's frames and largest shift).
+    between : Between or None
+        The exact motion between frames; ``None`` where it is known only at frames
+        (``not_between`` says why).
     """
 
     plan: ObjectPlan
@@ -60,6 +84,8 @@ class Sampled:
     rotation_mode: RotationMode
     segments: SegmentPlan
     joined: Joined
+    between: Between | None = None
+    not_between: str = ""
 
     @property
     def paths(self) -> list[tuple[str, int]]:
@@ -166,7 +192,16 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
             f"`cycle` makes the loop seamless, but the blend changes its first {joined.blended} frame(s): the frame "
             "after the last no longer meets the first exactly."
         )])
-    s = Sampled(p, motion, joined.channels, mode, segments, joined)
+    between, why_not = _between(p, placement, inputs, motions, mode, joined)
+    if p.key_tolerance is not None:
+        if between is None:
+            raise InvalidParameterError(
+                f"`key_tolerance` fits keys to the exact motion between frames, and {p.label}'s is known only at "
+                f"frames: {why_not}. Bake it with a key per frame (no `key_tolerance`), or with `step`.",
+                "key_tolerance",
+            )
+        _check_tolerance(p, motion)
+    s = Sampled(p, motion, joined.channels, mode, segments, joined, between, why_not)
     if p.bone is None:
         # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
         p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
@@ -185,6 +220,53 @@ def _motion(p: ObjectPlan, placement: Placement, inputs: OrientationInputs, moti
         motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs,
                               path_motion=placement.path_motion)
     return motions[key]
+
+
+def _between(
+    p: ObjectPlan, placement: Placement, inputs: OrientationInputs, motions: _MotionCache, mode: RotationMode,
+    joined: Joined,
+) -> tuple[Between | None, str]:
+    """The exact channels between frames (sub-frames with a key tolerance, else half frames), or why not.
+
+    The motion is sampled again at those times; that needs every input at those
+    times, which a still parent, path and inputs give (moving ones are read at frames).
+    """
+    if p.bone is not None:
+        return None, "a bone's parents are read at frames"
+    if placement.path_motion is not None:
+        return None, "its path moves, and is read at frames"
+    if placement.parent_space.ndim != 2:
+        return None, "its parent moves, and is read at frames"
+    if joined.blended:
+        return None, "a blended join is worked out at frames"
+    if isinstance(p.up, OnSurface) or any(
+        isinstance(v, np.ndarray) and v.ndim >= 2 for v in (inputs.look_at, inputs.up, inputs.up_points)
+    ):
+        return None, "its target or up reference moves, and is read at frames"
+    frames = p.spec.frames
+    if p.key_tolerance is not None:
+        at = np.linspace(frames[0], frames[-1], (len(frames) - 1) * SUBFRAMES + 1)
+    else:
+        at = frames[:-1] + 0.5
+    key = (id(p.source), p.spec, _inputs_key(inputs), at.size)
+    if key not in motions:
+        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
+    dense, _ = to_channels(p.obj, motions[key], placement.parent_space, mode)
+    values = np.column_stack([c.values for c in dense])
+    return Between(at, values, placement.parent_space[:3, :3]), ""
+
+
+def _check_tolerance(p: ObjectPlan, motion: Motion) -> None:
+    """Refuse a key tolerance as large as the motion itself (a handful of keys, nothing left of it)."""
+    tol = p.key_tolerance
+    assert tol is not None
+    extent = float(np.linalg.norm(motion.positions - motion.positions.mean(axis=0), axis=1).max())
+    if tol >= 0.5 * extent:
+        raise InvalidParameterError(
+            f"A `key_tolerance` of {tol:g} is as large as the motion of {p.label} itself (it stays within {extent:.4g} "
+            f"of one point): the keys would not follow it. Choose a tolerance well below {0.5 * extent:.4g}.",
+            "key_tolerance",
+        )
 
 
 #: An object farther from the surface it rides than this fraction of the surface's size is warned of.

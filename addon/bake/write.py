@@ -16,6 +16,7 @@ import numpy as np
 
 from ...core.messages import Message
 from ...core.motion.keying import errors_between_keys, key_indices
+from ...core.motion.reduction import SUBFRAMES, KeyFit, evaluate_bezier, motion_errors, reduce_keys
 from ...core.paths.conversion import to_cubic_bezier
 from ...core.rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from .. import compat
@@ -64,19 +65,110 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         bone.pose_bone.rotation_mode = s.rotation_mode
     else:
         obj.rotation_mode = s.rotation_mode
-    keyed = key_indices(len(s.motion.frames), p.step)
-    channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
     # A blended join is smooth through the earlier segment's last key too: it takes the
     # automatic handles its new neighbour gives it.  Otherwise every key outside the
     # range keeps its handles (the segments meet as they were baked).
     free = s.segments.kept_ranges() if s.joined.blended else []
     # Bone keys go into a group named after the bone, as Blender groups them.
     group = bone.name if bone is not None else keyframes.TRANSFORM_GROUP
-    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free, group)
+    fit = _fit(s) if p.key_tolerance is not None else None
+    if fit is not None:
+        keyframes.write_fitted_channels(
+            obj, fit.times, _fitted_channels(s, fit), float(p.spec.frame_start), float(p.spec.frame_end), free, group
+        )
+        count = len(fit.times)
+    else:
+        keyed = key_indices(len(s.motion.frames), p.step)
+        channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
+        keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free, group)
+        count = len(keyed)
     store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
-    _report(s, len(keyed))
-    if len(keyed) < len(s.motion.frames):
+    _report(s, count)
+    if fit is not None:
+        _report_tolerance(s, count)
+    elif count < len(s.motion.frames):
         _report_error_between_keys(s)
+    _report_half_frames(s)
+
+
+def _fit(s: Sampled) -> KeyFit:
+    """The fewest keys within the plan's tolerances of the exact motion between frames."""
+    p, between = s.plan, s.between
+    assert between is not None and p.key_tolerance is not None  # the sample phase saw to it
+    return reduce_keys(between.times, between.values, s.rotation_mode, p.key_tolerance, p.angle_tolerance,
+                       metric=between.metric)
+
+
+def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:
+    left, right = fit.handles()
+    return [
+        keyframes.FittedChannel(c.data_path, c.index, fit.values[:, j], left[:, j], right[:, j])
+        for j, c in enumerate(s.channels)
+    ]
+
+
+def _evaluated(s: Sampled, times: np.ndarray) -> np.ndarray:
+    """What Blender's F-Curves of the channels give at ``times`` (N,), shape (N, C): its
+    keys and handles as it holds them (float32, automatic handles computed), evaluated
+    as it evaluates them."""
+    out = np.empty((len(times), len(s.channels)), dtype=np.float64)
+    for j, c in enumerate(s.channels):
+        co, left, right, interp = keyframes.fcurve_arrays(s.plan.obj, c.data_path, c.index)
+        if s.plan.interpolation == "LINEAR" and s.plan.key_tolerance is None:
+            out[:, j] = np.interp(times, co[:, 0], co[:, 1])
+        else:
+            out[:, j] = evaluate_bezier(co, left, right, times)
+    return out
+
+
+def _errors(s: Sampled, times: np.ndarray, exact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    between = s.between
+    metric = between.metric if between is not None else None
+    return motion_errors(exact, _evaluated(s, times), s.rotation_mode, metric)
+
+
+def _report_half_frames(s: Sampled) -> None:
+    """The worst error of Blender's curves at the half frames (where motion blur samples)."""
+    report, between = s.plan.report, s.between
+    if between is None:
+        report.add_messages([Message.info(
+            f"The motion between frames is not measured: {s.not_between}; the keys are exact at frames."
+        )])
+        return
+    half = np.abs(np.mod(between.times, 1.0) - 0.5) < 1e-9
+    distance, angle = _errors(s, between.times[half], between.values[half])
+    d, a = float(distance.max(initial=0.0)), float(angle.max(initial=0.0))
+    report.max_half_frame_error, report.max_half_frame_angle_error = d, a
+    if s.plan.key_tolerance is None:
+        report.add_messages([Message.info(
+            f"At half frames Blender's curves between the keys are within {d:.3g} of the exact motion and {a:.3g}° "
+            "of its rotation (`key_tolerance` bounds both)."
+        )])
+
+
+def _report_tolerance(s: Sampled, count: int) -> None:
+    """The errors the fitted keys achieve, as Blender evaluates them, at every sample."""
+    p, between = s.plan, s.between
+    assert between is not None
+    frames = s.motion.frames
+    exact_frames = np.column_stack([c.values for c in s.channels])
+    d_frames, a_frames = _errors(s, frames, exact_frames)
+    d_all, a_all = _errors(s, between.times, between.values)
+    report = p.report
+    report.key_tolerance, report.angle_tolerance = p.key_tolerance, p.angle_tolerance
+    report.max_error_between_keys = max(float(d_all.max()), float(d_frames.max()))
+    report.max_angle_error_between_keys = max(float(a_all.max()), float(a_frames.max()))
+    report.add_messages([Message.info(
+        f"{count} keys a channel instead of {len(frames)}: Blender's curves stay within "
+        f"{report.max_error_between_keys:.3g} of the exact motion (tolerance {p.key_tolerance:g}) and "
+        f"{report.max_angle_error_between_keys:.3g}° of its rotation (tolerance {p.angle_tolerance:g}°) at every frame, "
+        f"half frame and {SUBFRAMES}th of a frame."
+    )])
+    if report.max_error_between_keys > p.key_tolerance or report.max_angle_error_between_keys > p.angle_tolerance:
+        report.add_messages([Message.warning(
+            "The keys as Blender stores them (float32) go past the tolerance; the exact motion is too fine for it: "
+            "choose a larger `key_tolerance` or `angle_tolerance`."
+        )])
 
 
 def _remember_static(obj: bpy.types.Object) -> None:

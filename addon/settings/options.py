@@ -56,6 +56,7 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
         **orientation_values(settings),
         forward_axis=FROM_IDENT["axis"][settings.forward_axis],
         up_axis=FROM_IDENT["axis"][settings.up_axis],
+        key_tolerance=_float32(settings.key_tolerance) if settings.use_key_tolerance else None,
         **generated,
     )
 
@@ -123,6 +124,9 @@ def store_options(
     apply_orientation(settings, options, target)
     settings.forward_axis = TO_IDENT["axis"][options.forward_axis]
     settings.up_axis = TO_IDENT["axis"][options.up_axis]
+    settings.use_key_tolerance = options.key_tolerance is not None
+    if options.key_tolerance is not None:
+        settings.key_tolerance = options.key_tolerance
 
 
 def show_options(obj: bpy.types.Object, options: BakeOptions) -> None:

@@ -433,6 +433,16 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     rotation: panel_property("rotation", items=ROTATION_ITEMS)
     interpolation: panel_property("interpolation", items=INTERPOLATION_ITEMS)
     step: panel_property("step")
+    use_key_tolerance: BoolProperty(
+        name="Keys Within Tolerance", default=False,
+        description="Instead of a key per frame, the fewest Bézier keys within Key Tolerance of the exact motion "
+        "(and Angle Tolerance of its rotation) at every frame and sub-frame",
+    )
+    key_tolerance: FloatProperty(
+        name="Key Tolerance", default=1e-3, min=1e-9, precision=6, unit="LENGTH",
+        description=tooltip(OPTIONS["key_tolerance"]),
+    )
+    angle_tolerance: panel_property("angle_tolerance")
     spacing: panel_property("spacing")
     stagger: panel_property("stagger")
     offset: panel_property("offset")

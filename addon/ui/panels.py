@@ -219,6 +219,10 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         layout.prop(settings, "rotation")
         layout.prop(settings, "interpolation")
         layout.prop(settings, "step")
+        layout.prop(settings, "use_key_tolerance")
+        if settings.use_key_tolerance:
+            layout.prop(settings, "key_tolerance")
+            layout.prop(settings, "angle_tolerance")
         layout.prop(settings, "turn_warning")
         layout.prop(settings, "replace")
         layout.prop(settings, "join")

@@ -236,6 +236,17 @@ class BakeOptions:
         "error of the motion between keys", "keys", unit="frames", metavar="N", panel="step", label="Key Every", place="Bake",
         generated=True,
     )
+    key_tolerance: float | None = option(
+        None, Number(True, "a positive distance"), "instead of a key per frame, the fewest Bézier keys (handles "
+        "fitted, keys between frames allowed) whose curves stay within this distance of the exact motion at every "
+        "frame, half frame and eighth of a frame; the report gives the keys and the errors achieved (default: a key "
+        "per frame)", "keys", unit="scene units", metavar="D", panel="key_tolerance", label="Key Tolerance", place="Bake",
+    )
+    angle_tolerance: float = option(
+        0.05, Number(True, "a positive angle below 90 degrees", minimum=0.0), "with key_tolerance: the keys' "
+        "rotation stays within this angle of the exact one", "keys", unit="degrees", metavar="A",
+        panel="angle_tolerance", label="Angle Tolerance", place="Bake", generated=True,
+    )
     replace: bool = option(
         False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "
         "stops and says which keys are in the way)", "keys", panel="replace", label="Replace Keys", place="Bake", generated=True,
@@ -260,6 +271,29 @@ class BakeOptions:
         self._check_frames()
         effective_timing(self.timing, self.timing_keys, self.velocity_keys)  # keys checked here
         self._check_orientation()
+        self._check_keys()
+
+    def _check_keys(self) -> None:
+        if self.angle_tolerance >= 90:
+            raise InvalidParameterError(
+                f"`angle_tolerance` must be a positive angle below 90 degrees, got {self.angle_tolerance!r}.",
+                "angle_tolerance",
+            )
+        if self.key_tolerance is None:
+            return
+        if self.step != 1:
+            raise InvalidParameterError(
+                "Give a key every `step` frames or keys within `key_tolerance`, not both.", "key_tolerance"
+            )
+        if self.interpolation != "bezier":
+            raise InvalidParameterError(
+                "`key_tolerance` writes Bézier keys with fitted handles: drop `interpolation` linear.", "key_tolerance"
+            )
+        if self.join == "blend":
+            raise InvalidParameterError(
+                "`join` blend changes the first frames after the keys are fitted; bake with `join` keep, or without "
+                "`key_tolerance`.", "key_tolerance"
+            )
 
     # ------------------------------------------------------------------ rules between options
     def _check_adopt(self) -> None:

@@ -76,6 +76,15 @@ class ObjectReport(_ReadsAsItsJson):
         without keys (scene units of the object's own space; 0 with a key per frame).
     max_angle_error_between_keys : float or None
         Largest angle between the keyed rotation and the exact one there, degrees.
+        With a key tolerance both are the largest errors of Blender's curves at every
+        frame, half frame and eighth of a frame.
+    key_tolerance, angle_tolerance : float or None
+        The tolerances the keys were fitted within (scene units, degrees); ``None``
+        without ``key_tolerance``.
+    max_half_frame_error, max_half_frame_angle_error : float or None
+        How far Blender's curves between the keys are from the exact motion at the
+        half frames (where motion blur samples), scene units and degrees; ``None``
+        where the motion is known only at frames (a moving parent, path or target).
     path_length : float or None
         Length of the followed path, scene units.
     max_speed_deviation : float or None
@@ -127,6 +136,10 @@ class ObjectReport(_ReadsAsItsJson):
     keys_written: int = 0
     max_error_between_keys: float | None = None
     max_angle_error_between_keys: float | None = None
+    key_tolerance: float | None = None
+    angle_tolerance: float | None = None
+    max_half_frame_error: float | None = None
+    max_half_frame_angle_error: float | None = None
     path_length: float | None = None
     max_speed_deviation: float | None = None
     timing: str | None = None
