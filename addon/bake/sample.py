@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ...core.errors import InvalidParameterError, PathglideError
 from ...core.messages import Message
-from ...core.motion.reduction import SUBFRAMES
+from ...core.motion.reduction import SUBFRAMES, KeyFit, reduce_keys
 from ...core.motion.sampling import Motion, sample
 from ...core.orientation import OrientationInputs
 from ...core.rotations.frames import parse_axis
@@ -76,6 +76,8 @@ class Sampled:
     between : Between or None
         The exact motion between frames; ``None`` where it is known only at frames
         (``not_between`` says why).
+    fit : KeyFit or None
+        With a key tolerance: the keys fitted to ``between``.
     """
 
     plan: ObjectPlan
@@ -86,6 +88,7 @@ class Sampled:
     joined: Joined
     between: Between | None = None
     not_between: str = ""
+    fit: KeyFit | None = None
 
     @property
     def paths(self) -> list[tuple[str, int]]:
@@ -107,9 +110,10 @@ def sample_all(plans: Sequence[ObjectPlan], scene: bpy.types.Scene) -> list[Samp
     done: dict[Key, Sampled] = {}
     baked = _Baked(in_batch, done)
     motions: _MotionCache = {}
+    fits: _FitCache = {}
     for p in order_by_targets([p for p in plans if p.key in placements]):
         try:
-            done[p.key] = _sample_one(p, placements[p.key], baked, motions)
+            done[p.key] = _sample_one(p, placements[p.key], baked, motions, fits)
         except PathglideError as exc:
             p.target.fail(str(exc))
     return [done[p.key] for p in plans if p.key in done]
@@ -160,7 +164,7 @@ class _Baked:
     done: Mapping[Key, Sampled]
 
 
-def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _MotionCache) -> Sampled:
+def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _MotionCache, fits: _FitCache) -> Sampled:
     """Sample one plan, convert it to channels and check the keys it would write."""
     inputs = _inputs(p, placement, baked)
     if isinstance(p.up, OnSurface):
@@ -201,7 +205,10 @@ def _sample_one(p: ObjectPlan, placement: Placement, baked: _Baked, motions: _Mo
                 "key_tolerance",
             )
         _check_tolerance(p, motion)
-    s = Sampled(p, motion, joined.channels, mode, segments, joined, between, why_not)
+        fit = _fit(p, between, mode, fits)
+    else:
+        fit = None
+    s = Sampled(p, motion, joined.channels, mode, segments, joined, between, why_not, fit)
     if p.bone is None:
         # Keys on the rotation channels not baked stay, but stop acting once the mode changes.
         p.report.add_messages(rotation_keys_left(obj, {c.data_path for c in channels}, mode))
@@ -254,6 +261,21 @@ def _between(
     dense, _ = to_channels(p.obj, motions[key], placement.parent_space, mode)
     values = np.column_stack([c.values for c in dense])
     return Between(at, values, placement.parent_space[:3, :3]), ""
+
+
+#: Key fits by (channel values, rotation mode, tolerances): objects with the same motion share one.
+_FitCache = dict[tuple[object, ...], KeyFit]
+
+
+def _fit(p: ObjectPlan, between: Between, mode: RotationMode, fits: _FitCache) -> KeyFit:
+    """The fewest keys within the plan's tolerances of the exact motion between frames."""
+    assert p.key_tolerance is not None
+    key = (between.values.tobytes(), between.times[0], between.metric.tobytes(), mode, p.key_tolerance,
+           p.angle_tolerance)
+    if key not in fits:
+        fits[key] = reduce_keys(between.times, between.values, mode, p.key_tolerance, p.angle_tolerance,
+                                metric=between.metric)
+    return fits[key]
 
 
 def _check_tolerance(p: ObjectPlan, motion: Motion) -> None:

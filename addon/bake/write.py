@@ -16,7 +16,7 @@ import numpy as np
 
 from ...core.messages import Message
 from ...core.motion.keying import errors_between_keys, key_indices
-from ...core.motion.reduction import SUBFRAMES, KeyFit, evaluate_bezier, motion_errors, reduce_keys
+from ...core.motion.reduction import SUBFRAMES, KeyFit, evaluate_bezier, motion_errors
 from ...core.paths.conversion import to_cubic_bezier
 from ...core.rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from .. import compat
@@ -71,7 +71,7 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     free = s.segments.kept_ranges() if s.joined.blended else []
     # Bone keys go into a group named after the bone, as Blender groups them.
     group = bone.name if bone is not None else keyframes.TRANSFORM_GROUP
-    fit = _fit(s) if p.key_tolerance is not None else None
+    fit = s.fit
     if fit is not None:
         keyframes.write_fitted_channels(
             obj, fit.times, _fitted_channels(s, fit), float(p.spec.frame_start), float(p.spec.frame_end), free, group
@@ -89,14 +89,6 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
     elif count < len(s.motion.frames):
         _report_error_between_keys(s)
     _report_half_frames(s)
-
-
-def _fit(s: Sampled) -> KeyFit:
-    """The fewest keys within the plan's tolerances of the exact motion between frames."""
-    p, between = s.plan, s.between
-    assert between is not None and p.key_tolerance is not None  # the sample phase saw to it
-    return reduce_keys(between.times, between.values, s.rotation_mode, p.key_tolerance, p.angle_tolerance,
-                       metric=between.metric)
 
 
 def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:
@@ -148,8 +140,8 @@ def _report_half_frames(s: Sampled) -> None:
 
 def _report_tolerance(s: Sampled, count: int) -> None:
     """The errors the fitted keys achieve, as Blender evaluates them, at every sample."""
-    p, between = s.plan, s.between
-    assert between is not None
+    p, between, tolerance = s.plan, s.between, s.plan.key_tolerance
+    assert between is not None and tolerance is not None
     frames = s.motion.frames
     exact_frames = np.column_stack([c.values for c in s.channels])
     d_frames, a_frames = _errors(s, frames, exact_frames)
@@ -160,11 +152,11 @@ def _report_tolerance(s: Sampled, count: int) -> None:
     report.max_angle_error_between_keys = max(float(a_all.max()), float(a_frames.max()))
     report.add_messages([Message.info(
         f"{count} keys a channel instead of {len(frames)}: Blender's curves stay within "
-        f"{report.max_error_between_keys:.3g} of the exact motion (tolerance {p.key_tolerance:g}) and "
+        f"{report.max_error_between_keys:.3g} of the exact motion (tolerance {tolerance:g}) and "
         f"{report.max_angle_error_between_keys:.3g}° of its rotation (tolerance {p.angle_tolerance:g}°) at every frame, "
         f"half frame and {SUBFRAMES}th of a frame."
     )])
-    if report.max_error_between_keys > p.key_tolerance or report.max_angle_error_between_keys > p.angle_tolerance:
+    if report.max_error_between_keys > tolerance or report.max_angle_error_between_keys > p.angle_tolerance:
         report.add_messages([Message.warning(
             "The keys as Blender stores them (float32) go past the tolerance; the exact motion is too fine for it: "
             "choose a larger `key_tolerance` or `angle_tolerance`."

@@ -315,10 +315,10 @@ def sample(
     space: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
     if path_motion is not None:
         space = rigid_motion(path_motion, "path_motion")
-        wanted = len(spec.frames) if at is None else np.size(at)
-        if len(space[0]) != wanted:
+        count = len(spec.frames) if at is None else int(np.size(at))
+        if len(space[0]) != count:
             raise InvalidParameterError(
-                f"`path_motion` has {len(space[0])} transforms; the spec has {wanted} frames, one each.",
+                f"`path_motion` has {len(space[0])} transforms; the spec has {count} frames, one each.",
                 "path_motion",
             )
     closed = path.cyclic

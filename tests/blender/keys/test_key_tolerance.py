@@ -41,8 +41,9 @@ class Exact:
         return pos, tan / np.linalg.norm(tan, axis=1, keepdims=True)
 
 
-def frame_up(forward: np.ndarray, up: np.ndarray = np.array([0.0, 0.0, 1.0])) -> np.ndarray:
-    """Up made orthogonal to forward (N, 3)."""
+def frame_up(forward: np.ndarray) -> np.ndarray:
+    """World +Z made orthogonal to forward (N, 3)."""
+    up = np.array([0.0, 0.0, 1.0])
     u = up - np.einsum("ij,j->i", forward, up)[:, None] * forward
     return u / np.linalg.norm(u, axis=1, keepdims=True)
 
