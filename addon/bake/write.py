@@ -120,22 +120,15 @@ def _errors(s: Sampled, times: np.ndarray, exact: np.ndarray) -> tuple[np.ndarra
 
 
 def _report_half_frames(s: Sampled) -> None:
-    """The worst error of Blender's curves at the half frames (where motion blur samples)."""
+    """The worst error of Blender's curves at the half frames (where motion blur samples),
+    in the report's figures; left ``None`` where the motion is known only at frames."""
     report, between = s.plan.report, s.between
     if between is None:
-        report.add_messages([Message.info(
-            f"The motion between frames is not measured: {s.not_between}; the keys are exact at frames."
-        )])
         return
     half = np.abs(np.mod(between.times, 1.0) - 0.5) < 1e-9
     distance, angle = _errors(s, between.times[half], between.values[half])
-    d, a = float(distance.max(initial=0.0)), float(angle.max(initial=0.0))
-    report.max_half_frame_error, report.max_half_frame_angle_error = d, a
-    if s.plan.key_tolerance is None:
-        report.add_messages([Message.info(
-            f"At half frames Blender's curves between the keys are within {d:.3g} of the exact motion and {a:.3g}° "
-            "of its rotation (`key_tolerance` bounds both)."
-        )])
+    report.max_half_frame_error = float(distance.max(initial=0.0))
+    report.max_half_frame_angle_error = float(angle.max(initial=0.0))
 
 
 def _report_tolerance(s: Sampled, count: int) -> None:

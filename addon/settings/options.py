@@ -57,6 +57,7 @@ def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
         forward_axis=FROM_IDENT["axis"][settings.forward_axis],
         up_axis=FROM_IDENT["axis"][settings.up_axis],
         key_tolerance=_float32(settings.key_tolerance) if settings.use_key_tolerance else None,
+        angle_tolerance=_float32(settings.angle_tolerance),
         **generated,
     )
 
@@ -125,6 +126,7 @@ def store_options(
     settings.forward_axis = TO_IDENT["axis"][options.forward_axis]
     settings.up_axis = TO_IDENT["axis"][options.up_axis]
     settings.use_key_tolerance = options.key_tolerance is not None
+    settings.angle_tolerance = options.angle_tolerance
     if options.key_tolerance is not None:
         settings.key_tolerance = options.key_tolerance
 

@@ -442,7 +442,10 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
         name="Key Tolerance", default=1e-3, min=1e-9, precision=6, unit="LENGTH",
         description=tooltip(OPTIONS["key_tolerance"]),
     )
-    angle_tolerance: panel_property("angle_tolerance")
+    angle_tolerance: FloatProperty(
+        name="Angle Tolerance", default=0.05, min=1e-6, max=89.9, precision=4,
+        description=tooltip(OPTIONS["angle_tolerance"]),
+    )
     spacing: panel_property("spacing")
     stagger: panel_property("stagger")
     offset: panel_property("offset")

@@ -245,7 +245,7 @@ class BakeOptions:
     angle_tolerance: float = option(
         0.05, Number(True, "a positive angle below 90 degrees", minimum=0.0), "with key_tolerance: the keys' "
         "rotation stays within this angle of the exact one", "keys", unit="degrees", metavar="A",
-        panel="angle_tolerance", label="Angle Tolerance", place="Bake", generated=True,
+        panel="angle_tolerance", label="Angle Tolerance", place="Bake",
     )
     replace: bool = option(
         False, Switch(), "overwrite keys you made on the baked channels within the frame range (otherwise the bake "

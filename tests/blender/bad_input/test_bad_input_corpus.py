@@ -1385,6 +1385,72 @@ _spec_case("forward_axis_without_sign", _BAKE + 'forward_axis = "Y"\n', "", outc
 _spec_case("speed_so_small_the_duration_overflows", _BAKE + "speed = 5e-324\n", r"(speed|frame range)", code=1)
 
 
+# ============================================================================ keys within a tolerance
+@case(REJECT, r"`key_tolerance` must be a positive distance, got 0")
+def key_tolerance_zero(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=0))
+
+
+@case(REJECT, r"`key_tolerance` must be a positive distance, got -0\.001")
+def key_tolerance_negative(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=-1e-3))
+
+
+@case(REJECT, r"`key_tolerance` must be a positive distance, got nan")
+def key_tolerance_nan(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=NAN))
+
+
+@case(REJECT, r"`key_tolerance` must be a positive distance, got inf")
+def key_tolerance_infinite(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=INF))
+
+
+@case(REJECT, r"A `key_tolerance` of 1000 is as large as the motion of 'Drone' itself \(it stays within 7\.\d+ of one "
+              r"point\).*well below 3\.\d+")
+def key_tolerance_as_large_as_the_motion(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=1e3))
+
+
+@case(REJECT, r"`angle_tolerance` must be a positive angle below 90 degrees, got 90")
+def key_tolerance_angle_of_a_quarter_turn(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=1e-3, angle_tolerance=90))
+
+
+@case(REJECT, r"`angle_tolerance` must be a positive angle below 90 degrees, got nan")
+def key_tolerance_angle_nan(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=1e-3, angle_tolerance=NAN))
+
+
+@case(REJECT, r"Give a key every `step` frames or keys within `key_tolerance`, not both")
+def key_tolerance_with_a_step(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=1e-3, step=5))
+
+
+@case(REJECT, r"`key_tolerance` writes Bézier keys with fitted handles: drop `interpolation` linear")
+def key_tolerance_with_linear_keys(tmp):
+    return Run(later(pathglide.bake, drone(), s_curve(), frames=(1, 50), key_tolerance=1e-3, interpolation="linear"))
+
+
+@case(REJECT, r"`key_tolerance` fits keys to the exact motion between frames, and 'Drone''s is known only at frames: "
+              r"its parent moves")
+def key_tolerance_with_a_moving_parent(tmp):
+    parent = drone("Parent")
+    _keyed_transform(parent, [(1, (0, 0, 0), (0, 0, 0)), (50, (0, 0, 3), (0, 0, 0))])
+    obj = drone()
+    obj.parent = parent
+    return Run(later(pathglide.bake, obj, s_curve(), frames=(1, 50), key_tolerance=1e-3))
+
+
+_cli_flag_case("key_tolerance_negative", ["--key-tolerance", "-1"], r"--key-tolerance must be a positive distance, got -1")
+_cli_flag_case("key_tolerance_not_a_number", ["--key-tolerance", "fine"],
+               r"--key-tolerance must be a positive distance, got 'fine'")
+_cli_flag_case("angle_tolerance_zero", ["--key-tolerance", "1e-3", "--angle-tolerance", "0"],
+               r"--angle-tolerance must be a positive angle below 90 degrees, got 0")
+_spec_case("key_tolerance_as_text", _BAKE + 'key_tolerance = "fine"\n',
+           r"shot\.toml, \[\[bake\]\] 1: `key_tolerance` must be a positive distance, got 'fine'")
+
+
 # ============================================================================ moving and deforming paths
 def _keyed_transform(obj, rows):
     obj.rotation_mode = "XYZ"

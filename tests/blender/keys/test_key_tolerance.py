@@ -168,7 +168,16 @@ def test_per_frame_bake_reports_its_half_frame_error_as_blender_evaluates_it():
     assert entry["max_half_frame_error"] == pytest.approx(distance.max(), rel=1e-3, abs=2e-6)
     forward = world[:, :3, 1] / np.linalg.norm(world[:, :3, 1], axis=1, keepdims=True)
     assert entry["max_half_frame_angle_error"] >= axis_angle_deg(forward, tan).max() - 1e-3
-    assert any("At half frames" in m for m in entry["info"])
+    # Where the motion is known only at frames (a moving parent), it is not measured.
+    parent = scenes.empty("Parent")
+    parent.location = (0.0, 0.0, 0.0)
+    parent.keyframe_insert("location", frame=1)
+    parent.location = (0.0, 0.0, 5.0)
+    parent.keyframe_insert("location", frame=250)
+    child = scenes.empty("Child")
+    child.parent = parent
+    moving = bake(child, orientation="tangent")
+    assert moving["max_half_frame_error"] is None and moving["max_half_frame_angle_error"] is None
 
 
 def test_clear_bake_after_a_tolerance_bake_restores_exactly_and_rebake_works():
