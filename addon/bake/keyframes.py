@@ -247,6 +247,8 @@ class FittedChannel:
     values : ndarray, shape (K,)
     left, right : ndarray, shape (K, 2)
         Handles as (frame, value).
+    corner : ndarray of bool, shape (K,)
+        Keys whose two handles have slopes of their own (Free handles; the others are Aligned).
     """
 
     data_path: str
@@ -254,6 +256,7 @@ class FittedChannel:
     values: NDArray[np.float64]
     left: NDArray[np.float64]
     right: NDArray[np.float64]
+    corner: NDArray[np.bool_]
 
 
 def write_fitted_channels(
@@ -268,8 +271,8 @@ def write_fitted_channels(
     """Write fitted Bézier keys (sub-frame times allowed) with their handles, in bulk,
     replacing keys within ``[start, end]``.
 
-    The handles are Aligned (one slope through each key, as an animator edits it) and
-    Blender keeps them; keys outside the range keep theirs (see :func:`write_channels`).
+    The handles are Aligned (one slope through each key, as an animator edits it), Free
+    at corners of the motion; keys outside the range keep theirs (see :func:`write_channels`).
 
     Parameters
     ----------
@@ -278,7 +281,7 @@ def write_fitted_channels(
     """
     n = len(times)
     bezier = _INTERPOLATION_VALUES["BEZIER"]
-    aligned = _HANDLE_VALUES["ALIGNED"]
+    aligned, free_type = _HANDLE_VALUES["ALIGNED"], _HANDLE_VALUES["FREE"]
     for ch in channels:
         fc = compat.ensure_fcurve(obj, ch.data_path, ch.index, group)
         remove_keys_in_range(fc, start, end)
@@ -293,13 +296,24 @@ def write_fitted_channels(
                 kp.foreach_get(name, buf)
             buf[2 * old:] = new.ravel()
             kp.foreach_set(name, buf)
-        for name, value in (("interpolation", bezier), ("handle_left_type", aligned), ("handle_right_type", aligned)):
+        types = np.where(ch.corner, free_type, aligned)
+        for name, value in (("interpolation", bezier), ("handle_left_type", types), ("handle_right_type", types)):
             ints = np.empty(total, dtype=np.int32)
             if old:
                 kp.foreach_get(name, ints)
             ints[old:] = value
             kp.foreach_set(name, ints)
         update_keeping_handles(fc, start, end, free)
+        # ``update`` aligns each key's handles anew, one to the other's direction: from a
+        # handle a few hundredths of a frame long (a sub-frame key), stored in float32,
+        # that direction is off enough to move a long handle by more than a fine
+        # tolerance.  The fitted handles are aligned already; they are put back as fitted.
+        hit = np.flatnonzero(_in_range(_frames_of(fc), start, end))
+        for name, new in (("handle_left", ch.left), ("handle_right", ch.right)):
+            buf = np.empty(2 * total, dtype=np.float64)
+            kp.foreach_get(name, buf)
+            buf.reshape(total, 2)[hit] = new
+            kp.foreach_set(name, buf)
 
 
 def fcurve_arrays(obj: bpy.types.Object, data_path: str, index: int) -> tuple[NDArray[np.float64], ...]:

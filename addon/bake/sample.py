@@ -48,11 +48,14 @@ class Between:
         The channels' exact values there (the channels of :class:`Sampled`, in order).
     metric : ndarray, shape (3, 3)
         Takes a location difference to world space (the parent's linear part).
+    joints : ndarray of int
+        The samples at the path's joints (where the motion may turn a corner).
     """
 
     times: NDArray[np.float64]
     values: NDArray[np.float64]
     metric: NDArray[np.float64]
+    joints: NDArray[np.intp]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -257,10 +260,54 @@ def _between(
         at = frames[:-1] + 0.5
     key = (id(p.source), p.spec, _inputs_key(inputs), at.size)
     if key not in motions:
-        motions[key] = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
-    dense, _ = to_channels(p.obj, motions[key], placement.parent_space, mode)
+        motion = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
+        if p.key_tolerance is not None:
+            # The motion may turn a corner where the path's segments meet: sampled there
+            # too, so that a key can sit on it.
+            joints = _joint_times(p, inputs, at, motion.parameters)
+            if joints.size:
+                at = np.union1d(at, joints)
+                motion = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
+        motions[key] = motion
+    motion = motions[key]
+    dense, _ = to_channels(p.obj, motion, placement.parent_space, mode)
     values = np.column_stack([c.values for c in dense])
-    return Between(at, values, placement.parent_space[:3, :3]), ""
+    # The joints' samples: those at a whole path parameter (the times above are found to ~1e-8).
+    u = motion.parameters
+    joints_at = np.flatnonzero(np.abs(u - np.round(u)) < 1e-6)
+    return Between(motion.frames, values, placement.parent_space[:3, :3], joints_at), ""
+
+
+def _joint_times(p: ObjectPlan, inputs: OrientationInputs, times: NDArray[np.float64],
+                 u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Times (frames) at which the path parameter ``u`` crosses a whole number (a joint of
+    the path) between samples, shape (J,), to ~1e-9 of the parameter.
+
+    Regula falsi within each bracket of samples (the Illinois variant), every joint at
+    once: each step samples the motion at the joints' current estimates.
+    """
+    a, b = np.floor(u[:-1]), np.floor(u[1:])
+    cross = np.flatnonzero((a != b) & (np.abs(np.diff(u)) < 1.0))
+    joint = np.maximum(a[cross], b[cross])
+    t0, t1 = times[cross].copy(), times[cross + 1].copy()
+    f0, f1 = u[cross] - joint, u[cross + 1] - joint
+    inside = (f0 != 0) & (f1 != 0)
+    t0, t1, f0, f1, joint = t0[inside], t1[inside], f0[inside], f1[inside], joint[inside]
+    t = t0
+    for _ in range(30):
+        if not t0.size:
+            break
+        t = (t0 * f1 - t1 * f0) / (f1 - f0)
+        f = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=t).parameters - joint
+        if np.abs(f).max() < 1e-10:
+            break
+        left = np.sign(f) == np.sign(f0)
+        # Illinois: halve the value kept on the side that did not move.
+        f1 = np.where(left, f1 * 0.5, f)
+        t1 = np.where(left, t1, t)
+        f0 = np.where(left, f, f0 * 0.5)
+        t0 = np.where(left, t, t0)
+    return t[(t > times[cross][inside] + 1e-6) & (t < times[cross + 1][inside] - 1e-6)] if t0.size else t0
 
 
 #: Key fits by (channel values, rotation mode, tolerances): objects with the same motion share one.
@@ -270,11 +317,11 @@ _FitCache = dict[tuple[object, ...], KeyFit]
 def _fit(p: ObjectPlan, between: Between, mode: RotationMode, fits: _FitCache) -> KeyFit:
     """The fewest keys within the plan's tolerances of the exact motion between frames."""
     assert p.key_tolerance is not None
-    key = (between.values.tobytes(), between.times[0], between.metric.tobytes(), mode, p.key_tolerance,
+    key = (between.values.tobytes(), between.times.tobytes(), between.metric.tobytes(), mode, p.key_tolerance,
            p.angle_tolerance)
     if key not in fits:
         fits[key] = reduce_keys(between.times, between.values, mode, p.key_tolerance, p.angle_tolerance,
-                                metric=between.metric)
+                                metric=between.metric, joints=between.joints)
     return fits[key]
 
 

@@ -94,7 +94,7 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
 def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:
     left, right = fit.handles()
     return [
-        keyframes.FittedChannel(c.data_path, c.index, fit.values[:, j], left[:, j], right[:, j])
+        keyframes.FittedChannel(c.data_path, c.index, fit.values[:, j], left[:, j], right[:, j], fit.corner)
         for j, c in enumerate(s.channels)
     ]
 

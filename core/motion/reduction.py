@@ -42,6 +42,9 @@ Array = NDArray[np.float64]
 #: Samples a frame at which a tolerance fit checks its bound (frames and half frames among them).
 SUBFRAMES = 8
 
+#: A joint is a corner when its change of slope over this many frames would leave the tolerance.
+CORNER_FRAMES = 1.0
+
 #: The fit aims this far inside the tolerances, so that float32 keys and handles stay within them.
 MARGIN = 0.95
 
@@ -217,6 +220,82 @@ def motion_errors(exact: ArrayLike, fitted: ArrayLike, rotation: str,
     return np.linalg.norm(d, axis=1), _angles(_quaternions(a[:, 3:], rotation), _quaternions(b[:, 3:], rotation))
 
 
+def _piece_slopes(t: Array, v: Array) -> Array:
+    """Slopes (n, C) of samples of one smooth piece: fourth-order central differences where
+    the five samples around are evenly spaced, second order (uneven spacing allowed) elsewhere."""
+    if len(t) == 2:
+        return np.repeat((v[1:] - v[:1]) / (t[1] - t[0]), 2, axis=0)
+    out = np.gradient(v, t, axis=0, edge_order=2)
+    if len(t) >= 5:
+        h = np.diff(t)
+        even = np.all(np.abs(np.lib.stride_tricks.sliding_window_view(h, 4) - h[1:-2, None]) <= 1e-9 * h[1:-2, None],
+                      axis=1)
+        central = (v[:-4] - 8 * v[1:-3] + 8 * v[3:-1] - v[4:]) / (12 * h[1:-2, None])
+        inner = out[2:-2]
+        inner[even] = central[even]
+    return out
+
+
+def one_sided_slopes(times: ArrayLike, values: ArrayLike, breaks: ArrayLike = ()) -> tuple[Array, Array]:
+    """Slopes from the left and from the right of every sample (N, C) each, per frame.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Increasing sample times, frames.
+    values : array_like, shape (N, C)
+    breaks : array_like of int
+        Samples where the motion may turn a corner (a path's joints): the pieces
+        between them are differentiated apart, so the two slopes there differ.
+
+    Returns
+    -------
+    left, right : ndarray, shape (N, C)
+        Equal except at ``breaks``.
+    """
+    t, v = np.asarray(times, np.float64), np.asarray(values, np.float64)
+    n = len(t)
+    bounds = sorted({0, n - 1, *(int(b) for b in np.asarray(breaks, dtype=np.intp) if 0 < b < n - 1)})
+    left, right = np.empty_like(v), np.empty_like(v)
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        d = _piece_slopes(t[a:b + 1], v[a:b + 1])
+        right[a:b] = d[:-1]
+        left[a + 1:b + 1] = d[1:]
+    left[0], right[-1] = right[0], left[-1]
+    return left, right
+
+
+def corners(times: ArrayLike, values: ArrayLike, candidates: ArrayLike, rotation: str, tolerance: float,
+            angle_tolerance: float, metric: ArrayLike | None = None) -> NDArray[np.intp]:
+    """The candidate samples (a path's joints) where the motion turns a corner a key must sit on.
+
+    A corner is where the slopes from the left and from the right differ by more than a
+    thousandth of the channel's typical slope (smooth joints differ only by the finite
+    differences' error, far less), and by so much that a segment of one frame across
+    it would leave the tolerances: the change of velocity over a frame is more than
+    ``tolerance``, or the change of angular velocity more than ``angle_tolerance``.
+
+    Returns
+    -------
+    ndarray of int
+        The corners among ``candidates``, increasing.
+    """
+    t, v = np.asarray(times, np.float64), np.asarray(values, np.float64)
+    cand = np.unique(np.asarray(candidates, dtype=np.intp))
+    cand = cand[(cand > 0) & (cand < len(t) - 1)]
+    if not cand.size:
+        return cand
+    left, right = one_sided_slopes(t, v, cand)
+    jump = left[cand] - right[cand]
+    scale = np.median(np.abs(left), axis=0) + 1e-12
+    real = np.max(np.abs(jump) / (np.abs(left[cand]) + np.abs(right[cand]) + scale), axis=1) > 1e-3
+    d = jump[:, :3] if metric is None else jump[:, :3] @ np.asarray(metric, np.float64).T
+    # A unit quaternion's rate is half the angular velocity; Euler rates add up to at most it.
+    turn = np.degrees(np.linalg.norm(jump[:, 3:], axis=1) * (2.0 if rotation == "QUATERNION" else 1.0))
+    felt = (np.linalg.norm(d, axis=1) * CORNER_FRAMES > tolerance) | (turn * CORNER_FRAMES > angle_tolerance)
+    return cand[real & felt]
+
+
 @dataclasses.dataclass(frozen=True)
 class KeyFit:
     """Keys fitted within a tolerance; every channel shares the key times.
@@ -227,15 +306,20 @@ class KeyFit:
         Key times, frames (on the sample grid: sub-frames allowed).
     values : ndarray, shape (K, C)
         Channel values at the keys.
-    slopes : ndarray, shape (K, C)
-        Slopes at the keys, value units per frame (one slope a key: aligned handles).
+    left_slopes, right_slopes : ndarray, shape (K, C)
+        Slopes into and out of each key, value units per frame: equal (aligned handles)
+        except at corners.
+    corner : ndarray of bool, shape (K,)
+        Keys at a corner of the motion (a path's joint), where the slopes differ.
     max_distance, max_angle : float
         The largest errors of the fitted curves at the samples, scene units and degrees.
     """
 
     times: Array
     values: Array
-    slopes: Array
+    left_slopes: Array
+    right_slopes: Array
+    corner: NDArray[np.bool_]
     max_distance: float
     max_angle: float
 
@@ -250,8 +334,10 @@ class KeyFit:
         before = np.concatenate([gaps[:1], gaps]) if gaps.size else np.zeros(1)
         after = np.concatenate([gaps, gaps[-1:]]) if gaps.size else np.zeros(1)
         t = self.times[:, None]
-        left = np.stack(np.broadcast_arrays(t - before[:, None], self.values - self.slopes * before[:, None]), axis=-1)
-        right = np.stack(np.broadcast_arrays(t + after[:, None], self.values + self.slopes * after[:, None]), axis=-1)
+        left = np.stack(np.broadcast_arrays(t - before[:, None], self.values - self.left_slopes * before[:, None]),
+                        axis=-1)
+        right = np.stack(np.broadcast_arrays(t + after[:, None], self.values + self.right_slopes * after[:, None]),
+                         axis=-1)
         return left, right
 
     def evaluate(self, t: ArrayLike) -> Array:
@@ -260,9 +346,8 @@ class KeyFit:
         if len(self.times) == 1:
             return np.broadcast_to(self.values[0], (len(tt), self.values.shape[1])).copy()
         seg = np.clip(np.searchsorted(self.times, tt, side="right") - 1, 0, len(self.times) - 2)
-        c = slice(None)
-        return hermite(tt[:, None], self.times[seg, None], self.times[seg + 1, None], self.values[seg, c],
-                       self.values[seg + 1, c], self.slopes[seg, c], self.slopes[seg + 1, c])
+        return hermite(tt[:, None], self.times[seg, None], self.times[seg + 1, None], self.values[seg],
+                       self.values[seg + 1], self.right_slopes[seg], self.left_slopes[seg + 1])
 
 
 def reduce_keys(
@@ -273,14 +358,15 @@ def reduce_keys(
     angle_tolerance: float,
     *,
     metric: ArrayLike | None = None,
-    derivatives: ArrayLike | None = None,
+    joints: ArrayLike = (),
 ) -> KeyFit:
     """The fewest shared keys (greedily) whose Hermite curves stay within the tolerances.
 
     Parameters
     ----------
     times : array_like, shape (N,)
-        Evenly spaced sample times, frames (e.g. ``SUBFRAMES`` a frame), ``N >= 2``.
+        Increasing sample times, frames (e.g. ``SUBFRAMES`` a frame, and the times of
+        the path's joints), ``N >= 2``.
     values : array_like, shape (N, 7) or (N, 6)
         The exact channel values there: location x, y, z, then quaternion w, x, y, z or
         Euler angles (radians).
@@ -292,8 +378,9 @@ def reduce_keys(
         Largest angle from the exact rotations at every sample, degrees (> 0).
     metric : array_like, shape (3, 3), optional
         Maps location differences to world space (a parent's scale); identity by default.
-    derivatives : array_like, shape (N, C), optional
-        Exact slopes per frame; by default finite differences of the samples (:func:`slopes`).
+    joints : array_like of int
+        Samples at which the motion may turn a corner (where the path's segments
+        meet): those that do (:func:`corners`) get a key, with the slopes of each side.
 
     Returns
     -------
@@ -309,8 +396,10 @@ def reduce_keys(
     for name, value in (("key_tolerance", tolerance), ("angle_tolerance", angle_tolerance)):
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
             raise InvalidParameterError(f"`{name}` must be a positive number, got {value!r}.", name)
-    spacing = float(t[1] - t[0])
-    m = slopes(v, spacing) if derivatives is None else np.asarray(derivatives, np.float64)
+    if np.any(np.diff(t) <= 0):
+        raise InvalidParameterError("`times` must increase.", "times")
+    kinks = corners(t, v, joints, rotation, tolerance, angle_tolerance, metric)
+    ml, mr = one_sided_slopes(t, v, kinks)
     exact_q = _quaternions(v[:, 3:], rotation)
     met = None if metric is None else np.asarray(metric, np.float64)
     tol, atol = MARGIN * float(tolerance), MARGIN * float(angle_tolerance)
@@ -319,7 +408,7 @@ def reduce_keys(
         if j - i < 2:
             return True
         inner = slice(i + 1, j)
-        f = hermite(t[inner, None], t[i], t[j], v[i], v[j], m[i], m[j])
+        f = hermite(t[inner, None], t[i], t[j], v[i], v[j], mr[i], ml[j])
         d = f[:, :3] - v[inner, :3]
         if met is not None:
             d = d @ met.T
@@ -331,15 +420,18 @@ def reduce_keys(
     keys = [0]
     i = 0
     reach = 2 * SUBFRAMES
+    stops = np.append(kinks, n - 1)
     while i < n - 1:
-        # Double the segment while it fits, then bisect between the last fit and the first miss.
+        # Double the segment while it fits (never past a corner), then bisect between the
+        # last fit and the first miss.
+        last = int(stops[np.searchsorted(stops, i, side="right")])
         good, step = i + 1, max(2, reach // 2)
         bad = None
         while True:
-            j = min(i + step, n - 1)
+            j = min(i + step, last)
             if fits(i, j):
                 good = j
-                if j == n - 1:
+                if j == last:
                     break
                 step *= 2
             else:
@@ -356,6 +448,6 @@ def reduce_keys(
         keys.append(good)
         i = good
     idx = np.asarray(keys)
-    fit = KeyFit(t[idx], v[idx], m[idx], 0.0, 0.0)
+    fit = KeyFit(t[idx], v[idx], ml[idx], mr[idx], np.isin(idx, kinks), 0.0, 0.0)
     distance, angle = motion_errors(v, fit.evaluate(t), rotation, met)
     return dataclasses.replace(fit, max_distance=float(distance.max()), max_angle=float(angle.max()))

@@ -127,6 +127,70 @@ def speed_variation(curve: ExactCurve, pos: np.ndarray) -> tuple[float, float]:
     return worst / float(steps.mean()), worst / curve.length
 
 
+TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5)
+
+
+def catmull_rom_points(n: int = 200) -> np.ndarray:
+    """A winding 3D path through ``n`` points (a wandering spiral), world space, (n, 3)."""
+    rng = np.random.default_rng(17)
+    a = np.linspace(0, 6 * np.pi, n)
+    r = 8 + 2 * np.sin(3.1 * a) + rng.uniform(-0.3, 0.3, n)
+    return np.column_stack([r * np.cos(a), r * np.sin(a), 2 * np.sin(0.7 * a) + rng.uniform(-0.2, 0.2, n)])
+
+
+def key_counts(label: str, frames: tuple[int, int], **options) -> None:
+    """Keys and errors of tolerance bakes beside the per-frame bake, one object."""
+    (every,) = new_objects("Every", 1)
+    entry = pathglide.bake(every, frames=frames, timing="sine", orientation="tangent", **options)["objects"][0]
+    print(f"\n### {label}, {frames[1] - frames[0] + 1} frames, timing sine, orientation tangent\n")
+    print("| keys | per channel | worst error (frames, half frames, eighths) | worst angle | at half frames | "
+          "half-frame angle | fit time (s) |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    print(f"| a key per frame | {entry['keys_written']} | 0 at frames | 0 at frames | {entry['max_half_frame_error']:.2e} | "
+          f"{entry['max_half_frame_angle_error']:.3g}° | - |")
+    remove([every])
+    for angle in (0.05, 1.0):
+        for tol in TOLERANCES:
+            (obj,) = new_objects("Few", 1)
+            t0 = time.perf_counter()
+            e = pathglide.bake(obj, frames=frames, timing="sine", orientation="tangent", key_tolerance=tol,
+                               angle_tolerance=angle, **options)["objects"][0]
+            took = time.perf_counter() - t0
+            print(f"| tolerance {tol:g}, {angle:g}° | {e['keys_written']} | {e['max_error_between_keys']:.2e} | "
+                  f"{e['max_angle_error_between_keys']:.3g}° | {e['max_half_frame_error']:.2e} | "
+                  f"{e['max_half_frame_angle_error']:.3g}° | {took:.3f} |")
+            remove([obj])
+
+
+def bench_key_tolerance(path, n: int, frames: tuple[int, int], repeats: int, per_frame: float, exact) -> None:
+    """``key_tolerance``: the bake's time and keys beside the per-frame bake, and key counts."""
+    shared, own, counts = [], [], {}
+    for _ in range(repeats):
+        objs = new_objects("Few", n)
+        t0 = time.perf_counter()
+        report = pathglide.bake(objs, path, frames=frames, timing="sine", orientation="tangent", key_tolerance=1e-3)
+        shared.append(time.perf_counter() - t0)
+        counts["shared"] = report["objects"][0]["keys_written"]
+        remove(objs)
+        objs = new_objects("Few", n)
+        t0 = time.perf_counter()
+        report = pathglide.bake(objs, path, frames=frames, timing="sine", orientation="tangent", key_tolerance=1e-3,
+                                spacing=exact.length / (2 * n))
+        own.append(time.perf_counter() - t0)
+        counts["own"] = sum(o["keys_written"] for o in report["objects"]) / n
+        remove(objs)
+    print(f"\n## Keys within a tolerance (`key_tolerance` 1e-3, angle 0.05°): {n} objects x {frames[1]} frames\n")
+    print("| bake | time (s) | keys per channel | vs a key per frame |")
+    print("|---|---:|---:|---:|")
+    print(f"| a key per frame (above) | {per_frame:.3f} | {frames[1] - frames[0] + 1} | 1.0x |")
+    print(f"| one shared motion (one fit, shared) | {min(shared):.3f} | {counts['shared']} | {min(shared) / per_frame:.1f}x |")
+    print(f"| in formation (`spacing`: each its own motion and fit) | {min(own):.3f} | {counts['own']:.1f} | "
+          f"{min(own) / per_frame:.1f}x |")
+    key_counts("The anchor S-curve", (1, 250), path=path.name)
+    key_counts("A 200-point Catmull-Rom path", (1, 1000), path_points=[tuple(p) for p in catmull_rom_points()],
+               family="catmull-rom")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--objects", type=int, default=200)
@@ -184,6 +248,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"| {name} | {per_step:.2e} | {per_length:.2e} | {exact.max_distance(pos) / exact.length:.2e} |")
         print(f"\nAll times: Pathglide {[round(t, 3) for t in glide]}, nla.bake {[round(t, 3) for t in follow]}, "
               f"raw {[round(t, 3) for t in raw]}")
+        bench_key_tolerance(path, args.objects, frames, args.repeats, tg, exact)
     finally:
         addon.unregister()
     return 0

@@ -172,3 +172,24 @@ def test_bad_arguments_are_named(kwargs, message):
     args = {"rotation": "QUATERNION", "tolerance": 1e-3, "angle_tolerance": 0.05, **kwargs}
     with pytest.raises(InvalidParameterError, match=message.replace("(", r"\(")):
         reduce_keys(t, v, args["rotation"], args["tolerance"], args["angle_tolerance"])
+
+
+def test_a_corner_at_a_joint_gets_one_key_with_a_slope_each_side():
+    # Straight at one speed, then straight at another from t = 10.3 (between samples): a
+    # corner of the velocity that Hermite segments cannot round within the tolerance.
+    grid = np.linspace(1.0, 30.0, 29 * SUBFRAMES + 1)
+    t = np.union1d(grid, [10.3])
+    x = np.where(t < 10.3, 0.5 * t, 0.5 * 10.3 + 2.0 * (t - 10.3))
+    v = np.column_stack([x, np.zeros((len(t), 2)), np.ones(len(t)), np.zeros((len(t), 3))])
+    joint = int(np.searchsorted(t, 10.3))
+    with_joint = reduce_keys(t, v, "QUATERNION", 1e-6, 0.05, joints=[joint])
+    np.testing.assert_allclose(with_joint.times, [1.0, 10.3, 30.0])
+    np.testing.assert_array_equal(with_joint.corner, [False, True, False])
+    np.testing.assert_allclose(with_joint.left_slopes[1, 0], 0.5, rtol=1e-9)
+    np.testing.assert_allclose(with_joint.right_slopes[1, 0], 2.0, rtol=1e-9)
+    assert with_joint.max_distance < 1e-9
+    without = reduce_keys(t, v, "QUATERNION", 1e-6, 0.05)
+    assert len(without.times) > len(with_joint.times) and without.max_distance <= 1e-6
+    # A joint where nothing turns is no corner: no key is forced there.
+    straight = np.column_stack([0.5 * t, np.zeros((len(t), 2)), np.ones(len(t)), np.zeros((len(t), 3))])
+    assert len(reduce_keys(t, straight, "QUATERNION", 1e-6, 0.05, joints=[joint]).times) == 2
