@@ -316,6 +316,12 @@ def write_fitted_channels(
             kp.foreach_set(name, buf)
 
 
+def key_count(obj: bpy.types.Object, data_path: str, index: int) -> int:
+    """Keys on a channel (0 without an F-Curve)."""
+    fc = compat.find_fcurve(obj, data_path, index)
+    return 0 if fc is None else len(fc.keyframe_points)
+
+
 def fcurve_arrays(obj: bpy.types.Object, data_path: str, index: int) -> tuple[NDArray[np.float64], ...]:
     """A channel's keys as Blender holds them: ``co``, ``handle_left``, ``handle_right``
     (each (K, 2)) and ``interpolation`` (K,) as identifiers' values."""

@@ -85,8 +85,9 @@ def bake(
     failures = [o for o in report.objects if o.status != "baked" and o.error]
     if failures and not keep_going:
         raise BakeError("Nothing was baked: " + " ".join(o.error or "" for o in failures), report)
+    measured: dict[tuple[object, ...], tuple[float, float]] = {}
     for done, s in enumerate(sampled):
         tell("write", done, len(sampled))
-        write(s, scene.collection)
+        write(s, scene.collection, measured)
     tell("write", len(sampled), len(sampled))
     return report

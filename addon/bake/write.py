@@ -30,13 +30,18 @@ from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_
 from .statics import remember_static
 
 
-def write(s: Sampled, collection: bpy.types.Collection) -> None:
+def write(s: Sampled, collection: bpy.types.Collection,
+          measured: dict[tuple[object, ...], tuple[float, float]] | None = None) -> None:
     """Write the object's channels in bulk, record them as a segment, and fill in its report.
 
     Parameters
     ----------
     collection : bpy.types.Collection
         Where the curve made for a fitted path goes.
+    measured : dict, optional
+        Half-frame errors measured so far in this bake, by what decides them (the
+        values written, the keys around, the exact motion): objects that share a motion
+        share one measurement.
     """
     p, obj = s.plan, s.plan.obj
     adopt_legacy(obj)
@@ -88,7 +93,7 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         _report_tolerance(s, count)
     elif count < len(s.motion.frames):
         _report_error_between_keys(s)
-    _report_half_frames(s)
+    _report_half_frames(s, {} if measured is None else measured)
 
 
 def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:
@@ -119,16 +124,23 @@ def _errors(s: Sampled, times: np.ndarray, exact: np.ndarray) -> tuple[np.ndarra
     return motion_errors(exact, _evaluated(s, times), s.rotation_mode, metric)
 
 
-def _report_half_frames(s: Sampled) -> None:
+def _report_half_frames(s: Sampled, measured: dict[tuple[object, ...], tuple[float, float]]) -> None:
     """The worst error of Blender's curves at the half frames (where motion blur samples),
     in the report's figures; left ``None`` where the motion is known only at frames."""
-    report, between = s.plan.report, s.between
+    report, between, p = s.plan.report, s.between, s.plan
     if between is None:
         return
-    half = np.abs(np.mod(between.times, 1.0) - 0.5) < 1e-9
-    distance, angle = _errors(s, between.times[half], between.values[half])
-    report.max_half_frame_error = float(distance.max(initial=0.0))
-    report.max_half_frame_angle_error = float(angle.max(initial=0.0))
+    counts = tuple(keyframes.key_count(p.obj, c.data_path, c.index) for c in s.channels)
+    key = (
+        hash(np.column_stack([c.values for c in s.channels]).tobytes()), hash(between.values.tobytes()),
+        hash(between.times.tobytes()), between.metric.tobytes(), s.rotation_mode, p.step, p.interpolation,
+        id(s.fit), counts, s.motion.frames[0],
+    )
+    if key not in measured:
+        half = np.abs(np.mod(between.times, 1.0) - 0.5) < 1e-9
+        distance, angle = _errors(s, between.times[half], between.values[half])
+        measured[key] = float(distance.max(initial=0.0)), float(angle.max(initial=0.0))
+    report.max_half_frame_error, report.max_half_frame_angle_error = measured[key]
 
 
 def _report_tolerance(s: Sampled, count: int) -> None:

@@ -73,18 +73,30 @@ def hermite(t: ArrayLike, t0: ArrayLike, t1: ArrayLike, v0: ArrayLike, v1: Array
 def _cubic_root(x0: Array, x1: Array, x2: Array, x3: Array, t: Array) -> Array:
     """The Bézier parameter in [0, 1] where the time cubic ``x(u)`` equals ``t`` (x increasing).
 
-    Bisection to full precision, vectorised; the time cubic of a corrected F-Curve
-    segment is monotonic, so the root is unique.
+    Newton's method from the linear guess (exact at once when the handles are a third
+    of the interval long, as a fit writes them), vectorised; where it has not settled
+    after a few steps, bisection to full precision.  The time cubic of a corrected
+    F-Curve segment is monotonic, so the root is unique.
     """
-    lo, hi = np.zeros_like(t), np.ones_like(t)
-    for _ in range(52):
-        mid = 0.5 * (lo + hi)
-        s = 1 - mid
-        x = s * s * s * x0 + 3 * s * s * mid * x1 + 3 * s * mid * mid * x2 + mid * mid * mid * x3
-        below = x < t
-        lo = np.where(below, mid, lo)
-        hi = np.where(below, hi, mid)
-    return 0.5 * (lo + hi)
+    # Power form x(u) = x0 + c1 u + c2 u^2 + c3 u^3.
+    c1, c2, c3 = 3 * (x1 - x0), 3 * (x2 - 2 * x1 + x0), x3 - 3 * x2 + 3 * x1 - x0
+    span = x3 - x0
+    u = np.clip((t - x0) / np.where(span > 0, span, 1.0), 0.0, 1.0)
+    for _ in range(6):
+        f = x0 + u * (c1 + u * (c2 + u * c3)) - t
+        df = c1 + u * (2 * c2 + 3 * u * c3)
+        u = np.clip(u - f / np.where(df > 0, df, np.inf), 0.0, 1.0)
+    f = x0 + u * (c1 + u * (c2 + u * c3)) - t
+    stuck = np.abs(f) > 1e-12 * np.maximum(np.abs(t), 1.0)
+    if stuck.any():
+        lo, hi = np.zeros(int(stuck.sum())), np.ones(int(stuck.sum()))
+        a0, a1, a2, a3, tt = x0[stuck], c1[stuck], c2[stuck], c3[stuck], t[stuck]
+        for _ in range(52):
+            mid = 0.5 * (lo + hi)
+            below = a0 + mid * (a1 + mid * (a2 + mid * a3)) < tt
+            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+        u[stuck] = 0.5 * (lo + hi)
+    return u
 
 
 def evaluate_bezier(co: ArrayLike, left: ArrayLike, right: ArrayLike, t: ArrayLike) -> Array:
