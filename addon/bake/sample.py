@@ -273,8 +273,10 @@ def _between(
     dense, _ = to_channels(p.obj, motion, placement.parent_space, mode)
     values = np.column_stack([c.values for c in dense])
     # The joints' samples: those at a whole path parameter (the times above are found to ~1e-8).
+    # (Not the path's ends, where a follower may wait for many samples: no corner there.)
     u = motion.parameters
-    joints_at = np.flatnonzero(np.abs(u - np.round(u)) < 1e-6)
+    whole = np.round(u)
+    joints_at = np.flatnonzero((np.abs(u - whole) < 1e-6) & (whole > 0) & (whole < p.source.path.n_segments))
     return Between(motion.frames, values, placement.parent_space[:3, :3], joints_at), ""
 
 
@@ -294,12 +296,12 @@ def _joint_times(p: ObjectPlan, inputs: OrientationInputs, times: NDArray[np.flo
     inside = (f0 != 0) & (f1 != 0)
     t0, t1, f0, f1, joint = t0[inside], t1[inside], f0[inside], f1[inside], joint[inside]
     t = t0
-    for _ in range(30):
+    for _ in range(12):
         if not t0.size:
             break
         t = (t0 * f1 - t1 * f0) / (f1 - f0)
         f = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=t).parameters - joint
-        if np.abs(f).max() < 1e-10:
+        if np.abs(f).max() < 1e-9:
             break
         left = np.sign(f) == np.sign(f0)
         # Illinois: halve the value kept on the side that did not move.

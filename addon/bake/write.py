@@ -90,7 +90,7 @@ def write(s: Sampled, collection: bpy.types.Collection,
     store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
     _report(s, count)
     if fit is not None:
-        _report_tolerance(s, count)
+        _report_tolerance(s, count, {} if measured is None else measured)
     elif count < len(s.motion.frames):
         _report_error_between_keys(s)
     _report_half_frames(s, {} if measured is None else measured)
@@ -143,18 +143,21 @@ def _report_half_frames(s: Sampled, measured: dict[tuple[object, ...], tuple[flo
     report.max_half_frame_error, report.max_half_frame_angle_error = measured[key]
 
 
-def _report_tolerance(s: Sampled, count: int) -> None:
+def _report_tolerance(s: Sampled, count: int, measured: dict[tuple[object, ...], tuple[float, float]]) -> None:
     """The errors the fitted keys achieve, as Blender evaluates them, at every sample."""
     p, between, tolerance = s.plan, s.between, s.plan.key_tolerance
     assert between is not None and tolerance is not None
     frames = s.motion.frames
-    exact_frames = np.column_stack([c.values for c in s.channels])
-    d_frames, a_frames = _errors(s, frames, exact_frames)
-    d_all, a_all = _errors(s, between.times, between.values)
+    counts = tuple(keyframes.key_count(p.obj, c.data_path, c.index) for c in s.channels)
+    key = ("tolerance", id(s.fit), hash(between.values.tobytes()), between.metric.tobytes(), counts, frames[0])
+    if key not in measured:
+        exact_frames = np.column_stack([c.values for c in s.channels])
+        d_frames, a_frames = _errors(s, frames, exact_frames)
+        d_all, a_all = _errors(s, between.times, between.values)
+        measured[key] = max(float(d_all.max()), float(d_frames.max())), max(float(a_all.max()), float(a_frames.max()))
     report = p.report
     report.key_tolerance, report.angle_tolerance = p.key_tolerance, p.angle_tolerance
-    report.max_error_between_keys = max(float(d_all.max()), float(d_frames.max()))
-    report.max_angle_error_between_keys = max(float(a_all.max()), float(a_frames.max()))
+    report.max_error_between_keys, report.max_angle_error_between_keys = measured[key]
     report.add_messages([Message.info(
         f"{count} keys a channel instead of {len(frames)}: Blender's curves stay within "
         f"{report.max_error_between_keys:.3g} of the exact motion (tolerance {tolerance:g}) and "

@@ -345,12 +345,29 @@ class KeyFit:
         gaps = np.diff(self.times) / 3.0
         before = np.concatenate([gaps[:1], gaps]) if gaps.size else np.zeros(1)
         after = np.concatenate([gaps, gaps[-1:]]) if gaps.size else np.zeros(1)
+        # Blender stores handle times in float32: the lengths are taken as they will be
+        # stored and the values follow the slope over them, so the rounding slides a
+        # handle along its own line instead of off it (far less change to the curve).
+        before = self.times - (self.times - before).astype(np.float32).astype(np.float64)
+        after = (self.times + after).astype(np.float32).astype(np.float64) - self.times
         t = self.times[:, None]
         left = np.stack(np.broadcast_arrays(t - before[:, None], self.values - self.left_slopes * before[:, None]),
                         axis=-1)
         right = np.stack(np.broadcast_arrays(t + after[:, None], self.values + self.right_slopes * after[:, None]),
                          axis=-1)
         return left, right
+
+    def stored(self, t: ArrayLike) -> Array:
+        """The curves at times ``t`` (N,) as Blender evaluates them from the keys and handles
+        rounded to float32 as it stores them, shape (N, C)."""
+        tt = np.asarray(t, np.float64)
+        left, right = (np.asarray(h, np.float32).astype(np.float64) for h in self.handles())
+        co = np.asarray(self.times, np.float32).astype(np.float64)
+        values = np.asarray(self.values, np.float32).astype(np.float64)
+        return np.column_stack([
+            evaluate_bezier(np.column_stack([co, values[:, j]]), left[:, j], right[:, j], tt)
+            for j in range(values.shape[1])
+        ])
 
     def evaluate(self, t: ArrayLike) -> Array:
         """The fitted curves at times ``t`` (N,), shape (N, C): the Hermite segments (constant outside)."""
@@ -460,6 +477,19 @@ def reduce_keys(
         keys.append(good)
         i = good
     idx = np.asarray(keys)
-    fit = KeyFit(t[idx], v[idx], ml[idx], mr[idx], np.isin(idx, kinks), 0.0, 0.0)
-    distance, angle = motion_errors(v, fit.evaluate(t), rotation, met)
+    # As Blender stores it (float32 keys and handles), a segment may still miss by a
+    # rounding: such a segment is split at its worst sample, until none does.
+    for _ in range(20):
+        fit = KeyFit(t[idx], v[idx], ml[idx], mr[idx], np.isin(idx, kinks), 0.0, 0.0)
+        distance, angle = motion_errors(v, fit.stored(t), rotation, met)
+        over = (distance > tolerance) | (angle > angle_tolerance)
+        if not over.any():
+            break
+        seg = np.searchsorted(idx, np.flatnonzero(over), side="right") - 1
+        worst = {}
+        for i, sgm in zip(np.flatnonzero(over), seg):
+            badness = max(distance[i] / tolerance, angle[i] / angle_tolerance)
+            if sgm not in worst or badness > worst[sgm][0]:
+                worst[sgm] = (badness, i)
+        idx = np.union1d(idx, [i for _, i in worst.values()])
     return dataclasses.replace(fit, max_distance=float(distance.max()), max_angle=float(angle.max()))

@@ -125,10 +125,12 @@ def test_a_fit_never_exceeds_its_tolerance_at_frames_half_frames_and_sub_frames(
     t, v = _motion(frames, seed, wobble)
     fit = reduce_keys(t, v, "QUATERNION", tolerance, angle)
     assert fit.times[0] == t[0] and fit.times[-1] == t[-1]
-    # Blender's evaluation of the handles the fit writes (not the fit's own Hermite form).
-    left, right = fit.handles()
+    # Blender's evaluation of the keys and handles the fit writes, as it stores them (float32),
+    # not the fit's own Hermite form.
+    left, right = (h.astype(np.float32).astype(float) for h in fit.handles())
+    co_t, co_v = fit.times.astype(np.float32).astype(float), fit.values.astype(np.float32).astype(float)
     got = np.column_stack([
-        evaluate_bezier(np.column_stack([fit.times, fit.values[:, j]]), left[:, j], right[:, j], t)
+        evaluate_bezier(np.column_stack([co_t, co_v[:, j]]), left[:, j], right[:, j], t)
         for j in range(v.shape[1])
     ])
     distance = np.linalg.norm(got[:, :3] - v[:, :3], axis=1)
@@ -187,7 +189,7 @@ def test_a_corner_at_a_joint_gets_one_key_with_a_slope_each_side():
     np.testing.assert_array_equal(with_joint.corner, [False, True, False])
     np.testing.assert_allclose(with_joint.left_slopes[1, 0], 0.5, rtol=1e-9)
     np.testing.assert_allclose(with_joint.right_slopes[1, 0], 2.0, rtol=1e-9)
-    assert with_joint.max_distance < 1e-9
+    assert with_joint.max_distance <= 1e-6  # float32 keys: values up to 40
     without = reduce_keys(t, v, "QUATERNION", 1e-6, 0.05)
     assert len(without.times) > len(with_joint.times) and without.max_distance <= 1e-6
     # A joint where nothing turns is no corner: no key is forced there.
