@@ -265,8 +265,17 @@ def _between(
             # The motion may turn a corner where the path's segments meet: sampled there
             # too, so that a key can sit on it.
             joints = _joint_times(p, inputs, at, motion.parameters)
+            # Joints closer together than a fiftieth of a frame (tiny path segments): the first.
+            joints = joints[np.concatenate([[True], np.diff(joints) > 0.02])] if joints.size else joints
             if joints.size:
-                at = np.union1d(at, joints)
+                # A joint within a fiftieth of a frame of a sample takes its place: Blender
+                # takes keys closer than a hundredth of a frame for one and merges them.
+                near = np.clip(np.searchsorted(at, joints), 1, len(at) - 1)
+                near = np.where(joints - at[near - 1] < at[near] - joints, near - 1, near)
+                close = np.abs(at[near] - joints) < 0.02
+                at = at.copy()
+                at[near[close]] = joints[close]
+                at = np.union1d(at, joints[~close])
                 motion = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
         motions[key] = motion
     motion = motions[key]

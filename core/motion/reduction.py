@@ -486,10 +486,10 @@ def reduce_keys(
         if not over.any():
             break
         seg = np.searchsorted(idx, np.flatnonzero(over), side="right") - 1
-        worst = {}
+        worst: dict[int, tuple[float, int]] = {}
         for i, sgm in zip(np.flatnonzero(over), seg):
             badness = max(distance[i] / tolerance, angle[i] / angle_tolerance)
-            if sgm not in worst or badness > worst[sgm][0]:
-                worst[sgm] = (badness, i)
+            if int(sgm) not in worst or badness > worst[int(sgm)][0]:
+                worst[int(sgm)] = (badness, int(i))
         idx = np.union1d(idx, [i for _, i in worst.values()])
     return dataclasses.replace(fit, max_distance=float(distance.max()), max_angle=float(angle.max()))
