@@ -269,12 +269,15 @@ def _between(
             joints = joints[np.concatenate([[True], np.diff(joints) > 0.02])] if joints.size else joints
             if joints.size:
                 # A joint within a fiftieth of a frame of a sample takes its place: Blender
-                # takes keys closer than a hundredth of a frame for one and merges them.
+                # takes keys closer than a hundredth of a frame for one and merges them ...
                 near = np.clip(np.searchsorted(at, joints), 1, len(at) - 1)
                 near = np.where(joints - at[near - 1] < at[near] - joints, near - 1, near)
                 close = np.abs(at[near] - joints) < 0.02
+                # ... unless the sample is a frame or a half frame, which must be checked: the
+                # joint goes (the fit then rounds it with keys close by).
+                kept = np.abs(np.mod(2 * at[near], 1.0)) > 1e-9
                 at = at.copy()
-                at[near[close]] = joints[close]
+                at[near[close & kept]] = joints[close & kept]
                 at = np.union1d(at, joints[~close])
                 motion = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
         motions[key] = motion
