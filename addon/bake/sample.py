@@ -43,7 +43,7 @@ class Between:
     ----------
     times : ndarray, shape (N,)
         Sample times, frames: every ``1 / SUBFRAMES`` of a frame for a bake with a key
-        tolerance, else the half frames.
+        tolerance, else every half frame (frames included).
     values : ndarray, shape (N, C)
         The channels' exact values there (the channels of :class:`Sampled`, in order).
     metric : ndarray, shape (3, 3)
@@ -254,13 +254,18 @@ def _between(
     ):
         return None, "its target or up reference moves, and is read at frames"
     frames = p.spec.frames
-    if p.key_tolerance is not None:
-        at = np.linspace(frames[0], frames[-1], (len(frames) - 1) * SUBFRAMES + 1)
-    else:
-        at = frames[:-1] + 0.5
+    # The frames are among the samples: a method that works along its samples (a
+    # rotation-minimising frame) starts where the per-frame bake starts.
+    per_frame = SUBFRAMES if p.key_tolerance is not None else 2
+    at = np.linspace(frames[0], frames[-1], (len(frames) - 1) * per_frame + 1)
     key = (id(p.source), p.spec, _inputs_key(inputs), at.size)
     if key not in motions:
-        motion = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
+        try:
+            motion = sample(p.source.path, p.spec, arclength=p.source.arclength, inputs=inputs, at=at)
+        except PathglideError as exc:
+            if p.key_tolerance is not None:
+                raise
+            return None, f"sampling it between frames failed ({exc})"
         if p.key_tolerance is not None:
             # The motion may turn a corner where the path's segments meet: sampled there
             # too, so that a key can sit on it.
