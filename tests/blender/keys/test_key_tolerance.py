@@ -9,12 +9,15 @@ hand.  What is compared is what Blender evaluates: ``frame_set(f, subframe=...)`
 
 from __future__ import annotations
 
+import json
+
 import bpy
 import numpy as np
 import pytest
 
 import pathglide
 from pathglide.addon.bake.resolve import BakeError
+from pathglide.addon.cli import main
 from pathglide.core.errors import InvalidParameterError
 
 import reference as ref
@@ -230,3 +233,32 @@ def test_a_tolerance_as_large_as_the_motion_is_refused_and_changes_nothing():
     with pytest.raises(BakeError, match=r"A `key_tolerance` of 50 is as large as the motion of 'Drone' itself"):
         pathglide.bake(obj, "Path", frames=FRAMES, key_tolerance=50.0)
     assert scenes.fcurve_snapshot() == before
+
+
+def test_key_tolerance_from_every_front_end(tmp_path):
+    scenes.bezier_curve("Path")
+    scenes.empty("Drone")
+    src = tmp_path / "in.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(src), copy=True)
+    rep = tmp_path / "r.json"
+    assert main(["bake", str(src), "-o", str(tmp_path / "o.blend"), "--path", "Path", "--object", "Drone",
+                 "--frames", "1", "250", "--key-tolerance", "1e-3", "--angle-tolerance", "1", "--report", str(rep)]) == 0
+    entry = json.loads(rep.read_text())["objects"][0]
+    assert entry["key_tolerance"] == 1e-3 and entry["angle_tolerance"] == 1.0 and entry["keys_written"] < 40
+    spec = tmp_path / "shot.toml"
+    spec.write_text('[[bake]]\nobjects = "Drone"\npath = "Path"\nframes = [1, 250]\nkey_tolerance = 1e-4\n')
+    assert main(["bake", str(src), "-o", str(tmp_path / "s.blend"), "--spec", str(spec), "--report", str(rep)]) == 0
+    assert json.loads(rep.read_text())["objects"][0]["key_tolerance"] == 1e-4
+    # The panel shows the tolerance of the last bake and bakes again with it.
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "s.blend"))
+    obj = bpy.data.objects["Drone"]
+    settings = obj.pathglide
+    assert settings.use_key_tolerance and settings.key_tolerance == pytest.approx(1e-4)
+    bpy.context.view_layer.objects.active = obj
+    settings.key_tolerance, settings.angle_tolerance = 1e-2, 1.0
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    few = len(scenes.keys(obj, "location", 0))
+    assert few < 25
+    settings.use_key_tolerance = False
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    assert len(scenes.keys(obj, "location", 0)) == 250
