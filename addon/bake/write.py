@@ -16,6 +16,7 @@ import numpy as np
 
 from ...core.messages import Message
 from ...core.motion.keying import errors_between_keys, key_indices
+from ...core.motion.reduction import SUBFRAMES, KeyFit, evaluate_bezier, motion_errors
 from ...core.paths.conversion import to_cubic_bezier
 from ...core.rotations.matrices import matrix_from_euler, quaternion_from_matrix
 from .. import compat
@@ -29,13 +30,18 @@ from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_
 from .statics import remember_static
 
 
-def write(s: Sampled, collection: bpy.types.Collection) -> None:
+def write(s: Sampled, collection: bpy.types.Collection,
+          measured: dict[tuple[object, ...], tuple[float, float]] | None = None) -> None:
     """Write the object's channels in bulk, record them as a segment, and fill in its report.
 
     Parameters
     ----------
     collection : bpy.types.Collection
         Where the curve made for a fitted path goes.
+    measured : dict, optional
+        Half-frame errors measured so far in this bake, by what decides them (the
+        values written, the keys around, the exact motion): objects that share a motion
+        share one measurement.
     """
     p, obj = s.plan, s.plan.obj
     adopt_legacy(obj)
@@ -64,19 +70,105 @@ def write(s: Sampled, collection: bpy.types.Collection) -> None:
         bone.pose_bone.rotation_mode = s.rotation_mode
     else:
         obj.rotation_mode = s.rotation_mode
-    keyed = key_indices(len(s.motion.frames), p.step)
-    channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
     # A blended join is smooth through the earlier segment's last key too: it takes the
     # automatic handles its new neighbour gives it.  Otherwise every key outside the
     # range keeps its handles (the segments meet as they were baked).
     free = s.segments.kept_ranges() if s.joined.blended else []
     # Bone keys go into a group named after the bone, as Blender groups them.
     group = bone.name if bone is not None else keyframes.TRANSFORM_GROUP
-    keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free, group)
+    fit = s.fit
+    if fit is not None:
+        keyframes.write_fitted_channels(
+            obj, fit.times, _fitted_channels(s, fit), float(p.spec.frame_start), float(p.spec.frame_end), free, group
+        )
+        count = len(fit.times)
+    else:
+        keyed = key_indices(len(s.motion.frames), p.step)
+        channels = [keyframes.Channel(c.data_path, c.index, c.values[keyed]) for c in s.channels]
+        keyframes.write_channels(obj, s.motion.frames[keyed], channels, p.interpolation, free, group)
+        count = len(keyed)
     store_options(settings_of(obj), p.target.options, path_obj, p.source.spline, p.look_at_object)
-    _report(s, len(keyed))
-    if len(keyed) < len(s.motion.frames):
+    _report(s, count)
+    if fit is not None:
+        _report_tolerance(s, count, {} if measured is None else measured)
+    elif count < len(s.motion.frames):
         _report_error_between_keys(s)
+    _report_half_frames(s, {} if measured is None else measured)
+
+
+def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:
+    left, right = fit.handles()
+    return [
+        keyframes.FittedChannel(c.data_path, c.index, fit.values[:, j], left[:, j], right[:, j], fit.corner)
+        for j, c in enumerate(s.channels)
+    ]
+
+
+def _evaluated(s: Sampled, times: np.ndarray) -> np.ndarray:
+    """What Blender's F-Curves of the channels give at ``times`` (N,), shape (N, C): its
+    keys and handles as it holds them (float32, automatic handles computed), evaluated
+    as it evaluates them."""
+    out = np.empty((len(times), len(s.channels)), dtype=np.float64)
+    for j, c in enumerate(s.channels):
+        co, left, right, interp = keyframes.fcurve_arrays(s.plan.obj, c.data_path, c.index)
+        if s.plan.interpolation == "LINEAR" and s.plan.key_tolerance is None:
+            out[:, j] = np.interp(times, co[:, 0], co[:, 1])
+        else:
+            out[:, j] = evaluate_bezier(co, left, right, times)
+    return out
+
+
+def _errors(s: Sampled, times: np.ndarray, exact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    between = s.between
+    metric = between.metric if between is not None else None
+    return motion_errors(exact, _evaluated(s, times), s.rotation_mode, metric)
+
+
+def _report_half_frames(s: Sampled, measured: dict[tuple[object, ...], tuple[float, float]]) -> None:
+    """The worst error of Blender's curves at the half frames (where motion blur samples),
+    in the report's figures; left ``None`` where the motion is known only at frames."""
+    report, between, p = s.plan.report, s.between, s.plan
+    if between is None:
+        return
+    counts = tuple(keyframes.key_count(p.obj, c.data_path, c.index) for c in s.channels)
+    key = (
+        hash(np.column_stack([c.values for c in s.channels]).tobytes()), hash(between.values.tobytes()),
+        hash(between.times.tobytes()), between.metric.tobytes(), s.rotation_mode, p.step, p.interpolation,
+        id(s.fit), counts, s.motion.frames[0],
+    )
+    if key not in measured:
+        half = np.abs(np.mod(between.times, 1.0) - 0.5) < 1e-9
+        distance, angle = _errors(s, between.times[half], between.values[half])
+        measured[key] = float(distance.max(initial=0.0)), float(angle.max(initial=0.0))
+    report.max_half_frame_error, report.max_half_frame_angle_error = measured[key]
+
+
+def _report_tolerance(s: Sampled, count: int, measured: dict[tuple[object, ...], tuple[float, float]]) -> None:
+    """The errors the fitted keys achieve, as Blender evaluates them, at every sample."""
+    p, between, tolerance = s.plan, s.between, s.plan.key_tolerance
+    assert between is not None and tolerance is not None
+    frames = s.motion.frames
+    counts = tuple(keyframes.key_count(p.obj, c.data_path, c.index) for c in s.channels)
+    key = ("tolerance", id(s.fit), hash(between.values.tobytes()), between.metric.tobytes(), counts, frames[0])
+    if key not in measured:
+        exact_frames = np.column_stack([c.values for c in s.channels])
+        d_frames, a_frames = _errors(s, frames, exact_frames)
+        d_all, a_all = _errors(s, between.times, between.values)
+        measured[key] = max(float(d_all.max()), float(d_frames.max())), max(float(a_all.max()), float(a_frames.max()))
+    report = p.report
+    report.key_tolerance, report.angle_tolerance = p.key_tolerance, p.angle_tolerance
+    report.max_error_between_keys, report.max_angle_error_between_keys = measured[key]
+    report.add_messages([Message.info(
+        f"{count} keys a channel instead of {len(frames)}: Blender's curves stay within "
+        f"{report.max_error_between_keys:.3g} of the exact motion (tolerance {tolerance:g}) and "
+        f"{report.max_angle_error_between_keys:.3g}° of its rotation (tolerance {p.angle_tolerance:g}°) at every frame, "
+        f"half frame and {SUBFRAMES}th of a frame."
+    )])
+    if report.max_error_between_keys > tolerance or report.max_angle_error_between_keys > p.angle_tolerance:
+        report.add_messages([Message.warning(
+            "The keys as Blender stores them (float32) go past the tolerance; the exact motion is too fine for it: "
+            "choose a larger `key_tolerance` or `angle_tolerance`."
+        )])
 
 
 def _remember_static(obj: bpy.types.Object) -> None:
