@@ -134,16 +134,19 @@ def _not_obstacles(options: AvoidOptions, curve_name: str) -> dict[str, str]:
     inside it is refused by name), this route's curve and every other route Avoid
     Obstacles made (a route left in the obstacles' collection is not an obstacle)."""
     skip: dict[str, str] = {}
-    for obj in bpy.data.objects:
-        if obj.get(AVOID_CURVE_TAG) is not None or obj.name == curve_name:
-            skip[obj.name] = "a route made by Avoid Obstacles"
-    for v in options.via:
-        if isinstance(v, str) and (obj := bpy.data.objects.get(v)) is not None and obj.type in _MARKERS:
-            kind = obj.type.lower().replace("_", " ")
-            skip[v] = f"a via point ({'an' if kind[0] in 'aeiou' else 'a'} {kind})"
-    for role, v in (("an end (`from_`)", options.from_), ("an end (`to`)", options.to), ("the mover", options.object)):
-        if isinstance(v, str):
-            skip[v] = role
+    for route in bpy.data.objects:
+        if route.get(AVOID_CURVE_TAG) is not None or route.name == curve_name:
+            skip[route.name] = "a route made by Avoid Obstacles"
+    for point in options.via:
+        marker = bpy.data.objects.get(point) if isinstance(point, str) else None
+        if marker is not None and marker.type in _MARKERS:
+            kind = marker.type.lower().replace("_", " ")
+            skip[marker.name] = f"a via point ({'an' if kind[0] in 'aeiou' else 'a'} {kind})"
+    ends: tuple[tuple[str, object], ...] = (("an end (`from_`)", options.from_), ("an end (`to`)", options.to),
+                                            ("the mover", options.object))
+    for role, end in ends:
+        if isinstance(end, str):
+            skip[end] = role
     return skip
 
 
