@@ -140,12 +140,16 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     _request(
         sub, commands, "avoid", AVOID_OPTIONS,
         "write what was made as JSON (length, ratio, smallest clearance and where, shapes, times)",
-        help="make a route around static obstacles into a new curve, saved in a new .blend file",
-        description="Make a route from one object or point to another that keeps a clearance from every "
-        "obstacle of a collection -- on the ground the shortest such route, in 3D one that keeps it -- into a new "
-        "curve object (one Bezier spline in world space) that every bake can follow. The input file is never "
-        "modified.",
-        epilog="Example: --from Start --to Goal --obstacles Pillars --clearance 0.5 --ground",
+        help="make a route around obstacles into a new curve (and bake a mover past moving ones), saved in a new "
+        ".blend file",
+        description="Make a route from one object or point to another, through via points, that keeps a clearance "
+        "from every obstacle of a collection -- on the ground the shortest such route, in 3D a locally shortest "
+        "one, proven along the whole curve -- into a new curve object (one Bezier spline in world space) that "
+        "every bake can follow. With --object and --frames, obstacles that move are sampled over the frames, "
+        "the route's timing keeps the clearance from them at every frame and sub-frame, and the object is baked "
+        "along it. The input file is never modified.",
+        epilog="Examples: --from Start --to Goal --obstacles Pillars --clearance 0.5 --ground;  "
+        "--from Walker --to Across --obstacles Traffic --object Walker --frames 1 120 --ground",
     )
 
     _request(

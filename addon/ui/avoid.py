@@ -70,7 +70,7 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> N
     row = layout.row()
     row.active = settings.ground  # a turning radius is for routes on the ground
     row.prop(settings, "turn_radius")
-    layout.prop(settings, "name")
+    layout.prop(settings, "name", text="Curve Name")  # PropertyGroup's own `name` is labelled Name
     layout.prop(settings, "bake_mover")
     if settings.bake_mover:
         col = layout.column(align=True)

@@ -81,69 +81,82 @@ class ViaPoints(Value["tuple[str | Point, ...]"]):
 
 @dataclasses.dataclass(frozen=True)
 class AvoidOptions:
-    """A route around static obstacles and the curve made of it (each field is an option)."""
+    """A route around obstacles and the curve made of it, and the mover baked along it (each field is an option)."""
 
     from_: str | Point | None = option(
         None, NameOrPoint(), "where the route starts: an object (its world position) or a point x,y,z",
         "avoid", flag="--from",
+        panel="from_object", label="From", place="Avoid Obstacles",
     )
     to: str | Point | None = option(
         None, NameOrPoint(), "where the route ends: an object (its world position) or a point x,y,z", "avoid",
+        panel="to_object", label="To", place="Avoid Obstacles",
     )
     obstacles: str | None = option(
         None, Name("a collection or object names"),
         "the obstacles: a collection (its objects and its child collections', as evaluated, in world space) or "
         "object names separated by commas", "avoid", metavar="COLLECTION|A,B,...",
+        panel="obstacles", label="Obstacles", place="Avoid Obstacles",
     )
     clearance: float = option(
         0.5, Number(what="a length >= 0", minimum=0.0),
         "the distance to keep from every obstacle's shape (beyond the mover's radius)", "avoid", unit="scene units",
+        panel="clearance", label="Clearance", place="Avoid Obstacles",
     )
     radius: float | None = option(
         None, Number(what="a length >= 0", minimum=0.0),
         "the mover's radius (default: the smallest sphere around `object`'s mesh, 0 without `object`)", "avoid",
         unit="scene units",
+        panel="radius", label="Radius", place="Avoid Obstacles",
     )
     object: str | None = option(  # noqa: A003 - the option's name on every front end
         None, Name(),
         "the object that moves: its mesh sets the default `radius`; never an obstacle, baked along the route with `frames`",
         "avoid",
+        panel="mover", label="Mover", place="Avoid Obstacles",
     )
     shape: str = option(
         "auto", Choice(OBSTACLE_SHAPES),
         "how each obstacle is modelled: its smallest enclosing sphere, its box (the object's own axes around its "
         "evaluated mesh), its convex hull (the tightest, on the ground; in 3D as auto), or auto: the "
         "smaller of sphere and box", "avoid", metavar="auto|sphere|box|hull",
+        panel="shape", label="Shape", place="Avoid Obstacles",
     )
     via: tuple[str | Point, ...] = option(
         (), ViaPoints(),
         "points the route passes through, in order: objects (their world positions) or points x,y,z; the route "
         "stays smooth through each", "avoid",
+        panel="via", label="Via", place="Avoid Obstacles",
     )
     turn_radius: float = option(
         0.0, Number(what="a length >= 0", minimum=0.0),
         "the smallest radius of every turn of the route, for vehicles (on the ground only; 0: none); near "
         "obstacles the route then keeps more than the clearance", "avoid", unit="scene units",
+        panel="turn_radius", label="Turn Radius", place="Avoid Obstacles",
     )
     ground: bool = option(
         False, Switch(),
         "route on the ground: the shortest route in the horizontal plane through the start (default: in free 3D, "
         "a locally shortest route that keeps the clearance)", "avoid",
+        panel="ground", label="On the Ground", place="Avoid Obstacles",
     )
     name: str | None = option(
         None, Name("a non-empty text"), "name of the new curve (default: FROM.route); a curve of that name made "
         "by Pathglide's Avoid Obstacles is replaced", "avoid_result",
+        panel="name", label="Curve Name", place="Avoid Obstacles",
     )
     # ------------------------------------------------------------------ moving obstacles: plan and bake the mover
     frames: tuple[int, int] | None = option(
         None, FrameRange(), "plan the route and its timing together for these frames and bake `object` along it: at "
         "`from_` on the first frame, at `to` on the last, keeping the clearance from every obstacle where it is at "
         "each frame and sub-frame (needed when obstacles move)", "avoid",
+        panel="frame_start", label="Bake the Mover", place="Avoid Obstacles",
     )
     max_speed: float | None = option(
         None, Number(True, "a positive number of units per second"),
         "the mover's largest speed along the route (default: four times its average speed)", "avoid",
         unit="scene units per second", metavar="UNITS/S",
+        panel="max_speed", label="Max Speed", place="Avoid Obstacles",
     )
     substeps: int = option(
         4, Whole(1), "samples a frame of the moving obstacles' motion (the planner moves each in a straight line "

@@ -473,3 +473,18 @@ def test_api_unknown_via_object_is_named():
     with pytest.raises(PathglideError, match="Nowhere"):
         pathglide.avoid("Start", "Goal", "Pillars", ground=True, via=["Nowhere"])
     assert state() == before
+
+
+def test_panel_messages_name_the_panel_s_controls():
+    from pathglide.addon.settings.avoid import PATHGLIDE_PG_avoid
+    from pathglide.core.requests.avoid import AVOID_OPTIONS
+
+    props = PATHGLIDE_PG_avoid.bl_rna.properties
+    for opt in AVOID_OPTIONS:
+        if opt.panel is not None:
+            assert opt.panel in props, f"{opt.name}: no panel property {opt.panel!r}"
+            # `frames` is the Bake the Mover toggle and its range; `name` is drawn as Curve Name.
+            assert props[opt.panel].name == opt.title or opt.name in ("frames", "name"), opt.name
+    said = AVOID_OPTIONS.translate("The `from_` and `via` point 1 are the same point (`max_speed`).", "panel")
+    assert said == ('The "Avoid Obstacles › From" and "Avoid Obstacles › Via" point 1 are the same point '
+                    '("Avoid Obstacles › Max Speed").')
