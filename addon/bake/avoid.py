@@ -73,6 +73,8 @@ class AvoidResult:
             where, margin = r.min_clearance_at.tolist(), r.certificate.margin
             if r.min_clearance_obstacle >= 0:
                 nearest = self.obstacles[r.min_clearance_obstacle].name
+        elif self.obstacles:
+            where, nearest = _nearest_point(r.path, self.obstacles, self.radius)
         report = {
             "curve": self.curve.name,
             "mode": "ground" if ground else "space",
@@ -101,6 +103,20 @@ class AvoidResult:
                 if isinstance(value, float) and not np.isfinite(value):
                     report[key] = None
         return report
+
+
+def _nearest_point(path: Any, obstacles: list[SceneObstacle], radius: float) -> tuple[list[float], str]:
+    """Where a 3D route comes closest to an obstacle's own shape, and which (a dense
+    sampling, 64 points a segment, as the core's ``min_clearance``)."""
+    u = np.linspace(0.0, path.n_segments, path.n_segments * 64 + 1)
+    pts = path.evaluate(u)
+    best, at, who = np.inf, pts[0], obstacles[0].name
+    for ob in obstacles:
+        d = ob.shape.distance(pts) - radius
+        j = int(np.argmin(d))
+        if d[j] < best:
+            best, at, who = float(d[j]), pts[j], ob.name
+    return [float(c) for c in at], who
 
 
 def _end(value: str | tuple[float, ...], what: str, depsgraph: bpy.types.Depsgraph) -> np.ndarray:

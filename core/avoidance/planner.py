@@ -348,7 +348,7 @@ class SpaceViaRoute:
     length, straight : float
         The curve's length (Gauss-Legendre per segment) and the straight start-goal distance.
     margin : float
-        A proven lower bound of the distance to every grown obstacle's ball over the
+        A proven lower bound of the distance to every grown obstacle (sphere or rounded box) over the
         whole curve: the smallest of the legs' and the fillets' proofs.
     min_clearance : float
         The smallest clearance on a dense sampling, from the obstacles' shapes.

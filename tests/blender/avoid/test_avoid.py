@@ -196,6 +196,16 @@ def test_api_route_in_3d_keeps_the_clearance_with_the_movers_radius():
     assert all(o["shape"] == "box" for o in report["obstacles"])  # auto: the smaller volume, in 3D too
     assert report["certified_margin"] >= 0
     assert_route_keeps_clear(curve, (0, 0, 2), (15, 0.3, 2.5), 0.2, radius=0.3)
+    # Where it comes closest, and to which pillar: that pillar's box (its mesh's extent along
+    # its own axes, the shape `auto` took) is the smallest clearance + radius away there.
+    at, nearest = np.array(report["min_clearance_at"]), report["min_clearance_obstacle"]
+    obj = bpy.data.objects[nearest]
+    verts = world_vertices(obj, bpy.context.evaluated_depsgraph_get())
+    rot = np.array(obj.matrix_world)[:3, :3]
+    axes = rot / np.linalg.norm(rot, axis=0)
+    local, q = verts @ axes, at @ axes
+    gap = np.linalg.norm(np.maximum(np.maximum(local.min(axis=0) - q, q - local.max(axis=0)), 0.0))
+    assert gap == pytest.approx(report["min_clearance"] + 0.3, abs=1e-6)
     # Again: the curve it made is refilled, not a second one.
     again, report2 = pathglide.avoid("Start", "Goal", ["Column", "Crate", "Post"], radius=0.0, name="Flight")
     assert again == curve and report2["replaced"] and len(bpy.data.curves) == 1
