@@ -41,7 +41,8 @@ from ..scene.context import current_scene
 from ..scene.curves import curve_to_refill, write_tool_curve
 from ..scene.objects import find_object
 from ..scene.obstacles import SceneObstacle, read_obstacles, world_vertices
-from .avoid_moving import MoverPlan, NoTimingError, bake_mover, plan_mover
+from ..scene.transforms import at_frame
+from .avoid_moving import CurveBackup, MoverPlan, NoTimingError, bake_mover, plan_mover, reference_frame
 
 #: The custom property that marks a curve made by Avoid Obstacles (its value: the
 #: obstacles option); only such a curve is replaced by a route of the same name.
@@ -95,11 +96,19 @@ class AvoidResult:
             "messages": [str(m) for m in self.messages],
         }
         if self.mover is not None:
-            report["mover"] = self.mover.to_dict()
+            mover = report["mover"] = self.mover.to_dict()
             for key in ("min_clearance", "certified_margin"):  # every obstacle moves: the route meets none
                 value = report[key]
                 if isinstance(value, float) and not np.isfinite(value):
                     report[key] = None
+            report["obstacles"] += [{"name": o.name, "shape": "sphere", "moving": True} for o in self.mover.moving]
+            # The smallest clearance over every obstacle: the still ones' (on the route) or the moving ones'.
+            report["min_clearance_frame"] = None
+            if mover["min_clearance"] is not None and (report["min_clearance"] is None
+                                                       or mover["min_clearance"] < report["min_clearance"]):
+                for key in ("min_clearance", "min_clearance_at", "min_clearance_obstacle"):
+                    report[key] = mover[key]
+                report["min_clearance_frame"] = mover["min_clearance_frame"]
         return report
 
 
@@ -160,7 +169,8 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         started = time.perf_counter()
         # In 3D the planner takes spheres and boxes: a hull becomes the tighter of the two.
         shape = "auto" if options.shape == "hull" and not options.ground else options.shape
-        obstacles, notes = read_obstacles(options.obstacles, shape, depsgraph, skip)
+        with at_frame(scene, reference_frame(options, scene)):  # where the still ones are told apart
+            obstacles, notes = read_obstacles(options.obstacles, shape, depsgraph, skip)
         if options.shape == "hull" and not options.ground and obstacles:
             notes.append("In 3D each obstacle's convex hull is taken as the tighter of its enclosing sphere "
                          "and its box (the 3D planner avoids spheres and boxes); `shape` hull is the tightest "
@@ -189,6 +199,8 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
     core_notes = [n for n in route.notes if obstacles or not n.startswith("No obstacles")]
     messages = [Message.info(n) for n in notes]
     messages += [Message.info(n.replace("`goal`", "`to`").replace("`start`", "`from_`")) for n in core_notes]
+    # A refilled curve is put back as it was if the mover's bake fails.
+    backup = CurveBackup(existing, AVOID_CURVE_TAG) if mover is not None and existing is not None else None
     curve = _write_curve(name, np.asarray(route.path.control, dtype=np.float64), existing,
                          collection or scene.collection, scene, options.obstacles)
     kinds = [sum(o.kind == k for o in obstacles) for k in ("sphere", "box", "hull")]
@@ -203,7 +215,7 @@ def avoid(options: AvoidOptions, *, scene: bpy.types.Scene | None = None,
         f"length {route.length:.6g} ({route.ratio:.4f} of the straight distance){smallest}."
     ))
     if mover is not None:
-        messages += bake_mover(options, curve, mover, scene, existing is None)
+        messages += bake_mover(options, curve, mover, scene, existing is None, backup)
     return AvoidResult(curve, route, obstacles, options, radius, read_seconds, plan_seconds,
                        existing is not None, messages, mover)
 

@@ -7,7 +7,8 @@ restored.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from typing import TypeVar, cast
 
 import bpy
@@ -127,6 +128,22 @@ def over_frames(
     finally:
         scene.frame_set(original[0], subframe=original[1])
     return {k: np.array(v, dtype=np.float64) if v else np.zeros((0,)) for k, v in rows.items()}
+
+
+@contextmanager
+def at_frame(scene: bpy.types.Scene, frame: float | None) -> Iterator[None]:
+    """Within the block the scene is at ``frame`` (a fractional part is a sub-frame); the
+    current frame is restored after it.  ``None``, or the current frame, steps nothing."""
+    original = (scene.frame_current, scene.frame_subframe)
+    if frame is None or math.isclose(frame, original[0] + original[1]):
+        yield
+        return
+    whole = math.floor(frame)
+    try:
+        scene.frame_set(int(whole), subframe=float(frame - whole))
+        yield
+    finally:
+        scene.frame_set(original[0], subframe=original[1])
 
 
 def parent_space(obj: bpy.types.Object) -> NDArray[np.float64]:

@@ -408,6 +408,7 @@ def plan_timing(
     slack: float = 0.0,
     unit: str = "frame",
     method: str = "search",
+    per_second: float = 0.0,
 ) -> PlannedTiming:
     """A timing along ``path`` from ``t0`` to ``t1`` keeping the clearance from moving obstacles.
 
@@ -429,6 +430,9 @@ def plan_timing(
         differently (keys interpolated between frames).
     unit : str
         The time unit's word in messages.
+    per_second : float
+        Time units a second (the frame rate): when > 0, speeds in messages are given in
+        scene units per second (as the caller's ``max_speed`` option is); else per ``unit``.
     method : {"search", "greedy"}
         ``search``: the least departure from an even pace over every timing of the grid;
         ``greedy``: the lecture's baseline (keep the pace that arrives on time, wait when
@@ -473,10 +477,14 @@ def plan_timing(
         vmax = real_number(max_speed, "max_speed")
         if not vmax > 0:
             raise InvalidParameterError(f"`max_speed` must be > 0, got {vmax:g}.", "max_speed")
+
+    def speed(v: float) -> str:
+        return f"{v * per_second:.4g} units per second" if per_second > 0 else f"{v:.4g} per {unit}"
+
     if average > vmax * (1 + 1e-12):
         raise NoTimingError(
             f"The route is {length:.6g} long: covering it from {unit} {t0:g} to {t1:g} needs an average speed of "
-            f"{average:.4g} per {unit}, over the speed limit {vmax:.4g} (`max_speed`); allow more frames or a "
+            f"{speed(average)}, over the speed limit {speed(vmax)} (`max_speed`); allow more frames or a "
             "higher speed.", "max_speed", -1, t0, 0.0)
     notes: list[str] = []
     # Rows: an obstacle moves at most a quarter of the growth (or of the ball) between rows.
@@ -495,7 +503,7 @@ def plan_timing(
     if np.floor(vmax * dt / ds + 1e-9).sum() < cells - 1:
         raise NoTimingError(
             f"The route is {length:.6g} long: covering it from {unit} {t0:g} to {t1:g} needs an average speed of "
-            f"{average:.4g} per {unit}, the speed limit itself ({vmax:.4g}, `max_speed`): there is no room to "
+            f"{speed(average)}, the speed limit itself ({speed(vmax)}, `max_speed`): there is no room to "
             "wait for anything; allow more frames or a higher speed.", "max_speed", -1, t0, 0.0)
     u = table.u_of_s(np.linspace(0.0, length, cells))
     points = path.evaluate(u)
@@ -537,7 +545,7 @@ def plan_timing(
     assert found is not None
     timing, peak, unevenness = found
     if peak > vmax * (1 + 1e-6):
-        notes.append(f"The smooth timing peaks at {peak:.4g} per {unit}, {peak / vmax - 1:.2%} over the speed limit.")
+        notes.append(f"The smooth timing peaks at {speed(peak)}, {peak / vmax - 1:.2%} over the speed limit.")
     bound, row, cell = _swept_bound(timing, t, t0, span, length, values, ds)
     certified_obstacle = int(who[row, cell]) if obstacles else -1
     # A dense measure, independent of the grid: 8 samples a row.
@@ -610,6 +618,7 @@ def plan_moving(
     unit: str = "frame",
     via: Sequence[ArrayLike] = (),
     turn_radius: float = 0.0,
+    per_second: float = 0.0,
 ) -> MovingRoute:
     """The route among the still obstacles and a timing past the moving ones.
 
@@ -618,6 +627,8 @@ def plan_moving(
     ``via``) among ``still``; :func:`plan_timing` times it.  When no timing exists and an obstacle
     blocks, the route is planned again around that obstacle's positions near the time it
     blocks (taken as still spheres) and timed again, up to :data:`MAX_DETOURS` times.
+    ``slack`` (scene units) is kept beyond ``clearance`` both by the timing and by the route
+    from the still obstacles.  ``per_second`` as :func:`plan_timing` (speeds in messages).
 
     Raises
     ------
@@ -626,17 +637,21 @@ def plan_moving(
     InvalidParameterError, InsideObstacleError, NoRouteError
         As the planners (for the still obstacles).
     """
+    # The route keeps the slack from the still obstacles too: the baked motion leaves the
+    # route between frames as it leaves the planned timing.
+    room = clearance + slack
+
     def route_among(obstacles: Sequence[GroundObstacle]) -> GroundRoute | SpaceRoute | SpaceViaRoute:
         if ground:
-            return plan_ground(start, goal, obstacles, clearance=clearance, radius=radius, via=via,
+            return plan_ground(start, goal, obstacles, clearance=room, radius=radius, via=via,
                                turn_radius=turn_radius)
         solids = [o for o in obstacles if isinstance(o, Sphere | Box)]
         if len(solids) < len(obstacles):
             raise ObstacleError("In 3D the obstacles must be spheres or boxes (a convex hull only on the ground).",
                                 "still")
         if len(via):
-            return plan_space_via(start, goal, solids, clearance=clearance, radius=radius, via=via)
-        return plan_space(start, goal, solids, clearance=clearance, radius=radius)
+            return plan_space_via(start, goal, solids, clearance=room, radius=radius, via=via)
+        return plan_space(start, goal, solids, clearance=room, radius=radius)
 
     obstacles: list[GroundObstacle] = list(still)
     route = route_among(obstacles)
@@ -644,7 +659,8 @@ def plan_moving(
     detours: list[str] = []
     for _attempt in range(MAX_DETOURS + 1):
         try:
-            timing = plan_timing(route.path, moving, t0, t1, clearance, radius, max_speed, slack, unit)
+            timing = plan_timing(route.path, moving, t0, t1, clearance, radius, max_speed, slack, unit,
+                                 per_second=per_second)
             extra = tuple(o for o in obstacles[len(still):] if isinstance(o, Sphere))
             return MovingRoute(route, timing, tuple(detours), extra)
         except NoTimingError as exc:

@@ -107,7 +107,12 @@ def test_api_walker_crosses_the_street_between_the_cars():
                                     clearance=CLEARANCE, ground=True)
     mover = report["mover"]
     assert mover["moving_obstacles"] == ["CarA", "CarB"]  # the van stands still: a still obstacle
-    assert [o["name"] for o in report["obstacles"]] == ["Van"]
+    assert report["obstacles"] == [{"name": "Van", "shape": "box"}, {"name": "CarA", "shape": "sphere", "moving": True},
+                                   {"name": "CarB", "shape": "sphere", "moving": True}]
+    # The top-level clearance is over every obstacle: here a car's (the van is far away).
+    assert report["min_clearance"] == mover["min_clearance"] < 5
+    assert report["min_clearance_obstacle"] == mover["min_clearance_obstacle"] in ("CarA", "CarB")
+    assert report["min_clearance_frame"] == mover["min_clearance_frame"]
     assert mover["certified_margin"] >= 0
     assert mover["bake"]["ok"]
     worst, at, who, path = blender_clearance()
@@ -174,7 +179,8 @@ def test_cli_input_unchanged_and_clear_bake_restores(tmp_path):
                      "--report", str(rep))
     assert code == 0, text
     strict = json.loads(rep.read_text(), parse_constant=lambda c: pytest.fail(f"not JSON: {c}"))
-    assert strict["min_clearance"] is None and strict["mover"]["min_clearance"] >= CLEARANCE
+    # Only the cars: the top-level clearance is theirs (no still obstacle's infinity).
+    assert strict["min_clearance"] == strict["mover"]["min_clearance"] >= CLEARANCE
     assert "baked 'Walker' along it over frames 1-121" in text and "past 2 moving obstacle(s)" in text, text
 
 
@@ -342,7 +348,8 @@ def test_every_obstacle_moving_says_so_without_an_infinite_clearance():
     street()
     _, report = pathglide.avoid("Start", "Goal", "CarA,CarB", object="Walker", frames=FRAMES,
                                 clearance=CLEARANCE, ground=True)
-    assert report["obstacles"] == [] and report["mover"]["moving_obstacles"] == ["CarA", "CarB"]
+    assert [o["name"] for o in report["obstacles"] if not o.get("moving")] == []
+    assert report["mover"]["moving_obstacles"] == ["CarA", "CarB"]
     made = [m for m in report["messages"] if "Made " in m]
     assert made and "with no still obstacle" in made[0] and "clearance inf" not in made[0], report["messages"]
     json.dumps(report, allow_nan=False)
