@@ -74,6 +74,7 @@ class AvoidResult:
             where, margin = r.min_clearance_at.tolist(), r.certificate.margin
             if r.min_clearance_obstacle >= 0:
                 nearest = self.obstacles[r.min_clearance_obstacle].name
+        listed: list[dict[str, Any]] = [{"name": o.name, "shape": o.kind} for o in self.obstacles]
         report = {
             "curve": self.curve.name,
             "mode": "ground" if ground else "space",
@@ -86,7 +87,7 @@ class AvoidResult:
             "min_clearance_at": where,
             "min_clearance_obstacle": nearest,
             "certified_margin": margin,
-            "obstacles": [{"name": o.name, "shape": o.kind} for o in self.obstacles],
+            "obstacles": listed,
             "via": [list(map(float, v)) for v in getattr(r, "via", ())],
             "fillet_radii": list(getattr(r, "fillet_radii", ())),
             "turn_radius": self.options.turn_radius,
@@ -101,7 +102,8 @@ class AvoidResult:
                 value = report[key]
                 if isinstance(value, float) and not np.isfinite(value):
                     report[key] = None
-            report["obstacles"] += [{"name": o.name, "shape": "sphere", "moving": True} for o in self.mover.moving]
+            report["obstacles"] = [*listed, *({"name": o.name, "shape": "sphere", "moving": True}
+                                              for o in self.mover.moving)]
             # The smallest clearance over every obstacle: the still ones' (on the route) or the moving ones'.
             report["min_clearance_frame"] = None
             if mover["min_clearance"] is not None and (report["min_clearance"] is None

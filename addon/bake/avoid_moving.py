@@ -153,8 +153,8 @@ class CurveBackup:
 
     def __init__(self, curve: bpy.types.Object, tag: str) -> None:
         self.curve = curve
-        self.data = cast(bpy.types.Curve, curve.data).copy()
-        self.name = curve.data.name
+        self.data = curve_data(curve).copy()
+        self.name = curve_data(curve).name
         self.parent = curve.parent
         self.basis = curve.matrix_basis.copy()
         self.collections = list(curve.users_collection)

@@ -66,6 +66,10 @@ def _geometry_reader(obj: bpy.types.Object, spheres: bool) -> Callable[[], Array
     return read
 
 
+def _matrix_reader(obj: bpy.types.Object) -> Callable[[], Array]:
+    return lambda: as_array(obj.matrix_world)
+
+
 def sample_obstacles(scene: bpy.types.Scene, objects: list[bpy.types.Object], frames: Array,
                      spheres: bool = True) -> dict[str, tuple[Array, Array | None]]:
     """The objects among ``objects`` that move over ``frames`` (by their world matrix or by
@@ -78,7 +82,7 @@ def sample_obstacles(scene: bpy.types.Scene, objects: list[bpy.types.Object], fr
         return {}
     reads: dict[tuple[str, str], Callable[[], Array]] = {}
     for o in {o.name: o for o in animated + deforming}.values():
-        reads[("matrix", o.name)] = lambda o=o: as_array(o.matrix_world)
+        reads[("matrix", o.name)] = _matrix_reader(o)
     for o in deforming:
         reads[("geometry", o.name)] = _geometry_reader(o, spheres)
     sampled = over_frames(scene, [float(f) for f in frames], reads)
