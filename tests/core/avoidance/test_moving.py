@@ -307,3 +307,24 @@ def test_a_timed_route_passes_through_its_via_point(ground):
     t = np.linspace(0, 100, 4001)
     pos = path.evaluate(table.u_of_s(made.timing.distance(t)))
     assert (np.linalg.norm(pos - ob.at(t), axis=1) - ob.radius).min() >= 0.4 - 1e-7
+
+
+def test_speeds_in_messages_are_per_second_with_a_frame_rate():
+    # 10 units over 100 frames at 24 fps: 2.4 units/s average against a limit of 0.05 * 24 = 1.2.
+    with pytest.raises(NoTimingError, match=r"average speed of 2\.4 units per second, over the speed limit 1\.2 "
+                                            r"units per second"):
+        plan_timing(ROUTE, [], 0, 100, max_speed=0.05, per_second=24.0)
+
+
+def test_the_route_keeps_the_slack_from_the_still_obstacles_too():
+    # A still disc of radius 1 at (5, 0.5): the route keeps clearance + slack from it, measured
+    # in closed form on the route's own evaluation (the distance to the disc's centre).
+    from pathglide.core.avoidance.moving import plan_moving
+    from pathglide.core.avoidance.shapes import Sphere
+    disc = Sphere((5.0, 0.5, 0.0), 1.0)
+    for slack in (0.0, 0.2):
+        made = plan_moving((0, 0, 0), (10, 0, 0), [disc], [], 0, 100, clearance=0.5, ground=True, slack=slack)
+        pts = made.route.path.evaluate(np.linspace(0, made.route.path.n_segments, 4001))
+        gap = float(np.linalg.norm(pts[:, :2] - (5.0, 0.5), axis=1).min()) - 1.0
+        assert gap >= 0.5 + slack - 1e-6
+        assert gap <= 0.5 + slack + 1e-3  # and no more than asked: the shortest route touches it
