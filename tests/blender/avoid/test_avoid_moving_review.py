@@ -207,3 +207,50 @@ def test_the_speed_limit_message_is_in_units_per_second():
     # The average speed said is the route's length over the seconds of frames 1-60.
     average = float(text.split("average speed of ")[1].split(" units per second")[0])
     assert 10.5 / (59 / fps) < average < 12.0 / (59 / fps)
+
+
+def test_an_obstacle_moved_by_an_animated_modifier_is_sampled_as_blender_evaluates_it():
+    # A Displace modifier along Y with keyed strength carries the block across the line
+    # (no texture: every vertex moves by (1 - mid level) * strength); its world matrix never moves.
+    block = sliding_block()
+    block.shape_key_clear()
+    mod = block.modifiers.new("Push", "DISPLACE")
+    mod.direction, mod.mid_level = "Y", 0.0
+    mod.strength = 30.0
+    mod.keyframe_insert("strength", frame=1)
+    mod.strength = -30.0
+    mod.keyframe_insert("strength", frame=60)
+    bpy.context.scene.frame_set(1)
+    walker = _ends_and_walker()
+    _, report = pathglide.avoid("Start", "Goal", "Obs", ground=True, clearance=CLEARANCE, object="Walker",
+                                frames=(1, 60))
+    assert report["mover"]["moving_obstacles"] == ["Slider"]
+    sphere = next(o for o in report["obstacles"] if o["name"] == "Slider")
+    assert sphere == {"name": "Slider", "shape": "sphere", "moving": True}
+
+    def extent():
+        ev = block.evaluated_get(bpy.context.evaluated_depsgraph_get())
+        v = np.array([ev.matrix_world @ p.co for p in ev.data.vertices])
+        return v.min(0), v.max(0)
+
+    path, boxes = _positions(walker, 1, 60, 0.25, extent)
+    assert max(hi[1] for _, hi in boxes) > 29 and min(lo[1] for lo, _ in boxes) < -29  # it does cross
+    gaps = [np.linalg.norm(np.maximum(np.maximum(lo - p, p - hi), 0.0)) - WALKER for p, (lo, hi) in zip(path, boxes)]
+    assert min(gaps) >= CLEARANCE, min(gaps)
+
+
+def test_a_still_obstacle_with_a_modifier_is_still():
+    # A bevelled box whose modifier is not animated: not refused without frames, still with them.
+    scene = bpy.context.scene
+    col = bpy.data.collections.new("Obs")
+    scene.collection.children.link(col)
+    bpy.ops.mesh.primitive_cube_add(size=2.0, location=(5.0, 0.2, 0.5))
+    box = _into(bpy.context.object, col)
+    box.name = "Box"
+    box.modifiers.new("Bevel", "BEVEL")
+    _ends_and_walker()
+    _, report = pathglide.avoid("Start", "Goal", "Obs", ground=True, clearance=CLEARANCE)
+    assert report["obstacles"] == [{"name": "Box", "shape": "box"}]
+    _, report = pathglide.avoid("Start", "Goal", "Obs", ground=True, clearance=CLEARANCE, object="Walker",
+                                frames=(1, 40))
+    assert report["mover"]["moving_obstacles"] == [] and report["obstacles"] == [{"name": "Box", "shape": "box"}]
