@@ -55,7 +55,7 @@ class PATHGLIDE_PG_avoid(bpy.types.PropertyGroup):
         subtype="DISTANCE", description=_tooltip("turn_radius"),
     )
     ground: BoolProperty(name="On the Ground", default=False, description=_tooltip("ground"))
-    name: StringProperty(name="Curve Name", default="", description=_tooltip("name") + " (empty: FROM.route)")
+    name: StringProperty(name="Curve Name", default="", description=_tooltip("name"))
     bake_mover: BoolProperty(
         name="Bake the Mover", default=False,
         description="Plan the route and its timing together over the frame range, past moving obstacles, and bake "

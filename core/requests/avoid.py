@@ -141,7 +141,7 @@ class AvoidOptions:
         panel="ground", label="On the Ground", place="Avoid Obstacles",
     )
     name: str | None = option(
-        None, Name("a non-empty text"), "name of the new curve (default: FROM.route); a curve of that name made "
+        None, Name("a non-empty text"), "name of the new curve (default: OBJECT.route with a mover, else FROM.route); a curve of that name made "
         "by Pathglide's Avoid Obstacles is replaced", "avoid_result",
         panel="name", label="Curve Name", place="Avoid Obstacles",
     )
@@ -207,9 +207,12 @@ class AvoidOptions:
 
     @property
     def curve_name(self) -> str:
-        """The name of the curve to make: ``name``, or ``"<from>.route"`` (``"route"`` from a point)."""
+        """The name of the curve to make: ``name``, or ``"<object>.route"`` with a mover, else
+        ``"<from>.route"`` (``"route"`` from a point)."""
         if self.name is not None:
             return self.name
+        if self.object is not None:
+            return f"{self.object}.route"
         return f"{self.from_}.route" if isinstance(self.from_, str) else "route"
 
 

@@ -171,7 +171,7 @@ def test_cli_input_unchanged_and_clear_bake_restores(tmp_path):
     np.testing.assert_allclose(np.array(walker.location), (0.0, -6.0, 0.5), atol=1e-6)
     # Only moving obstacles: the report is strict JSON (no Infinity for the route's own clearance).
     bpy.data.objects.remove(bpy.data.objects["Van"])
-    bpy.data.objects.remove(bpy.data.objects["Start.route"])
+    bpy.data.objects.remove(bpy.data.objects["Walker.route"])
     src2 = tmp_path / "cars.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(src2), copy=True)
     code, text = cli("avoid", str(src2), "-o", str(tmp_path / "out2.blend"), "--from", "Start", "--to", "Goal",
@@ -186,7 +186,7 @@ def test_cli_input_unchanged_and_clear_bake_restores(tmp_path):
 
 def _unchanged(snapshot, count):
     assert scenes.fcurve_snapshot() == snapshot
-    assert len(bpy.data.objects) == count and "Start.route" not in bpy.data.objects
+    assert len(bpy.data.objects) == count and "Walker.route" not in bpy.data.objects
 
 
 def test_moving_obstacles_without_frames_are_refused_by_name():
@@ -262,7 +262,7 @@ def test_rebake_replaces_the_segment_and_user_keys_stop_it_cleanly():
     assert report["replaced"] and report["mover"]["bake"]["ok"]
     walker = bpy.data.objects["Walker"]
     assert len(walker.pathglide.segments) == 1
-    assert sum(o.name.startswith("Start.route") for o in bpy.data.objects) == 1
+    assert sum(o.name.startswith("Walker.route") for o in bpy.data.objects) == 1
     # A walker with a key of the user's in the way: the bake stops, the new curve goes again.
     pathglide.clear_bake(["Walker"])
     bpy.data.objects.remove(curve)
