@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..paths.bezier import halves
 from . import geometry2d as g2
 from .ground import Piece
 
@@ -50,15 +51,6 @@ def bezier_controls(pieces: list[Piece]) -> Array:
             q3 = p.end if i == n - 1 else p.centre + p.radius * e1
             out.append(np.stack([q0, q0 + k * t0, q3 - k * t1, q3]))
     return np.array(out).reshape(-1, 4, 2)
-
-
-def _split(ctrl: Array) -> tuple[Array, Array]:
-    """De Casteljau halves of cubics (n, 4, 2)."""
-    p0, p1, p2, p3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
-    a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
-    d, e = (a + b) / 2, (b + c) / 2
-    f = (d + e) / 2
-    return np.stack([p0, a, d, f], 1), np.stack([f, e, c, p3], 1)
 
 
 @dataclass(frozen=True)
@@ -135,7 +127,7 @@ def certify(ctrl: Array, verts: Array, count: Array, rho: Array) -> Certificate:
         work, oi = work[~settled], oi[~settled]
         if not len(work):
             break
-        left, right = _split(work)
+        left, right = halves(work)
         work = np.concatenate([left, right])
         oi = np.concatenate([oi, oi])
     return Certificate(best[0], best[1], best[2], n_pieces)

@@ -46,7 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import real_array, real_number
 from ..errors import InvalidParameterError
-from ..paths.bezier import BezierPath
+from ..paths.bezier import BezierPath, halves
 from .distance3d import GrownShapes
 from .errors import InsideObstacleError, NoRouteError, ObstacleError
 from .shapes import Box, Obstacle, Sphere
@@ -447,14 +447,14 @@ def _tighten(poly: Array, shapes: GrownShapes, tau: Array) -> Array | None:
         # wanders farther is caught by the repair)
         qi, oi = _near(p, shapes, 2 * step + float(tau.max()))
         inner = np.arange(1, len(p) - 1)
-        halves = []
+        parities = []
         for h in (inner[inner % 2 == 1], inner[inner % 2 == 0]):
             slot = np.full(len(p), -1)
             slot[h] = np.arange(len(h))
             m = slot[qi] >= 0
-            halves.append((h, slot[qi][m], oi[m]))
+            parities.append((h, slot[qi][m], oi[m]))
         for _ in range(sweeps):
-            for h, hq, ho in halves:
+            for h, hq, ho in parities:
                 if len(h):
                     new = _push((p[h - 1] + p[h + 1]) / 2, hq, ho, shapes, tau)
                     p[h] = _kept_out(p[h - 1], p[h], new, p[h + 1], hq, ho, shapes, core)
@@ -482,15 +482,6 @@ def _repair(p: Array, shapes: GrownShapes, tau: Array) -> Array | None:
 
 
 # -- 4. corners and the certificate ------------------------------------------------------
-
-
-def _split(ctrl: Array) -> tuple[Array, Array]:
-    """De Casteljau halves of cubics (n, 4, 3)."""
-    p0, p1, p2, p3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
-    a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
-    d, e = (a + b) / 2, (b + c) / 2
-    f = (d + e) / 2
-    return np.stack([p0, a, d, f], 1), np.stack([f, e, c, p3], 1)
 
 
 def _chord_gap(ctrl: Array) -> Array:
@@ -525,7 +516,7 @@ def certify_pieces(ctrl: Array, shapes: GrownShapes, pad: float) -> Array:
         settled = (lb >= 0) | breach | (depth == MAX_DEPTH)
         np.minimum.at(out, owner[settled], np.minimum(lb[settled], pad))
         work, owner, oi = work[~settled], owner[~settled], oi[~settled]
-        left, right = _split(work)
+        left, right = halves(work)
         work = np.concatenate([left, right])
         owner, oi = np.concatenate([owner, owner]), np.concatenate([oi, oi])
     return out

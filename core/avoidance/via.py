@@ -50,6 +50,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import InvalidParameterError
+from ..paths.bezier import halves
 
 Array = NDArray[np.float64]
 
@@ -415,14 +416,6 @@ def point_triangle_pairs(p: Array, a: Array, b: Array, c: Array) -> Array:
     return np.where(inside, np.abs(h) * np.sqrt(safe), edges)
 
 
-def _split(ctrl: Array) -> tuple[Array, Array]:
-    p0, p1, p2, p3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
-    a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
-    d, e = (a + b) / 2, (b + c) / 2
-    f = (d + e) / 2
-    return np.stack([p0, a, d, f], 1), np.stack([f, e, c, p3], 1)
-
-
 def ball_certifier(centres: Array, radii: Array, depth: int = 6) -> Certifier:
     """A certifier of cubics in 3D against balls ``(centres (o, 3), radii (o,))``.
 
@@ -455,7 +448,7 @@ def ball_certifier(centres: Array, radii: Array, depth: int = 6) -> Certifier:
                 j = int(np.argmin(np.where(ok, piece, np.inf)))
                 if piece[j] < best:
                     best, who = float(piece[j]), int(np.argmin(lb[:, j]))
-            left, right = _split(work[~ok])
+            left, right = halves(work[~ok])
             work = np.concatenate([left, right])
         return best, who
 

@@ -19,6 +19,17 @@ from .path import PolynomialPath, _affine, _check_finite, bernstein_to_power
 _CUBIC = bernstein_to_power(3)
 
 
+def halves(control: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Each cubic split at ``t = 1/2`` (de Casteljau): ``control`` (n, 4, d) -> the left
+    and right halves, (n, 4, d) each.  Each half's control polygon lies closer to its part
+    of the curve, which is what subdividing proofs (clearance certificates) rely on."""
+    p0, p1, p2, p3 = control[:, 0], control[:, 1], control[:, 2], control[:, 3]
+    a, b, c = (p0 + p1) / 2, (p1 + p2) / 2, (p2 + p3) / 2
+    d, e = (a + b) / 2, (b + c) / 2
+    f = (d + e) / 2
+    return np.stack([p0, a, d, f], 1), np.stack([f, e, c, p3], 1)
+
+
 class BezierPath(PolynomialPath):
     """A chain of cubic Bézier segments in 3D.
 

@@ -9,22 +9,18 @@ right prism over the convex hull (scipy) of its evaluated vertices.
 
 from __future__ import annotations
 
-import contextlib
-import hashlib
-import io
 import json
 import math
-from pathlib import Path
 
 import bpy
 import numpy as np
 import pytest
+from blendfiles import cli, digest, save
 from scipy.optimize import minimize
 from scipy.spatial import ConvexHull
 
 import pathglide
 from pathglide.addon.bake.avoid import AVOID_CURVE_TAG
-from pathglide.addon.cli import main
 from pathglide.addon.scene.obstacles import read_obstacles, world_vertices
 from pathglide.core.avoidance import Box, Sphere
 from pathglide.core.errors import PathglideError
@@ -69,23 +65,6 @@ def ends(a=(0.0, 0.0, 1.0), b=(15.0, 0.3, 1.0)) -> tuple[bpy.types.Object, bpy.t
         out.append(e)
     bpy.context.view_layer.update()
     return out[0], out[1]
-
-
-def save(tmp_path: Path, name: str = "scene.blend") -> Path:
-    path = tmp_path / name
-    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True)
-    return path
-
-
-def digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def cli(*argv: str) -> tuple[int, str]:
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main(list(argv))
-    return code, err.getvalue() + out.getvalue()
 
 
 # ---------------------------------------------------------------------------- references

@@ -10,19 +10,15 @@ car's dimensions in closed form (half the box's diagonal), not from the code und
 
 from __future__ import annotations
 
-import contextlib
-import hashlib
-import io
 import json
 import math
-from pathlib import Path
 
 import bpy
 import numpy as np
 import pytest
+from blendfiles import cli, digest
 
 import pathglide
-from pathglide.addon.cli import main
 from pathglide.core.errors import PathglideError
 
 import scenes
@@ -88,17 +84,6 @@ def blender_clearance(step: float = 0.1) -> tuple[float, float, str, np.ndarray]
     finally:
         scene.frame_set(original)
     return worst, at, who, np.array(path)
-
-
-def digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def cli(*argv: str) -> tuple[int, str]:
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main(list(argv))
-    return code, err.getvalue() + out.getvalue()
 
 
 def test_api_walker_crosses_the_street_between_the_cars():

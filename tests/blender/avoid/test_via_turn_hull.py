@@ -10,21 +10,17 @@ vertices); the curvature from the stored cubics' derivatives; Blender's own conv
 
 from __future__ import annotations
 
-import contextlib
-import hashlib
-import io
 import json
 import math
-from pathlib import Path
 
 import bmesh
 import bpy
 import numpy as np
 import pytest
+from blendfiles import cli, digest, save
 from scipy.spatial import ConvexHull
 
 import pathglide
-from pathglide.addon.cli import main
 from pathglide.addon.scene.obstacles import read_obstacles, world_vertices
 from pathglide.core.avoidance import Hull
 from pathglide.core.errors import PathglideError
@@ -66,23 +62,6 @@ def empties(**where: tuple[float, float, float]) -> None:
     for n, loc in where.items():
         scenes.empty(n).location = loc
     bpy.context.view_layer.update()
-
-
-def save(tmp_path: Path, name: str = "scene.blend") -> Path:
-    path = tmp_path / name
-    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True)
-    return path
-
-
-def digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def cli(*argv: str) -> tuple[int, str]:
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main(list(argv))
-    return code, err.getvalue() + out.getvalue()
 
 
 def state() -> str:

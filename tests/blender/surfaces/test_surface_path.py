@@ -8,21 +8,18 @@ the other methods' geometry is the core's tests' subject.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
-import io
 import json
 import math
-from pathlib import Path
 
 import bmesh
 import bpy
 import numpy as np
 import pytest
+from blendfiles import cli, digest, save
 
 import pathglide
 from pathglide.addon.bake.surface import SURFACE_CURVE_TAG
-from pathglide.addon.cli import main
 from pathglide.addon.scene import surfaces
 from pathglide.addon.settings.options import settings_to_options
 from pathglide.addon.settings.properties import settings_of
@@ -100,23 +97,6 @@ def curve_points(obj: bpy.types.Object) -> np.ndarray:
 
 def distances(mesh: TriangleMesh, points: np.ndarray) -> np.ndarray:
     return np.array([locate(mesh, p).distance for p in points])
-
-
-def save(tmp_path: Path, name: str = "scene.blend") -> Path:
-    path = tmp_path / name
-    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True)
-    return path
-
-
-def digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def cli(*argv: str) -> tuple[int, str]:
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main(list(argv))
-    return code, err.getvalue() + out.getvalue()
 
 
 def state() -> str:
