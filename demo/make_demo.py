@@ -328,7 +328,8 @@ def main() -> int:
           f"{route['length']:.3f}, {route['points']} points, made in {route['path_seconds'] * 1e3:.0f} ms")
     drone = json.loads(DRONE_REPORT.read_text())
     mover = drone["mover"]
-    print(f"  DroneRoute: through {len(drone['obstacles'])} pillars in 3D, length {drone['length']:.3f} "
+    pillars = [o for o in drone["obstacles"] if not o.get("moving")]
+    print(f"  DroneRoute: through {len(pillars)} pillars in 3D, length {drone['length']:.3f} "
           f"({drone['ratio']:.4f} of the straight distance), smallest clearance {drone['min_clearance']:.3f} "
           f"(asked {drone['clearance']:g}); past the Balloon at least {mover['min_clearance']:.3f} away "
           f"(frame {mover['min_clearance_frame']:.2f}), planned in {drone['plan_seconds'] * 1e3:.0f} ms")
