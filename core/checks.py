@@ -249,6 +249,15 @@ def real_number(value: object, name: str, error: type[Exception] = InvalidParame
     raise error(f"`{name}` must be a finite number, got {_brief(value)}.", name)
 
 
+def nonnegative(value: object, name: str, what: str = "") -> float:
+    """``value`` as a finite ``float`` >= 0 (a length: a clearance, a radius), else an
+    :class:`InvalidParameterError` naming ``name`` (and ``what`` it is, if given)."""
+    number = real_number(value, name)
+    if number < 0:
+        raise InvalidParameterError(f"`{name}`{f' ({what})' if what else ''} must be >= 0, got {number}.", name)
+    return number
+
+
 def flag(value: object, name: str) -> bool:
     """``value`` as a ``bool``: ``True``/``False`` (numpy's too); anything else, even 0,
     1 or the text "no", is refused rather than read by its truth."""

@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..arclength import ArcLength
-from ..checks import one_of, real_array, real_number
+from ..checks import nonnegative, one_of, real_array, real_number
 from ..errors import InvalidParameterError, PathglideError
 from ..paths.path import Path
 from ..timing.keyed import KeyedTiming
@@ -457,10 +457,7 @@ def plan_timing(
     t0, t1 = real_number(t0, "t0"), real_number(t1, "t1")
     if not t1 > t0:
         raise InvalidParameterError(f"The time range must increase: `t1` ({t1:g}) <= `t0` ({t0:g}).", "t1")
-    c, r, sl = real_number(clearance, "clearance"), real_number(radius, "radius"), real_number(slack, "slack")
-    for name, v in (("clearance", c), ("radius", r), ("slack", sl)):
-        if v < 0:
-            raise InvalidParameterError(f"`{name}` must be >= 0, got {v}.", name)
+    c, r, sl = nonnegative(clearance, "clearance"), nonnegative(radius, "radius"), nonnegative(slack, "slack")
     method = one_of(method, "method", ("search", "greedy"))
     obstacles = list(obstacles)
     for i, ob in enumerate(obstacles):

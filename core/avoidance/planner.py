@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import real_array, real_number
+from ..checks import nonnegative, real_array
 from ..errors import InvalidParameterError
 from ..paths.bezier import BezierPath
 from .certify import Certificate, bezier_controls, certify
@@ -127,10 +127,7 @@ def _via_points(via: Sequence[ArrayLike]) -> list[Array]:
 
 
 def _turn_radius(value: float) -> float:
-    t = real_number(value, "turn_radius")
-    if t < 0:
-        raise InvalidParameterError(f"`turn_radius` must be >= 0, got {t}.", "turn_radius")
-    return t
+    return nonnegative(value, "turn_radius")
 
 
 def _via_label(points: list[Array], i: int) -> str:
@@ -202,12 +199,8 @@ def plan_ground(
     """
     s3, g3 = _point(start, "start"), _point(goal, "goal")
     vias = _via_points(via)
-    c = real_number(clearance, "clearance")
-    if c < 0:
-        raise InvalidParameterError(f"`clearance` must be >= 0, got {c}.", "clearance")
-    r = real_number(radius, "radius")
-    if r < 0:
-        raise InvalidParameterError(f"`radius` (the mover's) must be >= 0, got {r}.", "radius")
+    c = nonnegative(clearance, "clearance")
+    r = nonnegative(radius, "radius", "the mover's")
     turn = _turn_radius(turn_radius)
     obstacles = list(obstacles)
     for i, ob in enumerate(obstacles):
@@ -419,11 +412,7 @@ def plan_space_via(
     """
     s3, g3 = _point(start, "start"), _point(goal, "goal")
     vias = _via_points(via)
-    c = real_number(clearance, "clearance")
-    r = real_number(radius, "radius")
-    for name, v in (("clearance", c), ("radius", r)):
-        if v < 0:
-            raise InvalidParameterError(f"`{name}` must be >= 0, got {v}.", name)
+    c, r = nonnegative(clearance, "clearance"), nonnegative(radius, "radius")
     obstacles = list(obstacles)
     points = [s3, *vias, g3]
     for i in range(len(points) - 1):

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import real_array, real_number
+from ..checks import nonnegative, real_array
 from ..errors import InvalidParameterError
 from ..paths.bezier import BezierPath, halves
 from .distance3d import GrownShapes
@@ -139,11 +139,7 @@ def plan_space(
     for name, p in (("start", s), ("goal", g)):
         if p.shape != (3,):
             raise InvalidParameterError(f"`{name}` must be a point of shape (3,), got {p.shape}.", name)
-    c = real_number(clearance, "clearance")
-    r = real_number(radius, "radius")
-    for name, v in (("clearance", c), ("radius", r)):
-        if v < 0:
-            raise InvalidParameterError(f"`{name}` must be >= 0, got {v}.", name)
+    c, r = nonnegative(clearance, "clearance"), nonnegative(radius, "radius")
     obstacles = list(obstacles)
     for i, ob in enumerate(obstacles):
         if not isinstance(ob, Sphere | Box):
