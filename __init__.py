@@ -24,6 +24,8 @@ _LAZY = {
     "__version__": ".core.version",
     "bake": ".addon.api",
     "clear_bake": ".addon.api",
+    "show_motion": ".addon.api",
+    "hide_motion": ".addon.api",
     "smooth": ".addon.api",
     "surface_path": ".addon.api",
     "avoid": ".addon.api",

@@ -1,6 +1,6 @@
 """The Python API for scripted scene setup: ``pathglide.bake``, ``pathglide.clear_bake``,
-``pathglide.smooth``, ``pathglide.surface_path``, ``pathglide.interpolate_keys``,
-``pathglide.restore_keys``.
+``pathglide.show_motion``, ``pathglide.hide_motion``, ``pathglide.smooth``,
+``pathglide.surface_path``, ``pathglide.interpolate_keys``, ``pathglide.restore_keys``.
 
 The keywords are the options of the schema (:mod:`...core.requests.options` for a
 bake, :mod:`...core.requests.smooth` for smoothing, :mod:`...core.requests.surface_path`
@@ -47,6 +47,9 @@ from .bake import clear_bake as _clear_bake
 from .bake.avoid import avoid as _avoid
 from .bake.interpolate import interpolate_as_asked
 from .bake.interpolate import restore as _restore
+from .bake.segments import segments_of
+from .bake.show import show_baked_motion
+from .bake.show_motion import hide_motion as _hide_motion
 from .bake.smooth import smooth_as_asked
 from .bake.surface import surface_path as _surface_path
 from .registration import ensure_registered
@@ -193,6 +196,56 @@ def clear_bake(
         raise InvalidParameterError(f"`bone` must be a pose bone's name, got {bone!r}.", "bone")
     found = resolve_objects(_names(objects), _scene(scene))
     return _clear_bake(found, frame, bone)
+
+
+def show_motion(objects: Any, *, every: int = 10, scene: bpy.types.Scene | None = None) -> BakeReport:
+    """Show baked objects' motion: each segment baked again with ``show_motion``.
+
+    Parameters
+    ----------
+    objects : Object, str, or iterable of them
+        Baked objects; names may be glob patterns.
+    every : int
+        The axes (and a camera's line to its centre of interest) every this many frames.
+
+    Returns
+    -------
+    BakeReport
+        One entry per segment baked again (its ``info`` names the helper and its speed range).
+
+    Raises
+    ------
+    InvalidParameterError
+        An object that is not baked, or ``every`` not a whole number >= 1; nothing is changed.
+    BakeError
+        A segment could not be baked again (its report says why).
+    """
+    ensure_registered(at_exit=True)
+    every = whole_number(_plain(every), "every", 1)
+    scene = _scene(scene)
+    found = resolve_objects(_names(objects), scene)
+    for obj in found:
+        if not segments_of(obj):
+            raise InvalidParameterError(
+                f"{obj.name!r} is not baked: Show Motion shows a bake's motion. Bake it first (with "
+                "`show_motion=True`, or then `show_motion`). Nothing was changed.", "objects",
+            )
+    report = BakeReport()
+    for obj in found:
+        one = show_baked_motion(obj, every, scene)
+        report.pathglide, report.blender = one.pathglide, one.blender
+        report.objects.extend(one.objects)
+    return report
+
+
+def hide_motion(objects: Any, *, scene: bpy.types.Scene | None = None) -> int:
+    """Remove the Show Motion helpers of objects; their keys are kept.
+
+    Their segments no longer make helpers when baked again.  Returns how many helpers
+    were removed.
+    """
+    ensure_registered(at_exit=True)
+    return sum(_hide_motion(obj) for obj in resolve_objects(_names(objects), _scene(scene)))
 
 
 def smooth(source: Any = None, method: Any = "average", *, scene: bpy.types.Scene | None = None, **options: Any) -> dict[str, Any]:

@@ -149,6 +149,8 @@ class ObjectPlan:
         Its place in the formation of its request.
     frames : (int, int)
         The request's frame range (before a formation shifts a follower's).
+    show_motion : int or None
+        Show Motion with the axes every this many frames; ``None``: not shown.
     bone : BonePlan or None
         The pose bone baked (``obj`` is its armature); ``None`` for the object itself.
     """
@@ -170,6 +172,7 @@ class ObjectPlan:
     blend_frames: int = 12
     place: Place = Place()
     frames: tuple[int, int] = (0, 0)
+    show_motion: int | None = None
     bone: BonePlan | None = None
 
     @property
@@ -314,6 +317,7 @@ def plan_object(target: Target, scene: bpy.types.Scene, paths: PathCache, place:
         blend_frames=opts.blend_frames,
         place=place or Place(),
         frames=(int(start), int(end)),
+        show_motion=opts.motion_marks if opts.show_motion else None,
         bone=bone,
     )
 

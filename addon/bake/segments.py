@@ -40,6 +40,7 @@ from ..settings.properties import (
     settings_of,
 )
 from . import keyframes
+from .show_motion import drop_motion
 
 Channels = tuple[tuple[str, int], ...]
 
@@ -375,6 +376,7 @@ def give_way(obj: bpy.types.Object, plan: SegmentPlan) -> bool:
         keyframes.take_back(obj, seg.channels, seg.frame_start, seg.frame_end, seg.held(), free=freed_by(obj, seg))
         i = _find(obj, seg)
         created |= bool(_items(obj)[i].created_action)
+        drop_motion(_items(obj)[i], obj)
         _items(obj).remove(i)
     for seg, frame in plan.trimmed:
         at, rest = keyframes.split_held(seg.held(), frame, frame)
@@ -406,8 +408,8 @@ class NewSegment:
     lead: str = ""
 
 
-def add_segment(obj: bpy.types.Object, new: NewSegment) -> None:
-    """Record a segment, in its place among the object's (by bone, then first frame)."""
+def add_segment(obj: bpy.types.Object, new: NewSegment) -> PATHGLIDE_PG_bake_segment:
+    """Record a segment, in its place among the object's (by bone, then first frame); returns it."""
     rec = settings_of(obj).record
     items = _items(obj)
     item = items.add()
@@ -426,6 +428,7 @@ def add_segment(obj: bpy.types.Object, new: NewSegment) -> None:
     rec.is_baked = True
     place = sum(1 for other in list(items)[:-1] if (other.bone, other.frame_start) < (new.bone, new.frame_start))
     items.move(len(items) - 1, place)
+    return items[place]
 
 
 def remove_segment(obj: bpy.types.Object, seg: Segment) -> bool:
@@ -434,6 +437,7 @@ def remove_segment(obj: bpy.types.Object, seg: Segment) -> bool:
     items = _items(obj)
     i = _find(obj, seg)
     created = bool(items[i].created_action)
+    drop_motion(items[i], obj)
     items.remove(i)
     if not created:
         return False

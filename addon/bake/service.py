@@ -88,6 +88,6 @@ def bake(
     measured: dict[tuple[object, ...], tuple[float, float]] = {}
     for done, s in enumerate(sampled):
         tell("write", done, len(sampled))
-        write(s, scene.collection, measured)
+        write(s, scene, measured)
     tell("write", len(sampled), len(sampled))
     return report

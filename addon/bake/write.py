@@ -27,23 +27,25 @@ from . import keyframes
 from .bone import remember_bone
 from .sample import Sampled
 from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_of, stored_options
+from .show_motion import show_motion
 from .statics import remember_static
 
 
-def write(s: Sampled, collection: bpy.types.Collection,
+def write(s: Sampled, scene: bpy.types.Scene,
           measured: dict[tuple[object, ...], tuple[float, float]] | None = None) -> None:
     """Write the object's channels in bulk, record them as a segment, and fill in its report.
 
     Parameters
     ----------
-    collection : bpy.types.Collection
-        Where the curve made for a fitted path goes.
+    scene : bpy.types.Scene
+        Its collection takes the curve made for a fitted path and Show Motion's helpers.
     measured : dict, optional
         Half-frame errors measured so far in this bake, by what decides them (the
         values written, the keys around, the exact motion): objects that share a motion
         share one measurement.
     """
     p, obj = s.plan, s.plan.obj
+    collection = scene.collection
     adopt_legacy(obj)
     rec = settings_of(obj).record
     if not rec.is_baked:
@@ -61,7 +63,7 @@ def write(s: Sampled, collection: bpy.types.Collection,
     held = keyframes.hold_keys(obj, s.paths, p.spec.frame_start, p.spec.frame_end)
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
     place = p.place
-    add_segment(obj, NewSegment(
+    segment = add_segment(obj, NewSegment(
         p.target.bone, p.spec.frame_start, p.spec.frame_end, tuple(s.paths), held, action, created or took_over,
         stored_options(p.target.options, p.frames), p.report.path or "", place.rank, place.count, place.lead,
     ))
@@ -94,6 +96,13 @@ def write(s: Sampled, collection: bpy.types.Collection,
     elif count < len(s.motion.frames):
         _report_error_between_keys(s)
     _report_half_frames(s, {} if measured is None else measured)
+    if p.show_motion is not None:
+        label = obj.name if bone is None else f"{obj.name}.{bone.name}"
+        helper = show_motion(segment, obj, label, s.motion, p.show_motion, scene, collection)
+        p.report.add_messages([Message.info(
+            f"Show Motion: {helper.name!r} shows the speed from {helper['speed_low']:.3g} to "
+            f"{helper['speed_high']:.3g} {helper['speed_unit']} (Viewport Shading › Color › Attribute in Solid mode)."
+        )])
 
 
 def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:

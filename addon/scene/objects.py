@@ -1,4 +1,5 @@
-"""Objects by name: exact names and glob patterns, with the closest name suggested."""
+"""Objects by name: exact names and glob patterns, with the closest name suggested; and
+which objects are Pathglide's own helpers (Show Motion's), never baked or avoided."""
 
 from __future__ import annotations
 
@@ -9,6 +10,15 @@ import bpy
 
 from ...core.errors import InvalidParameterError
 from ...core.registry import did_you_mean
+
+#: The custom property of Show Motion's helpers (and their legend's text): the object
+#: whose motion they show.
+MOTION_OWNER = "pathglide_motion_of"
+
+
+def is_motion_helper(obj: bpy.types.ID) -> bool:
+    """Whether an object is one of Show Motion's helpers or their legend's text."""
+    return MOTION_OWNER in obj.keys()
 
 
 def find_object(name: str, what: str) -> bpy.types.Object:
@@ -36,7 +46,9 @@ def resolve_objects(patterns: Iterable[str | bpy.types.Object], scene: bpy.types
         if isinstance(item, bpy.types.Object):
             found = [item]
         elif isinstance(item, str) and any(c in item for c in "*?["):
-            found = sorted((o for o in scene.objects if fnmatch.fnmatchcase(o.name, item)), key=lambda o: o.name)
+            # Show Motion's helpers share their object's name ("Car.motion"): never matched.
+            found = sorted((o for o in scene.objects if fnmatch.fnmatchcase(o.name, item) and not is_motion_helper(o)),
+                           key=lambda o: o.name)
             if not found:
                 raise InvalidParameterError(f"No object in the scene matches {item!r}.", "objects")
         elif isinstance(item, str):

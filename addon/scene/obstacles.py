@@ -25,6 +25,7 @@ from ...core.avoidance import Box, Hull, ObstacleError, Sphere
 from ...core.avoidance.enclosing import enclosing_sphere, oriented_box
 from ...core.errors import InvalidParameterError
 from ...core.registry import did_you_mean
+from .objects import is_motion_helper
 
 Array = NDArray[np.float64]
 
@@ -102,6 +103,8 @@ def obstacle_objects(text: str, skip: Mapping[str, str]) -> tuple[list[bpy.types
                 )
             objects.append(obj)
         what = ", ".join(repr(n) for n in names)
+    # Show Motion's pictures are not things in the way.
+    objects = [o for o in objects if not is_motion_helper(o)]
     kept = [o for o in objects if o.name not in skip]
     for o in objects:
         if o.name in skip:

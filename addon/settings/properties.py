@@ -195,6 +195,10 @@ class PATHGLIDE_PG_bake_segment(bpy.types.PropertyGroup):
     formation_count: IntProperty(name="Formation", default=1, description="Objects baked together with it")
     formation_lead: StringProperty(name="Lead", description="The lead of its formation")
     serial: IntProperty(name="Bake Number", description="Which bake of the object wrote it (the latest is the largest)")
+    motion_object: PointerProperty(
+        name="Show Motion", type=bpy.types.Object,
+        description="The helper object showing the segment's motion (Show Motion); it goes with the segment",
+    )
 
 
 class PATHGLIDE_PG_bone_static(bpy.types.PropertyGroup):
@@ -455,6 +459,8 @@ class PATHGLIDE_PG_settings(bpy.types.PropertyGroup):
     replace: panel_property("replace")
     join: panel_property("join", items=JOIN_ITEMS)
     blend_frames: panel_property("blend_frames")
+    show_motion: panel_property("show_motion")
+    motion_marks: panel_property("motion_marks")
     record: PointerProperty(type=PATHGLIDE_PG_bake_record)
     segments: CollectionProperty(type=PATHGLIDE_PG_bake_segment)
 

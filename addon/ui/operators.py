@@ -18,6 +18,8 @@ from ...core.requests.options import OPTIONS, BakeOptions
 from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..bake.records import clear_segment
 from ..bake.segments import Segment, segment_options, segments_of
+from ..bake.show import show_baked_motion
+from ..bake.show_motion import hide_motion, motion_helpers
 from ..settings.options import settings_to_options, show_options
 from ..settings.properties import has_path, settings_of
 from .context import OperatorResult, active_bone, active_object
@@ -248,4 +250,82 @@ class PATHGLIDE_OT_segment_settings(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake, PATHGLIDE_OT_rebake_segment, PATHGLIDE_OT_segment_settings)
+class PATHGLIDE_OT_show_motion(bpy.types.Operator):
+    bl_idname = "pathglide.show_motion"
+    bl_label = "Show Motion"
+    bl_description = (
+        "Show the active object's baked motion: a helper object with a marker at every baked frame coloured by "
+        "speed (with a legend), its axes every few frames and a camera's line to its centre of interest. Each "
+        "segment is baked again with Show Motion, so the picture follows later re-bakes and goes with Clear Bake"
+    )
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        obj = active_local_poll(cls, context, "Select a baked object")
+        if obj is None:
+            return False
+        if not segments_of(obj):
+            cls.poll_message_set("The active object is not baked: bake it first (or bake with Show Motion on)")
+            return False
+        return True
+
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        obj = active_object(context)
+        try:
+            report = show_baked_motion(obj, settings_of(obj).motion_marks, context.scene)
+        except BakeError as exc:
+            for failed in exc.report.failures:
+                self.report({"ERROR"}, _panel_words(failed.error or f"{failed.label}: not baked"))
+            return {"CANCELLED"}
+        except PathglideError as exc:
+            self.report({"ERROR"}, _panel_words(str(exc)))
+            return {"CANCELLED"}
+        _set_solid_colours(context)
+        helpers = motion_helpers(obj)
+        low = min(h["speed_low"] for h in helpers)
+        high = max(h["speed_high"] for h in helpers)
+        self.report({"INFO"}, (
+            f"Show Motion: {len(report.objects)} segment(s) of {obj.name!r} baked again; the markers show speeds "
+            f"from {low:.3g} to {high:.3g} {helpers[0]['speed_unit']}."
+        ))
+        return {"FINISHED"}
+
+
+def _set_solid_colours(context: bpy.types.Context) -> None:
+    """In the 3D View the operator ran from, Solid mode shows colour attributes (the speeds)."""
+    space = getattr(context, "space_data", None)
+    if space is not None and space.type == "VIEW_3D" and space.shading.type == "SOLID":
+        space.shading.color_type = "VERTEX"
+
+
+class PATHGLIDE_OT_hide_motion(bpy.types.Operator):
+    bl_idname = "pathglide.hide_motion"
+    bl_label = "Hide Motion"
+    bl_description = (
+        "Remove the active object's Show Motion helpers; its keys are kept, and its segments no longer make "
+        "them when baked again"
+    )
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        obj = active_local_poll(cls, context, "Select a baked object")
+        if obj is None:
+            return False
+        if not motion_helpers(obj):
+            cls.poll_message_set("The active object's motion is not shown")
+            return False
+        return True
+
+    def execute(self, context: bpy.types.Context) -> OperatorResult:
+        obj = active_object(context)
+        removed = hide_motion(obj)
+        self.report({"INFO"}, f"Removed {removed} Show Motion helper(s) of {obj.name!r}; its keys are kept.")
+        return {"FINISHED"}
+
+
+CLASSES = (
+    PATHGLIDE_OT_bake, PATHGLIDE_OT_clear_bake, PATHGLIDE_OT_rebake_segment, PATHGLIDE_OT_segment_settings,
+    PATHGLIDE_OT_show_motion, PATHGLIDE_OT_hide_motion,
+)

@@ -14,6 +14,7 @@ from typing import cast
 import bpy
 
 from ..bake.segments import Segment, segments_of
+from ..bake.show_motion import motion_helpers
 from ..scene.follow_path import follow_path_constraints
 from ..settings.options import drawn_curve_node, timing_parameter_props
 from ..settings.properties import PATHGLIDE_PG_settings, settings_of
@@ -22,8 +23,10 @@ from .context import active_bone, active_object, layout_of
 from .operators import (
     PATHGLIDE_OT_bake,
     PATHGLIDE_OT_clear_bake,
+    PATHGLIDE_OT_hide_motion,
     PATHGLIDE_OT_rebake_segment,
     PATHGLIDE_OT_segment_settings,
+    PATHGLIDE_OT_show_motion,
 )
 from .orientation import draw_camera, draw_orientation, draw_roll
 from .path_tools import PATHGLIDE_OT_path_through_points, settings_path_facts
@@ -228,6 +231,11 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         layout.prop(settings, "join")
         if settings.join == "BLEND":
             layout.prop(settings, "blend_frames")
+        row = layout.row(align=True)
+        row.prop(settings, "show_motion")
+        sub = row.row(align=True)
+        sub.active = settings.show_motion
+        sub.prop(settings, "motion_marks")
         bone = active_bone(obj)
         if bone is not None:
             # Pose Mode: the Bake button bakes the active bone, with the armature's settings.
@@ -242,6 +250,15 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         if not segments:
             return
         self._draw_segments(layout, segments)
+        helpers = motion_helpers(obj)
+        if helpers:
+            row = layout.row(align=True)
+            unit = helpers[0]["speed_unit"]
+            low, high = min(h["speed_low"] for h in helpers), max(h["speed_high"] for h in helpers)
+            row.label(text=f"Speed {low:.3g} to {high:.3g} {unit}", icon="COLOR")
+            row.operator(PATHGLIDE_OT_hide_motion.bl_idname, text="", icon="HIDE_ON")
+        else:
+            layout.operator(PATHGLIDE_OT_show_motion.bl_idname, icon="IPO_EASE_IN_OUT")
         rec = settings.record
         layout.label(
             text=f"Last bake: fastest turn {rec.max_angular_velocity:.0f}°/s at frame {rec.max_angular_velocity_frame}",

@@ -192,6 +192,9 @@ class Motion:
         The banking part of the roll, radians (zero without banking).
     fps : float
         Frames per second of the samples.
+    targets : ndarray, shape (F, 3) or (0, 3)
+        World-space centre of interest at each frame, for orientations that look at one
+        (look-at, look-ahead); no rows otherwise.  Show Motion draws a camera's line to it.
     """
 
     frames: NDArray[np.float64]
@@ -208,6 +211,7 @@ class Motion:
     roll: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
     bank: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros(0))
     fps: float = 24.0
+    targets: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros((0, 3)))
 
     @property
     def speeds(self) -> NDArray[np.float64]:
@@ -399,10 +403,12 @@ def sample(
         fps=spec.fps, forward_axis=spec.forward_axis, up_axis=spec.up_axis, world_up=spec.world_up, inputs=inputs,
     )
     messages.extend(oriented.messages)
-    rotations = oriented.rotations
+    rotations, targets = oriented.rotations, oriented.targets
     if space is not None:
         matrices, turns = space
         positions = np.einsum("fij,fj->fi", matrices[:, :3, :3], positions) + matrices[:, :3, 3]
+        if len(targets):
+            targets = np.einsum("fij,fj->fi", matrices[:, :3, :3], targets) + matrices[:, :3, 3]
         rotations = turns @ rotations
         messages.append(_world_speed_note(positions, distances, frames, spec.fps))
     quaternions = hemisphere_continuous(quaternion_from_matrix(rotations))
@@ -443,6 +449,7 @@ def sample(
         roll=oriented.roll,
         bank=oriented.bank,
         fps=spec.fps,
+        targets=targets,
     )
 
 

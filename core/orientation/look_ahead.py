@@ -58,7 +58,7 @@ def look_ahead_directions(context: OrientationContext) -> Directions:
     """Forward towards the (averaged) point ahead (F, 3), up the up reference."""
     ahead, spacing = ahead_and_spacing(context)
     target = look_ahead_points(context.table, context.s, ahead, context.spec.points, spacing)
-    return Directions(view_towards(context, target, "look-ahead point"), context.up)
+    return Directions(view_towards(context, target, "look-ahead point"), context.up, target=target)
 
 
 register("look-ahead", look_ahead_directions, PARAMETERS, "forward towards the path itself, further on")

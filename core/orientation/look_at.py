@@ -46,7 +46,9 @@ def look_at_target(context: OrientationContext) -> Array:
 
 def look_at_directions(context: OrientationContext) -> Directions:
     """Forward towards the target (F, 3), up the up reference."""
-    return Directions(view_towards(context, look_at_target(context), "look-at target"), context.up)
+    target = look_at_target(context)
+    return Directions(view_towards(context, target, "look-at target"), context.up,
+                      target=np.broadcast_to(target, context.positions.shape).copy())
 
 
 register("look-at", look_at_directions, PARAMETERS, "forward towards a centre of interest: a point, an object or a curve")

@@ -40,11 +40,15 @@ class Directions:
     quiet : bool
         The rotations built from these are replaced by the finishing step, so
         nothing is reported about them (a view parallel to up).
+    target : ndarray, shape (F, 3), or None
+        The centre of interest the forward direction points at, for the methods that
+        have one (look-at, look-ahead); what Show Motion draws a camera's line to.
     """
 
     forward: Array
     up: Array
     quiet: bool = False
+    target: Array | None = None
 
 
 #: ``directions(context)``: the method's forward and up at every sample.

@@ -47,12 +47,16 @@ class Oriented:
     bank : ndarray, shape (F,)
         The banking part of it, radians.
     messages : list of Message
+    targets : ndarray, shape (F, 3) or (0, 3)
+        The centre of interest at each sample (look-at, look-ahead), in the space of
+        ``positions``; no rows for methods without one.
     """
 
     rotations: Array
     roll: Array
     bank: Array
     messages: list[Message]
+    targets: Array = dataclasses.field(default_factory=lambda: np.zeros((0, 3)))
 
 
 def _filled_tangent(table: ArcLength, u: Array, frames: Array, messages: list[Message]) -> Array:
@@ -164,4 +168,5 @@ def orient(
         rotations = method.finish(context, rotations)
 
     rotations, roll, bank = roll_on_top(context, rotations, fps, forward_axis, up_axis)
-    return Oriented(rotations=rotations, roll=roll, bank=bank, messages=messages)
+    targets = np.zeros((0, 3)) if directions.target is None else np.asarray(directions.target, dtype=np.float64)
+    return Oriented(rotations=rotations, roll=roll, bank=bank, messages=messages, targets=targets)

@@ -263,6 +263,18 @@ class BakeOptions:
         "path from the frame after them", "keys", unit="frames", metavar="N", panel="blend_frames",
         label="Blend Frames", place="Bake", generated=True,
     )
+    show_motion: bool = option(
+        False, Switch(), "Show Motion: a helper object beside the bake (not rendered unless you enable it) with a "
+        "marker at every baked frame coloured by the speed from it to the next (a legend gives the range), the "
+        "object's axes every motion_marks frames and a camera's line to its centre of interest; it follows a "
+        "re-bake and goes with Clear Bake", "display", panel="show_motion", label="Show Motion", place="Bake",
+        generated=True,
+    )
+    motion_marks: int = option(
+        10, Whole(1), "with show_motion: the object's axes (and a camera's line to its centre of interest) on the "
+        "first frame and every N frames after", "display", unit="frames", metavar="N", panel="motion_marks",
+        label="Axes Every", place="Bake", generated=True,
+    )
 
     def __post_init__(self) -> None:
         OPTIONS.check_fields(self)

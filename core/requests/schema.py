@@ -42,6 +42,7 @@ SECTIONS = {
     "timing": "Speed along the path",
     "orientation": "Orientation",
     "keys": "The keys written",
+    "display": "What is shown",
     "source": "What to smooth",
     "smoothing": "How to smooth",
     "surface": "Where the path runs",
