@@ -97,6 +97,8 @@ def test_a_moving_look_at_target_and_up_object_positions_per_frame():
                     inputs=OrientationInputs(look_at=targets, up_points=up_points), path_motion=m)
     view = unit(targets - motion.positions)
     np.testing.assert_allclose(motion.rotations[:, :, 1], view, atol=1e-12)
+    # The centre of interest (Show Motion's line of view) comes back in world space.
+    np.testing.assert_allclose(motion.targets, targets, atol=1e-12)
     w = up_points - motion.positions
     np.testing.assert_allclose(motion.rotations[:, :, 2], unit(w - np.sum(view * w, axis=1)[:, None] * view),
                                atol=1e-12)
@@ -111,6 +113,7 @@ def test_curves_travelled_by_inputs_stay_world_curves():
     fraction = SineEase().value(np.arange(F) / (F - 1))
     c = np.array([0.0, 20.0, 0.0]) + fraction[:, None] * np.array([10.0, 0.0, 3.0])
     np.testing.assert_allclose(motion.rotations[:, :, 1], unit(c - motion.positions), atol=1e-12)
+    np.testing.assert_allclose(motion.targets, c, atol=1e-12)
 
 
 @pytest.mark.parametrize("orientation", ["tangent", "frenet", "rmf", "look-ahead", "rmf:bank=1", "tangent:roll=20"])

@@ -468,6 +468,7 @@ def test_look_ahead_points_at_the_path_ahead_and_past_the_end():
     np.testing.assert_allclose(motion.positions, here, atol=1e-8)
     ahead = np.array([at(x + 3.0) for x in s])
     np.testing.assert_allclose(-motion.rotations[:, :, 2], unit(ahead - here), atol=1e-8)
+    np.testing.assert_allclose(motion.targets, ahead, atol=1e-8)  # the centre of interest Show Motion draws
     # on the last frame the point ahead is 3 units along the end tangent
     np.testing.assert_allclose(-motion.rotations[-1, :, 2], at.end_tangent, atol=1e-12)
 
@@ -484,9 +485,22 @@ def test_look_ahead_averages_its_points(text, offsets):
     s = np.linspace(0.0, at.length, frames)
     target = np.array([np.mean([at(x + d) for d in offsets], axis=0) for x in s])
     np.testing.assert_allclose(-motion.rotations[:, :, 2], unit(target - motion.positions), atol=1e-8)
+    np.testing.assert_allclose(motion.targets, target, atol=1e-8)
     table = ArcLength(s_curve_path())
     spacing = offsets[1] - offsets[0]
     np.testing.assert_allclose(look_ahead_points(table, s, offsets[0], len(offsets), spacing), target, atol=1e-8)
+
+
+@pytest.mark.parametrize("text", ["tangent", "frenet", "rmf:bank=1", "fixed-up"])
+def test_methods_without_a_centre_of_interest_give_no_targets(text):
+    motion = sample(s_curve_path(), MotionSpec(1, 5, orientation=Orientation.from_text(text)))
+    assert motion.targets.shape == (0, 3)
+
+
+def test_a_fixed_look_at_point_is_the_target_on_every_frame():
+    spec = MotionSpec(1, 6, orientation=Orientation("look-at"), forward_axis="-Z", up_axis="+Y")
+    motion = sample(s_curve_path(), spec, look_at=[2.0, -3.0, 1.0])
+    np.testing.assert_array_equal(motion.targets, np.tile([2.0, -3.0, 1.0], (6, 1)))
 
 
 def test_points_along_wraps_closed_paths_and_extends_open_ones():
