@@ -28,7 +28,7 @@ from ...core.motion.sampling import Motion
 from ..scene.meshes import fill_triangles, set_point_colours, set_point_values
 from ..scene.objects import MOTION_OWNER as OWNER
 from ..scene.objects import is_motion_helper
-from ..settings.properties import settings_of
+from ..settings.properties import PATHGLIDE_PG_bake_segment, settings_of
 
 #: Where the helper objects go (a child of the scene's collection).
 COLLECTION = "Pathglide Motion"
@@ -39,7 +39,7 @@ COLOURS = "Speed"
 
 
 def show_motion(
-    segment: bpy.types.PropertyGroup, obj: bpy.types.Object, label: str, motion: Motion, every: int,
+    segment: PATHGLIDE_PG_bake_segment, obj: bpy.types.Object, label: str, motion: Motion, every: int,
     scene: bpy.types.Scene, collection: bpy.types.Collection,
 ) -> bpy.types.Object:
     """Make (or remake) the helper of a segment from the motion it baked.
@@ -84,7 +84,7 @@ def show_motion(
     return helper
 
 
-def drop_motion(segment: bpy.types.PropertyGroup, obj: bpy.types.Object) -> None:
+def drop_motion(segment: PATHGLIDE_PG_bake_segment, obj: bpy.types.Object) -> None:
     """Remove the helper of a segment of ``obj``, its legend and their data (nothing if it has none).
 
     A copy of the object (Shift D) copies its segments and their helper: while another
@@ -126,14 +126,17 @@ def _material() -> bpy.types.Material:
         return material
     material = bpy.data.materials.new(MATERIAL)
     material.use_nodes = True
-    nodes, links = material.node_tree.nodes, material.node_tree.links
+    tree = material.node_tree
+    assert tree is not None  # use_nodes made it
+    nodes, links = tree.nodes, tree.links
     nodes.clear()
-    colour = nodes.new("ShaderNodeVertexColor")
+    colour = cast(bpy.types.ShaderNodeVertexColor, nodes.new("ShaderNodeVertexColor"))
+    colour_out = cast(bpy.types.Node, colour).outputs
     colour.layer_name = COLOURS
     emission = nodes.new("ShaderNodeEmission")
     output = nodes.new("ShaderNodeOutputMaterial")
     colour.location, emission.location, output.location = (-400, 0), (-150, 0), (100, 0)
-    links.new(colour.outputs["Color"], emission.inputs["Color"])
+    links.new(colour_out["Color"], emission.inputs["Color"])
     links.new(emission.outputs["Emission"], output.inputs["Surface"])
     return material
 
@@ -148,12 +151,13 @@ def _legend_labels(helper: bpy.types.Object, picture: MotionPicture, unit: str) 
     """Two text objects under the legend's bar: the slowest speed and the fastest."""
     size = 1.2 * float(picture.legend_end[0] - picture.legend_start[0]) / 8
     below = np.array([0.0, -1.4 * size, 0.0])
-    for name, text, at, align in (
-        ("slow", f"{picture.low:.3g}", picture.legend_start, "LEFT"),
-        ("fast", f"{picture.high:.3g} {unit}", picture.legend_end, "RIGHT"),
+    for name, text, at, right in (
+        ("slow", f"{picture.low:.3g}", picture.legend_start, False),
+        ("fast", f"{picture.high:.3g} {unit}", picture.legend_end, True),
     ):
-        curve = bpy.data.curves.new(f"{helper.name} {name}", "FONT")
-        curve.body, curve.size, curve.align_x = text, size, align
+        curve = cast(bpy.types.TextCurve, bpy.data.curves.new(f"{helper.name} {name}", "FONT"))
+        curve.body, curve.size = text, size
+        curve.align_x = "RIGHT" if right else "LEFT"
         label = bpy.data.objects.new(f"{helper.name} {name}", curve)
         for collection in helper.users_collection:
             collection.objects.link(label)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import cast
+
 import bpy
 import numpy as np
 from numpy.typing import NDArray
@@ -35,15 +37,19 @@ def set_point_colours(mesh: bpy.types.Mesh, name: str, linear_rgb: NDArray[np.fl
     linear_rgb : ndarray, shape (V, 3)
         Scene-linear colours (Blender's colour attributes are linear; opaque).
     """
-    attr = mesh.color_attributes.get(name) or mesh.color_attributes.new(name, "FLOAT_COLOR", "POINT")
+    attr = cast(bpy.types.FloatColorAttribute,
+                mesh.color_attributes.get(name) or mesh.color_attributes.new(name, "FLOAT_COLOR", "POINT"))
     rgba = np.column_stack([linear_rgb, np.ones(len(linear_rgb))]).astype(np.float32)
     attr.data.foreach_set("color", rgba.ravel())
     mesh.color_attributes.active_color = attr
-    mesh.color_attributes.render_color_index = mesh.color_attributes.active_color_index
+    index = mesh.color_attributes.active_color_index
+    if index is not None:
+        mesh.color_attributes.render_color_index = index
 
 
 def set_point_values(mesh: bpy.types.Mesh, name: str, values: NDArray[np.generic]) -> None:
     """A float (or, for integer arrays, int) attribute on the vertices, shape (V,)."""
     integer = np.issubdtype(values.dtype, np.integer)
-    attr = mesh.attributes.get(name) or mesh.attributes.new(name, "INT" if integer else "FLOAT", "POINT")
+    attr = cast(bpy.types.FloatAttribute,
+                mesh.attributes.get(name) or mesh.attributes.new(name, "INT" if integer else "FLOAT", "POINT"))
     attr.data.foreach_set("value", values.astype(np.int32 if integer else np.float32))
