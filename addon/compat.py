@@ -288,3 +288,13 @@ def grease_pencil_strokes(obj: bpy.types.Object) -> tuple[str, list[tuple[Any, b
     matrix = np.array(layer.matrix_local, dtype=np.float64)
     co = co.reshape(-1, 3) @ matrix[:3, :3].T + matrix[:3, 3]
     return layer.name, [(co[a:b], bool(c)) for a, b, c in zip(offsets[:-1], offsets[1:], cyclic)]
+
+
+def material_node_tree(material: bpy.types.Material) -> bpy.types.ShaderNodeTree:
+    """The material's node tree, made to be used: 5.0 gives every material one and
+    deprecates ``use_nodes``; before it, ``use_nodes`` makes it."""
+    if material.node_tree is None:
+        material.use_nodes = True
+    tree = material.node_tree
+    assert tree is not None
+    return tree

@@ -25,6 +25,7 @@ import numpy as np
 
 from ...core.motion.picture import MotionPicture, frame_speeds, motion_picture, srgb_to_linear
 from ...core.motion.sampling import Motion
+from .. import compat
 from ..scene.meshes import fill_triangles, set_point_colours, set_point_values
 from ..scene.objects import MOTION_OWNER as OWNER
 from ..scene.objects import is_motion_helper
@@ -125,9 +126,7 @@ def _material() -> bpy.types.Material:
     if material is not None and material.library is None:
         return material
     material = bpy.data.materials.new(MATERIAL)
-    material.use_nodes = True
-    tree = material.node_tree
-    assert tree is not None  # use_nodes made it
+    tree = compat.material_node_tree(material)
     nodes, links = tree.nodes, tree.links
     nodes.clear()
     colour = cast(bpy.types.ShaderNodeVertexColor, nodes.new("ShaderNodeVertexColor"))

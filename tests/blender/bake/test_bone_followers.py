@@ -467,3 +467,19 @@ def test_a_key_every_few_frames_reports_the_error_between_keys():
     off = np.linalg.norm(keyed - exact, axis=1)
     assert off.max() > 1e-3
     assert entry["max_error_between_keys"] == pytest.approx(off.max(), abs=1e-5)
+
+
+def test_show_motion_of_a_bone_shows_where_blender_puts_it():
+    rig, road = rig_scene()
+    pathglide.bake(rig, road, bone="Hand", frames=(FIRST, LAST), timing="sine", show_motion=True)
+    (segment,) = settings_of(rig).segments
+    helper = segment.motion_object
+    assert helper.name == "Rig.Hand.motion"
+    part = np.empty(len(helper.data.vertices), np.int32)
+    helper.data.attributes["part"].data.foreach_get("value", part)
+    co = np.empty(3 * len(helper.data.vertices), np.float32)
+    helper.data.vertices.foreach_get("co", co)
+    markers = co.reshape(-1, 3)[part == 0].reshape(-1, 6, 3).mean(axis=1)
+    np.testing.assert_allclose(markers, bone_worlds(rig)[:, :3, 3], atol=5e-5)
+    pathglide.clear_bake(rig, bone="Hand")
+    assert "Rig.Hand.motion" not in bpy.data.objects
