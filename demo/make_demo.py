@@ -336,6 +336,9 @@ def main() -> int:
     for entry in report["objects"]:
         print(f"  {entry['object']}: {entry['frames_written']} frames along {entry['path']!r} "
               f"({entry['path_length']:.3f} units), speed deviation {entry['max_speed_deviation']:.1e}")
+        for text in entry["info"]:
+            if text.startswith("Show Motion:"):
+                print(f"    {text}")
     print(f"\nDemo ready in {time.perf_counter() - t0:.0f} s:")
     for p in (ROUTED, DRONE, BAKED, SHEET, SPEED, REPORT, ROUTE_REPORT, DRONE_REPORT):
         print(f"  {os.path.relpath(p)}")

@@ -115,7 +115,7 @@ def _helpers(collection: bpy.types.Collection) -> bpy.types.Collection:
     if helpers is None or helpers.library is not None:
         helpers = bpy.data.collections.new(COLLECTION)
         helpers.hide_render = True
-    if helpers.name not in collection.children:
+    if helpers not in collection.children_recursive:  # the user may have moved it
         collection.children.link(helpers)
     return helpers
 

@@ -170,6 +170,8 @@ class AvoidOptions:
     rotation: str = _bake_option("rotation")
     interpolation: str = _bake_option("interpolation")
     replace: bool = _bake_option("replace")
+    show_motion: bool = _bake_option("show_motion")
+    motion_marks: int = _bake_option("motion_marks")
 
     def __post_init__(self) -> None:
         AVOID_OPTIONS.check_fields(self)
@@ -219,4 +221,5 @@ class AvoidOptions:
 #: The schema of obstacle avoidance options.
 AVOID_OPTIONS: Schema = schema_of(AvoidOptions)
 #: The bake options Avoid Obstacles passes on to the mover's bake (declared by the bake's schema).
-BAKE_FIELDS = ("orientation", "look_at", "up", "forward_axis", "up_axis", "rotation", "interpolation", "replace")
+BAKE_FIELDS = ("orientation", "look_at", "up", "forward_axis", "up_axis", "rotation", "interpolation", "replace",
+               "show_motion", "motion_marks")

@@ -19,7 +19,7 @@ import pytest
 from blendfiles import cli, digest
 
 import pathglide
-from pathglide.core.errors import PathglideError
+from pathglide.core.errors import InvalidParameterError, PathglideError
 
 import scenes
 
@@ -338,3 +338,21 @@ def test_every_obstacle_moving_says_so_without_an_infinite_clearance():
     made = [m for m in report["messages"] if "Made " in m]
     assert made and "with no still obstacle" in made[0] and "clearance inf" not in made[0], report["messages"]
     json.dumps(report, allow_nan=False)
+
+
+def test_show_motion_shows_the_planned_timing_of_the_mover():
+    street()
+    _, report = pathglide.avoid("Start", "Goal", "Traffic", object="Walker", frames=FRAMES, clearance=CLEARANCE,
+                                ground=True, show_motion=True, motion_marks=20)
+    (entry,) = report["mover"]["bake"]["objects"]
+    helper = bpy.data.objects["Walker"].pathglide.segments[0].motion_object
+    assert helper.name == "Walker.motion"
+    assert helper["speed_high"] == pytest.approx(entry["max_speed"])
+    # The legend's range is the walker's, as Blender plays it (speeds between frames).
+    _, _, _, path = blender_clearance(step=1.0)
+    fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
+    speeds = np.linalg.norm(np.diff(path, axis=0), axis=1) * fps
+    assert helper["speed_high"] == pytest.approx(speeds.max(), rel=1e-3)
+    assert helper["speed_low"] == pytest.approx(speeds.min(), abs=1e-3 * speeds.max())
+    with pytest.raises(InvalidParameterError, match="`show_motion`"):
+        pathglide.avoid("Start", "Goal", "Traffic", clearance=CLEARANCE, ground=True, show_motion=True)
