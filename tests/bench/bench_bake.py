@@ -191,6 +191,29 @@ def bench_key_tolerance(path, n: int, frames: tuple[int, int], repeats: int, per
                family="catmull-rom")
 
 
+def bench_show_motion(path, n: int, frames: tuple[int, int], repeats: int) -> None:
+    """Show Motion's cost: the same bakes with and without the helper objects, side by side."""
+    rows = []
+    for count, span in ((1, (1, 250)), (n, frames)):
+        plain, shown, size = [], [], 0
+        for _ in range(repeats):
+            for show, times in ((False, plain), (True, shown)):
+                objs = new_objects("Shown", count)
+                t0 = time.perf_counter()
+                pathglide.bake(objs, path, frames=span, timing="sine", orientation="tangent", show_motion=show)
+                times.append(time.perf_counter() - t0)
+                if show:
+                    size = len(objs[0].pathglide.segments[0].motion_object.data.polygons)
+                pathglide.clear_bake(objs)
+                remove(objs)
+        rows.append((count, span[1] - span[0] + 1, min(plain), min(shown), size))
+    print("\n## Show Motion: the bake with and without its helper objects\n")
+    print("| objects x frames | bake (s) | with Show Motion (s) | extra per object (ms) | triangles a helper |")
+    print("|---|---:|---:|---:|---:|")
+    for count, length, plain_t, shown_t, size in rows:
+        print(f"| {count} x {length} | {plain_t:.3f} | {shown_t:.3f} | {(shown_t - plain_t) / count * 1e3:.2f} | {size} |")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--objects", type=int, default=200)
@@ -249,6 +272,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"\nAll times: Pathglide {[round(t, 3) for t in glide]}, nla.bake {[round(t, 3) for t in follow]}, "
               f"raw {[round(t, 3) for t in raw]}")
         bench_key_tolerance(path, args.objects, frames, args.repeats, tg, exact)
+        bench_show_motion(path, args.objects, frames, args.repeats)
     finally:
         addon.unregister()
     return 0
