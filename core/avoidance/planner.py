@@ -139,6 +139,20 @@ def _via_label(points: list[Array], i: int) -> str:
     return f"`via` point {i}"
 
 
+def _check_distinct(points: list[Array]) -> None:
+    """Refuse consecutive route points that are the same point, or so close (1e-12 of the
+    scene's size, where the legs' joining drops a leg) that they might as well be."""
+    extent = max(float(np.abs(np.stack(points)).max()), 1.0)
+    for i in range(len(points) - 1):
+        apart = float(np.linalg.norm(points[i + 1] - points[i]))
+        if apart <= 1e-12 * extent:
+            what = "`start` and `goal` are" if len(points) == 2 else \
+                f"{_via_label(points, i)} and {_via_label(points, i + 1)} are"
+            how = "the same point" if apart == 0 else f"{apart:.3g} apart, the same point to the planner"
+            raise InvalidParameterError(f"{what} {how}: there is no route to plan.",
+                                        "goal" if len(points) == 2 else "via")
+
+
 def _cubic_length(ctrl: Array) -> float:
     """Length of cubics (m, 4, d) by 16-point Gauss-Legendre quadrature per segment."""
     x, w = np.polynomial.legendre.leggauss(16)
@@ -221,12 +235,7 @@ def plan_ground(
             vias[i] = np.array([v[0], v[1], z0])
     points = [s3, *vias, g3]
     straight = float(np.linalg.norm(g3 - s3))
-    for i in range(len(points) - 1):
-        if np.array_equal(points[i], points[i + 1]):
-            what = "`start` and `goal` are" if len(points) == 2 else \
-                f"{_via_label(points, i)} and {_via_label(points, i + 1)} are"
-            raise InvalidParameterError(f"{what} the same point: there is no route to plan.",
-                                        "goal" if len(points) == 2 else "via")
+    _check_distinct(points)
 
     footprints: list[Footprint] = []
     for i, ob in enumerate(obstacles):
@@ -415,10 +424,7 @@ def plan_space_via(
     c, r = nonnegative(clearance, "clearance"), nonnegative(radius, "radius")
     obstacles = list(obstacles)
     points = [s3, *vias, g3]
-    for i in range(len(points) - 1):
-        if np.array_equal(points[i], points[i + 1]):
-            raise InvalidParameterError(f"{_via_label(points, i)} and {_via_label(points, i + 1)} are the same "
-                                        "point: there is no route to plan.", "via")
+    _check_distinct(points)
     growth = c + r
     for i, ob in enumerate(obstacles):
         if not isinstance(ob, Sphere | Box):

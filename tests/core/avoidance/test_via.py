@@ -211,6 +211,13 @@ def test_via_the_same_as_the_start_is_refused():
         plan_ground([0, 0, 0], [10, 0, 0], [], via=[[0, 0, 0]])
 
 
+@pytest.mark.parametrize("plan", [plan_ground, plan_space_via])
+def test_a_via_point_within_rounding_of_its_neighbour_is_named(plan):
+    with pytest.raises(InvalidParameterError, match=r"`via` point 1 and `goal` are 1e-13 apart") as info:
+        plan([0, 0, 0], [10, 0, 0], [], via=[[10, 1e-13, 0]])
+    assert info.value.parameter == "via"
+
+
 def test_enclosed_via_point_is_no_route():
     ring = [Sphere([5 + 3 * math.cos(a), 3 * math.sin(a), 0], 1.2) for a in np.linspace(0, 2 * math.pi, 12, False)]
     with pytest.raises(NoRouteError, match="from `start` to `via` point 1"):
