@@ -8,7 +8,7 @@ it is fast), its axes, its lines of view to the target and the legend can be rea
 The view transform is Standard, so the helper's emission comes out as the sRGB ramp.
 
 ``python tools/motion_picture.py`` (with the bpy wheel, ``.venv/bin/python``) writes the
-picture; ``tests/blender/docs/test_motion_render.py`` renders the same scene, small,
+picture; ``tests/blender/docs/test_motion_render.py`` renders the same scene (4 samples)
 through :func:`build_scene` and :func:`render`, and checks its colours.
 """
 
