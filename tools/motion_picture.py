@@ -103,12 +103,6 @@ def build_scene(*, render_helpers: bool = True) -> bpy.types.Object:
     if render_helpers:
         bpy.data.collections["Pathglide Motion"].hide_render = False
 
-    # The legend's labels are text without a material: a sun makes them light grey.
-    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
-    sun.data.energy = 4.0
-    sun.rotation_euler = (0.3, 0.2, 0.0)
-    scene.collection.objects.link(sun)
-
     view = bpy.data.objects.new("View", bpy.data.cameras.new("View"))
     view.data.lens = 48
     view.location = VIEW_FROM

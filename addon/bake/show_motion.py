@@ -33,8 +33,10 @@ from ..settings.properties import PATHGLIDE_PG_bake_segment, settings_of
 
 #: Where the helper objects go (a child of the scene's collection).
 COLLECTION = "Pathglide Motion"
-#: The material that shows the colour attribute in Material Preview and renders.
+#: The material that shows the colour attribute in Material Preview and renders, and
+#: the legend's text's (white: readable lit or unlit, on the dark and grey backgrounds).
 MATERIAL = "Pathglide Motion"
+TEXT_MATERIAL = "Pathglide Motion Text"
 #: The colour attribute; ``speed``, ``part`` and ``frame`` are float/int attributes beside it.
 COLOURS = "Speed"
 
@@ -120,23 +122,27 @@ def _helpers(collection: bpy.types.Collection) -> bpy.types.Collection:
     return helpers
 
 
-def _material() -> bpy.types.Material:
-    """An emission of the colour attribute: the colours exactly, lit or not."""
-    material = bpy.data.materials.get(MATERIAL)
+def _material(name: str = MATERIAL) -> bpy.types.Material:
+    """An emission of the colour attribute (or, for the text, white): the colours exactly, lit or not."""
+    material = bpy.data.materials.get(name)
     if material is not None and material.library is None:
         return material
-    material = bpy.data.materials.new(MATERIAL)
+    material = bpy.data.materials.new(name)
     tree = compat.material_node_tree(material)
     nodes, links = tree.nodes, tree.links
     nodes.clear()
-    colour = cast(bpy.types.ShaderNodeVertexColor, nodes.new("ShaderNodeVertexColor"))
-    colour_out = cast(bpy.types.Node, colour).outputs
-    colour.layer_name = COLOURS
     emission = nodes.new("ShaderNodeEmission")
     output = nodes.new("ShaderNodeOutputMaterial")
-    colour.location, emission.location, output.location = (-400, 0), (-150, 0), (100, 0)
-    links.new(colour_out["Color"], emission.inputs["Color"])
+    emission.location, output.location = (-150, 0), (100, 0)
     links.new(emission.outputs["Emission"], output.inputs["Surface"])
+    if name == TEXT_MATERIAL:
+        cast(bpy.types.NodeSocketColor, emission.inputs["Color"]).default_value = (0.9, 0.9, 0.9, 1.0)
+        material.diffuse_color = (0.9, 0.9, 0.9, 1.0)  # Solid mode's material colour
+        return material
+    colour = cast(bpy.types.ShaderNodeVertexColor, nodes.new("ShaderNodeVertexColor"))
+    colour.layer_name = COLOURS
+    colour.location = (-400, 0)
+    links.new(cast(bpy.types.Node, colour).outputs["Color"], emission.inputs["Color"])
     return material
 
 
@@ -157,6 +163,7 @@ def _legend_labels(helper: bpy.types.Object, picture: MotionPicture, unit: str) 
         curve = cast(bpy.types.TextCurve, bpy.data.curves.new(f"{helper.name} {name}", "FONT"))
         curve.body, curve.size = text, size
         curve.align_x = "RIGHT" if right else "LEFT"
+        curve.materials.append(_material(TEXT_MATERIAL))
         label = bpy.data.objects.new(f"{helper.name} {name}", curve)
         for collection in helper.users_collection:
             collection.objects.link(label)
