@@ -29,6 +29,7 @@ _LAZY = {
     "avoid": ".addon.api",
     "interpolate_keys": ".addon.api",
     "restore_keys": ".addon.api",
+    "live_preview": ".addon.api",
     "BakeError": ".addon.bake",
     "main": ".addon.cli",
 }

@@ -1,6 +1,6 @@
 """The Python API for scripted scene setup: ``pathglide.bake``, ``pathglide.clear_bake``,
 ``pathglide.smooth``, ``pathglide.surface_path``, ``pathglide.interpolate_keys``,
-``pathglide.restore_keys``.
+``pathglide.restore_keys``, ``pathglide.live_preview``.
 
 The keywords are the options of the schema (:mod:`...core.requests.options` for a
 bake, :mod:`...core.requests.smooth` for smoothing, :mod:`...core.requests.surface_path`
@@ -54,6 +54,7 @@ from .scene.context import current_scene
 from .scene.measured import source_of
 from .scene.objects import find_object
 from .settings.presets import all_presets
+from .ui.preview import live_preview_on, set_live_preview
 
 
 def _names(objects: Any) -> list[Any]:
@@ -471,3 +472,30 @@ def restore_keys(object: Any, channels: Any = None, *, bone: str | None = None) 
     obj = object if isinstance(object, bpy.types.Object) else find_object(str(_plain(object)), "object")
     given = [channels] if isinstance(channels, str) else list(channels or ())
     return _restore(obj, [parse_channel(c) for c in given], bone)
+
+
+def live_preview(on: bool | None = None) -> bool:
+    """Turn Live Preview on or off (as the Bake panel's switch does), or ask whether it is on.
+
+    While it is on, a change of the active object's Pathglide settings, of its path or
+    of its look-at and up objects bakes that object again (as the Bake button would, for
+    it alone) when Blender's event loop next runs its timers: in a Blender with a window,
+    not in the ``bpy`` module, where timers never run.  The switch is not saved in the
+    file, and opening a file turns it off.  See ``docs/keys.md``, "Live Preview".
+
+    Parameters
+    ----------
+    on : bool, optional
+        ``True`` to turn it on, ``False`` to turn it off; ``None`` leaves it as it is.
+
+    Returns
+    -------
+    bool
+        Whether Live Preview is on now.
+    """
+    ensure_registered(at_exit=True)
+    if on is not None:
+        if not isinstance(on, bool):
+            raise InvalidParameterError(f"`on` must be True or False, got {on!r}.", "on")
+        set_live_preview(on)
+    return live_preview_on()

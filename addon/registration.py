@@ -19,7 +19,7 @@ import bpy
 from .settings import avoid as avoid_settings
 from .settings import properties
 from .settings import surface as surface_settings
-from .ui import CLASSES, MENUS
+from .ui import CLASSES, MENUS, preview
 from .ui import timing as timing_ui
 
 _CLASSES: tuple[type, ...] = properties.CLASSES + surface_settings.CLASSES + avoid_settings.CLASSES + CLASSES
@@ -38,8 +38,8 @@ def _unregister_classes() -> None:
 
 
 def register_classes() -> None:
-    """Register every class, the ``Object.pathglide`` settings, the timing pictures and
-    the menu entries (File › Import).
+    """Register every class, the ``Object.pathglide`` settings, the timing pictures, Live
+    Preview's switch and file-load handler (:mod:`.ui.preview`) and the menu entries (File › Import).
 
     Either order of a script works: baking first (which registers this copy through
     :func:`ensure_registered`) and then enabling the extension finds this copy
@@ -56,6 +56,7 @@ def register_classes() -> None:
     surface_settings.register_properties()
     avoid_settings.register_properties()
     timing_ui.register_previews()
+    preview.register()
     for menu, draw in MENUS:
         getattr(bpy.types, menu).append(draw)
     _state["registered"] = True
@@ -65,6 +66,7 @@ def unregister_classes() -> None:
     """Undo :func:`register_classes`, in reverse order."""
     for menu, draw in reversed(MENUS):
         getattr(bpy.types, menu).remove(draw)
+    preview.unregister()
     timing_ui.unregister_previews()
     avoid_settings.unregister_properties()
     surface_settings.unregister_properties()

@@ -23,7 +23,7 @@ from ..settings.properties import has_path, settings_of
 from .context import OperatorResult, active_bone, active_object
 
 
-def _panel_words(message: str) -> str:
+def panel_words(message: str) -> str:
     """A message with options named by the panel's labels (```replace``` as "Replace Keys")."""
     return OPTIONS.translate(message, "panel")
 
@@ -33,6 +33,28 @@ def _bake_candidates(context: bpy.types.Context) -> list[bpy.types.Object]:
     active = context.active_object
     objects = [o for o in context.selected_objects if has_path(o) and o != active]
     return ([active] if active is not None else []) + objects
+
+
+def panel_options(obj: bpy.types.Object, *, active: bool) -> BakeOptions:
+    """The options the Bake button bakes ``obj`` with: its panel settings, and for the
+    ``active`` object an armature's active bone in Pose Mode (Live Preview bakes with these too).
+
+    Raises
+    ------
+    PathglideError
+        The settings are invalid; the message names the option (see :func:`panel_words`).
+    """
+    options = settings_to_options(settings_of(obj))
+    bone = active_bone(obj) if active else None
+    if bone is not None:
+        # An armature in Pose Mode: its active bone follows, with the armature's settings.
+        options = dataclasses.replace(options, bone=bone)
+    return options
+
+
+def failure_messages(exc: BakeError) -> list[str]:
+    """What a refused bake says, one message per object that failed, in the panel's words."""
+    return [panel_words(failed.error or f"{failed.label}: not baked") for failed in exc.report.failures]
 
 
 class PATHGLIDE_OT_bake(bpy.types.Operator):
@@ -58,13 +80,9 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
         requests: list[BakeRequest] = []
         for obj in _bake_candidates(context):
             try:
-                options = settings_to_options(settings_of(obj))
-                bone = active_bone(obj) if obj == context.active_object else None
-                if bone is not None:
-                    # An armature in Pose Mode: its active bone follows, with the armature's settings.
-                    options = dataclasses.replace(options, bone=bone)
+                options = panel_options(obj, active=obj == context.active_object)
             except PathglideError as exc:
-                self.report({"ERROR"}, f"{obj.name}: {_panel_words(str(exc))}")
+                self.report({"ERROR"}, f"{obj.name}: {panel_words(str(exc))}")
                 return {"CANCELLED"}
             # Objects with the same settings are baked together: one formation.
             same = next((r for r in requests if r.options == options), None)
@@ -84,17 +102,17 @@ def bake_and_say(
     try:
         report = bake(requests, scene=context.scene)
     except BakeError as exc:
-        for failed in exc.report.failures:
-            op.report({"ERROR"}, _panel_words(failed.error or f"{failed.label}: not baked"))
+        for text in failure_messages(exc):
+            op.report({"ERROR"}, text)
         return {"CANCELLED"}
     except PathglideError as exc:
-        op.report({"ERROR"}, _panel_words(str(exc)))
+        op.report({"ERROR"}, panel_words(str(exc)))
         return {"CANCELLED"}
     for entry in report.objects:
         for text in entry.info if infos else ():
-            op.report({"INFO"}, _panel_words(text))
+            op.report({"INFO"}, panel_words(text))
         for text in entry.warnings:
-            op.report({"WARNING"}, _panel_words(text))
+            op.report({"WARNING"}, panel_words(text))
     baked = report.objects
     frames = {(o.frame_start, o.frame_end) for o in baked}
     span = f"frames {baked[0].frame_start}-{baked[0].frame_end}" if len(frames) == 1 else "their frame ranges"
@@ -150,7 +168,7 @@ def _segment_with_options(op: bpy.types.Operator, obj: bpy.types.Object, index: 
     try:
         return seg, segment_options(obj, seg)
     except PathglideError as exc:
-        op.report({"ERROR"}, _panel_words(str(exc)))
+        op.report({"ERROR"}, panel_words(str(exc)))
         return None
 
 
@@ -242,7 +260,7 @@ class PATHGLIDE_OT_segment_settings(bpy.types.Operator):
         try:
             show_options(obj, options)
         except PathglideError as exc:
-            self.report({"ERROR"}, _panel_words(str(exc)))
+            self.report({"ERROR"}, panel_words(str(exc)))
             return {"CANCELLED"}
         self.report({"INFO"}, f"The panel shows the settings of the segment on frames {seg.frames}.")
         return {"FINISHED"}

@@ -1,0 +1,444 @@
+"""Live Preview: while it is on, a change of the active object's Pathglide settings or of
+its path bakes it again at once, so tuning feels like a constraint.
+
+What it bakes
+-------------
+Exactly what the Bake button bakes for that object alone: the options of
+:func:`.operators.panel_options`, one :class:`~..bake.BakeRequest`, through the one
+:func:`~..bake.bake`.  The bake is the only thing written: what the preview remembers
+(which object it watches, the fingerprint of that object's inputs at its last bake, the
+last error) lives in this module's memory, never in the file.  The switch itself is a
+window-manager property whose value is this memory too (its ``get``/``set`` read and
+write :data:`STATE`), so a file never holds it and opening a file never bakes by
+itself: loading a file turns the preview off.
+
+The object watched is the active object when it has a path (or a track to fit); while
+another object is active -- the path itself in Edit Mode, the centre of interest being
+moved -- the object watched before stays watched, so editing its path or its targets
+bakes it again.  An object newly watched is only fingerprinted, not baked: selecting
+is not an edit.
+
+When it bakes
+-------------
+Blender calls :func:`_on_depsgraph_update` after every change; it writes nothing (a
+handler that writes would run inside the evaluation it caused) and schedules
+:func:`_on_timer` with ``bpy.app.timers`` (first interval 0), which runs
+:func:`preview_tick` once per scene and view layer that changed.  The tick compares a
+*fingerprint* of what the bake reads (:func:`fingerprint`: the typed bake options, the
+scene's frame range and rate, the path's control points, splines and world matrix, the
+look-at and up objects, the parents) with the one taken after the last preview bake and
+bakes only when they differ.  The preview's own bake causes depsgraph updates: they are
+ignored while it runs, and the tick they schedule afterwards finds the fingerprint
+taken after the bake unchanged, so a bake never causes another.  An object whose world
+transform is animated (:func:`~..scene.transforms.is_animated`) contributes its keys, not
+its matrix at the current frame, so scrubbing the timeline does not bake; its
+constraints' and drivers' targets are not followed (press Bake after moving them).
+
+Errors -- a linked object, invalid settings, a refused bake -- change nothing and are
+kept as the status the panel shows under the switch, in the panel's words; no
+exception ever leaves a handler or the timer (one would be printed at every update).
+
+Undo
+----
+The preview's bake makes no undo step of its own; Blender's global (memfile) undo stores
+settings and keys together in the next step the user makes.  A step can therefore hold
+settings with the keys of the bake before them (the step of a property change is stored
+before the timer bakes).  After an undo or redo (:func:`_on_undo_redo`) the watched
+object, if it is baked in the restored state, is baked once more with the restored
+settings: that makes its keys the bake of the settings shown, whatever step was
+restored, and is a no-op when they were already consistent.  An undo back to before the
+object was baked leaves it unbaked (it then has no segments).  Undo cannot be run
+headless (``ed.undo`` does not poll in the ``bpy`` module), so this argument is not
+covered by a test; the tests call :func:`preview_tick` and the handlers directly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import pickle
+from typing import Any
+
+import bpy
+import numpy as np
+from bpy.app.handlers import persistent
+from bpy.props import BoolProperty
+
+from ...core.errors import PathglideError
+from ...core.requests.options import BakeOptions
+from .. import compat
+from ..bake import BakeError, BakeRequest, bake
+from ..bake.segments import segments_of
+from ..scene.transforms import ancestors, is_animated
+from ..settings.properties import has_path
+from .operators import failure_messages, panel_options, panel_words
+
+#: Where a preview is kept: a scene (by ``session_uid``, which survives undo and renames) and a view layer.
+Where = tuple[int, str]
+
+
+@dataclasses.dataclass
+class Watch:
+    """What the preview knows of one view layer: the object it watches and its inputs.
+
+    Attributes
+    ----------
+    uid : int
+        ``session_uid`` of the object watched (kept across undo, unlike a Python reference).
+    name : str
+        Its name, to find it quickly (the uid decides).
+    fingerprint : bytes or None
+        The digest of its inputs after its last preview bake (or when it was first watched).
+    status : str
+        The last error, in the panel's words; empty when the last tick went well.
+    force : bool
+        Bake at the next tick even when nothing changed (set after undo and redo).
+    """
+
+    uid: int
+    name: str
+    fingerprint: bytes | None = None
+    status: str = ""
+    force: bool = False
+
+
+@dataclasses.dataclass
+class PreviewState:
+    """Everything Live Preview remembers, in memory only (never in the file).
+
+    ``bakes`` and ``ticks`` count the preview's bakes and ticks since it was last turned
+    on (the tests read them); ``pending`` is the set of view layers a scheduled timer will tick.
+    """
+
+    on: bool = False
+    watches: dict[Where, Watch] = dataclasses.field(default_factory=dict)
+    pending: set[Where] = dataclasses.field(default_factory=set)
+    baking: bool = False
+    bakes: int = 0
+    ticks: int = 0
+
+
+STATE = PreviewState()
+
+
+# ---------------------------------------------------------------------------- switching
+
+
+def live_preview_on() -> bool:
+    """Whether Live Preview is on."""
+    return STATE.on
+
+
+def set_live_preview(on: bool) -> None:
+    """Turn Live Preview on or off.  On installs the update handlers; off removes them,
+    cancels a scheduled tick and forgets every watched object."""
+    if on == STATE.on:
+        return
+    STATE.on = bool(on)
+    STATE.watches.clear()
+    STATE.pending.clear()
+    STATE.bakes = STATE.ticks = 0
+    if on:
+        _add_handler(bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update)
+        _add_handler(bpy.app.handlers.undo_post, _on_undo_redo)
+        _add_handler(bpy.app.handlers.redo_post, _on_undo_redo)
+    else:
+        _remove_update_handlers()
+
+
+def _get_switch(_self: bpy.types.WindowManager) -> bool:
+    return STATE.on
+
+
+def _set_switch(_self: bpy.types.WindowManager, value: bool) -> None:
+    set_live_preview(value)
+
+
+def status_for(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> tuple[str, str]:
+    """The name of the object the preview watches in this view layer and its last error
+    (``("", "")`` when it watches none)."""
+    watch = STATE.watches.get(_where(scene, view_layer))
+    return (watch.name, watch.status) if watch is not None else ("", "")
+
+
+# ---------------------------------------------------------------------------- the tick
+
+
+def preview_tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str:
+    """Bake the watched object of ``view_layer`` again if its inputs changed.
+
+    The timer calls this after changes; tests call it directly (timers never run in the
+    ``bpy`` module).  Never raises.
+
+    Returns
+    -------
+    str
+        What it did: ``"off"``, ``"idle"`` (no object to watch), ``"watching"`` (an
+        object newly watched, fingerprinted and not baked), ``"unchanged"``,
+        ``"baked"``, or ``"failed"`` (the watch's status says why; nothing changed).
+    """
+    if not STATE.on or STATE.baking:
+        return "off"
+    STATE.ticks += 1
+    try:
+        return _tick(scene, view_layer)
+    except Exception as exc:  # noqa: BLE001 -- a handler must never raise; say it in the panel instead
+        watch = STATE.watches.get(_where(scene, view_layer))
+        if watch is not None:
+            watch.status = f"Live Preview: {type(exc).__name__}: {exc}"
+        return "failed"
+
+
+def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str:
+    where = _where(scene, view_layer)
+    watch = STATE.watches.get(where)
+    active = view_layer.objects.active
+    obj = active if active is not None and has_path(active) else _watched_object(view_layer, watch)
+    if obj is None:
+        return "idle"
+    if watch is None or watch.uid != obj.session_uid:
+        watch = STATE.watches[where] = Watch(obj.session_uid, obj.name)
+    watch.name = obj.name
+    force, watch.force = watch.force, False
+    if obj.library is not None:
+        watch.status = f"{obj.name!r} is linked from a library; make it local to preview it"
+        return "failed"
+    try:
+        options = panel_options(obj, active=obj == active)
+    except PathglideError as exc:
+        # The fingerprint is kept: putting the setting back as it was bakes nothing.
+        watch.status = f"{obj.name}: {panel_words(str(exc))}"
+        return "failed"
+    before = fingerprint(obj, options, scene)
+    if watch.fingerprint is None:
+        watch.fingerprint, watch.status = before, ""
+        return "watching"
+    if before == watch.fingerprint and not (force and segments_of(obj)):
+        return "unchanged"
+    STATE.baking = True
+    try:
+        bake([BakeRequest([obj], options)], scene=scene)
+        watch.status = ""
+        STATE.bakes += 1
+        done = "baked"
+    except BakeError as exc:
+        watch.status = " ".join(failure_messages(exc))
+        done = "failed"
+    except PathglideError as exc:
+        watch.status = panel_words(str(exc))
+        done = "failed"
+    finally:
+        STATE.baking = False
+    # Taken after the bake, so whatever the bake itself changed does not count as a change.
+    watch.fingerprint = fingerprint(obj, options, scene)
+    return done
+
+
+def _where(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> Where:
+    return (scene.session_uid, view_layer.name)
+
+
+def _watched_object(view_layer: bpy.types.ViewLayer, watch: Watch | None) -> bpy.types.Object | None:
+    """The object watched before, if it is still in the view layer and still has a path."""
+    if watch is None:
+        return None
+    obj = view_layer.objects.get(watch.name)
+    if obj is None or obj.session_uid != watch.uid:
+        obj = next((o for o in view_layer.objects if o.session_uid == watch.uid), None)
+    return obj if obj is not None and has_path(obj) else None
+
+
+# ---------------------------------------------------------------------------- fingerprints
+
+
+def fingerprint(obj: bpy.types.Object, options: BakeOptions, scene: bpy.types.Scene) -> bytes:
+    """A digest (16 bytes) of what a bake of ``obj`` with ``options`` reads.
+
+    The options (pickled: every typed value, arrays included), the scene's frame range
+    and frame rate, and for the path, the look-at and up objects and the parents of all
+    of them (and of ``obj``): their geometry (curves' splines and control points, a mesh
+    path's vertices and edges, a Curves object's points) and their world matrix, or,
+    when their world transform is animated, their keys instead.  ``obj``'s own channels
+    are left out: they are what the bake writes.
+    """
+    digest = hashlib.blake2b(digest_size=16)
+    try:
+        digest.update(pickle.dumps(options, protocol=pickle.HIGHEST_PROTOCOL))
+    except (pickle.PicklingError, TypeError, AttributeError):
+        digest.update(repr(options).encode())
+    render = scene.render
+    digest.update(repr((scene.frame_start, scene.frame_end, render.fps, render.fps_base)).encode())
+    digest.update(repr((obj.parent_type, obj.parent_bone)).encode())
+    digest.update(np.asarray(obj.matrix_parent_inverse, dtype=np.float64).tobytes())
+    inputs = _inputs(obj, options)
+    for other in dict.fromkeys([*inputs, *ancestors(obj), *(a for o in inputs for a in ancestors(o))]):
+        digest.update(other.name.encode() + b"\0")
+        if other in inputs and other.type in ("CURVE", "CURVES") or other.name == options.path:
+            _geometry(other, digest)
+        if is_animated(other):
+            _keys(other, digest)
+        else:
+            digest.update(np.asarray(other.matrix_world, dtype=np.float64).tobytes())
+    return digest.digest()
+
+
+def _inputs(obj: bpy.types.Object, options: BakeOptions) -> list[bpy.types.Object]:
+    """The path, look-at and up objects the options name (those that exist)."""
+    names = [options.path, options.look_at if isinstance(options.look_at, str) else None]
+    up = options.up_reference
+    if up is not None and up.object is not None:
+        names.append(str(up.object))
+    out: list[bpy.types.Object] = []
+    for name in names:
+        other = bpy.data.objects.get(name) if name else None
+        if other is not None and other != obj:
+            out.append(other)
+    return out
+
+
+def _floats(items: bpy.types.bpy_prop_collection, attr: str, width: int, digest: hashlib.blake2b) -> None:
+    values = np.empty(len(items) * width, dtype=np.float32)
+    items.foreach_get(attr, values)
+    digest.update(values.tobytes())
+
+
+def _geometry(obj: bpy.types.Object, digest: hashlib.blake2b) -> None:
+    """The data a path is read from: as drawn (control points, also in Edit Mode), not evaluated."""
+    data = obj.data
+    if isinstance(data, bpy.types.Curve):
+        digest.update(data.dimensions.encode())
+        for sp in data.splines:
+            digest.update(repr((sp.type, sp.use_cyclic_u, sp.order_u, sp.use_endpoint_u, sp.use_bezier_u)).encode())
+            for attr, width in (("co", 3), ("handle_left", 3), ("handle_right", 3), ("tilt", 1)):
+                _floats(sp.bezier_points, attr, width, digest)
+            for attr, width in (("co", 4), ("tilt", 1)):
+                _floats(sp.points, attr, width, digest)
+    elif isinstance(data, bpy.types.Mesh):
+        _floats(data.vertices, "co", 3, digest)
+        edges = np.empty(2 * len(data.edges), dtype=np.int32)
+        data.edges.foreach_get("vertices", edges)
+        digest.update(edges.tobytes())
+    elif isinstance(data, bpy.types.Curves):
+        _floats(data.points, "position", 3, digest)
+        offsets = np.empty(len(data.curve_offset_data), dtype=np.int32)
+        data.curve_offset_data.foreach_get("value", offsets)
+        digest.update(offsets.tobytes())
+
+
+def _keys(obj: bpy.types.Object, digest: hashlib.blake2b) -> None:
+    """The keys animating an object (its matrix now would change with the frame)."""
+    for fc in compat.object_fcurves(obj):
+        digest.update(f"{fc.data_path}[{fc.array_index}]{fc.mute}".encode())
+        for attr in ("co", "handle_left", "handle_right"):
+            _floats(fc.keyframe_points, attr, 2, digest)
+
+
+# ---------------------------------------------------------------------------- handlers and timer
+
+
+@persistent
+def _on_depsgraph_update(scene: bpy.types.Scene, depsgraph: bpy.types.Depsgraph) -> None:
+    """Schedule a tick for the view layer that changed; write nothing here."""
+    if not STATE.on or STATE.baking:
+        return
+    try:
+        if depsgraph.view_layer is not None:
+            _schedule(_where(scene, depsgraph.view_layer))
+    except Exception:  # noqa: BLE001, S110 -- a handler must never raise (it would print at every update)
+        pass
+
+
+@persistent
+def _on_undo_redo(*_args: object) -> None:
+    """After undo or redo: bake the watched objects once more (see the module's "Undo")."""
+    try:
+        for where, watch in STATE.watches.items():
+            watch.force = True
+            _schedule(where)
+    except Exception:  # noqa: BLE001, S110 -- as above
+        pass
+
+
+@persistent
+def _on_load(*_args: object) -> None:
+    """A file was opened (or the factory settings read): the preview is off."""
+    set_live_preview(False)
+
+
+def _schedule(where: Where) -> None:
+    STATE.pending.add(where)
+    if not bpy.app.timers.is_registered(_on_timer):
+        bpy.app.timers.register(_on_timer, first_interval=0.0)
+
+
+def _on_timer() -> None:
+    """Tick every view layer that changed since the last tick (in a window that shows it,
+    so the bake has the context an operator would)."""
+    pending, STATE.pending = STATE.pending, set()
+    try:
+        windows = bpy.context.window_manager.windows if bpy.context.window_manager is not None else ()
+        for scene in bpy.data.scenes:
+            for view_layer in scene.view_layers:
+                if (scene.session_uid, view_layer.name) not in pending:
+                    continue
+                window = next((w for w in windows if w.scene == scene and w.view_layer == view_layer), None)
+                if window is None:
+                    preview_tick(scene, view_layer)
+                else:
+                    with bpy.context.temp_override(window=window):
+                        preview_tick(scene, view_layer)
+    except Exception:  # noqa: BLE001, S110 -- a timer that raises is printed and unregistered; stay quiet
+        pass
+
+
+def _add_handler(handlers: list[Any], function: Any) -> None:
+    if function not in handlers:
+        handlers.append(function)
+
+
+def _remove(handlers: list[Any], function: Any) -> None:
+    while function in handlers:
+        handlers.remove(function)
+
+
+def _remove_update_handlers() -> None:
+    _remove(bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update)
+    _remove(bpy.app.handlers.undo_post, _on_undo_redo)
+    _remove(bpy.app.handlers.redo_post, _on_undo_redo)
+    if bpy.app.timers.is_registered(_on_timer):
+        bpy.app.timers.unregister(_on_timer)
+
+
+def handlers_installed() -> list[str]:
+    """The names of the handler lists holding one of the preview's functions (for tests and checks)."""
+    lists: dict[str, tuple[list[Any], Any]] = {
+        "depsgraph_update_post": (bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update),
+        "undo_post": (bpy.app.handlers.undo_post, _on_undo_redo),
+        "redo_post": (bpy.app.handlers.redo_post, _on_undo_redo),
+        "load_post": (bpy.app.handlers.load_post, _on_load),
+    }
+    names = [name for name, (handlers, function) in lists.items() if function in handlers]
+    return names + (["timer"] if bpy.app.timers.is_registered(_on_timer) else [])
+
+
+def register() -> None:
+    """Add the switch (``WindowManager.pathglide_live_preview``) and the file-load handler."""
+    bpy.types.WindowManager.pathglide_live_preview = BoolProperty(  # type: ignore[attr-defined,func-returns-value]
+        name="Live Preview",
+        description=(
+            "While on, a change of the active object's Pathglide settings, of its path or of its look-at and up "
+            "objects bakes it again at once (as the Bake button would, for that object alone). Not saved in the "
+            "file: opening a file turns it off"
+        ),
+        get=_get_switch,
+        set=_set_switch,
+    )
+    _add_handler(bpy.app.handlers.load_post, _on_load)
+
+
+def unregister() -> None:
+    """Turn the preview off and remove every handler, the timer and the switch."""
+    set_live_preview(False)
+    _remove_update_handlers()
+    _remove(bpy.app.handlers.load_post, _on_load)
+    del bpy.types.WindowManager.pathglide_live_preview  # type: ignore[attr-defined]
