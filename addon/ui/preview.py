@@ -20,10 +20,14 @@ is not an edit.
 
 When it bakes
 -------------
-Blender calls :func:`_on_depsgraph_update` after every change; it writes nothing (a
-handler that writes would run inside the evaluation it caused) and schedules
-:func:`_on_timer` with ``bpy.app.timers`` (first interval 0), which runs
-:func:`preview_tick` once per scene and view layer that changed.  The tick compares a
+Two things call :func:`preview_tick`, which writes only when something changed: a timer
+that polls every :data:`POLL` seconds while the preview is on (:func:`_on_poll`; a change
+of a setting Pathglide defines makes Blender evaluate nothing, so no handler would hear
+of it), and, for edits that Blender evaluates (moving a control point, the path or a
+target), :func:`_on_depsgraph_update`, which writes nothing (a handler that writes would
+run inside the evaluation it caused) and schedules :func:`_on_timer` with
+``bpy.app.timers`` (first interval 0), so a drag bakes at every step.  Both tick each
+scene and view layer a window shows, in a context of that window.  The tick compares a
 *fingerprint* of what the bake reads (:func:`fingerprint`: the typed bake options, the
 scene's frame range and rate, the path's control points, splines and world matrix, the
 look-at and up objects, the parents) with the one taken after the last preview bake and
@@ -31,7 +35,7 @@ bakes only when they differ.  The preview's own bake causes depsgraph updates: t
 ignored while it runs, and the tick they schedule afterwards finds the fingerprint
 taken after the bake unchanged, so a bake never causes another.  An object whose world
 transform is animated (:func:`~..scene.transforms.is_animated`) contributes its keys, not
-its matrix at the current frame, so scrubbing the timeline does not bake; its
+its matrix at the current frame, so scrubbing or playing the timeline does not bake; its
 constraints' and drivers' targets are not followed (press Bake after moving them).
 
 Errors -- a linked object, invalid settings, a refused bake -- change nothing and are
@@ -57,6 +61,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import pickle
+import time
 from typing import Any
 
 import bpy
@@ -72,6 +77,9 @@ from ..bake.segments import segments_of
 from ..scene.transforms import ancestors, is_animated
 from ..settings.properties import has_path
 from .operators import failure_messages, panel_options, panel_words
+
+#: Seconds between two polls of the settings (:func:`_on_poll`), at least.
+POLL = 0.1
 
 #: Where a preview is kept: a scene (by ``session_uid``, which survives undo and renames) and a view layer.
 Where = tuple[int, str]
@@ -142,6 +150,8 @@ def set_live_preview(on: bool) -> None:
         _add_handler(bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update)
         _add_handler(bpy.app.handlers.undo_post, _on_undo_redo)
         _add_handler(bpy.app.handlers.redo_post, _on_undo_redo)
+        if not bpy.app.timers.is_registered(_on_poll):
+            bpy.app.timers.register(_on_poll, first_interval=POLL, persistent=True)
     else:
         _remove_update_handlers()
 
@@ -372,23 +382,51 @@ def _schedule(where: Where) -> None:
 
 
 def _on_timer() -> None:
-    """Tick every view layer that changed since the last tick (in a window that shows it,
-    so the bake has the context an operator would)."""
+    """Tick every view layer that changed since the last tick (one shot)."""
     pending, STATE.pending = STATE.pending, set()
     try:
-        windows = bpy.context.window_manager.windows if bpy.context.window_manager is not None else ()
-        for scene in bpy.data.scenes:
-            for view_layer in scene.view_layers:
-                if (scene.session_uid, view_layer.name) not in pending:
-                    continue
-                window = next((w for w in windows if w.scene == scene and w.view_layer == view_layer), None)
-                if window is None:
-                    preview_tick(scene, view_layer)
-                else:
-                    with bpy.context.temp_override(window=window):
-                        preview_tick(scene, view_layer)
+        _tick_windows(pending)
     except Exception:  # noqa: BLE001, S110 -- a timer that raises is printed and unregistered; stay quiet
         pass
+
+
+def _on_poll() -> float:
+    """Tick the view layer of every window, every :data:`POLL` seconds or so.
+
+    Changing a setting that Pathglide defines (``object.pathglide``) does not make
+    Blender evaluate the depsgraph (measured on 4.5: no ``depsgraph_update_post`` after
+    such a change from Python), so the update handler alone would miss most settings;
+    an idle tick costs microseconds (see ``make bench``).  The interval grows with the
+    tick's own cost (a track re-read from its file at each tick), so the preview never
+    takes more than about 5 % of the time.
+    """
+    started = time.perf_counter()
+    try:
+        _tick_windows(None)
+    except Exception:  # noqa: BLE001, S110 -- as above; and keep polling
+        pass
+    return max(POLL, 20.0 * (time.perf_counter() - started))
+
+
+def _tick_windows(only: set[Where] | None) -> None:
+    """Tick each (scene, view layer) a window shows -- with ``only``, those of them in it --
+    in a context of that window, so the bake has what an operator would."""
+    wm = bpy.context.window_manager
+    seen: set[Where] = set()
+    for window in wm.windows if wm is not None else ():
+        scene, view_layer = window.scene, window.view_layer
+        where = _where(scene, view_layer)
+        if where in seen or (only is not None and where not in only):
+            continue
+        seen.add(where)
+        with bpy.context.temp_override(window=window):
+            preview_tick(scene, view_layer)
+    # A view layer no window shows (a script's): tick it as it is.
+    for scene in bpy.data.scenes:
+        for view_layer in scene.view_layers:
+            where = _where(scene, view_layer)
+            if only is not None and where in only and where not in seen:
+                preview_tick(scene, view_layer)
 
 
 def _add_handler(handlers: list[Any], function: Any) -> None:
@@ -405,8 +443,9 @@ def _remove_update_handlers() -> None:
     _remove(bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update)
     _remove(bpy.app.handlers.undo_post, _on_undo_redo)
     _remove(bpy.app.handlers.redo_post, _on_undo_redo)
-    if bpy.app.timers.is_registered(_on_timer):
-        bpy.app.timers.unregister(_on_timer)
+    for timer in (_on_timer, _on_poll):
+        if bpy.app.timers.is_registered(timer):
+            bpy.app.timers.unregister(timer)
 
 
 def handlers_installed() -> list[str]:
@@ -418,7 +457,8 @@ def handlers_installed() -> list[str]:
         "load_post": (bpy.app.handlers.load_post, _on_load),
     }
     names = [name for name, (handlers, function) in lists.items() if function in handlers]
-    return names + (["timer"] if bpy.app.timers.is_registered(_on_timer) else [])
+    timers = {"timer": _on_timer, "poll": _on_poll}
+    return names + [name for name, timer in timers.items() if bpy.app.timers.is_registered(timer)]
 
 
 def register() -> None:

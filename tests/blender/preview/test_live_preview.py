@@ -1,0 +1,292 @@
+"""Live Preview (addon/ui/preview.py): a change of the active object's settings or path
+bakes it again; nothing else does.
+
+Timers never run in the ``bpy`` module, so the tests call the tick the timer would
+call (``preview_tick``) and check separately that Blender's depsgraph handler schedules
+it.  References: the motion's closed form on the S-curve (``reference.u_at_length`` by
+quad and Brent, constant timing: distance proportional to time) and a fresh bake with
+the Bake button of a twin object.  Undo cannot be exercised headless (``ed.undo`` does
+not poll); the argument for it is in the module's docstring.
+"""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+
+import pathglide
+from pathglide.addon.ui import preview
+
+import reference as ref
+import scenes
+
+START, END = 1, 40
+
+
+def select(obj):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+
+
+def follower(name: str, path: bpy.types.Object) -> bpy.types.Object:
+    obj = scenes.empty(name)
+    s = obj.pathglide
+    s.path, s.use_scene_range, s.frame_start, s.frame_end = path, False, START, END
+    s.timing = "CONSTANT"
+    return obj
+
+
+def location_keys(obj) -> np.ndarray:
+    """Keys of location x, y, z: (frame, value) pairs, shape (3, n, 2)."""
+    return np.array([scenes.keys(obj, "location", i) for i in range(3)])
+
+
+def closed_form(path: bpy.types.Object, frames, start: int, end: int) -> np.ndarray:
+    """Positions at frames with constant timing on the path as Blender stores it, (F, 3)."""
+    segments = scenes.stored_segments(path)
+    total = ref.length(segments)
+    return np.array([
+        ref.point(segments, ref.u_at_length(segments, total * (f - start) / (end - start))) for f in frames
+    ])
+
+
+def tick() -> str:
+    return preview.preview_tick(bpy.context.scene, bpy.context.view_layer)
+
+
+@pytest.fixture
+def baked():
+    """A follower on the S-curve, baked with the Bake button, active, preview on."""
+    path = scenes.bezier_curve("Path")
+    obj = follower("Glider", path)
+    select(obj)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    assert pathglide.live_preview(True) is True
+    assert tick() == "watching"  # first sight: fingerprinted, not baked
+    yield obj, path
+    pathglide.live_preview(False)
+
+
+def test_a_timing_change_bakes_what_the_bake_button_bakes(baked):
+    obj, path = baked
+    obj.pathglide.frame_end = 60
+    assert tick() == "baked" and preview.STATE.bakes == 1
+    keys = location_keys(obj)
+    assert keys[0, -1, 0] == 60  # the new end frame
+    frames = [1, 13, 30, 47, 60]
+    got = np.array([[np.interp(f, keys[i, :, 0], keys[i, :, 1]) for i in range(3)] for f in frames])
+    np.testing.assert_allclose(got, closed_form(path, frames, 1, 60), atol=2e-5)
+    # A twin with the same settings, baked with the Bake button: the same keys.
+    twin = follower("Twin", path)
+    twin.pathglide.frame_end = 60
+    select(twin)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    np.testing.assert_array_equal(location_keys(twin), keys)
+    # The preview made one segment, as a re-bake with the button does: no stack of bakes.
+    assert len(obj.pathglide.segments) == 1
+
+
+def test_moving_a_control_point_bakes_and_the_keys_follow(baked):
+    obj, path = baked
+    bp = path.data.splines[0].bezier_points[3]
+    bp.co = (-5.0, 13.0, 1.0)
+    bp.handle_left = (-5.0, 12.0, 1.0)
+    # The path is active now, as when the user edits it; the follower stays watched.
+    select(path)
+    assert tick() == "baked"
+    keys = location_keys(obj)
+    np.testing.assert_allclose(keys[:, -1, 1], [-5.0, 13.0, 1.0], atol=1e-5)
+    frames = [1, 20, 33, 40]
+    got = np.array([[np.interp(f, keys[i, :, 0], keys[i, :, 1]) for i in range(3)] for f in frames])
+    np.testing.assert_allclose(got, closed_form(path, frames, START, END), atol=2e-5)
+    assert preview.status_for(bpy.context.scene, bpy.context.view_layer) == ("Glider", "")
+
+
+def test_moving_the_path_object_bakes(baked):
+    obj, path = baked
+    path.location = (2.0, 0.0, 0.0)
+    bpy.context.view_layer.update()
+    assert tick() == "baked"
+    np.testing.assert_allclose(location_keys(obj)[:, 0, 1], [2.0, 0.0, 0.0], atol=1e-6)
+
+
+def test_no_change_bakes_nothing_not_even_after_its_own_bake(baked):
+    obj, _ = baked
+    before = scenes.fcurve_snapshot()
+    assert tick() == "unchanged"
+    assert scenes.fcurve_snapshot() == before and preview.STATE.bakes == 0
+    obj.pathglide.timing = "SINE"
+    assert tick() == "baked"
+    after = scenes.fcurve_snapshot()
+    assert after != before
+    # The preview's own bake is not a change: the next ticks leave everything alone.
+    bpy.context.view_layer.update()
+    assert tick() == "unchanged" and tick() == "unchanged"
+    assert scenes.fcurve_snapshot() == after and preview.STATE.bakes == 1
+    # Scrubbing the timeline is not a change either.
+    bpy.context.scene.frame_set(17)
+    assert tick() == "unchanged"
+
+
+def test_invalid_settings_change_nothing_and_say_so_in_the_panels_words(baked):
+    obj, _ = baked
+    before = scenes.fcurve_snapshot()
+    s = obj.pathglide
+    s.step, s.use_key_tolerance = 2, True
+    assert tick() == "failed"
+    watched, status = preview.status_for(bpy.context.scene, bpy.context.view_layer)
+    assert watched == "Glider"
+    assert "Key Every" in status and "Key Tolerance" in status and "`" not in status
+    assert scenes.fcurve_snapshot() == before
+    # Putting it back as it was is no change: nothing to bake, the status clears at the next bake.
+    s.step, s.use_key_tolerance = 1, False
+    assert tick() == "unchanged" and scenes.fcurve_snapshot() == before
+
+
+def test_a_refused_bake_is_reported_and_changes_nothing(baked):
+    obj, _ = baked
+    scenes.keyframe_location(obj, [70.0], [(9.0, 9.0, 9.0)])  # the user's own key in the way
+    before = scenes.fcurve_snapshot()
+    obj.pathglide.frame_end = 80
+    assert tick() == "failed"
+    status = preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
+    assert "already has keys" in status and "Replace Keys" in status
+    assert scenes.fcurve_snapshot() == before
+    assert tick() == "unchanged"  # not retried at every update
+
+
+def test_other_objects_changes_are_ignored(baked):
+    obj, path = baked
+    other = follower("Other", path)
+    bpy.context.view_layer.update()
+    before = scenes.fcurve_snapshot()
+    other.pathglide.frame_end = 70
+    other.location = (1.0, 2.0, 3.0)
+    assert tick() == "unchanged"
+    after = scenes.fcurve_snapshot()
+    assert after["actions"] == before["actions"] and after["objects"]["Glider"] == before["objects"]["Glider"]
+    assert after["objects"]["Other"]["action"] is None and preview.STATE.bakes == 0
+
+
+def test_a_newly_active_object_is_watched_not_baked(baked):
+    _, path = baked
+    other = follower("Other", path)
+    select(other)
+    assert tick() == "watching" and scenes.keys(other, "location", 0).size == 0
+    other.pathglide.frame_end = 30
+    assert tick() == "baked" and scenes.keys(other, "location", 0)[-1, 0] == 30
+
+
+def test_linked_objects_are_not_baked(baked, tmp_path):
+    library = tmp_path / "library.blend"
+    bpy.data.libraries.write(str(library), {baked[0], baked[1]})
+    with bpy.data.libraries.load(str(library), link=True) as (src, dst):
+        dst.objects = ["Glider"]
+    linked = next(o for o in dst.objects if o is not None)
+    bpy.context.scene.collection.objects.link(linked)
+    select(linked)
+    before = scenes.fcurve_snapshot()
+    assert tick() == "failed"
+    assert "linked from a library" in preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
+    assert scenes.fcurve_snapshot() == before
+
+
+def test_preview_off_does_nothing(baked):
+    obj, _ = baked
+    pathglide.live_preview(False)
+    assert preview.handlers_installed() == ["load_post"]
+    before = scenes.fcurve_snapshot()
+    obj.pathglide.frame_end = 55
+    bpy.context.view_layer.update()
+    assert tick() == "off" and scenes.fcurve_snapshot() == before
+    assert not bpy.app.timers.is_registered(preview._on_timer)
+
+
+def test_the_depsgraph_handler_schedules_a_tick_and_writes_nothing(baked):
+    obj, path = baked
+    assert set(preview.handlers_installed()) == {
+        "depsgraph_update_post", "undo_post", "redo_post", "load_post", "poll"
+    }
+    before = scenes.fcurve_snapshot()["objects"]["Glider"]
+    path.location = (0.0, 0.0, 3.0)
+    bpy.context.view_layer.update()  # Blender runs depsgraph_update_post here
+    where = (bpy.context.scene.session_uid, bpy.context.view_layer.name)
+    assert where in preview.STATE.pending and bpy.app.timers.is_registered(preview._on_timer)
+    assert scenes.fcurve_snapshot()["objects"]["Glider"] == before  # the handler only scheduled
+    # What the timer would do (it never runs in the bpy module).
+    assert preview._on_timer() is None
+    assert not preview.STATE.pending and preview.STATE.bakes == 1
+    np.testing.assert_allclose(location_keys(obj)[:, 0, 1], [0.0, 0.0, 3.0], atol=1e-6)
+    bpy.app.timers.unregister(preview._on_timer)
+
+
+def test_a_settings_change_is_found_by_the_poll(baked):
+    # Blender evaluates nothing after a change of object.pathglide: no handler hears of
+    # it (the test would fail if it did and the poll were redundant), the poll does.
+    obj, _ = baked
+    obj.pathglide.frame_end = 50
+    bpy.context.view_layer.update()
+    assert not preview.STATE.pending
+    assert preview._on_poll() >= preview.POLL
+    assert preview.STATE.bakes == 1 and scenes.keys(obj, "location", 0)[-1, 0] == 50
+    assert preview._on_poll() >= preview.POLL and preview.STATE.bakes == 1
+
+
+def test_undo_and_redo_handlers_bake_the_restored_settings_once(baked):
+    # Undo itself cannot run headless; this checks what its handler asks for: the next
+    # tick bakes even though the fingerprint is unchanged, and only once.
+    obj, _ = baked
+    preview._on_undo_redo(bpy.context.scene)
+    assert tick() == "baked" and tick() == "unchanged"
+    assert len(obj.pathglide.segments) == 1
+    # An object without a bake in the restored state (an undone first bake) stays unbaked.
+    assert bpy.ops.pathglide.clear_bake() == {"FINISHED"}
+    preview._on_undo_redo(bpy.context.scene)
+    assert tick() == "unchanged" and scenes.keys(obj, "location", 0).size == 0
+
+
+def test_the_switch_is_not_saved_and_a_reloaded_file_is_quiet(baked, tmp_path):
+    obj, _ = baked
+    wm = bpy.context.window_manager
+    assert wm.pathglide_live_preview is True
+    wm.pathglide_live_preview = False
+    assert not preview.live_preview_on()
+    wm.pathglide_live_preview = True
+    assert preview.live_preview_on()
+    path = tmp_path / "preview.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    assert bpy.context.window_manager.pathglide_live_preview is False
+    assert not preview.live_preview_on() and preview.handlers_installed() == ["load_post"]
+    assert not preview.STATE.watches
+    glider = bpy.data.objects["Glider"]
+    before = scenes.fcurve_snapshot()
+    glider.pathglide.frame_end = 77
+    bpy.context.view_layer.update()
+    assert tick() == "off" and scenes.fcurve_snapshot() == before
+    # The file holds no trace of the preview.
+    assert "pathglide_live_preview" not in bpy.context.window_manager.keys()
+
+
+def test_unregister_removes_every_handler_and_the_timer(baked):
+    _, path = baked
+    path.location.x = 1.0
+    bpy.context.view_layer.update()
+    assert {"timer", "poll"} <= set(preview.handlers_installed())
+    pathglide.unregister()
+    try:
+        assert preview.handlers_installed() == []
+        assert not preview.live_preview_on()
+        assert not hasattr(bpy.types.WindowManager, "pathglide_live_preview")
+    finally:
+        pathglide.register()
+    assert preview.handlers_installed() == ["load_post"]
+
+
+def test_the_api_checks_its_argument():
+    with pytest.raises(pathglide.core.InvalidParameterError, match="`on` must be True or False"):
+        pathglide.live_preview(1)  # type: ignore[arg-type]
+    assert pathglide.live_preview() is False
