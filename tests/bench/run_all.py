@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BENCHES = ["bench_arclength.py", "bench_timing.py", "bench_smoothing.py", "bench_tracks.py", "bench_orientation.py", "bench_surfaces.py", "bench_bake.py", "bench_batch.py", "bench_keys.py", "bench_avoid.py", "bench_avoid_space.py"]
+BENCHES = ["bench_arclength.py", "bench_timing.py", "bench_smoothing.py", "bench_tracks.py", "bench_orientation.py", "bench_surfaces.py", "bench_bake.py", "bench_batch.py", "bench_keys.py", "bench_preview.py", "bench_avoid.py", "bench_avoid_space.py"]
 
 
 def main() -> int:

@@ -290,3 +290,32 @@ def test_the_api_checks_its_argument():
     with pytest.raises(pathglide.core.InvalidParameterError, match="`on` must be True or False"):
         pathglide.live_preview(1)  # type: ignore[arg-type]
     assert pathglide.live_preview() is False
+
+
+def test_a_point_moved_in_edit_mode_of_the_path_bakes(baked):
+    obj, path = baked
+    select(path)
+    bpy.ops.object.mode_set(mode="EDIT")
+    try:
+        bp = path.data.splines[0].bezier_points[0]
+        bp.co = (0.5, -1.0, 0.0)
+        bp.handle_right = (3.0, -1.0, 0.0)
+        assert tick() == "baked"
+        np.testing.assert_allclose(location_keys(obj)[:, 0, 1], [0.5, -1.0, 0.0], atol=1e-6)
+    finally:
+        bpy.ops.object.mode_set(mode="OBJECT")
+    assert tick() == "unchanged"  # leaving Edit Mode keeps the points moved: nothing new
+
+
+def test_an_animated_path_counts_by_its_keys_not_where_it_is_now(baked):
+    obj, path = baked
+    scenes.keyframe_location(path, [1.0, 40.0], [(0.0, 0.0, 0.0), (0.0, 0.0, 4.0)])
+    assert tick() == "baked"  # the path moves now: the bake follows it
+    np.testing.assert_allclose(location_keys(obj)[2, -1, 1], 4.0, atol=1e-5)  # its end lifted by 4
+    for frame in (10, 25, 40):
+        bpy.context.scene.frame_set(frame)  # the path is elsewhere at each frame
+        assert tick() == "unchanged"
+    # The keys are the input: change one.
+    scenes.keyframe_location(path, [40.0], [(0.0, 0.0, 6.0)])
+    assert tick() == "baked"
+    np.testing.assert_allclose(location_keys(obj)[2, -1, 1], 6.0, atol=1e-5)
