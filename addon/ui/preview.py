@@ -101,6 +101,9 @@ class Watch:
         The last error, in the panel's words; empty when the last tick went well.
     force : bool
         Bake at the next tick even when nothing changed (set after undo and redo).
+    settings_error : bool
+        The status is about the settings (not a refused bake): it goes once the settings
+        are valid again, even if they are then as they were at the last bake.
     """
 
     uid: int
@@ -108,6 +111,7 @@ class Watch:
     fingerprint: bytes | None = None
     status: str = ""
     force: bool = False
+    settings_error: bool = False
 
 
 @dataclasses.dataclass
@@ -211,15 +215,17 @@ def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str:
     watch.name = obj.name
     force, watch.force = watch.force, False
     if obj.library is not None:
-        watch.status = f"{obj.name!r} is linked from a library; make it local to preview it"
+        watch.status, watch.settings_error = f"{obj.name!r} is linked from a library; make it local to preview it", True
         return "failed"
     try:
         options = panel_options(obj, active=obj == active)
     except PathglideError as exc:
         # The fingerprint is kept: putting the setting back as it was bakes nothing.
-        watch.status = f"{obj.name}: {panel_words(str(exc))}"
+        watch.status, watch.settings_error = f"{obj.name}: {panel_words(str(exc))}", True
         return "failed"
     before = fingerprint(obj, options, scene)
+    if watch.settings_error:
+        watch.status, watch.settings_error = "", False
     if watch.fingerprint is None:
         watch.fingerprint, watch.status = before, ""
         return "watching"
@@ -236,6 +242,9 @@ def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str:
         done = "failed"
     except PathglideError as exc:
         watch.status = panel_words(str(exc))
+        done = "failed"
+    except Exception as exc:  # noqa: BLE001 -- not retried at every poll (the fingerprint below); said in the panel
+        watch.status = f"Live Preview could not bake {obj.name!r}: {type(exc).__name__}: {exc}"
         done = "failed"
     finally:
         STATE.baking = False
@@ -255,7 +264,11 @@ def _watched_object(view_layer: bpy.types.ViewLayer, watch: Watch | None) -> bpy
     obj = view_layer.objects.get(watch.name)
     if obj is None or obj.session_uid != watch.uid:
         obj = next((o for o in view_layer.objects if o.session_uid == watch.uid), None)
-    return obj if obj is not None and has_path(obj) else None
+    if obj is None:
+        # Deleted (or out of the view layer): forget it rather than look for it at every poll.
+        STATE.watches = {k: w for k, w in STATE.watches.items() if w is not watch}
+        return None
+    return obj if has_path(obj) else None
 
 
 # ---------------------------------------------------------------------------- fingerprints

@@ -141,9 +141,10 @@ def test_invalid_settings_change_nothing_and_say_so_in_the_panels_words(baked):
     assert watched == "Glider"
     assert "Key Every" in status and "Key Tolerance" in status and "`" not in status
     assert scenes.fcurve_snapshot() == before
-    # Putting it back as it was is no change: nothing to bake, the status clears at the next bake.
+    # Putting it back as it was is no change: nothing to bake, and the message goes.
     s.step, s.use_key_tolerance = 1, False
     assert tick() == "unchanged" and scenes.fcurve_snapshot() == before
+    assert preview.status_for(bpy.context.scene, bpy.context.view_layer) == ("Glider", "")
 
 
 def test_a_refused_bake_is_reported_and_changes_nothing(baked):
@@ -155,7 +156,8 @@ def test_a_refused_bake_is_reported_and_changes_nothing(baked):
     status = preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
     assert "already has keys" in status and "Replace Keys" in status
     assert scenes.fcurve_snapshot() == before
-    assert tick() == "unchanged"  # not retried at every update
+    assert tick() == "unchanged"  # not retried at every update, and still said
+    assert "already has keys" in preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
 
 
 def test_other_objects_changes_are_ignored(baked):
@@ -319,3 +321,24 @@ def test_an_animated_path_counts_by_its_keys_not_where_it_is_now(baked):
     scenes.keyframe_location(path, [40.0], [(0.0, 0.0, 6.0)])
     assert tick() == "baked"
     np.testing.assert_allclose(location_keys(obj)[2, -1, 1], 6.0, atol=1e-5)
+
+
+def test_a_deleted_watched_object_is_forgotten(baked):
+    obj, path = baked
+    select(path)
+    assert tick() == "unchanged"  # still watching the follower while the path is active
+    bpy.data.objects.remove(obj)
+    assert tick() == "idle" and not preview.STATE.watches
+
+
+def test_an_unexpected_error_in_the_bake_is_said_and_not_retried(baked, monkeypatch):
+    obj, _ = baked
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(preview, "bake", broken)
+    obj.pathglide.frame_end = 66
+    assert tick() == "failed"
+    assert "RuntimeError: boom" in preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
+    assert tick() == "unchanged" and not preview.STATE.baking
