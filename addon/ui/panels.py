@@ -209,6 +209,23 @@ class VIEW3D_PT_pathglide_roll(_PathglidePanel):
         draw_roll(self._layout(self), active_object(context))
 
 
+def draw_live_preview(layout: bpy.types.UILayout, context: bpy.types.Context) -> None:
+    """The Live Preview switch, the object it watches and its last error (see :mod:`.preview`)."""
+    if context.window_manager is None or context.scene is None or context.view_layer is None:
+        return
+    layout.prop(context.window_manager, "pathglide_live_preview", icon="PLAY")
+    if not context.window_manager.pathglide_live_preview:  # type: ignore[attr-defined]
+        return
+    watched, status = status_for(context.scene, context.view_layer)
+    active = context.active_object
+    if watched and (active is None or watched != active.name):
+        layout.label(text=f"Previewing {watched!r}", icon="HIDE_OFF")
+    if status:
+        box = layout.box()
+        for k, line in enumerate(textwrap.wrap(status, 48)[:6]):
+            box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
+
+
 class VIEW3D_PT_pathglide_bake(_PathglidePanel):
     bl_label = "Bake"
     bl_parent_id = "VIEW3D_PT_pathglide"
@@ -237,7 +254,7 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         row.scale_y = 1.4
         row.operator(PATHGLIDE_OT_bake.bl_idname, text="Bake", icon="REC")
         row.operator(PATHGLIDE_OT_clear_bake.bl_idname, text="Clear Bake", icon="X")
-        self._draw_live_preview(layout, context)
+        draw_live_preview(layout, context)
         if follow_path_constraints(obj):
             layout.operator(PATHGLIDE_OT_adopt_follow_path.bl_idname, icon="CON_FOLLOWPATH")
         segments = segments_of(obj)
@@ -252,22 +269,6 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
         for text in json.loads(rec.warnings_json or "[]")[:4]:
             box = layout.box()
             for k, line in enumerate(textwrap.wrap(text, 48)[:4]):
-                box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
-
-    @staticmethod
-    def _draw_live_preview(layout: bpy.types.UILayout, context: bpy.types.Context) -> None:
-        """The Live Preview switch, the object it watches and its last error (see :mod:`.preview`)."""
-        if context.window_manager is None or context.scene is None or context.view_layer is None:
-            return
-        layout.prop(context.window_manager, "pathglide_live_preview", icon="PLAY")
-        if not context.window_manager.pathglide_live_preview:  # type: ignore[attr-defined]
-            return
-        watched, status = status_for(context.scene, context.view_layer)
-        if watched and watched != context.active_object.name:  # type: ignore[union-attr]
-            layout.label(text=f"Previewing {watched!r}", icon="HIDE_OFF")
-        if status:
-            box = layout.box()
-            for k, line in enumerate(textwrap.wrap(status, 48)[:6]):
                 box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
 
     @staticmethod

@@ -29,6 +29,7 @@ from pathglide.addon.ui import panels
 from pathglide.core.requests.options import OPTIONS, BakeOptions
 
 import scenes
+from recorder import Recorder
 
 DENSE = 20000  # samples per Bézier segment
 
@@ -245,27 +246,6 @@ def test_the_panel_bakes_the_active_bone_in_pose_mode():
     pts, _ = dense(road)
     _, dist = nearest(bone_worlds(rig, "Other")[:, :3, 3], pts)
     assert dist.max() < 1e-3
-
-
-class Recorder:
-    """A stand-in for a panel's layout that records what it is asked to draw."""
-
-    def __init__(self, log):
-        self.log = log
-
-    def __getattr__(self, name):
-        def call(*args, **kwargs):
-            entry = types.SimpleNamespace(kind=name, args=args, kwargs=kwargs)
-            self.log.append(entry)
-            if name == "operator":
-                return entry
-            return Recorder(self.log)
-
-        return call
-
-    def __setattr__(self, name, value):
-        if name == "log":
-            object.__setattr__(self, name, value)
 
 
 # ---------------------------------------------------------------------------- segments and Clear Bake

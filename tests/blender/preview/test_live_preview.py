@@ -16,10 +16,11 @@ import numpy as np
 import pytest
 
 import pathglide
-from pathglide.addon.ui import preview
+from pathglide.addon.ui import panels, preview
 
 import reference as ref
 import scenes
+from recorder import Recorder
 
 START, END = 1, 40
 
@@ -342,3 +343,23 @@ def test_an_unexpected_error_in_the_bake_is_said_and_not_retried(baked, monkeypa
     assert tick() == "failed"
     assert "RuntimeError: boom" in preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
     assert tick() == "unchanged" and not preview.STATE.baking
+
+
+def test_the_panel_shows_the_switch_the_object_watched_and_the_error(baked):
+    obj, path = baked
+    log: list = []
+    panels.draw_live_preview(Recorder(log), bpy.context)
+    assert [(e.args[1], e.kwargs.get("icon")) for e in log if e.kind == "prop"] == [("pathglide_live_preview", "PLAY")]
+    assert not [e for e in log if e.kind == "label"]  # the active object is the one watched; no error
+    obj.pathglide.step, obj.pathglide.use_key_tolerance = 3, True
+    select(path)
+    assert tick() == "failed"
+    log.clear()
+    panels.draw_live_preview(Recorder(log), bpy.context)
+    labels = [e.kwargs.get("text", "") for e in log if e.kind == "label"]
+    assert labels[0] == "Previewing 'Glider'"
+    assert "Key Every" in " ".join(labels[1:])
+    pathglide.live_preview(False)
+    log.clear()
+    panels.draw_live_preview(Recorder(log), bpy.context)
+    assert [e.kind for e in log] == ["prop"]  # off: the switch only
