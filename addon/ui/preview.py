@@ -22,8 +22,8 @@ When it bakes
 -------------
 Two things call :func:`preview_tick`, which writes only when something changed: a timer
 that polls every :data:`POLL` seconds while the preview is on (:func:`_on_poll`; a change
-of a setting Pathglide defines makes Blender evaluate nothing, so no handler would hear
-of it), and, for edits that Blender evaluates (moving a control point, the path or a
+of a setting Pathglide defines makes Blender evaluate nothing -- measured from Python on
+4.5 -- so no handler would hear of it), and, for edits that Blender evaluates (moving a control point, the path or a
 target), :func:`_on_depsgraph_update`, which writes nothing (a handler that writes would
 run inside the evaluation it caused) and schedules :func:`_on_timer` with
 ``bpy.app.timers`` (first interval 0), so a drag bakes at every step.  Both tick each
