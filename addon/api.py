@@ -48,7 +48,6 @@ from .bake import clear_bake as _clear_bake
 from .bake.avoid import avoid as _avoid
 from .bake.interpolate import interpolate_as_asked
 from .bake.interpolate import restore as _restore
-from .bake.segments import segments_of
 from .bake.show import show_baked_motion
 from .bake.show_motion import hide_motion as _hide_motion
 from .bake.smooth import smooth_as_asked
@@ -56,7 +55,7 @@ from .bake.surface import surface_path as _surface_path
 from .registration import ensure_registered
 from .scene.context import current_scene
 from .scene.measured import source_of
-from .scene.objects import find_object
+from .scene.objects import MOTION_OWNER, find_object
 from .settings.presets import all_presets
 from .ui.preview import live_preview_on, set_live_preview
 
@@ -200,8 +199,11 @@ def clear_bake(
     return _clear_bake(found, frame, bone)
 
 
-def show_motion(objects: Any, *, every: int = 10, scene: bpy.types.Scene | None = None) -> BakeReport:
-    """Show baked objects' motion: each segment baked again with ``show_motion``.
+def show_motion(objects: Any, *, every: int = 10, scene: bpy.types.Scene | None = None) -> dict[str, Any]:
+    """Show baked objects' motion: a helper object per segment, from the keys they have.
+
+    No key changes.  Each segment's helper shows where Blender puts the object at each
+    of its frames, coloured by speed; baking the segment again keeps it.
 
     Parameters
     ----------
@@ -212,32 +214,25 @@ def show_motion(objects: Any, *, every: int = 10, scene: bpy.types.Scene | None 
 
     Returns
     -------
-    BakeReport
-        One entry per segment baked again (its ``info`` names the helper and its speed range).
+    dict
+        ``{"helpers": [{"name": "Cam.motion", "object": "Cam", "frames": [1, 120],
+        "speed_low": ..., "speed_high": ..., "speed_unit": "m/s"}, ...], "messages": [...]}``
 
     Raises
     ------
     InvalidParameterError
         An object that is not baked, or ``every`` not a whole number >= 1; nothing is changed.
-    BakeError
-        A segment could not be baked again (its report says why).
     """
     ensure_registered(at_exit=True)
     every = whole_number(_plain(every), "every", 1)
     scene = _scene(scene)
-    found = resolve_objects(_names(objects), scene)
-    for obj in found:
-        if not segments_of(obj):
-            raise InvalidParameterError(
-                f"{obj.name!r} is not baked: Show Motion shows a bake's motion. Bake it first (with "
-                "`show_motion=True`, or then `show_motion`). Nothing was changed.", "objects",
-            )
-    report = BakeReport()
-    for obj in found:
-        one = show_baked_motion(obj, every, scene)
-        report.pathglide, report.blender = one.pathglide, one.blender
-        report.objects.extend(one.objects)
-    return report
+    helpers, messages = show_baked_motion(resolve_objects(_names(objects), scene), every, scene)
+    return {
+        "helpers": [{"name": h.name, "object": h[MOTION_OWNER], "frames": list(h["frames"]),
+                     "speed_low": h["speed_low"], "speed_high": h["speed_high"], "speed_unit": h["speed_unit"]}
+                    for h in helpers],
+        "messages": [m.text for m in messages],
+    }
 
 
 def hide_motion(objects: Any, *, scene: bpy.types.Scene | None = None) -> int:

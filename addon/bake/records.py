@@ -21,6 +21,7 @@ from ..settings.properties import settings_of
 from . import keyframes
 from .bone import restore_bone
 from .segments import Segment, adopt_legacy, freed_by, remove_segment, segment_matches, segments_of, where_now
+from .show_motion import tidy_helpers
 from .statics import restore_static
 
 
@@ -97,6 +98,7 @@ def clear_segments(work: Sequence[tuple[bpy.types.Object, Sequence[Segment]]]) -
         adopt_legacy(obj)
         for seg in chosen:
             _clear(obj, seg)
+    tidy_helpers()  # Show Motion's collections left empty, and helpers of deleted objects
     return [o.name for o, _ in work]
 
 

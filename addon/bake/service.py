@@ -32,11 +32,33 @@ from .. import compat
 from ..scene.context import current_scene
 from .plan import plan_all
 from .resolve import BakeError, BakeRequest, resolve
-from .sample import sample_all
+from .sample import Sampled, sample_all
+from .show_motion import show_segments, shown_message
 from .write import write
 
 #: ``progress(stage, done, total)``: stage is "plan", "sample" or "write", counts are objects.
 Progress = Callable[[str, int, int], None]
+
+
+def sample_requests(
+    requests: Sequence[BakeRequest], scene: bpy.types.Scene, tell: Progress | None = None
+) -> tuple[BakeReport, list[Sampled]]:
+    """The first three phases of a bake (they read only): the report so far and what sampled.
+
+    Show Motion uses it alone to find a baked camera's centre of interest again.
+    """
+    tell = tell or (lambda stage, done, total: None)
+    # Scripts often move objects just before baking; matrix_world is only brought up
+    # to date by an evaluation, so evaluate before reading anything.
+    for view_layer in scene.view_layers:
+        view_layer.update()
+    report = BakeReport(pathglide=__version__, blender=compat.blender_version_string())
+    reports, targets = resolve(requests, scene)
+    report.objects.extend(reports)
+    tell("plan", 0, len(targets))
+    plans = plan_all(targets, scene)
+    tell("sample", 0, len(plans))
+    return report, sample_all(plans, scene)
 
 
 def bake(
@@ -70,24 +92,20 @@ def bake(
         Without ``keep_going``, when any object cannot be baked (its report says why).
     """
     scene = scene or current_scene()
-    # Scripts often move objects just before baking; matrix_world is only brought up
-    # to date by an evaluation, so evaluate before reading anything.
-    for view_layer in scene.view_layers:
-        view_layer.update()
-    report = BakeReport(pathglide=__version__, blender=compat.blender_version_string())
     tell = progress or (lambda stage, done, total: None)
-    reports, targets = resolve(requests, scene)
-    report.objects.extend(reports)
-    tell("plan", 0, len(targets))
-    plans = plan_all(targets, scene)
-    tell("sample", 0, len(plans))
-    sampled = sample_all(plans, scene)
+    report, sampled = sample_requests(requests, scene, tell)
     failures = [o for o in report.objects if o.status != "baked" and o.error]
     if failures and not keep_going:
         raise BakeError("Nothing was baked: " + " ".join(o.error or "" for o in failures), report)
     measured: dict[tuple[object, ...], tuple[float, float]] = {}
+    showing = []
     for done, s in enumerate(sampled):
         tell("write", done, len(sampled))
-        write(s, scene, measured)
+        shown = write(s, scene, measured)
+        if shown is not None:
+            showing.append((s.plan.report, shown))
+    # Show Motion reads back what Blender plays: after every object is written, in one frame loop.
+    for (entry, _), helper in zip(showing, show_segments([shown for _, shown in showing], scene)):
+        entry.add_messages([shown_message(helper)])
     tell("write", len(sampled), len(sampled))
     return report

@@ -1,180 +1,239 @@
-"""Show Motion: a helper object that shows a segment's baked motion, coloured by speed.
+"""Show Motion: a helper object per segment that shows the motion Blender plays, coloured by speed.
 
-A bake with ``show_motion`` makes one mesh object per segment (in the collection
-"Pathglide Motion"), from the picture :func:`core.motion.picture.motion_picture` draws
-of the exact motion it baked: a marker per frame coloured by the speed from that frame
-to the next (the speeds of the report), the axes every ``motion_marks`` frames, a
-camera's line to its centre of interest, and a legend (a colour bar, and two text
-objects giving its range).  The segment holds the object (``motion_object``), so a
-re-bake of the segment replaces it and Clear Bake removes it; no other code writes it.
+A helper is one mesh object (in its scene's collection "Pathglide Motion", which is not
+rendered until the user enables it), the picture :func:`core.motion.picture.motion_picture`
+draws of the segment's motion **as Blender evaluates the keys**: the object's world
+matrix at each of the segment's frames, read in one frame loop for every helper made
+together (:func:`show_segments`).  So the markers are where the object is at each frame
+whatever wrote the keys (a blended join, a key every few frames, keys within a tolerance,
+the user's edits since), and their speeds are the spacing the markers show.  The line of
+view goes to the centre of interest of the bake's orientation (``Motion.targets``).
 
-It is not rendered until the user enables the collection's render (its camera icon in
-the Outliner: ``hide_render`` of "Pathglide Motion", set when the collection is made);
-in the viewport it
-shows in Solid mode with Viewport Shading › Color › Attribute (its colour attribute
-"Speed" is the active one) and in Material Preview and renders through its material.
+The segment holds its helper (``motion_object``): baking the segment again replaces it,
+Clear Bake and a bake that replaces the segment remove it.  A helper is *owned* by the
+object named in its ``pathglide_motion_of`` property; a copy of the object (Shift D)
+shares the pointer without owning it, so the copy's clear only lets go.  Helpers whose
+owner no longer holds them (the object deleted, the helper unlinked) are swept away
+whenever helpers are made or removed.
+
+In the viewport the colours show in Solid mode with Viewport Shading › Color › Attribute
+(the colour attribute "Speed" is the active one); Material Preview and renders show them
+through an emission material.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
+from collections.abc import Callable, Iterable, Sequence
 from typing import cast
 
 import bpy
 import numpy as np
+from numpy.typing import NDArray
 
+from ...core.messages import Message
 from ...core.motion.picture import MotionPicture, frame_speeds, motion_picture, srgb_to_linear
-from ...core.motion.sampling import Motion
 from .. import compat
-from ..scene.meshes import fill_triangles, set_point_colours, set_point_values
+from ..scene.arrays import as_array
+from ..scene.meshes import fill_triangles, set_point_colours, set_point_values, text_triangles
 from ..scene.objects import MOTION_OWNER as OWNER
 from ..scene.objects import is_motion_helper
+from ..scene.transforms import over_frames
 from ..settings.properties import PATHGLIDE_PG_bake_segment, settings_of
 
-#: Where the helper objects go (a child of the scene's collection).
+#: The helpers' collection in each scene (made on first use, not rendered).
 COLLECTION = "Pathglide Motion"
-#: The material that shows the colour attribute in Material Preview and renders, and
-#: the legend's text's (white: readable lit or unlit, on the dark and grey backgrounds).
+#: The custom property marking a scene's helpers' collection.
+COLLECTION_MARK = "pathglide_motion"
+#: The material that shows the colour attribute in Material Preview and renders.
 MATERIAL = "Pathglide Motion"
-TEXT_MATERIAL = "Pathglide Motion Text"
 #: The colour attribute; ``speed``, ``part`` and ``frame`` are float/int attributes beside it.
 COLOURS = "Speed"
 
 
-def show_motion(
-    segment: PATHGLIDE_PG_bake_segment, obj: bpy.types.Object, label: str, motion: Motion, every: int,
-    scene: bpy.types.Scene, collection: bpy.types.Collection,
-) -> bpy.types.Object:
-    """Make (or remake) the helper of a segment from the motion it baked.
+@dataclasses.dataclass(frozen=True)
+class Showing:
+    """One segment to show.
 
-    Parameters
+    Attributes
     ----------
-    segment : PATHGLIDE_PG_bake_segment
-        The segment just written; it takes the helper (``motion_object``).
-    label : str
-        What the helper is named after: ``"Car"``, or ``"Rig.Hand"`` for a bone.
-    motion : Motion
-        The world motion baked (F frames).
+    obj : bpy.types.Object
+        The baked object (an armature for a bone).
+    bone : str
+        The pose bone of the segment, ``""`` for the object itself.
+    frame_start, frame_end : int
+        The segment's frames.
     every : int
         The axes (and line of view) every this many frames.
-    collection : bpy.types.Collection
-        The collection the helpers' collection goes into (the scene's).
-
-    Returns
-    -------
-    bpy.types.Object
-        The helper.
+    targets : ndarray, shape (F, 3), or None
+        The centre of interest at each of the segment's frames, world space.
     """
-    targets = motion.targets if len(motion.targets) else None
-    picture = motion_picture(motion.positions, motion.rotations, frame_speeds(motion.distances, motion.fps),
-                             motion.frames, every=every, targets=targets)
-    drop_motion(segment, obj)
-    mesh = bpy.data.meshes.new(f"{label}.motion")
+
+    obj: bpy.types.Object
+    bone: str
+    frame_start: int
+    frame_end: int
+    every: int
+    targets: NDArray[np.float64] | None = None
+
+    @property
+    def frames(self) -> range:
+        return range(self.frame_start, self.frame_end + 1)
+
+    @property
+    def label(self) -> str:
+        """What the helper is named after: ``"Car"``, or ``"Rig.Hand"`` for a bone."""
+        return f"{self.obj.name}.{self.bone}" if self.bone else self.obj.name
+
+
+def show_segments(showing: Sequence[Showing], scene: bpy.types.Scene) -> list[bpy.types.Object]:
+    """Make (or remake) the helpers of these segments from Blender's evaluation of their keys.
+
+    Every object is evaluated in one loop over the frames of all of them.  Returns the
+    helpers, in order.
+    """
+    sweep_helpers()
+    if not showing:
+        return []
+    frames = sorted({f for s in showing for f in s.frames})
+    reads = {i: _world_reader(s) for i, s in enumerate(showing)}
+    worlds = over_frames(scene, frames, reads)
+    fps = scene.render.fps / scene.render.fps_base
+    at = {f: k for k, f in enumerate(frames)}
+    helpers = []
+    for i, s in enumerate(showing):
+        rows = worlds[i][[at[f] for f in s.frames]]
+        helpers.append(_make_helper(s, rows, fps, scene))
+    return helpers
+
+
+def speed_range(helpers: Sequence[bpy.types.Object]) -> str:
+    """``"speeds 0.2 to 11.6 m/s"`` over these helpers (what their legends span)."""
+    lows = [float(h.get("speed_low", np.nan)) for h in helpers]
+    highs = [float(h.get("speed_high", np.nan)) for h in helpers]
+    if not helpers or np.isnan(lows + highs).any():
+        return "speeds unknown"
+    return f"speeds {min(lows):.3g} to {max(highs):.3g} {helpers[0].get('speed_unit', 'units/s')}"
+
+
+def shown_message(helper: bpy.types.Object) -> Message:
+    """What a bake says of the helper it made."""
+    return Message.info(
+        f"Show Motion: {helper.name!r} shows the speed from {helper['speed_low']:.3g} to {helper['speed_high']:.3g} "
+        f"{helper['speed_unit']} (Viewport Shading › Color › Attribute in Solid mode)."
+    )
+
+
+def _world_reader(s: Showing) -> Callable[[], NDArray[np.float64]]:
+    """Reads the world matrix of the segment's object, or of its pose bone, shape (4, 4)."""
+    pose = s.obj.pose
+    if s.bone and pose is not None:
+        bone = pose.bones[s.bone]
+        return lambda: as_array(s.obj.matrix_world) @ as_array(bone.matrix)
+    return lambda: as_array(s.obj.matrix_world)
+
+
+def _make_helper(s: Showing, worlds: NDArray[np.float64], fps: float, scene: bpy.types.Scene) -> bpy.types.Object:
+    segment = _segment(s)
+    positions = worlds[:, :3, 3]
+    axes = worlds[:, :3, :3]
+    lengths = np.linalg.norm(axes, axis=1, keepdims=True)
+    rotations = np.divide(axes, lengths, out=np.tile(np.eye(3), (len(axes), 1, 1)), where=lengths > 0)
+    picture = motion_picture(positions, rotations, frame_speeds(positions, fps), np.array(s.frames, float),
+                             every=s.every, targets=s.targets)
+    unit = _speed_unit(scene)
+    picture = _with_labels(picture, unit)
+    drop_motion(segment, s.obj)
+    mesh = bpy.data.meshes.new(f"{s.label}.motion")
     fill_triangles(mesh, picture.vertices, picture.triangles)
     set_point_colours(mesh, COLOURS, srgb_to_linear(picture.colours))
     set_point_values(mesh, "speed", picture.speeds)
     set_point_values(mesh, "part", picture.parts.astype(np.int32))
     set_point_values(mesh, "frame", picture.frames)
     mesh.materials.append(_material())
-    helper = bpy.data.objects.new(f"{label}.motion", mesh)
-    _helpers(collection).objects.link(helper)
-    helper[OWNER] = obj.name
-    helper["speed_low"], helper["speed_high"] = picture.low, picture.high
-    helper["speed_unit"] = _speed_unit(scene)
-    helper["frames"] = [int(motion.frames[0]), int(motion.frames[-1])]
-    _legend_labels(helper, picture, _speed_unit(scene))
+    helper = bpy.data.objects.new(f"{s.label}.motion", mesh)
+    _helpers(scene).objects.link(helper)
+    helper[OWNER] = s.obj.name
+    helper["speed_low"], helper["speed_high"], helper["speed_unit"] = picture.low, picture.high, unit
+    helper["frames"] = [s.frame_start, s.frame_end]
     segment.motion_object = helper
     return helper
 
 
-def drop_motion(segment: PATHGLIDE_PG_bake_segment, obj: bpy.types.Object) -> None:
-    """Remove the helper of a segment of ``obj``, its legend and their data (nothing if it has none).
+def _segment(s: Showing) -> PATHGLIDE_PG_bake_segment:
+    """The segment item, looked up afresh (items move when others are added)."""
+    for item in settings_of(s.obj).segments:
+        if item.bone == s.bone and item.frame_start == s.frame_start and item.frame_end == s.frame_end:
+            return item
+    raise LookupError(f"{s.obj.name!r} has no segment on frames {s.frame_start}-{s.frame_end}")
 
-    A copy of the object (Shift D) copies its segments and their helper: while another
-    object's segment still holds the helper, this one only lets go of it.
+
+def _with_labels(picture: MotionPicture, unit: str) -> MotionPicture:
+    """The legend's two ends as text (part of the mesh), under its bar's ends."""
+    size = picture.label_size
+    below = np.array([0.0, -1.4 * size, 0.0])
+    for text, at, align in ((f"{picture.low:.3g}", picture.legend_start, "LEFT"),
+                            (f"{picture.high:.3g} {unit}", picture.legend_end, "RIGHT")):
+        vertices, triangles = text_triangles(text, size, align)
+        picture = picture.with_label(vertices + at + below, triangles)
+    return picture
+
+
+def drop_motion(segment: PATHGLIDE_PG_bake_segment, obj: bpy.types.Object) -> None:
+    """Let go of a segment's helper, and remove it unless another holder owns it.
+
+    A copy of the object (Shift D) copies its segments and their helper: the helper goes
+    with its owner's segment (or with any holder's once the owner holds it no more).
     """
     helper = segment.motion_object
     if helper is None:
         return
     segment.motion_object = None
-    if any(s.motion_object == helper for o in bpy.data.objects if o != obj for s in settings_of(o).segments):
+    owner = bpy.data.objects.get(str(helper.get(OWNER, "")))
+    if owner is not None and owner != obj and helper in _held_by(owner):
         return
-    for part in [*helper.children, helper]:
-        if not is_motion_helper(part):
-            continue  # an object the user parented to it: left, unparented by Blender
-        data = part.data
-        bpy.data.objects.remove(part)
-        if data is not None and data.users == 0:
-            if isinstance(data, bpy.types.Mesh):
-                bpy.data.meshes.remove(data)
-            else:
-                bpy.data.curves.remove(cast(bpy.types.Curve, data))
+    remove_helpers([helper])
 
 
-def _helpers(collection: bpy.types.Collection) -> bpy.types.Collection:
-    """The collection "Pathglide Motion" under ``collection``, made on first use (not rendered)."""
-    helpers = bpy.data.collections.get(COLLECTION)
-    if helpers is None or helpers.library is not None:
-        helpers = bpy.data.collections.new(COLLECTION)
-        helpers.hide_render = True
-    if helpers not in collection.children_recursive:  # the user may have moved it
-        collection.children.link(helpers)
-    return helpers
-
-
-def _material(name: str = MATERIAL) -> bpy.types.Material:
-    """An emission of the colour attribute (or, for the text, white): the colours exactly, lit or not."""
-    material = bpy.data.materials.get(name)
-    if material is not None and material.library is None:
-        return material
-    material = bpy.data.materials.new(name)
-    tree = compat.material_node_tree(material)
-    nodes, links = tree.nodes, tree.links
-    nodes.clear()
-    emission = nodes.new("ShaderNodeEmission")
-    output = nodes.new("ShaderNodeOutputMaterial")
-    emission.location, output.location = (-150, 0), (100, 0)
-    links.new(emission.outputs["Emission"], output.inputs["Surface"])
-    if name == TEXT_MATERIAL:
-        cast(bpy.types.NodeSocketColor, emission.inputs["Color"]).default_value = (0.9, 0.9, 0.9, 1.0)
-        material.diffuse_color = (0.9, 0.9, 0.9, 1.0)  # Solid mode's material colour
-        return material
-    colour = cast(bpy.types.ShaderNodeVertexColor, nodes.new("ShaderNodeVertexColor"))
-    colour.layer_name = COLOURS
-    colour.location = (-400, 0)
-    links.new(cast(bpy.types.Node, colour).outputs["Color"], emission.inputs["Color"])
-    return material
-
-
-def _speed_unit(scene: bpy.types.Scene) -> str:
-    """``"m/s"`` in a metric scene at scale 1, else ``"units/s"``."""
-    units = scene.unit_settings
-    return "m/s" if units.system == "METRIC" and abs(units.scale_length - 1.0) < 1e-9 else "units/s"
-
-
-def _legend_labels(helper: bpy.types.Object, picture: MotionPicture, unit: str) -> None:
-    """Two text objects under the legend's bar: the slowest speed and the fastest."""
-    size = 1.2 * float(picture.legend_end[0] - picture.legend_start[0]) / 8
-    below = np.array([0.0, -1.4 * size, 0.0])
-    for name, text, at, right in (
-        ("slow", f"{picture.low:.3g}", picture.legend_start, False),
-        ("fast", f"{picture.high:.3g} {unit}", picture.legend_end, True),
-    ):
-        curve = cast(bpy.types.TextCurve, bpy.data.curves.new(f"{helper.name} {name}", "FONT"))
-        curve.body, curve.size = text, size
-        curve.align_x = "RIGHT" if right else "LEFT"
-        curve.materials.append(_material(TEXT_MATERIAL))
-        label = bpy.data.objects.new(f"{helper.name} {name}", curve)
-        for collection in helper.users_collection:
-            collection.objects.link(label)
-        label.parent = helper
-        label.location = tuple(at + below)
-        label[OWNER] = helper[OWNER]
+def _held_by(obj: bpy.types.Object) -> list[bpy.types.Object]:
+    return [s.motion_object for s in settings_of(obj).segments if s.motion_object is not None]
 
 
 def motion_helpers(obj: bpy.types.Object) -> list[bpy.types.Object]:
-    """The helpers of the object's segments, in the segments' order."""
-    return [s.motion_object for s in settings_of(obj).segments if s.motion_object is not None]
+    """The helpers of the object's segments that are in a scene, in the segments' order."""
+    return [h for h in _held_by(obj) if h.users_collection]
+
+
+def remove_helpers(helpers: Iterable[bpy.types.Object]) -> None:
+    """Remove helper objects and their meshes (in one batch: removing one by one is slow)."""
+    helpers = [h for h in helpers if is_motion_helper(h)]
+    if not helpers:
+        return
+    meshes = [h.data for h in helpers if h.data is not None]
+    bpy.data.batch_remove(helpers)
+    bpy.data.batch_remove([m for m in meshes if m.users == 0])
+
+
+def sweep_helpers() -> None:
+    """Remove the helpers no object holds any more (their object deleted, or them unlinked)."""
+    held = {h for o in bpy.data.objects for h in _held_by(o) if h.users_collection}
+    remove_helpers([o for o in bpy.data.objects if is_motion_helper(o) and o not in held])
+
+
+def tidy_helpers() -> None:
+    """After clearing: sweep, then drop the helpers' collections left empty and an unused material.
+
+    Only Clear Bake and Hide Motion tidy up; a re-bake keeps the collection (and the
+    render switch the user may have turned on there).
+    """
+    sweep_helpers()
+    empty = [c for c in bpy.data.collections
+             if COLLECTION_MARK in c.keys() and c.library is None and not c.all_objects and not c.children]
+    material = bpy.data.materials.get(MATERIAL)
+    unused: list[bpy.types.ID] = [material] if material is not None and material.library is None and material.users == 0 else []
+    if empty or unused:
+        bpy.data.batch_remove([*empty, *unused])
 
 
 def hide_motion(obj: bpy.types.Object) -> int:
@@ -189,13 +248,59 @@ def hide_motion(obj: bpy.types.Object) -> int:
         How many helpers were removed.
     """
     settings = settings_of(obj)
-    removed = 0
+    removed = len(motion_helpers(obj))
     for segment in settings.segments:
-        removed += segment.motion_object is not None
         drop_motion(segment, obj)
-        if segment.options_json:
-            stored = json.loads(segment.options_json)
-            stored.pop("show_motion", None)
-            segment.options_json = json.dumps(stored)
+        set_stored_show_motion(segment, None)
     settings.show_motion = False
+    tidy_helpers()
     return removed
+
+
+def set_stored_show_motion(segment: PATHGLIDE_PG_bake_segment, every: int | None) -> None:
+    """Switch Show Motion in a segment's stored options (what baking it again uses)."""
+    if not segment.options_json:
+        return
+    stored = json.loads(segment.options_json)
+    stored.pop("show_motion", None)
+    stored.pop("motion_marks", None)
+    if every is not None:
+        stored["show_motion"], stored["motion_marks"] = True, every
+    segment.options_json = json.dumps(stored)
+
+
+def _helpers(scene: bpy.types.Scene) -> bpy.types.Collection:
+    """The scene's helpers' collection, made on first use (not rendered)."""
+    for collection in scene.collection.children_recursive:
+        if COLLECTION_MARK in collection.keys() and collection.library is None:
+            return collection
+    helpers = bpy.data.collections.new(COLLECTION)
+    helpers[COLLECTION_MARK] = True
+    helpers.hide_render = True
+    scene.collection.children.link(helpers)
+    return helpers
+
+
+def _material() -> bpy.types.Material:
+    """An emission of the colour attribute: the colours exactly, lit or not."""
+    material = bpy.data.materials.get(MATERIAL)
+    if material is not None and material.library is None:
+        return material
+    material = bpy.data.materials.new(MATERIAL)
+    tree = compat.material_node_tree(material)
+    nodes, links = tree.nodes, tree.links
+    nodes.clear()
+    colour = cast(bpy.types.ShaderNodeVertexColor, nodes.new("ShaderNodeVertexColor"))
+    colour.layer_name = COLOURS
+    emission = nodes.new("ShaderNodeEmission")
+    output = nodes.new("ShaderNodeOutputMaterial")
+    colour.location, emission.location, output.location = (-400, 0), (-150, 0), (100, 0)
+    links.new(cast(bpy.types.Node, colour).outputs["Color"], emission.inputs["Color"])
+    links.new(emission.outputs["Emission"], output.inputs["Surface"])
+    return material
+
+
+def _speed_unit(scene: bpy.types.Scene) -> str:
+    """``"m/s"`` in a metric scene at scale 1, else ``"units/s"``."""
+    units = scene.unit_settings
+    return "m/s" if units.system == "METRIC" and abs(units.scale_length - 1.0) < 1e-9 else "units/s"

@@ -27,18 +27,20 @@ from . import keyframes
 from .bone import remember_bone
 from .sample import Sampled
 from .segments import NewSegment, add_segment, adopt_legacy, give_way, segments_of, stored_options
-from .show_motion import show_motion
+from .show_motion import Showing
 from .statics import remember_static
 
 
 def write(s: Sampled, scene: bpy.types.Scene,
-          measured: dict[tuple[object, ...], tuple[float, float]] | None = None) -> None:
+          measured: dict[tuple[object, ...], tuple[float, float]] | None = None) -> Showing | None:
     """Write the object's channels in bulk, record them as a segment, and fill in its report.
+
+    Returns the segment to show (Show Motion), once every object is written, or ``None``.
 
     Parameters
     ----------
     scene : bpy.types.Scene
-        Its collection takes the curve made for a fitted path and Show Motion's helpers.
+        Its collection takes the curve made for a fitted path.
     measured : dict, optional
         Half-frame errors measured so far in this bake, by what decides them (the
         values written, the keys around, the exact motion): objects that share a motion
@@ -63,7 +65,7 @@ def write(s: Sampled, scene: bpy.types.Scene,
     held = keyframes.hold_keys(obj, s.paths, p.spec.frame_start, p.spec.frame_end)
     action, created = compat.ensure_action(obj, f"{obj.name}Action")
     place = p.place
-    segment = add_segment(obj, NewSegment(
+    add_segment(obj, NewSegment(
         p.target.bone, p.spec.frame_start, p.spec.frame_end, tuple(s.paths), held, action, created or took_over,
         stored_options(p.target.options, p.frames), p.report.path or "", place.rank, place.count, place.lead,
     ))
@@ -96,13 +98,10 @@ def write(s: Sampled, scene: bpy.types.Scene,
     elif count < len(s.motion.frames):
         _report_error_between_keys(s)
     _report_half_frames(s, {} if measured is None else measured)
-    if p.show_motion is not None:
-        label = obj.name if bone is None else f"{obj.name}.{bone.name}"
-        helper = show_motion(segment, obj, label, s.motion, p.show_motion, scene, collection)
-        p.report.add_messages([Message.info(
-            f"Show Motion: {helper.name!r} shows the speed from {helper['speed_low']:.3g} to "
-            f"{helper['speed_high']:.3g} {helper['speed_unit']} (Viewport Shading › Color › Attribute in Solid mode)."
-        )])
+    if p.show_motion is None:
+        return None
+    targets = s.motion.targets if len(s.motion.targets) else None
+    return Showing(obj, p.target.bone, p.spec.frame_start, p.spec.frame_end, p.show_motion, targets)
 
 
 def _fitted_channels(s: Sampled, fit: KeyFit) -> list[keyframes.FittedChannel]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import cast
+from typing import Literal, cast
 
 import bpy
 import numpy as np
@@ -53,3 +53,38 @@ def set_point_values(mesh: bpy.types.Mesh, name: str, values: NDArray[np.generic
     attr = cast(bpy.types.FloatAttribute,
                 mesh.attributes.get(name) or mesh.attributes.new(name, "INT" if integer else "FLOAT", "POINT"))
     attr.data.foreach_set("value", values.astype(np.int32 if integer else np.float32))
+
+
+def text_triangles(text: str, size: float, align: str = "LEFT") -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Blender's own font outline of a text, as triangles in the XY plane.
+
+    Parameters
+    ----------
+    size : float
+        The text's size (Blender's font size), scene units.
+    align : {"LEFT", "CENTER", "RIGHT"}
+        Where the origin is along the line.
+
+    Returns
+    -------
+    vertices : ndarray, shape (V, 3)
+    triangles : ndarray of int, shape (T, 3)
+    """
+    curve = cast(bpy.types.TextCurve, bpy.data.curves.new("pathglide text", "FONT"))
+    curve.body, curve.size = text, size
+    curve.align_x = cast(Literal['LEFT', 'CENTER', 'RIGHT', 'JUSTIFY', 'FLUSH'], align)
+    holder = bpy.data.objects.new("pathglide text", curve)
+    try:
+        mesh = bpy.data.meshes.new_from_object(holder)
+    finally:
+        bpy.data.objects.remove(holder)
+        bpy.data.curves.remove(curve)
+    try:
+        mesh.calc_loop_triangles()
+        vertices = np.empty(3 * len(mesh.vertices), np.float32)
+        mesh.vertices.foreach_get("co", vertices)
+        triangles = np.empty(3 * len(mesh.loop_triangles), np.int32)
+        mesh.loop_triangles.foreach_get("vertices", triangles)
+    finally:
+        bpy.data.meshes.remove(mesh)
+    return vertices.reshape(-1, 3).astype(np.float64), triangles.reshape(-1, 3).astype(np.int64)

@@ -104,6 +104,9 @@ def obstacle_objects(text: str, skip: Mapping[str, str]) -> tuple[list[bpy.types
             objects.append(obj)
         what = ", ".join(repr(n) for n in names)
     # Show Motion's pictures are not things in the way.
+    for o in objects:
+        if is_motion_helper(o) and collection is None:
+            notes.append(f"{o.name!r} is in `obstacles` but is a Show Motion picture; it is not avoided.")
     objects = [o for o in objects if not is_motion_helper(o)]
     kept = [o for o in objects if o.name not in skip]
     for o in objects:

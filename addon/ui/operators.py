@@ -19,7 +19,8 @@ from ..bake import BakeError, BakeRequest, bake, clear_bake
 from ..bake.records import clear_segment
 from ..bake.segments import Segment, segment_options, segments_of
 from ..bake.show import show_baked_motion
-from ..bake.show_motion import hide_motion, motion_helpers
+from ..bake.show_motion import hide_motion, motion_helpers, speed_range
+from ..scene.context import current_scene
 from ..settings.options import settings_to_options, show_options
 from ..settings.properties import has_path, settings_of
 from .context import OperatorResult, active_bone, active_object
@@ -272,9 +273,10 @@ class PATHGLIDE_OT_show_motion(bpy.types.Operator):
     bl_idname = "pathglide.show_motion"
     bl_label = "Show Motion"
     bl_description = (
-        "Show the active object's baked motion: a helper object with a marker at every baked frame coloured by "
-        "speed (with a legend), its axes every few frames and a camera's line to its centre of interest. Each "
-        "segment is baked again with Show Motion, so the picture follows later re-bakes and goes with Clear Bake"
+        "Show the active object's baked motion: beside each segment a helper object with a marker at every baked "
+        "frame, where Blender puts the object, coloured by speed (with a legend), its axes every few frames and a "
+        "camera's line to its centre of interest. No key changes; the picture follows later re-bakes and goes "
+        "with Clear Bake"
     )
     bl_options = {"REGISTER", "UNDO"}
 
@@ -284,29 +286,22 @@ class PATHGLIDE_OT_show_motion(bpy.types.Operator):
         if obj is None:
             return False
         if not segments_of(obj):
-            cls.poll_message_set("The active object is not baked: bake it first (or bake with Show Motion on)")
+            cls.poll_message_set("The active object is not baked: bake it first (Show Motion can be on for the bake)")
             return False
         return True
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         obj = active_object(context)
         try:
-            report = show_baked_motion(obj, settings_of(obj).motion_marks, context.scene)
-        except BakeError as exc:
-            for text in failure_messages(exc):
-                self.report({"ERROR"}, text)
-            return {"CANCELLED"}
+            helpers, messages = show_baked_motion([obj], settings_of(obj).motion_marks, current_scene())
         except PathglideError as exc:
             self.report({"ERROR"}, panel_words(str(exc)))
             return {"CANCELLED"}
+        for m in messages:
+            if m.level == "WARNING":
+                self.report({"WARNING"}, panel_words(m.text))
         _set_solid_colours(context)
-        helpers = motion_helpers(obj)
-        low = min(h["speed_low"] for h in helpers)
-        high = max(h["speed_high"] for h in helpers)
-        self.report({"INFO"}, (
-            f"Show Motion: {len(report.objects)} segment(s) of {obj.name!r} baked again; the markers show speeds "
-            f"from {low:.3g} to {high:.3g} {helpers[0]['speed_unit']}."
-        ))
+        self.report({"INFO"}, f"Show Motion: {len(helpers)} segment(s) of {obj.name!r}; {speed_range(helpers)}.")
         return {"FINISHED"}
 
 

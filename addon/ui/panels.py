@@ -14,7 +14,7 @@ from typing import cast
 import bpy
 
 from ..bake.segments import Segment, segments_of
-from ..bake.show_motion import motion_helpers
+from ..bake.show_motion import motion_helpers, speed_range
 from ..scene.follow_path import follow_path_constraints
 from ..settings.options import drawn_curve_node, timing_parameter_props
 from ..settings.properties import PATHGLIDE_PG_settings, settings_of
@@ -270,14 +270,15 @@ class VIEW3D_PT_pathglide_bake(_PathglidePanel):
             return
         self._draw_segments(layout, segments)
         helpers = motion_helpers(obj)
+        row = layout.row(align=True)
         if helpers:
-            row = layout.row(align=True)
-            unit = helpers[0]["speed_unit"]
-            low, high = min(h["speed_low"] for h in helpers), max(h["speed_high"] for h in helpers)
-            row.label(text=f"Speed {low:.3g} to {high:.3g} {unit}", icon="COLOR")
+            row.label(text=f"Shown: {speed_range(helpers)}", icon="COLOR")
+        # Show Motion (re)makes every segment's helper, from the keys as they are now.
+        if helpers:
+            row.operator(PATHGLIDE_OT_show_motion.bl_idname, text="", icon="FILE_REFRESH")
             row.operator(PATHGLIDE_OT_hide_motion.bl_idname, text="", icon="HIDE_ON")
         else:
-            layout.operator(PATHGLIDE_OT_show_motion.bl_idname, icon="IPO_EASE_IN_OUT")
+            row.operator(PATHGLIDE_OT_show_motion.bl_idname, icon="IPO_EASE_IN_OUT")
         rec = settings.record
         layout.label(
             text=f"Last bake: fastest turn {rec.max_angular_velocity:.0f}°/s at frame {rec.max_angular_velocity_frame}",

@@ -1,9 +1,10 @@
 """Show Motion's picture of a baked motion, as triangles: what Motion Paths do not show.
 
 A marker at every frame coloured by the speed from that frame to the next (the
-report's speeds), the object's axes every ``every`` frames (local X red, Y green,
-Z blue), for a camera that looks at a centre of interest a line to it on the same
-frames, and a legend: a bar of the colour ramp from the slowest speed to the fastest.
+distance to the next marker over a frame's time: the spacing the markers show), the
+object's axes every ``every`` frames (local X red, Y green, Z blue), for a camera that
+looks at a centre of interest a line to it on the same frames, and a legend: a bar of
+the colour ramp from the slowest speed to the fastest, and its two ends as text.
 Everything is solid triangles, so that Blender's Solid mode (Color › Attribute) and a
 render both show it; ``addon/bake/show_motion.py`` makes it a mesh object.
 
@@ -83,24 +84,26 @@ def srgb_to_linear(colours: ArrayLike) -> Array:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def frame_speeds(distances: ArrayLike, fps: float) -> Array:
+def frame_speeds(positions: ArrayLike, fps: float) -> Array:
     """The speed from each frame to the next, the last frame taking the one before it.
 
     Parameters
     ----------
-    distances : array_like, shape (F,)
-        Distance travelled at each frame, scene units.
+    positions : array_like, shape (F, 3)
+        Positions at consecutive frames, scene units.
     fps : float
+        Frames per second.
 
     Returns
     -------
     ndarray, shape (F,)
-        Scene units per second (0 for a single frame): the report's speeds, one per frame.
+        Scene units per second: the straight distance to the next frame's position over
+        a frame's time (0 for a single frame).
     """
-    d = real_array(distances, "distances", ndim=1)
-    if len(d) < 2:
-        return np.zeros(len(d))
-    between = np.abs(np.diff(d)) * fps
+    p = points(positions, "positions", error=InvalidParameterError)
+    if len(p) < 2:
+        return np.zeros(len(p))
+    between = np.linalg.norm(np.diff(p, axis=0), axis=1) * fps
     return np.append(between, between[-1])
 
 
@@ -142,6 +145,38 @@ class MotionPicture:
     size: float
     legend_start: Array
     legend_end: Array
+
+    def with_label(self, vertices: ArrayLike, triangles: ArrayLike, colour: ArrayLike = (0.9, 0.9, 0.9)) -> MotionPicture:
+        """The picture with a label's triangles added as part of the legend.
+
+        Parameters
+        ----------
+        vertices : array_like, shape (n, 3)
+            World-space positions of the label's vertices.
+        triangles : array_like of int, shape (m, 3)
+            Indices into ``vertices``.
+        colour : array_like, shape (3,)
+            sRGB colour of the label.
+        """
+        v = points(vertices, "vertices", error=InvalidParameterError)
+        t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+        if t.size and (t.min() < 0 or t.max() >= len(v)):
+            raise InvalidParameterError("`triangles` must index `vertices`.", "triangles")
+        n = len(v)
+        return dataclasses.replace(
+            self,
+            vertices=np.concatenate([self.vertices, v]),
+            triangles=np.concatenate([self.triangles, t + len(self.vertices)]),
+            colours=np.concatenate([self.colours, np.tile(np.asarray(colour, dtype=np.float64), (n, 1))]),
+            speeds=np.concatenate([self.speeds, np.full(n, np.nan)]),
+            parts=np.concatenate([self.parts, np.full(n, LEGEND, dtype=np.int8)]),
+            frames=np.concatenate([self.frames, np.full(n, np.nan)]),
+        )
+
+    @property
+    def label_size(self) -> float:
+        """The height of the legend's text, scene units."""
+        return 0.15 * float(np.linalg.norm(self.legend_end - self.legend_start))
 
 
 @dataclasses.dataclass

@@ -1,7 +1,8 @@
 """Show Motion in Blender: the helper object against Blender's own evaluation of the bake.
 
 The references are independent of the picture's code: positions and axes from
-``frame_set`` and ``matrix_world`` of the baked object, speeds from the sine timing's
+``frame_set`` and ``matrix_world`` of the baked object, speeds from those positions
+(|p(f+1) - p(f)| times the frame rate) and, for the report's figure, the sine timing's
 closed form on the curve's arc length (the stored curve sampled densely in Bernstein
 form), the look-at target's world position, and the viridis stops as published (hex),
 undone from Blender's linear colour attribute by the sRGB transfer function written
@@ -71,35 +72,72 @@ def helper_names() -> set[str]:
     return {o.name for o in bpy.data.objects if "pathglide_motion_of" in o.keys()}
 
 
+def vertices(mesh: bpy.types.Mesh) -> np.ndarray:
+    co = np.empty(3 * len(mesh.vertices), np.float32)
+    mesh.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3).astype(float)
+
+
+def markers_of(helper: bpy.types.Object) -> np.ndarray:
+    """The centres of the frame markers, (F, 3)."""
+    part = attribute(helper.data, "part")
+    return vertices(helper.data)[part == 0].reshape(-1, 6, 3).mean(axis=1)
+
+
+def blender_speeds(obj: bpy.types.Object, frames) -> tuple[np.ndarray, np.ndarray]:
+    """World positions (F, 3) at the frames and the speed from each to the next (F,), the last repeated."""
+    p = scenes.world_matrices(obj, frames)[:, :3, 3]
+    steps = np.linalg.norm(np.diff(p, axis=0), axis=1) * bpy.context.scene.render.fps
+    return p, np.append(steps, steps[-1])
+
+
 def test_a_marker_at_every_baked_frame_where_blender_puts_the_object_coloured_by_its_speed():
     cam, _, entry = camera_shot()
     helper = helper_of(cam)
     mesh = helper.data
     part = attribute(mesh, "part")
-    co = np.empty(3 * len(mesh.vertices), np.float32)
-    mesh.vertices.foreach_get("co", co)
-    co = co.reshape(-1, 3)
     frames = np.arange(FRAMES[0], FRAMES[1] + 1)
-    worlds = scenes.world_matrices(cam, frames)
-    markers = co[part == 0].reshape(-1, 6, 3)
-    assert len(markers) == len(frames)
-    np.testing.assert_allclose(markers.mean(axis=1), worlds[:, :3, 3], atol=2e-5)
-    # Speeds from each frame to the next: the sine timing over the curve's arc length.
-    length = ref.dense_bezier(scenes.stored_segments(bpy.data.objects["Path"]))[2][-1]
-    t = (frames - FRAMES[0]) / (FRAMES[1] - FRAMES[0])
-    steps = np.diff(length * (1 - np.cos(np.pi * t)) / 2) * bpy.context.scene.render.fps
-    speeds = np.append(steps, steps[-1])
-    assert entry["max_speed"] == pytest.approx(steps.max(), rel=1e-6)
-    assert helper["speed_high"] == pytest.approx(entry["max_speed"], rel=1e-12)
-    assert helper["speed_low"] == pytest.approx(steps.min(), rel=1e-6)
-    np.testing.assert_allclose(attribute(mesh, "speed")[part == 0][::6], speeds, rtol=1e-6)
+    positions, speeds = blender_speeds(cam, frames)
+    np.testing.assert_allclose(markers_of(helper), positions, atol=2e-5)
+    np.testing.assert_allclose(attribute(mesh, "speed")[part == 0][::6], speeds, rtol=1e-4, atol=1e-5)
     colours = to_srgb(attribute(mesh, "Speed", "color")[part == 0][::6, :3])
     expected = viridis((speeds - speeds.min()) / (speeds.max() - speeds.min()))
     np.testing.assert_allclose(colours, expected, atol=2e-3)
     # Sine timing: slowest at the ends (dark), fastest in the middle (light).
     assert colours[0].sum() < 0.7 and colours[len(frames) // 2].sum() > 1.8
+    # The report's speeds are along the path: the sine timing's closed form on the curve's
+    # arc length.  The markers' chords are a little shorter round the tight hook.
+    length = ref.dense_bezier(scenes.stored_segments(bpy.data.objects["Path"]))[2][-1]
+    t = (frames - FRAMES[0]) / (FRAMES[1] - FRAMES[0])
+    along = np.diff(length * (1 - np.cos(np.pi * t)) / 2) * bpy.context.scene.render.fps
+    assert entry["max_speed"] == pytest.approx(along.max(), rel=1e-6)
+    assert helper["speed_high"] == pytest.approx(entry["max_speed"], rel=1e-2)
+    assert helper["speed_high"] == pytest.approx(speeds.max(), rel=1e-4)
+    assert helper["speed_low"] == pytest.approx(speeds.min(), rel=1e-3, abs=1e-5)
     assert mesh.color_attributes.active_color.name == "Speed"
     assert mesh.materials[0].name == "Pathglide Motion"
+
+
+@pytest.mark.parametrize("options", [{"step": 3}, {"key_tolerance": 1e-2, "angle_tolerance": 1.0}])
+def test_markers_are_where_blender_plays_keys_that_are_not_one_a_frame(options):
+    scenes.bezier_curve("Path")
+    drone = scenes.empty("Drone")
+    pathglide.bake(drone, "Path", frames=FRAMES, timing="sine", show_motion=True, **options)
+    positions, speeds = blender_speeds(drone, range(FRAMES[0], FRAMES[1] + 1))
+    np.testing.assert_allclose(markers_of(helper_of(drone)), positions, atol=2e-5)
+    assert helper_of(drone)["speed_high"] == pytest.approx(speeds.max(), rel=1e-4)
+
+
+def test_a_blended_join_is_shown_as_blender_plays_it():
+    scenes.bezier_curve("Path")
+    scenes.auto_bezier_curve("Other", [(0, -3, 0), (3, 4, 2), (8, 9, 0)])
+    drone = scenes.empty("Drone")
+    pathglide.bake(drone, "Path", frames=(1, 40), show_motion=True)
+    pathglide.bake(drone, "Other", frames=(41, 90), join="blend", blend_frames=12, show_motion=True)
+    second = helper_of(drone, 1)
+    positions, speeds = blender_speeds(drone, range(41, 91))
+    np.testing.assert_allclose(markers_of(second), positions, atol=2e-5)
+    assert second["speed_high"] == pytest.approx(speeds.max(), rel=1e-4)
 
 
 def test_axes_every_n_frames_and_a_line_to_the_centre_of_interest():
@@ -107,9 +145,7 @@ def test_axes_every_n_frames_and_a_line_to_the_centre_of_interest():
     mesh = helper_of(cam).data
     part = attribute(mesh, "part")
     frame = attribute(mesh, "frame")
-    co = np.empty(3 * len(mesh.vertices), np.float32)
-    mesh.vertices.foreach_get("co", co)
-    co = co.reshape(-1, 3)
+    co = vertices(mesh)
     marked = np.arange(FRAMES[0], FRAMES[1] + 1, 15)
     worlds = scenes.world_matrices(cam, marked)
     bars = co[part == 1].reshape(3, len(marked), 6, 3)
@@ -127,35 +163,46 @@ def test_axes_every_n_frames_and_a_line_to_the_centre_of_interest():
     np.testing.assert_allclose(view, -worlds[:, :3, 2], atol=1e-4)
 
 
-def test_the_helper_is_not_rendered_and_has_a_legend_with_the_range():
+def test_the_helper_is_one_object_not_rendered_with_its_legend_in_it():
     bpy.context.scene.unit_settings.system = "METRIC"
     cam, _, entry = camera_shot()
     helper = helper_of(cam)
-    collection = bpy.data.collections["Pathglide Motion"]
-    assert helper.users_collection == (collection,) and collection.hide_render
-    labels = sorted(helper.children, key=lambda o: o.name)
-    assert [o.type for o in labels] == ["FONT", "FONT"]
-    fast, slow = labels
-    assert fast.data.body == f"{entry['max_speed']:.3g} m/s"
-    assert slow.data.body == f"{helper['speed_low']:.3g}"
-    assert any(f"{entry['max_speed']:.3g} m/s" in text for text in entry["info"])
+    collection = helper.users_collection[0]
+    assert helper.users_collection == (collection,) and collection.name == "Pathglide Motion"
+    assert collection.hide_render and not helper.children
+    part, speed = attribute(helper.data, "part"), attribute(helper.data, "speed")
+    co = vertices(helper.data)
+    bar, text = co[(part == 3) & ~np.isnan(speed)], co[(part == 3) & np.isnan(speed)]
+    assert len(bar) == 8 * 32 and len(text) > 100  # the colour bar, and the two labels' outlines
+    assert text[:, 1].max() < bar[:, 1].min()  # the labels are under the bar
+    assert helper["speed_unit"] == "m/s"
+    assert any(f"{helper['speed_high']:.3g} m/s" in m for m in entry["info"])
 
 
 def test_it_follows_a_rebake_and_goes_with_clear_bake():
     cam, _, first = camera_shot()
     before = helper_of(cam)["speed_high"]
-    (again,) = pathglide.bake(cam, "Path", frames=FRAMES, timing="constant", orientation="look-at",
-                              look_at="Target", show_motion=True)["objects"]
+    pathglide.bake(cam, "Path", frames=FRAMES, timing="constant", orientation="look-at", look_at="Target",
+                   show_motion=True)
     helper = helper_of(cam)
-    assert helper_names() == {"Cam.motion", "Cam.motion fast", "Cam.motion slow"}
-    assert helper["speed_high"] == pytest.approx(again["max_speed"]) and helper["speed_high"] < before
-    assert len(bpy.data.meshes) == 1
+    assert helper_names() == {"Cam.motion"} and len(bpy.data.meshes) == 1
+    assert helper["speed_high"] < before
     # Baked again without it: the helper goes.
     pathglide.bake(cam, "Path", frames=FRAMES, timing="constant")
     assert helper_names() == set() and not bpy.data.meshes
     pathglide.bake(cam, "Path", frames=FRAMES, show_motion=True)
     pathglide.clear_bake(cam)
-    assert helper_names() == set() and not bpy.data.meshes and list(bpy.data.curves) == [bpy.data.curves["Path"]]
+    assert helper_names() == set() and not bpy.data.meshes
+    assert "Pathglide Motion" not in bpy.data.collections and "Pathglide Motion" not in bpy.data.materials
+
+
+def test_a_rebake_keeps_the_collection_and_its_render_switch():
+    cam, _, _ = camera_shot()
+    collection = helper_of(cam).users_collection[0]
+    collection.hide_render = False  # the user wants it rendered
+    pathglide.bake(cam, "Path", frames=FRAMES, timing="constant", orientation="look-at", look_at="Target",
+                   show_motion=True)
+    assert helper_of(cam).users_collection == (collection,) and not collection.hide_render
 
 
 def test_each_segment_has_its_own_and_clearing_one_keeps_the_other():
@@ -167,8 +214,7 @@ def test_each_segment_has_its_own_and_clearing_one_keeps_the_other():
     assert list(first["frames"]) == [1, 40] and list(second["frames"]) == [41, 90]
     first_name, second_name = first.name, second.name
     pathglide.clear_bake(drone, frame=10)
-    assert helper_of(drone, 0).name == second_name
-    assert helper_names() == {second_name, f"{second_name} fast", f"{second_name} slow"}
+    assert helper_of(drone, 0).name == second_name and helper_names() == {second_name}
     assert first_name not in bpy.data.objects
 
 
@@ -176,8 +222,9 @@ def test_show_motion_on_an_unbaked_object_is_refused_and_changes_nothing():
     scenes.bezier_curve("Path")
     drone = scenes.empty("Drone")
     before = (scenes.fcurve_snapshot(), len(bpy.data.objects), len(bpy.data.collections))
-    with pytest.raises(InvalidParameterError, match="'Drone' is not baked"):
+    with pytest.raises(InvalidParameterError, match="'Drone' is not baked") as caught:
         pathglide.show_motion(drone)
+    assert caught.value.parameter == "objects"
     bpy.context.view_layer.objects.active = drone
     assert not bpy.ops.pathglide.show_motion.poll()
     assert (scenes.fcurve_snapshot(), len(bpy.data.objects), len(bpy.data.collections)) == before
@@ -185,21 +232,48 @@ def test_show_motion_on_an_unbaked_object_is_refused_and_changes_nothing():
         pathglide.show_motion(drone, every=0)
 
 
-def test_show_motion_after_a_bake_keeps_the_keys_and_hide_motion_keeps_them_too():
+def test_show_motion_changes_no_key_and_no_setting_and_shows_the_users_edits():
     scenes.bezier_curve("Path")
     drone = scenes.empty("Drone")
     pathglide.bake(drone, "Path", frames=(1, 60), timing="sine", key_tolerance=1e-3)
-    keys = all_keys()
-    report = pathglide.show_motion(drone, every=7)
-    assert report.ok and all_keys() == keys
+    # The animator moves a key by hand after the bake.
+    fc = scenes.fcurve(drone, "location", 2)
+    fc.keyframe_points[3].co.y += 2.0
+    fc.keyframe_points[3].handle_left.y += 2.0
+    fc.keyframe_points[3].handle_right.y += 2.0
+    fc.update()
+    keys, settings = all_keys(), {k: getattr(drone.pathglide, k) for k in ("timing", "frame_start", "frame_end")}
+    result = pathglide.show_motion(drone, every=7)
+    assert all_keys() == keys
+    assert {k: getattr(drone.pathglide, k) for k in ("timing", "frame_start", "frame_end")} == settings
     assert drone.pathglide.show_motion and drone.pathglide.motion_marks == 7
-    assert len(attribute(helper_of(drone).data, "part")[attribute(helper_of(drone).data, "part") == 1]) == 3 * 6 * 9
+    (shown,) = result["helpers"]
+    assert shown["name"] == "Drone.motion" and shown["object"] == "Drone" and shown["frames"] == [1, 60]
+    positions, _ = blender_speeds(drone, range(1, 61))
+    np.testing.assert_allclose(markers_of(helper_of(drone)), positions, atol=2e-5)  # the edit shows
+    part = attribute(helper_of(drone).data, "part")
+    assert (part == 1).sum() == 3 * 6 * 9
     assert pathglide.hide_motion(drone) == 1
     assert helper_names() == set() and all_keys() == keys and not drone.pathglide.show_motion
     # Baked again from its record, the segment does not bring it back.
     bpy.context.view_layer.objects.active = drone
     assert bpy.ops.pathglide.rebake_segment(segment=0) == {"FINISHED"}
     assert helper_names() == set()
+
+
+def test_the_centre_of_interest_is_found_again_for_a_camera_baked_before():
+    cam, target, _ = camera_shot()
+    pathglide.hide_motion(cam)
+    target.location = (-2.0, 5.0, 0.0)  # moved since: the line goes where it is now
+    pathglide.show_motion(cam, every=30)
+    co, part = vertices(helper_of(cam).data), attribute(helper_of(cam).data, "part")
+    ends = co[part == 2].reshape(-1, 6, 3)[:, 3:].mean(axis=1)
+    np.testing.assert_allclose(ends, np.tile((-2.0, 5.0, 0.0), (4, 1)), atol=1e-5)
+    # A target that is gone: the helper is made without lines, and a warning says why.
+    bpy.data.objects.remove(target)
+    result = pathglide.show_motion(cam, every=30)
+    assert not (attribute(helper_of(cam).data, "part") == 2).any()
+    assert any("no lines of view" in m and "Target" in m for m in result["messages"])
 
 
 def test_the_operators_from_the_panel():
@@ -211,7 +285,7 @@ def test_the_operators_from_the_panel():
     assert bpy.ops.pathglide.bake() == {"FINISHED"}
     assert not bpy.ops.pathglide.hide_motion.poll()
     assert bpy.ops.pathglide.show_motion() == {"FINISHED"}
-    assert helper_names() == {"Drone.motion", "Drone.motion fast", "Drone.motion slow"}
+    assert helper_names() == {"Drone.motion"}
     assert bpy.ops.pathglide.hide_motion() == {"FINISHED"} and helper_names() == set()
     drone.pathglide.show_motion = True
     assert bpy.ops.pathglide.bake() == {"FINISHED"} and "Drone.motion" in bpy.data.objects
@@ -223,9 +297,40 @@ def test_helpers_are_never_matched_by_a_pattern_nor_avoided():
     pathglide.bake("Drone", "Path", frames=(1, 30), show_motion=True)
     report = pathglide.bake("Drone*", "Path", frames=(1, 30), show_motion=True)
     assert [o["object"] for o in report["objects"]] == ["Drone"]
+    # Named as an obstacle, it is left out with a note.
+    start, goal = scenes.empty("Start"), scenes.empty("Goal")
+    start.location, goal.location = (-20, 0, 0), (-20, 10, 0)
+    _, route = pathglide.avoid("Start", "Goal", "Drone.motion", ground=True)
+    assert route["obstacles"] == [] and any("Drone.motion" in m and "Show Motion" in m for m in route["messages"])
 
 
-def test_a_copy_of_the_object_lets_go_of_the_helper_without_removing_it():
+def test_helpers_left_by_a_deleted_object_or_unlinked_are_swept_away():
+    scenes.bezier_curve("Path")
+    a, b = scenes.empty("A"), scenes.empty("B")
+    pathglide.bake([a], "Path", frames=(1, 30), show_motion=True)
+    pathglide.bake([b], "Path", frames=(1, 30), show_motion=True)
+    bpy.data.objects.remove(a)  # the baked object deleted: its helper is nobody's
+    helper_b = helper_of(b)
+    helper_b.users_collection[0].objects.unlink(helper_b)  # the viewport's Delete in a file with other users
+    assert pathglide.show_motion(b)["helpers"][0]["name"] == "B.motion"
+    assert helper_names() == {"B.motion"} and helper_of(b).users_collection
+
+
+def test_each_scene_keeps_its_own_helpers():
+    scenes.bezier_curve("Path")
+    first = bpy.context.scene
+    pathglide.bake(scenes.empty("A"), "Path", frames=(1, 30), show_motion=True)
+    second = bpy.data.scenes.new("Second")
+    b = bpy.data.objects.new("B", None)
+    second.collection.objects.link(b)
+    second.collection.objects.link(bpy.data.objects["Path"])
+    pathglide.bake(b, "Path", frames=(1, 30), show_motion=True, scene=second)
+    in_first = {o.name for o in first.objects if "pathglide_motion_of" in o.keys()}
+    in_second = {o.name for o in second.objects if "pathglide_motion_of" in o.keys()}
+    assert in_first == {"A.motion"} and in_second == {"B.motion"}
+
+
+def test_a_copy_of_the_object_lets_go_of_the_helper_and_the_owner_takes_it_away():
     scenes.bezier_curve("Path")
     drone = scenes.empty("Drone")
     pathglide.bake(drone, "Path", frames=(1, 30), show_motion=True)
@@ -234,7 +339,10 @@ def test_a_copy_of_the_object_lets_go_of_the_helper_without_removing_it():
     assert copy.pathglide.segments[0].motion_object == helper_of(drone)
     assert pathglide.hide_motion(copy) == 1
     assert copy.pathglide.segments[0].motion_object is None and helper_of(drone).name == "Drone.motion"
-    assert pathglide.hide_motion(drone) == 1 and helper_names() == set()
+    other = drone.copy()
+    bpy.context.scene.collection.objects.link(other)
+    pathglide.hide_motion(drone)  # the owner lets go: the helper goes, whoever else still points at it
+    assert helper_names() == set() and other.pathglide.segments[0].motion_object is None
 
 
 def test_saved_reopened_and_from_the_command_line(tmp_path):

@@ -142,7 +142,7 @@ def test_the_legend_bar_runs_from_the_slowest_colour_to_the_fastest(rendered):
     mesh.attributes["speed"].data.foreach_get("value", speed)
     world = np.array(helper.matrix_world)
     co = co.reshape(-1, 3) @ world[:3, :3].T + world[:3, 3]
-    legend = part == 3
+    legend = (part == 3) & ~np.isnan(speed)  # the bar's cells (the labels' outlines have no speed)
     # The legend's range is the range of the speeds: its labels say so.
     assert helper["speed_low"] == pytest.approx(speeds.min(), rel=1e-3)
     assert helper["speed_high"] == pytest.approx(speeds.max(), rel=1e-3)

@@ -64,17 +64,30 @@ def test_srgb_to_linear_matches_the_published_transfer_function():
     np.testing.assert_allclose(srgb_to_linear([0.0, 0.04, 0.5, 1.0]), [0.0, 0.04 / 12.92, 0.21404114, 1.0], rtol=1e-7)
 
 
-@given(st.lists(st.floats(0, 100), min_size=1, max_size=50), st.floats(1, 120))
-def test_frame_speeds_travel_the_distance_covered(steps, fps):
-    distances = np.cumsum([0.0, *steps])
-    speeds = frame_speeds(distances, fps)
-    assert speeds.shape == distances.shape
-    assert math.isclose(speeds[:-1].sum() / fps, distances[-1] - distances[0], rel_tol=1e-9, abs_tol=1e-9)
+@given(st.lists(st.tuples(st.floats(-100, 100), st.floats(-100, 100), st.floats(-100, 100)), min_size=1,
+                max_size=50), st.floats(1, 120))
+def test_frame_speeds_travel_the_polyline_through_the_frames(steps, fps):
+    positions = np.cumsum([(0.0, 0.0, 0.0), *steps], axis=0)
+    speeds = frame_speeds(positions, fps)
+    assert speeds.shape == (len(positions),)
+    polyline = sum(math.dist(a, b) for a, b in zip(positions[:-1], positions[1:]))
+    assert math.isclose(speeds[:-1].sum() / fps, polyline, rel_tol=1e-9, abs_tol=1e-9)
     assert speeds[-1] == speeds[-2]
 
 
 def test_a_single_frame_has_no_speed():
-    np.testing.assert_array_equal(frame_speeds([3.0], 24.0), [0.0])
+    np.testing.assert_array_equal(frame_speeds([[3.0, 1.0, 2.0]], 24.0), [0.0])
+
+
+def test_a_label_joins_the_legend_with_no_speed_or_frame():
+    *_, pic = picture_of()
+    labelled = pic.with_label([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], colour=(1, 1, 1))
+    assert len(labelled.vertices) == len(pic.vertices) + 3
+    np.testing.assert_array_equal(labelled.triangles[-1], [len(pic.vertices) + k for k in range(3)])
+    assert (labelled.parts[-3:] == LEGEND).all() and np.isnan(labelled.speeds[-3:]).all()
+    assert np.isnan(labelled.frames[-3:]).all() and (labelled.colours[-3:] == 1).all()
+    with pytest.raises(InvalidParameterError, match="`triangles`"):
+        pic.with_label([[0, 0, 0]], [[0, 1, 2]])
 
 
 def test_a_marker_sits_on_every_frame_coloured_by_its_speed():
@@ -130,7 +143,7 @@ def test_the_legend_runs_from_the_slowest_colour_to_the_fastest():
     cell_speeds = pic.speeds[legend].reshape(LEGEND_CELLS, 8)[:, 0][order]
     assert np.all(np.diff(cell_speeds) > 0)
     assert pic.low < cell_speeds[0] < cell_speeds[-1] < pic.high
-    np.testing.assert_allclose(pic.legend_end - pic.legend_start, [cells[:, 0].ptp() * LEGEND_CELLS / (LEGEND_CELLS - 1), 0, 0])
+    np.testing.assert_allclose(pic.legend_end - pic.legend_start, [np.ptp(cells[:, 0]) * LEGEND_CELLS / (LEGEND_CELLS - 1), 0, 0])
 
 
 @settings(max_examples=40, deadline=None)
