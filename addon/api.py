@@ -49,13 +49,14 @@ from .bake.avoid import avoid as _avoid
 from .bake.interpolate import interpolate_as_asked
 from .bake.interpolate import restore as _restore
 from .bake.show import show_baked_motion
+from .bake.show_motion import helper_summary
 from .bake.show_motion import hide_motion as _hide_motion
 from .bake.smooth import smooth_as_asked
 from .bake.surface import surface_path as _surface_path
 from .registration import ensure_registered
 from .scene.context import current_scene
 from .scene.measured import source_of
-from .scene.objects import MOTION_OWNER, find_object
+from .scene.objects import find_object
 from .settings.presets import all_presets
 from .ui.preview import live_preview_on, set_live_preview
 
@@ -227,12 +228,7 @@ def show_motion(objects: Any, *, every: int = 10, scene: bpy.types.Scene | None 
     every = whole_number(_plain(every), "every", 1)
     scene = _scene(scene)
     helpers, messages = show_baked_motion(resolve_objects(_names(objects), scene), every, scene)
-    return {
-        "helpers": [{"name": h.name, "object": h[MOTION_OWNER], "frames": list(h["frames"]),
-                     "speed_low": h["speed_low"], "speed_high": h["speed_high"], "speed_unit": h["speed_unit"]}
-                    for h in helpers],
-        "messages": [m.text for m in messages],
-    }
+    return {"helpers": [helper_summary(h) for h in helpers], "messages": [m.text for m in messages]}
 
 
 def hide_motion(objects: Any, *, scene: bpy.types.Scene | None = None) -> int:

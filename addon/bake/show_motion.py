@@ -117,6 +117,13 @@ def speed_range(helpers: Sequence[bpy.types.Object]) -> str:
     return f"speeds {min(lows):.3g} to {max(highs):.3g} {helpers[0].get('speed_unit', 'units/s')}"
 
 
+def helper_summary(helper: bpy.types.Object) -> dict[str, object]:
+    """A helper as the API and ``--report`` give it: name, object, frames and speed range."""
+    return {"name": helper.name, "object": helper.get(OWNER), "frames": list(helper.get("frames", [])),
+            "speed_low": helper.get("speed_low"), "speed_high": helper.get("speed_high"),
+            "speed_unit": helper.get("speed_unit")}
+
+
 def shown_message(helper: bpy.types.Object) -> Message:
     """What a bake says of the helper it made."""
     return Message.info(

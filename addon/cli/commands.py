@@ -1,4 +1,4 @@
-"""The commands: ``bake``, ``clear``, ``smooth``, ``surface-path``, ``interpolate``, ``restore-keys``,
+"""The commands: ``bake``, ``clear``, ``show-motion``, ``smooth``, ``surface-path``, ``interpolate``, ``restore-keys``,
 ``batch`` (:mod:`.batch`) and ``presets``.
 
 Each reads its flags into typed options (the schema, :mod:`...core.requests`), checks the
@@ -14,6 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ...core.checks import whole_number
 from ...core.errors import PathglideError
 from ...core.requests.avoid import AVOID_OPTIONS, AvoidOptions
 from ...core.requests.interpolate import INTERPOLATE_OPTIONS, InterpolateOptions, parse_channel
@@ -27,6 +28,9 @@ from ...core.requests.surface_path import SURFACE_PATH_OPTIONS, SurfacePathOptio
 from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
 from ..bake.avoid import avoid
 from ..bake.interpolate import interpolate_as_asked, restore
+from ..bake.segments import segments_of
+from ..bake.show import show_baked_motion
+from ..bake.show_motion import helper_summary, hide_motion, speed_range
 from ..bake.smooth import smooth_as_asked
 from ..bake.surface import surface_path
 from ..registration import ensure_registered, unregister_classes
@@ -173,6 +177,43 @@ def cmd_clear(args: argparse.Namespace) -> int:
             return EXIT_FAILED
         what = f"the segment on frame {args.frame}" if args.frame is not None else "the bake"
         out.summary(f"Cleared {what} of {len(cleared)} object(s) into {dst}: {', '.join(cleared)}")
+        return EXIT_OK
+
+
+# ---------------------------------------------------------------------------- show-motion
+def cmd_show_motion(args: argparse.Namespace) -> int:
+    out = Output.from_args(args)
+    src, dst = check_files(args)
+    with _Registered():
+        if not open_input(src, out):
+            return EXIT_FAILED
+        scene = current_scene()
+        try:
+            objects = resolve_objects(args.objects, scene) if args.objects else \
+                [o for o in scene.objects if segments_of(o)]
+            if args.hide:
+                removed = sum(hide_motion(o) for o in objects)
+                data: dict[str, Any] = {"removed": removed}
+                what = f"Removed {removed} Show Motion helper(s) of {len(objects)} object(s)"
+            else:
+                every = whole_number(args.every, "every", 1)
+                helpers, messages = show_baked_motion(objects, every, scene) if objects else ([], [])
+                for m in messages:
+                    if m.level == "WARNING":
+                        out.warning(m.text)
+                data = {"helpers": [helper_summary(h) for h in helpers]}
+                what = f"Show Motion for {len(objects)} object(s), {speed_range(helpers)}"
+        except PathglideError as exc:
+            out.error(str(exc))
+            return EXIT_FAILED
+        if not objects:
+            out.warning("no object has a Pathglide bake to show; nothing was written")
+            return EXIT_OK if out.write_report(args.report, {**data, "input": str(src), "output": None}) else EXIT_FAILED
+        if save_output(dst, out, backup=args.in_place) is not None:
+            return EXIT_FAILED
+        if not out.write_report(args.report, {**data, "input": str(src), "output": str(dst)}):
+            return EXIT_FAILED
+        out.summary(f"{what} into {dst}")
         return EXIT_OK
 
 
@@ -326,4 +367,4 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 COMMANDS = {"bake": cmd_bake, "clear": cmd_clear, "smooth": cmd_smooth, "surface-path": cmd_surface_path,
             "avoid": cmd_avoid,
-            "interpolate": cmd_interpolate, "restore-keys": cmd_restore_keys, "batch": cmd_batch, "presets": cmd_presets}
+            "interpolate": cmd_interpolate, "restore-keys": cmd_restore_keys, "show-motion": cmd_show_motion, "batch": cmd_batch, "presets": cmd_presets}

@@ -120,6 +120,21 @@ def build_parser(commands: dict[str, Any]) -> argparse.ArgumentParser:
     )
     clear.set_defaults(func=commands["clear"])
 
+    show = sub.add_parser(
+        "show-motion",
+        help="show baked objects' motion (Show Motion helpers, from their keys) in a new .blend file",
+        description="Make the Show Motion helper of every segment of baked objects: a marker at every baked frame "
+        "where Blender puts the object, coloured by speed, with a legend, its axes every N frames and a camera's "
+        "line to its centre of interest. No key changes. With --hide, remove them instead. The input file is "
+        "never modified.",
+    )
+    _files(show, "write the helpers made (names, frames, speed ranges) as JSON")
+    _objects(show, "show (default: every baked object)")
+    show.add_argument("--every", type=int, metavar="N", default=10,
+                      help="the axes (and a camera's line to its centre of interest) every N frames (default 10)")
+    show.add_argument("--hide", action="store_true", help="remove the objects' helpers instead (keys are kept)")
+    show.set_defaults(func=commands["show-motion"])
+
     _request(
         sub, commands, "smooth", SMOOTH_OPTIONS, "write what was done as JSON",
         help="smooth a measured path into a new curve, saved in a new .blend file",

@@ -11,6 +11,8 @@ out here.
 
 from __future__ import annotations
 
+import json
+
 import bpy
 import numpy as np
 import pytest
@@ -363,3 +365,25 @@ def test_saved_reopened_and_from_the_command_line(tmp_path):
     assert (part == 0).sum() == 6 * 48 and (part == 1).sum() == 3 * 6 * 8
     pathglide.clear_bake(drone)
     assert helper_names() == set()
+
+
+def test_the_show_motion_command_on_a_baked_file(tmp_path):
+    scenes.bezier_curve("Path")
+    scenes.empty("Drone")
+    scenes.empty("Idle")
+    pathglide.bake("Drone", "Path", frames=(1, 40))
+    src = save(tmp_path, "baked.blend")
+    before = digest(src)
+    shown, report = tmp_path / "shown.blend", tmp_path / "r.json"
+    code, text = cli("show-motion", str(src), "-o", str(shown), "--every", "8", "--report", str(report))
+    assert code == 0, text
+    assert digest(src) == before
+    (entry,) = json.loads(report.read_text())["helpers"]
+    assert entry["name"] == "Drone.motion" and entry["object"] == "Drone" and entry["frames"] == [1, 40]
+    code, text = cli("show-motion", str(src), "-o", str(tmp_path / "x.blend"), "--object", "Idle")
+    assert code == 1 and "'Idle' is not baked" in text and not (tmp_path / "x.blend").exists()
+    hidden = tmp_path / "hidden.blend"
+    code, text = cli("show-motion", str(shown), "-o", str(hidden), "--hide")
+    assert code == 0, text
+    bpy.ops.wm.open_mainfile(filepath=str(hidden))
+    assert helper_names() == set() and len(scenes.keys(bpy.data.objects["Drone"], "location", 0)) == 40
