@@ -9,6 +9,7 @@ and replay its messages with ``self.report``.  Preconditions are in ``poll`` wit
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import bpy
 from bpy.props import IntProperty
@@ -282,13 +283,8 @@ class PATHGLIDE_OT_show_motion(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        obj = active_local_poll(cls, context, "Select a baked object")
-        if obj is None:
-            return False
-        if not segments_of(obj):
-            cls.poll_message_set("The active object is not baked: bake it first (Show Motion can be on for the bake)")
-            return False
-        return True
+        return _active_with(cls, context, lambda obj: bool(segments_of(obj)),
+                            "The active object is not baked: bake it first (Show Motion can be on for the bake)")
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         obj = active_object(context)
@@ -303,6 +299,18 @@ class PATHGLIDE_OT_show_motion(bpy.types.Operator):
         _set_solid_colours(context)
         self.report({"INFO"}, f"Show Motion: {len(helpers)} segment(s) of {obj.name!r}; {speed_range(helpers)}.")
         return {"FINISHED"}
+
+
+def _active_with(cls: type[bpy.types.Operator], context: bpy.types.Context,
+                 has: Callable[[bpy.types.Object], bool], missing: str) -> bool:
+    """A local active object that ``has`` what the operator needs; else the poll message says what is missing."""
+    obj = active_local_poll(cls, context, "Select a baked object")
+    if obj is None:
+        return False
+    if not has(obj):
+        cls.poll_message_set(missing)
+        return False
+    return True
 
 
 def _set_solid_colours(context: bpy.types.Context) -> None:
@@ -323,13 +331,7 @@ class PATHGLIDE_OT_hide_motion(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        obj = active_local_poll(cls, context, "Select a baked object")
-        if obj is None:
-            return False
-        if not motion_helpers(obj):
-            cls.poll_message_set("The active object's motion is not shown")
-            return False
-        return True
+        return _active_with(cls, context, lambda obj: bool(motion_helpers(obj)), "The active object's motion is not shown")
 
     def execute(self, context: bpy.types.Context) -> OperatorResult:
         obj = active_object(context)

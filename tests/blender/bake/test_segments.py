@@ -25,6 +25,7 @@ from pathglide.core.errors import InvalidParameterError
 
 import reference as ref
 import scenes
+from recorder import Recorder
 
 DENSE = 20000  # samples per Bézier segment: places to ~L/(2·m·DENSE)
 
@@ -538,27 +539,6 @@ def test_a_follower_baked_again_keeps_its_place_in_the_formation():
     assert bpy.ops.pathglide.rebake_segment(segment=0) == {"FINISHED"}
     assert ranges(third) == [(7, 46)]
     np.testing.assert_allclose(scenes.world_matrices(third, frames), before, atol=1e-6)
-
-
-class Recorder:
-    """A stand-in for a panel's layout that records what it is asked to draw."""
-
-    def __init__(self, log):
-        self.log = log
-
-    def __getattr__(self, name):
-        def call(*args, **kwargs):
-            entry = types.SimpleNamespace(kind=name, args=args, kwargs=kwargs)
-            self.log.append(entry)
-            if name == "operator":
-                return entry  # the operator's properties are set on it
-            return Recorder(self.log)
-
-        return call
-
-    def __setattr__(self, name, value):
-        if name == "log":
-            object.__setattr__(self, name, value)
 
 
 def test_the_bake_panel_lists_the_segments_with_their_buttons():
