@@ -94,7 +94,10 @@ class PATHGLIDE_OT_bake(bpy.types.Operator):
                 requests.append(BakeRequest([obj], options))
             else:
                 same.objects = [*same.objects, obj]
-        return bake_and_say(self, context, requests)
+        result = bake_and_say(self, context, requests)
+        if result == {"FINISHED"} and any(r.options.show_motion for r in requests):
+            _set_solid_colours(context)
+        return result
 
 
 def bake_and_say(
