@@ -48,7 +48,7 @@ from .bake import clear_bake as _clear_bake
 from .bake.avoid import avoid as _avoid
 from .bake.interpolate import interpolate_as_asked
 from .bake.interpolate import restore as _restore
-from .bake.show import show_baked_motion
+from .bake.show import baked_objects, show_baked_motion
 from .bake.show_motion import helper_summary
 from .bake.show_motion import hide_motion as _hide_motion
 from .bake.smooth import smooth_as_asked
@@ -227,7 +227,7 @@ def show_motion(objects: Any, *, every: int = 10, scene: bpy.types.Scene | None 
     ensure_registered(at_exit=True)
     every = whole_number(_plain(every), "every", 1)
     scene = _scene(scene)
-    helpers, messages = show_baked_motion(resolve_objects(_names(objects), scene), every, scene)
+    helpers, messages = show_baked_motion(baked_objects(_names(objects), scene), every, scene)
     return {"helpers": [helper_summary(h) for h in helpers], "messages": [m.text for m in messages]}
 
 
@@ -235,10 +235,11 @@ def hide_motion(objects: Any, *, scene: bpy.types.Scene | None = None) -> int:
     """Remove the Show Motion helpers of objects; their keys are kept.
 
     Their segments no longer make helpers when baked again.  Returns how many helpers
-    were removed.
+    were removed.  Named objects must be baked; a glob pattern picks the baked ones.
     """
     ensure_registered(at_exit=True)
-    return sum(_hide_motion(obj) for obj in resolve_objects(_names(objects), _scene(scene)))
+    scene = _scene(scene)
+    return sum(_hide_motion(obj) for obj in baked_objects(_names(objects), scene))
 
 
 def smooth(source: Any = None, method: Any = "average", *, scene: bpy.types.Scene | None = None, **options: Any) -> dict[str, Any]:

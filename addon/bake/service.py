@@ -105,7 +105,9 @@ def bake(
         if shown is not None:
             showing.append((s.plan.report, shown))
     # Show Motion reads back what Blender plays: after every object is written, in one frame loop.
-    for (entry, _), helper in zip(showing, show_segments([shown for _, shown in showing], scene)):
-        entry.add_messages([shown_message(helper)])
+    helpers, notes = show_segments([shown for _, shown in showing], scene)
+    for (entry, shown), helper in zip(showing, helpers):
+        entry.add_messages([shown_message(helper)] if helper is not None else
+                           [n for n in notes if repr(shown.obj.name) in n.text])
     tell("write", len(sampled), len(sampled))
     return report

@@ -36,6 +36,7 @@ from ...core.messages import Message
 from ...core.motion.picture import MotionPicture, frame_speeds, motion_picture, srgb_to_linear
 from .. import compat
 from ..scene.arrays import as_array
+from ..scene.keyed import keyed_world_matrices
 from ..scene.meshes import fill_triangles, set_point_colours, set_point_values, text_triangles
 from ..scene.objects import MOTION_OWNER as OWNER
 from ..scene.objects import is_motion_helper
@@ -87,25 +88,68 @@ class Showing:
         return f"{self.obj.name}.{self.bone}" if self.bone else self.obj.name
 
 
-def show_segments(showing: Sequence[Showing], scene: bpy.types.Scene) -> list[bpy.types.Object]:
+def show_segments(
+    showing: Sequence[Showing], scene: bpy.types.Scene
+) -> tuple[list[bpy.types.Object | None], list[Message]]:
     """Make (or remake) the helpers of these segments from Blender's evaluation of their keys.
 
-    Every object is evaluated in one loop over the frames of all of them.  Returns the
-    helpers, in order.
+    An object moved by its own keys alone is read from its F-Curves
+    (:func:`~..scene.keyed.keyed_world_matrices`); the others in one loop over the
+    frames of all of them.  An object Blender does not evaluate in the scene (hidden in
+    the viewport, in a hidden or excluded collection, not in the scene) or a bone no
+    longer there gets no helper and a warning.
+
+    Returns
+    -------
+    helpers : list of bpy.types.Object or None
+        In the order of ``showing``; ``None`` where none was made.
+    messages : list of Message
     """
     sweep_helpers()
-    if not showing:
-        return []
-    frames = sorted({f for s in showing for f in s.frames})
-    reads = {i: _world_reader(s) for i, s in enumerate(showing)}
-    worlds = over_frames(scene, frames, reads)
-    fps = scene.render.fps / scene.render.fps_base
-    at = {f: k for k, f in enumerate(frames)}
-    helpers = []
+    worlds: dict[int, NDArray[np.float64]] = {}
+    stepped: list[int] = []
+    messages: list[Message] = []
+    evaluated = _evaluated_objects(scene)
     for i, s in enumerate(showing):
-        rows = worlds[i][[at[f] for f in s.frames]]
-        helpers.append(_make_helper(s, rows, fps, scene))
-    return helpers
+        pose = s.obj.pose
+        if s.bone and (pose is None or pose.bones.get(s.bone) is None):
+            messages.append(Message.warning(
+                f"Show Motion: {s.obj.name!r} has no bone {s.bone!r} (renamed since the bake?): the segment on "
+                f"frames {s.frame_start}-{s.frame_end} is not shown. Bake it again."))
+            continue
+        keyed = None if s.bone else keyed_world_matrices(s.obj, np.array(s.frames, dtype=np.float64))
+        if keyed is not None:
+            worlds[i] = keyed
+        elif s.obj in evaluated:
+            stepped.append(i)
+        else:
+            messages.append(Message.warning(
+                f"Show Motion: {s.obj.name!r} is not evaluated in the scene {scene.name!r} (hidden in the viewport, in "
+                "a hidden or excluded collection, or not in the scene), so where Blender puts it cannot be read: it "
+                "is not shown."))
+    if stepped:
+        frames = sorted({f for i in stepped for f in showing[i].frames})
+        read = over_frames(scene, frames, {i: _world_reader(showing[i]) for i in stepped})
+        at = {f: k for k, f in enumerate(frames)}
+        for i in stepped:
+            worlds[i] = read[i][[at[f] for f in showing[i].frames]]
+    fps = scene.render.fps / scene.render.fps_base
+    helpers = [_make_helper(s, worlds[i], fps, scene) if i in worlds else None for i, s in enumerate(showing)]
+    return helpers, messages
+
+
+def _evaluated_objects(scene: bpy.types.Scene) -> set[bpy.types.Object]:
+    """The objects the scene's depsgraph evaluates (its view layer's; the context's if it is the scene's)."""
+    view_layer = bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
+    if view_layer is None:
+        return set()
+    # Objects removed since the last evaluation (replaced helpers) must leave the depsgraph
+    # before its IDs are read: reading a stale one crashes Blender.
+    view_layer.update()
+    depsgraph = view_layer.depsgraph
+    if depsgraph is None:
+        return set()
+    return {cast(bpy.types.Object, i.original) for i in depsgraph.ids if isinstance(i, bpy.types.Object)}
 
 
 def speed_range(helpers: Sequence[bpy.types.Object]) -> str:
@@ -119,9 +163,10 @@ def speed_range(helpers: Sequence[bpy.types.Object]) -> str:
 
 def helper_summary(helper: bpy.types.Object) -> dict[str, object]:
     """A helper as the API and ``--report`` give it: name, object, frames and speed range."""
-    return {"name": helper.name, "object": helper.get(OWNER), "frames": list(helper.get("frames", [])),
-            "speed_low": helper.get("speed_low"), "speed_high": helper.get("speed_high"),
-            "speed_unit": helper.get("speed_unit")}
+    owner = helper.get(OWNER)
+    return {"name": helper.name, "object": owner.name if isinstance(owner, bpy.types.ID) else owner,
+            "frames": list(helper.get("frames", [])), "speed_low": helper.get("speed_low"),
+            "speed_high": helper.get("speed_high"), "speed_unit": helper.get("speed_unit")}
 
 
 def shown_message(helper: bpy.types.Object) -> Message:
@@ -142,7 +187,7 @@ def _world_reader(s: Showing) -> Callable[[], NDArray[np.float64]]:
 
 
 def _make_helper(s: Showing, worlds: NDArray[np.float64], fps: float, scene: bpy.types.Scene) -> bpy.types.Object:
-    segment = _segment(s)
+    segment = segment_of(s)
     positions = worlds[:, :3, 3]
     axes = worlds[:, :3, :3]
     lengths = np.linalg.norm(axes, axis=1, keepdims=True)
@@ -161,14 +206,14 @@ def _make_helper(s: Showing, worlds: NDArray[np.float64], fps: float, scene: bpy
     mesh.materials.append(_material())
     helper = bpy.data.objects.new(f"{s.label}.motion", mesh)
     _helpers(scene).objects.link(helper)
-    helper[OWNER] = s.obj.name
+    helper[OWNER] = s.obj  # a pointer: it follows a rename, and a copy is not the owner
     helper["speed_low"], helper["speed_high"], helper["speed_unit"] = picture.low, picture.high, unit
     helper["frames"] = [s.frame_start, s.frame_end]
     segment.motion_object = helper
     return helper
 
 
-def _segment(s: Showing) -> PATHGLIDE_PG_bake_segment:
+def segment_of(s: Showing) -> PATHGLIDE_PG_bake_segment:
     """The segment item, looked up afresh (items move when others are added)."""
     for item in settings_of(s.obj).segments:
         if item.bone == s.bone and item.frame_start == s.frame_start and item.frame_end == s.frame_end:
@@ -197,8 +242,8 @@ def drop_motion(segment: PATHGLIDE_PG_bake_segment, obj: bpy.types.Object) -> No
     if helper is None:
         return
     segment.motion_object = None
-    owner = bpy.data.objects.get(str(helper.get(OWNER, "")))
-    if owner is not None and owner != obj and helper in _held_by(owner):
+    owner = helper.get(OWNER)
+    if isinstance(owner, bpy.types.Object) and owner != obj and helper in _held_by(owner):
         return
     remove_helpers([helper])
 
@@ -214,7 +259,7 @@ def motion_helpers(obj: bpy.types.Object) -> list[bpy.types.Object]:
 
 def remove_helpers(helpers: Iterable[bpy.types.Object]) -> None:
     """Remove helper objects and their meshes (in one batch: removing one by one is slow)."""
-    helpers = [h for h in helpers if is_motion_helper(h)]
+    helpers = [h for h in helpers if is_motion_helper(h) and h.library is None]
     if not helpers:
         return
     meshes = [h.data for h in helpers if h.data is not None]
@@ -223,9 +268,11 @@ def remove_helpers(helpers: Iterable[bpy.types.Object]) -> None:
 
 
 def sweep_helpers() -> None:
-    """Remove the helpers no object holds any more (their object deleted, or them unlinked)."""
-    held = {h for o in bpy.data.objects for h in _held_by(o) if h.users_collection}
-    remove_helpers([o for o in bpy.data.objects if is_motion_helper(o) and o not in held])
+    """Remove the local helpers no object in a scene holds any more (their object deleted,
+    or them unlinked); a library's are the library's."""
+    held = {h for o in bpy.data.objects if o.users_collection or o.library is not None
+            for h in _held_by(o) if h.users_collection or h.library is not None}
+    remove_helpers([o for o in bpy.data.objects if is_motion_helper(o) and o.library is None and o not in held])
 
 
 def tidy_helpers() -> None:
@@ -246,8 +293,9 @@ def tidy_helpers() -> None:
 def hide_motion(obj: bpy.types.Object) -> int:
     """Remove the object's Show Motion helpers, and keep its segments from making them again.
 
-    The keys are not touched; the segments' stored options (what Bake Segment Again
-    uses) and the panel's Show Motion are switched off.
+    The keys and the panel's settings are not touched (with Live Preview on, a setting
+    changed would bake); the segments' stored options (what Bake Segment Again uses)
+    are switched off.
 
     Returns
     -------
@@ -259,7 +307,6 @@ def hide_motion(obj: bpy.types.Object) -> int:
     for segment in settings.segments:
         drop_motion(segment, obj)
         set_stored_show_motion(segment, None)
-    settings.show_motion = False
     tidy_helpers()
     return removed
 

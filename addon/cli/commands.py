@@ -29,7 +29,7 @@ from ..bake import BakeError, BakeRequest, bake, clear_bake, resolve_objects
 from ..bake.avoid import avoid
 from ..bake.interpolate import interpolate_as_asked, restore
 from ..bake.segments import segments_of
-from ..bake.show import show_baked_motion
+from ..bake.show import baked_objects, show_baked_motion
 from ..bake.show_motion import helper_summary, hide_motion, speed_range
 from ..bake.smooth import smooth_as_asked
 from ..bake.surface import surface_path
@@ -189,8 +189,8 @@ def cmd_show_motion(args: argparse.Namespace) -> int:
             return EXIT_FAILED
         scene = current_scene()
         try:
-            objects = resolve_objects(args.objects, scene) if args.objects else \
-                [o for o in scene.objects if segments_of(o)]
+            objects = baked_objects(args.objects, scene) if args.objects else \
+                [o for o in scene.objects if segments_of(o) and o.library is None]
             if args.hide:
                 removed = sum(hide_motion(o) for o in objects)
                 data: dict[str, Any] = {"removed": removed}

@@ -298,7 +298,9 @@ class PATHGLIDE_OT_show_motion(bpy.types.Operator):
             return {"CANCELLED"}
         for m in messages:
             if m.level == "WARNING":
-                self.report({"WARNING"}, panel_words(m.text))
+                self.report({"ERROR" if not helpers else "WARNING"}, panel_words(m.text))
+        if not helpers:
+            return {"CANCELLED"}
         _set_solid_colours(context)
         self.report({"INFO"}, f"Show Motion: {len(helpers)} segment(s) of {obj.name!r}; {speed_range(helpers)}.")
         return {"FINISHED"}

@@ -244,11 +244,11 @@ def test_show_motion_changes_no_key_and_no_setting_and_shows_the_users_edits():
     fc.keyframe_points[3].handle_left.y += 2.0
     fc.keyframe_points[3].handle_right.y += 2.0
     fc.update()
-    keys, settings = all_keys(), {k: getattr(drone.pathglide, k) for k in ("timing", "frame_start", "frame_end")}
+    names = ("timing", "frame_start", "frame_end", "show_motion", "motion_marks")
+    keys, settings = all_keys(), {k: getattr(drone.pathglide, k) for k in names}
     result = pathglide.show_motion(drone, every=7)
     assert all_keys() == keys
-    assert {k: getattr(drone.pathglide, k) for k in ("timing", "frame_start", "frame_end")} == settings
-    assert drone.pathglide.show_motion and drone.pathglide.motion_marks == 7
+    assert {k: getattr(drone.pathglide, k) for k in names} == settings  # not even Show Motion's own
     (shown,) = result["helpers"]
     assert shown["name"] == "Drone.motion" and shown["object"] == "Drone" and shown["frames"] == [1, 60]
     positions, _ = blender_speeds(drone, range(1, 61))
@@ -256,7 +256,8 @@ def test_show_motion_changes_no_key_and_no_setting_and_shows_the_users_edits():
     part = attribute(helper_of(drone).data, "part")
     assert (part == 1).sum() == 3 * 6 * 9
     assert pathglide.hide_motion(drone) == 1
-    assert helper_names() == set() and all_keys() == keys and not drone.pathglide.show_motion
+    assert helper_names() == set() and all_keys() == keys
+    assert {k: getattr(drone.pathglide, k) for k in names} == settings
     # Baked again from its record, the segment does not bring it back.
     bpy.context.view_layer.objects.active = drone
     assert bpy.ops.pathglide.rebake_segment(segment=0) == {"FINISHED"}
