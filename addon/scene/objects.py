@@ -25,7 +25,7 @@ def find_object(name: str, what: str) -> bpy.types.Object:
     """The object called ``name``; the error names ``what`` it was for and suggests the closest name."""
     obj = bpy.data.objects.get(name)
     if obj is None:
-        names = [o.name for o in bpy.data.objects]
+        names = [o.name for o in bpy.data.objects if not is_motion_helper(o)]
         raise InvalidParameterError(f"There is no object called {name!r} ({what}){did_you_mean(name, names, 'objects')}.", what)
     return obj
 

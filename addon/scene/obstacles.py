@@ -104,9 +104,10 @@ def obstacle_objects(text: str, skip: Mapping[str, str]) -> tuple[list[bpy.types
             objects.append(obj)
         what = ", ".join(repr(n) for n in names)
     # Show Motion's pictures are not things in the way.
-    for o in objects:
-        if is_motion_helper(o) and collection is None:
-            notes.append(f"{o.name!r} is in `obstacles` but is a Show Motion picture; it is not avoided.")
+    pictures = [o.name for o in objects if is_motion_helper(o)]
+    if pictures:
+        notes.append(f"{', '.join(map(repr, pictures))} {'is a' if len(pictures) == 1 else 'are'} Show Motion "
+                     f"picture{'' if len(pictures) == 1 else 's'} in `obstacles`; not avoided.")
     objects = [o for o in objects if not is_motion_helper(o)]
     kept = [o for o in objects if o.name not in skip]
     for o in objects:

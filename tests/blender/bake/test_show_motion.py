@@ -388,3 +388,116 @@ def test_the_show_motion_command_on_a_baked_file(tmp_path):
     assert code == 0, text
     bpy.ops.wm.open_mainfile(filepath=str(hidden))
     assert helper_names() == set() and len(scenes.keys(bpy.data.objects["Drone"], "location", 0)) == 40
+
+
+def test_objects_moved_by_more_than_their_keys_are_read_as_blender_evaluates_them():
+    """A constraint, an animated parent (the scene's frame loop) and a still parent with a
+    parent inverse, Euler angles and keyed scale (the object's own F-Curves)."""
+    scenes.bezier_curve("Path")
+    carrier = scenes.empty("Carrier")
+    scenes.keyframe_location(carrier, [1, 60], [(0, 0, 0), (4, 2, 1)])
+    rider = scenes.empty("Rider")
+    rider.parent = carrier
+    stand = scenes.empty("Stand")
+    stand.location, stand.rotation_euler, stand.scale = (1, -2, 0.5), (0.3, 0.2, 1.1), (1.5, 1.5, 1.5)
+    bpy.context.view_layer.update()
+    sitter = scenes.empty("Sitter")
+    sitter.parent = stand
+    sitter.matrix_parent_inverse = stand.matrix_world.inverted()
+    tracked = scenes.empty("Tracked")
+    pathglide.bake([rider], "Path", frames=(1, 60), show_motion=True)
+    pathglide.bake([sitter], "Path", frames=(1, 60), rotation="euler", show_motion=True)
+    pathglide.bake([tracked], "Path", frames=(1, 60), show_motion=True)
+    sitter.scale = (1, 1, 1)
+    sitter.keyframe_insert("scale", frame=1)
+    sitter.scale = (2, 1, 0.5)
+    sitter.keyframe_insert("scale", frame=60)
+    tracked.constraints.new("LIMIT_LOCATION").use_max_x, tracked.constraints[0].max_x = True, 2.0
+    pathglide.show_motion([rider, sitter, tracked], every=20)
+    for obj in (rider, sitter, tracked):
+        positions, speeds = blender_speeds(obj, range(1, 61))
+        np.testing.assert_allclose(markers_of(helper_of(obj)), positions, atol=5e-5, err_msg=obj.name)
+        axes = vertices(helper_of(obj).data)[attribute(helper_of(obj).data, "part") == 1].reshape(3, 3, 6, 3)
+        worlds = scenes.world_matrices(obj, [1, 21, 41])
+        for k in range(3):
+            d = axes[k, :, 3:].mean(axis=1) - axes[k, :, :3].mean(axis=1)
+            w = worlds[:, :3, k] / np.linalg.norm(worlds[:, :3, k], axis=1, keepdims=True)
+            np.testing.assert_allclose(d / np.linalg.norm(d, axis=1, keepdims=True), w, atol=1e-4, err_msg=obj.name)
+    assert markers_of(helper_of(tracked))[:, 0].max() <= 2.0 + 1e-6  # the constraint's limit, as Blender plays it
+
+
+def test_an_object_blender_does_not_evaluate_is_not_shown_and_says_why():
+    scenes.bezier_curve("Path")
+    drone = scenes.empty("Drone")
+    pathglide.bake(drone, "Path", frames=(1, 40))
+    drone.constraints.new("COPY_ROTATION")  # only the scene's evaluation would tell where it is
+    drone.hide_viewport = True
+    result = pathglide.show_motion(drone)
+    assert result["helpers"] == [] and helper_names() == set()
+    assert any("'Drone' is not evaluated" in m and "hidden in the viewport" in m for m in result["messages"])
+    bpy.context.view_layer.objects.active = drone
+    with pytest.raises(RuntimeError, match="not evaluated"):
+        bpy.ops.pathglide.show_motion()
+
+
+def test_a_renamed_bone_or_owner():
+    scenes.bezier_curve("Path")
+    car = scenes.empty("Car")
+    pathglide.bake(car, "Path", frames=(1, 30), show_motion=True)
+    copy = car.copy()
+    bpy.context.scene.collection.objects.link(copy)
+    car.name = "Truck"  # the owner renamed: still the owner
+    assert pathglide.hide_motion(copy) == 1
+    assert helper_of(car).name == "Car.motion" and helper_of(car)["pathglide_motion_of"] == car
+    data = bpy.data.armatures.new("Rig")
+    rig = scenes.link(bpy.data.objects.new("Rig", data))
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    bone = data.edit_bones.new("Hand")
+    bone.head, bone.tail = (0, 0, 0), (0, 0.5, 0)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    pathglide.bake(rig, "Path", bone="Hand", frames=(1, 30))
+    rig.pose.bones["Hand"].name = "Paw"
+    result = pathglide.show_motion(rig)
+    assert result["helpers"] == [] and any("no bone 'Hand'" in m for m in result["messages"])
+
+
+def test_a_chained_camera_shows_each_segment_with_its_lines_of_view():
+    cam, target, _ = camera_shot()
+    pathglide.hide_motion(cam)
+    pathglide.bake(cam, "Path", frames=(FRAMES[1], FRAMES[1] + 30), orientation="look-at", look_at="Target")
+    result = pathglide.show_motion(cam, every=10)  # the first segment gave its last frame to the second
+    assert [h["frames"] for h in result["helpers"]] == [[1, 119], [120, 150]]
+    assert not [m for m in result["messages"] if "no lines of view" in m]
+    part = attribute(helper_of(cam, 0).data, "part")
+    assert (part == 0).sum() == 6 * 119 and (part == 2).sum() == 6 * 12
+
+
+def test_linked_objects_are_refused_and_their_helpers_left_to_their_library(tmp_path):
+    scenes.bezier_curve("Path")
+    pathglide.bake(scenes.empty("LibDrone"), "Path", frames=(1, 30), show_motion=True)
+    library = save(tmp_path, "library.blend")
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with bpy.data.libraries.load(str(library), link=True) as (source, target):
+        target.objects = ["LibDrone", "LibDrone.motion"]
+    for obj in target.objects:
+        bpy.context.scene.collection.objects.link(obj)
+    linked = bpy.data.objects["LibDrone"]
+    with pytest.raises(InvalidParameterError, match="linked from a library"):
+        pathglide.show_motion(linked)
+    scenes.bezier_curve("Path")
+    pathglide.bake(scenes.empty("Local"), "Path", frames=(1, 30), show_motion=True)  # sweeps: not the library's
+    assert bpy.data.objects["LibDrone.motion"].library is not None
+    assert linked.pathglide.segments[0].motion_object == bpy.data.objects["LibDrone.motion"]
+
+
+def test_the_command_line_picks_baked_objects_with_a_pattern(tmp_path):
+    scenes.bezier_curve("Path")
+    scenes.empty("Drone")
+    scenes.empty("DroneSpare")
+    pathglide.bake("Drone", "Path", frames=(1, 20))
+    src = save(tmp_path, "in.blend")
+    code, text = cli("show-motion", str(src), "-o", str(tmp_path / "o.blend"), "--object", "Drone*")
+    assert code == 0, text
+    code, text = cli("show-motion", str(src), "-o", str(tmp_path / "h.blend"), "--object", "DroneSpare", "--hide")
+    assert code == 1 and "'DroneSpare' is not baked" in text and not (tmp_path / "h.blend").exists()
