@@ -109,7 +109,7 @@ def show_segments(
     worlds: dict[int, NDArray[np.float64]] = {}
     stepped: list[int] = []
     messages: list[Message] = []
-    evaluated = _evaluated_objects(scene)
+    evaluated: set[bpy.types.Object] | None = None  # read only if some object needs the frame loop
     for i, s in enumerate(showing):
         pose = s.obj.pose
         if s.bone and (pose is None or pose.bones.get(s.bone) is None):
@@ -120,7 +120,10 @@ def show_segments(
         keyed = None if s.bone else keyed_world_matrices(s.obj, np.array(s.frames, dtype=np.float64))
         if keyed is not None:
             worlds[i] = keyed
-        elif s.obj in evaluated:
+            continue
+        if evaluated is None:
+            evaluated = _evaluated_objects(scene)
+        if s.obj in evaluated:
             stepped.append(i)
         else:
             messages.append(Message.warning(
