@@ -42,7 +42,12 @@ class PATHGLIDE_PG_avoid(bpy.types.PropertyGroup):
     )
     radius: FloatProperty(
         name="Radius", default=0.0, min=0.0, soft_max=10.0, subtype="DISTANCE",
-        description=_tooltip("radius") + " (0: the mover's, or none)",
+        description=_tooltip("radius") + " (with a mover: when Mover's Radius is off)",
+    )
+    movers_radius: BoolProperty(
+        name="Mover's Radius", default=True,
+        description="Keep the clearance from the smallest sphere round the mover's mesh about its origin; off: "
+        "from a sphere of the Radius given (0: from the mover's origin)",
     )
     shape: EnumProperty(name="Shape", items=SHAPE_ITEMS, default="AUTO", description=_tooltip("shape"))
     via: StringProperty(
@@ -88,7 +93,7 @@ def avoid_options(settings: PATHGLIDE_PG_avoid) -> AvoidOptions:
         values["obstacles"] = settings.obstacles.name
     if settings.mover is not None:
         values["object"] = settings.mover.name
-    if settings.radius > 0 or settings.mover is None:
+    if settings.mover is None or not settings.movers_radius:
         values["radius"] = float(settings.radius)
     if settings.name.strip():
         values["name"] = settings.name

@@ -63,7 +63,11 @@ def draw_settings(layout: bpy.types.UILayout, settings: PATHGLIDE_PG_avoid) -> N
     layout.prop(settings, "obstacles")
     layout.prop(settings, "clearance")
     layout.prop(settings, "mover")
-    layout.prop(settings, "radius")
+    if settings.mover is not None:
+        layout.prop(settings, "movers_radius")
+    row = layout.row()
+    row.active = settings.mover is None or not settings.movers_radius
+    row.prop(settings, "radius")
     layout.prop(settings, "shape")
     layout.prop(settings, "via")
     layout.prop(settings, "ground")

@@ -19,6 +19,7 @@ import pytest
 from blendfiles import cli, digest
 
 import pathglide
+from pathglide.addon.settings.avoid import avoid_options
 from pathglide.core.errors import InvalidParameterError, PathglideError
 
 import scenes
@@ -356,3 +357,18 @@ def test_show_motion_shows_the_planned_timing_of_the_mover():
     assert helper["speed_low"] == pytest.approx(speeds.min(), abs=1e-3 * speeds.max())
     with pytest.raises(InvalidParameterError, match="`show_motion`"):
         pathglide.avoid("Start", "Goal", "Traffic", clearance=CLEARANCE, ground=True, show_motion=True)
+
+
+def test_the_panel_takes_the_movers_radius_or_the_one_given_even_zero():
+    street()
+    settings = bpy.context.scene.pathglide_avoid
+    settings.from_object, settings.to_object = bpy.data.objects["Start"], bpy.data.objects["Goal"]
+    settings.obstacles, settings.mover = bpy.data.collections["Traffic"], bpy.data.objects["Walker"]
+    settings.radius = 0.0
+    assert avoid_options(settings).radius is None  # Mover's Radius (on by default): the mesh decides
+    settings.movers_radius = False
+    assert avoid_options(settings).radius == 0.0  # an explicit 0: the mover's origin keeps the clearance
+    settings.radius = 0.25
+    assert avoid_options(settings).radius == 0.25
+    settings.mover = None
+    assert avoid_options(settings).radius == 0.25
