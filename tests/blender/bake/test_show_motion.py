@@ -12,6 +12,7 @@ out here.
 from __future__ import annotations
 
 import json
+import types
 
 import bpy
 import numpy as np
@@ -19,6 +20,7 @@ import pytest
 from blendfiles import cli, digest, save
 
 import pathglide
+from pathglide.addon.ui import operators, panels
 from pathglide.core.errors import InvalidParameterError
 
 import reference as ref
@@ -501,3 +503,27 @@ def test_the_command_line_picks_baked_objects_with_a_pattern(tmp_path):
     assert code == 0, text
     code, text = cli("show-motion", str(src), "-o", str(tmp_path / "h.blend"), "--object", "DroneSpare", "--hide")
     assert code == 1 and "'DroneSpare' is not baked" in text and not (tmp_path / "h.blend").exists()
+
+
+def test_the_bake_panel_shows_the_speed_range_and_the_buttons():
+    def draw() -> list:
+        log: list = []
+        cls = panels.VIEW3D_PT_pathglide_bake
+        panel = types.SimpleNamespace(layout=Recorder(log), _layout=cls._layout, _draw_segments=cls._draw_segments)
+        cls.draw(panel, bpy.context)
+        return log
+
+    scenes.bezier_curve("Path")
+    drone = scenes.empty("Drone")
+    pathglide.bake(drone, "Path", frames=(1, 40))
+    bpy.context.view_layer.objects.active = drone
+    log = draw()
+    ops = [e.args[0] for e in log if e.kind == "operator"]
+    assert operators.PATHGLIDE_OT_show_motion.bl_idname in ops and operators.PATHGLIDE_OT_hide_motion.bl_idname not in ops
+    assert {"show_motion", "motion_marks"} <= {e.args[1] for e in log if e.kind == "prop"}
+    pathglide.show_motion(drone)
+    log = draw()
+    labels = [e.kwargs.get("text", "") for e in log if e.kind == "label"]
+    helper = helper_of(drone)
+    assert f"Shown: speeds {helper['speed_low']:.3g} to {helper['speed_high']:.3g} m/s" in labels
+    assert operators.PATHGLIDE_OT_hide_motion.bl_idname in [e.args[0] for e in log if e.kind == "operator"]
