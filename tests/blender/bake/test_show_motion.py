@@ -25,6 +25,7 @@ from pathglide.core.errors import InvalidParameterError
 
 import reference as ref
 import scenes
+from recorder import Recorder
 
 FRAMES = (1, 120)
 VIRIDIS = np.array([[0x44, 0x01, 0x54], [0x3B, 0x52, 0x8B], [0x21, 0x91, 0x8C], [0x5E, 0xC9, 0x62],
