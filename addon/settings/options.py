@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -38,14 +39,41 @@ def _float32(value: float) -> float:
     return float(f"{value:.7g}")
 
 
+#: Track files read (at most 8): (path, mtime_ns, size) and its rows (tuples: shared safely).
+_TRACK_READ: dict[str, tuple[tuple[int, int], Any]] = {}
+
+
+def read_track(path: str) -> Any:
+    """The rows of a track file (GPX or CSV) to fit, read again only when the file changed.
+
+    A file is known by its modification time (ns) and size: a track re-recorded is fitted
+    anew, and Live Preview, which asks for the options at every poll, does not parse the
+    same file each time (6.8 ms for 300 points).  A file that cannot be read is read
+    again each time (its error is raised each time).
+    """
+    try:
+        stat = os.stat(path)
+        stamp = (stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        stamp = None
+    known = _TRACK_READ.get(path)
+    if stamp is not None and known is not None and known[0] == stamp:
+        return known[1]
+    rows = OPTIONS["fit_positions"].value.from_text(path, "fit_positions")
+    if len(_TRACK_READ) >= 8:
+        _TRACK_READ.clear()  # a few files at a time keep a poll cheap; no more is kept in memory
+    if stamp is not None:
+        _TRACK_READ[path] = (stamp, rows)
+    return rows
+
+
 def settings_to_options(settings: PATHGLIDE_PG_settings) -> BakeOptions:
     """The panel's settings as bake options (raises InvalidParameterError if invalid)."""
     path = settings.path
     generated = generated_values(settings)
     fit = None
     if path is None and settings.fit_file.strip():
-        # The file is read at each bake: a track re-recorded is fitted anew.
-        fit = OPTIONS["fit_positions"].value.from_text(bpy.path.abspath(settings.fit_file.strip()), "fit_positions")
+        fit = read_track(bpy.path.abspath(settings.fit_file.strip()))
     return BakeOptions(
         path=path.name if path is not None else None,
         fit_positions=fit,

@@ -75,11 +75,15 @@ from .. import compat
 from ..bake import BakeError, BakeRequest, bake
 from ..bake.segments import segments_of
 from ..scene.transforms import ancestors, is_animated
-from ..settings.properties import has_path
+from ..settings.properties import has_path, settings_of
+from .context import active_bone
 from .operators import failure_messages, panel_options, panel_words
 
 #: Seconds between two polls of the settings (:func:`_on_poll`), at least.
 POLL = 0.1
+
+#: Digests of an object's baked keys remembered (the last ones), to tell a bake from a hand edit.
+REMEMBERED = 32
 
 #: Where a preview is kept: a scene (by ``session_uid``, which survives undo and renames) and a view layer.
 Where = tuple[int, str]
@@ -104,14 +108,21 @@ class Watch:
     settings_error : bool
         The status is about the settings (not a refused bake): it goes once the settings
         are valid again, even if they are then as they were at the last bake.
+    bone : str
+        The pose bone baked (``""``: the object itself).  Part of what is watched: another
+        bone, or leaving Pose Mode, starts a new watch (not a bake).
+    failed : bytes or None
+        After a refused bake, the digest of the object's own keys then: the bake is tried
+        again once they change (a key in the way removed) or the inputs do.
     """
 
     uid: int
     name: str
     fingerprint: bytes | None = None
     status: str = ""
-    force: bool = False
     settings_error: bool = False
+    bone: str = ""
+    failed: bytes | None = None
 
 
 @dataclasses.dataclass
@@ -119,12 +130,19 @@ class PreviewState:
     """Everything Live Preview remembers, in memory only (never in the file).
 
     ``bakes`` and ``ticks`` count the preview's bakes and ticks since it was last turned
-    on (the tests read them); ``pending`` is the set of view layers a scheduled timer will tick.
+    on (the tests read them); ``pending`` is the set of view layers a scheduled timer will
+    tick; ``force`` those an undo or redo restored (their object watched next is baked
+    again if its keys are a bake's); ``baked_keys`` the digests of each object's baked
+    keys after the bakes the preview saw (by ``session_uid``), and ``bakes_seen`` the
+    highest bake count (``record.bakes``) it saw of each.
     """
 
     on: bool = False
     watches: dict[Where, Watch] = dataclasses.field(default_factory=dict)
     pending: set[Where] = dataclasses.field(default_factory=set)
+    force: set[Where] = dataclasses.field(default_factory=set)
+    baked_keys: dict[int, list[bytes]] = dataclasses.field(default_factory=dict)
+    bakes_seen: dict[int, int] = dataclasses.field(default_factory=dict)
     baking: bool = False
     bakes: int = 0
     ticks: int = 0
@@ -149,6 +167,9 @@ def set_live_preview(on: bool) -> None:
     STATE.on = bool(on)
     STATE.watches.clear()
     STATE.pending.clear()
+    STATE.force.clear()
+    STATE.baked_keys.clear()
+    STATE.bakes_seen.clear()
     STATE.bakes = STATE.ticks = 0
     if on:
         _add_handler(bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update)
@@ -171,7 +192,10 @@ def _set_switch(_self: bpy.types.WindowManager, value: bool) -> None:
 def status_for(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> tuple[str, str]:
     """The name of the object the preview watches in this view layer and its last error
     (``("", "")`` when it watches none)."""
-    watch = STATE.watches.get(_where(scene, view_layer))
+    try:
+        watch = STATE.watches.get(_where(scene, view_layer))
+    except ReferenceError:  # a scene or view layer removed: nothing is watched there
+        return ("", "")
     return (watch.name, watch.status) if watch is not None else ("", "")
 
 
@@ -195,41 +219,72 @@ def preview_tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str
         return "off"
     STATE.ticks += 1
     try:
-        return _tick(scene, view_layer)
+        where = _where(scene, view_layer)
+    except ReferenceError:  # the scene (or view layer) was removed: forget what was watched in it
+        _drop_removed_scenes()
+        return "idle"
+    try:
+        return _tick(scene, view_layer, where)
     except Exception as exc:  # noqa: BLE001 -- a handler must never raise; say it in the panel instead
-        watch = STATE.watches.get(_where(scene, view_layer))
+        watch = STATE.watches.get(where)
         if watch is not None:
             watch.status = f"Live Preview: {type(exc).__name__}: {exc}"
         return "failed"
 
 
-def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str:
-    where = _where(scene, view_layer)
+def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer, where: Where) -> str:
     watch = STATE.watches.get(where)
     active = view_layer.objects.active
     obj = active if active is not None and has_path(active) else _watched_object(view_layer, watch)
     if obj is None:
         return "idle"
-    if watch is None or watch.uid != obj.session_uid:
-        watch = STATE.watches[where] = Watch(obj.session_uid, obj.name)
+    uid = obj.session_uid
+    # The bone baked is watched too: the active object's active bone in Pose Mode, and while
+    # another object is active, the bone watched before.  Another bone (or leaving Pose
+    # Mode) is a new watch, fingerprinted and not baked: it is not an edit.
+    if obj == active:
+        bone = active_bone(obj) or ""
+    else:
+        bone = watch.bone if watch is not None and watch.uid == uid else ""
+    if watch is None or watch.uid != uid or watch.bone != bone:
+        watch = STATE.watches[where] = Watch(uid, obj.name, bone=bone)
     watch.name = obj.name
-    force, watch.force = watch.force, False
+    force = where in STATE.force
+    STATE.force.discard(where)
     if obj.library is not None:
         watch.status, watch.settings_error = f"{obj.name!r} is linked from a library; make it local to preview it", True
         return "failed"
     try:
-        options = panel_options(obj, active=obj == active)
+        options = panel_options(obj, active=False)
     except PathglideError as exc:
         # The fingerprint is kept: putting the setting back as it was bakes nothing.
         watch.status, watch.settings_error = f"{obj.name}: {panel_words(str(exc))}", True
         return "failed"
+    # Never Replace Keys: a key the user added since is in the way and refuses the bake
+    # (said under the switch) rather than being deleted by a preview.
+    options = dataclasses.replace(options, bone=bone or None, replace=False)
     before = fingerprint(obj, options, scene)
     if watch.settings_error:
         watch.status, watch.settings_error = "", False
+    if not force:
+        _note_bake_button(obj)
+    forced = False
+    if force and segments_of(obj):
+        # After undo or redo: bake again only if the keys are a bake's (see "Undo").
+        forced = _keys_digest(obj) in STATE.baked_keys.get(uid, ())
+        if not forced:
+            watch.status = (
+                f"After undo, {obj.name!r} was not baked again: its baked keys differ from the preview's "
+                "bakes (edited by hand?). Press Bake to make them follow its settings"
+            )
     if watch.fingerprint is None:
-        watch.fingerprint, watch.status = before, ""
-        return "watching"
-    if before == watch.fingerprint and not (force and segments_of(obj)):
+        watch.fingerprint = before
+        if not forced:
+            if not force:
+                watch.status = ""
+                _remember_keys(obj)  # as the last bake left them (selecting does not edit)
+            return "watching"
+    elif not forced and before == watch.fingerprint and (watch.failed is None or watch.failed == _own_keys(obj)):
         return "unchanged"
     STATE.baking = True
     try:
@@ -250,11 +305,77 @@ def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> str:
         STATE.baking = False
     # Taken after the bake, so whatever the bake itself changed does not count as a change.
     watch.fingerprint = fingerprint(obj, options, scene)
+    if done == "baked":
+        watch.failed = None
+        _remember_keys(obj)
+        STATE.bakes_seen[uid] = max(STATE.bakes_seen.get(uid, 0), settings_of(obj).record.bakes)
+    else:
+        # Tried again when the object's own keys change (the key in the way removed).
+        watch.failed = _own_keys(obj)
     return done
 
 
 def _where(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer) -> Where:
     return (scene.session_uid, view_layer.name)
+
+
+def _drop_removed_scenes() -> None:
+    """Forget the watches (and pending ticks) of scenes that are not in the file any more."""
+    live = {scene.session_uid for scene in bpy.data.scenes}
+    if any(where[0] not in live for where in STATE.watches):
+        STATE.watches = {where: w for where, w in STATE.watches.items() if where[0] in live}
+    STATE.force = {where for where in STATE.force if where[0] in live}
+
+
+# ---------------------------------------------------------------------------- the object's own keys
+
+
+def _own_keys(obj: bpy.types.Object) -> bytes:
+    """A digest of all the keys of the object's own F-Curves (a refused bake waits for them to change)."""
+    digest = hashlib.blake2b(digest_size=16)
+    _keys(obj, digest)
+    return digest.digest()
+
+
+def _keys_digest(obj: bpy.types.Object) -> bytes:
+    """A digest of the object's keys on the channels its segments baked (what a hand edit changes)."""
+    channels = {channel for segment in segments_of(obj) for channel in segment.channels}
+    digest = hashlib.blake2b(digest_size=16)
+    fcurves = sorted(
+        (fc for fc in compat.object_fcurves(obj) if (fc.data_path, fc.array_index) in channels),
+        key=lambda fc: (fc.data_path, fc.array_index),
+    )
+    for fc in fcurves:
+        digest.update(f"{fc.data_path}[{fc.array_index}]".encode())
+        for attr in ("co", "handle_left", "handle_right"):
+            _floats(fc.keyframe_points, attr, 2, digest)
+    return digest.digest()
+
+
+def _remember_keys(obj: bpy.types.Object) -> None:
+    """Remember the object's keys now as a bake's (the last :data:`REMEMBERED` of them)."""
+    if not segments_of(obj):
+        return
+    known = STATE.baked_keys.setdefault(obj.session_uid, [])
+    digest = _keys_digest(obj)
+    if digest in known:
+        known.remove(digest)
+    known.append(digest)
+    del known[:-REMEMBERED]
+
+
+def _note_bake_button(obj: bpy.types.Object) -> None:
+    """A bake the preview did not make (the Bake button, a script): remember its keys.
+
+    Known by the object's bake count going past the highest one seen (an undo takes it
+    back, and keys restored by an undo are not taken for a bake's)."""
+    count = settings_of(obj).record.bakes
+    uid = obj.session_uid
+    seen = STATE.bakes_seen.get(uid)
+    if seen is None or count > seen:
+        STATE.bakes_seen[uid] = count
+        if seen is not None:
+            _remember_keys(obj)
 
 
 def _watched_object(view_layer: bpy.types.ViewLayer, watch: Watch | None) -> bpy.types.Object | None:
@@ -294,27 +415,36 @@ def fingerprint(obj: bpy.types.Object, options: BakeOptions, scene: bpy.types.Sc
     digest.update(repr((obj.parent_type, obj.parent_bone)).encode())
     digest.update(np.asarray(obj.matrix_parent_inverse, dtype=np.float64).tobytes())
     inputs = _inputs(obj, options)
+    up = options.up_reference
+    # Geometry read by the bake: the path's, and an up surface's (its normals give up).
+    shaped = {options.path, up.surface if up is not None else None}
+    keys_from = _object(options.orientation_keys_object)
     for other in dict.fromkeys([*inputs, *ancestors(obj), *(a for o in inputs for a in ancestors(o))]):
         digest.update(other.name.encode() + b"\0")
-        if other in inputs and other.type in ("CURVE", "CURVES") or other.name == options.path:
+        if other in inputs and other.type in ("CURVE", "CURVES") or other.name in shaped:
             _geometry(other, digest)
-        if is_animated(other):
-            _keys(other, digest)
-        else:
+        if is_animated(other) or other == keys_from:
+            _keys(other, digest)  # the orientation keys object's keys are read as they are
+        if not is_animated(other):
             digest.update(np.asarray(other.matrix_world, dtype=np.float64).tobytes())
     return digest.digest()
 
 
+def _object(name: object) -> bpy.types.Object | None:
+    return bpy.data.objects.get(name) if isinstance(name, str) and name else None
+
+
 def _inputs(obj: bpy.types.Object, options: BakeOptions) -> list[bpy.types.Object]:
-    """The path, look-at and up objects the options name (those that exist)."""
-    names = [options.path, options.look_at if isinstance(options.look_at, str) else None]
+    """The path, look-at, up (object or surface) and orientation keys objects the options
+    name (those that exist)."""
+    names: list[object] = [options.path, options.look_at, options.orientation_keys_object]
     up = options.up_reference
-    if up is not None and up.object is not None:
-        names.append(str(up.object))
+    if up is not None:
+        names += [up.object, up.surface]
     out: list[bpy.types.Object] = []
     for name in names:
-        other = bpy.data.objects.get(name) if name else None
-        if other is not None and other != obj:
+        other = _object(name)
+        if other is not None and other != obj and other not in out:
             out.append(other)
     return out
 
@@ -336,16 +466,43 @@ def _geometry(obj: bpy.types.Object, digest: hashlib.blake2b) -> None:
                 _floats(sp.bezier_points, attr, width, digest)
             for attr, width in (("co", 4), ("tilt", 1)):
                 _floats(sp.points, attr, width, digest)
+        digest.update(repr((data.resolution_u, data.twist_mode, data.use_path)).encode())
     elif isinstance(data, bpy.types.Mesh):
         _floats(data.vertices, "co", 3, digest)
-        edges = np.empty(2 * len(data.edges), dtype=np.int32)
-        data.edges.foreach_get("vertices", edges)
-        digest.update(edges.tobytes())
+        for items, attr in ((data.edges, "vertices"), (data.loops, "vertex_index"), (data.polygons, "loop_start")):
+            width = 2 if attr == "vertices" else 1
+            indices = np.empty(width * len(items), dtype=np.int32)
+            items.foreach_get(attr, indices)
+            digest.update(indices.tobytes())
     elif isinstance(data, bpy.types.Curves):
-        _floats(data.points, "position", 3, digest)
         offsets = np.empty(len(data.curve_offset_data), dtype=np.int32)
         data.curve_offset_data.foreach_get("value", offsets)
         digest.update(offsets.tobytes())
+        # Every attribute, not only the positions: cyclic, curve_type, resolution,
+        # handles, weights... are read by the bake.
+        for attribute in sorted(data.attributes, key=lambda a: a.name):
+            _attribute(attribute, digest)
+
+
+#: Per data type of a generic attribute: the field to read and its width.
+_ATTRIBUTE_FIELDS = {
+    "FLOAT": ("value", 1, np.float32), "INT": ("value", 1, np.int32), "INT8": ("value", 1, np.int32),
+    "BOOLEAN": ("value", 1, np.bool_), "FLOAT_VECTOR": ("vector", 3, np.float32),
+    "FLOAT2": ("vector", 2, np.float32), "FLOAT_COLOR": ("color", 4, np.float32),
+    "QUATERNION": ("value", 4, np.float32),
+}
+
+
+def _attribute(attribute: bpy.types.Attribute, digest: hashlib.blake2b) -> None:
+    """A generic attribute's name, domain and values (types not listed: name and domain only)."""
+    digest.update(f"{attribute.name}:{attribute.domain}:{attribute.data_type}".encode())
+    field = _ATTRIBUTE_FIELDS.get(attribute.data_type)
+    if field is None:
+        return
+    attr, width, dtype = field
+    values = np.empty(len(attribute.data) * width, dtype=dtype)
+    attribute.data.foreach_get(attr, values)
+    digest.update(values.tobytes())
 
 
 def _keys(obj: bpy.types.Object, digest: hashlib.blake2b) -> None:
@@ -373,10 +530,15 @@ def _on_depsgraph_update(scene: bpy.types.Scene, depsgraph: bpy.types.Depsgraph)
 
 @persistent
 def _on_undo_redo(*_args: object) -> None:
-    """After undo or redo: bake the watched objects once more (see the module's "Undo")."""
+    """After undo or redo: bake the object watched next in each view layer once more, if
+    its keys are a bake's (see the module's "Undo")."""
     try:
-        for where, watch in STATE.watches.items():
-            watch.force = True
+        wheres = set(STATE.watches)
+        wm = bpy.context.window_manager
+        for window in wm.windows if wm is not None else ():
+            wheres.add(_where(window.scene, window.view_layer))
+        for where in wheres:
+            STATE.force.add(where)
             _schedule(where)
     except Exception:  # noqa: BLE001, S110 -- as above
         pass
@@ -424,6 +586,7 @@ def _on_poll() -> float:
 def _tick_windows(only: set[Where] | None) -> None:
     """Tick each (scene, view layer) a window shows -- with ``only``, those of them in it --
     in a context of that window, so the bake has what an operator would."""
+    _drop_removed_scenes()
     wm = bpy.context.window_manager
     seen: set[Where] = set()
     for window in wm.windows if wm is not None else ():
