@@ -262,6 +262,7 @@ def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer, where: Where)
         return "failed"
     # Never Replace Keys: a key the user added since is in the way and refuses the bake
     # (said under the switch) rather than being deleted by a preview.
+    replace_on = options.replace
     options = dataclasses.replace(options, bone=bone or None, replace=False)
     before = fingerprint(obj, options, scene)
     if watch.settings_error:
@@ -294,6 +295,8 @@ def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer, where: Where)
         done = "baked"
     except BakeError as exc:
         watch.status = " ".join(failure_messages(exc))
+        if replace_on:
+            watch.status += " Live Preview never replaces keys, even with Replace Keys on: press Bake to replace them."
         done = "failed"
     except PathglideError as exc:
         watch.status = panel_words(str(exc))

@@ -47,6 +47,27 @@ def setup() -> bpy.types.Object:
     return obj
 
 
+def fitted(runs: int) -> float:
+    """Seconds of an idle tick of an object fitted to a GPX file (the file is not parsed again)."""
+    import tracks
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    track = Path(tempfile.mkdtemp(prefix="pathglide-bench-")) / "lake.gpx"
+    track.write_text(tracks.to_gpx(tracks.ride()), encoding="utf-8")
+    rider = scenes.empty("Rider")
+    s = rider.pathglide
+    s.fit_file, s.fit_gaps, s.step, s.use_scene_range, s.frame_start, s.frame_end = str(track), "HOLD", 50, False, 1, 120
+    bpy.context.view_layer.objects.active = rider
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    scene, view_layer = bpy.context.scene, bpy.context.view_layer
+    preview.set_live_preview(False)
+    preview.set_live_preview(True)
+    assert preview.preview_tick(scene, view_layer) == "watching"
+    idle, done = timer.best_of(lambda: [preview.preview_tick(scene, view_layer) for _ in range(runs)][-1], repeats=3)
+    assert done == "unchanged", done
+    return idle / runs
+
+
 def main() -> int:
     addon.register()
     try:
@@ -71,6 +92,7 @@ def main() -> int:
             lambda: [preview.fingerprint(obj, options, scene) for _ in range(runs)], repeats=3
         )
         convert, _ = timer.best_of(lambda: [settings_to_options(obj.pathglide) for _ in range(runs)], repeats=3)
+        fitted_idle = fitted(runs=200)
         preview.set_live_preview(False)
         print(f"\n## Live Preview: one object, {FRAMES} frames on the S-curve (Blender {bpy.app.version_string})\n")
         print("| what | time |")
@@ -80,6 +102,7 @@ def main() -> int:
         print(f"| a tick that finds nothing changed | {idle / runs * 1e6:.0f} µs |")
         print(f"| of which: the panel's settings as bake options | {convert / runs * 1e6:.0f} µs |")
         print(f"| of which: the fingerprint (options, path, transforms) | {fingerprint / runs * 1e6:.0f} µs |")
+        print(f"| an idle tick of an object fitted to a GPX track (300 points) | {fitted_idle * 1e6:.0f} µs |")
         print(f"\nPolling every {preview.POLL} s, an idle preview takes {idle / runs / preview.POLL * 100:.2f} % of one core.")
     finally:
         addon.unregister()

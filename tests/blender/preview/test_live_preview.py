@@ -363,3 +363,202 @@ def test_the_panel_shows_the_switch_the_object_watched_and_the_error(baked):
     log.clear()
     panels.draw_live_preview(Recorder(log), bpy.context)
     assert [e.kind for e in log] == ["prop"]  # off: the switch only
+
+
+# ---------------------------------------------------------------------------- after the review of issue #17
+
+
+def status() -> str:
+    return preview.status_for(bpy.context.scene, bpy.context.view_layer)[1]
+
+
+def channels(obj) -> list[str]:
+    return sorted({fc.data_path for fc in scenes.all_fcurves(obj)})
+
+
+def test_leaving_pose_mode_or_another_bone_is_a_new_watch_not_a_bake():
+    path = scenes.bezier_curve("Path")
+    arm = bpy.data.armatures.new("Rig")
+    rig = bpy.data.objects.new("Rig", arm)
+    bpy.context.scene.collection.objects.link(rig)
+    select(rig)
+    bpy.ops.object.mode_set(mode="EDIT")
+    for name, x in (("Hand", 0.0), ("Foot", 2.0)):
+        bone = arm.edit_bones.new(name)
+        bone.head, bone.tail = (x, 0, 0), (x, 0, 1)
+    bpy.ops.object.mode_set(mode="POSE")
+    arm.bones.active = arm.bones["Hand"]
+    s = rig.pathglide
+    s.path, s.use_scene_range, s.frame_start, s.frame_end, s.timing = path, False, START, END, "CONSTANT"
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    baked_channels = channels(rig)
+    assert baked_channels == ['pose.bones["Hand"].location', 'pose.bones["Hand"].rotation_quaternion']
+    pathglide.live_preview(True)
+    assert tick() == "watching"
+    bpy.ops.object.mode_set(mode="OBJECT")  # the armature itself is now what the panel bakes
+    assert tick() == "watching" and preview.STATE.bakes == 0 and channels(rig) == baked_channels
+    bpy.ops.object.mode_set(mode="POSE")
+    arm.bones.active = arm.bones["Foot"]
+    assert tick() == "watching" and channels(rig) == baked_channels
+    arm.bones.active = arm.bones["Hand"]
+    assert tick() == "watching"
+    s.frame_end = 50  # an edit: the bone watched is baked again, and only it
+    assert tick() == "baked" and channels(rig) == baked_channels
+    assert scenes.keys(rig, 'pose.bones["Hand"].location', 0)[-1][0] == 50
+    # While the path is active (being edited), the bone watched before stays watched.
+    select(path)
+    path.location.x += 1.0
+    bpy.context.view_layer.update()
+    assert tick() == "baked" and channels(rig) == baked_channels
+
+
+def test_undo_does_not_bake_over_hand_edited_baked_keys(baked):
+    obj, _ = baked
+    fc = scenes.fcurve(obj, "location", 0)
+    edited = fc.keyframe_points[20].co.y + 5.0
+    fc.keyframe_points[20].co.y = edited
+    fc.update()
+    assert tick() == "unchanged"  # the object's own keys are not an input
+    preview._on_undo_redo(bpy.context.scene)  # an undo of some other step
+    assert tick() == "unchanged" and preview.STATE.bakes == 0
+    assert scenes.fcurve(obj, "location", 0).keyframe_points[20].co.y == pytest.approx(edited)
+    assert "not baked again" in status() and "Press Bake" in status()
+    obj.pathglide.frame_end = 50  # an edit of the settings still bakes (as the Bake button would)
+    assert tick() == "baked" and status() == ""
+
+
+def test_undo_to_a_step_with_another_active_object_bakes_that_one(baked):
+    obj, path = baked
+    other = follower("Other", path)
+    obj.pathglide.frame_end = 50
+    assert tick() == "baked"
+    select(other)
+    assert tick() == "watching"  # Other is watched now
+    # What Ctrl-Z to the step before the selection restores: the Glider active, its
+    # settings (end 50) with the keys of the bake before them (end 40).
+    obj.pathglide.frame_end = END
+    select(obj)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    obj.pathglide.frame_end = 50
+    preview._on_undo_redo(bpy.context.scene)
+    assert tick() == "baked"
+    assert scenes.keys(obj, "location", 0)[-1][0] == 50  # the keys follow the settings shown
+    assert tick() == "unchanged"
+
+
+def test_the_preview_never_replaces_keys_even_with_replace_keys_on():
+    path = scenes.bezier_curve("Path")
+    obj = follower("Glider", path)
+    obj.pathglide.replace = True
+    select(obj)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    pathglide.live_preview(True)
+    assert tick() == "watching"
+    scenes.keyframe_location(obj, [70.0], [(9.0, 9.0, 9.0)])  # added by the user after the bake
+    before = scenes.fcurve_snapshot()
+    obj.pathglide.frame_end = 80
+    assert tick() == "failed" and scenes.fcurve_snapshot() == before
+    assert "already has keys" in status() and "never replaces keys" in status()
+    assert [9.0, 9.0, 9.0] == [scenes.keys(obj, "location", i)[-1][1] for i in range(3)]
+
+
+def test_a_refused_bake_is_tried_again_once_the_key_in_the_way_is_gone(baked):
+    obj, _ = baked
+    scenes.keyframe_location(obj, [70.0], [(9.0, 9.0, 9.0)])
+    obj.pathglide.frame_end = 80
+    assert tick() == "failed" and tick() == "unchanged" and "already has keys" in status()
+    for i in range(3):
+        fc = scenes.fcurve(obj, "location", i)
+        fc.keyframe_points.remove(next(k for k in fc.keyframe_points if k.co.x == 70.0))
+    assert tick() == "baked" and status() == ""
+    assert scenes.keys(obj, "location", 0)[-1][0] == 80
+    assert tick() == "unchanged"
+
+
+def assert_bakes_what_the_bake_button_bakes():
+    assert tick() == "baked"
+    after = scenes.fcurve_snapshot()
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    assert scenes.fcurve_snapshot() == after
+
+
+def test_the_orientation_keys_objects_keys_are_watched(baked):
+    obj, _ = baked
+    source = scenes.empty("KeysSource")
+    for frame, z in ((1, 0.0), (40, 1.5)):
+        source.rotation_euler = (0.0, 0.0, z)
+        source.keyframe_insert("rotation_euler", frame=frame)
+    obj.pathglide.orientation, obj.pathglide.keys_object = "KEYS", source
+    assert tick() == "baked"
+    before = scenes.fcurve_snapshot()
+    fc = scenes.fcurve(source, "rotation_euler", 2)
+    fc.keyframe_points[1].co.y = -2.0
+    fc.update()
+    assert_bakes_what_the_bake_button_bakes()
+    assert scenes.fcurve_snapshot() != before
+
+
+def test_an_up_surfaces_mesh_is_watched(baked):
+    obj, _ = baked
+    bpy.ops.mesh.primitive_plane_add(size=30)
+    ground = bpy.context.active_object
+    ground.name = "Ground"
+    select(obj)
+    s = obj.pathglide
+    s.orientation, s.up_kind, s.up_object = "TANGENT", "SURFACE", ground
+    assert tick() == "baked"
+    before = scenes.fcurve_snapshot()
+    ground.data.vertices[0].co.z = 8.0
+    ground.data.update()
+    assert_bakes_what_the_bake_button_bakes()
+    assert scenes.fcurve_snapshot() != before
+
+
+def test_a_curves_paths_attributes_are_watched_not_only_its_points():
+    obj = follower("Glider", scenes.curves_object([(0, 0, 0), (2, 1, 0), (4, -1, 0), (6, 0, 0), (8, 2, 0)]))
+    select(obj)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    pathglide.live_preview(True)
+    assert tick() == "watching"
+    before = scenes.fcurve_snapshot()
+    bpy.data.objects["Hair"].data.attributes["cyclic"].data[0].value = True
+    assert_bakes_what_the_bake_button_bakes()
+    assert scenes.fcurve_snapshot() != before
+
+
+def test_a_track_file_is_read_again_only_when_it_changes(tmp_path, monkeypatch):
+    import tracks
+
+    from pathglide.core.requests.options import OPTIONS
+
+    table = OPTIONS["fit_positions"].value
+    reads = []
+    real = table.from_text
+    monkeypatch.setattr(table, "from_text", lambda text, name: reads.append(text) or real(text, name))
+    track = tmp_path / "lake.gpx"
+    track.write_text(tracks.to_gpx(tracks.ride()), encoding="utf-8")
+    rider = scenes.empty("Rider")
+    s = rider.pathglide
+    s.fit_file, s.fit_gaps, s.step, s.use_scene_range, s.frame_start, s.frame_end = str(track), "HOLD", 50, False, 1, 120
+    select(rider)
+    assert bpy.ops.pathglide.bake() == {"FINISHED"}
+    pathglide.live_preview(True)
+    assert tick() == "watching"
+    reads.clear()
+    assert [tick() for _ in range(5)] == ["unchanged"] * 5 and reads == []
+    track.write_text(tracks.to_gpx(tracks.ride(seed=8)), encoding="utf-8")  # re-recorded
+    assert tick() == "baked" and len(reads) == 1
+
+
+def test_a_removed_scene_is_forgotten_and_never_raises(baked):
+    other = bpy.data.scenes.new("Other")
+    layer = other.view_layers[0]
+    obj, _ = baked
+    other.collection.objects.link(obj)
+    layer.objects.active = obj
+    assert preview.preview_tick(other, layer) == "watching"
+    assert len(preview.STATE.watches) == 2
+    bpy.data.scenes.remove(other)
+    assert preview.preview_tick(other, layer) == "idle"
+    assert preview.status_for(other, layer) == ("", "")
+    assert list(preview.STATE.watches) == [(bpy.context.scene.session_uid, bpy.context.view_layer.name)]
