@@ -3,9 +3,11 @@ its path bakes it again at once, so tuning feels like a constraint.
 
 What it bakes
 -------------
-Exactly what the Bake button bakes for that object alone: the options of
+What the Bake button bakes for that object alone: the options of
 :func:`.operators.panel_options`, one :class:`~..bake.BakeRequest`, through the one
-:func:`~..bake.bake`.  The bake is the only thing written: what the preview remembers
+:func:`~..bake.bake` -- except that it never replaces keys (``replace=False`` even with
+Replace Keys on: a key added since refuses the bake, said in the panel, rather than
+being deleted by a preview).  The bake is the only thing written: what the preview remembers
 (which object it watches, the fingerprint of that object's inputs at its last bake, the
 last error) lives in this module's memory, never in the file.  The switch itself is a
 window-manager property whose value is this memory too (its ``get``/``set`` read and
@@ -16,7 +18,8 @@ The object watched is the active object when it has a path (or a track to fit); 
 another object is active -- the path itself in Edit Mode, the centre of interest being
 moved -- the object watched before stays watched, so editing its path or its targets
 bakes it again.  An object newly watched is only fingerprinted, not baked: selecting
-is not an edit.
+is not an edit.  The bone is part of what is watched (Pose Mode's active bone of the
+active armature): another bone, or leaving Pose Mode, is a new watch, not a bake.
 
 When it bakes
 -------------
@@ -29,9 +32,12 @@ run inside the evaluation it caused) and schedules :func:`_on_timer` with
 ``bpy.app.timers`` (first interval 0), so a drag bakes at every step.  Both tick each
 scene and view layer a window shows, in a context of that window.  The tick compares a
 *fingerprint* of what the bake reads (:func:`fingerprint`: the typed bake options, the
-scene's frame range and rate, the path's control points, splines and world matrix, the
-look-at and up objects, the parents) with the one taken after the last preview bake and
-bakes only when they differ.  The preview's own bake causes depsgraph updates: they are
+scene's frame range and rate, the path's control points, splines and world matrix (a
+Curves object's attributes), the look-at and up objects, an up surface's mesh, the
+orientation keys object's keys, the parents) with the one taken after the last preview
+bake and bakes only when they differ; after a refused bake, the object's own keys too,
+so deleting the key in the way tries again.  A track file to fit is read again only
+when its modification time or size changed (:func:`..settings.options.read_track`).  The preview's own bake causes depsgraph updates: they are
 ignored while it runs, and the tick they schedule afterwards finds the fingerprint
 taken after the bake unchanged, so a bake never causes another.  An object whose world
 transform is animated (:func:`~..scene.transforms.is_animated`) contributes its keys, not
@@ -47,13 +53,18 @@ Undo
 The preview's bake makes no undo step of its own; Blender's global (memfile) undo stores
 settings and keys together in the next step the user makes.  A step can therefore hold
 settings with the keys of the bake before them (the step of a property change is stored
-before the timer bakes).  After an undo or redo (:func:`_on_undo_redo`) the watched
-object, if it is baked in the restored state, is baked once more with the restored
-settings: that makes its keys the bake of the settings shown, whatever step was
-restored, and is a no-op when they were already consistent.  An undo back to before the
+before the timer bakes).  After an undo or redo (:func:`_on_undo_redo`) every view
+layer is marked (``PreviewState.force``): the object watched next there -- whichever
+the restored state makes active -- if it is baked in the restored state and its baked
+keys are those of a bake the preview saw (a digest of them is remembered after each
+preview bake, at first sight and after a Bake button's bake), is baked once more with
+the restored settings: that makes its keys the bake of the settings shown, whatever
+step was restored, and is a no-op when they were already consistent.  Keys edited by
+hand are not baked over; the panel says so.  An undo back to before the
 object was baked leaves it unbaked (it then has no segments).  Undo cannot be run
 headless (``ed.undo`` does not poll in the ``bpy`` module), so this argument is not
-covered by a test; the tests call :func:`preview_tick` and the handlers directly.
+covered by a test; the tests call :func:`preview_tick` and the handlers directly, and
+emulate what an undo restores.
 """
 
 from __future__ import annotations
@@ -503,8 +514,10 @@ def _attribute(attribute: bpy.types.Attribute, digest: hashlib.blake2b) -> None:
     if field is None:
         return
     attr, width, dtype = field
-    values = np.empty(len(attribute.data) * width, dtype=dtype)
-    attribute.data.foreach_get(attr, values)
+    # Every subtype of Attribute has ``data``; the stubs give it to none.
+    items = attribute.data  # type: ignore[attr-defined]
+    values = np.empty(len(items) * width, dtype=dtype)
+    items.foreach_get(attr, values)
     digest.update(values.tobytes())
 
 
