@@ -248,6 +248,7 @@ def _tick(scene: bpy.types.Scene, view_layer: bpy.types.ViewLayer, where: Where)
     active = view_layer.objects.active
     obj = active if active is not None and has_path(active) else _watched_object(view_layer, watch)
     if obj is None:
+        STATE.force.discard(where)  # an undo's mark is for the object the restored state shows, not a later one
         return "idle"
     uid = obj.session_uid
     # The bone baked is watched too: the active object's active bone in Pose Mode, and while
