@@ -109,5 +109,10 @@ def bake(
     for (entry, shown), helper in zip(showing, helpers):
         entry.add_messages([shown_message(helper)] if helper is not None else
                            [n for n in notes if repr(shown.obj.name) in n.text])
+    if sampled:
+        # The scene shows the bake at the current frame: scripts (and the next tick of Live
+        # Preview) read the baked objects where their new keys put them.
+        for view_layer in scene.view_layers:
+            view_layer.update()
     tell("write", len(sampled), len(sampled))
     return report
