@@ -153,6 +153,21 @@ def cmd_bake(args: argparse.Namespace) -> int:
         return EXIT_OK if report.ok else EXIT_FAILED
 
 
+def _saved(args: argparse.Namespace, out: Output, src: Path, dst: Path, data: dict[str, Any], empty: str | None,
+           summary: str) -> int:
+    """The end of a command that changes a file: with ``empty`` (nothing to do) a warning and
+    no file written; else the output saved, the report written and the summary said."""
+    if empty is not None:
+        out.warning(empty)
+        return EXIT_OK if out.write_report(args.report, {**data, "input": str(src), "output": None}) else EXIT_FAILED
+    if save_output(dst, out, backup=args.in_place) is not None:
+        return EXIT_FAILED
+    if not out.write_report(args.report, {**data, "input": str(src), "output": str(dst)}):
+        return EXIT_FAILED
+    out.summary(summary)
+    return EXIT_OK
+
+
 # ---------------------------------------------------------------------------- clear
 def cmd_clear(args: argparse.Namespace) -> int:
     out = Output.from_args(args)
@@ -167,17 +182,11 @@ def cmd_clear(args: argparse.Namespace) -> int:
         except PathglideError as exc:
             out.error(str(exc))
             return EXIT_FAILED
-        if not cleared:
-            there = (f" of bone {args.bone!r}" if args.bone else "") + (f" on frame {args.frame}" if args.frame is not None else "")
-            out.warning(f"no object had a Pathglide bake{there} to clear; nothing was written")
-            return EXIT_OK if out.write_report(args.report, {"cleared": [], "input": str(src), "output": None}) else EXIT_FAILED
-        if save_output(dst, out, backup=args.in_place) is not None:
-            return EXIT_FAILED
-        if not out.write_report(args.report, {"cleared": cleared, "input": str(src), "output": str(dst)}):
-            return EXIT_FAILED
+        there = (f" of bone {args.bone!r}" if args.bone else "") + (f" on frame {args.frame}" if args.frame is not None else "")
         what = f"the segment on frame {args.frame}" if args.frame is not None else "the bake"
-        out.summary(f"Cleared {what} of {len(cleared)} object(s) into {dst}: {', '.join(cleared)}")
-        return EXIT_OK
+        return _saved(args, out, src, dst, {"cleared": cleared},
+                      None if cleared else f"no object had a Pathglide bake{there} to clear; nothing was written",
+                      f"Cleared {what} of {len(cleared)} object(s) into {dst}: {', '.join(cleared)}")
 
 
 # ---------------------------------------------------------------------------- show-motion
@@ -206,15 +215,9 @@ def cmd_show_motion(args: argparse.Namespace) -> int:
         except PathglideError as exc:
             out.error(str(exc))
             return EXIT_FAILED
-        if not objects:
-            out.warning("no object has a Pathglide bake to show; nothing was written")
-            return EXIT_OK if out.write_report(args.report, {**data, "input": str(src), "output": None}) else EXIT_FAILED
-        if save_output(dst, out, backup=args.in_place) is not None:
-            return EXIT_FAILED
-        if not out.write_report(args.report, {**data, "input": str(src), "output": str(dst)}):
-            return EXIT_FAILED
-        out.summary(f"{what} into {dst}")
-        return EXIT_OK
+        return _saved(args, out, src, dst, data,
+                      None if objects else "no object has a Pathglide bake to show; nothing was written",
+                      f"{what} into {dst}")
 
 
 # ---------------------------------------------------------------------------- smooth
@@ -331,17 +334,9 @@ def cmd_restore_keys(args: argparse.Namespace) -> int:
         except PathglideError as exc:
             out.error(str(exc), INTERPOLATE_OPTIONS)
             return EXIT_FAILED
-        if not restored:
-            out.warning(f"{args.object!r} has no re-interpolated keys to restore; nothing was written")
-            data = {"object": args.object, "restored": [], "input": str(src), "output": None}
-            return EXIT_OK if out.write_report(args.report, data) else EXIT_FAILED
-        if save_output(dst, out, backup=args.in_place) is not None:
-            return EXIT_FAILED
-        if not out.write_report(args.report, {"object": args.object, "restored": restored, "input": str(src),
-                                              "output": str(dst)}):
-            return EXIT_FAILED
-        out.summary(f"Restored the original keys of {len(restored)} channel(s) of {args.object!r} into {dst}")
-        return EXIT_OK
+        return _saved(args, out, src, dst, {"object": args.object, "restored": restored},
+                      None if restored else f"{args.object!r} has no re-interpolated keys to restore; nothing was written",
+                      f"Restored the original keys of {len(restored)} channel(s) of {args.object!r} into {dst}")
 
 
 # ---------------------------------------------------------------------------- presets
