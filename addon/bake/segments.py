@@ -408,8 +408,8 @@ class NewSegment:
     lead: str = ""
 
 
-def add_segment(obj: bpy.types.Object, new: NewSegment) -> PATHGLIDE_PG_bake_segment:
-    """Record a segment, in its place among the object's (by bone, then first frame); returns it."""
+def add_segment(obj: bpy.types.Object, new: NewSegment) -> None:
+    """Record a segment, in its place among the object's (by bone, then first frame)."""
     rec = settings_of(obj).record
     items = _items(obj)
     item = items.add()
@@ -428,7 +428,6 @@ def add_segment(obj: bpy.types.Object, new: NewSegment) -> PATHGLIDE_PG_bake_seg
     rec.is_baked = True
     place = sum(1 for other in list(items)[:-1] if (other.bone, other.frame_start) < (new.bone, new.frame_start))
     items.move(len(items) - 1, place)
-    return items[place]
 
 
 def remove_segment(obj: bpy.types.Object, seg: Segment) -> bool:

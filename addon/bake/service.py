@@ -105,10 +105,9 @@ def bake(
         if shown is not None:
             showing.append((s.plan.report, shown))
     # Show Motion reads back what Blender plays: after every object is written, in one frame loop.
-    helpers, notes = show_segments([shown for _, shown in showing], scene)
-    for (entry, shown), helper in zip(showing, helpers):
-        entry.add_messages([shown_message(helper)] if helper is not None else
-                           [n for n in notes if repr(shown.obj.name) in n.text])
+    helpers, why_not = show_segments([shown for _, shown in showing], scene)
+    for i, ((entry, _), helper) in enumerate(zip(showing, helpers)):
+        entry.add_messages([shown_message(helper) if helper is not None else why_not[i]])
     if sampled:
         # The scene shows the bake at the current frame: scripts (and the next tick of Live
         # Preview) read the baked objects where their new keys put them.

@@ -49,14 +49,19 @@ def baked_objects(patterns: Sequence[str | bpy.types.Object], scene: bpy.types.S
         if glob and not matched:
             raise InvalidParameterError(f"No baked object in the scene matches {item!r}.", "objects")
         for obj in matched:
-            if obj.library is not None:
-                raise InvalidParameterError(
-                    f"{obj.name!r} is linked from a library; its motion is shown in the library's file.", "objects")
-            if not segments_of(obj):
-                raise InvalidParameterError(not_baked_message(obj), "objects")
+            _check_showable(obj)
             if obj not in found:
                 found.append(obj)
     return found
+
+
+def _check_showable(obj: bpy.types.Object) -> None:
+    """Refuse (naming it) an object whose motion cannot be shown here: linked, or not baked."""
+    if obj.library is not None:
+        raise InvalidParameterError(
+            f"{obj.name!r} is linked from a library; its motion is shown in the library's file.", "objects")
+    if not segments_of(obj):
+        raise InvalidParameterError(not_baked_message(obj), "objects")
 
 
 def show_baked_motion(
@@ -87,8 +92,7 @@ def show_baked_motion(
         An object is not baked or is linked (``objects``); nothing is changed.
     """
     for obj in objects:
-        if obj.library is not None or not segments_of(obj):
-            baked_objects([obj], scene)  # raises, naming the object and why
+        _check_showable(obj)
     showing: list[Showing] = []
     messages: list[Message] = []
     for obj in objects:
@@ -101,12 +105,12 @@ def show_baked_motion(
                     f"cannot be found again ({why})."
                 ))
             showing.append(Showing(obj, seg.bone, seg.frame_start, seg.frame_end, every, targets))
-    made, notes = show_segments(showing, scene)
+    made, why_not = show_segments(showing, scene)
     for shown, helper in zip(showing, made):
         if helper is not None:
             set_stored_show_motion(segment_of(shown), every)
     helpers = [h for h in made if h is not None]
-    return helpers, [shown_message(h) for h in helpers] + notes + messages
+    return helpers, [shown_message(h) for h in helpers] + list(why_not.values()) + messages
 
 
 def _targets(obj: bpy.types.Object, seg: Segment, scene: bpy.types.Scene) -> tuple[NDArray[np.float64] | None, str]:

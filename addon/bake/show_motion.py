@@ -90,7 +90,7 @@ class Showing:
 
 def show_segments(
     showing: Sequence[Showing], scene: bpy.types.Scene
-) -> tuple[list[bpy.types.Object | None], list[Message]]:
+) -> tuple[list[bpy.types.Object | None], dict[int, Message]]:
     """Make (or remake) the helpers of these segments from Blender's evaluation of their keys.
 
     An object moved by its own keys alone is read from its F-Curves
@@ -103,17 +103,18 @@ def show_segments(
     -------
     helpers : list of bpy.types.Object or None
         In the order of ``showing``; ``None`` where none was made.
-    messages : list of Message
+    why_not : dict of int to Message
+        For each place of ``showing`` without a helper, the warning that says why.
     """
     sweep_helpers()
     worlds: dict[int, NDArray[np.float64]] = {}
     stepped: list[int] = []
-    messages: list[Message] = []
+    why_not: dict[int, Message] = {}
     evaluated: set[bpy.types.Object] | None = None  # read only if some object needs the frame loop
     for i, s in enumerate(showing):
         pose = s.obj.pose
         if s.bone and (pose is None or pose.bones.get(s.bone) is None):
-            messages.append(Message.warning(
+            why_not[i] = (Message.warning(
                 f"Show Motion: {s.obj.name!r} has no bone {s.bone!r} (renamed since the bake?): the segment on "
                 f"frames {s.frame_start}-{s.frame_end} is not shown. Bake it again."))
             continue
@@ -126,7 +127,7 @@ def show_segments(
         if s.obj in evaluated:
             stepped.append(i)
         else:
-            messages.append(Message.warning(
+            why_not[i] = (Message.warning(
                 f"Show Motion: {s.obj.name!r} is not evaluated in the scene {scene.name!r} (hidden in the viewport, in "
                 "a hidden or excluded collection, or not in the scene), so where Blender puts it cannot be read: it "
                 "is not shown."))
@@ -138,7 +139,7 @@ def show_segments(
             worlds[i] = read[i][[at[f] for f in showing[i].frames]]
     fps = scene.render.fps / scene.render.fps_base
     helpers = [_make_helper(s, worlds[i], fps, scene) if i in worlds else None for i, s in enumerate(showing)]
-    return helpers, messages
+    return helpers, why_not
 
 
 def _evaluated_objects(scene: bpy.types.Scene) -> set[bpy.types.Object]:

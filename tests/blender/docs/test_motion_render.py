@@ -18,7 +18,6 @@ the ramp's sRGB colours.
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import bpy
@@ -27,7 +26,8 @@ import pytest
 from bpy_extras.object_utils import world_to_camera_view
 from mathutils import Vector
 
-ROOT = Path(__file__).resolve().parents[3]
+from repo_tools import ROOT, load_tool
+
 IMAGE = ROOT / "docs" / "images" / "show-motion.png"
 STOPS = np.array([0x440154, 0x3B528B, 0x21918C, 0x5EC962, 0xFDE725])
 STOP_RGB = np.stack([(STOPS >> 16) & 255, (STOPS >> 8) & 255, STOPS & 255], axis=1) / 255.0
@@ -37,11 +37,7 @@ TOLERANCE = 3 / 255
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("motion_picture", ROOT / "tools" / "motion_picture.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_tool("motion_picture")
 
 
 def ramp(t: np.ndarray) -> np.ndarray:

@@ -2,25 +2,19 @@
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 
 from reference import dense_bezier
+from repo_tools import ROOT, load_tool
 
-ROOT = Path(__file__).resolve().parents[3]
 IMAGE = ROOT / "docs" / "images" / "avoid-from-above.svg"
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("avoid_picture", ROOT / "tools" / "avoid_picture.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_tool("avoid_picture")
 
 
 def test_the_picture_is_up_to_date():
